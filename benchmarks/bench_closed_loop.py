@@ -70,24 +70,33 @@ def run(scenario: str = "thesis-study", duration: float | None = None) -> dict:
     parts["plant kernel (RK4, waves, wind, lines)"] = (kernel_in_run, kernel.calls - 1, sc.dt)
     engine = wall - sum(p[0] for p in parts.values())
     parts["engine loop (bus, recording)"] = (engine, 0, float("nan"))
-    return {"scenario": sc.name, "duration": sc.duration, "dt": sc.dt, "wall": wall,
-            "rtf": float(ds.attrs["real_time_factor"]), "parts": parts,
-            "compile": sim.compile_time}
+    return {
+        "scenario": sc.name,
+        "duration": sc.duration,
+        "dt": sc.dt,
+        "wall": wall,
+        "rtf": float(ds.attrs["real_time_factor"]),
+        "parts": parts,
+        "compile": sim.compile_time,
+    }
 
 
 def table(r: dict) -> str:
-    lines = [f"closed loop '{r['scenario']}': {r['duration']:.0f} s simulated with dt "
-             f"{r['dt']} s in {r['wall']:.1f} s wall -> {r['rtf']:.0f}x real time "
-             f"(target {TARGET:.0f}x: {'met' if r['rtf'] >= TARGET else 'NOT met'}); "
-             f"kernel compile/cache load {r['compile']:.1f} s not counted",
-             "",
-             "| part | sample time [s] | calls | time [s] | share [%] | per call [us] |",
-             "|---|---|---|---|---|---|"]
+    lines = [
+        f"closed loop '{r['scenario']}': {r['duration']:.0f} s simulated with dt "
+        f"{r['dt']} s in {r['wall']:.1f} s wall -> {r['rtf']:.0f}x real time "
+        f"(target {TARGET:.0f}x: {'met' if r['rtf'] >= TARGET else 'NOT met'}); "
+        f"kernel compile/cache load {r['compile']:.1f} s not counted",
+        "",
+        "| part | sample time [s] | calls | time [s] | share [%] | per call [us] |",
+        "|---|---|---|---|---|---|",
+    ]
     for name, (sec, calls, h) in sorted(r["parts"].items(), key=lambda kv: -kv[1][0]):
         per = f"{sec / calls * 1e6:.0f}" if calls else "-"
         hs = f"{h:g}" if h == h else "-"
-        lines.append(f"| {name} | {hs} | {calls} | {sec:.2f} | {100 * sec / r['wall']:.1f} | "
-                     f"{per} |")
+        lines.append(
+            f"| {name} | {hs} | {calls} | {sec:.2f} | {100 * sec / r['wall']:.1f} | {per} |"
+        )
     return "\n".join(lines)
 
 

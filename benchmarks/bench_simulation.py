@@ -48,13 +48,29 @@ def _numpy_rhs(t, x, p, wind_u):
     sq = np.sqrt(np.abs(D))
     tw2 = 2 * (ac @ (np.sign(D) * sq)) * (ac @ sq)
     cw, sw = np.cos(sc[K.S_WIND_DIR] - psi), np.sin(sc[K.S_WIND_DIR] - psi)
-    twind = K.wind_load_kernel(nu[0] - wind_u * cw, nu[1] - wind_u * sw, p.wind_angles,
-                               p.wind_C, *sc[K.S_AF:K.S_RHO_AIR + 1])
+    twind = K.wind_load_kernel(
+        nu[0] - wind_u * cw,
+        nu[1] - wind_u * sw,
+        p.wind_angles,
+        p.wind_C,
+        *sc[K.S_AF : K.S_RHO_AIR + 1],
+    )
     tmoor = -Jpsi(psi).T @ (p.mats[K.I_GMO] @ eta) - p.mats[K.I_DMO] @ nu
-    hyd = (coriolis_added(p.mats[K.I_MA], nu_r) @ nu_r + p.mats[K.I_DL] @ nu_r
-           + p.mats[K.I_DQ] @ (np.abs(nu_r) * nu_r))
-    f = (tw1 + tw2 + twind + tmoor - coriolis_rb(p.mats[K.I_MRB], nu) @ nu - hyd
-         + p.mats[K.I_MA] @ nucdot - p.mats[K.I_G] @ eta)
+    hyd = (
+        coriolis_added(p.mats[K.I_MA], nu_r) @ nu_r
+        + p.mats[K.I_DL] @ nu_r
+        + p.mats[K.I_DQ] @ (np.abs(nu_r) * nu_r)
+    )
+    f = (
+        tw1
+        + tw2
+        + twind
+        + tmoor
+        - coriolis_rb(p.mats[K.I_MRB], nu) @ nu
+        - hyd
+        + p.mats[K.I_MA] @ nucdot
+        - p.mats[K.I_G] @ eta
+    )
     return np.r_[J6(eta) @ nu, p.mats[K.I_MINV] @ f]
 
 
@@ -93,16 +109,40 @@ def main() -> None:
     p = sim.plant
     n = 5000
     shares = {}
-    for label, first, second, wind in (("all loads", 1, 1, 1), ("no waves", 0, 0, 1),
-                                       ("no waves, no wind", 0, 0, 0)):
+    for label, first, second, wind in (
+        ("all loads", 1, 1, 1),
+        ("no waves", 0, 0, 1),
+        ("no waves, no wind", 0, 0, 0),
+    ):
         scv = p.sc.copy()
         scv[K.S_FIRST], scv[K.S_SECOND], scv[K.S_WIND_ON] = first, second, wind
         x = np.zeros(12)
         outs = (np.zeros((n + 1, 12)), np.zeros((n + 1, 6, 6)), np.zeros(n + 1))
-        args = (p.wind_half, p.mats, p.MA_sym, scv, p.omega, p.amp, p.phase, p.direction,
-                p.cosb, p.sinb, p.kappa, p.headings, p.Xre, p.Xim, p.Dr, p.wind_angles,
-                p.wind_C, np.zeros(6), *outs, p.bound, p.ml,
-                np.zeros((n + 1, p.ml[2].size, 2)), np.zeros(2))
+        args = (
+            p.wind_half,
+            p.mats,
+            p.MA_sym,
+            scv,
+            p.omega,
+            p.amp,
+            p.phase,
+            p.direction,
+            p.cosb,
+            p.sinb,
+            p.kappa,
+            p.headings,
+            p.Xre,
+            p.Xim,
+            p.Dr,
+            p.wind_angles,
+            p.wind_C,
+            np.zeros(6),
+            *outs,
+            p.bound,
+            p.ml,
+            np.zeros((n + 1, p.ml[2].size, 2)),
+            np.zeros(2),
+        )
         K.integrate(x, 0.0, 0, 10, sc.dt, 1, *args)
         t0 = time.perf_counter()
         K.integrate(x, 0.0, 0, n, sc.dt, 1, *args)
@@ -113,30 +153,37 @@ def main() -> None:
     t0 = time.perf_counter()
     xb = _numpy_run(p, sc.dt, nb)
     t_np = time.perf_counter() - t0
-    sc_short = posmoor.load_scenario("default", LINEAR + ["duration=60",
-                                                          "output.interval=null"])
+    sc_short = posmoor.load_scenario("default", LINEAR + ["duration=60", "output.interval=null"])
     xk = Simulation(sc_short).run().dataset
     xk_end = np.r_[xk.eta.values[-1], xk.nu.values[-1]]
     dev = np.max(np.abs(xk_end - xb) / np.maximum(np.abs(xb), 1e-6))
     rtf_np = 60.0 / t_np
 
-    print(f"default storm, linear mooring slot: {sc.duration:.0f} s simulated, "
-          f"{p.omega.size} wave components, dt {sc.dt} s ({sim.n_steps} RK4 steps)")
+    print(
+        f"default storm, linear mooring slot: {sc.duration:.0f} s simulated, "
+        f"{p.omega.size} wave components, dt {sc.dt} s ({sim.n_steps} RK4 steps)"
+    )
     print(f"  set-up (vessel, database, waves, gust record): {t_build:6.2f} s")
     print(f"  integration + results:                         {t_run:6.2f} s")
     print(f"  real-time factor:                              {rtf:8.0f} x (target 2000 x)")
-    print(f"  per step: {shares['all loads']:.1f} us; waves (first order and slow drift, one "
-          f"pass over the components) {shares['all loads'] - shares['no waves']:.1f} us, wind "
-          f"{shares['no waves'] - shares['no waves, no wind']:.1f} us, vessel + mooring + "
-          f"RK4 {shares['no waves, no wind']:.1f} us")
-    print(f"  NumPy baseline (same plant, same process): {rtf_np:.1f} x real time; posmoor is "
-          f"{rtf / rtf_np:.0f} x faster (final states agree to {dev:.1e} relative)")
+    print(
+        f"  per step: {shares['all loads']:.1f} us; waves (first order and slow drift, one "
+        f"pass over the components) {shares['all loads'] - shares['no waves']:.1f} us, wind "
+        f"{shares['no waves'] - shares['no waves, no wind']:.1f} us, vessel + mooring + "
+        f"RK4 {shares['no waves, no wind']:.1f} us"
+    )
+    print(
+        f"  NumPy baseline (same plant, same process): {rtf_np:.1f} x real time; posmoor is "
+        f"{rtf / rtf_np:.0f} x faster (final states agree to {dev:.1e} relative)"
+    )
 
     # Issue 3's: the same storm on the north-sea catenary spread (the default scenario).
     sc_q, sim_q, _, _, t_q = _rtf([])
-    print(f"default storm, quasi-static north-sea lines ({sim_q.plant.ml[2].size} catenaries "
-          f"at every RK4 stage): {sc_q.duration / t_q:.0f} x real time (target 1000 x); "
-          f"{(t_q - t_run) / sim.n_steps * 1e6:.1f} us per step more than the linear slot")
+    print(
+        f"default storm, quasi-static north-sea lines ({sim_q.plant.ml[2].size} catenaries "
+        f"at every RK4 stage): {sc_q.duration / t_q:.0f} x real time (target 1000 x); "
+        f"{(t_q - t_run) / sim.n_steps * 1e6:.1f} us per step more than the linear slot"
+    )
 
 
 if __name__ == "__main__":

@@ -10,9 +10,22 @@ from posmoor.cli import app
 
 runner = CliRunner()
 
-COMMANDS = [[], ["run"], ["plot"], ["scenario"], ["scenario", "list"], ["scenario", "show"],
-            ["scenario", "check"], ["hydro"], ["hydro", "build"], ["mooring"],
-            ["thrusters"], ["observer"], ["stability"], ["compare"]]
+COMMANDS = [
+    [],
+    ["run"],
+    ["plot"],
+    ["scenario"],
+    ["scenario", "list"],
+    ["scenario", "show"],
+    ["scenario", "check"],
+    ["hydro"],
+    ["hydro", "build"],
+    ["mooring"],
+    ["thrusters"],
+    ["observer"],
+    ["stability"],
+    ["compare"],
+]
 
 
 @pytest.mark.parametrize("cmd", COMMANDS, ids=lambda c: " ".join(c) or "posmoor")
@@ -20,15 +33,34 @@ def test_help_states_conventions(cmd):
     r = runner.invoke(app, cmd + ["--help"], terminal_width=200)
     assert r.exit_code == 0
     text = " ".join(r.output.split())
-    for phrase in ("NED", "z down", "TOWARDS", "clockwise from North", "SI units",
-                   "eta=[x,y,z,phi,theta,psi]"):
+    for phrase in (
+        "NED",
+        "z down",
+        "TOWARDS",
+        "clockwise from North",
+        "SI units",
+        "eta=[x,y,z,phi,theta,psi]",
+    ):
         assert phrase in text, (cmd, phrase)
 
 
 def test_run_writes_results_summary_and_plots(tmp_path):
     out = tmp_path / "demo"
-    r = runner.invoke(app, ["run", "default", "-o", str(out), "--duration", "120", "--seed",
-                            "3", "--set", "waves.hs=4"])
+    r = runner.invoke(
+        app,
+        [
+            "run",
+            "default",
+            "-o",
+            str(out),
+            "--duration",
+            "120",
+            "--seed",
+            "3",
+            "--set",
+            "waves.hs=4",
+        ],
+    )
     assert r.exit_code == 0, r.output
     ds = xr.open_dataset(out / "results.nc", engine="h5netcdf")
     assert ds.attrs["seed"] == 3 and float(ds.time[-1]) == 120.0

@@ -22,8 +22,7 @@ from pathlib import Path
 import numpy as np
 
 # Variants of the full-scale study: name -> overrides of the thesis-study scenario.
-NOISE_FREE = ("sensors.position.noise_std=[0,0,0,0,0,0],"
-              "sensors.position.bias_std=[0,0,0,0,0,0]")
+NOISE_FREE = "sensors.position.noise_std=[0,0,0,0,0,0],sensors.position.bias_std=[0,0,0,0,0,0]"
 FULL_VARIANTS = {
     "passive": "control.mode=passive,thrusters.enabled=false",
     "pid": "control.mode=pid",
@@ -31,7 +30,7 @@ FULL_VARIANTS = {
     "pid+rpd gyro": "control.mode=pid+rpd,observer.rate_source=gyro",
     "pid true": "control.mode=pid,sensors=null,observer=null",
     "pid+rpd true": "control.mode=pid+rpd,sensors=null,observer=null,"
-                    "control.rpd.rate_source='true'",
+    "control.rpd.rate_source='true'",
     "pid clean": "control.mode=pid," + NOISE_FREE,
     "pid+rpd clean": "control.mode=pid+rpd," + NOISE_FREE,
     "dp": "control.mode=dp,mooring.type=none,mooring.layout=null",
@@ -39,8 +38,12 @@ FULL_VARIANTS = {
 SEA_STATES = {"thesis-study": "Hs 5 m, Tp 7.854 s", "thesis-study-harsh": "Hs 9.5 m, Tp 13.5 s"}
 #: Frequency bands of the spectra tables [rad/s]: slow drift, roll/pitch resonance, between,
 #: wave band.
-BANDS = {"slow (< 0.1)": (0.0, 0.1), "roll/pitch (0.1-0.25)": (0.1, 0.25),
-         "gap (0.25-0.4)": (0.25, 0.4), "wave (> 0.4)": (0.4, 10.0)}
+BANDS = {
+    "slow (< 0.1)": (0.0, 0.1),
+    "roll/pitch (0.1-0.25)": (0.1, 0.25),
+    "gap (0.25-0.4)": (0.25, 0.4),
+    "wave (> 0.4)": (0.4, 10.0),
+}
 
 
 def band_std(t, x, lo, hi, nperseg=4096):
@@ -80,14 +83,19 @@ def resonance_energy_flow(ds, keep, plant, band=(0.1, 0.25)) -> dict:
 
     from posmoor.control.blocks import CYBERRIG1_THRUSTER_DEPTH
 
-    out = {"pitch_power_from_thrust_kW": math.nan, "roll_power_from_thrust_kW": math.nan,
-           "surge_velocity_lag_deg": math.nan, "sway_velocity_lag_deg": math.nan}
+    out = {
+        "pitch_power_from_thrust_kW": math.nan,
+        "roll_power_from_thrust_kW": math.nan,
+        "surge_velocity_lag_deg": math.nan,
+        "sway_velocity_lag_deg": math.nan,
+    }
     if "tau_thrusters" not in ds:
         return out
     t = ds.time.values[keep]
     fs = 1.0 / float(t[1] - t[0])
-    sos = butter(4, [band[0] / (2 * np.pi), band[1] / (2 * np.pi)], btype="band", fs=fs,
-                 output="sos")
+    sos = butter(
+        4, [band[0] / (2 * np.pi), band[1] / (2 * np.pi)], btype="band", fs=fs, output="sos"
+    )
 
     def bp(x):
         return sosfiltfilt(sos, np.nan_to_num(np.asarray(x, dtype=float)[keep]))
@@ -100,8 +108,12 @@ def resonance_energy_flow(ds, keep, plant, band=(0.1, 0.25)) -> dict:
     if "nu_hat" in ds:
         for i, dof, mode in ((0, "surge", "pitch"), (1, "sway", "roll")):
             wn = 2 * np.pi / plant.natural_periods[mode]
-            f, P = csd(ds.nu.values[keep, i], ds.nu_hat.values[keep, i], fs=fs,
-                       nperseg=min(2048, int(keep.sum())))
+            f, P = csd(
+                ds.nu.values[keep, i],
+                ds.nu_hat.values[keep, i],
+                fs=fs,
+                nperseg=min(2048, int(keep.sum())),
+            )
             j = int(np.argmin(np.abs(2 * np.pi * f - wn)))
             out[f"{dof}_velocity_lag_deg"] = float(-np.rad2deg(np.angle(P[j])))
     return out
@@ -132,17 +144,20 @@ def run_full_variant(job):
         from posmoor.thrusters.config import PowerPlant
 
         pp = PowerPlant()
-        row["fuel_t_per_day_with_hotel"] = float(fuel_rate(
-            pp.hotel_load * pp.efficiency, pp.generators, pp.rating,
-            pp.efficiency).tonnes_per_day)
+        row["fuel_t_per_day_with_hotel"] = float(
+            fuel_rate(
+                pp.hotel_load * pp.efficiency, pp.generators, pp.rating, pp.efficiency
+            ).tonnes_per_day
+        )
     row["wall_s"] = wall
     row["real_time_factor"] = float(ds.attrs.get("real_time_factor", math.nan))
     keep = t >= min(600.0, 0.1 * t[-1])  # drop the start-up transient
     xy = ds.eta.sel(dof=["surge", "sway"]).values[keep]
     row["max_offset_settled"] = float(np.nanmax(np.hypot(xy[:, 0], xy[:, 1])))
     if "power" in ds:  # the maximum once the start-up transient has passed
-        row["power_max_settled"] = float(np.nanmax(
-            ds["power"].sum("thruster", skipna=False).values[keep]) / 1e3)
+        row["power_max_settled"] = float(
+            np.nanmax(ds["power"].sum("thruster", skipna=False).values[keep]) / 1e3
+        )
     else:
         row["power_max_settled"] = math.nan
     row.update(resonance_energy_flow(ds, keep, res.plant))
@@ -164,29 +179,44 @@ def part_full(out: Path, jobs: int, duration: float | None) -> dict:
     results: dict = {s: {"rows": [], "bands": {}, "spectra": {}} for s in SEA_STATES}
     with ProcessPoolExecutor(max_workers=jobs) as ex:
         for scen, name, row, bands, spectra in ex.map(run_full_variant, work):
-            print(f"  {scen} / {name}: {row['wall_s']:.0f} s wall, "
-                  f"RTF {row['real_time_factor']:.0f}", flush=True)
+            print(
+                f"  {scen} / {name}: {row['wall_s']:.0f} s wall, RTF {row['real_time_factor']:.0f}",
+                flush=True,
+            )
             results[scen]["rows"].append({"variant": name, **row})
             results[scen]["bands"][name] = bands
             results[scen]["spectra"][name] = spectra
     for scen, r in results.items():
         write_comparison(r["rows"], out / scen, title=f"{scen}: {SEA_STATES[scen]}")
         plot_spectra(r["spectra"], out / scen / "spectra.png", scen)
-    (out / "full.json").write_text(json.dumps(
-        {s: {"rows": r["rows"], "bands": r["bands"]} for s, r in results.items()}, indent=1))
+    (out / "full.json").write_text(
+        json.dumps(
+            {s: {"rows": r["rows"], "bands": r["bands"]} for s, r in results.items()}, indent=1
+        )
+    )
     return results
 
 
-def plot_spectra(spectra: dict, path: Path, title: str,
-                 names=("passive", "pid", "pid+rpd", "pid+rpd gyro", "pid true")) -> None:
+def plot_spectra(
+    spectra: dict,
+    path: Path,
+    title: str,
+    names=("passive", "pid", "pid+rpd", "pid+rpd gyro", "pid true"),
+) -> None:
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
     fig = Figure(figsize=(12, 8), layout="constrained")
     FigureCanvasAgg(fig)
     sigs = ("surge", "sway", "roll", "pitch", "X demand", "Y demand")
-    units = {"surge": "m^2 s/rad", "sway": "m^2 s/rad", "roll": "deg^2 s/rad",
-             "pitch": "deg^2 s/rad", "X demand": "kN^2 s/rad", "Y demand": "kN^2 s/rad"}
+    units = {
+        "surge": "m^2 s/rad",
+        "sway": "m^2 s/rad",
+        "roll": "deg^2 s/rad",
+        "pitch": "deg^2 s/rad",
+        "X demand": "kN^2 s/rad",
+        "Y demand": "kN^2 s/rad",
+    }
     for ax, sig in zip(fig.subplots(3, 2).ravel(), sigs, strict=True):
         for i, n in enumerate(names):
             if n in spectra and sig in spectra[n]:
@@ -263,16 +293,21 @@ def run_model_variant(job):
         h = "sway" if dof == "roll" else "surge"
         thr_gain, thr_lag = 1.0, 0.0
         if "tau_thrusters" in ds and "allocation_residual" in ds and ov.find("thrusters") >= 0:
-            thr_gain, thr_lag = transfer_at(t, ds.tau_demand.sel(dof=h).values,
-                                            ds.tau_thrusters.sel(dof=h).values, wn)
+            thr_gain, thr_lag = transfer_at(
+                t, ds.tau_demand.sel(dof=h).values, ds.tau_thrusters.sel(dof=h).values, wn
+            )
         row[f"{dof}_thruster_gain"], row[f"{dof}_thruster_lag_deg"] = thr_gain, thr_lag
-        zeta = res.scenario.control.rpd.roll_added_damping if dof == "roll" else \
-            res.scenario.control.rpd.pitch_added_damping
+        zeta = (
+            res.scenario.control.rpd.roll_added_damping
+            if dof == "roll"
+            else res.scenario.control.rpd.pitch_added_damping
+        )
         on = res.scenario.control.mode == "pid+rpd"
         # frequency-domain estimate of the damping ratio the law really adds: the design
         # value times the loop's gain and the cosine of its total lag at resonance
         row[f"{dof}_added_damping_estimate"] = (
-            zeta * gain * thr_gain * float(np.cos(np.deg2rad(lag + thr_lag))) if on else 0.0)
+            zeta * gain * thr_gain * float(np.cos(np.deg2rad(lag + thr_lag))) if on else 0.0
+        )
         w, S = response_spectrum(t[keep], x[keep], nperseg=2048)
         k = w <= 8.0
         spectra[dof] = (w[k].tolist(), S[k].tolist())
@@ -307,8 +342,7 @@ def part_model(out: Path, jobs: int, duration: float | None) -> dict:
         ax.set_xlabel("omega [rad/s]")
         ax.set_ylabel("S [deg^2 s/rad]")
     fig.axes[0].legend(fontsize=8)
-    fig.suptitle("model-tank-rpd: roll and pitch spectra (grey: band around the natural "
-                 "frequency)")
+    fig.suptitle("model-tank-rpd: roll and pitch spectra (grey: band around the natural frequency)")
     fig.savefig(out / "model-tank-rpd-spectra.png", dpi=100)
     return rows
 
@@ -400,10 +434,13 @@ def part_stability(out: Path, model_rows: dict | None) -> dict:
 
     png = out / "stability-default.png"
     # the command line itself, in this interpreter (whatever its bin folder holds)
-    code = ("import sys; from posmoor.cli import app; "
-            "sys.argv = ['posmoor', 'stability', 'default', '--plot', sys.argv[1]]; app()")
-    txt = subprocess.run([sys.executable, "-c", code, str(png)], capture_output=True,
-                         text=True, check=True).stdout
+    code = (
+        "import sys; from posmoor.cli import app; "
+        "sys.argv = ['posmoor', 'stability', 'default', '--plot', sys.argv[1]]; app()"
+    )
+    txt = subprocess.run(
+        [sys.executable, "-c", code, str(png)], capture_output=True, text=True, check=True
+    ).stdout
     (out / "stability-default.txt").write_text(txt)
     rep, _ = analyse_scenario(load_scenario("default"))
     result = {"default": rep}
@@ -429,7 +466,8 @@ def part_stability(out: Path, model_rows: dict | None) -> dict:
         }
         if model_rows:
             cases[dof]["simulated_lag_deg"] = {
-                n: model_rows[n][f"{dof}_rate_lag_deg"] for n in model_rows}
+                n: model_rows[n][f"{dof}_rate_lag_deg"] for n in model_rows
+            }
     # (label, dof) -> (gain, lag [deg]) of the rate signal the RPD force follows; first the
     # linear decoupled observer (+ the camera delay) at full amplitude, then what the runs
     # measured (observer or gyro, times the thruster chain where it is in the loop)
@@ -437,16 +475,21 @@ def part_stability(out: Path, model_rows: dict | None) -> dict:
     for dof in ("roll", "pitch"):
         c = cases[dof]
         loops[("linear observer, no delay (unit gain)", dof)] = (
-            1.0, c["observer_lag_no_delay_deg"])
+            1.0,
+            c["observer_lag_no_delay_deg"],
+        )
         loops[("linear observer + 1.5 s delay (unit gain)", dof)] = (
-            1.0, c["observer_lag_with_delay_deg"])
+            1.0,
+            c["observer_lag_with_delay_deg"],
+        )
         loops[("gyro low-pass (unit gain)", dof)] = (1.0, c["gyro_lag_deg"])
         for n, row in (model_rows or {}).items():
             if n in ("passive", "pid"):
                 continue
             loops[(f"measured: {n}", dof)] = (
                 row[f"{dof}_rate_gain"] * row.get(f"{dof}_thruster_gain", 1.0),
-                row[f"{dof}_rate_lag_deg"] + row.get(f"{dof}_thruster_lag_deg", 0.0))
+                row[f"{dof}_rate_lag_deg"] + row.get(f"{dof}_thruster_lag_deg", 0.0),
+            )
     verdicts: dict = {}
     for (label, dof), (gain, lag) in loops.items():
         pos = (1, 0) if dof == "roll" else (0, 1)
@@ -456,18 +499,21 @@ def part_stability(out: Path, model_rows: dict | None) -> dict:
         unit = np.zeros((3, 2))
         unit[pos] = design.D_rpd[pos]
         verdicts.setdefault(label, {})[dof] = {
-            "gain": gain, "lag_deg": lag, "equivalent_delay_s": tau,
+            "gain": gain,
+            "lag_deg": lag,
+            "equivalent_delay_s": tau,
             "zeta_without_rpd": _tracked_zeta(model, unit, 0.0, dof, hook),
             "zeta_at_half_gain": _tracked_zeta(model, unit, 0.5, dof, hook),
             "zeta_with_rpd": _tracked_zeta(model, unit, 1.0, dof, hook),
             "stable_with_rpd": bool(model.build(D_rpd=unit, observer=hook).stable),
             # frequency-domain estimate: design added damping x gain x cos(lag)
-            "added_damping_estimate": float(
-                design_zeta(sc, dof) * gain * np.cos(np.deg2rad(lag))),
+            "added_damping_estimate": float(design_zeta(sc, dof) * gain * np.cos(np.deg2rad(lag))),
         }
-    result["model"] = {"gains": {"d_xq": float(design.D_rpd[0, 1]),
-                                 "d_yp": float(design.D_rpd[1, 0])},
-                       "rates": cases, "verdicts": verdicts}
+    result["model"] = {
+        "gains": {"d_xq": float(design.D_rpd[0, 1]), "d_yp": float(design.D_rpd[1, 0])},
+        "rates": cases,
+        "verdicts": verdicts,
+    }
     (out / "stability.json").write_text(json.dumps(result, indent=1, default=float))
     return result
 
@@ -498,83 +544,124 @@ def write_tables(out: Path) -> Path:
         full = json.loads((out / "full.json").read_text())
         for scen, r in full.items():
             rows = r["rows"]
-            lines += [f"### {scen} ({SEA_STATES.get(scen, '')}), Table 4.4 style", "",
-                      "| Parameter | " + " | ".join(x["variant"] for x in rows) + " | Unit |",
-                      "|---|" + "---|" * (len(rows) + 1)]
+            lines += [
+                f"### {scen} ({SEA_STATES.get(scen, '')}), Table 4.4 style",
+                "",
+                "| Parameter | " + " | ".join(x["variant"] for x in rows) + " | Unit |",
+                "|---|" + "---|" * (len(rows) + 1),
+            ]
             for key, label, unit in METRICS:
-                lines.append(f"| {label} | " + " | ".join(_f(x[key]) for x in rows)
-                             + f" | {unit} |")
+                lines.append(
+                    f"| {label} | " + " | ".join(_f(x[key]) for x in rows) + f" | {unit} |"
+                )
             for key, label, unit, fmt in EXTRA_ROWS:
-                lines.append(f"| {label} | " + " | ".join(_f(x.get(key), fmt) for x in rows)
-                             + f" | {unit} |")
+                lines.append(
+                    f"| {label} | " + " | ".join(_f(x.get(key), fmt) for x in rows) + f" | {unit} |"
+                )
             lines.append("")
-            lines += [f"### {scen}: standard deviation by frequency band", "",
-                      "| signal | band [rad/s] | " + " | ".join(x["variant"] for x in rows)
-                      + " | unit |", "|---|---|" + "---|" * (len(rows) + 1)]
-            for sig in ("surge", "sway", "roll", "pitch", "X demand", "X delivered",
-                        "Y demand"):
+            lines += [
+                f"### {scen}: standard deviation by frequency band",
+                "",
+                "| signal | band [rad/s] | " + " | ".join(x["variant"] for x in rows) + " | unit |",
+                "|---|---|" + "---|" * (len(rows) + 1),
+            ]
+            for sig in ("surge", "sway", "roll", "pitch", "X demand", "X delivered", "Y demand"):
                 for band in BANDS:
                     vals = [r["bands"][x["variant"]].get(sig, {}).get(band) for x in rows]
-                    unit = next((r["bands"][x["variant"]][sig]["unit"] for x in rows
-                                 if sig in r["bands"][x["variant"]]), "")
-                    lines.append(f"| {sig} | {band} | " + " | ".join(
-                        _f(v, "{:.3g}") for v in vals) + f" | {unit} |")
+                    unit = next(
+                        (
+                            r["bands"][x["variant"]][sig]["unit"]
+                            for x in rows
+                            if sig in r["bands"][x["variant"]]
+                        ),
+                        "",
+                    )
+                    lines.append(
+                        f"| {sig} | {band} | "
+                        + " | ".join(_f(v, "{:.3g}") for v in vals)
+                        + f" | {unit} |"
+                    )
             lines.append("")
     if (out / "model.json").exists():
         m = json.loads((out / "model.json").read_text())
         names = list(m)
-        lines += ["### model-tank-rpd (1:100, 1080 s = 3 h full scale)", "",
-                  "| quantity | " + " | ".join(names) + " | unit |",
-                  "|---|" + "---|" * (len(names) + 1)]
+        lines += [
+            "### model-tank-rpd (1:100, 1080 s = 3 h full scale)",
+            "",
+            "| quantity | " + " | ".join(names) + " | unit |",
+            "|---|" + "---|" * (len(names) + 1),
+        ]
         for key, label, unit, fmt in (
-                ("roll_band_std", "roll std, 1.0-2.5 rad/s", "deg", "{:.4f}"),
-                ("pitch_band_std", "pitch std, 1.0-2.5 rad/s", "deg", "{:.4f}"),
-                ("roll_std", "roll std, all", "deg", "{:.3f}"),
-                ("pitch_std", "pitch std, all", "deg", "{:.3f}"),
-                ("roll_rate_gain", "rate estimate gain at w_n (roll)", "-", "{:.2f}"),
-                ("roll_rate_lag_deg", "rate estimate lag at w_n (roll)", "deg", "{:.0f}"),
-                ("pitch_rate_lag_deg", "rate estimate lag at w_n (pitch)", "deg", "{:.0f}"),
-                ("roll_thruster_gain", "thruster chain gain at w_n (sway)", "-", "{:.2f}"),
-                ("roll_thruster_lag_deg", "thruster chain lag at w_n (sway)", "deg", "{:.0f}"),
-                ("roll_added_damping_estimate", "added roll damping, 0.2 gain cos(lag)", "-",
-                 "{:.3f}"),
-                ("pitch_added_damping_estimate", "added pitch damping, 0.2 gain cos(lag)",
-                 "-", "{:.3f}"),
-                ("Y_demand_std_N", "sway demand std", "N", "{:.2f}"),
-                ("Y_delivered_std_N", "sway thrust delivered std", "N", "{:.2f}")):
-            lines.append(f"| {label} | " + " | ".join(_f(m[n].get(key), fmt) for n in names)
-                         + f" | {unit} |")
+            ("roll_band_std", "roll std, 1.0-2.5 rad/s", "deg", "{:.4f}"),
+            ("pitch_band_std", "pitch std, 1.0-2.5 rad/s", "deg", "{:.4f}"),
+            ("roll_std", "roll std, all", "deg", "{:.3f}"),
+            ("pitch_std", "pitch std, all", "deg", "{:.3f}"),
+            ("roll_rate_gain", "rate estimate gain at w_n (roll)", "-", "{:.2f}"),
+            ("roll_rate_lag_deg", "rate estimate lag at w_n (roll)", "deg", "{:.0f}"),
+            ("pitch_rate_lag_deg", "rate estimate lag at w_n (pitch)", "deg", "{:.0f}"),
+            ("roll_thruster_gain", "thruster chain gain at w_n (sway)", "-", "{:.2f}"),
+            ("roll_thruster_lag_deg", "thruster chain lag at w_n (sway)", "deg", "{:.0f}"),
+            ("roll_added_damping_estimate", "added roll damping, 0.2 gain cos(lag)", "-", "{:.3f}"),
+            (
+                "pitch_added_damping_estimate",
+                "added pitch damping, 0.2 gain cos(lag)",
+                "-",
+                "{:.3f}",
+            ),
+            ("Y_demand_std_N", "sway demand std", "N", "{:.2f}"),
+            ("Y_delivered_std_N", "sway thrust delivered std", "N", "{:.2f}"),
+        ):
+            lines.append(
+                f"| {label} | " + " | ".join(_f(m[n].get(key), fmt) for n in names) + f" | {unit} |"
+            )
         lines.append("")
     if (out / "stability.json").exists():
         st = json.loads((out / "stability.json").read_text())
         d = st["default"]
-        lines += ["### default: closed-loop modes (linear, true states)", "",
-                  "| mode | eigenvalue [1/s] | damping ratio | natural period [s] | "
-                  "without RPD: damping ratio |", "|---|---|---|---|---|"]
+        lines += [
+            "### default: closed-loop modes (linear, true states)",
+            "",
+            "| mode | eigenvalue [1/s] | damping ratio | natural period [s] | "
+            "without RPD: damping ratio |",
+            "|---|---|---|---|---|",
+        ]
         z0 = {x["name"]: x["damping_ratio"] for x in d["modes_without_rpd"]}
         for x in d["modes"]:
-            lines.append(f"| {x['name']} | {x['real']:.5f} {x['imag']:+.5f}j | "
-                         f"{x['damping_ratio']:.4f} | {x['natural_period_s']:.1f} | "
-                         f"{_f(z0.get(x['name']), '{:.4f}')} |")
-        lines += ["", "| gain | design value [N s/rad] | damping sign | d zeta / d gain "
-                  "[per N s/rad] | unstable at [N s/rad] |", "|---|---|---|---|---|"]
+            lines.append(
+                f"| {x['name']} | {x['real']:.5f} {x['imag']:+.5f}j | "
+                f"{x['damping_ratio']:.4f} | {x['natural_period_s']:.1f} | "
+                f"{_f(z0.get(x['name']), '{:.4f}')} |"
+            )
+        lines += [
+            "",
+            "| gain | design value [N s/rad] | damping sign | d zeta / d gain "
+            "[per N s/rad] | unstable at [N s/rad] |",
+            "|---|---|---|---|---|",
+        ]
         for g in ("d_yp", "d_xq"):
             v = d["rpd"][g]
-            lines.append(f"| {g} ({v['mode']}) | {d['gains'][g]:.3g} | "
-                         f"{'+' if v['damping_sign'] > 0 else '-'} | "
-                         f"{v['dzeta_per_gain']:.3g} | {v['destabilising_gain']:.3g} |")
+            lines.append(
+                f"| {g} ({v['mode']}) | {d['gains'][g]:.3g} | "
+                f"{'+' if v['damping_sign'] > 0 else '-'} | "
+                f"{v['dzeta_per_gain']:.3g} | {v['destabilising_gain']:.3g} |"
+            )
         lines.append("")
         mv = st["model"]["verdicts"]
-        lines += ["### model-tank-rpd: linear verdict with the rate signal's gain and lag",
-                  "", "| rate signal | dof | gain | lag [deg] | zeta without RPD | zeta with "
-                  "RPD | stable | estimate 0.2 gain cos(lag) |", "|---|---|---|---|---|---|---|"
-                  "---|"]
+        lines += [
+            "### model-tank-rpd: linear verdict with the rate signal's gain and lag",
+            "",
+            "| rate signal | dof | gain | lag [deg] | zeta without RPD | zeta with "
+            "RPD | stable | estimate 0.2 gain cos(lag) |",
+            "|---|---|---|---|---|---|---|---|",
+        ]
         for label, v in mv.items():
             for dof, e in v.items():
-                lines.append(f"| {label} | {dof} | {e['gain']:.2f} | {e['lag_deg']:.0f} | "
-                             f"{e['zeta_without_rpd']:.3f} | {e['zeta_with_rpd']:.3f} | "
-                             f"{'yes' if e['stable_with_rpd'] else 'NO'} | "
-                             f"{e['added_damping_estimate']:.3f} |")
+                lines.append(
+                    f"| {label} | {dof} | {e['gain']:.2f} | {e['lag_deg']:.0f} | "
+                    f"{e['zeta_without_rpd']:.3f} | {e['zeta_with_rpd']:.3f} | "
+                    f"{'yes' if e['stable_with_rpd'] else 'NO'} | "
+                    f"{e['added_damping_estimate']:.3f} |"
+                )
         lines.append("")
     path = out / "tables.md"
     path.write_text("\n".join(lines))
@@ -584,11 +671,18 @@ def write_tables(out: Path) -> Path:
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default="docs", help="documentation folder (figures go below it)")
-    ap.add_argument("--parts", default="full,model,stability",
-                    help="comma-separated: full, model, stability (none: tables only)")
+    ap.add_argument(
+        "--parts",
+        default="full,model,stability",
+        help="comma-separated: full, model, stability (none: tables only)",
+    )
     ap.add_argument("--jobs", type=int, default=2, help="parallel runs")
-    ap.add_argument("--duration", type=float, default=None,
-                    help="override every run's duration [s] (at the run's scale)")
+    ap.add_argument(
+        "--duration",
+        type=float,
+        default=None,
+        help="override every run's duration [s] (at the run's scale)",
+    )
     a = ap.parse_args(argv)
     out = Path(a.out) / "figures" / "closed-loop"
     out.mkdir(parents=True, exist_ok=True)

@@ -501,8 +501,9 @@ def report(by: dict, tables: dict, wall_total: float) -> str:
     lbs, lg = g("line-break", "backstepping"), g("line-break", "backstepping, gust allowance")
     sbq = g("storm", "backstepping, QP thrusters")
     sboq = g("storm", "backstepping + observer, QP thrusters")
-    lqp, lcqp = g("line-break", "fixed + PID, QP thrusters"), g(
-        "line-break", "chasing + PID, QP thrusters"
+    lqp, lcqp = (
+        g("line-break", "fixed + PID, QP thrusters"),
+        g("line-break", "chasing + PID, QP thrusters"),
     )
     lbq = g("line-break", "backstepping, QP thrusters")
     mx = lambda r: float(np.mean(r["series"]["x"]))  # noqa: E731
@@ -638,8 +639,11 @@ upwind; the reliability criterion tells it in which direction and how far.
 
 **After the line break.** Ideal actuator: fixed + PID minimum index {lpid["offline_min"]:.2f},
 max tension {m(lpid):.2f} MN; chasing + PID {lch["offline_min"]:.2f} and {m(lch):.2f} MN.
-{"Chasing does better" if lch["offline_min"] > lpid["offline_min"] else
- "Chasing does **not** do better"} here: with unlimited thrust holding the rig near the centre,
+{
+        "Chasing does better"
+        if lch["offline_min"] > lpid["offline_min"]
+        else "Chasing does **not** do better"
+    } here: with unlimited thrust holding the rig near the centre,
 the break of line 1 moves its share onto line 2 and the thrusters, and the chasing objective
 (eq. 3.48, the weighted **sum** of squared shortfalls from the target index) trades the worst
 line against the others rather than maximising the smallest index, and it reacts only as its
@@ -668,8 +672,8 @@ index, for the reason above (its incremental setpoint also wanders: up to
 summary: **with unlimited thrust, chasing does not beat a fixed setpoint on the minimum
 index, with or without integral action, intact or after the break; with the real, saturating
 thrusters it does, a little on the intact spread ({_f(sqp["offline_min"])} -> {
-_f(scqp["offline_min"])}) and clearly after the line break ({_f(lqp["offline_min"])} -> {
-_f(lcqp["offline_min"])})**.
+        _f(scqp["offline_min"])
+    }) and clearly after the line break ({_f(lqp["offline_min"])} -> {_f(lcqp["offline_min"])})**.
 
 **Backstepping** acts only where it is needed: the ramp f of eq. 3.54 is zero while every
 margin delta - delta_s exceeds 3 (law off, passive mooring) and one below a margin of 1. In the

@@ -21,13 +21,27 @@ def load_scenario(name_or_path=None, overrides=None):
     return _load(name_or_path, overrides)
 
 
-def simulate(scenario="default", duration=None, seed=None, blocks=None, overrides=None,
-             progress=None, checkpoint=None):
+def simulate(
+    scenario="default",
+    duration=None,
+    seed=None,
+    blocks=None,
+    overrides=None,
+    progress=None,
+    checkpoint=None,
+):
     """Run a scenario (see :func:`posmoor.simulation.engine.simulate`)."""
     from posmoor.simulation.engine import simulate as _simulate
 
-    return _simulate(scenario, duration=duration, seed=seed, blocks=blocks,
-                     overrides=overrides, progress=progress, checkpoint=checkpoint)
+    return _simulate(
+        scenario,
+        duration=duration,
+        seed=seed,
+        blocks=blocks,
+        overrides=overrides,
+        progress=progress,
+        checkpoint=checkpoint,
+    )
 
 
 def open_results(path):

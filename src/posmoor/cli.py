@@ -15,18 +15,23 @@ from rich.table import Table
 from posmoor.constants import CONVENTIONS_HELP
 
 app = typer.Typer(
-    help="posmoor: thruster-assisted position mooring of semi-submersibles.\n\n"
-    + CONVENTIONS_HELP,
+    help="posmoor: thruster-assisted position mooring of semi-submersibles.\n\n" + CONVENTIONS_HELP,
     epilog=CONVENTIONS_HELP,
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,
     rich_markup_mode=None,  # help texts carry [x, y, ...] brackets, which are not markup
 )
-scenario_app = typer.Typer(help="Built-in scenarios: list, show, check.\n\n" + CONVENTIONS_HELP,
-                           epilog=CONVENTIONS_HELP, no_args_is_help=True)
-hydro_app = typer.Typer(help="Hydrodynamic databases.\n\n" + CONVENTIONS_HELP,
-                        epilog=CONVENTIONS_HELP, no_args_is_help=True)
+scenario_app = typer.Typer(
+    help="Built-in scenarios: list, show, check.\n\n" + CONVENTIONS_HELP,
+    epilog=CONVENTIONS_HELP,
+    no_args_is_help=True,
+)
+hydro_app = typer.Typer(
+    help="Hydrodynamic databases.\n\n" + CONVENTIONS_HELP,
+    epilog=CONVENTIONS_HELP,
+    no_args_is_help=True,
+)
 app.add_typer(scenario_app, name="scenario")
 app.add_typer(hydro_app, name="hydro")
 
@@ -65,15 +70,17 @@ def _load(scenario: str, overrides: list[str] | None):
 
 @app.command(epilog=CONVENTIONS_HELP)
 def run(
-    scenario: Annotated[str, typer.Argument(help="Built-in scenario name or YAML file")] =
-    "default",
-    output: Annotated[Path | None, typer.Option("-o", "--output",
-                                                help="Output folder (default posmoor-out-NAME)")]
-    = None,
+    scenario: Annotated[
+        str, typer.Argument(help="Built-in scenario name or YAML file")
+    ] = "default",
+    output: Annotated[
+        Path | None, typer.Option("-o", "--output", help="Output folder (default posmoor-out-NAME)")
+    ] = None,
     duration: Annotated[float | None, typer.Option(help="Simulated time [s]")] = None,
     seed: Annotated[int | None, typer.Option(help="Seed of every random source")] = None,
-    set_: Annotated[list[str] | None, typer.Option("--set", help="Override: key.path=value")]
-    = None,
+    set_: Annotated[
+        list[str] | None, typer.Option("--set", help="Override: key.path=value")
+    ] = None,
     plots: Annotated[bool, typer.Option(help="Write PNG plots")] = True,
 ) -> None:
     """Run a scenario; write results.nc, summary.json and plots into a folder."""
@@ -98,24 +105,35 @@ def run(
     def checkpoint(partial) -> None:
         partial.to_netcdf(ckpt_path)
 
-    with Progress(TextColumn("[bold]{task.description}"), BarColumn(),
-                  TextColumn("{task.fields[t]:>9.0f} / {task.total:.0f} s"),
-                  TimeRemainingColumn(), console=err, transient=True,
-                  disable=not err.is_terminal) as bar:
+    with Progress(
+        TextColumn("[bold]{task.description}"),
+        BarColumn(),
+        TextColumn("{task.fields[t]:>9.0f} / {task.total:.0f} s"),
+        TimeRemainingColumn(),
+        console=err,
+        transient=True,
+        disable=not err.is_terminal,
+    ) as bar:
         task = bar.add_task(f"simulating {sc.name}", total=sc.duration, t=0.0)
         try:
-            res = sim.run(progress=lambda t, T: bar.update(task, completed=t, t=t),
-                          checkpoint=checkpoint)
+            res = sim.run(
+                progress=lambda t, T: bar.update(task, completed=t, t=t), checkpoint=checkpoint
+            )
         except SimulationDiverged as e:
             _fail(str(e), 3)
     files = res.save(outdir, plots=plots and res.completed)
     s = res.summary()["_run"]
-    compiled = (f" (compiled in {sim.compile_time:.0f} s, cached for the next runs)"
-                if sim.compile_time > 2 else "")
-    out.print(f"[bold]{sc.name}[/]: {s['duration_s']:.0f} s simulated, real-time factor "
-              f"{s['real_time_factor']:.0f}x{compiled}; results in [bold]{outdir}[/]")
+    compiled = (
+        f" (compiled in {sim.compile_time:.0f} s, cached for the next runs)"
+        if sim.compile_time > 2
+        else ""
+    )
+    out.print(
+        f"[bold]{sc.name}[/]: {s['duration_s']:.0f} s simulated, real-time factor "
+        f"{s['real_time_factor']:.0f}x{compiled}; results in [bold]{outdir}[/]"
+    )
     for key, val in files.items():
-        for v in (val if isinstance(val, list) else [val]):
+        for v in val if isinstance(val, list) else [val]:
             out.print(f"  {key}: {v}")
     if not res.completed:
         err.print("[yellow]interrupted: partial results written (completed = false)[/]")
@@ -125,8 +143,7 @@ def run(
 @app.command(epilog=CONVENTIONS_HELP)
 def plot(
     results: Annotated[Path, typer.Argument(help="results.nc written by posmoor run")],
-    output: Annotated[Path | None, typer.Option("-o", "--output", help="Folder for PNGs")] =
-    None,
+    output: Annotated[Path | None, typer.Option("-o", "--output", help="Folder for PNGs")] = None,
 ) -> None:
     """Plot a results file: 6-DOF time series, footprint, response spectra."""
     from posmoor.simulation.results import open_results
@@ -163,8 +180,9 @@ def scenario_show(name: Annotated[str, typer.Argument(help="Built-in scenario na
 @scenario_app.command("check", epilog=CONVENTIONS_HELP)
 def scenario_check(
     file: Annotated[str, typer.Argument(help="Scenario YAML file or built-in name")],
-    set_: Annotated[list[str] | None, typer.Option("--set", help="Override: key.path=value")]
-    = None,
+    set_: Annotated[
+        list[str] | None, typer.Option("--set", help="Override: key.path=value")
+    ] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Machine-readable output")] = False,
 ) -> None:
     """Validate a scenario and print derived quantities (periods, wave statistics, dt)."""
@@ -190,8 +208,9 @@ def scenario_check(
 
 @hydro_app.command("build", epilog=CONVENTIONS_HELP)
 def hydro_build(
-    output: Annotated[Path, typer.Option("-o", "--output", help="NetCDF file to write")] =
-    Path("cyberrig1.nc"),
+    output: Annotated[Path, typer.Option("-o", "--output", help="NetCDF file to write")] = Path(
+        "cyberrig1.nc"
+    ),
     quick: Annotated[bool, typer.Option(help="Coarse mesh, for a smoke test")] = False,
 ) -> None:
     """Compute the CyberRig I database with Capytaine (needs: pip install posmoor[hydro])."""

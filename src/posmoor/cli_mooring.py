@@ -87,8 +87,11 @@ def _from_scenario(name: str, fairlead_z, vessel: str):
 @app.command(name="mooring", epilog=CONVENTIONS_HELP, help=MOORING_HELP + "\n\n" + CONVENTIONS_HELP)
 def mooring(
     layout: Annotated[
-        str, typer.Argument(help="Layout (north-sea, thesis, a layout YAML) or a scenario "
-                            "(built-in name or YAML) whose mooring layout to report")
+        str,
+        typer.Argument(
+            help="Layout (north-sea, thesis, a layout YAML) or a scenario "
+            "(built-in name or YAML) whose mooring layout to report"
+        ),
     ] = "north-sea",
     load: Annotated[
         str | None,

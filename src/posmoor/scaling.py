@@ -343,23 +343,28 @@ def scale_scenario(scenario, lam: float, rho_to: float | None = None):
         from posmoor.thrusters.config import ThrustersConfig, scale_thrusters_config
 
         d["thrusters"] = scale_thrusters_config(
-            ThrustersConfig.model_validate(d["thrusters"]), lam, rr).model_dump()
+            ThrustersConfig.model_validate(d["thrusters"]), lam, rr
+        ).model_dump()
     if d.get("control") is not None:
         from posmoor.control.config import ControlConfig
 
         # froude_scaled takes the model scale 1:k, i.e. k = 1 / lam here
-        d["control"] = ControlConfig.model_validate(d["control"]).froude_scaled(
-            1.0 / lam).model_dump()
-    unscaled = [k for k in ("sensors", "observer", "setpoint_chasing", "backstepping")
-                if d.get(k) is not None]
+        d["control"] = (
+            ControlConfig.model_validate(d["control"]).froude_scaled(1.0 / lam).model_dump()
+        )
+    unscaled = [
+        k
+        for k in ("sensors", "observer", "setpoint_chasing", "backstepping")
+        if d.get(k) is not None
+    ]
     if unscaled:
         raise ValueError(
             f"scale_scenario: the sections {', '.join(unscaled)} are not Froude-scaled yet "
             "(noise levels, sample times, gains); scale them by hand in the scaled scenario "
-            "or remove them before scaling")
+            "or remove them before scaling"
+        )
     ini = d["initial"]
     ini["position"] = [v * lam for v in ini["position"]]
-    ini["velocity"] = [v * rt for v in ini["velocity"][:3]] + [v / rt for v in
-                                                                ini["velocity"][3:]]
+    ini["velocity"] = [v * rt for v in ini["velocity"][:3]] + [v / rt for v in ini["velocity"][3:]]
     d["name"] = f"{sc.name}-scaled"
     return Scenario.model_validate(d)

@@ -19,8 +19,11 @@ from posmoor.control.rpd import deep_thruster_map, rpd_matrix
 from posmoor.scenario.loader import load_scenario
 from posmoor.simulation.engine import build_plant
 
-LINEAR = ["mooring.type=linear", "mooring.layout=null",
-          "mooring.natural_periods={surge: 166.4, sway: 157.6, yaw: 139.2}"]
+LINEAR = [
+    "mooring.type=linear",
+    "mooring.layout=null",
+    "mooring.natural_periods={surge: 166.4, sway: 157.6, yaw: 139.2}",
+]
 
 
 def _model(overrides=(), **rpd):
@@ -36,8 +39,7 @@ def test_default_gains_give_a_stable_loop(overrides):
     model, _ = _model(overrides)
     cl = model.build()
     lam = np.linalg.eigvals(cl.A)
-    print("max Re lambda", lam.real.max(), [(m.name, round(m.damping_ratio, 4))
-                                            for m in cl.modes])
+    print("max Re lambda", lam.real.max(), [(m.name, round(m.damping_ratio, 4)) for m in cl.modes])
     assert np.all(lam.real < 0.0)
     names = {m.name for m in cl.modes}
     assert {"surge", "sway", "heave", "roll", "pitch", "yaw"} <= names
@@ -51,20 +53,34 @@ def test_model_scale_analysis_uses_the_froude_scaled_default_design():
     full, _ = analyse_scenario(load_scenario("default", LINEAR))
     roll_full = next(m for m in full["modes_without_rpd"] if m["name"] == "roll")
     # Froude: periods / 10 at 1:100, damping ratios unchanged
-    assert roll["natural_period_s"] == pytest.approx(roll_full["natural_period_s"] / 10,
-                                                     rel=0.01)
+    assert roll["natural_period_s"] == pytest.approx(roll_full["natural_period_s"] / 10, rel=0.01)
     assert roll["damping_ratio"] == pytest.approx(roll_full["damping_ratio"], rel=0.02)
 
 
 def test_open_loop_modes_are_the_plant_natural_periods():
     model, plant = _model(LINEAR)
     z = np.zeros((3, 3))
-    open_loop = StabilityModel(model.M, model.D_L, model.D_Q, model.G, model.G_mo, model.D_mo,
-                               model.l_z, z, z, z, np.zeros((3, 2)), None, 1.0,
-                               model.roll_mode, model.pitch_mode).build()
+    open_loop = StabilityModel(
+        model.M,
+        model.D_L,
+        model.D_Q,
+        model.G,
+        model.G_mo,
+        model.D_mo,
+        model.l_z,
+        z,
+        z,
+        z,
+        np.zeros((3, 2)),
+        None,
+        1.0,
+        model.roll_mode,
+        model.pitch_mode,
+    ).build()
     for dof in ("surge", "sway", "heave", "roll", "pitch", "yaw"):
         assert open_loop.mode(dof).natural_period == pytest.approx(
-            plant.natural_periods[dof], rel=2e-3)
+            plant.natural_periods[dof], rel=2e-3
+        )
 
 
 def test_flipping_the_rpd_signs_removes_the_damping_the_analysis_predicts():
@@ -124,14 +140,22 @@ def test_thesis_definiteness_argument_is_not_enough_but_the_default_loop_meets_i
 def test_observer_hook_and_thruster_lag():
     model, _ = _model(LINEAR)
     base = np.sort_complex(np.linalg.eigvals(model.build().A))
-    ident = LinearSystem(np.zeros((0, 0)), np.zeros((0, 18)), np.zeros((12, 0)),
-                         np.hstack([np.eye(12), np.zeros((12, 6))]))
+    ident = LinearSystem(
+        np.zeros((0, 0)),
+        np.zeros((0, 18)),
+        np.zeros((12, 0)),
+        np.hstack([np.eye(12), np.zeros((12, 6))]),
+    )
     same = np.sort_complex(np.linalg.eigvals(model.build(observer=ident).A))
     assert np.allclose(base, same)
     # a first-order filter on the estimates (5 s) adds 12 poles near -1/5
     T = 5.0
-    lp = LinearSystem(-np.eye(12) / T, np.hstack([np.eye(12) / T, np.zeros((12, 6))]),
-                      np.eye(12), np.zeros((12, 18)))
+    lp = LinearSystem(
+        -np.eye(12) / T,
+        np.hstack([np.eye(12) / T, np.zeros((12, 6))]),
+        np.eye(12),
+        np.zeros((12, 18)),
+    )
     cl = model.build(observer=lp)
     assert cl.A.shape[0] == base.size + 12 and cl.stable
     # a first-order thruster lag adds three states; a very short one leaves the loop's poles
@@ -144,8 +168,13 @@ def test_observer_hook_and_thruster_lag():
 
 def test_acceleration_feedback_acts_as_the_mass_it_stands_for():
     # with a fast differentiator, tau = B K_acc [p_dot, q_dot] is the mass M - B K_acc S_pq
-    model, _ = _model(LINEAR, acceleration_feedback=True, roll_added_inertia=0.2,
-                      pitch_added_inertia=0.1, derivative_filter_time=0.05)
+    model, _ = _model(
+        LINEAR,
+        acceleration_feedback=True,
+        roll_added_inertia=0.2,
+        pitch_added_inertia=0.1,
+        derivative_filter_time=0.05,
+    )
     S = np.zeros((2, 6))
     S[[0, 1], [3, 4]] = 1.0
     B = deep_thruster_map(model.l_z)
@@ -153,8 +182,7 @@ def test_acceleration_feedback_acts_as_the_mass_it_stands_for():
     assert M_eq[3, 3] == pytest.approx(1.2 * model.M[3, 3], rel=0.05)  # roll inertia +20 %
     equiv = StabilityModel(**{**model.__dict__, "M": M_eq, "K_acc": None}).build()
     cl = model.build()
-    w0 = abs(StabilityModel(**{**model.__dict__, "K_acc": None}).build().mode("roll")
-             .eigenvalue)
+    w0 = abs(StabilityModel(**{**model.__dict__, "K_acc": None}).build().mode("roll").eigenvalue)
     for dof in ("roll", "pitch"):
         assert cl.mode(dof).eigenvalue == pytest.approx(equiv.mode(dof).eigenvalue, rel=0.01)
     print(f"roll |lambda| {w0:.4f} -> {abs(cl.mode('roll').eigenvalue):.4f} rad/s")
@@ -175,4 +203,5 @@ def test_stability_cli_prints_json_and_writes_the_root_locus(tmp_path):
     unit = np.zeros((3, 2))
     unit[1, 0] = -1.0
     assert critical_scale(_model()[0], unit, s_max=1e13) == pytest.approx(
-        -rep["rpd"]["d_yp"]["destabilising_gain"], rel=1e-4)
+        -rep["rpd"]["d_yp"]["destabilising_gain"], rel=1e-4
+    )

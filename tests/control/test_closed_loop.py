@@ -27,13 +27,18 @@ from posmoor.scenario.loader import load_scenario
 from posmoor.simulation.engine import Simulation
 
 CALM = ["waves.spectrum=none", "wind.speed=0", "current.speed=0"]
-LINEAR = ["mooring.type=linear", "mooring.layout=null",
-          "mooring.natural_periods={surge: 166.4, sway: 157.6, yaw: 139.2}"]
+LINEAR = [
+    "mooring.type=linear",
+    "mooring.layout=null",
+    "mooring.natural_periods={surge: 166.4, sway: 157.6, yaw: 139.2}",
+]
 
 
 def _run(overrides, make_blocks, duration, dt=0.5):
-    sc = load_scenario("default", CALM + LINEAR + overrides + [
-        f"duration={duration}", f"dt={dt}", f"output.interval={dt}"])
+    sc = load_scenario(
+        "default",
+        CALM + LINEAR + overrides + [f"duration={duration}", f"dt={dt}", f"output.interval={dt}"],
+    )
     sim = Simulation(sc)
     blocks = make_blocks(sc, sim.plant)
     sim.blocks = blocks
@@ -44,6 +49,7 @@ def _with_actuator(cfg, **act):
     def make(sc, plant):
         b = build_blocks(cfg, sc, plant)
         return b + [IdealActuator(sc.dt, b[-1].design.l_z, **act)]
+
     return make
 
 
@@ -55,14 +61,21 @@ def test_pid_follows_a_10_m_step_without_overshoot_and_settles_as_the_poles_pred
     xd = ds.eta_d.values[:, 0]
     model = StabilityModel.from_design(blocks[1].design, plant.vessel)
     ref = cfg.reference
-    eta_l, xd_l = tracking_step_response(model, [10.0, 0.0, 0.0], t, [ref.surge.period] * 3,
-                                         [ref.surge.damping_ratio] * 3,
-                                         [ref.surge.filter_time] * 3)
+    eta_l, xd_l = tracking_step_response(
+        model,
+        [10.0, 0.0, 0.0],
+        t,
+        [ref.surge.period] * 3,
+        [ref.surge.damping_ratio] * 3,
+        [ref.surge.filter_time] * 3,
+    )
     ts_lin = settling_time(t, eta_l[:, 0], 10.0, 0.2)
     ts_sim = settling_time(t, x, 10.0, 0.2)
-    print(f"max x {x.max():.4f} m (reference {xd.max():.4f} m); 2 % settling {ts_sim:.0f} s, "
-          f"linear prediction {ts_lin:.0f} s; max |x - x_lin| "
-          f"{np.max(np.abs(x - eta_l[:, 0])):.3f} m")
+    print(
+        f"max x {x.max():.4f} m (reference {xd.max():.4f} m); 2 % settling {ts_sim:.0f} s, "
+        f"linear prediction {ts_lin:.0f} s; max |x - x_lin| "
+        f"{np.max(np.abs(x - eta_l[:, 0])):.3f} m"
+    )
     assert xd.max() <= 10.0 + 1e-9  # the critically damped reference does not overshoot
     assert x.max() <= xd.max() + 0.01 * 10.0
     assert ts_sim <= 1.1 * ts_lin
@@ -83,8 +96,10 @@ def test_surge_decay_under_pid_matches_the_linear_damping_ratio(integral_factor)
     ds, blocks, plant = _run(["initial.position=[2.0,0,0]"], make, 1200.0)
     d = decay_analysis(ds.time.values, ds.eta.sel(dof="surge").values)
     mode = StabilityModel.from_design(blocks[0].design, plant.vessel).build().mode("surge")
-    print(f"K_i factor {integral_factor}: decay zeta {d.zeta_mean:.4f}, T_d {d.T_d:.1f} s; "
-          f"linear zeta {mode.damping_ratio:.4f}, T_d {mode.damped_period:.1f} s")
+    print(
+        f"K_i factor {integral_factor}: decay zeta {d.zeta_mean:.4f}, T_d {d.T_d:.1f} s; "
+        f"linear zeta {mode.damping_ratio:.4f}, T_d {mode.damped_period:.1f} s"
+    )
     assert abs(d.zeta_mean / mode.damping_ratio - 1) < 0.10
     assert abs(d.T_d / mode.damped_period - 1) < 0.02
 
@@ -96,9 +111,16 @@ def test_no_integrator_runaway_after_200_s_of_saturated_thrust(anti_windup):
 
         def f(sc, plant):
             d = design_control(cfg, sc, plant)
-            return [PositionMooringController(d, setpoint=[10.0, 0.0, 0.0]),
-                    IdealActuator(sc.dt, d.l_z, limits=[2e5, 2e5, 1e9] if limited else None,
-                                  saturation_window=(0.0, 200.0))]
+            return [
+                PositionMooringController(d, setpoint=[10.0, 0.0, 0.0]),
+                IdealActuator(
+                    sc.dt,
+                    d.l_z,
+                    limits=[2e5, 2e5, 1e9] if limited else None,
+                    saturation_window=(0.0, 200.0),
+                ),
+            ]
+
         return f
 
     out = {}
@@ -108,8 +130,10 @@ def test_no_integrator_runaway_after_200_s_of_saturated_thrust(anti_windup):
         tau_i = -ki * ds.pid_integral.values[:, 0]
         x = ds.eta.sel(dof="surge").values
         out[aw, limited] = (x.max(), tau_i[int(200 / 0.5)], tau_i[-1])
-        print(f"{aw:17s} saturated={limited}: max x {x.max():.2f} m, integral force at 200 s "
-              f"{tau_i[int(200 / 0.5)] / 1e6:.2f} MN, final {tau_i[-1] / 1e6:.2f} MN")
+        print(
+            f"{aw:17s} saturated={limited}: max x {x.max():.2f} m, integral force at 200 s "
+            f"{tau_i[int(200 / 0.5)] / 1e6:.2f} MN, final {tau_i[-1] / 1e6:.2f} MN"
+        )
     final = out[anti_windup, False][2]  # what the mooring needs at 10 m
     # without protection the integrator winds past the final need and the rig overshoots
     assert out["none", True][1] > 1.2 * final
@@ -164,8 +188,10 @@ def test_rpd_sign_damps_or_destabilises_roll_exactly_as_the_analysis_predicts():
     n = roll.size // 4
     grow = np.max(np.abs(roll[-n:])) / np.max(np.abs(roll[:n]))
     t_span = ds.time.values[-n] - ds.time.values[0]
-    print(f"critical d_yp {-crit:.3g} N s/rad; at 1.3x: Re lambda {lam.real:+.5f} 1/s, "
-          f"roll envelope x{grow:.2f} over the run")
+    print(
+        f"critical d_yp {-crit:.3g} N s/rad; at 1.3x: Re lambda {lam.real:+.5f} 1/s, "
+        f"roll envelope x{grow:.2f} over the run"
+    )
     assert lam.real > 0.0 and grow > 1.5
     assert np.log(grow) / t_span == pytest.approx(lam.real, rel=0.35)
 
@@ -184,8 +210,10 @@ def test_thruster_lag_changes_roll_damping_as_the_analysis_predicts(lag):
     dec = decay_analysis(ds.time.values, ds.eta.sel(dof="roll").values)
     model = StabilityModel.from_design(blocks[0].design, plant.vessel)
     lin = model.build(thruster_time_constant=lag).mode("roll").damping_ratio
-    print(f"lag {lag} s: roll decay zeta {dec.zeta_mean:.4f}, linear {lin:.4f} (no lag "
-          f"{model.build().mode('roll').damping_ratio:.4f})")
+    print(
+        f"lag {lag} s: roll decay zeta {dec.zeta_mean:.4f}, linear {lin:.4f} (no lag "
+        f"{model.build().mode('roll').damping_ratio:.4f})"
+    )
     assert dec.zeta_mean == pytest.approx(lin, rel=0.05)
 
 
@@ -208,8 +236,9 @@ def test_wind_feedforward_carries_the_mean_wind_instead_of_the_integrator():
 
 def test_dp_mode_holds_position_without_lines():
     cfg = ControlConfig(mode="dp", reference=ReferenceConfig(setpoint=[5.0, -5.0]))
-    ds, blocks, plant = _run(["mooring.type=none", "mooring.natural_periods=null"],
-                             _with_actuator(cfg), 1500.0)
+    ds, blocks, plant = _run(
+        ["mooring.type=none", "mooring.natural_periods=null"], _with_actuator(cfg), 1500.0
+    )
     assert plant.mooring is None
     xy = ds.eta.sel(dof=["surge", "sway"]).values[-1]
     assert np.allclose(xy, [5.0, -5.0], atol=0.1)

@@ -21,7 +21,9 @@ SHORT = ["duration=300", "dt=0.4", "output.interval=0.8", "wind.gusts=false"]
 def test_parse_variant_keeps_brackets_together():
     assert parse_variant("passive") == ("passive", [])
     assert parse_variant("off:initial.position=[10,0,0],current.speed=1.0") == (
-        "off", ["initial.position=[10,0,0]", "current.speed=1.0"])
+        "off",
+        ["initial.position=[10,0,0]", "current.speed=1.0"],
+    )
     with pytest.raises(ValueError, match="not key=value"):
         parse_variant("x:current.speed")
 
@@ -51,8 +53,12 @@ def _factory(scenario, plant):
 
 
 def test_variants_share_the_seed_and_fill_the_table(tmp_path):
-    res = run_variants("default", ["passive:current.speed=0", "pid:current.speed=1.0"],
-                       SHORT, blocks_factory=_factory)
+    res = run_variants(
+        "default",
+        ["passive:current.speed=0", "pid:current.speed=1.0"],
+        SHORT,
+        blocks_factory=_factory,
+    )
     a, b = (r.dataset for r in res.values())
     # same seed: the same waves at the origin at t = 0, different motions afterwards
     assert a.attrs["seed"] == b.attrs["seed"]
@@ -78,9 +84,23 @@ def test_variants_may_not_change_the_seed():
 def test_compare_cli_writes_the_files(tmp_path):
     from posmoor.cli_control import app
 
-    r = CliRunner().invoke(app, ["compare", "default", "--variant", "calm:waves.hs=1.0",
-                                 "--variant", "storm", "--duration", "200", "--set", "dt=0.4",
-                                 "-o", str(tmp_path)])
+    r = CliRunner().invoke(
+        app,
+        [
+            "compare",
+            "default",
+            "--variant",
+            "calm:waves.hs=1.0",
+            "--variant",
+            "storm",
+            "--duration",
+            "200",
+            "--set",
+            "dt=0.4",
+            "-o",
+            str(tmp_path),
+        ],
+    )
     assert r.exit_code == 0, r.output
     assert "Surge std. dev." in r.output
     assert (tmp_path / "comparison.csv").exists() and (tmp_path / "comparison.md").exists()

@@ -35,8 +35,11 @@ def test_physical_gains_give_the_requested_period_and_damping():
 
 
 def test_period_longer_than_the_mooring_is_refused_and_overdamped_vessel_clips_kd():
-    with pytest.raises(ValueError, match=r"control.pid.surge.period = 200.0 s is longer than "
-                                         r"the moored surge period"):
+    with pytest.raises(
+        ValueError,
+        match=r"control.pid.surge.period = 200.0 s is longer than "
+        r"the moored surge period",
+    ):
         pid_gains_from_periods([200.0, 80, 90], [0.7] * 3, M3, D3, G3)
     g = pid_gains_from_periods([100.0, 80, 90], [0.001, 0.7, 0.7], M3, D3, G3)
     assert g.Kd[0, 0] == 0.0  # the hull already damps more than asked: no negative K_d
@@ -48,13 +51,16 @@ def test_pid_errors_are_taken_in_the_desired_frame():
     g = PIDGains(np.diag([1e5, 2e5, 1e8]), np.zeros((3, 3)), np.zeros((3, 3)))
     pid = NonlinearPID(g)
     psi = np.pi / 2
-    tau = pid.force(np.array([1.0, 0.0, psi]), np.zeros(3), np.array([0.0, 0.0, psi]),
-                    np.zeros(3))
+    tau = pid.force(np.array([1.0, 0.0, psi]), np.zeros(3), np.array([0.0, 0.0, psi]), np.zeros(3))
     # and its size is the sway gain: north is the desired frame's -y axis
     assert np.allclose(tau, [0.0, 2e5, 0.0], atol=1e-6)
     # heading error wraps: 359 deg vs 1 deg is a -2 deg error, not 358
-    tau = pid.force(np.array([0, 0, np.deg2rad(359.0)]), np.zeros(3),
-                    np.array([0, 0, np.deg2rad(1.0)]), np.zeros(3))
+    tau = pid.force(
+        np.array([0, 0, np.deg2rad(359.0)]),
+        np.zeros(3),
+        np.array([0, 0, np.deg2rad(1.0)]),
+        np.zeros(3),
+    )
     assert tau[2] == pytest.approx(1e8 * np.deg2rad(2.0))
 
 
@@ -62,8 +68,12 @@ def test_derivative_acts_on_the_velocity_error_in_body_axes():
     g = PIDGains(np.zeros((3, 3)), np.diag([1e7, 1e7, 1e9]), np.zeros((3, 3)))
     pid = NonlinearPID(g)
     # rig heading east, desired NED velocity 0.1 m/s north = body -y 0.1
-    tau = pid.force(np.array([0, 0, np.pi / 2]), np.array([0.0, -0.1, 0.0]),
-                    np.array([0, 0, np.pi / 2]), np.array([0.1, 0.0, 0.0]))
+    tau = pid.force(
+        np.array([0, 0, np.pi / 2]),
+        np.array([0.0, -0.1, 0.0]),
+        np.array([0, 0, np.pi / 2]),
+        np.array([0.1, 0.0, 0.0]),
+    )
     assert np.allclose(tau, 0.0, atol=1e-6)
 
 
@@ -79,8 +89,9 @@ def test_conditional_integration_stops_growth_but_lets_the_integrator_unwind():
 
 
 def test_back_calculation_pulls_the_integral_force_towards_what_is_delivered():
-    g = PIDGains(np.zeros((3, 3)), np.zeros((3, 3)), np.diag([2.0, 2.0, 2.0]),
-                 tracking_time=np.full(3, 5.0))
+    g = PIDGains(
+        np.zeros((3, 3)), np.zeros((3, 3)), np.diag([2.0, 2.0, 2.0]), tracking_time=np.full(3, 5.0)
+    )
     pid = NonlinearPID(g, "back-calculation")
     pid.z = np.array([-100.0, 0.0, 0.0])  # integral force +200 N in surge (heading 0)
     # 50 N of the demand was not delivered: tau_I falls by 50/T_t per second
@@ -118,8 +129,9 @@ def test_rpd_gain_signs_follow_the_thruster_depth():
 
 
 def test_acceleration_feedback_differentiates_the_rates():
-    law = RollPitchDamping(np.zeros((3, 2)), np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 0.0]]),
-                           filter_time=2.0)
+    law = RollPitchDamping(
+        np.zeros((3, 2)), np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 0.0]]), filter_time=2.0
+    )
     law.reset()
     a, dt = 1e-4, 0.1
     for k in range(400):
@@ -134,10 +146,19 @@ def test_wind_feedforward_cancels_the_coefficient_model_of_the_plant():
     w = v.wind
     speed, direction, psi = 15.0, np.deg2rad(190.0), np.deg2rad(5.0)
     ff = wind_feedforward(speed, direction, psi, np.zeros(3), c, w, 1.226, 1.0)
-    load = wind_load(-speed * np.cos(direction - psi), -speed * np.sin(direction - psi), c,
-                     w.frontal_area, w.lateral_area, w.frontal_height, w.lateral_height,
-                     w.length_overall, 1.226)
+    load = wind_load(
+        -speed * np.cos(direction - psi),
+        -speed * np.sin(direction - psi),
+        c,
+        w.frontal_area,
+        w.lateral_area,
+        w.frontal_height,
+        w.lateral_height,
+        w.length_overall,
+        1.226,
+    )
     assert np.allclose(ff, -load[[0, 1, 5]])
-    assert np.allclose(wind_feedforward(speed, direction, psi, np.zeros(3), c, w, 1.226, 0.4),
-                       0.4 * ff)
+    assert np.allclose(
+        wind_feedforward(speed, direction, psi, np.zeros(3), c, w, 1.226, 0.4), 0.4 * ff
+    )
     assert np.all(wind_feedforward(0.0, direction, psi, np.zeros(3), c, w, 1.226, 1.0) == 0)

@@ -53,26 +53,33 @@ def test_model_tank_rpd_is_the_froude_scaled_study():
     assert tank.dt == pytest.approx(scaled.dt) and tank.duration == pytest.approx(scaled.duration)
     for ax in ("surge", "sway", "yaw"):
         assert getattr(tank.mooring.natural_periods, ax) == pytest.approx(
-            getattr(scaled.mooring.natural_periods, ax))
+            getattr(scaled.mooring.natural_periods, ax)
+        )
     assert tank.thrusters.allocation_sample_time == pytest.approx(
-        scaled.thrusters.allocation_sample_time)
+        scaled.thrusters.allocation_sample_time
+    )
     ctl = full.control.froude_scaled(100.0)
     for ax in ("surge", "sway", "yaw"):
         assert getattr(tank.control.pid, ax).period == pytest.approx(getattr(ctl.pid, ax).period)
         assert getattr(tank.control.reference, ax).period == pytest.approx(
-            getattr(ctl.reference, ax).period)
+            getattr(ctl.reference, ax).period
+        )
     assert tank.control.sample_time == pytest.approx(ctl.sample_time)
     assert tank.sensors.position.latency_samples * tank.dt == pytest.approx(1.5)
 
 
 @pytest.fixture(scope="module")
 def full_scale():
-    return run_variants("thesis-study", [
-        "passive:control.mode=passive,thrusters.enabled=false,sensors=null,observer=null",
-        "pid:control.mode=pid",
-        "pid+rpd:control.mode=pid+rpd",
-        "pid true:control.mode=pid,sensors=null,observer=null",
-    ], FULL)
+    return run_variants(
+        "thesis-study",
+        [
+            "passive:control.mode=passive,thrusters.enabled=false,sensors=null,observer=null",
+            "pid:control.mode=pid",
+            "pid+rpd:control.mode=pid+rpd",
+            "pid true:control.mode=pid,sensors=null,observer=null",
+        ],
+        FULL,
+    )
 
 
 def test_pid_removes_the_mean_offset_and_most_slow_surge(full_scale):
@@ -92,8 +99,10 @@ def test_observer_and_dgnss_drift_excite_roll_and_rpd_takes_some_back(full_scale
     for name, res in full_scale.items():
         ds = res.dataset
         t = ds.time.values
-        band[name] = [_band_std(t, np.rad2deg(ds.eta.sel(dof=d).values), 0.1, 0.25, 300.0)
-                      for d in ("roll", "pitch")]
+        band[name] = [
+            _band_std(t, np.rad2deg(ds.eta.sel(dof=d).values), 0.1, 0.25, 300.0)
+            for d in ("roll", "pitch")
+        ]
     print({k: [round(v, 4) for v in vals] for k, vals in band.items()})
     assert band["pid"][0] > 5 * band["passive"][0]  # roll near its 39 s resonance
     assert band["pid+rpd"][0] < 0.85 * band["pid"][0]
@@ -124,7 +133,7 @@ def _delayed_rates(tau: float, sections: int = 8) -> LinearSystem:
             for m in range(k):
                 A[o + k, o + m] += 2 * a * (-1.0) ** (k - 1 - m)
             B[o + k, col] = (-1.0) ** k
-        C[col, o:o + sections] = [2 * a * (-1.0) ** (sections - 1 - m) for m in range(sections)]
+        C[col, o : o + sections] = [2 * a * (-1.0) ** (sections - 1 - m) for m in range(sections)]
         D[col, col] = (-1.0) ** sections
     return LinearSystem(A, B, C, D)
 
@@ -162,8 +171,9 @@ def test_linear_analysis_camera_delay_destabilises_and_gyro_lag_damps():
 def test_model_tank_observer_rates_lag_past_90_deg_and_gyro_rpd_damps_more():
     from scipy.signal import csd
 
-    res = run_variants("model-tank-rpd", ["observer-RPD:", "gyro-RPD:observer.rate_source=gyro"],
-                       ["duration=150"])
+    res = run_variants(
+        "model-tank-rpd", ["observer-RPD:", "gyro-RPD:observer.rate_source=gyro"], ["duration=150"]
+    )
     band, lag = {}, {}
     for name, r in res.items():
         ds = r.dataset

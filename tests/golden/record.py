@@ -20,27 +20,37 @@ DATA = HERE / "data"
 # every block update many times; line-break's failure is moved inside the window.
 CASES: dict[str, tuple[str, list[str]]] = {
     "default": ("default", ["duration=300", "output.interval=1.0"]),
-    "default-dynamic": ("default", ["duration=60", "output.interval=1.0",
-                                    "mooring.type=dynamic"]),
-    "default-linear": ("default", ["duration=300", "output.interval=1.0",
-                                   "mooring.type=linear"]),
-    "line-break": ("line-break", ["duration=300", "output.interval=1.0",
-                                  "mooring.failures=[{line: 1, time: 150.0}]"]),
+    "default-dynamic": ("default", ["duration=60", "output.interval=1.0", "mooring.type=dynamic"]),
+    "default-linear": ("default", ["duration=300", "output.interval=1.0", "mooring.type=linear"]),
+    "line-break": (
+        "line-break",
+        ["duration=300", "output.interval=1.0", "mooring.failures=[{line: 1, time: 150.0}]"],
+    ),
     "model-tank": ("model-tank", ["duration=30", "output.interval=0.1"]),
     "model-tank-rpd": ("model-tank-rpd", ["duration=30", "output.interval=0.1"]),
     "storm-reliability": ("storm-reliability", ["duration=300", "output.interval=1.0"]),
-    "storm-backstepping": ("storm-reliability", ["duration=300", "output.interval=1.0",
-                                                 "control.mode=backstepping"]),
-    "storm-chasing": ("storm-reliability", ["duration=300", "output.interval=1.0",
-                                            "setpoint_chasing={}"]),
+    "storm-backstepping": (
+        "storm-reliability",
+        ["duration=300", "output.interval=1.0", "control.mode=backstepping"],
+    ),
+    "storm-chasing": (
+        "storm-reliability",
+        ["duration=300", "output.interval=1.0", "setpoint_chasing={}"],
+    ),
     "thesis-study": ("thesis-study", ["duration=300", "output.interval=1.0"]),
     "thesis-study-harsh": ("thesis-study-harsh", ["duration=300", "output.interval=1.0"]),
-    "thesis-study-pid": ("thesis-study", ["duration=300", "output.interval=1.0",
-                                          "control.mode=pid"]),
-    "thesis-study-pinv": ("thesis-study", ["duration=200", "output.interval=1.0",
-                                           "thrusters.method=pseudo-inverse"]),
-    "thesis-study-ekf": ("thesis-study", ["duration=200", "output.interval=1.0",
-                                          "observer.kind=ekf"]),
+    "thesis-study-pid": (
+        "thesis-study",
+        ["duration=300", "output.interval=1.0", "control.mode=pid"],
+    ),
+    "thesis-study-pinv": (
+        "thesis-study",
+        ["duration=200", "output.interval=1.0", "thrusters.method=pseudo-inverse"],
+    ),
+    "thesis-study-ekf": (
+        "thesis-study",
+        ["duration=200", "output.interval=1.0", "observer.kind=ekf"],
+    ),
 }
 
 #: attributes that legitimately differ between runs (clock, paths, version strings)

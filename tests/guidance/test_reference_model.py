@@ -16,8 +16,9 @@ def _run(model, bus, duration):
 
 
 def _model(setpoint, period=150.0, zeta=1.0, tf=20.0, vmax=10.0, amax=10.0, ts=1.0):
-    return ReferenceModel(setpoint, [period] * 3, [zeta] * 3, [tf] * 3, [vmax, vmax, 1.0],
-                          [amax, amax, 1.0], ts)
+    return ReferenceModel(
+        setpoint, [period] * 3, [zeta] * 3, [tf] * 3, [vmax, vmax, 1.0], [amax, amax, 1.0], ts
+    )
 
 
 def test_unsaturated_step_follows_the_third_order_transfer_function():

@@ -138,7 +138,6 @@ def test_short_statistics_window_refused_before_the_run():
     from posmoor.scenario.loader import ScenarioError
     from posmoor.simulation.engine import Simulation
 
-    sc = posmoor.load_scenario("default", ["control={mode: pid}",
-                                           "setpoint_chasing={window: 60}"])
+    sc = posmoor.load_scenario("default", ["control={mode: pid}", "setpoint_chasing={window: 60}"])
     with pytest.raises(ScenarioError, match="setpoint_chasing.window"):
         Simulation(sc)

@@ -11,12 +11,18 @@ QS = ["mooring={type: quasi-static, layout: north-sea}"]
 CALM = ["waves.spectrum=none", "wind.speed=0", "current.speed=0"]
 
 
-@pytest.mark.parametrize("dof, start", [("surge", "initial.position=[2,0,0]"),
-                                        ("sway", "initial.position=[0,2,0]"),
-                                        ("yaw", "initial.angles_deg=[0,0,0.5]")])
+@pytest.mark.parametrize(
+    "dof, start",
+    [
+        ("surge", "initial.position=[2,0,0]"),
+        ("sway", "initial.position=[0,2,0]"),
+        ("yaw", "initial.angles_deg=[0,0,0.5]"),
+    ],
+)
 def test_moored_decay_period_from_analytic_stiffness(dof, start):
-    sc = posmoor.load_scenario("default", QS + CALM + [start, "duration=1500", "dt=0.5",
-                                                      "output.interval=0.5"])
+    sc = posmoor.load_scenario(
+        "default", QS + CALM + [start, "duration=1500", "dt=0.5", "output.interval=0.5"]
+    )
     sim = Simulation(sc)
     predicted = sim.plant.natural_periods[dof]  # from the analytic 6x6 line stiffness at rest
     ds = sim.run().dataset
@@ -64,12 +70,23 @@ def test_line_break_at_20_m_offset_drifts_to_the_static_equilibrium():
     active = np.ones(system.n_lines, bool)
     active[k] = False
     eta_b = system.equilibrium(load, G=vessel.G, dofs=6, active=active, eta0=eta_i)
-    ini = [f"initial.position=[{eta_i[0]},{eta_i[1]},{eta_i[2]}]",
-           f"initial.angles_deg=[{np.rad2deg(eta_i[3])},{np.rad2deg(eta_i[4])},"
-           f"{np.rad2deg(eta_i[5])}]"]
-    sc = posmoor.load_scenario("default", QS + CALM + ini + [
-        "duration=5000", "dt=0.5", "output.interval=5.0",
-        f"mooring.failures=[{{line: {k + 1}, time: 500}}]"])
+    ini = [
+        f"initial.position=[{eta_i[0]},{eta_i[1]},{eta_i[2]}]",
+        f"initial.angles_deg=[{np.rad2deg(eta_i[3])},{np.rad2deg(eta_i[4])},"
+        f"{np.rad2deg(eta_i[5])}]",
+    ]
+    sc = posmoor.load_scenario(
+        "default",
+        QS
+        + CALM
+        + ini
+        + [
+            "duration=5000",
+            "dt=0.5",
+            "output.interval=5.0",
+            f"mooring.failures=[{{line: {k + 1}, time: 500}}]",
+        ],
+    )
     ds = Simulation(sc, blocks=[_Push(load)]).run().dataset
     before = ds.eta.sel(time=480.0).values
     after = ds.eta.isel(time=-1).values
@@ -84,9 +101,16 @@ def test_line_break_at_20_m_offset_drifts_to_the_static_equilibrium():
 def test_tension_limit_breaks_the_line_and_records_it():
     sc0 = posmoor.load_scenario("default", QS + CALM)
     t0 = Simulation(sc0).plant.mooring_system.line_states(np.zeros(6))[0].t_fair
-    sc = posmoor.load_scenario("default", QS + CALM + [
-        "duration=100", "initial.position=[-5,-5,0]",
-        f"mooring.failures=[{{line: 1, tension: {1.01 * t0}}}]"])
+    sc = posmoor.load_scenario(
+        "default",
+        QS
+        + CALM
+        + [
+            "duration=100",
+            "initial.position=[-5,-5,0]",
+            f"mooring.failures=[{{line: 1, tension: {1.01 * t0}}}]",
+        ],
+    )
     ds = Simulation(sc).run().dataset
     assert "line 1 broke: fairlead tension" in ds.attrs["events"]
     assert ds.line_tension_fairlead.sel(line=1).values[-1] == 0.0
@@ -111,10 +135,13 @@ def test_dynamic_lines_hold_the_rig_where_the_catenaries_do():
     vessel = Simulation(posmoor.load_scenario("default", QS + CALM)).plant.vessel
     load = np.array([1.5e6, 0, 0, 0, 0, 0])
     eta = system.equilibrium(load, G=vessel.G, dofs=6)
-    ini = [f"initial.position=[{eta[0]},{eta[1]},{eta[2]}]",
-           f"initial.angles_deg=[{np.rad2deg(eta[3])},{np.rad2deg(eta[4])},0]"]
-    sc = posmoor.load_scenario("default", DYN + CALM + ini + ["duration=900", "dt=0.5",
-                                                            "output.interval=5.0"])
+    ini = [
+        f"initial.position=[{eta[0]},{eta[1]},{eta[2]}]",
+        f"initial.angles_deg=[{np.rad2deg(eta[3])},{np.rad2deg(eta[4])},0]",
+    ]
+    sc = posmoor.load_scenario(
+        "default", DYN + CALM + ini + ["duration=900", "dt=0.5", "output.interval=5.0"]
+    )
     ds = Simulation(sc, blocks=[_Push(load)]).run().dataset
     x = ds.eta.sel(dof="surge").values[ds.time.values > 600].mean()
     print(f"dynamic lines: surge {x:.3f} m, quasi-static equilibrium {eta[0]:.3f} m")
@@ -125,9 +152,17 @@ def test_dynamic_lines_hold_the_rig_where_the_catenaries_do():
 
 
 def test_dynamic_line_release_stops_its_pull():
-    sc = posmoor.load_scenario("default", CALM + [
-        "mooring={type: dynamic, layout: north-sea, segments: 10, "
-        "failures: [{line: 2, time: 20}]}", "duration=60", "dt=0.5", "output.interval=1.0"])
+    sc = posmoor.load_scenario(
+        "default",
+        CALM
+        + [
+            "mooring={type: dynamic, layout: north-sea, segments: 10, "
+            "failures: [{line: 2, time: 20}]}",
+            "duration=60",
+            "dt=0.5",
+            "output.interval=1.0",
+        ],
+    )
     ds = Simulation(sc).run().dataset
     assert "line 2 broke" in ds.attrs["events"]
     assert np.all(ds.line_tension_fairlead.sel(line=2).values[ds.time.values > 21] == 0)

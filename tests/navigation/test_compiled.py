@@ -42,13 +42,13 @@ def test_npo_step_is_the_rk4_step_of_eq_3_1_with_dropouts_and_yaw_wrap(setup):
             y[rng.integers(0, 6, 2)] = np.nan  # DOFs without a fix
         tau = rng.normal(size=6) * 1e6
         have = np.isfinite(y)
-        ref = rk4_step(npo_rhs, x, 0.4, np.where(have, y, 0.0), have.astype(float), tau, g, m,
-                       Minv, g.Aw)
+        ref = rk4_step(
+            npo_rhs, x, 0.4, np.where(have, y, 0.0), have.astype(float), tau, g, m, Minv, g.Aw
+        )
         ref[17] = wrap_angle(ref[17])
         xc = x.copy()
         npo_step(xc, y, tau, 0.4, Aw, K1, mats, vecs, work, out)
-        np.testing.assert_array_equal(out, np.r_[x[12:18], x[24:30], x[24:30], x[18:24],
-                                                 x[6:12]])
+        np.testing.assert_array_equal(out, np.r_[x[12:18], x[24:30], x[24:30], x[18:24], x[6:12]])
         np.testing.assert_allclose(xc, ref, rtol=1e-12, atol=1e-13 * SCALE.max())
         assert -np.pi <= xc[17] < np.pi
 
@@ -71,7 +71,7 @@ def test_ekf_prediction_and_angle_jacobian_match_npo_rhs(setup):
             xp, xm = x.copy(), x.copy()
             xp[15 + j] += 1e-6
             xm[15 + j] -= 1e-6
-            d = (npo_rhs(xp, z, z, z, g, m, Minv, g.Aw) - npo_rhs(xm, z, z, z, g, m, Minv, g.Aw))
+            d = npo_rhs(xp, z, z, z, g, m, Minv, g.Aw) - npo_rhs(xm, z, z, z, g, m, Minv, g.Aw)
             # a difference quotient: rounding of f (~1e-16 |f|) divided by the 2e-6 step
             f_scale = np.abs(npo_rhs(x, z, z, z, g, m, Minv, g.Aw)) + 1.0
             assert np.all(np.abs(cols[j] - d / 2e-6) <= 1e-8 * f_scale)

@@ -16,8 +16,14 @@ from posmoor.simulation.engine import build_plant
 from tests.navigation.helpers import calm
 
 runner = CliRunner()
-LINEAR = ["--set", "mooring.type=linear", "--set", "mooring.layout=null", "--set",
-          "mooring.natural_periods={surge: 166.4, sway: 157.6, yaw: 139.2}"]
+LINEAR = [
+    "--set",
+    "mooring.type=linear",
+    "--set",
+    "mooring.layout=null",
+    "--set",
+    "mooring.natural_periods={surge: 166.4, sway: 157.6, yaw: 139.2}",
+]
 
 
 @pytest.fixture(scope="module")
@@ -28,10 +34,19 @@ def setup():
 
 def test_block_order_and_gyro_rates(setup):
     sc, plant = setup
-    blocks = build_blocks(SensorsConfig(gyro={"enabled": True}, wind={"enabled": True}),
-                          ObserverConfig(rate_source="gyro"), sc, plant)
-    assert [b.name for b in blocks] == ["position_reference", "gyro", "wind_sensor",
-                                        "passive_observer", "gyro_rates"]
+    blocks = build_blocks(
+        SensorsConfig(gyro={"enabled": True}, wind={"enabled": True}),
+        ObserverConfig(rate_source="gyro"),
+        sc,
+        plant,
+    )
+    assert [b.name for b in blocks] == [
+        "position_reference",
+        "gyro",
+        "wind_sensor",
+        "passive_observer",
+        "gyro_rates",
+    ]
     gr = blocks[-1]
     bus = {"nu_hat": np.arange(6.0), "y_gyro": np.r_[np.nan, np.nan, np.nan, 0.1, 0.2, 0.3]}
     gr.reset(0.0, bus)
@@ -53,8 +68,11 @@ def test_block_order_and_gyro_rates(setup):
 
 def test_bad_input_names_field_value_and_allowed(setup):
     sc, plant = setup
-    with pytest.raises(ValueError, match=r"sensors.position.sample_time = 0.1 s is shorter "
-                       r"than the simulation step dt = 0.2 s"):
+    with pytest.raises(
+        ValueError,
+        match=r"sensors.position.sample_time = 0.1 s is shorter "
+        r"than the simulation step dt = 0.2 s",
+    ):
         build_blocks(SensorsConfig(position={"sample_time": 0.1}), ObserverConfig(), sc, plant)
     with pytest.raises(ValueError, match=r"observer.sample_time = 0.1 s"):
         build_blocks(SensorsConfig(), ObserverConfig(sample_time=0.1), sc, plant)
@@ -67,8 +85,9 @@ def test_bad_input_names_field_value_and_allowed(setup):
     with pytest.raises(ValidationError, match="Extra inputs"):
         ObserverConfig(knd="ekf")
     with pytest.raises(ValueError, match="heave: .*K3/K4"):
-        build_blocks(SensorsConfig(), ObserverConfig(omega_b=[0.08, 0.08, 1e-5, 0.08, 0.08,
-                                                              0.08]), sc, plant)
+        build_blocks(
+            SensorsConfig(), ObserverConfig(omega_b=[0.08, 0.08, 1e-5, 0.08, 0.08, 0.08]), sc, plant
+        )
 
 
 def test_cli_json_and_plot(tmp_path):
@@ -77,18 +96,15 @@ def test_cli_json_and_plot(tmp_path):
     assert r.exit_code == 0, r.output
     rep = json.loads(r.output)
     assert rep["ok"] and len(rep["dofs"]) == 6
-    assert all(abs(d["phase_min_deg"]) < 90 and abs(d["phase_max_deg"]) < 90
-               for d in rep["dofs"])
+    assert all(abs(d["phase_min_deg"]) < 90 and abs(d["phase_max_deg"]) < 90 for d in rep["dofs"])
     assert png.stat().st_size > 10_000
 
 
 def test_cli_names_the_dof_that_breaks_eq_3_16():
-    r = runner.invoke(app, ["default", *LINEAR, "--gain",
-                            "omega_c=[1.2, 1.2, 1.2, 1.2, 1.2, 0.6]"])
+    r = runner.invoke(app, ["default", *LINEAR, "--gain", "omega_c=[1.2, 1.2, 1.2, 1.2, 1.2, 0.6]"])
     print(r.output)
     assert r.exit_code == 1
-    assert "yaw: omega_o = 0.8 rad/s is not below omega_c = 0.6 rad/s" in " ".join(
-        r.output.split())
+    assert "yaw: omega_o = 0.8 rad/s is not below omega_c = 0.6 rad/s" in " ".join(r.output.split())
     r = runner.invoke(app, ["default", *LINEAR, "--gain", "zeta_n=[-1, 1, 1, 1, 1, 1]"])
     assert r.exit_code == 2 and "zeta_n" in r.output
 

@@ -21,8 +21,13 @@ from tests.navigation.helpers import model_tank
 # Full-scale tuning (omega_o = 0.8 rad/s, T_b = 1000 s, omega_c = 1.1 omega_o as in the MSS
 # example) compiled into the model-scale loop without Froude-scaling it: how the thesis ran
 # its model test (gains locked at compilation, section 4.4.4).
-THESIS_GAINS = dict(omega_o=[0.8] * 6, omega_c=[0.88] * 6, bias_time_constant=[1000.0] * 6,
-                    omega_4=[0.2] * 6, omega_b=[0.08] * 6)
+THESIS_GAINS = dict(
+    omega_o=[0.8] * 6,
+    omega_c=[0.88] * 6,
+    bias_time_constant=[1000.0] * 6,
+    omega_4=[0.2] * 6,
+    omega_b=[0.08] * 6,
+)
 CAMERA = {"noise_std": [5e-4] * 3 + [1e-3] * 3}
 GYRO = {"enabled": True, "noise_std": [1e-3] * 3}
 
@@ -53,11 +58,15 @@ def test_phase_lag_of_roll_and_pitch_rates(tank):
     sc, plant = tank
     model = ControlPlantModel.from_plant(plant)
     cases = {
-        "thesis-like (full-scale gains, camera only)": (SensorsConfig(position=CAMERA),
-                                                        ObserverConfig(**THESIS_GAINS)),
+        "thesis-like (full-scale gains, camera only)": (
+            SensorsConfig(position=CAMERA),
+            ObserverConfig(**THESIS_GAINS),
+        ),
         "Froude-scaled gains, camera only": (SensorsConfig(position=CAMERA), ObserverConfig()),
-        "gyro-aided p, q": (SensorsConfig(position=CAMERA, gyro=GYRO),
-                            ObserverConfig(rate_source="gyro")),
+        "gyro-aided p, q": (
+            SensorsConfig(position=CAMERA, gyro=GYRO),
+            ObserverConfig(rate_source="gyro"),
+        ),
     }
     lags = {}
     for label, (s, o) in cases.items():
@@ -67,12 +76,16 @@ def test_phase_lag_of_roll_and_pitch_rates(tank):
             g = resolve_passive_gains(o, sc, model, check=False)
             lin = ", linear analysis " + ", ".join(
                 f"{d} {-np.rad2deg(np.angle(rate_response(g, model, i, np.array([2 * np.pi / plant.natural_periods[d]]))[0])):.1f}"  # noqa: E501
-                for i, d in ((3, "roll"), (4, "pitch")))
-        print(f"{label}: lag of nu_hat behind nu at resonance: roll {lags[label]['roll']:.1f} "
-              f"deg, pitch {lags[label]['pitch']:.1f} deg{lin}")
+                for i, d in ((3, "roll"), (4, "pitch"))
+            )
+        print(
+            f"{label}: lag of nu_hat behind nu at resonance: roll {lags[label]['roll']:.1f} "
+            f"deg, pitch {lags[label]['pitch']:.1f} deg{lin}"
+        )
     wc = gyro_cutoff(ObserverConfig(), plant)
-    print(f"gyro low-pass cut-off {wc:.3f} rad/s: expected lag atan(1/2) = 26.6 deg + half a "
-          "sample")
+    print(
+        f"gyro low-pass cut-off {wc:.3f} rad/s: expected lag atan(1/2) = 26.6 deg + half a sample"
+    )
     gy = lags["gyro-aided p, q"]
     assert abs(gy["roll"]) < 45 and abs(gy["pitch"]) < 45
     # posmoor's finding: with an exact model and no loop delay the passive observer does NOT
@@ -94,16 +107,20 @@ def test_delay_needed_for_90_deg(tank):
         lag = _lags(sc, plant, SensorsConfig(position=cam), ObserverConfig(**THESIS_GAINS))
         delays.append(n * sc.dt)
         lags.append(lag)
-        print(f"thesis-like, camera latency {n * sc.dt:.2f} s: lag roll {lag['roll']:.1f} deg, "
-              f"pitch {lag['pitch']:.1f} deg")
+        print(
+            f"thesis-like, camera latency {n * sc.dt:.2f} s: lag roll {lag['roll']:.1f} deg, "
+            f"pitch {lag['pitch']:.1f} deg"
+        )
     for i, d in ((3, "roll"), (4, "pitch")):
         wn = 2 * np.pi / plant.natural_periods[d]
         slope = (lags[1][d] - lags[0][d]) / (delays[1] - delays[0])  # [deg/s]
         tau90 = delays[0] + (90 - lags[0][d]) / slope
         lin = -np.rad2deg(np.angle(rate_response(g, model, i, np.array([wn]))[0]))
-        print(f"{d}: lag grows {slope:.1f} deg per s of delay (omega_n = {np.rad2deg(wn):.1f} "
-              f"deg/s); 90 deg at a delay of {tau90:.2f} s model scale ({10 * tau90:.1f} s full "
-              f"scale); linear decoupled analysis without delay {lin:.1f} deg")
+        print(
+            f"{d}: lag grows {slope:.1f} deg per s of delay (omega_n = {np.rad2deg(wn):.1f} "
+            f"deg/s); 90 deg at a delay of {tau90:.2f} s model scale ({10 * tau90:.1f} s full "
+            f"scale); linear decoupled analysis without delay {lin:.1f} deg"
+        )
         assert abs(slope / np.rad2deg(wn) - 1) < 0.15  # a delay acts almost as a pure lag
         assert 0.5 < tau90 < 1.5
     # the thesis-like set-up with a 1.5 s loop delay: beyond 90 deg, as in the model test

@@ -41,7 +41,7 @@ def test_tuning_rules_eq_3_15_errata_17(full):
     wo = 2 * np.pi / sc.waves.tp
     np.testing.assert_allclose(g.omega_o, wo)
     np.testing.assert_allclose(np.diag(g.K1[:6]), -2 * (1.0 - 0.1) * 1.5)  # w_c / w_o = 1.5
-    np.testing.assert_allclose(np.diag(g.K1[6:]), 2 * wo * (1.0 - 0.1))     # K1[i+6]
+    np.testing.assert_allclose(np.diag(g.K1[6:]), 2 * wo * (1.0 - 0.1))  # K1[i+6]
     np.testing.assert_allclose(g.K2, 1.5 * wo)
     np.testing.assert_allclose(g.K3 / g.K4, 0.1 * wo)
 
@@ -79,7 +79,7 @@ def test_error_decays_exponentially_from_any_initial_error(kind):
     g = resolve_passive_gains(cfg, sc, model, check=(kind == "passive"))
     rng = np.random.default_rng(11)
     x0 = np.zeros(30)
-    x0[12:18] = rng.normal(0, 1, 6) * np.r_[5, 5, 1, 0.02, 0.02, 0.05]   # eta_hat
+    x0[12:18] = rng.normal(0, 1, 6) * np.r_[5, 5, 1, 0.02, 0.02, 0.05]  # eta_hat
     x0[24:30] = rng.normal(0, 1, 6) * np.r_[0.1, 0.1, 0.05, 2e-3, 2e-3, 2e-3]  # nu_hat
     x0[18:24] = rng.normal(0, 1, 6) * np.diag(model.M) * 1e-3 / LEVER  # b_hat
     pos = PositionReference(PositionSensorConfig(), 0.5, sc.seed)
@@ -90,9 +90,10 @@ def test_error_decays_exponentially_from_any_initial_error(kind):
         for j in range(30):  # linearised observer at rest, y = 0: the error dynamics
             d = np.zeros(30)
             d[j] = 1e-6
-            A[:, j] = (npo_rhs(d, np.zeros(6), np.ones(6), np.zeros(6), g, model, Minv, g.Aw)
-                       - npo_rhs(-d, np.zeros(6), np.ones(6), np.zeros(6), g, model, Minv,
-                                 g.Aw)) / 2e-6
+            A[:, j] = (
+                npo_rhs(d, np.zeros(6), np.ones(6), np.zeros(6), g, model, Minv, g.Aw)
+                - npo_rhs(-d, np.zeros(6), np.ones(6), np.zeros(6), g, model, Minv, g.Aw)
+            ) / 2e-6
         predicted = -np.linalg.eigvals(A).real.max()
     else:
         q = ekf_noise(cfg, SensorsConfig(), sc, model, g)
@@ -104,10 +105,11 @@ def test_error_decays_exponentially_from_any_initial_error(kind):
     # Fit the decay rate on the part of the record between 1e-2 and 1e-7 of the start.
     sel = (e < 1e-2 * e[0]) & (e > 1e-7 * e[0])
     rate = -np.polyfit(t[sel], np.log(e[sel]), 1)[0]
-    print(f"{kind}: initial error {e[0]:.3g}, after {t[-1]:.0f} s {e[-1]:.3g}; measured "
-          f"decay rate {rate:.4f} 1/s"
-          + (f", slowest eigenvalue of the error dynamics {predicted:.4f} 1/s" if predicted
-             else ""))
+    print(
+        f"{kind}: initial error {e[0]:.3g}, after {t[-1]:.0f} s {e[-1]:.3g}; measured "
+        f"decay rate {rate:.4f} 1/s"
+        + (f", slowest eigenvalue of the error dynamics {predicted:.4f} 1/s" if predicted else "")
+    )
     assert e[-1] < 1e-6 * e[0]
     # exponential: the envelope of log e is a straight line (every 100 s block shrinks)
     blocks = [e[(t >= a) & (t < a + 100)].max() for a in range(0, 400, 100)]
@@ -135,15 +137,22 @@ def test_wave_filter_removes_20_db_at_the_tuned_frequency(full):
     basis = np.c_[np.sin(wo * t[s]), np.cos(wo * t[s])]
     a_hat = np.linalg.norm(np.linalg.lstsq(basis, eta_hat[s], rcond=None)[0], axis=0)
     att = 20 * np.log10(a_hat / amp)
-    print("wave-frequency content of eta_hat relative to y [dB]:",
-          dict(zip(DOF_NAMES, np.round(att, 1), strict=True)))
+    print(
+        "wave-frequency content of eta_hat relative to y [dB]:",
+        dict(zip(DOF_NAMES, np.round(att, 1), strict=True)),
+    )
     assert np.all(att < -20.0)
 
 
 def _equilibrium_scenario(duration):
     """Current 0.8 m/s and a steady (gust-free) wind; the rig starts at its mean offset."""
-    changes = dict(waves={"spectrum": "none"}, current={"speed": 0.8},
-                   wind={"speed": 15.0, "gusts": False}, dt=0.2, output={"interval": 1.0})
+    changes = dict(
+        waves={"spectrum": "none"},
+        current={"speed": 0.8},
+        wind={"speed": 15.0, "gusts": False},
+        dt=0.2,
+        output={"interval": 1.0},
+    )
     sc0 = linear_default(**changes, duration=2.0)
     ds0 = Simulation(sc0).run().dataset
     tau = (ds0.tau_current + ds0.tau_wind).values[0]
@@ -158,12 +167,15 @@ def _equilibrium_scenario(duration):
 def test_bias_converges_to_the_true_mean_load():
     sc = _equilibrium_scenario(600.0)
     sim = Simulation(sc)
-    blocks = build_blocks(SensorsConfig(position={"sample_time": 1.0}), ObserverConfig(), sc,
-                          sim.plant)
+    blocks = build_blocks(
+        SensorsConfig(position={"sample_time": 1.0}), ObserverConfig(), sc, sim.plant
+    )
     model = blocks[-1].model
     g = blocks[-1].gains
-    Tc = {d: 1.0 / -np.linalg.eigvals(full_error_matrix(g, model, i)).real.max()
-          for i, d in enumerate(DOF_NAMES)}
+    Tc = {
+        d: 1.0 / -np.linalg.eigvals(full_error_matrix(g, model, i)).real.max()
+        for i, d in enumerate(DOF_NAMES)
+    }
     _, ds = _run(sc, blocks)
     true = (ds.tau_current + ds.tau_wind).values
     psi = ds.eta.values[:, 5]
@@ -174,9 +186,11 @@ def test_bias_converges_to_the_true_mean_load():
         d = DOF_NAMES[i]
         after = t >= 5 * Tc[d]
         rel = np.abs(b_body[after, i] / true[after, i] - 1).max()
-        print(f"{d}: true load {true[-1, i]:.4g} N, b_hat {b_body[-1, i]:.4g} N, max error "
-              f"after 5 T_c = {5 * Tc[d]:.0f} s: {100 * rel:.3f} % (predicted steady shortfall "
-              f"of the Markov bias model {100 * (1 - ratio[i]):.3f} %)")
+        print(
+            f"{d}: true load {true[-1, i]:.4g} N, b_hat {b_body[-1, i]:.4g} N, max error "
+            f"after 5 T_c = {5 * Tc[d]:.0f} s: {100 * rel:.3f} % (predicted steady shortfall "
+            f"of the Markov bias model {100 * (1 - ratio[i]):.3f} %)"
+        )
         assert rel < 0.02
         assert abs(b_body[-1, i] / true[-1, i] - ratio[i]) < 2e-3
     # the moments are tiny; their bias error must be small against the force scale x 40 m
@@ -187,8 +201,9 @@ def test_bias_converges_to_the_true_mean_load():
 def test_ekf_bias_converges_too():
     sc = _equilibrium_scenario(800.0)
     sim = Simulation(sc)
-    blocks = build_blocks(SensorsConfig(position={"sample_time": 1.0}),
-                          ObserverConfig(kind="ekf"), sc, sim.plant)
+    blocks = build_blocks(
+        SensorsConfig(position={"sample_time": 1.0}), ObserverConfig(kind="ekf"), sc, sim.plant
+    )
     _, ds = _run(sc, blocks)
     true = (ds.tau_current + ds.tau_wind).values[-1]
     b = ds.bias_hat.values[-1]
@@ -199,11 +214,21 @@ def test_ekf_bias_converges_too():
 def test_dropout_dead_reckoning_and_recovery():
     """30 s without position fixes under gusting wind and current (loads the model lacks)."""
     t0, t1 = 900.0, 930.0
-    sc = linear_default(waves={"spectrum": "none"}, current={"speed": 0.8},
-                        wind={"speed": 15.0, "gusts": True}, duration=1100.0, dt=0.2,
-                        output={"interval": 1.0})
-    sens = SensorsConfig(position={"sample_time": 1.0, "noise_std": [0.05] * 3 + [1e-4] * 3,
-                                   "faults": [{"kind": "dropout", "start": t0, "end": t1}]})
+    sc = linear_default(
+        waves={"spectrum": "none"},
+        current={"speed": 0.8},
+        wind={"speed": 15.0, "gusts": True},
+        duration=1100.0,
+        dt=0.2,
+        output={"interval": 1.0},
+    )
+    sens = SensorsConfig(
+        position={
+            "sample_time": 1.0,
+            "noise_std": [0.05] * 3 + [1e-4] * 3,
+            "faults": [{"kind": "dropout", "start": t0, "end": t1}],
+        }
+    )
     sim = Simulation(sc)
     blocks = build_blocks(sens, ObserverConfig(), sc, sim.plant)
     g, model = blocks[-1].gains, blocks[-1].model
@@ -231,10 +256,12 @@ def test_dropout_dead_reckoning_and_recovery():
         late = (t > t1 + back) & (t <= t1 + 3 * Tc)
         overshoot = np.abs(e[late, i]).max() if late.any() else 0.0
         settled = np.abs(e[t >= t1 + 5 * Tc, i]).max()
-        print(f"{d}: error before {before:.3f} m, worst in dropout {peak:.3f} m (predicted "
-              f"dead-reckoning bound {bound.max():.3f} m); back inside the pre-dropout band "
-              f"{back:.1f} s after the fixes return (time constant {Tc:.1f} s), overshoot "
-              f"{overshoot:.3f} m, after 5 time constants {settled:.3f} m")
+        print(
+            f"{d}: error before {before:.3f} m, worst in dropout {peak:.3f} m (predicted "
+            f"dead-reckoning bound {bound.max():.3f} m); back inside the pre-dropout band "
+            f"{back:.1f} s after the fixes return (time constant {Tc:.1f} s), overshoot "
+            f"{overshoot:.3f} m, after 5 time constants {settled:.3f} m"
+        )
         assert np.all(got <= bound + 1e-9)
         assert back <= Tc
         assert settled <= 1.2 * before

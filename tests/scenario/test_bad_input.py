@@ -26,18 +26,28 @@ CASES = {
     "unknown key": (lambda d: d.update(thrusters_on=True), ["thrusters_on", "unknown key"]),
     "misspelt key": (lambda d: d["waves"].update(hss=3.0), ["waves.hss", "did you mean 'hs'"]),
     "wrong type": (lambda d: d.update(seed=[1, 2]), ["seed", "[1, 2]", "integer"]),
-    "missing vessel file": (lambda d: d.update(vessel="no/such/vessel.yaml"),
-                            ["vessel", "no/such/vessel.yaml"]),
-    "infinite value": (lambda d: d["current"].update(speed=float("inf")),
-                       ["current.speed", "inf", "finite"]),
-    "text for a number": (lambda d: d["wind"].update(speed="strong"),
-                          ["wind.speed", "'strong'", "number"]),
+    "missing vessel file": (
+        lambda d: d.update(vessel="no/such/vessel.yaml"),
+        ["vessel", "no/such/vessel.yaml"],
+    ),
+    "infinite value": (
+        lambda d: d["current"].update(speed=float("inf")),
+        ["current.speed", "inf", "finite"],
+    ),
+    "text for a number": (
+        lambda d: d["wind"].update(speed="strong"),
+        ["wind.speed", "'strong'", "number"],
+    ),
     "zero duration": (lambda d: d.update(duration=0), ["duration", "0", "> 0"]),
-    "dt too long": (lambda d: d.update(dt=3.0, output={"interval": None}),
-                    ["dt = 3.0", "tenth of the shortest natural"]),
+    "dt too long": (
+        lambda d: d.update(dt=3.0, output={"interval": None}),
+        ["dt = 3.0", "tenth of the shortest natural"],
+    ),
     "misspelt section": (lambda d: d.update(wnd={"speed": 3}), ["wnd", "did you mean 'wind'"]),
-    "wrong spectrum": (lambda d: d["waves"].update(spectrum="jonswop"),
-                       ["waves.spectrum", "jonswop", "jonswap"]),
+    "wrong spectrum": (
+        lambda d: d["waves"].update(spectrum="jonswop"),
+        ["waves.spectrum", "jonswop", "jonswap"],
+    ),
 }
 
 

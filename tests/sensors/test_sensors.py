@@ -55,9 +55,13 @@ def test_latency_is_a_delay_of_whole_samples():
 
 def test_dropout_nan_freeze_hold_and_3dof():
     cfg = PositionSensorConfig(
-        dofs="3dof", noise_std=[0.1] * 6,
-        faults=[{"kind": "dropout", "start": 10, "end": 20},
-                {"kind": "freeze", "start": 30, "end": 40}])
+        dofs="3dof",
+        noise_std=[0.1] * 6,
+        faults=[
+            {"kind": "dropout", "start": 10, "end": 20},
+            {"kind": "freeze", "start": 30, "end": 40},
+        ],
+    )
     y = _drive(PositionReference(cfg, 1.0, seed=1), 50, 1.0)
     assert np.all(np.isnan(y[:, [2, 3, 4]]))
     assert np.all(np.isnan(y[10:20]))
@@ -122,9 +126,14 @@ def test_bad_input_names_the_field():
 def test_tension_sensor_reads_the_lines_with_its_noise():
     import posmoor
 
-    res = posmoor.simulate("default", overrides=[
-        "duration=600", "sensors={position: {enabled: false}, tension: {enabled: true, "
-        "sample_time: 1.0, relative_noise_std: 0.01}}"])
+    res = posmoor.simulate(
+        "default",
+        overrides=[
+            "duration=600",
+            "sensors={position: {enabled: false}, tension: {enabled: true, "
+            "sample_time: 1.0, relative_noise_std: 0.01}}",
+        ],
+    )
     ds = res.dataset
     y = ds.y_tension.values[::5]
     true = ds.line_tension_fairlead.values[::5]
@@ -141,6 +150,11 @@ def test_tension_sensor_needs_lines():
     from posmoor.scenario.loader import ScenarioError
 
     with pytest.raises(ScenarioError, match="needs a mooring with lines"):
-        posmoor.simulate("default", overrides=[
-            "duration=10", "mooring={type: linear, natural_periods: "
-            "{surge: 166, sway: 157, yaw: 139}}", "sensors={tension: {enabled: true}}"])
+        posmoor.simulate(
+            "default",
+            overrides=[
+                "duration=10",
+                "mooring={type: linear, natural_periods: {surge: 166, sway: 157, yaw: 139}}",
+                "sensors={tension: {enabled: true}}",
+            ],
+        )

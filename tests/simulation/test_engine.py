@@ -13,8 +13,7 @@ from posmoor.simulation.engine import Simulation, SimulationDiverged
 
 CALM = ["waves.spectrum=none", "wind.speed=0", "current.speed=0"]
 # the thesis's linear slot, tuned to Table 4.3 x 10 (errata 13)
-LINEAR = ["mooring={type: linear, natural_periods: {surge: 166.436, sway: 157.633, "
-          "yaw: 139.242}}"]
+LINEAR = ["mooring={type: linear, natural_periods: {surge: 166.436, sway: 157.633, yaw: 139.242}}"]
 MSS = Path(__file__).resolve().parents[2].parent / "shared" / "data" / "mss-wamit-semisub"
 
 
@@ -25,9 +24,11 @@ def _run(overrides, duration):
 @pytest.mark.parametrize(
     "dof, start, period, zeta",
     # thesis Table 4.2 x sqrt(100): free-floating decay tests
-    [("heave", "initial.position=[0,0,2.0]", 21.994, 0.0152),
-     ("roll", "initial.angles_deg=[3,0,0]", 38.488, 0.0597),
-     ("pitch", "initial.angles_deg=[0,3,0]", 38.217, 0.0659)],
+    [
+        ("heave", "initial.position=[0,0,2.0]", 21.994, 0.0152),
+        ("roll", "initial.angles_deg=[3,0,0]", 38.488, 0.0597),
+        ("pitch", "initial.angles_deg=[0,3,0]", 38.217, 0.0659),
+    ],
 )
 def test_free_decay_matches_table_4_2(dof, start, period, zeta):
     res = _run(CALM + ["mooring.type=none", start, "dt=0.2", "output.interval=0.2"], 600.0)
@@ -41,9 +42,11 @@ def test_free_decay_matches_table_4_2(dof, start, period, zeta):
 @pytest.mark.parametrize(
     "dof, start, period",
     # thesis Table 4.3 (errata 13) x sqrt(100): moored periods, the linear mooring slot
-    [("surge", "initial.position=[10,0,0]", 166.436),
-     ("sway", "initial.position=[0,10,0]", 157.633),
-     ("yaw", "initial.angles_deg=[0,0,3]", 139.242)],
+    [
+        ("surge", "initial.position=[10,0,0]", 166.436),
+        ("sway", "initial.position=[0,10,0]", 157.633),
+        ("yaw", "initial.angles_deg=[0,0,3]", 139.242),
+    ],
 )
 def test_moored_decay_periods_match_table_4_3(dof, start, period):
     res = _run(CALM + LINEAR + [start, "dt=0.5", "output.interval=0.5"], 1500.0)
@@ -92,8 +95,11 @@ def test_model_and_full_scale_runs_are_froude_similar():
 
 def test_current_alone_gives_the_analytic_static_offset():
     # Current going north at 0.8 m/s: equilibrium D_L u_c + D_Q u_c^2 = G_mo x (surge).
-    res = _run(LINEAR + ["waves.spectrum=none", "wind.speed=0", "current.speed=0.8",
-                         "current.direction_deg=0"], 3000.0)
+    res = _run(
+        LINEAR
+        + ["waves.spectrum=none", "wind.speed=0", "current.speed=0.8", "current.direction_deg=0"],
+        3000.0,
+    )
     sim_v = res.plant.vessel
     k = res.plant.mooring.G_mo[0, 0]
     uc = 0.8
@@ -110,18 +116,41 @@ def test_recorded_wave_loads_equal_the_reference_kernel():
     for i in (0, 100, 400, 700):
         t = float(ds.time[i])
         x, y, _, _, _, psi = ds.eta.values[i]
-        wave_loads_kernel(t, x, y, psi, p.omega, p.amp, p.phase, p.direction, p.kappa,
-                          p.headings, p.Xre, p.Xim, p.Dr, out1, out2)
-        np.testing.assert_allclose(ds.tau_wave1.values[i], out1, rtol=1e-9,
-                                   atol=1e-9 * np.abs(out1).max())
-        np.testing.assert_allclose(ds.tau_wave2.values[i], out2, rtol=1e-9,
-                                   atol=1e-9 * np.abs(out2).max())
+        wave_loads_kernel(
+            t,
+            x,
+            y,
+            psi,
+            p.omega,
+            p.amp,
+            p.phase,
+            p.direction,
+            p.kappa,
+            p.headings,
+            p.Xre,
+            p.Xim,
+            p.Dr,
+            out1,
+            out2,
+        )
+        np.testing.assert_allclose(
+            ds.tau_wave1.values[i], out1, rtol=1e-9, atol=1e-9 * np.abs(out1).max()
+        )
+        np.testing.assert_allclose(
+            ds.tau_wave2.values[i], out2, rtol=1e-9, atol=1e-9 * np.abs(out2).max()
+        )
 
 
 def test_divergence_is_diagnosed():
     with pytest.raises(SimulationDiverged) as e:
-        _run(CALM + ["mooring={type: linear, stiffness: [-2e6, 1e5, 0, 0, 0, 1e8]}",
-                     "initial.position=[1,0,0]"], 3000.0)
+        _run(
+            CALM
+            + [
+                "mooring={type: linear, stiffness: [-2e6, 1e5, 0, 0, 0, 1e8]}",
+                "initial.position=[1,0,0]",
+            ],
+            3000.0,
+        )
     msg = str(e.value)
     assert "unstable in a mode dominated by surge" in msg
     assert "t = " in msg and "likely cause" in msg
@@ -172,8 +201,7 @@ class _ConstantThrust:
 
 
 def test_block_thrust_gives_static_offset_and_is_recorded():
-    sc = posmoor.load_scenario("default", CALM + LINEAR + ["duration=3000",
-                                                         "output.interval=1.0"])
+    sc = posmoor.load_scenario("default", CALM + LINEAR + ["duration=3000", "output.interval=1.0"])
     sim = Simulation(sc, blocks=[_ConstantThrust(1e6)])
     ds = sim.run().dataset
     k = sim.plant.mooring.G_mo[0, 0]

@@ -30,6 +30,7 @@ def test_golden_results_reproduced(name):
         a, b = got[key], ref[key]
         assert a.shape == b.shape, key
         scale = max(np.nanmax(np.abs(b)), 1e-300) if b.size and np.isfinite(b).any() else 1.0
-        np.testing.assert_allclose(a, b, rtol=RTOL, atol=RTOL * scale, equal_nan=True,
-                                   err_msg=f"{name}: {key}")
+        np.testing.assert_allclose(
+            a, b, rtol=RTOL, atol=RTOL * scale, equal_nan=True, err_msg=f"{name}: {key}"
+        )
     assert json.loads(str(ref["__events__"][0])) == json.loads(ds.attrs.get("events", "[]"))

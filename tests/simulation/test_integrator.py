@@ -10,8 +10,9 @@ from .plant_helpers import free_integrate
 def _rig():
     """A 75 000 t rig-like body with an off-centre CG and symmetric added-mass couplings."""
     m = 7.49e7
-    M_RB = rigid_body_mass(m, np.array([0.5, -0.3, -2.0]),
-                           np.diag([4.0e11, 4.2e11, 2.0e11]) + 1e9 * np.ones((3, 3)))
+    M_RB = rigid_body_mass(
+        m, np.array([0.5, -0.3, -2.0]), np.diag([4.0e11, 4.2e11, 2.0e11]) + 1e9 * np.ones((3, 3))
+    )
     M_A = np.diag([2.2e7, 2.2e7, 7.2e7, 5.2e10, 5.2e10, 3.0e10])
     M_A[0, 4] = M_A[4, 0] = 2.6e8
     M_A[1, 3] = M_A[3, 1] = -2.6e8

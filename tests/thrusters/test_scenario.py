@@ -5,9 +5,14 @@ import numpy as np
 import posmoor
 from posmoor.scaling import scale_scenario
 
-OV = ["waves.spectrum=none", "wind.speed=0", "current.speed=0", "duration=400",
-      "mooring={type: linear, natural_periods: {surge: 166.4, sway: 157.6, yaw: 139.2}}",
-      "thrusters={method: qp, demand: [5e5, 0, 0, 0, 0, 0], demand_start: 0}"]
+OV = [
+    "waves.spectrum=none",
+    "wind.speed=0",
+    "current.speed=0",
+    "duration=400",
+    "mooring={type: linear, natural_periods: {surge: 166.4, sway: 157.6, yaw: 139.2}}",
+    "thrusters={method: qp, demand: [5e5, 0, 0, 0, 0, 0], demand_start: 0}",
+]
 
 
 def test_scenario_thrusters_run_and_report_fuel():
@@ -28,8 +33,9 @@ def test_bad_thruster_failure_named_before_the_run():
     from posmoor.scenario.loader import ScenarioError
     from posmoor.simulation.engine import Simulation
 
-    sc = posmoor.load_scenario("default", OV[:-1] + [
-        "thrusters={failures: [{thruster: 9, time: 10, mode: stopped}]}"])
+    sc = posmoor.load_scenario(
+        "default", OV[:-1] + ["thrusters={failures: [{thruster: 9, time: 10, mode: stopped}]}"]
+    )
     with pytest.raises(ScenarioError, match="thruster"):
         Simulation(sc)
 

@@ -66,9 +66,15 @@ class Mode:
     damped_period: float
 
     def to_dict(self) -> dict:
-        return {"name": self.name, "dof": self.dof, "real": float(self.eigenvalue.real),
-                "imag": float(self.eigenvalue.imag), "damping_ratio": self.damping_ratio,
-                "natural_period_s": self.natural_period, "damped_period_s": self.damped_period}
+        return {
+            "name": self.name,
+            "dof": self.dof,
+            "real": float(self.eigenvalue.real),
+            "imag": float(self.eigenvalue.imag),
+            "damping_ratio": self.damping_ratio,
+            "natural_period_s": self.natural_period,
+            "damped_period_s": self.damped_period,
+        }
 
 
 @dataclass
@@ -118,11 +124,22 @@ def equivalent_quadratic_damping(D_Q: Array, velocity_amplitude: Array | float) 
 
 
 def closed_loop(
-    M: Array, D_L: Array, G: Array, G_mo: Array, D_mo: Array, l_z: float,
-    Kp: Array, Kd: Array, Ki: Array, D_rpd: Array | None = None,
-    K_acc: Array | None = None, acc_filter_time: float = 2.0,
-    D_Q: Array | None = None, velocity_amplitude: Array | float = 0.0,
-    thruster_time_constant: float = 0.0, observer: LinearSystem | None = None,
+    M: Array,
+    D_L: Array,
+    G: Array,
+    G_mo: Array,
+    D_mo: Array,
+    l_z: float,
+    Kp: Array,
+    Kd: Array,
+    Ki: Array,
+    D_rpd: Array | None = None,
+    K_acc: Array | None = None,
+    acc_filter_time: float = 2.0,
+    D_Q: Array | None = None,
+    velocity_amplitude: Array | float = 0.0,
+    thruster_time_constant: float = 0.0,
+    observer: LinearSystem | None = None,
 ) -> ClosedLoop:
     """State-space A of the linearised rig, mooring, PID, RPD, thruster lag and observer.
 
@@ -165,8 +182,12 @@ def closed_loop(
     Spq = np.zeros((2, 6))
     Spq[[0, 1], [3, 4]] = 1.0
     Dc = np.hstack([-Kp @ Sh, -Kd @ Sh + D_rpd @ Spq])
-    Ac_list, Bc_list, Cc_list, names_c = [np.zeros((3, 3))], [np.hstack([Sh, np.zeros((3, 6))])], \
-        [-np.asarray(Ki, float)], ["z.x", "z.y", "z.psi"]
+    Ac_list, Bc_list, Cc_list, names_c = (
+        [np.zeros((3, 3))],
+        [np.hstack([Sh, np.zeros((3, 6))])],
+        [-np.asarray(Ki, float)],
+        ["z.x", "z.y", "z.psi"],
+    )
     if K_acc is not None:
         Tf = acc_filter_time
         Ac_list.append(-np.eye(2) / Tf)
@@ -178,7 +199,7 @@ def closed_loop(
     Ac = np.zeros((nc, nc))
     i = 0
     for a in Ac_list:
-        Ac[i:i + a.shape[0], i:i + a.shape[0]] = a
+        Ac[i : i + a.shape[0], i : i + a.shape[0]] = a
         i += a.shape[0]
     Bc = np.vstack(Bc_list)
     Cc = np.hstack(Cc_list)
@@ -211,30 +232,34 @@ def closed_loop(
     # applied horizontal thrust u: the lag state, or the command itself
     u = np.zeros((3, n))
     if lag:
-        u[:, it:it + 3] = np.eye(3)
+        u[:, it : it + 3] = np.eye(3)
     else:
-        u[:, ip:ip + 12] = cmd_p
-        u[:, ic:ic + nc] = cmd_c
-        u[:, io:io + no] = cmd_o
-    A[ip:ip + 12, ip:ip + 12] = Ap
-    A[ip:ip + 12] += Bp @ u
+        u[:, ip : ip + 12] = cmd_p
+        u[:, ic : ic + nc] = cmd_c
+        u[:, io : io + no] = cmd_o
+    A[ip : ip + 12, ip : ip + 12] = Ap
+    A[ip : ip + 12] += Bp @ u
     yhat = np.zeros((12, n))
-    yhat[:, ip:ip + 12] = Doy
-    yhat[:, io:io + no] = Co
-    A[ic:ic + nc, ic:ic + nc] += Ac
-    A[ic:ic + nc] += Bc @ yhat
+    yhat[:, ip : ip + 12] = Doy
+    yhat[:, io : io + no] = Co
+    A[ic : ic + nc, ic : ic + nc] += Ac
+    A[ic : ic + nc] += Bc @ yhat
     if lag:
         cmd = np.zeros((3, n))
-        cmd[:, ip:ip + 12] = cmd_p
-        cmd[:, ic:ic + nc] = cmd_c
-        cmd[:, io:io + no] = cmd_o
-        A[it:it + 3] = (cmd - u) / thruster_time_constant
+        cmd[:, ip : ip + 12] = cmd_p
+        cmd[:, ic : ic + nc] = cmd_c
+        cmd[:, io : io + no] = cmd_o
+        A[it : it + 3] = (cmd - u) / thruster_time_constant
     if no:
-        A[io:io + no, io:io + no] += Ao
-        A[io:io + no, ip:ip + 12] += Boy
-        A[io:io + no] += Bou @ (B6 @ u)
-    names = names_p + names_c + (["thrust.X", "thrust.Y", "thrust.N"] if lag else []) + \
-        [f"observer.{k}" for k in range(no)]
+        A[io : io + no, io : io + no] += Ao
+        A[io : io + no, ip : ip + 12] += Boy
+        A[io : io + no] += Bou @ (B6 @ u)
+    names = (
+        names_p
+        + names_c
+        + (["thrust.X", "thrust.Y", "thrust.N"] if lag else [])
+        + [f"observer.{k}" for k in range(no)]
+    )
     # Thesis eq. 3.30: D_total and G_total, controller terms with the deep-thruster moments.
     D_total = D + B6 @ Kd @ Sh - B6 @ D_rpd @ Spq
     G_total = Kt + B6 @ Kp @ Sh
@@ -282,11 +307,16 @@ def name_modes(A: Array, M: Array, K_energy: Array) -> list[Mode]:
         else:
             seen[name] = 1
         mag = abs(lk)
-        modes.append(Mode(
-            name=name, dof=dof, eigenvalue=complex(lk),
-            damping_ratio=float(-lk.real / mag) if mag > 0 else 0.0,
-            natural_period=float(2 * np.pi / mag) if mag > 0 else float("inf"),
-            damped_period=float(2 * np.pi / lk.imag) if is_osc else float("inf")))
+        modes.append(
+            Mode(
+                name=name,
+                dof=dof,
+                eigenvalue=complex(lk),
+                damping_ratio=float(-lk.real / mag) if mag > 0 else 0.0,
+                natural_period=float(2 * np.pi / mag) if mag > 0 else float("inf"),
+                damped_period=float(2 * np.pi / lk.imag) if is_osc else float("inf"),
+            )
+        )
     order = {d: i for i, d in enumerate(DOF_NAMES)}
     modes.sort(key=lambda md: (order[md.dof], md.name))
     return modes
@@ -297,10 +327,12 @@ def definiteness(Mx: Array) -> dict:
     S = 0.5 * (Mx + Mx.T)
     ev = np.linalg.eigvalsh(S)
     tol = 1e-12 * max(1.0, float(np.max(np.abs(ev))))
-    return {"symmetric_part_eigenvalues": ev.tolist(),
-            "positive_definite": bool(np.all(ev > tol)),
-            "positive_semidefinite": bool(np.all(ev > -tol)),
-            "symmetric": bool(np.allclose(Mx, Mx.T, rtol=1e-9, atol=tol))}
+    return {
+        "symmetric_part_eigenvalues": ev.tolist(),
+        "positive_definite": bool(np.all(ev > tol)),
+        "positive_semidefinite": bool(np.all(ev > -tol)),
+        "symmetric": bool(np.allclose(Mx, Mx.T, rtol=1e-9, atol=tol)),
+    }
 
 
 @dataclass
@@ -323,31 +355,63 @@ class StabilityModel:
     roll_mode: tuple[float, float]
     pitch_mode: tuple[float, float]
 
-    def build(self, D_rpd: Array | None = None, velocity_amplitude: Array | float = 0.0,
-              thruster_time_constant: float = 0.0, observer: LinearSystem | None = None,
-              ) -> ClosedLoop:
+    def build(
+        self,
+        D_rpd: Array | None = None,
+        velocity_amplitude: Array | float = 0.0,
+        thruster_time_constant: float = 0.0,
+        observer: LinearSystem | None = None,
+    ) -> ClosedLoop:
         """:func:`closed_loop` with these numbers (D_rpd replaced when given)."""
-        return closed_loop(self.M, self.D_L, self.G, self.G_mo, self.D_mo, self.l_z, self.Kp,
-                           self.Kd, self.Ki, self.D_rpd if D_rpd is None else D_rpd,
-                           self.K_acc, self.acc_filter_time, self.D_Q, velocity_amplitude,
-                           thruster_time_constant, observer)
+        return closed_loop(
+            self.M,
+            self.D_L,
+            self.G,
+            self.G_mo,
+            self.D_mo,
+            self.l_z,
+            self.Kp,
+            self.Kd,
+            self.Ki,
+            self.D_rpd if D_rpd is None else D_rpd,
+            self.K_acc,
+            self.acc_filter_time,
+            self.D_Q,
+            velocity_amplitude,
+            thruster_time_constant,
+            observer,
+        )
 
     @classmethod
     def from_design(cls, design, vessel) -> StabilityModel:
         """From a :class:`posmoor.control.blocks.ControlDesign` and its vessel."""
         g = design.pid
-        return cls(design.M, design.D, vessel.D_Q, design.G, design.G_mo, design.D_mo,
-                   design.l_z, g.Kp, g.Kd, g.Ki, design.D_rpd, design.K_acc,
-                   design.config.rpd.derivative_filter_time, design.roll_mode,
-                   design.pitch_mode)
+        return cls(
+            design.M,
+            design.D,
+            vessel.D_Q,
+            design.G,
+            design.G_mo,
+            design.D_mo,
+            design.l_z,
+            g.Kp,
+            g.Kd,
+            g.Ki,
+            design.D_rpd,
+            design.K_acc,
+            design.config.rpd.derivative_filter_time,
+            design.roll_mode,
+            design.pitch_mode,
+        )
 
 
 def _zeta_of(cl: ClosedLoop, dof: str) -> float:
     return cl.mode(dof).damping_ratio
 
 
-def damping_sensitivity(model: StabilityModel, dof: str, unit: Array,
-                        D_rpd0: Array | None = None, **kw) -> float:
+def damping_sensitivity(
+    model: StabilityModel, dof: str, unit: Array, D_rpd0: Array | None = None, **kw
+) -> float:
     """d zeta / d s of the ``dof`` mode for ``D_rpd = D_rpd0 + s unit`` at s = 0. [1/unit]
 
     First-order eigenvalue perturbation of A (affine in D_rpd): ``lambda' = w^H A_1 v /
@@ -412,16 +476,19 @@ def rpd_verdict(model: StabilityModel, d_xq: float, d_yp: float, **kw) -> dict:
     s_xq, s_yp = damping_signs(model.l_z)
     out: dict = {"thruster_depth_m": model.l_z, "sign_convention": "tau_rpd = +D_rpd [p, q]"}
     for gain, mag, dof, sgn, (w, m), pos in (
-            ("d_yp", abs(d_yp), "roll", s_yp, model.roll_mode, (1, 0)),
-            ("d_xq", abs(d_xq), "pitch", s_xq, model.pitch_mode, (0, 1))):
+        ("d_yp", abs(d_yp), "roll", s_yp, model.roll_mode, (1, 0)),
+        ("d_xq", abs(d_xq), "pitch", s_xq, model.pitch_mode, (0, 1)),
+    ):
         unit = np.zeros((3, 2))
         unit[pos] = 1.0
         z0 = _zeta_of(model.build(D_rpd=0 * unit, **kw), dof)
         zp = _zeta_of(model.build(D_rpd=mag * unit, **kw), dof)
         zm = _zeta_of(model.build(D_rpd=-mag * unit, **kw), dof)
         h = max(mag, 1.0) * 1e-3
-        slope = (_zeta_of(model.build(D_rpd=h * unit, **kw), dof)
-                 - _zeta_of(model.build(D_rpd=-h * unit, **kw), dof)) / (2 * h)
+        slope = (
+            _zeta_of(model.build(D_rpd=h * unit, **kw), dof)
+            - _zeta_of(model.build(D_rpd=-h * unit, **kw), dof)
+        ) / (2 * h)
         sens = damping_sensitivity(model, dof, unit, **kw)
         energy = (1.0 if dof == "roll" else -1.0) * model.l_z / (2 * w * m) if w > 0 else 0.0
         wrong = -sgn if sgn != 0 else 1.0
@@ -437,13 +504,14 @@ def rpd_verdict(model: StabilityModel, d_xq: float, d_yp: float, **kw) -> dict:
             "dzeta_per_gain_sensitivity": sens,
             "dzeta_per_gain_energy_estimate": energy,
             # the slope's sign is the damping sign for both gains (module docstring of rpd)
-            "sign_as_predicted": bool(np.sign(slope) == np.sign(energy) == np.sign(sens)
-                                      == sgn),
+            "sign_as_predicted": bool(np.sign(slope) == np.sign(energy) == np.sign(sens) == sgn),
             "destabilising_gain": wrong * crit,
-            "verdict": (f"{gain} {'>' if sgn > 0 else '<'} 0 damps {dof}; {gain} "
-                        f"{'<' if sgn > 0 else '>'} 0 removes damping at {abs(slope):.3g} per "
-                        f"N s/rad and makes the loop unstable at {gain} = {wrong * crit:.3g} "
-                        "N s/rad"),
+            "verdict": (
+                f"{gain} {'>' if sgn > 0 else '<'} 0 damps {dof}; {gain} "
+                f"{'<' if sgn > 0 else '>'} 0 removes damping at {abs(slope):.3g} per "
+                f"N s/rad and makes the loop unstable at {gain} = {wrong * crit:.3g} "
+                "N s/rad"
+            ),
         }
     return out
 
@@ -475,16 +543,16 @@ def plot_root_locus(model: StabilityModel, D_dir: Array, scales: Array, path, **
     ax.axvline(0.0, color="k", lw=0.8)
     ax.set_xlabel("Re lambda [1/s]")
     ax.set_ylabel("Im lambda [rad/s]")
-    ax.set_title("Roll and pitch poles as the RPD gains are swept through zero "
-                 "(D_rpd = s D_dir)")
+    ax.set_title("Roll and pitch poles as the RPD gains are swept through zero (D_rpd = s D_dir)")
     fig.colorbar(sc, ax=ax, label="gain scale s [-] (s > 0: damping signs)")
     ax.legend(loc="upper left")
     fig.savefig(path, dpi=120)
     return path
 
 
-def analyse_scenario(scenario, velocity_amplitude: float = 0.0,
-                     thruster_time_constant: float = 0.0) -> tuple[dict, StabilityModel]:
+def analyse_scenario(
+    scenario, velocity_amplitude: float = 0.0, thruster_time_constant: float = 0.0
+) -> tuple[dict, StabilityModel]:
     """Stability report of a scenario's control (or the default PID+RPD design if passive).
 
     Returns
@@ -504,10 +572,13 @@ def analyse_scenario(scenario, velocity_amplitude: float = 0.0,
     cfg = getattr(scenario, "control", None)
     notes = []
     if cfg is None or cfg.mode == "passive":
-        notes.append("the scenario has no active control: the default pid+rpd design is "
-                     "analysed (rate source: true states)")
-        cfg = ControlConfig(mode="pid+rpd" if plant.mooring is not None else "dp",
-                            rpd=RPDConfig(rate_source="true"))
+        notes.append(
+            "the scenario has no active control: the default pid+rpd design is "
+            "analysed (rate source: true states)"
+        )
+        cfg = ControlConfig(
+            mode="pid+rpd" if plant.mooring is not None else "dp", rpd=RPDConfig(rate_source="true")
+        )
         if sc.scale != 1.0:
             cfg = cfg.froude_scaled(sc.scale)
             notes.append(f"default design Froude-scaled to 1:{sc.scale:g}")
@@ -517,13 +588,17 @@ def analyse_scenario(scenario, velocity_amplitude: float = 0.0,
     if cfg.rpd_on:
         D_rpd = design.D_rpd
     else:
-        alt = cfg.model_copy(update={"mode": "pid+rpd",
-                                     "rpd": cfg.rpd.model_copy(update={"rate_source": "true"})})
-        D_rpd = design_control(alt, sc, plant).D_rpd if plant.mooring is not None else \
-            np.zeros((3, 2))
+        alt = cfg.model_copy(
+            update={"mode": "pid+rpd", "rpd": cfg.rpd.model_copy(update={"rate_source": "true"})}
+        )
+        D_rpd = (
+            design_control(alt, sc, plant).D_rpd if plant.mooring is not None else np.zeros((3, 2))
+        )
         notes.append("mode without RPD: the verdict uses the gains pid+rpd would have")
-    kw = {"velocity_amplitude": velocity_amplitude,
-          "thruster_time_constant": thruster_time_constant}
+    kw = {
+        "velocity_amplitude": velocity_amplitude,
+        "thruster_time_constant": thruster_time_constant,
+    }
     cl = model.build(**kw)
     cl0 = model.build(D_rpd=np.zeros((3, 2)), **kw)
     verdict = rpd_verdict(model, D_rpd[0, 1], D_rpd[1, 0], **kw)
@@ -532,25 +607,37 @@ def analyse_scenario(scenario, velocity_amplitude: float = 0.0,
         "mode": cfg.mode,
         "notes": notes,
         "thruster_depth_m": design.l_z,
-        "gains": {"Kp": np.diag(design.pid.Kp).tolist(), "Kd": np.diag(design.pid.Kd).tolist(),
-                  "Ki": np.diag(design.pid.Ki).tolist(), "Kp3": np.diag(design.pid.Kp3).tolist(),
-                  "d_xq": float(D_rpd[0, 1]), "d_yp": float(D_rpd[1, 0])},
+        "gains": {
+            "Kp": np.diag(design.pid.Kp).tolist(),
+            "Kd": np.diag(design.pid.Kd).tolist(),
+            "Ki": np.diag(design.pid.Ki).tolist(),
+            "Kp3": np.diag(design.pid.Kp3).tolist(),
+            "d_xq": float(D_rpd[0, 1]),
+            "d_yp": float(D_rpd[1, 0]),
+        },
         "stable": cl.stable,
         "modes": [m.to_dict() for m in cl.modes],
         "modes_without_rpd": [m.to_dict() for m in cl0.modes],
         "D_total": definiteness(cl.D_total),
         "G_total": definiteness(cl.G_total),
         "rpd": verdict,
-        "linearisation": {"velocity_amplitude": velocity_amplitude,
-                          "thruster_time_constant_s": thruster_time_constant,
-                          "observer": "none (true states)"},
+        "linearisation": {
+            "velocity_amplitude": velocity_amplitude,
+            "thruster_time_constant_s": thruster_time_constant,
+            "observer": "none (true states)",
+        },
     }
     return report, model
 
 
 def tracking_step_response(
-    model: StabilityModel, step: Array, t: Array, ref_periods: Array, ref_zetas: Array,
-    ref_filter_times: Array, **kw,
+    model: StabilityModel,
+    step: Array,
+    t: Array,
+    ref_periods: Array,
+    ref_zetas: Array,
+    ref_filter_times: Array,
+    **kw,
 ) -> tuple[Array, Array]:
     """Linear response of the rig and the reference model to a setpoint step at t = 0.
 
@@ -588,11 +675,11 @@ def tracking_step_response(
     F = np.hstack([model.Kp, model.Kd])  # extra horizontal thrust K_p eta_d + K_d v_d
     if "thrust.X" in names:
         i = names.index("thrust.X")
-        Bu[i:i + 3] = F / kw["thruster_time_constant"]
+        Bu[i : i + 3] = F / kw["thruster_time_constant"]
     else:
         Bu[6:12] = Minv @ B6 @ F
     iz = names.index("z.x")
-    Bu[iz:iz + 3, 0:3] = -np.eye(3)
+    Bu[iz : iz + 3, 0:3] = -np.eye(3)
     w = 2 * np.pi / np.asarray(ref_periods, float)
     zr = np.asarray(ref_zetas, float)
     tf = np.asarray(ref_filter_times, float)
@@ -606,8 +693,8 @@ def tracking_step_response(
     N = n + 9 + 1
     Abig = np.zeros((N, N))
     Abig[:n, :n] = cl.A
-    Abig[:n, n + 3:n + 9] = Bu
-    Abig[n:n + 9, n:n + 9] = Ar
+    Abig[:n, n + 3 : n + 9] = Bu
+    Abig[n : n + 9, n : n + 9] = Ar
     # x_ref' gets eta_r / t_f; eta_r (one axis at a time) is the constant last state
     step = np.asarray(step, float)
     dt = float(t[1] - t[0])
@@ -619,7 +706,7 @@ def tracking_step_response(
         if step[j] == 0.0:
             continue
         B1 = Abig.copy()
-        B1[n:n + 3, N - 1] = 0.0
+        B1[n : n + 3, N - 1] = 0.0
         B1[n + j, N - 1] = 1 / tf[j]
         Phi = scipy.linalg.expm(B1 * dt)
         x = np.zeros(N)
@@ -628,7 +715,7 @@ def tracking_step_response(
             out[k] = x
             x = Phi @ x
         eta += step[j] * out[:, :6]
-        eta_d += step[j] * out[:, n + 3:n + 6]
+        eta_d += step[j] * out[:, n + 3 : n + 6]
     return eta, eta_d
 
 

@@ -96,10 +96,15 @@ def design_control(config: ControlConfig, scenario, plant) -> ControlDesign:
     else:
         G_mo, D_mo = np.zeros((6, 6)), np.zeros((6, 6))
     if config.mode == "dp" and plant.mooring is not None:
-        problems.append("control.mode = 'dp' is the no-lines reference: it needs "
-                        "mooring.type = none (got a mooring)")
-    l_z = (config.thruster_depth if config.thruster_depth is not None
-           else CYBERRIG1_THRUSTER_DEPTH / scenario.scale)
+        problems.append(
+            "control.mode = 'dp' is the no-lines reference: it needs "
+            "mooring.type = none (got a mooring)"
+        )
+    l_z = (
+        config.thruster_depth
+        if config.thruster_depth is not None
+        else CYBERRIG1_THRUSTER_DEPTH / scenario.scale
+    )
     dt = scenario.dt
     ts = config.sample_time if config.sample_time is not None else dt
     if abs(ts / dt - round(ts / dt)) > 1e-9:
@@ -109,15 +114,27 @@ def design_control(config: ControlConfig, scenario, plant) -> ControlDesign:
     if p.gains is not None:
         g = p.gains
         wn = None
-        gains = PIDGains(np.diag(g.kp), np.diag(g.kd), np.diag(g.ki), np.diag(g.kp3),
-                         np.full(3, p.tracking_time or 10.0), wn)
+        gains = PIDGains(
+            np.diag(g.kp),
+            np.diag(g.kd),
+            np.diag(g.ki),
+            np.diag(g.kp3),
+            np.full(3, p.tracking_time or 10.0),
+            wn,
+        )
     else:
         axes = (p.surge, p.sway, p.yaw)
         try:
             gains = pid_gains_from_periods(
-                [a.period for a in axes], [a.damping_ratio for a in axes], M[ix],
-                (v.D_L + D_mo)[ix], G_mo[ix], [a.integral_factor for a in axes],
-                [a.cubic_crossover for a in axes], p.tracking_time)
+                [a.period for a in axes],
+                [a.damping_ratio for a in axes],
+                M[ix],
+                (v.D_L + D_mo)[ix],
+                G_mo[ix],
+                [a.integral_factor for a in axes],
+                [a.cubic_crossover for a in axes],
+                p.tracking_time,
+            )
         except ValueError as err:
             problems.append(str(err))
             gains = PIDGains(np.zeros((3, 3)), np.zeros((3, 3)), np.zeros((3, 3)))
@@ -138,7 +155,8 @@ def design_control(config: ControlConfig, scenario, plant) -> ControlDesign:
                     f"control.reference.{name}: period {ax.period} s + 2 pi x filter_time "
                     f"{ax.filter_time} s = {scale:.0f} s is more than max_period_ratio = "
                     f"{ref.max_period_ratio} times the longest moored period {t_long:.0f} s; "
-                    f"allowed: <= {ref.max_period_ratio * t_long:.0f} s")
+                    f"allowed: <= {ref.max_period_ratio * t_long:.0f} s"
+                )
     modes = natural_modes(M, v.G + G_mo)
     roll = (modes[3].omega, modes[3].modal_mass) if 3 in modes else (0.0, 0.0)
     pitch = (modes[4].omega, modes[4].modal_mass) if 4 in modes else (0.0, 0.0)
@@ -147,8 +165,9 @@ def design_control(config: ControlConfig, scenario, plant) -> ControlDesign:
     r = config.rpd
     if config.rpd_on:
         try:
-            d_xq, d_yp = rpd_gains_from_damping(r.roll_added_damping, r.pitch_added_damping,
-                                                l_z, roll, pitch)
+            d_xq, d_yp = rpd_gains_from_damping(
+                r.roll_added_damping, r.pitch_added_damping, l_z, roll, pitch
+            )
         except ValueError as err:
             problems.append(str(err))
             d_xq = d_yp = 0.0
@@ -156,9 +175,19 @@ def design_control(config: ControlConfig, scenario, plant) -> ControlDesign:
             # The energy estimate ignores the sway/surge the PID lets the roll/pitch modes
             # carry (about a third off for CyberRig I); the closed loop's eigenvalue
             # sensitivity gives the gain that adds the requested damping ratio to first order.
-            d_xq, d_yp = _rpd_from_sensitivity(M, v, G_mo, D_mo, l_z, gains, roll, pitch,
-                                               r.roll_added_damping, r.pitch_added_damping,
-                                               (d_xq, d_yp))
+            d_xq, d_yp = _rpd_from_sensitivity(
+                M,
+                v,
+                G_mo,
+                D_mo,
+                l_z,
+                gains,
+                roll,
+                pitch,
+                r.roll_added_damping,
+                r.pitch_added_damping,
+                (d_xq, d_yp),
+            )
         d_xq = r.d_xq if r.d_xq is not None else d_xq
         d_yp = r.d_yp if r.d_yp is not None else d_yp
         s_xq, s_yp = damping_signs(l_z)
@@ -167,12 +196,14 @@ def design_control(config: ControlConfig, scenario, plant) -> ControlDesign:
                 problems.append(
                     f"control.rpd.d_xq = {d_xq:.4g} N s/rad removes pitch damping for thrusters "
                     f"at l_z = {l_z:g} m (a surge force at depth gives the pitch moment "
-                    f"+l_z d_xq q); allowed: sign {s_xq:+.0f} (or allow_destabilising: true)")
+                    f"+l_z d_xq q); allowed: sign {s_xq:+.0f} (or allow_destabilising: true)"
+                )
             if d_yp * s_yp < 0.0:
                 problems.append(
                     f"control.rpd.d_yp = {d_yp:.4g} N s/rad removes roll damping for thrusters "
                     f"at l_z = {l_z:g} m (a sway force at depth gives the roll moment "
-                    f"-l_z d_yp p); allowed: sign {s_yp:+.0f} (or allow_destabilising: true)")
+                    f"-l_z d_yp p); allowed: sign {s_yp:+.0f} (or allow_destabilising: true)"
+                )
         D_rpd = rpd_matrix(d_xq, d_yp)
         if r.acceleration_feedback and l_z != 0.0:
             K_acc = np.zeros((3, 2))
@@ -180,20 +211,46 @@ def design_control(config: ControlConfig, scenario, plant) -> ControlDesign:
             K_acc[1, 0] = r.roll_added_inertia * roll[1] / l_z
     if problems:
         raise _scenario_error(problems, scenario.name)
-    return ControlDesign(config, float(l_z), M, v.D_L.copy(), v.G.copy(), G_mo, D_mo, gains,
-                         D_rpd, K_acc, roll, pitch, float(ts))
+    return ControlDesign(
+        config,
+        float(l_z),
+        M,
+        v.D_L.copy(),
+        v.G.copy(),
+        G_mo,
+        D_mo,
+        gains,
+        D_rpd,
+        K_acc,
+        roll,
+        pitch,
+        float(ts),
+    )
 
 
-def _rpd_from_sensitivity(M, v, G_mo, D_mo, l_z, gains, roll, pitch, add_roll, add_pitch,
-                          fallback):
+def _rpd_from_sensitivity(M, v, G_mo, D_mo, l_z, gains, roll, pitch, add_roll, add_pitch, fallback):
     """(d_xq, d_yp) = added damping ratio / (d zeta / d gain) of the closed loop at zero RPD."""
     from posmoor.analysis.stability import StabilityModel, damping_sensitivity
 
-    model = StabilityModel(M, v.D_L, v.D_Q, v.G, G_mo, D_mo, l_z, gains.Kp, gains.Kd,
-                           gains.Ki, np.zeros((3, 2)), None, 1.0, roll, pitch)
+    model = StabilityModel(
+        M,
+        v.D_L,
+        v.D_Q,
+        v.G,
+        G_mo,
+        D_mo,
+        l_z,
+        gains.Kp,
+        gains.Kd,
+        gains.Ki,
+        np.zeros((3, 2)),
+        None,
+        1.0,
+        roll,
+        pitch,
+    )
     out = list(fallback)
-    for j, (dof, pos, add) in enumerate((("pitch", (0, 1), add_pitch),
-                                         ("roll", (1, 0), add_roll))):
+    for j, (dof, pos, add) in enumerate((("pitch", (0, 1), add_pitch), ("roll", (1, 0), add_roll))):
         unit = np.zeros((3, 2))
         unit[pos] = 1.0
         slope = damping_sensitivity(model, dof, unit)
@@ -228,12 +285,14 @@ class PositionMooringController:
         cfg = design.config
         self.sample_time = design.sample_time
         self.pid = NonlinearPID(design.pid, cfg.pid.anti_windup)
-        self.rpd = (RollPitchDamping(design.D_rpd, design.K_acc,
-                                     cfg.rpd.derivative_filter_time) if cfg.rpd_on else None)
+        self.rpd = (
+            RollPitchDamping(design.D_rpd, design.K_acc, cfg.rpd.derivative_filter_time)
+            if cfg.rpd_on
+            else None
+        )
         self.rate_key = _RATE_KEYS.get(cfg.rpd.rate_source or "", None)
         self.B = deep_thruster_map(design.l_z)
-        self.setpoint = (np.zeros(3) if setpoint is None
-                         else np.asarray(setpoint, dtype=float))
+        self.setpoint = np.zeros(3) if setpoint is None else np.asarray(setpoint, dtype=float)
         self.wff_gain = cfg.wind_feedforward.gain
         self._coeffs = None
         sig = lambda ln: Signal((6,), ("dof",), _UNITS6, ln)  # noqa: E731
@@ -242,8 +301,12 @@ class PositionMooringController:
             "tau_pid": sig("nonlinear PID part of the demand (thesis eq. 3.17)"),
             "tau_rpd": sig("roll-pitch damping part of the demand (thesis eq. 3.22, 3.39)"),
             "tau_wff": sig("wind feed-forward part of the demand (thesis eq. 3.20)"),
-            "pid_integral": Signal((3,), ("dof_h",), "m s (x, y), rad s (psi)",
-                                   "PID integrator state z (thesis eq. 3.18c)"),
+            "pid_integral": Signal(
+                (3,),
+                ("dof_h",),
+                "m s (x, y), rad s (psi)",
+                "PID integrator state z (thesis eq. 3.18c)",
+            ),
         }
 
     def reset(self, t0: float, bus: dict) -> None:
@@ -264,9 +327,13 @@ class PositionMooringController:
         key = self.rate_key
         if key not in bus:
             raise _scenario_error(
-                [f"control.rpd.rate_source = {self.design.config.rpd.rate_source!r}: no block "
-                 f"writes bus['{key}'] before the controller; add the observer/gyro block or "
-                 "use another rate source"], bus["scenario"].name)
+                [
+                    f"control.rpd.rate_source = {self.design.config.rpd.rate_source!r}: no block "
+                    f"writes bus['{key}'] before the controller; add the observer/gyro block or "
+                    "use another rate source"
+                ],
+                bus["scenario"].name,
+            )
         pq = np.asarray(bus[key], dtype=float)[3:5]
         # a gyro without a sample yet (NaN) gives no damping rather than a NaN thrust
         return np.where(np.isfinite(pq), pq, 0.0)
@@ -280,8 +347,16 @@ class PositionMooringController:
             speed, direction = float(y[0]), float(y[1])
         else:
             speed, direction = sc.wind.speed, np.deg2rad(sc.wind.direction_deg)
-        return wind_feedforward(speed, direction, psi, nu_h, self._coeffs,
-                                bus["plant"].vessel.wind, sc.air_density, self.wff_gain)
+        return wind_feedforward(
+            speed,
+            direction,
+            psi,
+            nu_h,
+            self._coeffs,
+            bus["plant"].vessel.wind,
+            sc.air_density,
+            self.wff_gain,
+        )
 
     def update(self, t: float, bus: dict) -> None:
         eta = np.asarray(bus.get("eta_hat", bus["eta"]), dtype=float)
@@ -333,17 +408,25 @@ class IdealActuator:
 
     name = "ideal_actuator"
 
-    def __init__(self, sample_time: float, l_z: float, limits: Array | None = None,
-                 saturation_window: tuple[float, float] | None = None,
-                 time_constant: float = 0.0):
+    def __init__(
+        self,
+        sample_time: float,
+        l_z: float,
+        limits: Array | None = None,
+        saturation_window: tuple[float, float] | None = None,
+        time_constant: float = 0.0,
+    ):
         self.sample_time = float(sample_time)
         self.B = deep_thruster_map(l_z)
         self.limits = None if limits is None else np.asarray(limits, dtype=float)
         self.window = saturation_window
         self.time_constant = float(time_constant)
         self._h = np.zeros(3)
-        self.outputs = {"tau_thrusters_cmd": Signal((6,), ("dof",), _UNITS6,
-                                                    "load delivered by the ideal actuator")}
+        self.outputs = {
+            "tau_thrusters_cmd": Signal(
+                (6,), ("dof",), _UNITS6, "load delivered by the ideal actuator"
+            )
+        }
 
     def reset(self, t0: float, bus: dict) -> None:
         self._h = np.zeros(3)
@@ -386,9 +469,12 @@ def build_blocks(config: ControlConfig, scenario, plant) -> list:
     setpoint = np.array([ref.setpoint[0], ref.setpoint[1], np.deg2rad(ref.heading_deg)])
     axes = (ref.surge, ref.sway, ref.yaw)
     refm = ReferenceModel(
-        setpoint, [a.period for a in axes], [a.damping_ratio for a in axes],
+        setpoint,
+        [a.period for a in axes],
+        [a.damping_ratio for a in axes],
         [a.filter_time for a in axes],
         [ref.max_speed, ref.max_speed, np.deg2rad(ref.max_yaw_rate_deg)],
         [ref.max_acceleration, ref.max_acceleration, np.deg2rad(ref.max_yaw_acceleration_deg)],
-        design.sample_time)
+        design.sample_time,
+    )
     return [refm, PositionMooringController(design, setpoint)]

@@ -22,13 +22,19 @@ BlocksFactory = Callable[[object, object], list]
 
 #: Metrics of the table: key, label, unit.
 METRICS = (
-    ("surge_mean", "Surge mean", "m"), ("surge_std", "Surge std. dev.", "m"),
-    ("sway_mean", "Sway mean", "m"), ("sway_std", "Sway std. dev.", "m"),
-    ("roll_mean", "Roll mean", "deg"), ("roll_std", "Roll std. dev.", "deg"),
-    ("pitch_mean", "Pitch mean", "deg"), ("pitch_std", "Pitch std. dev.", "deg"),
-    ("yaw_mean", "Yaw mean", "deg"), ("yaw_std", "Yaw std. dev.", "deg"),
+    ("surge_mean", "Surge mean", "m"),
+    ("surge_std", "Surge std. dev.", "m"),
+    ("sway_mean", "Sway mean", "m"),
+    ("sway_std", "Sway std. dev.", "m"),
+    ("roll_mean", "Roll mean", "deg"),
+    ("roll_std", "Roll std. dev.", "deg"),
+    ("pitch_mean", "Pitch mean", "deg"),
+    ("pitch_std", "Pitch std. dev.", "deg"),
+    ("yaw_mean", "Yaw mean", "deg"),
+    ("yaw_std", "Yaw std. dev.", "deg"),
     ("max_offset", "Max offset", "m"),
-    ("power_mean", "Thruster power mean", "kW"), ("power_max", "Thruster power max", "kW"),
+    ("power_mean", "Thruster power mean", "kW"),
+    ("power_max", "Thruster power max", "kW"),
     ("fuel", "Fuel", "t"),
 )
 
@@ -88,14 +94,21 @@ def _simulation(scenario, factory: BlocksFactory):
     for b in blocks:
         k = b.sample_time / scenario.dt
         if b.sample_time < scenario.dt or abs(k - round(k)) > 1e-9:
-            raise ScenarioError([f"block {b.name}: sample_time = {b.sample_time} s must be a "
-                                 f"whole multiple of dt = {scenario.dt} s"], scenario.name)
+            raise ScenarioError(
+                [
+                    f"block {b.name}: sample_time = {b.sample_time} s must be a "
+                    f"whole multiple of dt = {scenario.dt} s"
+                ],
+                scenario.name,
+            )
     sim.blocks = blocks
     return sim
 
 
 def run_variants(
-    scenario: str, variants: list[str], overrides: list[str] | None = None,
+    scenario: str,
+    variants: list[str],
+    overrides: list[str] | None = None,
     blocks_factory: BlocksFactory | None = None,
     progress: Callable[[str], None] | None = None,
 ) -> dict:
@@ -123,8 +136,10 @@ def run_variants(
         if name in out:
             raise ValueError(f"--variant {text!r}: the name {name!r} is used twice")
         if any(o.split("=", 1)[0].strip() == "seed" for o in ov):
-            raise ValueError(f"--variant {text!r}: variants share the scenario's seed "
-                             f"({base.seed}); set it with --set seed=N for all")
+            raise ValueError(
+                f"--variant {text!r}: variants share the scenario's seed "
+                f"({base.seed}); set it with --set seed=N for all"
+            )
         sc = load_scenario(scenario, list(overrides or []) + ov + [f"seed={base.seed}"])
         if progress is not None:
             progress(name)
@@ -141,8 +156,9 @@ def _power_series(ds) -> np.ndarray | None:
     return np.asarray(p.values, dtype=float)
 
 
-def variant_metrics(results, n_generators: int = 6, rating: float = 6.0e6,
-                    efficiency: float = 0.93) -> dict:
+def variant_metrics(
+    results, n_generators: int = 6, rating: float = 6.0e6, efficiency: float = 0.93
+) -> dict:
     """Table 4.4 quantities of one run (rotations in degrees, power in kW, fuel in t).
 
     Fuel integrates ``fuel_rate`` [kg/s] when the run recorded it, else the fuel the
@@ -201,8 +217,11 @@ def write_comparison(rows: list[dict], outdir: str | Path, title: str = "") -> d
 
     out = Path(outdir)
     out.mkdir(parents=True, exist_ok=True)
-    paths = {"csv": out / "comparison.csv", "markdown": out / "comparison.md",
-             "plot": out / "comparison.png"}
+    paths = {
+        "csv": out / "comparison.csv",
+        "markdown": out / "comparison.md",
+        "plot": out / "comparison.png",
+    }
     with paths["csv"].open("w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(["variant"] + [f"{k} [{u}]" for k, _, u in METRICS])
@@ -210,7 +229,8 @@ def write_comparison(rows: list[dict], outdir: str | Path, title: str = "") -> d
             w.writerow([r["variant"]] + [r[k] for k, _, _ in METRICS])
     paths["markdown"].write_text(markdown_table(rows, title))
     shown = [m for m in METRICS if m[0].endswith("_std")] + [
-        m for m in METRICS if m[0] in ("max_offset", "power_mean", "fuel")]
+        m for m in METRICS if m[0] in ("max_offset", "power_mean", "fuel")
+    ]
     fig = Figure(figsize=(12, 6), layout="constrained")
     FigureCanvasAgg(fig)
     axes = fig.subplots(2, 4).ravel()
@@ -220,7 +240,7 @@ def write_comparison(rows: list[dict], outdir: str | Path, title: str = "") -> d
         ax.bar(range(len(rows)), vals, color=[f"C{i}" for i in range(len(rows))])
         ax.set_xticks(range(len(rows)), names, rotation=30, ha="right")
         ax.set_title(f"{label} [{unit}]", fontsize=10)
-    for ax in axes[len(shown):]:
+    for ax in axes[len(shown) :]:
         ax.set_visible(False)
     if title:
         fig.suptitle(title)

@@ -27,7 +27,8 @@ class AxisPeriods(_Model):
     """Closed-loop design of one horizontal DOF in physical form (surge, sway or yaw)."""
 
     period: float = Field(
-        gt=1.0, le=5000.0,
+        gt=1.0,
+        le=5000.0,
         description="Closed-loop undamped natural period T_n = 2 pi / w_n [s], in (1, 5000]; "
         "must be shorter than the moored period (K_p = M w_n^2 - G_mo >= 0)",
     )
@@ -35,12 +36,16 @@ class AxisPeriods(_Model):
         0.8, gt=0.0, le=3.0, description="Closed-loop damping ratio zeta [-], in (0, 3]"
     )
     integral_factor: float = Field(
-        0.1, ge=0.0, le=1.0,
+        0.1,
+        ge=0.0,
+        le=1.0,
         description="K_i = factor K_p w_n [-], in [0, 1]; 0.1 puts the integral zero a decade "
         "below w_n",
     )
     cubic_crossover: float | None = Field(
-        None, gt=0.0, le=1000.0,
+        None,
+        gt=0.0,
+        le=1000.0,
         description="Offset at which the cubic term K_p3 e^3 equals K_p e (thesis eq. 3.17, "
         "3.19) [m for surge/sway, rad for yaw], in (0, 1000]; null: no cubic term",
     )
@@ -50,19 +55,25 @@ class RawPIDGains(_Model):
     """PID gains as diagonal matrices (override the physical form), thesis eq. 3.17."""
 
     kp: list[float] = Field(
-        min_length=3, max_length=3,
+        min_length=3,
+        max_length=3,
         description="diag K_P, surge, sway, yaw [N/m, N/m, N m/rad], each >= 0",
     )
     kd: list[float] = Field(
-        min_length=3, max_length=3,
+        min_length=3,
+        max_length=3,
         description="diag K_D [N s/m, N s/m, N m s/rad], each >= 0",
     )
     ki: list[float] = Field(
-        [0.0, 0.0, 0.0], min_length=3, max_length=3,
+        [0.0, 0.0, 0.0],
+        min_length=3,
+        max_length=3,
         description="diag K_I [N/(m s), N/(m s), N m/(rad s)], each >= 0",
     )
     kp3: list[float] = Field(
-        [0.0, 0.0, 0.0], min_length=3, max_length=3,
+        [0.0, 0.0, 0.0],
+        min_length=3,
+        max_length=3,
         description="diag K_P3 of the cubic term [N/m^3, N/m^3, N m/rad^3], each >= 0",
     )
 
@@ -106,7 +117,9 @@ class PIDConfig(_Model):
         "can pull the integral below zero while the P term alone saturates), or none",
     )
     tracking_time: float | None = Field(
-        None, gt=0.0, le=10000.0,
+        None,
+        gt=0.0,
+        le=10000.0,
         description="Back-calculation tracking time T_t [s], in (0, 10000]; null: 1/w_n of "
         "each axis",
     )
@@ -116,20 +129,28 @@ class RPDConfig(_Model):
     """Roll-pitch damping (thesis eq. 3.21-3.22, 3.25, 3.39); used by mode 'pid+rpd'."""
 
     roll_added_damping: float = Field(
-        0.05, ge=0.0, le=1.0,
+        0.05,
+        ge=0.0,
+        le=1.0,
         description="Damping ratio the law adds to the roll mode [-], in [0, 1]; sets d_yp",
     )
     pitch_added_damping: float = Field(
-        0.05, ge=0.0, le=1.0,
+        0.05,
+        ge=0.0,
+        le=1.0,
         description="Damping ratio the law adds to the pitch mode [-], in [0, 1]; sets d_xq",
     )
     d_xq: float | None = Field(
-        None, ge=-1e13, le=1e13,
+        None,
+        ge=-1e13,
+        le=1e13,
         description="Raw surge force per pitch rate, tau_x = d_xq q [N s/rad]; null: from "
         "pitch_added_damping. Damps pitch only with sign(d_xq) = -sign(l_z)",
     )
     d_yp: float | None = Field(
-        None, ge=-1e13, le=1e13,
+        None,
+        ge=-1e13,
+        le=1e13,
         description="Raw sway force per roll rate, tau_y = d_yp p [N s/rad]; null: from "
         "roll_added_damping. Damps roll only with sign(d_yp) = +sign(l_z)",
     )
@@ -147,17 +168,23 @@ class RPDConfig(_Model):
         False, description="Add K_acc [p_dot, q_dot] (thesis eq. 3.39)"
     )
     roll_added_inertia: float = Field(
-        0.0, ge=0.0, le=1.0,
+        0.0,
+        ge=0.0,
+        le=1.0,
         description="Acceleration feedback: roll inertia the law adds, as a share of the "
         "modal roll inertia [-], in [0, 1]",
     )
     pitch_added_inertia: float = Field(
-        0.0, ge=0.0, le=1.0,
+        0.0,
+        ge=0.0,
+        le=1.0,
         description="Acceleration feedback: pitch inertia added, share of the modal pitch "
         "inertia [-], in [0, 1]",
     )
     derivative_filter_time: float = Field(
-        2.0, gt=0.0, le=100.0,
+        2.0,
+        gt=0.0,
+        le=100.0,
         description="Time constant of the filtered differentiator giving p_dot, q_dot [s], "
         "in (0, 100]",
     )
@@ -167,7 +194,8 @@ class ReferenceAxis(_Model):
     """Third-order reference model of one DOF (thesis eq. 3.51-3.52)."""
 
     period: float = Field(
-        gt=1.0, le=20000.0,
+        gt=1.0,
+        le=20000.0,
         description="Natural period 2 pi / omega_i of the mass-damper-spring [s], in (1, 20000]",
     )
     damping_ratio: float = Field(1.0, gt=0.0, le=3.0, description="zeta_i [-], in (0, 3]")
@@ -207,7 +235,9 @@ class ReferenceConfig(_Model):
         0.01, gt=0.0, le=5.0, description="Heading acceleration limit [deg/s^2], in (0, 5]"
     )
     max_period_ratio: float = Field(
-        10.0, ge=1.0, le=100.0,
+        10.0,
+        ge=1.0,
+        le=100.0,
         description="Largest allowed ratio of the reference model's settling scale (period "
         "+ 2 pi filter time) to the longest moored period [-], in [1, 100]",
     )
@@ -217,7 +247,9 @@ class WindFFConfig(_Model):
     """Wind feed-forward (thesis eq. 3.20)."""
 
     gain: float = Field(
-        1.0, ge=0.0, le=1.0,
+        1.0,
+        ge=0.0,
+        le=1.0,
         description="K_wind [-], in [0, 1]: share of the estimated wind load countered",
     )
 
@@ -232,12 +264,15 @@ class ControlConfig(_Model):
         "backstepping: the reliability-based law of eq. 3.53-3.54 (section backstepping)",
     )
     sample_time: float | None = Field(
-        None, gt=0.0, le=60.0,
-        description="Controller and reference-model sample time [s], a multiple of dt; "
-        "null: dt",
+        None,
+        gt=0.0,
+        le=60.0,
+        description="Controller and reference-model sample time [s], a multiple of dt; null: dt",
     )
     thruster_depth: float | None = Field(
-        None, ge=-100.0, le=200.0,
+        None,
+        ge=-100.0,
+        le=200.0,
         description="l_z of the thrusters below the waterline, z down [m]; null: the CyberRig "
         "I azimuths (23 m full scale, Froude-scaled)",
     )

@@ -15,8 +15,14 @@ Array = NDArray[np.float64]
 
 
 def wind_feedforward(
-    speed: float, direction: float, psi: float, nu_h: Array, coeffs: dict, areas,
-    rho_air: float, gain: float,
+    speed: float,
+    direction: float,
+    psi: float,
+    nu_h: Array,
+    coeffs: dict,
+    areas,
+    rho_air: float,
+    gain: float,
 ) -> Array:
     """Horizontal feed-forward force ``-K_wind [X_w, Y_w, N_w]`` in body axes. [N, N m]
 
@@ -47,7 +53,15 @@ def wind_feedforward(
         return np.zeros(3)
     u_w = speed * np.cos(direction - psi)
     v_w = speed * np.sin(direction - psi)
-    tau = wind_load(nu_h[0] - u_w, nu_h[1] - v_w, coeffs, areas.frontal_area,
-                    areas.lateral_area, areas.frontal_height, areas.lateral_height,
-                    areas.length_overall, rho_air)
+    tau = wind_load(
+        nu_h[0] - u_w,
+        nu_h[1] - v_w,
+        coeffs,
+        areas.frontal_area,
+        areas.lateral_area,
+        areas.frontal_height,
+        areas.lateral_height,
+        areas.length_overall,
+        rho_air,
+    )
     return -gain * np.array([tau[0], tau[1], tau[5]])

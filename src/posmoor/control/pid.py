@@ -168,8 +168,14 @@ class NonlinearPID:
         nu_t = np.asarray(nu_h, dtype=float) - R.T @ np.asarray(eta_d_dot, dtype=float)
         return -ReT @ (g.Kp @ e) - ReT @ (g.Kp3 @ e**3) - g.Kd @ nu_t - R.T @ (g.Ki @ self.z)
 
-    def integrate(self, dt: float, eta_h: Array, eta_d: Array,
-                  residual_h: Array | None = None, saturated: bool = False) -> None:
+    def integrate(
+        self,
+        dt: float,
+        eta_h: Array,
+        eta_d: Array,
+        residual_h: Array | None = None,
+        saturated: bool = False,
+    ) -> None:
         """Advance z over dt (forward Euler at the sample time) with anti-windup.
 
         Parameters

@@ -80,8 +80,11 @@ def damping_signs(l_z: float) -> tuple[float, float]:
 
 
 def rpd_gains_from_damping(
-    added_roll: float, added_pitch: float, l_z: float,
-    roll_mode: tuple[float, float], pitch_mode: tuple[float, float],
+    added_roll: float,
+    added_pitch: float,
+    l_z: float,
+    roll_mode: tuple[float, float],
+    pitch_mode: tuple[float, float],
 ) -> tuple[float, float]:
     """d_xq, d_yp that add the given damping ratios to the pitch and roll modes.
 
@@ -104,8 +107,10 @@ def rpd_gains_from_damping(
     """
     if l_z == 0.0:
         if added_roll or added_pitch:
-            raise ValueError("control.thruster_depth = 0: thrusters in the waterplane give no "
-                             "roll or pitch moment; roll-pitch damping cannot act")
+            raise ValueError(
+                "control.thruster_depth = 0: thrusters in the waterplane give no "
+                "roll or pitch moment; roll-pitch damping cannot act"
+            )
         return 0.0, 0.0
     w_r, m_r = roll_mode
     w_p, m_p = pitch_mode

@@ -22,8 +22,14 @@ def _h_signal(units: str, long_name: str) -> Signal:
 
 
 def reference_step(
-    state: Array, eta_r: Array, h: float, omega: Array, zeta: Array, t_f: Array,
-    v_max: Array, a_max: Array,
+    state: Array,
+    eta_r: Array,
+    h: float,
+    omega: Array,
+    zeta: Array,
+    t_f: Array,
+    v_max: Array,
+    a_max: Array,
 ) -> Array:
     """One step h of the saturated reference model; returns a_d. [m/s^2, rad/s^2]
 
@@ -86,8 +92,16 @@ class ReferenceModel:
 
     name = "reference_model"
 
-    def __init__(self, setpoint: Array, periods: Array, zetas: Array, filter_times: Array,
-                 v_max: Array, a_max: Array, sample_time: float):
+    def __init__(
+        self,
+        setpoint: Array,
+        periods: Array,
+        zetas: Array,
+        filter_times: Array,
+        v_max: Array,
+        a_max: Array,
+        sample_time: float,
+    ):
         self.setpoint = np.asarray(setpoint, dtype=float)
         self.omega = 2.0 * np.pi / np.asarray(periods, dtype=float)
         self.zeta = np.asarray(zetas, dtype=float)
@@ -141,15 +155,19 @@ class ReferenceModel:
         eta_r[2] = st[2] + float(wrap_angle(eta_r[2] - st[2]))
         new = self._phi @ np.concatenate([st, eta_r])
         a = self._accel(new)
-        if np.all(np.abs(new[6:9]) <= self.v_max) and np.all(np.abs(a) <= self.a_max) and \
-                np.all(np.abs(self._accel(st)) <= self.a_max):
+        if (
+            np.all(np.abs(new[6:9]) <= self.v_max)
+            and np.all(np.abs(a) <= self.a_max)
+            and np.all(np.abs(self._accel(st)) <= self.a_max)
+        ):
             st[:] = new
             self.a_d = a
         else:
             h = self.sample_time / self.n_sub
             for _ in range(self.n_sub):
-                self.a_d = reference_step(st, eta_r, h, self.omega, self.zeta, self.t_f,
-                                          self.v_max, self.a_max)
+                self.a_d = reference_step(
+                    st, eta_r, h, self.omega, self.zeta, self.t_f, self.v_max, self.a_max
+                )
         # keep the heading states in [-pi, pi) together (a whole turn changes nothing)
         turn = st[5] - float(wrap_angle(st[5]))
         st[[2, 5]] -= turn

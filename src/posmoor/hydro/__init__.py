@@ -20,8 +20,9 @@ def load_database(name_or_path: str | Path) -> HydroDatabase:
     if p.suffix == ".nc" and p.exists():
         return load(p)
     if str(name_or_path) in builtin_databases():
-        with resources.as_file(resources.files("posmoor") / "data" / "hydro"
-                               / f"{name_or_path}.nc") as f:
+        with resources.as_file(
+            resources.files("posmoor") / "data" / "hydro" / f"{name_or_path}.nc"
+        ) as f:
             return load(f)
     if p.with_suffix(".1").exists() or (p.is_dir() and any(p.glob("*.1"))):
         from posmoor.hydro.wamit import read_wamit

@@ -45,10 +45,15 @@ class DynamicMooringBlock:
         self.scenario = scenario
         n = system.n_lines
         self.outputs = {
-            "tau_mooring": Signal((6,), ("dof",), "N (surge, sway, heave), N m (roll, pitch, "
-                                  "yaw)", "mooring load of the lumped-mass lines, body axes"),
-            "line_tension_fairlead": Signal((n,), ("line",), "N",
-                                            "line tension at the fairlead (node force)"),
+            "tau_mooring": Signal(
+                (6,),
+                ("dof",),
+                "N (surge, sway, heave), N m (roll, pitch, yaw)",
+                "mooring load of the lumped-mass lines, body axes",
+            ),
+            "line_tension_fairlead": Signal(
+                (n,), ("line",), "N", "line tension at the fairlead (node force)"
+            ),
             "line_tension_anchor": Signal((n,), ("line",), "N", "line tension at the anchor"),
         }
 
@@ -56,25 +61,35 @@ class DynamicMooringBlock:
         sc, sysm = self.scenario, self.system
         eta, nu = bus["eta"], bus["nu"]
         pos, vel, _, _ = _fairlead_kinematics(eta, nu, sysm.fairleads_body)
-        cur = sc.current.speed * np.array([np.cos(np.deg2rad(sc.current.direction_deg)),
-                                           np.sin(np.deg2rad(sc.current.direction_deg))])
+        cur = sc.current.speed * np.array(
+            [
+                np.cos(np.deg2rad(sc.current.direction_deg)),
+                np.sin(np.deg2rad(sc.current.direction_deg)),
+            ]
+        )
         lts = [c.segments[0].line_type for c in sysm.lines]
         self.lines = LumpedMassLines.from_catenary(
-            sysm.anchors, pos, sysm.length, lts, sc.mooring.segments, sysm.depth, current=cur,
-            rho_water=sc.water_density)
+            sysm.anchors,
+            pos,
+            sysm.length,
+            lts,
+            sc.mooring.segments,
+            sysm.depth,
+            current=cur,
+            rho_water=sc.water_density,
+        )
         self.lines.settle()
         self.lines.t = t0
         self.p0, self.v0 = pos, vel
         # Ballast: the rig floats at eta = 0 with the lines' pull at rest taken by its trim.
-        F = self.lines.step(t0, self.sample_time, pos, pos, np.zeros_like(pos),
-                            np.zeros_like(pos))
+        F = self.lines.step(t0, self.sample_time, pos, pos, np.zeros_like(pos), np.zeros_like(pos))
         self.lines.t = t0
         self.ballast = np.zeros(6)
         self.ballast[2:5] = -self._body_load(F, eta)[2:5]
-        self.breaks = sorted((f.time, f.line - 1) for f in sc.mooring.failures
-                             if f.time is not None)
-        self.limits = {f.line - 1: f.tension for f in sc.mooring.failures
-                       if f.tension is not None}
+        self.breaks = sorted(
+            (f.time, f.line - 1) for f in sc.mooring.failures if f.time is not None
+        )
+        self.limits = {f.line - 1: f.tension for f in sc.mooring.failures if f.tension is not None}
         self._publish(bus, F, eta)
 
     def _body_load(self, F, eta):

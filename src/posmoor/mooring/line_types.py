@@ -317,19 +317,38 @@ def six_strand_wire(
         m, ea, mbl, dv = 3610.9 * d**2, 3.67e10 * d**2, 584.175e6 * d**2, 0.82 * d
     else:
         raise ValueError(f"core={core!r} must be 'iwrc' or 'fibre'")
-    return _wire(_name("six_strand_wire", d, core), "six_strand_wire", d, m, dv, ea, mbl,
-                 1.2 * d / dv, rho_water,
-                 "OrcaFlex line-type wizard via MoorPy MoorProps.py; Cd DNV-OS-E301")
+    return _wire(
+        _name("six_strand_wire", d, core),
+        "six_strand_wire",
+        d,
+        m,
+        dv,
+        ea,
+        mbl,
+        1.2 * d / dv,
+        rho_water,
+        "OrcaFlex line-type wizard via MoorPy MoorProps.py; Cd DNV-OS-E301",
+    )
 
 
 def _wire(name, kind, d, m, dv, ea, mbl, cd_normal, rho_water, source) -> LineType:
     """A steel wire rope: axial Cd 0.008 per nominal d (OrcaFlex wizard; check), Ca 1.0 / 0.0,
     seabed friction 0.5 (references.md); the rest as given."""
     return LineType(
-        name=name, kind=kind, d=d, mass_per_length=m,
-        w=wet_weight_per_length(m, dv, rho_water), ea=ea, mbl=mbl, d_volume=dv,
-        cd_normal=cd_normal, cd_axial=0.008 * d / dv, ca_normal=1.0, ca_axial=0.0,
-        seabed_friction=0.5, source=source,
+        name=name,
+        kind=kind,
+        d=d,
+        mass_per_length=m,
+        w=wet_weight_per_length(m, dv, rho_water),
+        ea=ea,
+        mbl=mbl,
+        d_volume=dv,
+        cd_normal=cd_normal,
+        cd_axial=0.008 * d / dv,
+        ca_normal=1.0,
+        ca_axial=0.0,
+        seabed_friction=0.5,
+        source=source,
     )
 
 
@@ -355,8 +374,18 @@ def spiral_strand_wire(d: float, rho_water: float = RHO_SEA) -> LineType:
     _check_d(d)
     m = 5293.0 * d**2
     dv = 1.18 * d
-    return _wire(_name("spiral_strand_wire", d), "spiral_strand_wire", d, m, dv, 97.1e9 * d**2,
-                 1022e6 * d**2, 1.021, rho_water, "MoorPy MoorProps_default.yaml (wire)")
+    return _wire(
+        _name("spiral_strand_wire", d),
+        "spiral_strand_wire",
+        d,
+        m,
+        dv,
+        97.1e9 * d**2,
+        1022e6 * d**2,
+        1.021,
+        rho_water,
+        "MoorPy MoorProps_default.yaml (wire)",
+    )
 
 
 # Normalised polyester load-strain curve (tension / MBL against strain) of a worked

@@ -12,7 +12,19 @@ from posmoor.navigation.model import (
 )
 from posmoor.navigation.observers import ExtendedKalmanFilter, GyroRates, PassiveObserver
 
-__all__ = ["ControlPlantModel", "EkfConfig", "ExtendedKalmanFilter", "GyroRates",
-           "ObserverConfig", "PassiveGains", "PassiveObserver", "PassivityError", "RawGains",
-           "build_blocks", "check_passivity", "passivity_report", "resolve_passive_gains",
-           "tune_passive"]
+__all__ = [
+    "ControlPlantModel",
+    "EkfConfig",
+    "ExtendedKalmanFilter",
+    "GyroRates",
+    "ObserverConfig",
+    "PassiveGains",
+    "PassiveObserver",
+    "PassivityError",
+    "RawGains",
+    "build_blocks",
+    "check_passivity",
+    "passivity_report",
+    "resolve_passive_gains",
+    "tune_passive",
+]

@@ -26,8 +26,9 @@ def _arr(v, default) -> np.ndarray:
     return np.asarray(default if v is None else v, dtype=float) * np.ones(6)
 
 
-def resolve_passive_gains(cfg: ObserverConfig, scenario, model: ControlPlantModel,
-                          check: bool = True) -> PassiveGains:
+def resolve_passive_gains(
+    cfg: ObserverConfig, scenario, model: ControlPlantModel, check: bool = True
+) -> PassiveGains:
     """Passive-observer gains from the physical form of ``cfg`` (thesis eq. 3.15-3.16).
 
     ``omega_o`` defaults to the dominant wave frequency 2 pi / Tp; ``omega_c`` to 1.5 omega_o;
@@ -54,11 +55,16 @@ def resolve_passive_gains(cfg: ObserverConfig, scenario, model: ControlPlantMode
             K1[:6] = np.diag(k[:6])
             K1[6:] = np.diag(k[6:])
         g = PassiveGains(
-            omega_o=g.omega_o, lam=g.lam, zeta_n=g.zeta_n, omega_c=g.omega_c, K1=K1,
+            omega_o=g.omega_o,
+            lam=g.lam,
+            zeta_n=g.zeta_n,
+            omega_c=g.omega_c,
+            K1=K1,
             K2=np.asarray(raw.K2, dtype=float) if raw.K2 is not None else g.K2,
             K3=np.asarray(raw.K3, dtype=float) if raw.K3 is not None else g.K3,
             K4=np.asarray(raw.K4, dtype=float) if raw.K4 is not None else g.K4,
-            T_b=g.T_b)
+            T_b=g.T_b,
+        )
     if check:
         check_passivity(g)
     return g
@@ -75,8 +81,11 @@ def ekf_noise(cfg: ObserverConfig, sensors: SensorsConfig, scenario, model, gain
     L = LEVER_FULL / scenario.scale
     per = np.array([1, 1, 1, 1 / L, 1 / L, 1 / L])
     hs = scenario.waves.hs if scenario.waves.spectrum != "none" else 0.0
-    sw = (np.asarray(e.wave_motion_std) if e.wave_motion_std is not None
-          else np.maximum(hs / 4, 1e-3 / scenario.scale) * per)
+    sw = (
+        np.asarray(e.wave_motion_std)
+        if e.wave_motion_std is not None
+        else np.maximum(hs / 4, 1e-3 / scenario.scale) * per
+    )
     q_wave = 4 * gains.lam * gains.omega_o**3 * sw**2
     sb = np.diag(model.M) * e.bias_accel_std * per
     q_bias = 2 * sb**2 / gains.T_b
@@ -96,8 +105,7 @@ def gyro_cutoff(cfg: ObserverConfig, plant) -> float:
     return 2.0 * w
 
 
-def build_blocks(sensors_cfg: SensorsConfig, observer_cfg: ObserverConfig, scenario,
-                 plant) -> list:
+def build_blocks(sensors_cfg: SensorsConfig, observer_cfg: ObserverConfig, scenario, plant) -> list:
     """Engine blocks for the configured sensors and observer, in execution order.
 
     Order: position reference, gyros, wind sensor, observer, gyro-aided rates. Raises
@@ -120,19 +128,33 @@ def build_blocks(sensors_cfg: SensorsConfig, observer_cfg: ObserverConfig, scena
     if sensors_cfg.tension.enabled:
         from posmoor.sensors.tension import TensionSensor
 
-        h = resolve_sample_time(sensors_cfg.tension.sample_time, dt,
-                                "sensors.tension.sample_time")
-        blocks.append(TensionSensor(sensors_cfg.tension, h, scenario.seed,
-                                    int(plant.ml[2].size) if plant.ml[2].size else
-                                    (plant.mooring_system.n_lines if plant.mooring_system
-                                     is not None and scenario.mooring.type == "dynamic" else 0)))
+        h = resolve_sample_time(sensors_cfg.tension.sample_time, dt, "sensors.tension.sample_time")
+        blocks.append(
+            TensionSensor(
+                sensors_cfg.tension,
+                h,
+                scenario.seed,
+                int(plant.ml[2].size)
+                if plant.ml[2].size
+                else (
+                    plant.mooring_system.n_lines
+                    if plant.mooring_system is not None and scenario.mooring.type == "dynamic"
+                    else 0
+                ),
+            )
+        )
     if observer_cfg.kind == "none":
         return blocks
     if not ps.enabled:
-        raise ValueError(f"observer.kind = {observer_cfg.kind!r} needs a position reference "
-                         "(sensors.position.enabled = true); allowed without one: 'none'")
-    h_obs = resolve_sample_time(observer_cfg.sample_time if observer_cfg.sample_time
-                                is not None else h_pos, dt, "observer.sample_time")
+        raise ValueError(
+            f"observer.kind = {observer_cfg.kind!r} needs a position reference "
+            "(sensors.position.enabled = true); allowed without one: 'none'"
+        )
+    h_obs = resolve_sample_time(
+        observer_cfg.sample_time if observer_cfg.sample_time is not None else h_pos,
+        dt,
+        "observer.sample_time",
+    )
     model = ControlPlantModel.from_plant(plant)
     init = observer_cfg.init_from_first_fix
     if observer_cfg.kind == "passive":
@@ -141,11 +163,16 @@ def build_blocks(sensors_cfg: SensorsConfig, observer_cfg: ObserverConfig, scena
     else:
         g = resolve_passive_gains(observer_cfg, scenario, model, check=False)
         q_wave, q_bias, q_nu, r = ekf_noise(observer_cfg, sensors_cfg, scenario, model, g)
-        blocks.append(ExtendedKalmanFilter(model, g.omega_o, g.lam, g.T_b, q_wave, q_bias,
-                                           q_nu, r, h_obs, init))
+        blocks.append(
+            ExtendedKalmanFilter(
+                model, g.omega_o, g.lam, g.T_b, q_wave, q_bias, q_nu, r, h_obs, init
+            )
+        )
     if observer_cfg.rate_source == "gyro":
         if not sensors_cfg.gyro.enabled:
-            raise ValueError("observer.rate_source = 'gyro' needs sensors.gyro.enabled = true; "
-                             "allowed otherwise: 'observer'")
+            raise ValueError(
+                "observer.rate_source = 'gyro' needs sensors.gyro.enabled = true; "
+                "allowed otherwise: 'observer'"
+            )
         blocks.append(GyroRates(gyro_cutoff(observer_cfg, plant), h_obs))
     return blocks

@@ -113,14 +113,17 @@ def tune_passive(omega_o, lam, zeta_n, omega_c, T_b, K4, K3) -> PassiveGains:
     lambda)``, ``K2 = omega_c``; K3, K4 and T_b are passed through (their choice is the
     passivity rule, :func:`check_passivity`). All arguments are (6,) arrays.
     """
-    a = [np.asarray(v, dtype=float) * np.ones(6) for v in (omega_o, lam, zeta_n, omega_c, T_b,
-                                                           K4, K3)]
+    a = [
+        np.asarray(v, dtype=float) * np.ones(6)
+        for v in (omega_o, lam, zeta_n, omega_c, T_b, K4, K3)
+    ]
     wo, la, zn, wc, Tb, k4, k3 = a
     K1 = np.zeros((12, 6))
     K1[:6] = np.diag(-2 * (zn - la) * wc / wo)
     K1[6:] = np.diag(2 * wo * (zn - la))
-    return PassiveGains(omega_o=wo, lam=la, zeta_n=zn, omega_c=wc, K1=K1, K2=wc.copy(), K3=k3,
-                        K4=k4, T_b=Tb)
+    return PassiveGains(
+        omega_o=wo, lam=la, zeta_n=zn, omega_c=wc, K1=K1, K2=wc.copy(), K3=k3, K4=k4, T_b=Tb
+    )
 
 
 class PassivityError(ValueError):
@@ -140,18 +143,33 @@ def passivity_report(g: PassiveGains) -> list[dict]:
         wo, wc = g.omega_o[i], g.omega_c[i]
         reasons = []
         if not inv_T < ratio:
-            reasons.append(f"1/T = {inv_T:.4g} rad/s is not below K3/K4 = {ratio:.4g} rad/s "
-                           "(bias filter slower than the bias injection corner)")
+            reasons.append(
+                f"1/T = {inv_T:.4g} rad/s is not below K3/K4 = {ratio:.4g} rad/s "
+                "(bias filter slower than the bias injection corner)"
+            )
         if not ratio < wo:
-            reasons.append(f"K3/K4 = {ratio:.4g} rad/s is not below omega_o = {wo:.4g} rad/s "
-                           "(bias estimation reaches into the wave band)")
+            reasons.append(
+                f"K3/K4 = {ratio:.4g} rad/s is not below omega_o = {wo:.4g} rad/s "
+                "(bias estimation reaches into the wave band)"
+            )
         if not wo < wc:
             reasons.append(f"omega_o = {wo:.4g} rad/s is not below omega_c = {wc:.4g} rad/s")
         if g.zeta_n[i] <= g.lam[i]:
-            reasons.append(f"zeta_n = {g.zeta_n[i]:.4g} must exceed lambda = {g.lam[i]:.4g} "
-                           "(a notch, not a peak, eq. 3.14)")
-        out.append({"dof": dof, "inv_T": inv_T, "K3_over_K4": ratio, "omega_o": wo,
-                    "omega_c": wc, "ok": not reasons, "reason": "; ".join(reasons)})
+            reasons.append(
+                f"zeta_n = {g.zeta_n[i]:.4g} must exceed lambda = {g.lam[i]:.4g} "
+                "(a notch, not a peak, eq. 3.14)"
+            )
+        out.append(
+            {
+                "dof": dof,
+                "inv_T": inv_T,
+                "K3_over_K4": ratio,
+                "omega_o": wo,
+                "omega_c": wc,
+                "ok": not reasons,
+                "reason": "; ".join(reasons),
+            }
+        )
     return out
 
 
@@ -161,7 +179,8 @@ def check_passivity(g: PassiveGains) -> None:
     if bad:
         raise PassivityError(
             "observer gains break the passivity rule 1/T < K3/K4 < omega_o < omega_c "
-            "(thesis eq. 3.16): " + " | ".join(f"{r['dof']}: {r['reason']}" for r in bad))
+            "(thesis eq. 3.16): " + " | ".join(f"{r['dof']}: {r['reason']}" for r in bad)
+        )
 
 
 def wrap_angle(a):
@@ -176,8 +195,16 @@ def innovation(x: Array, y: Array, have: Array) -> Array:
     return yt
 
 
-def npo_rhs(x: Array, y: Array, have: Array, tau: Array, g: PassiveGains,
-            m: ControlPlantModel, Minv: Array, Aw: Array) -> Array:
+def npo_rhs(
+    x: Array,
+    y: Array,
+    have: Array,
+    tau: Array,
+    g: PassiveGains,
+    m: ControlPlantModel,
+    Minv: Array,
+    Aw: Array,
+) -> Array:
     """Time derivative of the passive observer state (thesis eq. 3.1a-d).
 
     The measurement ``y`` (NaN-free; 0 where ``have`` is 0) is held over a sample
@@ -189,11 +216,12 @@ def npo_rhs(x: Array, y: Array, have: Array, tau: Array, g: PassiveGains,
     y_tilde = innovation(x, y, have)
     Jp = Jpsi(eta[5])
     dx = np.empty(N_STATE)
-    dx[S_XI] = Aw @ xi + g.K1 @ y_tilde                       # eq. 3.1a
-    dx[S_ETA] = J6(eta) @ nu + g.K2 * y_tilde                  # eq. 3.1b
-    dx[S_B] = -b / g.T_b + g.K3 * y_tilde                      # eq. 3.1c
-    f = (-m.D @ nu - m.G_hs @ eta - Jp.T @ (m.G_mo @ eta) + Jp.T @ b + tau
-         + Jp.T @ (g.K4 * y_tilde))                            # eq. 3.1d
+    dx[S_XI] = Aw @ xi + g.K1 @ y_tilde  # eq. 3.1a
+    dx[S_ETA] = J6(eta) @ nu + g.K2 * y_tilde  # eq. 3.1b
+    dx[S_B] = -b / g.T_b + g.K3 * y_tilde  # eq. 3.1c
+    f = (
+        -m.D @ nu - m.G_hs @ eta - Jp.T @ (m.G_mo @ eta) + Jp.T @ b + tau + Jp.T @ (g.K4 * y_tilde)
+    )  # eq. 3.1d
     dx[S_NU] = Minv @ f
     return dx
 
@@ -205,7 +233,6 @@ def rk4_step(f, x: Array, h: float, *args) -> Array:
     k3 = f(x + 0.5 * h * k2, *args)
     k4 = f(x + h * k3, *args)
     return x + (h / 6.0) * (k1 + 2 * k2 + 2 * k3 + k4)
-
 
 
 def npo_arrays(g: PassiveGains, m: ControlPlantModel, Minv: Array) -> tuple[Array, Array]:
@@ -224,8 +251,8 @@ def _npo_rhs_into(x, y, have, tau, Aw, K1, mats, vecs, yt, f, gm, dx):
     Minv, D, G_hs, G_mo = mats[0], mats[1], mats[2], mats[3]
     for i in range(6):
         yt[i] = (y[i] - x[12 + i] - x[6 + i]) * have[i]
-    yt[5] = (yt[5] + np.pi) % (2 * np.pi) - np.pi               # yaw innovation wrapped
-    for i in range(12):                                         # eq. 3.1a
+    yt[5] = (yt[5] + np.pi) % (2 * np.pi) - np.pi  # yaw innovation wrapped
+    for i in range(12):  # eq. 3.1a
         s = 0.0
         for j in range(12):
             s += Aw[i, j] * x[j]
@@ -237,7 +264,7 @@ def _npo_rhs_into(x, y, have, tau, Aw, K1, mats, vecs, yt, f, gm, dx):
     r00, r01, r02, r10, r11, r12, r20, r21, r22 = rzyx_entries(phi, theta, psi)
     u, v, w, p, q, rr = x[24], x[25], x[26], x[27], x[28], x[29]
     cf, sf, ct, tt = np.cos(phi), np.sin(phi), np.cos(theta), np.tan(theta)
-    dx[12] = r00 * u + r01 * v + r02 * w                        # eq. 3.1b: J(Theta) nu
+    dx[12] = r00 * u + r01 * v + r02 * w  # eq. 3.1b: J(Theta) nu
     dx[13] = r10 * u + r11 * v + r12 * w
     dx[14] = r20 * u + r21 * v + r22 * w
     dx[15] = p + sf * tt * q + cf * tt * rr
@@ -245,7 +272,7 @@ def _npo_rhs_into(x, y, have, tau, Aw, K1, mats, vecs, yt, f, gm, dx):
     dx[17] = sf / ct * q + cf / ct * rr
     for i in range(6):
         dx[12 + i] += vecs[0, i] * yt[i]
-        dx[18 + i] = -x[18 + i] / vecs[3, i] + vecs[1, i] * yt[i]   # eq. 3.1c
+        dx[18 + i] = -x[18 + i] / vecs[3, i] + vecs[1, i] * yt[i]  # eq. 3.1c
     # eq. 3.1d: the yaw rotation acts on the mooring, the bias and the injection alike.
     c, s_ = np.cos(psi), np.sin(psi)
     for i in range(6):
@@ -349,7 +376,9 @@ def npo_angle_columns(x, Aw, K1, mats, vecs, e, work, cols):
         for i in range(30):
             cols[j, i] = (fp[i] - fm[i]) / (2 * e)
 
+
 # --- Linear, per-DOF analysis (decoupled model, J = I): Bode plots and error dynamics. ---
+
 
 def dof_observer_ss(g: PassiveGains, m: ControlPlantModel, i: int):
     """Linear state space of the observer in DOF ``i`` (decoupled, small angles).
@@ -366,7 +395,7 @@ def dof_observer_ss(g: PassiveGains, m: ControlPlantModel, i: int):
     c = np.array([0.0, -1.0, -1.0, 0.0, 0.0])
     A = np.zeros((5, 5))
     A[0, 1] = 1.0
-    A[1, 0], A[1, 1] = -wo**2, -2 * la * wo
+    A[1, 0], A[1, 1] = -(wo**2), -2 * la * wo
     A[0] += k11 * c
     A[1] += k12 * c
     A[2, 4] = 1.0
@@ -395,7 +424,7 @@ def error_ss(g: PassiveGains, m: ControlPlantModel, i: int):
     c = np.array([0.0, 1.0, 1.0, 0.0])  # y~ in terms of the error states
     A = np.zeros((4, 4))
     A[0, 1] = 1.0
-    A[1, 0], A[1, 1] = -wo**2, -2 * la * wo
+    A[1, 0], A[1, 1] = -(wo**2), -2 * la * wo
     A[0] -= k11 * c
     A[1] -= k12 * c
     A[2] -= k2 * c

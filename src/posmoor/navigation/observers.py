@@ -43,12 +43,22 @@ _NO_TAU.flags.writeable = False
 def _outputs() -> dict:
     return {
         "eta_hat": Signal((6,), ("dof",), _U6, "observer: low-frequency position estimate"),
-        "nu_hat": Signal((6,), ("dof",), _UV, "observer: low-frequency velocity estimate "
-                         "(p, q from the gyros when rate_source = gyro)"),
-        "nu_hat_model": Signal((6,), ("dof",), _UV,
-                               "observer: velocity estimate of the observer model itself"),
-        "bias_hat": Signal((6,), ("dof",), _UF, "observer: bias estimate b (earth-fixed, "
-                           "rotated by yaw; body load J_psi^T b)"),
+        "nu_hat": Signal(
+            (6,),
+            ("dof",),
+            _UV,
+            "observer: low-frequency velocity estimate "
+            "(p, q from the gyros when rate_source = gyro)",
+        ),
+        "nu_hat_model": Signal(
+            (6,), ("dof",), _UV, "observer: velocity estimate of the observer model itself"
+        ),
+        "bias_hat": Signal(
+            (6,),
+            ("dof",),
+            _UF,
+            "observer: bias estimate b (earth-fixed, rotated by yaw; body load J_psi^T b)",
+        ),
         "eta_wf_hat": Signal((6,), ("dof",), _U6, "observer: wave-frequency motion estimate"),
     }
 
@@ -56,8 +66,13 @@ def _outputs() -> dict:
 class _ObserverBase:
     """State handling shared by both observers."""
 
-    def __init__(self, model: ControlPlantModel, sample_time: float,
-                 init_from_first_fix: bool = True, x0: Array | None = None):
+    def __init__(
+        self,
+        model: ControlPlantModel,
+        sample_time: float,
+        init_from_first_fix: bool = True,
+        x0: Array | None = None,
+    ):
         self.model = model
         self.sample_time = float(sample_time)
         self.init_from_first_fix = init_from_first_fix
@@ -112,8 +127,14 @@ class PassiveObserver(_ObserverBase):
 
     name = "passive_observer"
 
-    def __init__(self, model: ControlPlantModel, gains: PassiveGains, sample_time: float,
-                 init_from_first_fix: bool = True, x0: Array | None = None):
+    def __init__(
+        self,
+        model: ControlPlantModel,
+        gains: PassiveGains,
+        sample_time: float,
+        init_from_first_fix: bool = True,
+        x0: Array | None = None,
+    ):
         super().__init__(model, sample_time, init_from_first_fix, x0)
         self.gains = gains
         self.Aw = gains.Aw
@@ -135,8 +156,18 @@ class PassiveObserver(_ObserverBase):
         # integrate to t + h with this sample's fix held (RK4, innovation at every stage).
         # The outputs are views of one fresh array per sample: the bus keeps them unchanged.
         out = np.empty(N_STATE)
-        npo_step(self.x, y, tau, self.sample_time, self._Aw, self._K1, self._mats, self._vecs,
-                 self._work, out)
+        npo_step(
+            self.x,
+            y,
+            tau,
+            self.sample_time,
+            self._Aw,
+            self._K1,
+            self._mats,
+            self._vecs,
+            self._work,
+            out,
+        )
         bus["eta_hat"] = out[0:6]
         bus["nu_hat"] = out[6:12]
         bus["nu_hat_model"] = out[12:18]
@@ -168,8 +199,21 @@ class ExtendedKalmanFilter(_ObserverBase):
 
     name = "ekf"
 
-    def __init__(self, model: ControlPlantModel, omega_o, lam, T_b, q_wave, q_bias, q_nu, r,
-                 sample_time: float, init_from_first_fix: bool = True, x0=None, P0=None):
+    def __init__(
+        self,
+        model: ControlPlantModel,
+        omega_o,
+        lam,
+        T_b,
+        q_wave,
+        q_bias,
+        q_nu,
+        r,
+        sample_time: float,
+        init_from_first_fix: bool = True,
+        x0=None,
+        P0=None,
+    ):
         super().__init__(model, sample_time, init_from_first_fix, x0)
         from posmoor.navigation.model import tune_passive
 
@@ -186,8 +230,14 @@ class ExtendedKalmanFilter(_ObserverBase):
             self.P = np.array(self.P0, dtype=float)
         else:
             # Broad prior: position as the measurement noise, everything else generous.
-            p = np.concatenate([np.full(12, 1e-2), np.maximum(self.R, 1e-6),
-                                (np.diag(self.Q)[18:24] * 100.0) + 1e-6, np.full(6, 1e-4)])
+            p = np.concatenate(
+                [
+                    np.full(12, 1e-2),
+                    np.maximum(self.R, 1e-6),
+                    (np.diag(self.Q)[18:24] * 100.0) + 1e-6,
+                    np.full(6, 1e-4),
+                ]
+            )
             self.P = np.diag(p)
         self._Aw = np.ascontiguousarray(self.Aw, dtype=np.float64)
         self._K1 = np.ascontiguousarray(self.gains.K1, dtype=np.float64)
@@ -223,8 +273,8 @@ class ExtendedKalmanFilter(_ObserverBase):
         if have.any():
             idx = np.flatnonzero(have)
             H = np.zeros((idx.size, N_STATE))
-            H[np.arange(idx.size), 12 + idx] = 1.0      # eta
-            H[np.arange(idx.size), 6 + idx] = 1.0       # xi_2 (C_w = [0 I])
+            H[np.arange(idx.size), 12 + idx] = 1.0  # eta
+            H[np.arange(idx.size), 6 + idx] = 1.0  # xi_2 (C_w = [0 I])
             S = H @ self.P @ H.T + np.diag(self.R[idx])
             Kk = np.linalg.solve(S, H @ self.P).T
             self.x = self.x + Kk @ yt[idx]

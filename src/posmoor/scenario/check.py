@@ -50,9 +50,7 @@ def derived_quantities(sc: Scenario) -> dict:
     if finite:
         tstep["steps per shortest natural period"] = float(min(finite) / sc.dt)
     if plant.waves is not None:
-        tstep["steps per shortest wave period"] = float(
-            2 * np.pi / plant.waves.omega.max() / sc.dt
-        )
+        tstep["steps per shortest wave period"] = float(2 * np.pi / plant.waves.omega.max() / sc.dt)
     tstep["verdict"] = "adequate (>= 10 per natural period, >= 6 per wave period)"
     info["time step"] = tstep
     if plant.mooring is not None:

@@ -34,8 +34,10 @@ def builtin_text(name: str) -> str:
     """YAML text of a built-in scenario (to copy and edit)."""
     if name not in builtin_names():
         raise ScenarioError(
-            [f"scenario '{name}' is not built in; built-in: {', '.join(builtin_names())}"
-             + _suggest(name, builtin_names())],
+            [
+                f"scenario '{name}' is not built in; built-in: {', '.join(builtin_names())}"
+                + _suggest(name, builtin_names())
+            ],
             "scenario",
         )
     return (resources.files("posmoor.scenario") / "builtin" / f"{name}.yaml").read_text()
@@ -150,16 +152,18 @@ def apply_overrides(data: dict, overrides: list[str] | None) -> dict:
 def scenario_from_dict(data: Any, source: str = "scenario") -> Scenario:
     """Validate a mapping into a :class:`Scenario`, raising :class:`ScenarioError`."""
     if not isinstance(data, dict):
-        raise ScenarioError([f"the file must hold a mapping of keys, got {type(data).__name__}"],
-                            source)
+        raise ScenarioError(
+            [f"the file must hold a mapping of keys, got {type(data).__name__}"], source
+        )
     try:
         return Scenario.model_validate(data)
     except ValidationError as err:
         raise ScenarioError(format_validation_error(err), source) from None
 
 
-def load_scenario(name_or_path: str | Path | Scenario | None = None,
-                  overrides: list[str] | None = None) -> Scenario:
+def load_scenario(
+    name_or_path: str | Path | Scenario | None = None, overrides: list[str] | None = None
+) -> Scenario:
     """Load a built-in scenario by name or a YAML file by path, apply overrides, validate.
 
     Parameters
@@ -183,9 +187,11 @@ def load_scenario(name_or_path: str | Path | Scenario | None = None,
         text, source = builtin_text(name), f"built-in scenario '{name}'"
     else:
         raise ScenarioError(
-            [f"'{name}' is neither a file nor a built-in scenario"
-             + _suggest(name, builtin_names())
-             + f"; built-in: {', '.join(builtin_names())}"],
+            [
+                f"'{name}' is neither a file nor a built-in scenario"
+                + _suggest(name, builtin_names())
+                + f"; built-in: {', '.join(builtin_names())}"
+            ],
             "scenario",
         )
     try:
@@ -193,8 +199,9 @@ def load_scenario(name_or_path: str | Path | Scenario | None = None,
     except yaml.YAMLError as err:
         mark = getattr(err, "problem_mark", None)
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        raise ScenarioError([f"not valid YAML{where}: {getattr(err, 'problem', err)}"],
-                            source) from None
+        raise ScenarioError(
+            [f"not valid YAML{where}: {getattr(err, 'problem', err)}"], source
+        ) from None
     if data is None:
         data = {}
     if isinstance(data, dict):

@@ -148,7 +148,9 @@ class Mooring(_Model):
         None, description="Built-in layout (north-sea, thesis) or a layout YAML path"
     )
     fairlead_z: float | None = Field(
-        None, ge=-50.0, le=100.0,
+        None,
+        ge=-50.0,
+        le=100.0,
         description="Override the layout's fairlead depth below the waterline [m]",
     )
     natural_periods: HorizontalPeriods | None = Field(
@@ -169,8 +171,9 @@ class Mooring(_Model):
 
     @model_validator(mode="after")
     def _check(self) -> Mooring:
-        given = [n for n in ("natural_periods", "stiffness", "layout")
-                 if getattr(self, n) is not None]
+        given = [
+            n for n in ("natural_periods", "stiffness", "layout") if getattr(self, n) is not None
+        ]
         if self.type == "linear":
             if not given:
                 raise ValueError(
@@ -186,11 +189,14 @@ class Mooring(_Model):
                 if not ok:
                     raise ValueError("mooring.stiffness: give 6 numbers or a 6x6 matrix")
         if self.type in ("quasi-static", "dynamic") and self.layout is None:
-            raise ValueError(f"mooring.layout: a {self.type} mooring needs a layout "
-                             "(north-sea, thesis or a YAML path)")
+            raise ValueError(
+                f"mooring.layout: a {self.type} mooring needs a layout "
+                "(north-sea, thesis or a YAML path)"
+            )
         if self.failures and self.type not in ("quasi-static", "dynamic"):
-            raise ValueError("mooring.failures: lines can only break in a quasi-static or "
-                             "dynamic mooring")
+            raise ValueError(
+                "mooring.failures: lines can only break in a quasi-static or dynamic mooring"
+            )
         if self.damping is not None and len(self.damping) != 6:
             raise ValueError(f"mooring.damping: {len(self.damping)} entries given, 6 allowed")
         return self
@@ -229,7 +235,9 @@ class Scenario(_Model):
         None, description="Hydrodynamic database (built-in name or NetCDF path); null: vessel's"
     )
     scale: float = Field(
-        1.0, ge=1.0, le=1000.0,
+        1.0,
+        ge=1.0,
+        le=1000.0,
         description="Froude scale lambda of this scenario (1 full scale, 100 for 1:100); the "
         "vessel and its database are scaled to it",
     )
@@ -251,41 +259,55 @@ class Scenario(_Model):
     initial: Initial = Field(default_factory=Initial, description="Initial state")
     output: Output = Field(default_factory=Output, description="Results sampling")
     sensors: SensorsConfig | None = Field(
-        None, description="Sensors in the loop: position reference, gyros, wind; null: none")
+        None, description="Sensors in the loop: position reference, gyros, wind; null: none"
+    )
     observer: ObserverConfig | None = Field(
-        None, description="Navigation: passive observer or EKF on the sensors; null: none")
+        None, description="Navigation: passive observer or EKF on the sensors; null: none"
+    )
     control: ControlConfig | None = Field(
-        None, description="Guidance and control: mode passive | pid | pid+rpd | dp, reference "
-        "model, PID, roll-pitch damping, wind feed-forward; null: passive")
+        None,
+        description="Guidance and control: mode passive | pid | pid+rpd | dp, reference "
+        "model, PID, roll-pitch damping, wind feed-forward; null: passive",
+    )
     setpoint_chasing: SetpointChasingConfig | None = Field(
-        None, description="Reliability-based setpoint chasing (eq. 3.45-3.50) feeding the "
-        "reference model; null: fixed setpoint")
+        None,
+        description="Reliability-based setpoint chasing (eq. 3.45-3.50) feeding the "
+        "reference model; null: fixed setpoint",
+    )
     backstepping: BacksteppingConfig | None = Field(
-        None, description="Settings of control.mode backstepping (eq. 3.53-3.54); null: "
-        "defaults")
+        None, description="Settings of control.mode backstepping (eq. 3.53-3.54); null: defaults"
+    )
     thrusters: ThrustersConfig | None = Field(
-        None, description="Thruster assistance: allocation and thruster dynamics in the loop; "
-        "null: no thrusters")
+        None,
+        description="Thruster assistance: allocation and thruster dynamics in the loop; "
+        "null: no thrusters",
+    )
 
     @model_validator(mode="after")
     def _check(self) -> Scenario:
         if self.dt > self.duration:
             raise ValueError(f"dt = {self.dt} s is longer than duration = {self.duration} s")
-        if (self.setpoint_chasing is not None or (self.control is not None and
-                                                   self.control.mode == "backstepping")):
+        if self.setpoint_chasing is not None or (
+            self.control is not None and self.control.mode == "backstepping"
+        ):
             if self.mooring.type not in ("quasi-static", "dynamic"):
-                raise ValueError("setpoint_chasing / control.mode backstepping need mooring "
-                                 "lines (mooring.type quasi-static or dynamic) for the line "
-                                 "reliability indices")
+                raise ValueError(
+                    "setpoint_chasing / control.mode backstepping need mooring "
+                    "lines (mooring.type quasi-static or dynamic) for the line "
+                    "reliability indices"
+                )
         if self.control is not None:
             if self.control.mode == "dp" and self.mooring.type != "none":
-                raise ValueError("control.mode = 'dp' is the no-lines reference: set "
-                                 "mooring.type: none")
+                raise ValueError(
+                    "control.mode = 'dp' is the no-lines reference: set mooring.type: none"
+                )
             if self.control.sample_time is not None:
                 k = self.control.sample_time / self.dt
                 if abs(k - round(k)) > 1e-9 or round(k) < 1:
-                    raise ValueError(f"control.sample_time = {self.control.sample_time} s must "
-                                     f"be a whole multiple of dt = {self.dt} s")
+                    raise ValueError(
+                        f"control.sample_time = {self.control.sample_time} s must "
+                        f"be a whole multiple of dt = {self.dt} s"
+                    )
         if self.output.interval is not None:
             k = self.output.interval / self.dt
             if abs(k - round(k)) > 1e-9 or round(k) < 1:

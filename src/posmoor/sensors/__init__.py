@@ -11,5 +11,13 @@ from posmoor.sensors.gyro import Gyro
 from posmoor.sensors.position import PositionReference
 from posmoor.sensors.wind import WindSensor
 
-__all__ = ["FaultWindow", "Gyro", "GyroConfig", "PositionReference", "PositionSensorConfig",
-           "SensorsConfig", "WindSensor", "WindSensorConfig"]
+__all__ = [
+    "FaultWindow",
+    "Gyro",
+    "GyroConfig",
+    "PositionReference",
+    "PositionSensorConfig",
+    "SensorsConfig",
+    "WindSensor",
+    "WindSensorConfig",
+]

@@ -37,7 +37,8 @@ class GaussMarkov:
     def step(self) -> Array:
         """Advance one sample and return the new value."""
         self.value = self.a * self.value + self.sigma * np.sqrt(1 - self.a**2) * (
-            self.rng.standard_normal(self.sigma.size))
+            self.rng.standard_normal(self.sigma.size)
+        )
         return self.value
 
 

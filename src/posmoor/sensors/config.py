@@ -47,18 +47,24 @@ class PositionSensorConfig(_Model):
 
     enabled: bool = Field(True, description="Include the position reference")
     sample_time: float | None = Field(
-        None, gt=0.0, le=3600.0,
+        None,
+        gt=0.0,
+        le=3600.0,
         description="Sample interval [s], a whole multiple of dt; null: dt",
     )
     dofs: Literal["6dof", "3dof"] = Field(
         "6dof", description="6dof: all of eta; 3dof: x, y, psi only (others NaN)"
     )
     noise_std: list[NonNeg] = Field(
-        [0.0] * 6, min_length=6, max_length=6,
+        [0.0] * 6,
+        min_length=6,
+        max_length=6,
         description="White-noise std per DOF [m, m, m, rad, rad, rad]; each >= 0",
     )
     bias_std: list[NonNeg] = Field(
-        [0.0] * 6, min_length=6, max_length=6,
+        [0.0] * 6,
+        min_length=6,
+        max_length=6,
         description="Stationary std of the Gauss-Markov drift per DOF [m, rad]; each >= 0",
     )
     bias_time_constant: float = Field(
@@ -80,11 +86,15 @@ class GyroConfig(_Model):
         None, gt=0.0, le=3600.0, description="Sample interval [s], multiple of dt; null: dt"
     )
     noise_std: list[NonNeg] = Field(
-        [0.0] * 3, min_length=3, max_length=3,
+        [0.0] * 3,
+        min_length=3,
+        max_length=3,
         description="White-noise std of p, q, r [rad/s]; each >= 0",
     )
     bias_std: list[NonNeg] = Field(
-        [0.0] * 3, min_length=3, max_length=3,
+        [0.0] * 3,
+        min_length=3,
+        max_length=3,
         description="Stationary std of the Gauss-Markov bias of p, q, r [rad/s]; each >= 0",
     )
     bias_time_constant: float = Field(

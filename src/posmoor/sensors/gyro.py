@@ -24,15 +24,23 @@ class Gyro:
         self.sample_time = float(sample_time)
         self.seed = int(seed)
         self.outputs = {
-            "y_gyro": Signal((6,), ("dof",), "rad/s (p, q, r; u, v, w are NaN)",
-                             "rate gyro measurement of p, q, r"),
+            "y_gyro": Signal(
+                (6,),
+                ("dof",),
+                "rad/s (p, q, r; u, v, w are NaN)",
+                "rate gyro measurement of p, q, r",
+            ),
         }
 
     def reset(self, t0: float, bus: dict) -> None:
         c = self.cfg
         self._noise_rng = rng_for(self.seed, "sensors.gyro.noise")
-        self._bias = GaussMarkov(np.asarray(c.bias_std), c.bias_time_constant,
-                                 self.sample_time, rng_for(self.seed, "sensors.gyro.bias"))
+        self._bias = GaussMarkov(
+            np.asarray(c.bias_std),
+            c.bias_time_constant,
+            self.sample_time,
+            rng_for(self.seed, "sensors.gyro.bias"),
+        )
         self._delay = DelayLine(c.latency_samples)
         self._faults = FaultState(self.cfg.faults, 6)
         bus["y_gyro"] = np.full(6, np.nan)

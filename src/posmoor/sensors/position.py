@@ -38,8 +38,11 @@ class PositionReference:
         self.seed = int(seed)
         self.outputs = {
             "y_position": Signal(
-                (6,), ("dof",), "m (surge, sway, heave), rad (roll, pitch, yaw)",
-                "position reference measurement (NaN: no fix)"),
+                (6,),
+                ("dof",),
+                "m (surge, sway, heave), rad (roll, pitch, yaw)",
+                "position reference measurement (NaN: no fix)",
+            ),
         }
         mask = np.ones(6, dtype=bool)
         if cfg.dofs == "3dof":
@@ -50,8 +53,12 @@ class PositionReference:
     def reset(self, t0: float, bus: dict) -> None:
         c = self.cfg
         self._noise_rng = rng_for(self.seed, "sensors.position.noise")
-        self._bias = GaussMarkov(np.asarray(c.bias_std), c.bias_time_constant,
-                                 self.sample_time, rng_for(self.seed, "sensors.position.bias"))
+        self._bias = GaussMarkov(
+            np.asarray(c.bias_std),
+            c.bias_time_constant,
+            self.sample_time,
+            rng_for(self.seed, "sensors.position.bias"),
+        )
         self._delay = DelayLine(c.latency_samples)
         self._faults = FaultState(self.cfg.faults, 6)
         bus["y_position"] = np.full(6, np.nan)

@@ -34,26 +34,36 @@ class TensionSensor:
 
     def __init__(self, cfg: TensionSensorConfig, sample_time: float, seed: int, n_lines: int):
         if n_lines < 1:
-            raise ValueError("sensors.tension.enabled = true needs a mooring with lines "
-                             "(mooring.type quasi-static or dynamic); the linear slot has none")
+            raise ValueError(
+                "sensors.tension.enabled = true needs a mooring with lines "
+                "(mooring.type quasi-static or dynamic); the linear slot has none"
+            )
         self.cfg = cfg
         self.sample_time = float(sample_time)
         self.seed = int(seed)
         self.n = int(n_lines)
-        self.outputs = {"y_tension": Signal((self.n,), ("line",), "N",
-                                            "measured fairlead tension (load cell)")}
+        self.outputs = {
+            "y_tension": Signal((self.n,), ("line",), "N", "measured fairlead tension (load cell)")
+        }
 
     def reset(self, t0: float, bus: dict) -> None:
         self._rng = rng_for(self.seed, "sensors.tension.noise")
-        self._drift = GaussMarkov(np.full(self.n, self.cfg.bias_std), self.cfg.bias_time_constant,
-                                  self.sample_time, rng_for(self.seed, "sensors.tension.bias"))
+        self._drift = GaussMarkov(
+            np.full(self.n, self.cfg.bias_std),
+            self.cfg.bias_time_constant,
+            self.sample_time,
+            rng_for(self.seed, "sensors.tension.bias"),
+        )
         self._faults = FaultState(self.cfg.faults, self.n)
         bus["y_tension"] = np.full(self.n, np.nan)
 
     def update(self, t: float, bus: dict) -> None:
         true = np.asarray(bus.get("line_tension", np.zeros(self.n)), dtype=float)
         v = self._rng.standard_normal((2, self.n))
-        y = (true * (1.0 + self.cfg.relative_noise_std * v[0])
-             + self.cfg.noise_std * v[1] + self._drift.step())
+        y = (
+            true * (1.0 + self.cfg.relative_noise_std * v[0])
+            + self.cfg.noise_std * v[1]
+            + self._drift.step()
+        )
         y = self._faults.apply(t, y)
         bus["y_tension"] = y

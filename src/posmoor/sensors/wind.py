@@ -24,8 +24,12 @@ class WindSensor:
         self.sample_time = float(sample_time)
         self.seed = int(seed)
         self.outputs = {
-            "y_wind": Signal((2,), ("wind_quantity",), "m/s (speed), rad (going-to direction)",
-                             "wind sensor: speed and going-to direction"),
+            "y_wind": Signal(
+                (2,),
+                ("wind_quantity",),
+                "m/s (speed), rad (going-to direction)",
+                "wind sensor: speed and going-to direction",
+            ),
         }
 
     def reset(self, t0: float, bus: dict) -> None:
@@ -38,7 +42,11 @@ class WindSensor:
         k = int(round(t / sc.dt))
         speed = float(plant.wind_half[min(2 * k, plant.wind_half.size - 1)])
         n = self._rng.standard_normal(2)
-        y = np.array([max(0.0, speed + self.cfg.speed_noise_std * n[0]),
-                      np.deg2rad(sc.wind.direction_deg + self.cfg.direction_noise_std_deg * n[1])])
+        y = np.array(
+            [
+                max(0.0, speed + self.cfg.speed_noise_std * n[0]),
+                np.deg2rad(sc.wind.direction_deg + self.cfg.direction_noise_std_deg * n[1]),
+            ]
+        )
         y = self._faults.apply(t, y)
         bus["y_wind"] = y

@@ -42,6 +42,7 @@ def _scenario_error(problems, source):
 
     return ScenarioError(problems, source)
 
+
 Array = NDArray[np.float64]
 
 STATE_NAMES = tuple(f"eta.{d}" for d in DOF_NAMES) + tuple(f"nu.{d}" for d in DOF_NAMES)
@@ -91,8 +92,9 @@ def _natural_periods(M: Array, Gt: Array) -> dict:
     from posmoor.vessel.calibrate import natural_modes
 
     modes = natural_modes(M, Gt)
-    return {name: (modes[i].period if i in modes else float("inf"))
-            for i, name in enumerate(DOF_NAMES)}
+    return {
+        name: (modes[i].period if i in modes else float("inf")) for i, name in enumerate(DOF_NAMES)
+    }
 
 
 def wave_band(sc: Scenario, db) -> tuple[float, float]:
@@ -164,9 +166,13 @@ def build_plant(sc: Scenario, n_steps: int) -> Plant:
         system = _load_layout(sc)
         if any(f.line > system.n_lines for f in sc.mooring.failures):
             bad = max(f.line for f in sc.mooring.failures)
-            raise _scenario_error([f"mooring.failures: line {bad} does not exist; the layout "
-                                 f"'{sc.mooring.layout}' has lines 1..{system.n_lines}"],
-                                sc.name)
+            raise _scenario_error(
+                [
+                    f"mooring.failures: line {bad} does not exist; the layout "
+                    f"'{sc.mooring.layout}' has lines 1..{system.n_lines}"
+                ],
+                sc.name,
+            )
     if sc.mooring.type == "linear":
         if sc.mooring.natural_periods is not None:
             G_mo = stiffness_for_periods(M, vessel.G, sc.mooring.natural_periods.model_dump())
@@ -199,12 +205,18 @@ def build_plant(sc: Scenario, n_steps: int) -> Plant:
     wave_spectrum = None
     rng_w = rng_for(sc.seed, "waves")
     if sc.waves.spectrum != "none" and sc.waves.hs > 0 and db is not None:
-        Sfun = spectra.make_spectrum(sc.waves.spectrum, sc.waves.hs, sc.waves.tp,
-                                     sc.waves.gamma)
+        Sfun = spectra.make_spectrum(sc.waves.spectrum, sc.waves.hs, sc.waves.tp, sc.waves.gamma)
         wmin, wmax = wave_band(sc, db)
-        comps = wv.realise_waves(Sfun, sc.waves.n_components, wmin, wmax,
-                                 np.deg2rad(sc.waves.direction_deg), rng_w,
-                                 spreading_s=sc.waves.spreading_s, water_depth=sc.water_depth)
+        comps = wv.realise_waves(
+            Sfun,
+            sc.waves.n_components,
+            wmin,
+            wmax,
+            np.deg2rad(sc.waves.direction_deg),
+            rng_w,
+            spreading_s=sc.waves.spreading_s,
+            water_depth=sc.water_depth,
+        )
         if 2 * np.pi / wmax < 6 * sc.dt:
             problems.append(
                 f"dt = {sc.dt} s: the shortest wave component ({2 * np.pi / wmax:.2f} s) gets "
@@ -214,13 +226,31 @@ def build_plant(sc: Scenario, n_steps: int) -> Plant:
         tables = build_wave_load_tables(db, comps)
         wg = np.linspace(wmin, wmax, 400)
         wave_spectrum = (wg, Sfun(wg))
-        arrays = (comps.omega, comps.amplitude, comps.phase, comps.direction, comps.wavenumber,
-                  tables.headings, tables.Xre, tables.Xim, tables.D)
+        arrays = (
+            comps.omega,
+            comps.amplitude,
+            comps.phase,
+            comps.direction,
+            comps.wavenumber,
+            tables.headings,
+            tables.Xre,
+            tables.Xim,
+            tables.D,
+        )
     else:
         comps = None
         z = np.zeros(0)
-        arrays = (z, z, z, z, z, np.zeros(1), np.zeros((0, 1, 6)), np.zeros((0, 1, 6)),
-                  np.zeros((0, 1, 6)))
+        arrays = (
+            z,
+            z,
+            z,
+            z,
+            z,
+            np.zeros(1),
+            np.zeros((0, 1, 6)),
+            np.zeros((0, 1, 6)),
+            np.zeros((0, 1, 6)),
+        )
     if problems:
         raise _scenario_error(problems, sc.name)
 
@@ -230,8 +260,9 @@ def build_plant(sc: Scenario, n_steps: int) -> Plant:
     wind_on = sc.wind.speed > 0 and vessel.wind is not None
     if wind_on and sc.wind.gusts:
         r = np.sqrt(sc.scale)
-        wind_half = wd.wind_speed_series(t_half * r, sc.wind.speed * r,
-                                         rng_for(sc.seed, "wind")) / r
+        wind_half = (
+            wd.wind_speed_series(t_half * r, sc.wind.speed * r, rng_for(sc.seed, "wind")) / r
+        )
     else:
         wind_half = np.full(t_half.size, sc.wind.speed)
     if vessel.wind is not None:
@@ -239,8 +270,13 @@ def build_plant(sc: Scenario, n_steps: int) -> Plant:
         wind_angles = np.ascontiguousarray(coef["angle"], dtype=float)
         wind_C = np.ascontiguousarray(coef["C"], dtype=float)
         wa = vessel.wind
-        wpar = (wa.frontal_area, wa.lateral_area, wa.frontal_height, wa.lateral_height,
-                wa.length_overall)
+        wpar = (
+            wa.frontal_area,
+            wa.lateral_area,
+            wa.frontal_height,
+            wa.lateral_height,
+            wa.length_overall,
+        )
     else:
         wind_angles = np.array([0.0, 2 * np.pi])
         wind_C = np.zeros((6, 2))
@@ -257,7 +293,7 @@ def build_plant(sc: Scenario, n_steps: int) -> Plant:
     mats[K.I_DMO] = D_mo
     scal = np.zeros(K.N_SC)
     scal[K.S_WIND_DIR] = np.deg2rad(sc.wind.direction_deg)
-    scal[K.S_AF: K.S_LOA + 1] = wpar
+    scal[K.S_AF : K.S_LOA + 1] = wpar
     scal[K.S_RHO_AIR] = sc.air_density
     scal[K.S_CUR_SPEED] = sc.current.speed
     scal[K.S_CUR_DIR] = np.deg2rad(sc.current.direction_deg)
@@ -279,17 +315,49 @@ def build_plant(sc: Scenario, n_steps: int) -> Plant:
     c = np.ascontiguousarray
     # Bounds beyond which the run is declared diverged: far outside any moored or DP state.
     L = 1.0 / sc.scale
-    bound = np.array([5e4 * L, 5e4 * L, 1e3 * L, 1.2, 1.2, 1e3,
-                      1e2 * L**0.5, 1e2 * L**0.5, 1e2 * L**0.5, 10 / L**0.5, 10 / L**0.5,
-                      10 / L**0.5])
+    bound = np.array(
+        [
+            5e4 * L,
+            5e4 * L,
+            1e3 * L,
+            1.2,
+            1.2,
+            1e3,
+            1e2 * L**0.5,
+            1e2 * L**0.5,
+            1e2 * L**0.5,
+            10 / L**0.5,
+            10 / L**0.5,
+            10 / L**0.5,
+        ]
+    )
     return Plant(
-        mats=mats, MA_sym=0.5 * (vessel.M_A + vessel.M_A.T), sc=scal, waves=comps,
-        omega=c(arrays[0]), amp=c(arrays[1]), phase=c(arrays[2]), direction=c(arrays[3]),
-        cosb=np.cos(arrays[3]), sinb=np.sin(arrays[3]), kappa=c(arrays[4]),
-        headings=c(arrays[5]), Xre=c(arrays[6]), Xim=c(arrays[7]),
-        Dr=c(arrays[8]), wind_angles=wind_angles, wind_C=wind_C, wind_half=c(wind_half),
-        vessel=vessel, mooring=mooring, hydro=db, natural_periods=periods,
-        wave_spectrum=wave_spectrum, bound=bound, mooring_system=system, ml=ml,
+        mats=mats,
+        MA_sym=0.5 * (vessel.M_A + vessel.M_A.T),
+        sc=scal,
+        waves=comps,
+        omega=c(arrays[0]),
+        amp=c(arrays[1]),
+        phase=c(arrays[2]),
+        direction=c(arrays[3]),
+        cosb=np.cos(arrays[3]),
+        sinb=np.sin(arrays[3]),
+        kappa=c(arrays[4]),
+        headings=c(arrays[5]),
+        Xre=c(arrays[6]),
+        Xim=c(arrays[7]),
+        Dr=c(arrays[8]),
+        wind_angles=wind_angles,
+        wind_C=wind_C,
+        wind_half=c(wind_half),
+        vessel=vessel,
+        mooring=mooring,
+        hydro=db,
+        natural_periods=periods,
+        wave_spectrum=wave_spectrum,
+        bound=bound,
+        mooring_system=system,
+        ml=ml,
     )
 
 
@@ -298,8 +366,13 @@ def _load_layout(sc: Scenario):
     from posmoor.mooring.layouts import load_layout
 
     if sc.scale != 1.0:
-        raise _scenario_error(["mooring.layout: catenary layouts are defined at full scale; use "
-                             "scale: 1 (model-scale lines are not supported yet)"], sc.name)
+        raise _scenario_error(
+            [
+                "mooring.layout: catenary layouts are defined at full scale; use "
+                "scale: 1 (model-scale lines are not supported yet)"
+            ],
+            sc.name,
+        )
     over = {} if sc.mooring.fairlead_z is None else {"fairlead_z": sc.mooring.fairlead_z}
     try:
         return load_layout(sc.mooring.layout, **over)
@@ -324,21 +397,30 @@ def _diagnose(sc: Scenario, plant: Plant, x_good: Array, x_try_t: float) -> str:
     if lam[j].real > 1e-9:
         shape = np.abs(vec[:6, j]) * np.sqrt(np.abs(np.diag(Kt)) + np.abs(np.diag(Dt)) + 1e-30)
         dof = DOF_NAMES[int(np.argmax(shape))]
-        causes.append(f"the linearised plant is unstable in a mode dominated by {dof} "
-                      f"(growth time {1 / lam[j].real:.3g} s): negative stiffness or damping "
-                      "(check mooring.stiffness, mooring.damping, control gains)")
+        causes.append(
+            f"the linearised plant is unstable in a mode dominated by {dof} "
+            f"(growth time {1 / lam[j].real:.3g} s): negative stiffness or damping "
+            "(check mooring.stiffness, mooring.damping, control gains)"
+        )
     if finite and sc.dt > min(finite) / 20:
-        causes.append(f"the time step dt = {sc.dt} s is coarse for the shortest natural "
-                      f"period {min(finite):.2f} s")
+        causes.append(
+            f"the time step dt = {sc.dt} s is coarse for the shortest natural "
+            f"period {min(finite):.2f} s"
+        )
     if not causes and (abs(x_good[3]) > 0.5 or abs(x_good[4]) > 0.5):
-        causes.append("roll or pitch beyond 30 degrees: hydrostatic restoring too weak or "
-                      "overturning loads (wind areas, heel moment)")
+        causes.append(
+            "roll or pitch beyond 30 degrees: hydrostatic restoring too weak or "
+            "overturning loads (wind areas, heel moment)"
+        )
     if not causes:
-        causes.append("loads or control gains that feed energy into the motion (unstable "
-                      "closed loop, negative damping or stiffness)")
-    return (f"simulation diverged at t = {x_try_t:.2f} s: state {STATE_NAMES[i]} = "
-            f"{x_good[i]:.4g} (bound {plant.bound[i]:.3g}); likely cause: "
-            + "; ".join(causes))
+        causes.append(
+            "loads or control gains that feed energy into the motion (unstable "
+            "closed loop, negative damping or stiffness)"
+        )
+    return (
+        f"simulation diverged at t = {x_try_t:.2f} s: state {STATE_NAMES[i]} = "
+        f"{x_good[i]:.4g} (bound {plant.bound[i]:.3g}); likely cause: " + "; ".join(causes)
+    )
 
 
 def scenario_blocks(scenario: Scenario, plant: Plant) -> list:
@@ -355,17 +437,19 @@ def scenario_blocks(scenario: Scenario, plant: Plant) -> list:
             from posmoor.navigation.config import ObserverConfig
             from posmoor.sensors.config import SensorsConfig
 
-            blocks += navigation_blocks(scenario.sensors or SensorsConfig(),
-                                        scenario.observer or ObserverConfig(kind="none"),
-                                        scenario, plant)
+            blocks += navigation_blocks(
+                scenario.sensors or SensorsConfig(),
+                scenario.observer or ObserverConfig(kind="none"),
+                scenario,
+                plant,
+            )
         th = scenario.thrusters
         ctl = scenario.control
         if scenario.setpoint_chasing is not None:
             from posmoor.guidance import setpoint_chasing as spc
 
             spc.validate(scenario.setpoint_chasing, scenario)  # window vs the sea state
-            blocks.append(spc.SetpointChasingBlock(scenario.setpoint_chasing,
-                                                   plant.mooring_system))
+            blocks.append(spc.SetpointChasingBlock(scenario.setpoint_chasing, plant.mooring_system))
         if ctl is not None and ctl.mode != "passive":
             from posmoor.control.blocks import IdealActuator
             from posmoor.control.blocks import build_blocks as control_blocks
@@ -383,8 +467,9 @@ def scenario_blocks(scenario: Scenario, plant: Plant) -> list:
                 # itself replaces the PID
                 cb = control_blocks(ctl.model_copy(update={"mode": "pid"}), scenario, plant)
                 design = cb[-1].design
-                cb[-1] = BacksteppingBlock(scenario.backstepping or BacksteppingConfig(),
-                                           plant.mooring_system)
+                cb[-1] = BacksteppingBlock(
+                    scenario.backstepping or BacksteppingConfig(), plant.mooring_system
+                )
             else:
                 cb = control_blocks(ctl, scenario, plant)
                 design = cb[-1].design
@@ -425,13 +510,20 @@ class Simulation:
             k = b.sample_time / scenario.dt
             if b.sample_time < scenario.dt or abs(k - round(k)) > 1e-9:
                 raise _scenario_error(
-                    [f"block {b.name}: sample_time = {b.sample_time} s must be a whole "
-                     f"multiple of dt = {scenario.dt} s"], scenario.name)
+                    [
+                        f"block {b.name}: sample_time = {b.sample_time} s must be a whole "
+                        f"multiple of dt = {scenario.dt} s"
+                    ],
+                    scenario.name,
+                )
         self.n_steps = int(round(scenario.duration / scenario.dt))
         self.stride = int(round((scenario.output.interval or scenario.dt) / scenario.dt))
 
-    def run(self, progress: Callable[[float, float], None] | None = None,
-            checkpoint: Callable[[object], None] | None = None):
+    def run(
+        self,
+        progress: Callable[[float, float], None] | None = None,
+        checkpoint: Callable[[object], None] | None = None,
+    ):
         """Integrate the whole duration and return :class:`~posmoor.simulation.results.Results`.
 
         ``progress(t, duration)`` is called after every chunk; ``checkpoint(results)`` gets the
@@ -449,8 +541,11 @@ class Simulation:
         out_tens = np.full((n_out, n_lines, 2), np.nan)
         event = np.zeros(2)
         # scheduled breaks of quasi-static lines (a dynamic-lines block handles its own)
-        timed = sorted((int(round(f.time / dt)), f.line - 1) for f in sc.mooring.failures
-                       if f.time is not None and n_lines)
+        timed = sorted(
+            (int(round(f.time / dt)), f.line - 1)
+            for f in sc.mooring.failures
+            if f.time is not None and n_lines
+        )
         x = np.zeros(12)
         x[:3] = sc.initial.position
         x[3:6] = np.deg2rad(sc.initial.angles_deg)
@@ -458,9 +553,16 @@ class Simulation:
         tau_ext = np.zeros(6)
         if n_lines:  # line tensions at the initial state, for sensors reading them at t = 0
             spread_force_kernel(x[:6], *p.ml[:8], np.zeros(6), p.ml[8], p.ml[9])
-        bus: dict = {"t": 0.0, "eta": x[:6].copy(), "nu": x[6:].copy(),
-                     "tau_thrusters": tau_ext.copy(), "scenario": sc, "plant": p,
-                     "seed": sc.seed, "events": []}
+        bus: dict = {
+            "t": 0.0,
+            "eta": x[:6].copy(),
+            "nu": x[6:].copy(),
+            "tau_thrusters": tau_ext.copy(),
+            "scenario": sc,
+            "plant": p,
+            "seed": sc.seed,
+            "events": [],
+        }
         self.bus = bus
         for b in self.blocks:
             b.reset(0.0, bus)
@@ -477,10 +579,39 @@ class Simulation:
         # Compile the kernel (or load it from numba's cache) before the clock starts, so the
         # real-time factor measures the simulation, not the compiler.
         t_c = _time.perf_counter()
-        K.integrate(x.copy(), 0.0, 0, 0, dt, self.stride, p.wind_half, p.mats, p.MA_sym, p.sc,
-                    p.omega, p.amp, p.phase, p.direction, p.cosb, p.sinb, p.kappa, p.headings,
-                    p.Xre, p.Xim, p.Dr, p.wind_angles, p.wind_C, tau_ext, out_x, out_loads,
-                    out_zeta, p.bound, p.ml, out_tens, event)
+        K.integrate(
+            x.copy(),
+            0.0,
+            0,
+            0,
+            dt,
+            self.stride,
+            p.wind_half,
+            p.mats,
+            p.MA_sym,
+            p.sc,
+            p.omega,
+            p.amp,
+            p.phase,
+            p.direction,
+            p.cosb,
+            p.sinb,
+            p.kappa,
+            p.headings,
+            p.Xre,
+            p.Xim,
+            p.Dr,
+            p.wind_angles,
+            p.wind_C,
+            tau_ext,
+            out_x,
+            out_loads,
+            out_zeta,
+            p.bound,
+            p.ml,
+            out_tens,
+            event,
+        )
         self.compile_time = _time.perf_counter() - t_c
         k = 0
         completed = True
@@ -502,9 +633,11 @@ class Simulation:
                     if p.ml[6][li] > 0.5:
                         p.ml[6][li] = 0.0
                         bus["events"].append((k * dt, f"line {li + 1} broke (scheduled)"))
-                nxt = min([n, k + chunk_default, next_ck]
-                          + [(k // m + 1) * m for m in block_steps]
-                          + [ks for ks, _ in timed[:1]])
+                nxt = min(
+                    [n, k + chunk_default, next_ck]
+                    + [(k // m + 1) * m for m in block_steps]
+                    + [ks for ks, _ in timed[:1]]
+                )
                 steps = nxt - k
                 # bus signals are constant over the chunk (zero-order hold): record them on
                 # the output rows the chunk covers
@@ -513,25 +646,54 @@ class Simulation:
                     for name, arr in rec.items():
                         if name in bus:
                             arr[r0:r1] = bus[name]
-                status = K.integrate(x, k * dt, k, steps, dt, self.stride, p.wind_half, p.mats,
-                                     p.MA_sym, p.sc, p.omega, p.amp, p.phase, p.direction,
-                                     p.cosb, p.sinb, p.kappa, p.headings, p.Xre, p.Xim, p.Dr,
-                                     p.wind_angles, p.wind_C, tau_ext, out_x, out_loads,
-                                     out_zeta, p.bound, p.ml, out_tens, event)
+                status = K.integrate(
+                    x,
+                    k * dt,
+                    k,
+                    steps,
+                    dt,
+                    self.stride,
+                    p.wind_half,
+                    p.mats,
+                    p.MA_sym,
+                    p.sc,
+                    p.omega,
+                    p.amp,
+                    p.phase,
+                    p.direction,
+                    p.cosb,
+                    p.sinb,
+                    p.kappa,
+                    p.headings,
+                    p.Xre,
+                    p.Xim,
+                    p.Dr,
+                    p.wind_angles,
+                    p.wind_C,
+                    tau_ext,
+                    out_x,
+                    out_loads,
+                    out_zeta,
+                    p.bound,
+                    p.ml,
+                    out_tens,
+                    event,
+                )
                 if status >= 0:
                     raise SimulationDiverged(_diagnose(sc, p, x, (k + status + 1) * dt))
                 if status <= -2:  # a line broke on tension: log it, go on from that step
                     k += -status - 2
-                    msg = (f"line {int(event[0]) + 1} broke: fairlead tension {event[1]:.4g} N "
-                           "above its limit")
+                    msg = (
+                        f"line {int(event[0]) + 1} broke: fairlead tension {event[1]:.4g} N "
+                        "above its limit"
+                    )
                     bus["events"].append((k * dt, msg))
                     continue
                 k = nxt
                 if progress is not None:
                     progress(k * dt, sc.duration)
                 if checkpoint is not None and k >= next_ck and k < n:
-                    checkpoint(self._results(out_x, out_loads, out_zeta, k, False, wall0,
-                                             out_tens))
+                    checkpoint(self._results(out_x, out_loads, out_zeta, k, False, wall0, out_tens))
                 if k >= next_ck:
                     next_ck += ck_steps
         except KeyboardInterrupt:
@@ -544,10 +706,30 @@ class Simulation:
                 if name in bus:
                     arr[row] = bus[name]
             loads = np.zeros((K.N_LOADS, 6))
-            out_zeta[row] = K.record_state(n * dt, x, p.wind_half[2 * n], p.mats, p.MA_sym, p.sc,
-                                           p.omega, p.amp, p.phase, p.direction, p.cosb,
-                                           p.sinb, p.kappa, p.headings, p.Xre, p.Xim, p.Dr,
-                                           p.wind_angles, p.wind_C, tau_ext, loads, p.ml)
+            out_zeta[row] = K.record_state(
+                n * dt,
+                x,
+                p.wind_half[2 * n],
+                p.mats,
+                p.MA_sym,
+                p.sc,
+                p.omega,
+                p.amp,
+                p.phase,
+                p.direction,
+                p.cosb,
+                p.sinb,
+                p.kappa,
+                p.headings,
+                p.Xre,
+                p.Xim,
+                p.Dr,
+                p.wind_angles,
+                p.wind_C,
+                tau_ext,
+                loads,
+                p.ml,
+            )
             out_loads[row] = loads
             if n_lines:
                 out_tens[row, :, 0] = p.ml[8]
@@ -562,27 +744,51 @@ class Simulation:
         if not completed or rows < out_x.shape[0]:
             rows = max(1, min(rows, int(np.sum(np.isfinite(out_x[:, 0])))))
         t = np.arange(rows) * self.stride * sc.dt
-        extra = {name: (("time", *sig.dims), self._rec[name][:rows],
-                        {"units": sig.units, "long_name": sig.long_name})
-                 for name, sig in self._signals.items()}
+        extra = {
+            name: (
+                ("time", *sig.dims),
+                self._rec[name][:rows],
+                {"units": sig.units, "long_name": sig.long_name},
+            )
+            for name, sig in self._signals.items()
+        }
         if out_tens is not None and out_tens.shape[1]:
-            extra["line_tension_fairlead"] = (("time", "line"), out_tens[:rows, :, 0], {
-                "units": "N", "long_name": "line tension at the fairlead (node force magnitude)"})
-            extra["line_tension_anchor"] = (("time", "line"), out_tens[:rows, :, 1], {
-                "units": "N", "long_name": "line tension at the anchor"})
-        ds = make_dataset(sc, t, out_x[:rows], out_loads[:rows], out_zeta[:rows],
-                          completed=completed,
-                          version=__version__, extra=extra,
-                          events=list(self.bus.get("events", [])))
+            extra["line_tension_fairlead"] = (
+                ("time", "line"),
+                out_tens[:rows, :, 0],
+                {"units": "N", "long_name": "line tension at the fairlead (node force magnitude)"},
+            )
+            extra["line_tension_anchor"] = (
+                ("time", "line"),
+                out_tens[:rows, :, 1],
+                {"units": "N", "long_name": "line tension at the anchor"},
+            )
+        ds = make_dataset(
+            sc,
+            t,
+            out_x[:rows],
+            out_loads[:rows],
+            out_zeta[:rows],
+            completed=completed,
+            version=__version__,
+            extra=extra,
+            events=list(self.bus.get("events", [])),
+        )
         wall = _time.perf_counter() - wall0
         ds.attrs["wall_time_s"] = wall
         ds.attrs["real_time_factor"] = (k_done * sc.dt / wall) if wall > 0 else float("inf")
         return Results(ds, scenario=sc, plant=self.plant)
 
 
-def simulate(scenario: Scenario | str, duration: float | None = None, seed: int | None = None,
-             blocks: list | None = None, overrides: list[str] | None = None,
-             progress: Callable[[float, float], None] | None = None, checkpoint=None):
+def simulate(
+    scenario: Scenario | str,
+    duration: float | None = None,
+    seed: int | None = None,
+    blocks: list | None = None,
+    overrides: list[str] | None = None,
+    progress: Callable[[float, float], None] | None = None,
+    checkpoint=None,
+):
     """Run a scenario and return its :class:`~posmoor.simulation.results.Results`.
 
     Parameters

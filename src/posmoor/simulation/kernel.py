@@ -26,8 +26,21 @@ from posmoor.vessel.kinematics import rzyx_entries
 I_MINV, I_MRB, I_MA, I_DL, I_DQ, I_G, I_GMO, I_DMO = range(8)
 N_MATS = 8
 # Indices into the scalar parameter vector ``sc``.
-(S_WIND_DIR, S_AF, S_AL, S_HF, S_HL, S_LOA, S_RHO_AIR, S_CUR_SPEED, S_CUR_DIR, S_FIRST,
- S_SECOND, S_WIND_ON, S_QS) = range(13)
+(
+    S_WIND_DIR,
+    S_AF,
+    S_AL,
+    S_HF,
+    S_HL,
+    S_LOA,
+    S_RHO_AIR,
+    S_CUR_SPEED,
+    S_CUR_DIR,
+    S_FIRST,
+    S_SECOND,
+    S_WIND_ON,
+    S_QS,
+) = range(13)
 N_SC = 13
 # Indices of the load records.
 L_WAVE1, L_WAVE2, L_WIND, L_CURRENT, L_MOORING, L_EXT = range(6)
@@ -157,7 +170,8 @@ def eval_waves(t, x, y, psi, omega, amp, phase, cosb, sinb, kappa, wt, out1, out
         asn = amp[k] * sn
         for i in range(6):
             out1[i] += (wt[k, W_XRE, i] + dp * wt[k, W_SXRE, i]) * ac - (
-                wt[k, W_XIM, i] + dp * wt[k, W_SXIM, i]) * asn
+                wt[k, W_XIM, i] + dp * wt[k, W_SXIM, i]
+            ) * asn
             # Newman: sqrt|D| is not smooth where D changes sign, so it is taken exactly
             d = wt[k, W_D, i] + dp * wt[k, W_SD, i]
             r = np.sqrt(abs(d)) * ac
@@ -168,8 +182,31 @@ def eval_waves(t, x, y, psi, omega, amp, phase, cosb, sinb, kappa, wt, out1, out
 
 
 @njit(cache=True)
-def rhs(t, x, wind_u, mats, MA_sym, sc, omega, amp, phase, cosb, sinb, kappa, wt,
-        wind_angles, wind_C, tau_ext, xdot, loads, record, work, stage, cs, ml):
+def rhs(
+    t,
+    x,
+    wind_u,
+    mats,
+    MA_sym,
+    sc,
+    omega,
+    amp,
+    phase,
+    cosb,
+    sinb,
+    kappa,
+    wt,
+    wind_angles,
+    wind_C,
+    tau_ext,
+    xdot,
+    loads,
+    record,
+    work,
+    stage,
+    cs,
+    ml,
+):
     """State derivative of [eta, nu] (12,) at time t; fills ``loads`` when ``record``.
 
     ``wind_u`` is the wind speed at this instant [m/s]; ``wt`` the per-step wave tables
@@ -216,8 +253,9 @@ def rhs(t, x, wind_u, mats, MA_sym, sc, omega, amp, phase, cosb, sinb, kappa, wt
 
     # Waves at the rig's position (relative heading frozen over the step, module docstring).
     if omega.size > 0 and (sc[S_FIRST] > 0.5 or sc[S_SECOND] > 0.5):
-        eval_waves(t, x[0], x[1], psi, omega, amp, phase, cosb, sinb, kappa, wt, tw1, tw2,
-                   stage, cs)
+        eval_waves(
+            t, x[0], x[1], psi, omega, amp, phase, cosb, sinb, kappa, wt, tw1, tw2, stage, cs
+        )
         if sc[S_FIRST] < 0.5:
             tw1[:] = 0.0
         if sc[S_SECOND] < 0.5:
@@ -230,9 +268,18 @@ def rhs(t, x, wind_u, mats, MA_sym, sc, omega, amp, phase, cosb, sinb, kappa, wt
     if sc[S_WIND_ON] > 0.5:
         cw = np.cos(sc[S_WIND_DIR] - psi)
         sw = np.sin(sc[S_WIND_DIR] - psi)
-        twind = wind_load_kernel(x[6] - wind_u * cw, x[7] - wind_u * sw, wind_angles, wind_C,
-                                 sc[S_AF], sc[S_AL], sc[S_HF], sc[S_HL], sc[S_LOA],
-                                 sc[S_RHO_AIR])
+        twind = wind_load_kernel(
+            x[6] - wind_u * cw,
+            x[7] - wind_u * sw,
+            wind_angles,
+            wind_C,
+            sc[S_AF],
+            sc[S_AL],
+            sc[S_HF],
+            sc[S_HL],
+            sc[S_LOA],
+            sc[S_RHO_AIR],
+        )
     else:
         twind = work[10]
         twind[:] = 0.0
@@ -259,8 +306,9 @@ def rhs(t, x, wind_u, mats, MA_sym, sc, omega, amp, phase, cosb, sinb, kappa, wt
     # Quasi-static catenary lines (posmoor.mooring.system), warm-started from the last call.
     if sc[S_QS] > 0.5:
         tqs = work[12]
-        spread_force_kernel(x[:6], ml[0], ml[1], ml[2], ml[3], ml[4], ml[5], ml[6], ml[7], tqs,
-                            ml[8], ml[9])
+        spread_force_kernel(
+            x[:6], ml[0], ml[1], ml[2], ml[3], ml[4], ml[5], ml[6], ml[7], tqs, ml[8], ml[9]
+        )
         for i in range(6):
             tmoor[i] += tqs[i]
             # ballast: heave, roll and pitch trimmed so the rig floats at eta = 0 with its
@@ -322,9 +370,39 @@ def wave_elevation_at(t, x, y, omega, amp, phase, cosb, sinb, kappa):
 
 
 @njit(cache=True)
-def integrate(x, t0, k0, n_steps, dt, stride, wind_half, mats, MA_sym, sc, omega, amp, phase,
-              direction, cosb, sinb, kappa, headings, Xre, Xim, Dr, wind_angles, wind_C,
-              tau_ext, out_x, out_loads, out_zeta, bound, ml, out_tens, event):
+def integrate(
+    x,
+    t0,
+    k0,
+    n_steps,
+    dt,
+    stride,
+    wind_half,
+    mats,
+    MA_sym,
+    sc,
+    omega,
+    amp,
+    phase,
+    direction,
+    cosb,
+    sinb,
+    kappa,
+    headings,
+    Xre,
+    Xim,
+    Dr,
+    wind_angles,
+    wind_C,
+    tau_ext,
+    out_x,
+    out_loads,
+    out_zeta,
+    bound,
+    ml,
+    out_tens,
+    event,
+):
     """Advance the state ``x`` (12,) in place by ``n_steps`` RK4 steps from global step ``k0``.
 
     Rows of the outputs are written for every global step that is a multiple of ``stride``,
@@ -355,8 +433,31 @@ def integrate(x, t0, k0, n_steps, dt, stride, wind_half, mats, MA_sym, sc, omega
         if omega.size > 0 and (sc[S_FIRST] > 0.5 or sc[S_SECOND] > 0.5):
             prepare_waves(x[5], headings, Xre, Xim, Dr, direction, wt)
         rec = (k % stride) == 0
-        rhs(t, x, wind_half[2 * k], mats, MA_sym, sc, omega, amp, phase, cosb, sinb, kappa,
-            wt, wind_angles, wind_C, tau_ext, k1, loads, rec, work, 0, cs, ml)
+        rhs(
+            t,
+            x,
+            wind_half[2 * k],
+            mats,
+            MA_sym,
+            sc,
+            omega,
+            amp,
+            phase,
+            cosb,
+            sinb,
+            kappa,
+            wt,
+            wind_angles,
+            wind_C,
+            tau_ext,
+            k1,
+            loads,
+            rec,
+            work,
+            0,
+            cs,
+            ml,
+        )
         if sc[S_QS] > 0.5:
             brk = ml[10]
             for i in range(brk.size):
@@ -370,24 +471,94 @@ def integrate(x, t0, k0, n_steps, dt, stride, wind_half, mats, MA_sym, sc, omega
             if row < out_x.shape[0]:
                 out_x[row, :] = x
                 out_loads[row, :, :] = loads
-                out_zeta[row] = wave_elevation_at(t, x[0], x[1], omega, amp, phase, cosb, sinb,
-                                                  kappa)
+                out_zeta[row] = wave_elevation_at(
+                    t, x[0], x[1], omega, amp, phase, cosb, sinb, kappa
+                )
                 if sc[S_QS] > 0.5:
                     for i in range(ml[8].size):
                         out_tens[row, i, 0] = ml[8][i]
                         out_tens[row, i, 1] = ml[9][i]
         for i in range(12):
             xs[i] = x[i] + 0.5 * dt * k1[i]
-        rhs(t + 0.5 * dt, xs, wind_half[2 * k + 1], mats, MA_sym, sc, omega, amp, phase, cosb,
-            sinb, kappa, wt, wind_angles, wind_C, tau_ext, k2, loads, False, work, 1, cs, ml)
+        rhs(
+            t + 0.5 * dt,
+            xs,
+            wind_half[2 * k + 1],
+            mats,
+            MA_sym,
+            sc,
+            omega,
+            amp,
+            phase,
+            cosb,
+            sinb,
+            kappa,
+            wt,
+            wind_angles,
+            wind_C,
+            tau_ext,
+            k2,
+            loads,
+            False,
+            work,
+            1,
+            cs,
+            ml,
+        )
         for i in range(12):
             xs[i] = x[i] + 0.5 * dt * k2[i]
-        rhs(t + 0.5 * dt, xs, wind_half[2 * k + 1], mats, MA_sym, sc, omega, amp, phase, cosb,
-            sinb, kappa, wt, wind_angles, wind_C, tau_ext, k3, loads, False, work, 1, cs, ml)
+        rhs(
+            t + 0.5 * dt,
+            xs,
+            wind_half[2 * k + 1],
+            mats,
+            MA_sym,
+            sc,
+            omega,
+            amp,
+            phase,
+            cosb,
+            sinb,
+            kappa,
+            wt,
+            wind_angles,
+            wind_C,
+            tau_ext,
+            k3,
+            loads,
+            False,
+            work,
+            1,
+            cs,
+            ml,
+        )
         for i in range(12):
             xs[i] = x[i] + dt * k3[i]
-        rhs(t + dt, xs, wind_half[2 * k + 2], mats, MA_sym, sc, omega, amp, phase, cosb, sinb,
-            kappa, wt, wind_angles, wind_C, tau_ext, k4, loads, False, work, 2, cs, ml)
+        rhs(
+            t + dt,
+            xs,
+            wind_half[2 * k + 2],
+            mats,
+            MA_sym,
+            sc,
+            omega,
+            amp,
+            phase,
+            cosb,
+            sinb,
+            kappa,
+            wt,
+            wind_angles,
+            wind_C,
+            tau_ext,
+            k4,
+            loads,
+            False,
+            work,
+            2,
+            cs,
+            ml,
+        )
         ok = True
         for i in range(12):
             xn = x[i] + dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
@@ -402,8 +573,30 @@ def integrate(x, t0, k0, n_steps, dt, stride, wind_half, mats, MA_sym, sc, omega
 
 
 @njit(cache=True)
-def record_state(t, x, wind_u, mats, MA_sym, sc, omega, amp, phase, direction, cosb, sinb,
-                 kappa, headings, Xre, Xim, Dr, wind_angles, wind_C, tau_ext, loads, ml):
+def record_state(
+    t,
+    x,
+    wind_u,
+    mats,
+    MA_sym,
+    sc,
+    omega,
+    amp,
+    phase,
+    direction,
+    cosb,
+    sinb,
+    kappa,
+    headings,
+    Xre,
+    Xim,
+    Dr,
+    wind_angles,
+    wind_C,
+    tau_ext,
+    loads,
+    ml,
+):
     """Loads and wave elevation at one instant (for the final sample of a run)."""
     wt = np.zeros((omega.size, N_W, 6))
     if omega.size > 0:
@@ -411,8 +604,31 @@ def record_state(t, x, wind_u, mats, MA_sym, sc, omega, amp, phase, direction, c
     xd = np.empty(12)
     work = np.zeros((16, 6))
     cs = np.zeros((omega.size + 1, 9))
-    rhs(t, x, wind_u, mats, MA_sym, sc, omega, amp, phase, cosb, sinb, kappa, wt, wind_angles,
-        wind_C, tau_ext, xd, loads, True, work, 0, cs, ml)
+    rhs(
+        t,
+        x,
+        wind_u,
+        mats,
+        MA_sym,
+        sc,
+        omega,
+        amp,
+        phase,
+        cosb,
+        sinb,
+        kappa,
+        wt,
+        wind_angles,
+        wind_C,
+        tau_ext,
+        xd,
+        loads,
+        True,
+        work,
+        0,
+        cs,
+        ml,
+    )
     return wave_elevation_at(t, x[0], x[1], omega, amp, phase, cosb, sinb, kappa)
 
 
@@ -425,11 +641,33 @@ def mooring_lines(arrays: dict | None, break_tension=None, ballast=None):
     """
     if arrays is None:
         z = np.zeros(0)
-        return (np.zeros((0, 3)), np.zeros((0, 3)), z, z.copy(), z.copy(), z.copy(), z.copy(),
-                np.zeros((0, 2)), z.copy(), z.copy(), z.copy(), np.zeros(6))
+        return (
+            np.zeros((0, 3)),
+            np.zeros((0, 3)),
+            z,
+            z.copy(),
+            z.copy(),
+            z.copy(),
+            z.copy(),
+            np.zeros((0, 2)),
+            z.copy(),
+            z.copy(),
+            z.copy(),
+            np.zeros(6),
+        )
     n = arrays["length"].size
     brk = np.full(n, np.inf) if break_tension is None else np.asarray(break_tension, float)
-    return (arrays["anchors"], arrays["fairleads_body"], arrays["length"], arrays["ea"],
-            arrays["w"], arrays["cb"], arrays["active"].copy(), arrays["hv"].copy(),
-            np.zeros(n), np.zeros(n), np.ascontiguousarray(brk),
-            np.zeros(6) if ballast is None else np.asarray(ballast, dtype=float))
+    return (
+        arrays["anchors"],
+        arrays["fairleads_body"],
+        arrays["length"],
+        arrays["ea"],
+        arrays["w"],
+        arrays["cb"],
+        arrays["active"].copy(),
+        arrays["hv"].copy(),
+        np.zeros(n),
+        np.zeros(n),
+        np.ascontiguousarray(brk),
+        np.zeros(6) if ballast is None else np.asarray(ballast, dtype=float),
+    )

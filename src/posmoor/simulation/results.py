@@ -22,9 +22,17 @@ _LOADS = [
 ]
 
 
-def make_dataset(scenario, t, x, loads, zeta, completed: bool = True, version: str = "",
-                 extra: dict | None = None,
-                 events: list | None = None) -> xr.Dataset:
+def make_dataset(
+    scenario,
+    t,
+    x,
+    loads,
+    zeta,
+    completed: bool = True,
+    version: str = "",
+    extra: dict | None = None,
+    events: list | None = None,
+) -> xr.Dataset:
     """Pack the engine's arrays into the results dataset.
 
     Parameters
@@ -48,25 +56,45 @@ def make_dataset(scenario, t, x, loads, zeta, completed: bool = True, version: s
 
     dof = list(DOF_NAMES)
     data = {
-        "eta": (("time", "dof"), x[:, :6], {
-            "units": "m (surge, sway, heave), rad (roll, pitch, yaw)",
-            "long_name": "NED position and zyx Euler angles of the rig (eta)",
-        }),
-        "nu": (("time", "dof"), x[:, 6:], {
-            "units": "m/s (u, v, w), rad/s (p, q, r)",
-            "long_name": "body-frame velocities (nu)",
-        }),
-        "wave_elevation": (("time",), zeta, {
-            "units": "m", "long_name": "wave elevation at the rig's position, positive up",
-        }),
+        "eta": (
+            ("time", "dof"),
+            x[:, :6],
+            {
+                "units": "m (surge, sway, heave), rad (roll, pitch, yaw)",
+                "long_name": "NED position and zyx Euler angles of the rig (eta)",
+            },
+        ),
+        "nu": (
+            ("time", "dof"),
+            x[:, 6:],
+            {
+                "units": "m/s (u, v, w), rad/s (p, q, r)",
+                "long_name": "body-frame velocities (nu)",
+            },
+        ),
+        "wave_elevation": (
+            ("time",),
+            zeta,
+            {
+                "units": "m",
+                "long_name": "wave elevation at the rig's position, positive up",
+            },
+        ),
     }
     # (loads applied by blocks, such as tau_thrusters, are recorded by the blocks themselves)
     for i, (name, long) in enumerate(_LOADS):
-        data[name] = (("time", "dof"), loads[:, i, :], {
-            "units": "N (surge, sway, heave), N m (roll, pitch, yaw)", "long_name": long,
-        })
-    coords = {"time": ("time", t, {"units": "s", "long_name": "simulated time"}),
-              "dof": ("dof", dof, {"long_name": "degree of freedom"})}
+        data[name] = (
+            ("time", "dof"),
+            loads[:, i, :],
+            {
+                "units": "N (surge, sway, heave), N m (roll, pitch, yaw)",
+                "long_name": long,
+            },
+        )
+    coords = {
+        "time": ("time", t, {"units": "s", "long_name": "simulated time"}),
+        "dof": ("dof", dof, {"long_name": "degree of freedom"}),
+    }
     for name, (dims, arr, attrs) in (extra or {}).items():
         data[name] = (dims, arr, attrs)
         for d, size in zip(dims, np.shape(arr), strict=True):
@@ -154,15 +182,21 @@ class Results:
         from posmoor.analysis.plots import plot_all
 
         ws = self.plant.wave_spectrum if self.plant is not None else None
-        return plot_all(self.dataset, Path(outdir), wave_omega=None if ws is None else ws[0],
-                        wave_S=None if ws is None else ws[1])
+        return plot_all(
+            self.dataset,
+            Path(outdir),
+            wave_omega=None if ws is None else ws[0],
+            wave_S=None if ws is None else ws[1],
+        )
 
     def save(self, outdir: str | os.PathLike, plots: bool = True) -> dict:
         """Write ``results.nc``, ``summary.json`` and the plots into ``outdir``."""
         outdir = Path(outdir)
         outdir.mkdir(parents=True, exist_ok=True)
-        files = {"results": self.to_netcdf(outdir / "results.nc"),
-                 "summary": self.write_summary(outdir / "summary.json")}
+        files = {
+            "results": self.to_netcdf(outdir / "results.nc"),
+            "summary": self.write_summary(outdir / "summary.json"),
+        }
         if plots:
             files["plots"] = self.plot(outdir)
         return files

@@ -106,6 +106,14 @@ def rzyx_entries(phi: float, theta: float, psi: float) -> tuple:
     cf, sf = np.cos(phi), np.sin(phi)
     ct, st = np.cos(theta), np.sin(theta)
     cp, sp = np.cos(psi), np.sin(psi)
-    return (cp * ct, -sp * cf + cp * st * sf, sp * sf + cp * cf * st,
-            sp * ct, cp * cf + sf * st * sp, -cp * sf + st * sp * cf,
-            -st, ct * sf, ct * cf)
+    return (
+        cp * ct,
+        -sp * cf + cp * st * sf,
+        sp * sf + cp * cf * st,
+        sp * ct,
+        cp * cf + sf * st * sp,
+        -cp * sf + st * sp * cf,
+        -st,
+        ct * sf,
+        ct * cf,
+    )
