@@ -17,12 +17,12 @@ from pathlib import Path
 import numpy as np
 
 from posmoor.constants import RHO_FRESH, RHO_SEA
-from posmoor.scaling import scale_vessel
 from posmoor.thrusters.azimuth import ThrusterData, cyberrig1_thrusters
 from posmoor.thrusters.config import UNIT_FIELDS
 from posmoor.vessel.calibrate import calibrate
 from posmoor.vessel.io import save_vessel, vessel_to_dict
 from posmoor.vessel.model import Vessel, WindAreas
+from posmoor.vessel.scaling import scale_vessel
 
 OUT = Path(__file__).resolve().parents[1] / "src" / "posmoor" / "scenario" / "vessels"
 LAMBDA = 100.0  # thesis section 2.5.2

@@ -190,7 +190,7 @@ def test_acceleration_feedback_acts_as_the_mass_it_stands_for():
 
 
 def test_stability_cli_prints_json_and_writes_the_root_locus(tmp_path):
-    from posmoor.cli_control import app
+    from posmoor.cli.control import app
 
     png = tmp_path / "locus.png"
     r = CliRunner().invoke(app, ["stability", "default", "--json", "--plot", str(png)])

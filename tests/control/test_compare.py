@@ -82,7 +82,7 @@ def test_variants_may_not_change_the_seed():
 
 
 def test_compare_cli_writes_the_files(tmp_path):
-    from posmoor.cli_control import app
+    from posmoor.cli.control import app
 
     r = CliRunner().invoke(
         app,

@@ -11,7 +11,7 @@ import pytest
 import typer
 from typer.testing import CliRunner
 
-from posmoor import cli_mooring
+from posmoor.cli import mooring as cli_mooring
 from posmoor.mooring.layouts import load_layout
 from posmoor.mooring.report import mooring_report, plot_offset_tension, plot_plan
 from posmoor.mooring.system import MooringWarning

@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 import posmoor
-from posmoor.scaling import scale_scenario
 from posmoor.scenario.models import Scenario
+from posmoor.vessel.scaling import scale_scenario
 
 LINEAR = {"type": "linear", "natural_periods": {"surge": 166.4, "sway": 157.6, "yaw": 139.2}}
 

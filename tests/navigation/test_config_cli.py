@@ -7,7 +7,7 @@ import pytest
 from pydantic import ValidationError
 from typer.testing import CliRunner
 
-from posmoor.cli_observer import app
+from posmoor.cli.observer import app
 from posmoor.constants import CONVENTIONS_HELP
 from posmoor.navigation import ObserverConfig, build_blocks
 from posmoor.navigation.observers import GyroRates

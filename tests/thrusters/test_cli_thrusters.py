@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from posmoor.cli_thrusters import app
+from posmoor.cli.thrusters import app
 from posmoor.thrusters.azimuth import cyberrig1_thrusters
 
 runner = CliRunner()

@@ -10,7 +10,6 @@ import numpy as np
 import pytest
 from pydantic import BaseModel
 
-from posmoor.scaling import scale_vessel
 from posmoor.thrusters.azimuth import (
     ThrusterBank,
     cyberrig1_thrusters,
@@ -23,6 +22,7 @@ from posmoor.thrusters.config import (
     thrusters_from_extras,
 )
 from posmoor.vessel.io import load_vessel
+from posmoor.vessel.scaling import scale_vessel
 
 VESSEL = load_vessel("cyberrig1")
 

@@ -7,7 +7,9 @@ import pytest
 
 from posmoor.constants import GRAVITY, RHO_FRESH, RHO_SEA
 from posmoor.hydro.database import HydroDatabase
-from posmoor.scaling import (
+from posmoor.vessel import linear_periods, load_vessel
+from posmoor.vessel.model import Vessel, WindAreas, rigid_body_mass
+from posmoor.vessel.scaling import (
     matrix_exponents,
     scale_factor,
     scale_hydro,
@@ -15,8 +17,6 @@ from posmoor.scaling import (
     scale_vector,
     scale_vessel,
 )
-from posmoor.vessel import linear_periods, load_vessel
-from posmoor.vessel.model import Vessel, WindAreas, rigid_body_mass
 
 LAM = 100.0
 RR = RHO_SEA / RHO_FRESH

@@ -120,8 +120,8 @@ def resolve_vessel_and_database(sc: Scenario):
     Raises :class:`ScenarioError` naming ``vessel`` or ``hydro`` when they cannot be loaded.
     """
     from posmoor.hydro import load_database
-    from posmoor.scaling import scale_hydro, scale_vessel
     from posmoor.vessel.io import load_vessel
+    from posmoor.vessel.scaling import scale_hydro, scale_vessel
 
     try:
         vessel = load_vessel(sc.vessel)

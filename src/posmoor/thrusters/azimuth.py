@@ -802,7 +802,7 @@ def scale_thruster_data(
 ) -> ThrusterData:
     """A copy of one thruster at another Froude scale (and water density).
 
-    Froude similarity (thesis eq. 2.39, :func:`posmoor.scaling.scale_factor`) with
+    Froude similarity (thesis eq. 2.39, :func:`posmoor.vessel.scaling.scale_factor`) with
     lam = L_to / L_from and rr = rho_to / rho_from: position and diameter x lam; shaft
     inertia x rr lam^5; motor time constant x lam^0.5; shaft speeds and the azimuth rate
     x lam^-0.5; torques x rr lam^4; power x rr lam^3.5; the friction coefficient
@@ -822,7 +822,7 @@ def scale_thruster_data(
     -------
     ThrusterData
     """
-    from posmoor.scaling import scale_factor
+    from posmoor.vessel.scaling import scale_factor
 
     rho_to = data.rho if rho_to is None else float(rho_to)
     rr = rho_to / data.rho

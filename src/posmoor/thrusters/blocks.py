@@ -324,8 +324,8 @@ class ThrusterBlock:
 
 def _scenario_vessel(scenario: Any) -> Any:
     """The scenario's vessel at the scenario's scale, without the hydrodynamic database."""
-    from posmoor.scaling import scale_vessel
     from posmoor.vessel.io import load_vessel
+    from posmoor.vessel.scaling import scale_vessel
 
     vessel = load_vessel(scenario.vessel)
     lam = vessel.scale / scenario.scale

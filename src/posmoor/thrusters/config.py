@@ -361,7 +361,7 @@ def scale_thrusters_config(
     rho_ratio : float
         rho_to / rho_from. [-]
     """
-    from posmoor.scaling import scale_vector
+    from posmoor.vessel.scaling import scale_vector
 
     rt = math.sqrt(lam)
     d = config.model_dump()

@@ -1,7 +1,7 @@
 """``posmoor mooring``: quasi-static report of a spread-mooring layout (thin: no physics here).
 
 ``app`` is a one-command Typer app (runnable on its own); register the command in cli.py with
-``app.command("mooring", epilog=CONVENTIONS_HELP, help=cli_mooring.mooring.__doc__)(
+``app.command("mooring", epilog=CONVENTIONS_HELP, help=mooring.__doc__)(
 cli_mooring.mooring)`` or ``app.registered_commands += cli_mooring.app.registered_commands``.
 """
 

@@ -38,7 +38,10 @@ app.add_typer(hydro_app, name="hydro")
 
 def _register_blocks() -> None:
     """Commands that live beside their block's code (thin Typer apps of their own)."""
-    from posmoor import cli_control, cli_mooring, cli_observer, cli_thrusters
+    from posmoor.cli import control as cli_control
+    from posmoor.cli import mooring as cli_mooring
+    from posmoor.cli import observer as cli_observer
+    from posmoor.cli import thrusters as cli_thrusters
 
     # registered as a command, not a group: its positional LAYOUT argument would be read as a
     # sub-command name by add_typer

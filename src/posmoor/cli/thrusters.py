@@ -60,7 +60,6 @@ def thrusters(
     degrees from forward (x) towards starboard (y)."""
     import math
 
-    from posmoor.scaling import scale_vessel
     from posmoor.thrusters.capability import capability_envelope
     from posmoor.thrusters.config import ThrustersConfig, resolve_thrusters
     from posmoor.thrusters.report import (
@@ -70,6 +69,7 @@ def thrusters(
         plot_layout,
     )
     from posmoor.vessel.io import load_vessel
+    from posmoor.vessel.scaling import scale_vessel
 
     try:
         v = load_vessel(vessel)
