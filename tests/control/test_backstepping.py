@@ -16,11 +16,14 @@ from posmoor.control.backstepping import (
     lyapunov_along,
     ramp,
     saturate,
-    thrust_capacity,
     validate,
 )
+from posmoor.control.backstepping import thrust_capacity as cyberrig1_capacity
 from posmoor.guidance.setpoint_chasing import quasi_static_indices
-from posmoor.simulation.engine import Signal, Simulation
+from posmoor.signals import U_LOAD6, U_POS6, Port, Signal, open_bus
+from posmoor.simulation.engine import Simulation
+from posmoor.thrusters.rig import thrust_capacity, vessel_thrusters
+from posmoor.vessel.io import load_vessel
 from posmoor.vessel.kinematics import Rpsi
 
 QS = ["mooring={type: quasi-static, layout: north-sea}"]
@@ -36,13 +39,17 @@ class _PushActuator:
     def __init__(self, push, sample_time=1.0):
         self.push = np.asarray(push, dtype=float)
         self.sample_time = sample_time
-        self.outputs = {"tau_applied": Signal((6,), ("dof",), "N, N m", "applied load")}
+        self.inputs = {"eta": Port((6,), U_POS6), "tau_demand": Port((6,), U_LOAD6)}
+        self.outputs = {
+            "tau_applied": Signal((6,), ("dof",), U_LOAD6, "applied load"),
+            "tau_thrusters": Signal((6,), ("dof",), U_LOAD6, "applied load", record=False),
+        }
 
     def reset(self, t0, bus):
         bus["tau_thrusters"] = np.zeros(6)
 
     def update(self, t, bus):
-        tau = np.asarray(bus.get("tau_demand", np.zeros(6)), dtype=float).copy()
+        tau = bus["tau_demand"].copy()
         tau[[0, 1, 5]] += Rpsi(float(bus["eta"][5])).T @ self.push
         bus["tau_thrusters"] = tau
         bus["tau_applied"] = tau
@@ -97,7 +104,7 @@ def test_barrier_holds_the_threshold_and_lyapunov_function_decreases():
         max_thrust=1e9,
         max_yaw_moment=1e12,
     )
-    bs = BacksteppingBlock(cfg)
+    bs = _block(cfg, sim)
     ds = Simulation(sc, blocks=[bs, _PushActuator(push)]).run().dataset
     assert np.all(ds.backstepping_ramp.values == 1.0)
     delta = _indices(ds, system)
@@ -144,7 +151,7 @@ def test_ramp_brings_the_law_in_from_passive_mooring():
         max_thrust=1e9,
         max_yaw_moment=1e12,
     )
-    ds = Simulation(sc, blocks=[BacksteppingBlock(cfg), _PushActuator(push)]).run().dataset
+    ds = Simulation(sc, blocks=[_block(cfg, sim), _PushActuator(push)]).run().dataset
     f = ds.backstepping_ramp.values
     delta = _indices(ds, system)
     print(
@@ -170,8 +177,6 @@ def test_bad_input_is_rejected_with_the_field():
         BacksteppingConfig(gain=1.0)
     with pytest.raises(ValidationError, match="finite"):
         BacksteppingConfig(threshold=float("nan"))
-    sim = Simulation(_scenario(10), blocks=[])
-    bus = {"eta": np.zeros(6), "nu": np.zeros(6), "plant": sim.plant, "scenario": sim.scenario}
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         with pytest.raises(
@@ -179,24 +184,42 @@ def test_bad_input_is_rejected_with_the_field():
             match=r"threshold = 9\.5: above the intact reliability "
             r"index 8\.\d+ .* allowed: threshold < 8\.\d+",
         ):
-            BacksteppingBlock(BacksteppingConfig(threshold=9.5, mbl_cov=COV)).reset(0.0, bus)
+            _reset_block(BacksteppingConfig(threshold=9.5, mbl_cov=COV))
+    with pytest.raises(ValueError, match="backstepping needs catenary lines"):
+        BacksteppingBlock(BacksteppingConfig(), None, None)
+
+
+def _block(cfg, sim):
+    """The law on the scenario's lines and vessel, fed back the true state."""
+    p = sim.plant
+    return BacksteppingBlock(cfg, p.mooring_system, p.vessel, feedback="true-state")
 
 
 def _reset_block(cfg, eta=None):
     """A block reset on a bus of the calm scenario's plant (no engine run)."""
     sim = Simulation(_scenario(10), blocks=[])
     e = np.zeros(6) if eta is None else np.asarray(eta, float)
-    bus = {"eta": e, "nu": np.zeros(6), "plant": sim.plant, "scenario": sim.scenario}
-    bs = BacksteppingBlock(cfg)
+    bs = _block(cfg, sim)
+    sysm = sim.plant.mooring_system
+    bus = open_bus(
+        [bs],
+        eta=e,
+        nu=np.zeros(6),
+        line_tension_allowance=np.zeros(sysm.n_lines),
+        line_index_scale=COV * sysm.mbl,
+    )
     bs.reset(0.0, bus)
     return bs, bus
 
 
 def test_capacity_and_saturation():
-    f, n = thrust_capacity()
+    f, n = thrust_capacity(vessel_thrusters(load_vessel("cyberrig1")))
     # eight 4 MW azimuths, bollard pull about 509 kN each (Smogeli's KT0/KQ0, D 4 m)
     assert f == pytest.approx(4.07e6, rel=5e-3) and n == pytest.approx(2.82e8, rel=1e-2)
-    f50, _ = thrust_capacity(50.0)
+    with pytest.warns(DeprecationWarning, match="CyberRig I"):
+        f_old, n_old = cyberrig1_capacity()
+        f50, _ = cyberrig1_capacity(50.0)
+    assert (f_old, n_old) == (f, n)
     assert f50 == pytest.approx(f / 50.0**3)
     t = saturate([3e6, 4e6, 5e8], 2.5e6, 1e8)
     np.testing.assert_allclose(t, [1.5e6, 2e6, 1e8])  # direction kept, yaw clipped
@@ -222,7 +245,7 @@ def test_allowance_jump_is_blended_and_demand_stays_within_capacity():
         if k == 10:
             bus["line_tension_allowance"] = d_hi  # the jump at a chasing update
         bs.update(float(k), bus)
-        margins.append(bus["reliability_margin"])
+        margins.append(float(bus["reliability_margin"]))
         demand.append(bus["tau_demand"][[0, 1, 5]].copy())
     margins, demand = np.array(margins), np.array(demand)
     print(f"margin {margins[9]:.3f} -> {margins[11]:.3f} -> {margins[-1]:.3f}")

@@ -1,4 +1,4 @@
-"""The laws in the loop (engine + IdealActuator, true states) against the linear analysis."""
+"""The laws in the loop (engine + IdealActuator, feedback: true-state) against the analysis."""
 
 import numpy as np
 import pytest
@@ -39,10 +39,9 @@ def _run(overrides, make_blocks, duration, dt=0.5):
         "default",
         CALM + LINEAR + overrides + [f"duration={duration}", f"dt={dt}", f"output.interval={dt}"],
     )
-    sim = Simulation(sc)
-    blocks = make_blocks(sc, sim.plant)
-    sim.blocks = blocks
-    return sim.run().dataset, blocks, sim.plant
+    plant = Simulation(sc).plant
+    blocks = make_blocks(sc, plant)
+    return Simulation(sc, blocks, plant=plant).run().dataset, blocks, plant
 
 
 def _with_actuator(cfg, **act):
@@ -54,7 +53,9 @@ def _with_actuator(cfg, **act):
 
 
 def test_pid_follows_a_10_m_step_without_overshoot_and_settles_as_the_poles_predict():
-    cfg = ControlConfig(mode="pid", reference=ReferenceConfig(setpoint=[10.0, 0.0]))
+    cfg = ControlConfig(
+        feedback="true-state", mode="pid", reference=ReferenceConfig(setpoint=[10.0, 0.0])
+    )
     ds, blocks, plant = _run([], _with_actuator(cfg), 2500.0)
     t = ds.time.values
     x = ds.eta.sel(dof="surge").values
@@ -87,7 +88,7 @@ def test_pid_follows_a_10_m_step_without_overshoot_and_settles_as_the_poles_pred
 @pytest.mark.parametrize("integral_factor", [0.0, 0.1])
 def test_surge_decay_under_pid_matches_the_linear_damping_ratio(integral_factor):
     ax = AxisPeriods(period=100.0, damping_ratio=0.2, integral_factor=integral_factor)
-    cfg = ControlConfig(mode="pid", pid=PIDConfig(surge=ax, sway=ax))
+    cfg = ControlConfig(feedback="true-state", mode="pid", pid=PIDConfig(surge=ax, sway=ax))
 
     def make(sc, plant):
         d = design_control(cfg, sc, plant)
@@ -107,7 +108,7 @@ def test_surge_decay_under_pid_matches_the_linear_damping_ratio(integral_factor)
 @pytest.mark.parametrize("anti_windup", ["conditional", "back-calculation"])
 def test_no_integrator_runaway_after_200_s_of_saturated_thrust(anti_windup):
     def make(aw, limited):
-        cfg = ControlConfig(mode="pid", pid=PIDConfig(anti_windup=aw))
+        cfg = ControlConfig(feedback="true-state", mode="pid", pid=PIDConfig(anti_windup=aw))
 
         def f(sc, plant):
             d = design_control(cfg, sc, plant)
@@ -146,7 +147,7 @@ def test_no_integrator_runaway_after_200_s_of_saturated_thrust(anti_windup):
 
 def _rpd_case(d_yp, allow=False, duration=300.0):
     rpd = RPDConfig(rate_source="true", d_yp=d_yp, d_xq=0.0, allow_destabilising=allow)
-    cfg = ControlConfig(mode="pid+rpd", rpd=rpd)
+    cfg = ControlConfig(feedback="true-state", mode="pid+rpd", rpd=rpd)
 
     def make(sc, plant):
         d = design_control(cfg, sc, plant)
@@ -158,7 +159,7 @@ def _rpd_case(d_yp, allow=False, duration=300.0):
 
 
 def test_rpd_sign_damps_or_destabilises_roll_exactly_as_the_analysis_predicts():
-    cfg = ControlConfig(mode="pid+rpd", rpd=RPDConfig(rate_source="true"))
+    cfg = ControlConfig(feedback="true-state", mode="pid+rpd", rpd=RPDConfig(rate_source="true"))
     sc = load_scenario("default", CALM + LINEAR)
     from posmoor.simulation.engine import build_plant
 
@@ -200,7 +201,7 @@ def test_rpd_sign_damps_or_destabilises_roll_exactly_as_the_analysis_predicts():
 def test_thruster_lag_changes_roll_damping_as_the_analysis_predicts(lag):
     # a lag T turns d_yp p into about d_yp (p - T p_dot): the p_dot part takes roll inertia
     # away (raising zeta) while the phase lag cuts the damping; the analysis has both
-    cfg = ControlConfig(mode="pid+rpd", rpd=RPDConfig(rate_source="true"))
+    cfg = ControlConfig(feedback="true-state", mode="pid+rpd", rpd=RPDConfig(rate_source="true"))
 
     def make(sc, plant):
         d = design_control(cfg, sc, plant)
@@ -221,7 +222,9 @@ def test_wind_feedforward_carries_the_mean_wind_instead_of_the_integrator():
     wind = ["wind.speed=20", "wind.gusts=false", "wind.direction_deg=200"]
     res = {}
     for k in (0.0, 1.0):
-        cfg = ControlConfig(mode="pid", wind_feedforward=WindFFConfig(gain=k))
+        cfg = ControlConfig(
+            feedback="true-state", mode="pid", wind_feedforward=WindFFConfig(gain=k)
+        )
         ds, blocks, _ = _run(wind, _with_actuator(cfg), 3000.0)
         res[k] = ds
     ds = res[1.0]
@@ -235,7 +238,9 @@ def test_wind_feedforward_carries_the_mean_wind_instead_of_the_integrator():
 
 
 def test_dp_mode_holds_position_without_lines():
-    cfg = ControlConfig(mode="dp", reference=ReferenceConfig(setpoint=[5.0, -5.0]))
+    cfg = ControlConfig(
+        feedback="true-state", mode="dp", reference=ReferenceConfig(setpoint=[5.0, -5.0])
+    )
     ds, blocks, plant = _run(
         ["mooring.type=none", "mooring.natural_periods=null"], _with_actuator(cfg), 1500.0
     )

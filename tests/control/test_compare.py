@@ -13,7 +13,7 @@ from posmoor.control.compare import (
     write_comparison,
 )
 from posmoor.control.config import ControlConfig
-from posmoor.simulation.engine import Signal
+from posmoor.signals import U_LOAD6, Port, Signal
 
 SHORT = ["duration=300", "dt=0.4", "output.interval=0.8", "wind.gusts=false"]
 
@@ -35,6 +35,7 @@ class _PowerMeter:
 
     def __init__(self, dt):
         self.sample_time = dt
+        self.inputs = {"tau_thrusters": Port((6,), U_LOAD6)}
         self.outputs = {"power": Signal((2,), ("thruster",), "W", "shaft power")}
 
     def reset(self, t0, bus):
@@ -48,7 +49,7 @@ def _factory(scenario, plant):
     # until the scenario carries a control section: PID on every run but the "passive" one
     if scenario.current.speed == 0.0:
         return []
-    b = build_blocks(ControlConfig(mode="pid"), scenario, plant)
+    b = build_blocks(ControlConfig(mode="pid", feedback="true-state"), scenario, plant)
     return b + [IdealActuator(scenario.dt, 23.0), _PowerMeter(scenario.dt)]
 
 

@@ -1,6 +1,5 @@
 """Bad control input is refused at the boundary with the field, the value and the rule."""
 
-import numpy as np
 import pytest
 from pydantic import ValidationError
 
@@ -15,7 +14,10 @@ from posmoor.control.config import (
     RPDConfig,
 )
 from posmoor.scenario.loader import ScenarioError, load_scenario
+from posmoor.signals import WiringError, wire
+from posmoor.simulation.assembly import providers
 from posmoor.simulation.engine import build_plant
+from posmoor.simulation.plant import PLANT_INPUTS, plant_signals
 
 LINEAR = [
     "waves.spectrum=none",
@@ -46,14 +48,15 @@ def test_rpd_without_a_rate_source_is_refused():
     ControlConfig(mode="pid+rpd", rpd=RPDConfig(rate_source="gyro"))
 
 
-def test_rpd_rate_source_missing_on_the_bus_is_reported_at_the_first_update(moored):
+def test_rpd_rate_source_without_a_producer_is_refused_before_t0(moored):
     sc, plant = moored
-    cfg = ControlConfig(mode="pid+rpd", rpd=RPDConfig(rate_source="observer"))
+    cfg = ControlConfig(
+        mode="pid+rpd", feedback="true-state", rpd=RPDConfig(rate_source="observer")
+    )
     ctl = PositionMooringController(design_control(cfg, sc, plant))
-    bus = {"eta": np.zeros(6), "nu": np.zeros(6), "scenario": sc, "plant": plant}
-    ctl.reset(0.0, bus)
-    with pytest.raises(ScenarioError, match=r"no block writes bus\['nu_hat'\]"):
-        ctl.update(0.0, bus)
+    assert set(ctl.inputs) >= {"eta", "nu", "nu_hat"}  # true feedback, observer rates
+    with pytest.raises(WiringError, match=r"block 'controller' reads 'nu_hat', but no block"):
+        wire([ctl], plant_signals(plant), PLANT_INPUTS, providers())
 
 
 def test_reference_faster_than_the_closed_loop_is_refused():

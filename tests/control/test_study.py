@@ -76,7 +76,7 @@ def full_scale():
             "passive:control.mode=passive,thrusters.enabled=false,sensors=null,observer=null",
             "pid:control.mode=pid",
             "pid+rpd:control.mode=pid+rpd",
-            "pid true:control.mode=pid,sensors=null,observer=null",
+            "pid true:control.mode=pid,control.feedback=true-state,sensors=null,observer=null",
         ],
         FULL,
     )

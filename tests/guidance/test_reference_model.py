@@ -5,6 +5,7 @@ import pytest
 from scipy import signal
 
 from posmoor.guidance.reference_model import ReferenceModel
+from posmoor.signals import open_bus
 
 
 def _run(model, bus, duration):
@@ -17,14 +18,21 @@ def _run(model, bus, duration):
 
 def _model(setpoint, period=150.0, zeta=1.0, tf=20.0, vmax=10.0, amax=10.0, ts=1.0):
     return ReferenceModel(
-        setpoint, [period] * 3, [zeta] * 3, [tf] * 3, [vmax, vmax, 1.0], [amax, amax, 1.0], ts
+        setpoint,
+        [period] * 3,
+        [zeta] * 3,
+        [tf] * 3,
+        [vmax, vmax, 1.0],
+        [amax, amax, 1.0],
+        ts,
+        position_input="eta",
     )
 
 
 def test_unsaturated_step_follows_the_third_order_transfer_function():
     # thesis eq. 3.51: eta_d / eta_r = w^2 / ((t s + 1)(s^2 + 2 zeta w s + w^2))
     m = _model([10.0, 0.0, 0.0])
-    bus = {"eta": np.zeros(6)}
+    bus = open_bus([m], eta=np.zeros(6))
     m.reset(0.0, bus)
     y = _run(m, bus, 1500.0)
     w, tf = 2 * np.pi / 150.0, 20.0
@@ -44,7 +52,7 @@ def test_unsaturated_step_follows_the_third_order_transfer_function():
 
 def test_speed_and_acceleration_limits_hold_inside_the_model():
     m = _model([200.0, -100.0, 0.0], period=100.0, tf=5.0, vmax=0.3, amax=0.004)
-    bus = {"eta": np.zeros(6)}
+    bus = open_bus([m], eta=np.zeros(6))
     m.reset(0.0, bus)
     y = _run(m, bus, 3000.0)
     assert np.max(np.abs(y[:, 3:5])) <= 0.3 + 1e-12
@@ -55,12 +63,14 @@ def test_speed_and_acceleration_limits_hold_inside_the_model():
 
 def test_heading_turns_the_short_way_and_setpoint_chasing_overrides():
     m = _model([0.0, 0.0, np.deg2rad(350.0)])
-    bus = {"eta": np.array([0, 0, 0, 0, 0, np.deg2rad(10.0)])}
+    bus = open_bus([m], eta=np.array([0, 0, 0, 0, 0, np.deg2rad(10.0)]))
     m.reset(0.0, bus)
     y = _run(m, bus, 1500.0)
     psi = np.rad2deg(y[:, 2])
     assert psi.min() > -10.5 - 1e-6 and psi[-1] == pytest.approx(-10.0, abs=0.05)
-    # a setpoint-chasing block's bus["eta_r"] wins over the operator's setpoint
-    bus["eta_r"] = np.array([5.0, 0.0, y[-1, 2]])
+    # a setpoint-chasing block's eta_r, when in the diagram, wins over the operator's setpoint
+    here = np.array([0, 0, 0, 0, 0, y[-1, 2]])
+    bus = open_bus([m], eta=here, eta_r=np.array([5.0, 0.0, y[-1, 2]]))
+    m.reset(0.0, bus)
     y2 = _run(m, bus, 2000.0)
     assert y2[-1, 0] == pytest.approx(5.0, abs=0.01)

@@ -25,7 +25,8 @@ from posmoor.guidance.setpoint_chasing import (
     validate,
 )
 from posmoor.mooring.layouts import load_layout
-from posmoor.simulation.engine import Signal, Simulation
+from posmoor.signals import U_LOAD6, U_POS3, U_POS6, U_VEL6, Port, Signal, open_bus
+from posmoor.simulation.engine import Simulation
 from posmoor.vessel.kinematics import Rpsi
 
 COV = 0.1  # breaking strength CoV [-]
@@ -141,7 +142,16 @@ class _PDActuator:
 
     def __init__(self, kp, kd, push):
         self.kp, self.kd, self.push = np.asarray(kp), np.asarray(kd), np.asarray(push)
-        self.outputs = {"tau_applied": Signal((6,), ("dof",), "N, N m", "applied load")}
+        self.inputs = {
+            "eta": Port((6,), U_POS6),
+            "nu": Port((6,), U_VEL6),
+            "setpoint": Port((3,), U_POS3),
+        }
+        self.outputs = {
+            "tau_applied": Signal((6,), ("dof",), U_LOAD6, "applied load"),
+            "tau_thrusters": Signal((6,), ("dof",), U_LOAD6, "applied load", record=False),
+            "tau_env_mean": Signal((6,), ("dof",), U_LOAD6, "mean push", record=False),
+        }
 
     def reset(self, t0, bus):
         bus["tau_thrusters"] = np.zeros(6)
@@ -153,7 +163,7 @@ class _PDActuator:
     def update(self, t, bus):
         eta, nu = bus["eta"], bus["nu"]
         R = Rpsi(float(eta[5]))
-        sp = np.asarray(bus.get("setpoint", np.zeros(3)))
+        sp = bus["setpoint"]
         e = eta[[0, 1, 5]] - sp
         f_ned = -self.kp * e - self.kd * (R @ nu[[0, 1, 5]])
         tau = np.zeros(6)
@@ -188,7 +198,7 @@ def test_chasing_block_in_the_engine_raises_the_smallest_index(kc):
         safety_radius=25.0,
         update_mode="incremental",  # the PD has no integral action: work off its offset
     )
-    chase = SetpointChasingBlock(cfg)
+    chase = SetpointChasingBlock(cfg, system, position_input="eta")
     ds = Simulation(sc, blocks=[chase, _PDActuator(kc, kd, F_ENV)]).run().dataset
     # calm sea: no wave-frequency peaks, so the index is the quasi-static one of the mean
     z_fixed = steady_position(system, F_ENV, np.zeros(3), kc)
@@ -240,15 +250,20 @@ def test_bad_input_is_rejected_with_the_field(system):
     # through the block's reset, against the default storm (Tp 7.854 s)
     sc = posmoor.load_scenario("default", ["duration=10"])
     sim = Simulation(sc, blocks=[])
-    bus = {"eta": np.zeros(6), "nu": np.zeros(6), "plant": sim.plant, "scenario": sc}
+    sysm, tp = sim.plant.mooring_system, sc.waves.tp
+
+    def reset(cfg):
+        block = SetpointChasingBlock(cfg, sysm, tp, position_input="eta")
+        block.reset(0.0, open_bus([block], eta=np.zeros(6)))
+
     with pytest.raises(ValueError, match=r"window = 120.0 s"):
-        SetpointChasingBlock(SetpointChasingConfig(window=120.0, update_interval=60.0)).reset(
-            0.0, bus
-        )
+        reset(SetpointChasingConfig(window=120.0, update_interval=60.0))
     with pytest.raises(ValueError, match=r"threshold = 8.9: above the intact"):
-        SetpointChasingBlock(SetpointChasingConfig(threshold=8.9, mbl_cov=COV)).reset(0.0, bus)
+        reset(SetpointChasingConfig(threshold=8.9, mbl_cov=COV))
     with pytest.raises(ValueError, match="weights = .*3 values for 8 lines"):
-        SetpointChasingBlock(SetpointChasingConfig(weights=[1, 1, 1])).reset(0.0, bus)
+        reset(SetpointChasingConfig(weights=[1, 1, 1]))
+    with pytest.raises(ValueError, match="needs catenary lines"):
+        SetpointChasingBlock(SetpointChasingConfig(), None)
 
 
 def test_absolute_mode_holds_the_setpoint_when_the_loop_does_not_follow():
@@ -268,6 +283,7 @@ def test_absolute_mode_holds_the_setpoint_when_the_loop_does_not_follow():
         ],
     )
     r_max = {}
+    system = Simulation(sc).plant.mooring_system
     for tol in (None, 5.0):
         cfg = SetpointChasingConfig(
             threshold=3.0,
@@ -278,7 +294,7 @@ def test_absolute_mode_holds_the_setpoint_when_the_loop_does_not_follow():
             safety_radius=25.0,
             follow_tolerance=tol,
         )
-        chase = SetpointChasingBlock(cfg)
+        chase = SetpointChasingBlock(cfg, system, position_input="eta")
         act = _PDActuator(np.zeros(3), np.zeros(3), F_ENV)
         ds = Simulation(sc, blocks=[chase, act]).run().dataset
         r = np.hypot(*ds.setpoint.values[:, :2].T)

@@ -5,7 +5,8 @@ import pytest
 
 import posmoor
 from posmoor.analysis.decay import decay_analysis
-from posmoor.simulation.engine import Signal, Simulation
+from posmoor.signals import U_LOAD6, Signal
+from posmoor.simulation.engine import Simulation
 
 QS = ["mooring={type: quasi-static, layout: north-sea}"]
 CALM = ["waves.spectrum=none", "wind.speed=0", "current.speed=0"]
@@ -38,7 +39,7 @@ class _Push:
 
     def __init__(self, load):
         self.load = np.asarray(load, dtype=float)
-        self.outputs = {"tau_thrusters": Signal((6,), ("dof",), "N, N m", "applied load")}
+        self.outputs = {"tau_thrusters": Signal((6,), ("dof",), U_LOAD6, "applied load")}
 
     def reset(self, t0, bus):
         bus["tau_thrusters"] = self.load.copy()

@@ -12,6 +12,7 @@ from posmoor.constants import CONVENTIONS_HELP
 from posmoor.navigation import ObserverConfig, build_blocks
 from posmoor.navigation.observers import GyroRates
 from posmoor.sensors import SensorsConfig
+from posmoor.signals import open_bus
 from posmoor.simulation.engine import build_plant
 from tests.navigation.helpers import calm
 
@@ -48,17 +49,21 @@ def test_block_order_and_gyro_rates(setup):
         "gyro_rates",
     ]
     gr = blocks[-1]
-    bus = {"nu_hat": np.arange(6.0), "y_gyro": np.r_[np.nan, np.nan, np.nan, 0.1, 0.2, 0.3]}
+    # the observer leaves nu_hat to the gyro-aided rates (one producer per signal)
+    assert "nu_hat" not in blocks[-2].outputs and "nu_hat" in gr.outputs
+    gyro = np.r_[np.nan, np.nan, np.nan, 0.1, 0.2, 0.3]
+    bus = open_bus([gr], nu_hat_model=np.arange(6.0), y_gyro=gyro)
     gr.reset(0.0, bus)
     gr.update(0.0, bus)
     np.testing.assert_allclose(bus["nu_hat"], [0, 1, 2, 0.1, 0.2, 5])  # p, q replaced
     # first-order low-pass: lag atan(w / w_c) at w (exact ZOH discretisation)
     lp = GyroRates(cutoff=1.0, sample_time=0.01)
-    lp.reset(0.0, {})
+    b = open_bus([lp], nu_hat_model=np.zeros(6))
+    lp.reset(0.0, b)
     t = np.arange(0, 60, 0.01)
     out = []
     for tk in t:
-        b = {"nu_hat": np.zeros(6), "y_gyro": np.r_[np.zeros(3), np.sin(tk), 0.0, 0.0]}
+        b["y_gyro"] = np.r_[np.zeros(3), np.sin(tk), 0.0, 0.0]
         lp.update(tk, b)
         out.append(b["nu_hat"][3])
     s = t > 30

@@ -15,17 +15,19 @@ from posmoor.sensors import (
 )
 from posmoor.sensors.base import GaussMarkov
 from posmoor.sensors.config import resolve_sample_time
+from posmoor.signals import open_bus
 
 
-def _drive(block, n, h, eta_fn=lambda t: np.zeros(6), nu_fn=lambda t: np.zeros(6), bus=None):
-    bus = bus or {}
-    bus.update(seed=1, events=[])
+def _drive(block, n, h, eta_fn=lambda t: np.zeros(6), nu_fn=lambda t: np.zeros(6)):
+    bus = open_bus([block])
+    inputs = {"eta": eta_fn, "nu": nu_fn}
     block.reset(0.0, bus)
     key = next(iter(block.outputs))
     out = []
     for k in range(n):
         t = k * h
-        bus.update(t=t, eta=eta_fn(t), nu=nu_fn(t))
+        for name in block.inputs:
+            bus[name] = inputs[name](t)
         block.update(t, bus)
         out.append(np.array(bus[key]))
     return np.array(out)
@@ -90,21 +92,11 @@ def test_gyro_measures_rates_with_bias():
     assert np.std(np.diff(e, axis=0)) < 3e-3
 
 
-class _Plant:
-    wind_half = np.linspace(10.0, 20.0, 41)
-
-
-class _Sc:
-    dt = 0.5
-
-    class wind:
-        direction_deg = 190.0
-
-
 def test_wind_sensor_reads_the_plant_wind():
-    bus = {"plant": _Plant(), "scenario": _Sc()}
-    y = _drive(WindSensor(WindSensorConfig(enabled=True), 0.5, seed=1), 20, 0.5, bus=bus)
-    np.testing.assert_allclose(y[:, 0], _Plant.wind_half[0:40:2])
+    wind_half = np.linspace(10.0, 20.0, 41)
+    sensor = WindSensor(WindSensorConfig(enabled=True), 0.5, 1, wind_half, 0.5, 190.0)
+    y = _drive(sensor, 20, 0.5)
+    np.testing.assert_allclose(y[:, 0], wind_half[0:40:2])
     np.testing.assert_allclose(y[:, 1], np.deg2rad(190.0))
 
 

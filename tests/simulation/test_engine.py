@@ -8,6 +8,7 @@ import pytest
 import posmoor
 from posmoor.analysis.decay import decay_analysis
 from posmoor.hydro.loads import wave_loads_kernel
+from posmoor.signals import U_LOAD6, Signal
 from posmoor.simulation.engine import Simulation, SimulationDiverged
 from posmoor.vessel.scaling import scale_scenario
 
@@ -186,10 +187,8 @@ class _ConstantThrust:
     sample_time = 1.0
 
     def __init__(self, force):
-        from posmoor.simulation.engine import Signal
-
         self.force = force
-        self.outputs = {"tau_thrusters": Signal((6,), ("dof",), "N, N m", "applied thrust")}
+        self.outputs = {"tau_thrusters": Signal((6,), ("dof",), U_LOAD6, "applied thrust")}
 
     def reset(self, t0, bus):
         bus["tau_thrusters"] = np.zeros(6)
@@ -197,7 +196,7 @@ class _ConstantThrust:
     def update(self, t, bus):
         bus["tau_thrusters"] = np.array([self.force if t >= 10.0 else 0.0, 0, 0, 0, 0, 0])
         if t == 10.0:
-            bus["events"].append((t, "thrust on"))
+            bus.events.append((t, "thrust on"))
 
 
 def test_block_thrust_gives_static_offset_and_is_recorded():

@@ -10,6 +10,7 @@ import xarray as xr
 import yaml
 
 from posmoor.scenario.loader import load_scenario
+from posmoor.signals import open_bus
 from posmoor.thrusters.allocation import configuration_matrix
 from posmoor.thrusters.azimuth import ThrusterData, cyberrig1_thrusters, wrap_pi
 from posmoor.thrusters.blocks import (
@@ -25,9 +26,9 @@ from posmoor.thrusters.power import fuel_rate
 SC = load_scenario("default", ["waves.spectrum=none", "wind.speed=0", "current.speed=0"])
 
 
-def _loop(config: ThrustersConfig, t_end: float, bus: dict | None = None, t0: float = 0.0):
+def _loop(config: ThrustersConfig, t_end: float, t0: float = 0.0):
     al, th = build_blocks(config, SC)
-    bus = {"events": []} if bus is None else bus
+    bus = open_bus([al, th])
     al.reset(t0, bus)
     th.reset(t0, bus)
     ts = config.allocation_sample_time
@@ -80,15 +81,16 @@ def test_blocks_deliver_the_demand_and_tau_is_t_alpha_f(method: str) -> None:
 
 def test_a_controller_demand_takes_precedence_over_the_open_loop_one() -> None:
     cfg = ThrustersConfig(demand=[1e6, 0, 0, 0, 0, 0])
-    al, th = build_blocks(cfg, SC)
+    al, th = build_blocks(cfg, SC, open_loop=False)  # a controller in the diagram
+    assert "tau_demand" in al.inputs and "tau_demand" not in al.outputs
     ctrl = np.array([0.0, 4e5, 0, 0, 0, 0])
-    bus = {"events": [], "tau_demand": ctrl}
+    bus = open_bus([al, th], tau_demand=ctrl)
     al.reset(0.0, bus)
     th.reset(0.0, bus)
     for k in range(40):
         al.update(float(k), bus)
         th.update(float(k), bus)
-    assert bus["tau_demand"] is ctrl
+    np.testing.assert_array_equal(bus["tau_demand"], ctrl)
     assert bus["tau_thrusters"][1] == pytest.approx(4e5, rel=2e-3)
     assert abs(bus["tau_thrusters"][0]) < 1e3
 
@@ -120,14 +122,12 @@ def test_frozen_and_thrust_loss_failures_are_injected_and_noticed() -> None:
     al, th, bus, hist = _loop(cfg, 120.0)
     frozen_at = hist[20]["azimuth"][2]
     assert all(h["azimuth"][2] == frozen_at for h in hist[20:])
-    texts = [e for _, e in bus["events"]]
+    texts = [e for _, e in bus.events]
     assert any("thruster 3 failed (frozen)" in e for e in texts)
     assert any("thruster 6 failed (thrust_loss): 50 %" in e for e in texts)
     # noticed at the first allocation after the thruster block injected it
-    assert [t for t, e in bus["events"] if e.startswith("allocation: failure of thruster 3")] == [
-        21.0
-    ]
-    assert any(t == 25.0 and "thruster 6" in e for t, e in bus["events"])
+    assert [t for t, e in bus.events if e.startswith("allocation: failure of thruster 3")] == [21.0]
+    assert any(t == 25.0 and "thruster 6" in e for t, e in bus.events)
     assert th.bank.thrust_factor[5] == 0.5 and al.allocator._fail.factor[5] == 0.5
     # redistributed: the demand is met again
     assert bus["tau_thrusters"][0] == pytest.approx(1.2e6, rel=2e-3)

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from posmoor.scenario.loader import load_scenario
+from posmoor.signals import U_LOAD6, Signal
 from posmoor.simulation.engine import Simulation
 from posmoor.thrusters.allocation import configuration_matrix
 from posmoor.thrusters.azimuth import wrap_pi
@@ -27,7 +28,9 @@ T_FAIL = 500.0  # [s]
 
 def _run(overrides: list[str], config: ThrustersConfig, before: list | None = None):
     sc = load_scenario("default", CALM + LINEAR + overrides)
-    sim = Simulation(sc, blocks=list(before or []) + build_blocks(config, sc))
+    before = list(before or [])
+    controlled = any("tau_demand" in b.outputs for b in before)
+    sim = Simulation(sc, blocks=before + build_blocks(config, sc, open_loop=not controlled))
     return sim, sim.run().dataset
 
 
@@ -123,6 +126,8 @@ class _Reverser:
 
     name = "reverser"
     sample_time = 1.0
+    inputs: dict = {}
+    outputs = {"tau_demand": Signal((6,), ("dof",), U_LOAD6, "reversing demand")}
 
     def reset(self, t0: float, bus: dict) -> None:
         bus["tau_demand"] = np.array([1e6, 0, 0, 0, 0, 0])

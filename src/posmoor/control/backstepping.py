@@ -17,7 +17,9 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 from posmoor.control.rpd import deep_thruster_map
 from posmoor.guidance.setpoint_chasing import check_threshold
 from posmoor.mooring.system import MooringSystem
-from posmoor.simulation.engine import Signal
+from posmoor.signals import U_ACC3, U_LOAD6, U_POS3, U_POS6, U_VEL3, U_VEL6, Bus, Port, Signal
+from posmoor.thrusters.rig import thrust_capacity as rig_thrust_capacity
+from posmoor.thrusters.rig import thruster_depth, vessel_thrusters
 from posmoor.vessel.kinematics import Rpsi
 
 Array = NDArray[np.float64]
@@ -38,8 +40,8 @@ __all__ = [
 ]
 
 H = [0, 1, 5]  # surge, sway, yaw in a 6-vector
-#: Depth of the CyberRig I azimuths below the waterline at full scale (errata 23). [m]
-_CYBERRIG1_THRUSTER_DEPTH = 23.0
+#: control.feedback -> the (position, velocity) signals the law feeds back
+_FEEDBACK = {"observer": ("eta_hat", "nu_hat"), "true-state": ("eta", "nu")}
 
 
 def _wrap(a: float) -> float:
@@ -218,15 +220,22 @@ def barrier(margin: ArrayLike, m_on: float) -> tuple[Array, Array]:
 
 
 def thrust_capacity(scale: float = 1.0, rho: float = 1025.0) -> tuple[float, float]:
-    """Horizontal thrust and yaw moment capacity of the CyberRig I azimuths (errata 23).
+    """Deprecated: the CyberRig I azimuths' capacity; use
+    :func:`posmoor.thrusters.rig.thrust_capacity` with the rig's own thrusters.
 
-    The bollard thrust of the eight 4 MW units (:func:`posmoor.thrusters.azimuth.
-    cyberrig1_thrusters`, power-limited) summed: all aligned for the force (4.07 MN full
-    scale), all tangential for the moment (sum of thrust times the arm |(x, y)|, 2.8e8 N m).
+    The bollard thrust of the eight 4 MW units summed (4.07 MN, 2.8e8 N m full scale),
     Froude-scaled to ``scale`` (force / scale^3, moment / scale^4). [N], [N m]
     """
+    import warnings
+
     from posmoor.thrusters.azimuth import cyberrig1_thrusters
 
+    warnings.warn(
+        "posmoor.control.backstepping.thrust_capacity is deprecated (it always used the "
+        "CyberRig I thrusters): use posmoor.thrusters.rig.thrust_capacity(thrusters)",
+        DeprecationWarning,
+        stacklevel=2,
+    )
     th = cyberrig1_thrusters(rho=rho)
     f = sum(t.bollard_thrust_forward for t in th)
     n = sum(t.bollard_thrust_forward * math.hypot(t.position[0], t.position[1]) for t in th)
@@ -427,12 +436,12 @@ class BacksteppingBlock:
       Unsaturated (the normal case) the argument above is unchanged; saturated, the delivered
       load is the largest the azimuths give in the law's direction and no decrease is claimed.
 
-    Reads ``eta_hat``/``nu_hat`` (6,) if an observer writes them, else ``eta``/``nu``;
-    ``eta_d``, ``nu_d``, ``a_d`` (3,) of the reference model, else ``setpoint`` (3,) of the
-    chasing block, else the configured setpoint; ``line_active``; ``line_tension_allowance``
-    and ``line_index_scale`` (n,) [N] from the chasing block (else 0 and ``mbl_cov`` MBL);
-    ``tau_env_mean`` ((6,) or (3,) body axes) at reset as the bias' initial value (projected
-    onto the bias box).
+    Reads ``eta_hat``/``nu_hat`` (6,) of an observer, or the true ``eta``/``nu`` with
+    ``feedback = "true-state"``; ``eta_d``, ``nu_d``, ``a_d`` (3,) of the reference model when
+    it is in the diagram, else ``setpoint`` (3,) of the chasing block, else the configured
+    setpoint; ``line_active``; ``line_tension_allowance`` and ``line_index_scale`` (n,) [N]
+    from the chasing block (else 0 and ``mbl_cov`` MBL); ``tau_env_mean`` ((6,) body axes) at
+    reset as the bias' initial value (projected onto the bias box).
     Writes ``tau_demand`` (6,) [N, N m] body axes (roll and pitch from the thruster depth;
     ``f tau`` saturated at the capacity), ``tau_backstepping`` (the unramped, unsaturated
     law), ``backstepping_ramp`` f, ``reliability_margin`` (smallest m, with the blended D_i
@@ -441,17 +450,64 @@ class BacksteppingBlock:
     Parameters
     ----------
     config : BacksteppingConfig
-    system : MooringSystem, optional
-        Default: ``bus["plant"].mooring_system``.
+    system : MooringSystem
+        The catenary lines whose reliability the law protects.
+    vessel : Vessel
+        At the scenario's scale: mass, damping, and (when ``thrusters`` is None) the thruster
+        data of its file.
+    thrusters : list of ThrusterData, optional
+        The rig's thrusters at the scenario's scale; they give the thruster depth and the
+        thrust capacity unless the configuration sets them.
+    feedback : str
+        ``"observer"`` or ``"true-state"`` (scenario ``control.feedback``).
     """
 
     name = "backstepping"
 
-    def __init__(self, config: BacksteppingConfig, system: MooringSystem | None = None):
+    def __init__(
+        self,
+        config: BacksteppingConfig,
+        system: MooringSystem | None,
+        vessel,
+        thrusters=None,
+        feedback: str = "observer",
+    ):
+        if system is None:
+            raise ValueError("backstepping needs catenary lines: mooring.layout is not set")
         self.config = config
         self.sample_time = float(config.sample_time)
         self.system = system
-        u6 = "N (surge, sway, heave), N m (roll, pitch, yaw)"
+        cfg = config
+        v = vessel
+        M = (v.M_RB + v.M_A)[np.ix_(H, H)]
+        self.M = 0.5 * (M + M.T)
+        self.D_L = v.D_L[np.ix_(H, H)]
+        self.D_Q = v.D_Q[np.ix_(H, H)]
+        self.gains = barrier_gains(cfg, self.M)
+        need = cfg.thruster_depth is None or cfg.max_thrust is None or cfg.max_yaw_moment is None
+        th = (vessel_thrusters(v) if thrusters is None else list(thrusters)) if need else []
+        l_z = cfg.thruster_depth if cfg.thruster_depth is not None else thruster_depth(th)
+        self.B6 = deep_thruster_map(l_z)
+        f_cap, n_cap = rig_thrust_capacity(th) if need else (0.0, 0.0)
+        self.max_force = float(cfg.max_thrust) if cfg.max_thrust is not None else f_cap
+        self.max_moment = float(cfg.max_yaw_moment) if cfg.max_yaw_moment is not None else n_cap
+        bmax = float(cfg.bias_limit) if cfg.bias_limit is not None else self.max_force
+        self.bias_box = np.array([bmax, bmax, self.max_moment])
+        self.eta_input, self.nu_input = _FEEDBACK[feedback]
+        n = system.n_lines
+        self.inputs = {
+            self.eta_input: Port((6,), U_POS6),
+            self.nu_input: Port((6,), U_VEL6),
+            "eta_d": Port((3,), U_POS3, optional=True),
+            "nu_d": Port((3,), U_VEL3, optional=True),
+            "a_d": Port((3,), U_ACC3, optional=True),
+            "setpoint": Port((3,), U_POS3, optional=True),
+            "line_active": Port((n,), "1", optional=True),
+            "line_tension_allowance": Port((n,), "N", optional=True),
+            "line_index_scale": Port((n,), "N", optional=True),
+            "tau_env_mean": Port((6,), U_LOAD6, delayed=True, optional=True),  # at reset
+        }
+        u6 = U_LOAD6
         self.outputs = {
             "tau_demand": Signal((6,), ("dof",), u6, "backstepping demand f tau (eq. 3.54)"),
             "tau_backstepping": Signal((6,), ("dof",), u6, "unramped backstepping law (3.53)"),
@@ -463,41 +519,18 @@ class BacksteppingBlock:
             ),
         }
 
-    def reset(self, t0: float, bus: dict) -> None:
+    def reset(self, t0: float, bus: Bus) -> None:
         cfg = self.config
-        if self.system is None:
-            self.system = getattr(bus.get("plant"), "mooring_system", None)
-        if self.system is None:
-            raise ValueError("backstepping needs catenary lines: mooring.layout is not set")
-        plant = bus["plant"]
-        v = plant.vessel
-        M = (v.M_RB + v.M_A)[np.ix_(H, H)]
-        self.M = 0.5 * (M + M.T)
-        self.D_L = v.D_L[np.ix_(H, H)]
-        self.D_Q = v.D_Q[np.ix_(H, H)]
-        self.gains = barrier_gains(cfg, self.M)
-        sc = bus.get("scenario")
-        scale = sc.scale if sc is not None else 1.0
-        l_z = (
-            cfg.thruster_depth
-            if cfg.thruster_depth is not None
-            else (_CYBERRIG1_THRUSTER_DEPTH / scale)
-        )
-        self.B6 = deep_thruster_map(l_z)
-        f_cap, n_cap = thrust_capacity(scale, getattr(sc, "water_density", 1025.0) or 1025.0)
-        self.max_force = float(cfg.max_thrust) if cfg.max_thrust is not None else f_cap
-        self.max_moment = float(cfg.max_yaw_moment) if cfg.max_yaw_moment is not None else n_cap
-        bmax = float(cfg.bias_limit) if cfg.bias_limit is not None else self.max_force
-        self.bias_box = np.array([bmax, bmax, self.max_moment])
         # The intact index at the mooring centre (the rig at rest, NED origin): the best the
         # spread offers; a threshold above it cannot be met anywhere near the centre.
         check_threshold(cfg.threshold, self.system, cfg.mbl_cov)
-        eta = np.asarray(bus.get("eta_hat", bus["eta"]), dtype=float)
+        self._ref = "eta_d" if "eta_d" in bus else ("setpoint" if "setpoint" in bus else None)
+        self._has_active = "line_active" in bus
+        self._has_stats = "line_tension_allowance" in bus and "line_index_scale" in bus
+        eta = bus[self.eta_input]
         self.b_hat = np.zeros(3)
-        te = bus.get("tau_env_mean")
-        if te is not None:
-            te = np.asarray(te, dtype=float)
-            te = te[H] if te.size == 6 else te
+        if "tau_env_mean" in bus:
+            te = bus["tau_env_mean"][H]
             self.b_hat = np.clip(Rpsi(float(eta[5])) @ te, -self.bias_box, self.bias_box)
         self._gradB_prev: Array | None = None
         self._stats: Array | None = None  # blended [D; s] in use
@@ -508,18 +541,14 @@ class BacksteppingBlock:
         for k in ("tau_demand", "tau_backstepping"):
             bus[k] = np.zeros(6)
         bus["backstepping_ramp"] = 0.0
-        bus["bias_estimate"] = self.b_hat.copy()
+        bus["bias_estimate"] = self.b_hat
 
-    def _reference(self, bus: dict) -> tuple[Array, Array, Array]:
+    def _reference(self, bus: Bus) -> tuple[Array, Array, Array]:
         z3 = np.zeros(3)
-        if "eta_d" in bus:
-            return (
-                np.asarray(bus["eta_d"], float),
-                np.asarray(bus.get("nu_d", z3), float),
-                np.asarray(bus.get("a_d", z3), float),
-            )
-        if "setpoint" in bus:
-            return np.asarray(bus["setpoint"], float), z3, z3
+        if self._ref == "eta_d":
+            return bus["eta_d"], bus["nu_d"], bus["a_d"]
+        if self._ref == "setpoint":
+            return bus["setpoint"], z3, z3
         c = self.config
         return np.array([*c.setpoint, math.radians(c.heading_deg)]), z3, z3
 
@@ -600,17 +629,14 @@ class BacksteppingBlock:
             "R": R,
         }
 
-    def _line_stats(self, bus: dict) -> tuple[NDArray[np.bool_], Array, Array]:
+    def _line_stats(self, bus: Bus) -> tuple[NDArray[np.bool_], Array, Array]:
         n = self.system.n_lines
         act = self.system.active.copy()
-        la = bus.get("line_active")
-        if la is not None:
-            act &= np.asarray(la, dtype=float) > 0.5
-        allowance = np.asarray(bus.get("line_tension_allowance", np.zeros(n)), float)
-        scale = np.asarray(
-            bus.get("line_index_scale", self.config.mbl_cov * self.system.mbl), float
-        )
-        return act, allowance, scale
+        if self._has_active:
+            act &= bus["line_active"] > 0.5
+        if self._has_stats:
+            return act, bus["line_tension_allowance"], bus["line_index_scale"]
+        return act, np.zeros(n), np.asarray(self.config.mbl_cov * self.system.mbl, float)
 
     def _blended(self, allowance: Array, scale: Array) -> tuple[Array, Array]:
         """D_i and s_i rate-limited: a new value is blended in over ``stats_blend_time``."""
@@ -627,9 +653,9 @@ class BacksteppingBlock:
         n = allowance.size
         return self._stats[:n].copy(), self._stats[n:].copy()
 
-    def update(self, t: float, bus: dict) -> None:
-        eta = np.asarray(bus.get("eta_hat", bus["eta"]), dtype=float)
-        nu = np.asarray(bus.get("nu_hat", bus["nu"]), dtype=float)
+    def update(self, t: float, bus: Bus) -> None:
+        eta = bus[self.eta_input]
+        nu = bus[self.nu_input]
         eta_d, nu_d, a_d = self._reference(bus)
         act, allowance, scale = self._line_stats(bus)
         allowance, scale = self._blended(allowance, scale)
@@ -649,7 +675,7 @@ class BacksteppingBlock:
         bus["backstepping_ramp"] = f
         bus["reliability_margin"] = out["m_min"]
         bus["lyapunov"] = out["V"]
-        bus["bias_estimate"] = self.b_hat.copy()
+        bus["bias_estimate"] = self.b_hat
 
 
 def lyapunov_along(

@@ -13,6 +13,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from posmoor.control.backstepping import BacksteppingBlock, BacksteppingConfig
+from posmoor.control.backstepping import validate as validate_backstepping
 from posmoor.control.config import ControlConfig
 from posmoor.control.feedforward import wind_feedforward
 from posmoor.control.pid import H, NonlinearPID, PIDGains, pid_gains_from_periods
@@ -23,19 +25,40 @@ from posmoor.control.rpd import (
     rpd_gains_from_damping,
     rpd_matrix,
 )
-from posmoor.simulation.engine import Signal
+from posmoor.environment.wind import load_wind_coefficients
+from posmoor.errors import ScenarioError
+from posmoor.guidance.reference_model import ReferenceModel
+from posmoor.signals import U_LOAD6, U_POS3, U_POS6, U_VEL3, U_VEL6, Bus, Port, Signal
+from posmoor.thrusters.rig import thruster_depth, vessel_thrusters
+from posmoor.vessel.calibrate import natural_modes
 
 Array = NDArray[np.float64]
 
-#: Depth of the CyberRig I azimuths below the waterline at full scale, z down (errata 23). [m]
-CYBERRIG1_THRUSTER_DEPTH = 23.0
-_UNITS6 = "N (surge, sway, heave), N m (roll, pitch, yaw)"
-_RATE_KEYS = {"observer": "nu_hat", "gyro": "y_gyro", "true": "nu"}
+_UNITS6 = U_LOAD6
+_H = list(H)
+_U_GYRO = "rad/s (p, q, r; u, v, w are NaN)"
+#: rate source -> (signal, units) the roll-pitch damping reads p and q from
+_RATE_INPUTS = {"observer": ("nu_hat", U_VEL6), "gyro": ("y_gyro", _U_GYRO), "true": ("nu", U_VEL6)}
+#: control.feedback -> the (position, velocity) signals the laws feed back
+FEEDBACK_INPUTS = {"observer": ("eta_hat", "nu_hat"), "true-state": ("eta", "nu")}
 
 
-def _scenario_error(problems: list[str], name: str):
-    from posmoor.scenario.loader import ScenarioError
+def __getattr__(name: str):
+    # Deprecated (issue 10): the thruster depth now comes from the scenario's vessel data.
+    if name == "CYBERRIG1_THRUSTER_DEPTH":
+        import warnings
 
+        warnings.warn(
+            "posmoor.control.blocks.CYBERRIG1_THRUSTER_DEPTH is deprecated: the laws take the "
+            "thruster depth from the vessel's thrusters (posmoor.thrusters.rig.thruster_depth)",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        return 23.0
+    raise AttributeError(name)
+
+
+def _scenario_error(problems: list[str], name: str) -> ScenarioError:
     return ScenarioError(problems, name)
 
 
@@ -86,8 +109,6 @@ def design_control(config: ControlConfig, scenario, plant) -> ControlDesign:
         Naming the ``control.*`` field: a period longer than the moored one, mode 'dp' with
         lines, a reference model too slow for the mooring, RPD gains of the destabilising sign.
     """
-    from posmoor.vessel.calibrate import natural_modes
-
     v = plant.vessel
     problems: list[str] = []
     M = v.M_RB + v.M_A
@@ -100,11 +121,14 @@ def design_control(config: ControlConfig, scenario, plant) -> ControlDesign:
             "control.mode = 'dp' is the no-lines reference: it needs "
             "mooring.type = none (got a mooring)"
         )
-    l_z = (
-        config.thruster_depth
-        if config.thruster_depth is not None
-        else CYBERRIG1_THRUSTER_DEPTH / scenario.scale
-    )
+    if config.thruster_depth is not None:
+        l_z = config.thruster_depth
+    else:  # the mean depth of the vessel's own thrusters, at the scenario's scale
+        try:
+            l_z = thruster_depth(vessel_thrusters(v))
+        except ValueError as err:
+            problems.append(f"control.thruster_depth: not given and {err}")
+            l_z = 0.0
     dt = scenario.dt
     ts = config.sample_time if config.sample_time is not None else dt
     if abs(ts / dt - round(ts / dt)) > 1e-9:
@@ -263,11 +287,12 @@ def _rpd_from_sensitivity(M, v, G_mo, D_mo, l_z, gains, roll, pitch, add_roll, a
 class PositionMooringController:
     """PID + roll-pitch damping + wind feed-forward (thesis eq. 3.17, 3.20, 3.22, 3.23).
 
-    Reads ``eta_hat``/``nu_hat`` (6,) when an observer writes them, else the true ``eta``,
-    ``nu``; ``eta_d``/``nu_d`` (3,) from the reference model (else holds the setpoint);
-    the roll and pitch rates from the configured source; ``y_wind`` = (speed, going-to
-    direction [rad]) when a wind sensor is there, else the scenario's mean wind; and, for the
-    anti-windup, ``allocation_residual`` (6,) and ``allocation_saturated`` (bool or (r,)).
+    Reads the fed-back position and velocity (``eta_hat``/``nu_hat`` of an observer, or the
+    true ``eta``/``nu`` when ``control.feedback: true-state``); ``eta_d``/``nu_d`` (3,) of the
+    reference model (without one in the diagram, the fixed ``setpoint``); the roll and pitch
+    rates from the configured source; ``y_wind`` = (speed, going-to direction [rad]) of a wind
+    sensor (NaN or absent: the scenario's mean wind); and, one sample late, for the
+    anti-windup, ``allocation_residual`` (6,) and ``allocation_saturated``.
     Writes ``tau_pid``, ``tau_rpd``, ``tau_wff``, ``tau_demand`` (6,) [N, N m] in body axes
     (roll and pitch from the thruster depth) and ``pid_integral`` (3,).
 
@@ -275,12 +300,25 @@ class PositionMooringController:
     ----------
     design : ControlDesign
     setpoint : (3,) array
-        Fallback [x, y, psi] when no reference model runs. [m, m, rad]
+        [x, y, psi] held when no reference model is in the diagram. [m, m, rad]
+    wind : WindParameters or None
+        The vessel's wind areas (``vessel.wind``); None: no feed-forward.
+    air_density : float
+        [kg/m^3]
+    mean_wind : (float, float)
+        Scenario's mean wind (speed [m/s], going-to direction [rad]).
     """
 
     name = "controller"
 
-    def __init__(self, design: ControlDesign, setpoint: Array | None = None):
+    def __init__(
+        self,
+        design: ControlDesign,
+        setpoint: Array | None = None,
+        wind=None,
+        air_density: float = 1.226,
+        mean_wind: tuple[float, float] = (0.0, 0.0),
+    ):
         self.design = design
         cfg = design.config
         self.sample_time = design.sample_time
@@ -290,11 +328,29 @@ class PositionMooringController:
             if cfg.rpd_on
             else None
         )
-        self.rate_key = _RATE_KEYS.get(cfg.rpd.rate_source or "", None)
         self.B = deep_thruster_map(design.l_z)
         self.setpoint = np.zeros(3) if setpoint is None else np.asarray(setpoint, dtype=float)
         self.wff_gain = cfg.wind_feedforward.gain
+        self.wind = wind
+        self.air_density = float(air_density)
+        self.mean_wind = (float(mean_wind[0]), float(mean_wind[1]))
         self._coeffs = None
+        if wind is not None and self.wff_gain > 0.0:
+            self._coeffs = load_wind_coefficients(wind.coefficients)
+        self.eta_input, self.nu_input = FEEDBACK_INPUTS[cfg.feedback]
+        self.inputs = {
+            self.eta_input: Port((6,), U_POS6),
+            self.nu_input: Port((6,), U_VEL6),
+            "eta_d": Port((3,), U_POS3, optional=True),
+            "nu_d": Port((3,), U_VEL3, optional=True),
+            "y_wind": Port((2,), "m/s (speed), rad (going-to direction)", optional=True),
+            "allocation_residual": Port((6,), U_LOAD6, delayed=True, optional=True),
+            "allocation_saturated": Port((), "1", delayed=True, optional=True, default=0.0),
+        }
+        self.rate_input = None
+        if self.rpd is not None:
+            self.rate_input, units = _RATE_INPUTS[cfg.rpd.rate_source]
+            self.inputs[self.rate_input] = Port((6,), units)
         sig = lambda ln: Signal((6,), ("dof",), _UNITS6, ln)  # noqa: E731
         self.outputs = {
             "tau_demand": sig("thrust demand tau_pid + tau_rpd + tau_wff, body axes"),
@@ -309,82 +365,74 @@ class PositionMooringController:
             ),
         }
 
-    def reset(self, t0: float, bus: dict) -> None:
+    def reset(self, t0: float, bus: Bus) -> None:
         self.pid.reset()
         if self.rpd is not None:
             self.rpd.reset()
-        vessel = bus["plant"].vessel
-        if vessel.wind is not None and self.wff_gain > 0.0:
-            from posmoor.environment.wind import load_wind_coefficients
-
-            self._coeffs = load_wind_coefficients(vessel.wind.coefficients)
+        # which optional inputs the diagram connects (fixed for the run)
+        self._guided = "eta_d" in bus
+        self._anti_windup = "allocation_residual" in bus
+        self._has_sat = "allocation_saturated" in bus
+        self._wind_sensor = "y_wind" in bus
+        self._demand = np.zeros(6)
         z6 = np.zeros(6)
         for k in ("tau_pid", "tau_rpd", "tau_wff", "tau_demand"):
-            bus[k] = z6.copy()
+            bus[k] = z6
         bus["pid_integral"] = np.zeros(3)
 
-    def _rates(self, bus: dict) -> Array:
-        key = self.rate_key
-        if key not in bus:
-            raise _scenario_error(
-                [
-                    f"control.rpd.rate_source = {self.design.config.rpd.rate_source!r}: no block "
-                    f"writes bus['{key}'] before the controller; add the observer/gyro block or "
-                    "use another rate source"
-                ],
-                bus["scenario"].name,
-            )
-        pq = np.asarray(bus[key], dtype=float)[3:5]
+    def _rates(self, bus: Bus) -> Array:
+        pq = bus[self.rate_input][3:5]
         # a gyro without a sample yet (NaN) gives no damping rather than a NaN thrust
         return np.where(np.isfinite(pq), pq, 0.0)
 
-    def _wind(self, bus: dict, psi: float, nu_h: Array) -> Array:
+    def _wind(self, bus: Bus, psi: float, nu_h: Array) -> Array:
         if self._coeffs is None:
             return np.zeros(3)
-        sc = bus["scenario"]
-        y = bus.get("y_wind")
+        y = bus["y_wind"] if self._wind_sensor else None
         if y is not None and np.all(np.isfinite(y)):
             speed, direction = float(y[0]), float(y[1])
         else:
-            speed, direction = sc.wind.speed, np.deg2rad(sc.wind.direction_deg)
+            speed, direction = self.mean_wind
         return wind_feedforward(
             speed,
             direction,
             psi,
             nu_h,
             self._coeffs,
-            bus["plant"].vessel.wind,
-            sc.air_density,
+            self.wind,
+            self.air_density,
             self.wff_gain,
         )
 
-    def update(self, t: float, bus: dict) -> None:
-        eta = np.asarray(bus.get("eta_hat", bus["eta"]), dtype=float)
-        nu = np.asarray(bus.get("nu_hat", bus["nu"]), dtype=float)
-        eta_h, nu_h = eta[list(H)], nu[list(H)]
-        eta_d = np.asarray(bus.get("eta_d", self.setpoint), dtype=float)
-        nu_d = np.asarray(bus.get("nu_d", np.zeros(3)), dtype=float)
+    def update(self, t: float, bus: Bus) -> None:
+        eta = bus[self.eta_input]
+        nu = bus[self.nu_input]
+        eta_h, nu_h = eta[_H], nu[_H]
+        if self._guided:
+            eta_d, nu_d = bus["eta_d"], bus["nu_d"]
+        else:
+            eta_d, nu_d = self.setpoint, np.zeros(3)
         tau_pid = self.pid.force(eta_h, nu_h, eta_d, nu_d)
         tau_rpd = self.rpd.force(self._rates(bus), self.sample_time) if self.rpd else np.zeros(3)
         tau_wff = self._wind(bus, float(eta_h[2]), nu_h)
         # anti-windup information from the last allocation (one sample old)
-        res = bus.get("allocation_residual")
-        res_h = None if res is None else np.asarray(res, dtype=float)[list(H)]
-        sat = bool(np.any(bus.get("allocation_saturated", False)))
+        res_h = bus["allocation_residual"][_H] if self._anti_windup else None
+        sat = bool(self._has_sat and bus["allocation_saturated"] != 0.0)
         if res_h is not None and not sat:
-            demand = np.asarray(bus.get("tau_demand", np.zeros(6)), dtype=float)[list(H)]
+            demand = self._demand[_H]
             sat = bool(np.linalg.norm(res_h) > 1e-6 * max(1.0, np.linalg.norm(demand)))
         self.pid.integrate(self.sample_time, eta_h, eta_d, res_h, sat)
         B = self.B
+        self._demand = B @ (tau_pid + tau_rpd + tau_wff)
         bus["tau_pid"] = B @ tau_pid
         bus["tau_rpd"] = B @ tau_rpd
         bus["tau_wff"] = B @ tau_wff
-        bus["tau_demand"] = B @ (tau_pid + tau_rpd + tau_wff)
-        bus["pid_integral"] = self.pid.z.copy()
+        bus["tau_demand"] = self._demand
+        bus["pid_integral"] = self.pid.z
 
 
 class IdealActuator:
-    """Thrusters without dynamics: the plant gets ``bus["tau_demand"]`` (for tests and studies).
+    """Thrusters without dynamics: the plant gets ``tau_demand`` (for tests and studies).
 
     Optionally saturates the horizontal demand [X, Y, N] at ``limits`` (inside the time
     window ``saturation_window``) and lags it by a first-order time constant; the roll and
@@ -422,19 +470,30 @@ class IdealActuator:
         self.window = saturation_window
         self.time_constant = float(time_constant)
         self._h = np.zeros(3)
+        self.inputs = {"tau_demand": Port((6,), _UNITS6)}
         self.outputs = {
+            "tau_thrusters": Signal(
+                (6,), ("dof",), _UNITS6, "load the plant gets from the actuator", record=False
+            ),
             "tau_thrusters_cmd": Signal(
                 (6,), ("dof",), _UNITS6, "load delivered by the ideal actuator"
-            )
+            ),
+            "allocation_residual": Signal(
+                (6,), ("dof",), _UNITS6, "demand minus delivered (surge, sway, yaw)", record=False
+            ),
+            "allocation_saturated": Signal(
+                (), (), "1", "1 while the limits clip the demand", record=False
+            ),
         }
 
-    def reset(self, t0: float, bus: dict) -> None:
+    def reset(self, t0: float, bus: Bus) -> None:
         self._h = np.zeros(3)
+        bus["tau_thrusters"] = np.zeros(6)
         bus["allocation_residual"] = np.zeros(6)
-        bus["allocation_saturated"] = False
+        bus["allocation_saturated"] = 0.0
 
-    def update(self, t: float, bus: dict) -> None:
-        d = np.asarray(bus.get("tau_demand", np.zeros(6)), dtype=float)[list(H)]
+    def update(self, t: float, bus: Bus) -> None:
+        d = bus["tau_demand"][_H]
         if self.time_constant > 0.0:
             a = np.exp(-self.sample_time / self.time_constant)
             self._h = a * self._h + (1.0 - a) * d
@@ -447,23 +506,23 @@ class IdealActuator:
             out = np.clip(self._h, -self.limits, self.limits)
             sat = bool(np.any(out != self._h))
         res = np.zeros(6)
-        res[list(H)] = d - out
-        bus["tau_thrusters"] = self.B @ out
-        bus["tau_thrusters_cmd"] = bus["tau_thrusters"]
+        res[_H] = d - out
+        tau = self.B @ out
+        bus["tau_thrusters"] = tau
+        bus["tau_thrusters_cmd"] = tau
         bus["allocation_residual"] = res
-        bus["allocation_saturated"] = sat
+        bus["allocation_saturated"] = float(sat)
 
 
 def build_blocks(config: ControlConfig, scenario, plant) -> list:
     """The guidance and control blocks of a scenario: [reference model, controller].
 
     Empty for mode 'passive'. Thrusters (allocation and dynamics, or :class:`IdealActuator`)
-    follow in the engine's list; an observer, when used, precedes them.
+    follow in the engine's list; an observer, when used, precedes them. The vessel's wind
+    data, the air density and the mean wind are handed to the controller here (build time).
     """
     if config.mode == "passive":
         return []
-    from posmoor.guidance.reference_model import ReferenceModel
-
     design = design_control(config, scenario, plant)
     ref = config.reference
     setpoint = np.array([ref.setpoint[0], ref.setpoint[1], np.deg2rad(ref.heading_deg)])
@@ -476,5 +535,42 @@ def build_blocks(config: ControlConfig, scenario, plant) -> list:
         [ref.max_speed, ref.max_speed, np.deg2rad(ref.max_yaw_rate_deg)],
         [ref.max_acceleration, ref.max_acceleration, np.deg2rad(ref.max_yaw_acceleration_deg)],
         design.sample_time,
+        position_input=FEEDBACK_INPUTS[config.feedback][0],
     )
-    return [refm, PositionMooringController(design, setpoint)]
+    wind = (
+        scenario.wind.speed,
+        float(np.deg2rad(scenario.wind.direction_deg)),
+    )
+    ctl = PositionMooringController(design, setpoint, plant.vessel.wind, scenario.air_density, wind)
+    return [refm, ctl]
+
+
+#: Signals this package's blocks can produce, and what in a scenario switches them on.
+PROVIDES = {
+    "tau_demand": "a controller (control.mode: pid, pid+rpd, dp or backstepping)",
+    "allocation_residual": "the allocation (thrusters.enabled: true) or the ideal actuator",
+    "tau_thrusters": "the thrusters (thrusters.enabled: true) or the ideal actuator",
+}
+
+
+def scenario_blocks(scenario, plant) -> list:
+    """The reference model and the law of a scenario's ``control`` section, and an
+    :class:`IdealActuator` when no thrusters are configured (the demand delivered exactly)."""
+    ctl = scenario.control
+    if ctl is None or ctl.mode == "passive":
+        return []
+    if ctl.mode == "backstepping":
+        bcfg = scenario.backstepping or BacksteppingConfig()
+        validate_backstepping(bcfg, scenario)
+        # the reference model and the actuator design of a PID set-up; the law itself
+        # replaces the PID
+        cb = build_blocks(ctl.model_copy(update={"mode": "pid"}), scenario, plant)
+        design = cb[-1].design
+        cb[-1] = BacksteppingBlock(bcfg, plant.mooring_system, plant.vessel, feedback=ctl.feedback)
+    else:
+        cb = build_blocks(ctl, scenario, plant)
+        design = cb[-1].design
+    th = scenario.thrusters
+    if th is None or not th.enabled:
+        cb.append(IdealActuator(design.sample_time, design.l_z))
+    return cb

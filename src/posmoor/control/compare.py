@@ -81,28 +81,13 @@ def default_blocks_factory(scenario, plant) -> list:
 
 
 def _simulation(scenario, factory: BlocksFactory):
-    from posmoor.scenario.loader import ScenarioError
     from posmoor.simulation.engine import Simulation
 
-    sim = Simulation(scenario)
     if factory is None:  # the scenario's own block chain, as the engine wires it
-        return sim
-    keep = [b for b in sim.blocks if b.name == "mooring.dynamic"]
-    blocks = keep + list(factory(scenario, sim.plant))
-    # the engine checks sample times when it gets its blocks in the constructor; these come
-    # after the plant (they need its matrices), so the same check is made here
-    for b in blocks:
-        k = b.sample_time / scenario.dt
-        if b.sample_time < scenario.dt or abs(k - round(k)) > 1e-9:
-            raise ScenarioError(
-                [
-                    f"block {b.name}: sample_time = {b.sample_time} s must be a "
-                    f"whole multiple of dt = {scenario.dt} s"
-                ],
-                scenario.name,
-            )
-    sim.blocks = blocks
-    return sim
+        return Simulation(scenario)
+    plant = Simulation(scenario, control_system=False).plant
+    # the factory's blocks replace the scenario's control system (the dynamic lines stay)
+    return Simulation(scenario, factory(scenario, plant), plant=plant, control_system=False)
 
 
 def run_variants(

@@ -269,12 +269,18 @@ class ControlConfig(_Model):
         le=60.0,
         description="Controller and reference-model sample time [s], a multiple of dt; null: dt",
     )
+    feedback: Literal["observer", "true-state"] = Field(
+        "observer",
+        description="What the laws feed back: observer (eta_hat, nu_hat of an observer block; "
+        "the run is refused without one) or true-state (the plant's true eta, nu: simulation "
+        "studies only, said explicitly)",
+    )
     thruster_depth: float | None = Field(
         None,
         ge=-100.0,
         le=200.0,
-        description="l_z of the thrusters below the waterline, z down [m]; null: the CyberRig "
-        "I azimuths (23 m full scale, Froude-scaled)",
+        description="l_z of the thrusters below the waterline, z down [m]; null: the mean "
+        "depth of the vessel's own thrusters (vessel file, extras.thrusters)",
     )
     reference: ReferenceConfig = Field(
         default_factory=ReferenceConfig, description="Reference model (guidance)"

@@ -11,7 +11,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from posmoor.control.pid import wrap_angle
-from posmoor.simulation.engine import Signal
+from posmoor.signals import U_ACC3, U_POS3, U_POS6, U_VEL3, Bus, Port, Signal
 
 Array = NDArray[np.float64]
 
@@ -67,12 +67,13 @@ def reference_step(
 
 
 class ReferenceModel:
-    """Discrete block writing ``bus["eta_d"]``, ``bus["nu_d"]``, ``bus["a_d"]`` (3,).
+    """Discrete block writing ``eta_d``, ``nu_d``, ``a_d`` (3,).
 
     ``eta_d = [x_d, y_d, psi_d]`` (NED), ``nu_d = eta_d_dot`` (earth-fixed velocity, the v_d
-    of eq. 3.51) and ``a_d`` its derivative. The setpoint is ``bus["eta_r"]`` (3,) when a
-    setpoint-chasing block writes one, else the operator's. The model starts at rest at the
-    rig's estimated (``eta_hat``) or true position.
+    of eq. 3.51) and ``a_d`` its derivative. The setpoint is ``eta_r`` (3,) when a
+    setpoint-chasing block produces it, else the operator's. The model starts at rest at the
+    rig's position read from ``position_input`` (``eta_hat``; ``eta`` when the scenario says
+    ``control.feedback: true-state``).
 
     Away from the limits a sample is one exact step of the linear model (its matrix
     exponential); when the exact step would end beyond a speed or acceleration limit the
@@ -88,6 +89,8 @@ class ReferenceModel:
         Limits [m/s, m/s, rad/s] and [m/s^2, m/s^2, rad/s^2].
     sample_time : float
         [s]
+    position_input : str
+        The signal the start position is read from: ``"eta_hat"`` or ``"eta"``.
     """
 
     name = "reference_model"
@@ -101,8 +104,10 @@ class ReferenceModel:
         v_max: Array,
         a_max: Array,
         sample_time: float,
+        position_input: str = "eta_hat",
     ):
         self.setpoint = np.asarray(setpoint, dtype=float)
+        self.position_input = position_input
         self.omega = 2.0 * np.pi / np.asarray(periods, dtype=float)
         self.zeta = np.asarray(zetas, dtype=float)
         self.t_f = np.asarray(filter_times, dtype=float)
@@ -116,9 +121,15 @@ class ReferenceModel:
         self.state = np.zeros(9)
         self.a_d = np.zeros(3)
         self._phi = self._exact_step_matrix()
+        self.inputs = {
+            position_input: Port((6,), U_POS6),
+            # the setpoint of a setpoint-chasing block, when there is one
+            "eta_r": Port((3,), U_POS3, optional=True),
+        }
         self.outputs = {
-            "eta_d": _h_signal("m (x, y), rad (psi)", "desired NED position and heading"),
-            "nu_d": _h_signal("m/s, rad/s", "desired earth-fixed velocity (eta_d rate)"),
+            "eta_d": _h_signal(U_POS3, "desired NED position and heading"),
+            "nu_d": _h_signal(U_VEL3, "desired earth-fixed velocity (eta_d rate)"),
+            "a_d": Signal((3,), ("dof_h",), U_ACC3, "desired acceleration", record=False),
         }
 
     def _exact_step_matrix(self) -> Array:
@@ -139,17 +150,17 @@ class ReferenceModel:
         de = st[0:3] - st[3:6]
         return self.omega**2 * de - 2.0 * self.zeta * self.omega * st[6:9]
 
-    def reset(self, t0: float, bus: dict) -> None:
-        eta = np.asarray(bus.get("eta_hat", bus["eta"]), dtype=float)
-        start = eta[[0, 1, 5]]
+    def reset(self, t0: float, bus: Bus) -> None:
+        start = bus[self.position_input][[0, 1, 5]]
+        self._chased = "eta_r" in bus
         self.state[:] = 0.0
         self.state[0:3] = start
         self.state[3:6] = start
         self.a_d = np.zeros(3)
         self._write(bus)
 
-    def update(self, t: float, bus: dict) -> None:
-        eta_r = np.asarray(bus.get("eta_r", self.setpoint), dtype=float).copy()
+    def update(self, t: float, bus: Bus) -> None:
+        eta_r = (bus["eta_r"] if self._chased else self.setpoint).copy()
         st = self.state
         # the linear model is shift-invariant: unwrap the heading setpoint next to x_ref
         eta_r[2] = st[2] + float(wrap_angle(eta_r[2] - st[2]))
@@ -173,7 +184,7 @@ class ReferenceModel:
         st[[2, 5]] -= turn
         self._write(bus)
 
-    def _write(self, bus: dict) -> None:
-        bus["eta_d"] = self.state[3:6].copy()
-        bus["nu_d"] = self.state[6:9].copy()
-        bus["a_d"] = self.a_d.copy()
+    def _write(self, bus: Bus) -> None:
+        bus["eta_d"] = self.state[3:6]
+        bus["nu_d"] = self.state[6:9]
+        bus["a_d"] = self.a_d

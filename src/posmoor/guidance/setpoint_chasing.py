@@ -25,7 +25,7 @@ from posmoor.analysis.extremes import (
 )
 from posmoor.guidance.reliability import reliability_index
 from posmoor.mooring.system import MooringSystem
-from posmoor.simulation.engine import Signal
+from posmoor.signals import U_LOAD6, U_POS3, U_POS6, Bus, Port, Signal
 
 Array = NDArray[np.float64]
 
@@ -829,10 +829,11 @@ def steady_position(
 class SetpointChasingBlock:
     """Slow guidance block: chases the setpoint on the lines' reliability (eq. 3.45-3.50).
 
-    Every ``sample_time`` it pushes the true fairlead tensions ``bus["line_tension"]`` (or a
-    tension sensor's ``bus["y_tension"]`` when present), the rig's position
-    (``eta_hat`` if an observer writes it, else ``eta``) and the applied thrust
-    ``tau_thrusters`` (rotated to NED) into moving windows. Every ``update_interval`` it:
+    Every ``sample_time`` it pushes the true fairlead tensions ``line_tension`` (or a
+    tension sensor's ``y_tension`` when one is in the loop), the rig's position
+    (``position_input``: ``eta_hat``, or ``eta`` with ``control.feedback: true-state``) and
+    the applied thrust ``tau_thrusters`` (one sample late, rotated to NED) into moving
+    windows. Every ``update_interval`` it:
 
     1. estimates per line the storm extreme from the full window (:mod:`posmoor.analysis.
        extremes`) and keeps its dynamic part ``D_i = T_ex - mean`` and scatter ``sigma_ex``:
@@ -843,7 +844,7 @@ class SetpointChasingBlock:
        ``storm_duration / T_z`` cycles, or the configured ``gust_factor`` and no scatter when
        the window holds fewer than ``MIN_CYCLES`` cycles; before the window is full and in a
        calm sea (sigma = 0): ``D = sigma_ex = 0``, the quasi-static index of the mean tension;
-    2. takes the mean environmental load ``bus["tau_env_mean"]`` ((6,) or (3,) body axes, e.g.
+    2. takes the mean environmental load ``tau_env_mean`` ((6,) body axes, e.g.
        from an observer's bias or a wind/current model) when present, else estimates it from
        the window means as ``f_env = -(f_moor(mean position) + mean thrust)`` (the mean of
        the inertia and damping terms vanishes over a window in steady state);
@@ -861,60 +862,82 @@ class SetpointChasingBlock:
        back towards the rig, never further away, so it does not walk out to the safety
        circle while the rig stays where it is.
 
-    Writes ``bus["setpoint"]`` (3,) [x, y, psi] and the same as ``bus["eta_r"]`` (the
-    reference model's input name, eq. 3.51c), ``bus["reliability_index"]`` (n,) (NaN for a
-    broken line), ``bus["env_load_estimate"]`` (3,) NED [X, Y, N] and, for the backstepping
-    block, ``bus["line_tension_allowance"]`` (D_i) and ``bus["line_index_scale"]`` (s_i) [N].
+    Writes ``setpoint`` (3,) [x, y, psi] and the same as ``eta_r`` (the
+    reference model's input name, eq. 3.51c), ``reliability_index`` (n,) (NaN for a
+    broken line), ``env_load_estimate`` (3,) NED [X, Y, N] and, for the backstepping
+    block, ``line_tension_allowance`` (D_i) and ``line_index_scale`` (s_i) [N].
 
     Parameters
     ----------
     config : SetpointChasingConfig
-    system : MooringSystem, optional
-        Default: ``bus["plant"].mooring_system`` at reset.
+    system : MooringSystem
+        The catenary lines whose reliability is chased.
+    wave_period : float or None
+        Peak period Tp of the sea state (None: calm), for the window check. [s]
+    position_input : str
+        ``"eta_hat"`` (an observer's estimate) or ``"eta"`` (true state, when the scenario
+        says ``control.feedback: true-state``).
     """
 
     name = "setpoint_chasing"
 
-    def __init__(self, config: SetpointChasingConfig, system: MooringSystem | None = None):
+    def __init__(
+        self,
+        config: SetpointChasingConfig,
+        system: MooringSystem | None,
+        wave_period: float | None = None,
+        position_input: str = "eta_hat",
+    ):
+        if system is None:
+            raise ValueError("setpoint chasing needs catenary lines: mooring.layout is not set")
         self.config = config
         self.sample_time = float(config.sample_time)
         self.system = system
+        self.wave_period = wave_period
+        self.position_input = position_input
         self._every = int(round(config.update_interval / config.sample_time))
+        n = system.n_lines
+        h = lambda u, ln, rec=False: Signal((3,), ("dof_h",), u, ln, record=rec)  # noqa: E731
+        line = lambda u, ln, rec=False: Signal((n,), ("line",), u, ln, record=rec)  # noqa: E731
+        self.inputs = {
+            position_input: Port((6,), U_POS6),
+            # the tensions: a tension sensor's when there is one, else the true ones
+            "y_tension": Port((n,), "N", optional=True),
+            "line_tension": Port((n,), "N", optional=True),
+            "line_active": Port((n,), "1", optional=True),
+            "tau_thrusters": Port((6,), U_LOAD6, delayed=True, optional=True, default=0.0),
+            # a slowly varying mean: last sample's value is as good (breaks a loop with the
+            # block that estimates it from the setpoint's response)
+            "tau_env_mean": Port((6,), U_LOAD6, delayed=True, optional=True),
+        }
         self.outputs: dict[str, Signal] = {
-            "setpoint": Signal(
-                (3,),
-                ("dof_h",),
-                "m (x, y), rad (psi)",
-                "setpoint from reliability-based chasing (thesis eq. 3.50)",
+            "setpoint": h(
+                U_POS3, "setpoint from reliability-based chasing (thesis eq. 3.50)", True
             ),
+            "reliability_index": line(
+                "-", "reliability index of each line (thesis eq. 3.47)", True
+            ),
+            "eta_r": h(U_POS3, "setpoint handed to the reference model (eq. 3.51c)"),
+            "env_load_estimate": h("N (X, Y), N m (N)", "mean environmental load, NED"),
+            "line_tension_allowance": line("N", "dynamic tension allowance D_i"),
+            "line_index_scale": line("N", "index scale s_i"),
         }
         self.setpoint = np.zeros(3)
         self.history: list[dict] = []
 
     # --- engine interface ---------------------------------------------------------------
 
-    def reset(self, t0: float, bus: dict) -> None:
+    def reset(self, t0: float, bus: Bus) -> None:
         cfg = self.config
-        if self.system is None:
-            self.system = getattr(bus.get("plant"), "mooring_system", None)
-        if self.system is None:
-            raise ValueError("setpoint chasing needs catenary lines: mooring.layout is not set")
         n = self.system.n_lines
         if cfg.weights is not None and len(cfg.weights) != n:
             raise ValueError(
                 f"weights = {cfg.weights}: {len(cfg.weights)} values for {n} lines; allowed: "
                 f"one alpha_i >= 0 per line"
             )
-        sc = bus.get("scenario")
-        tp = None
-        if sc is not None and sc.waves.spectrum != "none" and sc.waves.hs > 0.0:
-            tp = float(sc.waves.tp)
-        check_window(cfg.window, tp)  # also checked before the run by validate()
+        check_window(cfg.window, self.wave_period)  # also checked before the run by validate()
         self.op = np.array([*cfg.operating_point, math.radians(cfg.operating_heading_deg)])
         check_threshold(cfg.threshold, self.system, cfg.mbl_cov, operating_point=self.op)
-        self.outputs["reliability_index"] = Signal(
-            (n,), ("line",), "-", "reliability index of each line (thesis eq. 3.47)"
-        )
         mk = lambda: MovingWindowExtremes(cfg.window, cfg.sample_time)  # noqa: E731
         self._tw = [mk() for _ in range(n)]
         self._pw = [mk() for _ in range(3)]  # x, y and unwrapped psi
@@ -922,8 +945,11 @@ class SetpointChasingBlock:
         self._sw = [mk() for _ in range(2)]  # setpoint x, y the loop was asked to follow
         self.following = True
         self._k = 0
-        eta = np.asarray(bus.get("eta_hat", bus["eta"]), dtype=float)
-        self.setpoint = np.array(bus.get("setpoint", self.op), dtype=float).copy()
+        self._tension_input = next((k for k in ("y_tension", "line_tension") if k in bus), None)
+        self._has_active = "line_active" in bus
+        self._has_env = "tau_env_mean" in bus
+        eta = bus[self.position_input]
+        self.setpoint = self.op.copy()
         self.allowance = np.zeros(n)
         self.extreme_std = np.zeros(n)
         act = self._active(bus)
@@ -932,11 +958,10 @@ class SetpointChasingBlock:
         self.history = []
         self._write(bus)
 
-    def update(self, t: float, bus: dict) -> None:
-        eta = np.asarray(bus.get("eta_hat", bus["eta"]), dtype=float)
-        tens = bus.get("y_tension", bus.get("line_tension"))
-        if tens is not None:
-            tens = np.asarray(tens, dtype=float)
+    def update(self, t: float, bus: Bus) -> None:
+        eta = bus[self.position_input]
+        if self._tension_input is not None:
+            tens = bus[self._tension_input]
             for w, v in zip(self._tw, tens, strict=True):
                 if np.isfinite(v):
                     w.push(v)
@@ -945,7 +970,7 @@ class SetpointChasingBlock:
             psi = self._pw[2].mean + _wrap(psi - self._pw[2].mean)
         for w, v in zip(self._pw, (eta[0], eta[1], psi), strict=True):
             w.push(v)
-        tau = np.asarray(bus.get("tau_thrusters", np.zeros(6)), dtype=float)
+        tau = bus["tau_thrusters"]
         c, s = math.cos(eta[5]), math.sin(eta[5])
         f_ned = (c * tau[0] - s * tau[1], s * tau[0] + c * tau[1], tau[5])
         for w, v in zip(self._fw, f_ned, strict=True):
@@ -959,11 +984,10 @@ class SetpointChasingBlock:
 
     # --- internals ----------------------------------------------------------------------
 
-    def _active(self, bus: dict) -> NDArray[np.bool_]:
-        la = bus.get("line_active")
+    def _active(self, bus: Bus) -> NDArray[np.bool_]:
         act = self.system.active.copy()
-        if la is not None:
-            act &= np.asarray(la, dtype=float) > 0.5
+        if self._has_active:
+            act &= bus["line_active"] > 0.5
         return act
 
     def _statistics(self, act: NDArray[np.bool_]) -> None:
@@ -994,7 +1018,7 @@ class SetpointChasingBlock:
                 k = cfg.gust_factor  # fewer than MIN_CYCLES cycles: the configured k
             self.allowance[i] = float(extreme_by_gust_factor(0.0, sd, k))
 
-    def _chase(self, t: float, bus: dict) -> None:
+    def _chase(self, t: float, bus: Bus) -> None:
         cfg, sysm = self.config, self.system
         act = self._active(bus)
         if not np.any(act):
@@ -1015,10 +1039,8 @@ class SetpointChasingBlock:
             tension0=None if np.any(np.isnan(t_mean[act])) else np.where(act, t_mean, 0.0),
         )
         # Mean environmental load, NED [X, Y, N].
-        te = bus.get("tau_env_mean")
-        if te is not None:
-            te = np.asarray(te, dtype=float)
-            te = te[[0, 1, 5]] if te.size == 6 else te
+        if self._has_env:
+            te = bus["tau_env_mean"][[0, 1, 5]]
             c, s = math.cos(z0[2]), math.sin(z0[2])
             self.f_env = np.array([c * te[0] - s * te[1], s * te[0] + c * te[1], te[2]])
         else:
@@ -1098,7 +1120,7 @@ class SetpointChasingBlock:
         )
         if np.nanmin(self.delta) < cfg.threshold:
             k = int(np.nanargmin(self.delta))
-            bus.setdefault("events", []).append(
+            bus.events.append(
                 (
                     t,
                     f"setpoint chasing: line {k + 1} reliability index "
@@ -1106,11 +1128,11 @@ class SetpointChasingBlock:
                 )
             )
 
-    def _write(self, bus: dict) -> None:
-        bus["setpoint"] = self.setpoint.copy()
-        bus["eta_r"] = self.setpoint.copy()
-        bus["reliability_index"] = self.delta.copy()
-        bus["env_load_estimate"] = self.f_env.copy()
-        bus["line_tension_allowance"] = self.allowance.copy()
+    def _write(self, bus: Bus) -> None:
+        bus["setpoint"] = self.setpoint
+        bus["eta_r"] = self.setpoint
+        bus["reliability_index"] = self.delta
+        bus["env_load_estimate"] = self.f_env
+        bus["line_tension_allowance"] = self.allowance
         s = np.sqrt((self.config.mbl_cov * self.system.mbl) ** 2 + self.extreme_std**2)
         bus["line_index_scale"] = s

@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from posmoor.mooring.lumped import LumpedMassLines
-from posmoor.simulation.engine import Signal
+from posmoor.signals import U_LOAD6, U_POS6, U_VEL6, Bus, Port, Signal
 from posmoor.vessel.kinematics import Rzyx
 
 
@@ -44,12 +44,20 @@ class DynamicMooringBlock:
         self.sample_time = scenario.dt
         self.scenario = scenario
         n = system.n_lines
+        self.inputs = {"eta": Port((6,), U_POS6), "nu": Port((6,), U_VEL6)}
         self.outputs = {
             "tau_mooring": Signal(
+                (6,), ("dof",), U_LOAD6, "mooring load of the lumped-mass lines, body axes"
+            ),
+            "tau_mooring_dynamic": Signal(
                 (6,),
                 ("dof",),
-                "N (surge, sway, heave), N m (roll, pitch, yaw)",
-                "mooring load of the lumped-mass lines, body axes",
+                U_LOAD6,
+                "lines' load the plant applies (with the ballast)",
+                record=False,
+            ),
+            "line_tension": Signal(
+                (n,), ("line",), "N", "true fairlead tension, for sensors", record=False
             ),
             "line_tension_fairlead": Signal(
                 (n,), ("line",), "N", "line tension at the fairlead (node force)"
@@ -57,7 +65,7 @@ class DynamicMooringBlock:
             "line_tension_anchor": Signal((n,), ("line",), "N", "line tension at the anchor"),
         }
 
-    def reset(self, t0: float, bus: dict) -> None:
+    def reset(self, t0: float, bus: Bus) -> None:
         sc, sysm = self.scenario, self.system
         eta, nu = bus["eta"], bus["nu"]
         pos, vel, _, _ = _fairlead_kinematics(eta, nu, sysm.fairleads_body)
@@ -106,7 +114,7 @@ class DynamicMooringBlock:
         bus["line_tension_anchor"] = ta
         bus["line_tension"] = tf
 
-    def update(self, t: float, bus: dict) -> None:
+    def update(self, t: float, bus: Bus) -> None:
         eta, nu = bus["eta"], bus["nu"]
         pos, vel, _, _ = _fairlead_kinematics(eta, nu, self.system.fairleads_body)
         if t > self.lines.t + 1e-9:
@@ -129,4 +137,18 @@ class DynamicMooringBlock:
     def _release(self, bus, t, i, why):
         if not self.lines.free_end[i]:
             self.lines.release(i)
-            bus["events"].append((t, f"line {i + 1} broke ({why})"))
+            bus.events.append((t, f"line {i + 1} broke ({why})"))
+
+
+#: Signals this package's blocks can produce, and what in a scenario switches them on.
+PROVIDES = {
+    "tau_mooring_dynamic": "the lumped-mass lines (mooring.type: dynamic)",
+    "line_tension": "catenary lines (mooring.type: quasi-static or dynamic, with a layout)",
+}
+
+
+def scenario_blocks(scenario, plant) -> list:
+    """The dynamic-lines block of a scenario with ``mooring.type: dynamic`` (else none)."""
+    if scenario.mooring.type != "dynamic":
+        return []
+    return [DynamicMooringBlock(plant.mooring_system, scenario)]

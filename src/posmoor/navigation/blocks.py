@@ -124,7 +124,16 @@ def build_blocks(sensors_cfg: SensorsConfig, observer_cfg: ObserverConfig, scena
         blocks.append(Gyro(sensors_cfg.gyro, h, scenario.seed))
     if sensors_cfg.wind.enabled:
         h = resolve_sample_time(sensors_cfg.wind.sample_time, dt, "sensors.wind.sample_time")
-        blocks.append(WindSensor(sensors_cfg.wind, h, scenario.seed))
+        blocks.append(
+            WindSensor(
+                sensors_cfg.wind,
+                h,
+                scenario.seed,
+                plant.wind_half,
+                dt,
+                scenario.wind.direction_deg,
+            )
+        )
     if sensors_cfg.tension.enabled:
         from posmoor.sensors.tension import TensionSensor
 
@@ -157,15 +166,26 @@ def build_blocks(sensors_cfg: SensorsConfig, observer_cfg: ObserverConfig, scena
     )
     model = ControlPlantModel.from_plant(plant)
     init = observer_cfg.init_from_first_fix
+    aided = observer_cfg.rate_source == "gyro"
     if observer_cfg.kind == "passive":
         g = resolve_passive_gains(observer_cfg, scenario, model)
-        blocks.append(PassiveObserver(model, g, h_obs, init))
+        blocks.append(PassiveObserver(model, g, h_obs, init, gyro_aided=aided))
     else:
         g = resolve_passive_gains(observer_cfg, scenario, model, check=False)
         q_wave, q_bias, q_nu, r = ekf_noise(observer_cfg, sensors_cfg, scenario, model, g)
         blocks.append(
             ExtendedKalmanFilter(
-                model, g.omega_o, g.lam, g.T_b, q_wave, q_bias, q_nu, r, h_obs, init
+                model,
+                g.omega_o,
+                g.lam,
+                g.T_b,
+                q_wave,
+                q_bias,
+                q_nu,
+                r,
+                h_obs,
+                init,
+                gyro_aided=aided,
             )
         )
     if observer_cfg.rate_source == "gyro":
@@ -176,3 +196,32 @@ def build_blocks(sensors_cfg: SensorsConfig, observer_cfg: ObserverConfig, scena
             )
         blocks.append(GyroRates(gyro_cutoff(observer_cfg, plant), h_obs))
     return blocks
+
+
+_OBSERVER = (
+    "an observer (observer.kind: passive or ekf, with sensors.position.enabled: true); or, "
+    "for a simulation study, control.feedback: true-state to feed back the true state"
+)
+#: Signals this package's blocks can produce, and what in a scenario switches them on.
+PROVIDES = {
+    "eta_hat": _OBSERVER,
+    "nu_hat": _OBSERVER,
+    "nu_hat_model": _OBSERVER,
+    "bias_hat": _OBSERVER,
+    "y_position": "the position reference (sensors.position.enabled: true)",
+    "y_gyro": "the rate gyros (sensors.gyro.enabled: true)",
+    "y_wind": "the wind sensor (sensors.wind.enabled: true)",
+    "y_tension": "the tension sensors (sensors.tension.enabled: true)",
+}
+
+
+def scenario_blocks(scenario, plant) -> list:
+    """The sensor and observer blocks of a scenario (none without either section)."""
+    if scenario.sensors is None and scenario.observer is None:
+        return []
+    return build_blocks(
+        scenario.sensors or SensorsConfig(),
+        scenario.observer or ObserverConfig(kind="none"),
+        scenario,
+        plant,
+    )

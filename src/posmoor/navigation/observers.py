@@ -1,8 +1,9 @@
 """Observer blocks: nonlinear passive observer (thesis eq. 3.1), EKF, gyro-aided rates.
 
 Both observers run at the position sensor's rate on the control plant model of
-:mod:`posmoor.navigation.model`, read ``bus["y_position"]`` (NaN: no fix) and the held thrust
-``bus["tau_thrusters"]``, and write ``eta_hat``, ``nu_hat``, ``bias_hat``, ``eta_wf_hat`` (6,).
+:mod:`posmoor.navigation.model`, read ``y_position`` (NaN: no fix) and the held thrust
+``tau_thrusters`` (one sample late; zero without thrusters), and write ``eta_hat``, ``nu_hat``
+(unless :class:`GyroRates` produces it), ``nu_hat_model``, ``bias_hat``, ``eta_wf_hat`` (6,).
 ``bias_hat`` is ``b`` of eq. 2.33, earth-fixed (rotated by yaw): the body-frame load it stands
 for is ``J_psi(psi)^T b_hat``.
 """
@@ -27,21 +28,26 @@ from posmoor.navigation.model import (
     npo_step,
     wrap_angle,
 )
-from posmoor.simulation.engine import Signal
+from posmoor.signals import U_LOAD6, U_POS6, U_VEL6, Bus, Port, Signal
 from posmoor.vessel.kinematics import J6, Jpsi
 
 Array = NDArray[np.float64]
-_U6 = "m (surge, sway, heave), rad (roll, pitch, yaw)"
-_UV = "m/s (u, v, w), rad/s (p, q, r)"
-_UF = "N (surge, sway, heave), N m (roll, pitch, yaw)"
-_NO_FIX = np.full(6, np.nan)  # read-only defaults of the bus inputs
-_NO_FIX.flags.writeable = False
-_NO_TAU = np.zeros(6)
-_NO_TAU.flags.writeable = False
+_U6 = U_POS6
+_UV = U_VEL6
+_UF = U_LOAD6
+_UGYRO = "rad/s (p, q, r; u, v, w are NaN)"
 
 
-def _outputs() -> dict:
+def _inputs() -> dict:
     return {
+        "y_position": Port((6,), U_POS6),
+        # the thrust held since the last thruster update; zero in a run without thrusters
+        "tau_thrusters": Port((6,), U_LOAD6, delayed=True, optional=True, default=0.0),
+    }
+
+
+def _outputs(gyro_aided: bool = False) -> dict:
+    out = {
         "eta_hat": Signal((6,), ("dof",), _U6, "observer: low-frequency position estimate"),
         "nu_hat": Signal(
             (6,),
@@ -61,6 +67,9 @@ def _outputs() -> dict:
         ),
         "eta_wf_hat": Signal((6,), ("dof",), _U6, "observer: wave-frequency motion estimate"),
     }
+    if gyro_aided:  # GyroRates produces nu_hat from nu_hat_model and the gyros
+        del out["nu_hat"]
+    return out
 
 
 class _ObserverBase:
@@ -72,15 +81,18 @@ class _ObserverBase:
         sample_time: float,
         init_from_first_fix: bool = True,
         x0: Array | None = None,
+        gyro_aided: bool = False,
     ):
         self.model = model
+        self.gyro_aided = bool(gyro_aided)
         self.sample_time = float(sample_time)
         self.init_from_first_fix = init_from_first_fix
         self.x0 = None if x0 is None else np.asarray(x0, dtype=float).copy()
         self.Minv = np.linalg.inv(model.M)
-        self.outputs = _outputs()
+        self.inputs = _inputs()
+        self.outputs = _outputs(self.gyro_aided)
 
-    def reset(self, t0: float, bus: dict) -> None:
+    def reset(self, t0: float, bus: Bus) -> None:
         self.x = np.zeros(N_STATE) if self.x0 is None else self.x0.copy()
         self._started = not self.init_from_first_fix or self.x0 is not None
         self._write(bus)
@@ -97,12 +109,13 @@ class _ObserverBase:
             self.x[S_ETA][have] = y[have]
             self._started = True
 
-    def _write(self, bus: dict) -> None:
-        bus["eta_hat"] = self.x[S_ETA].copy()
-        bus["nu_hat"] = self.x[S_NU].copy()
-        bus["nu_hat_model"] = self.x[S_NU].copy()
-        bus["bias_hat"] = self.x[S_B].copy()
-        bus["eta_wf_hat"] = self.x[S_XI][6:].copy()
+    def _write(self, bus: Bus) -> None:
+        bus["eta_hat"] = self.x[S_ETA]
+        if not self.gyro_aided:
+            bus["nu_hat"] = self.x[S_NU]
+        bus["nu_hat_model"] = self.x[S_NU]
+        bus["bias_hat"] = self.x[S_B]
+        bus["eta_wf_hat"] = self.x[S_XI][6:]
 
 
 class PassiveObserver(_ObserverBase):
@@ -134,12 +147,13 @@ class PassiveObserver(_ObserverBase):
         sample_time: float,
         init_from_first_fix: bool = True,
         x0: Array | None = None,
+        gyro_aided: bool = False,
     ):
-        super().__init__(model, sample_time, init_from_first_fix, x0)
+        super().__init__(model, sample_time, init_from_first_fix, x0, gyro_aided)
         self.gains = gains
         self.Aw = gains.Aw
 
-    def reset(self, t0: float, bus: dict) -> None:
+    def reset(self, t0: float, bus: Bus) -> None:
         super().reset(t0, bus)
         # Contiguous copies for the compiled step (npo_step), taken once per run.
         self._Aw = np.ascontiguousarray(self.Aw, dtype=np.float64)
@@ -147,14 +161,13 @@ class PassiveObserver(_ObserverBase):
         self._mats, self._vecs = npo_arrays(self.gains, self.model, self.Minv)
         self._work = np.empty((6, N_STATE))
 
-    def update(self, t: float, bus: dict) -> None:
-        y = np.asarray(bus.get("y_position", _NO_FIX), dtype=np.float64)
+    def update(self, t: float, bus: Bus) -> None:
+        y = bus["y_position"]
         if not self._started:
             self._first_fix(y)
-        tau = np.asarray(bus.get("tau_thrusters", _NO_TAU), dtype=np.float64)
+        tau = bus["tau_thrusters"]
         # The state now is the estimate for time t (propagated from t - h); write it, then
         # integrate to t + h with this sample's fix held (RK4, innovation at every stage).
-        # The outputs are views of one fresh array per sample: the bus keeps them unchanged.
         out = np.empty(N_STATE)
         npo_step(
             self.x,
@@ -169,7 +182,8 @@ class PassiveObserver(_ObserverBase):
             out,
         )
         bus["eta_hat"] = out[0:6]
-        bus["nu_hat"] = out[6:12]
+        if not self.gyro_aided:
+            bus["nu_hat"] = out[6:12]
         bus["nu_hat_model"] = out[12:18]
         bus["bias_hat"] = out[18:24]
         bus["eta_wf_hat"] = out[24:30]
@@ -213,8 +227,9 @@ class ExtendedKalmanFilter(_ObserverBase):
         init_from_first_fix: bool = True,
         x0=None,
         P0=None,
+        gyro_aided: bool = False,
     ):
-        super().__init__(model, sample_time, init_from_first_fix, x0)
+        super().__init__(model, sample_time, init_from_first_fix, x0, gyro_aided)
         from posmoor.navigation.model import tune_passive
 
         # The passive gain set with zero injection carries the wave model into npo_rhs.
@@ -224,7 +239,7 @@ class ExtendedKalmanFilter(_ObserverBase):
         self.R = np.asarray(r, dtype=float)
         self.P0 = P0
 
-    def reset(self, t0: float, bus: dict) -> None:
+    def reset(self, t0: float, bus: Bus) -> None:
         super().reset(t0, bus)
         if self.P0 is not None:
             self.P = np.array(self.P0, dtype=float)
@@ -264,8 +279,8 @@ class ExtendedKalmanFilter(_ObserverBase):
         F[S_NU, 15:18] = cols[:, S_NU].T
         return F
 
-    def update(self, t: float, bus: dict) -> None:
-        y = np.asarray(bus.get("y_position", np.full(6, np.nan)), dtype=float)
+    def update(self, t: float, bus: Bus) -> None:
+        y = bus["y_position"]
         self._first_fix(y)
         ym, have = self._measurement(y)
         yt = innovation(self.x, ym, have)
@@ -285,7 +300,7 @@ class ExtendedKalmanFilter(_ObserverBase):
         self._write(bus)
         # Prediction to the next sample.
         h = self.sample_time
-        tau = np.asarray(bus.get("tau_thrusters", _NO_TAU), dtype=np.float64)
+        tau = bus["tau_thrusters"]
         Phi = _phi(self._jacobian() * h)
         self.x = np.ascontiguousarray(self.x, dtype=np.float64)
         npo_predict(self.x, tau, h, self._Aw, self._K1, self._mats, self._vecs, self._work)
@@ -309,7 +324,8 @@ def _phi(Fh: Array) -> Array:
 
 
 class GyroRates:
-    """Gyro-aided rates: replace p and q of ``bus["nu_hat"]`` by low-pass filtered gyro rates.
+    """Gyro-aided rates: ``nu_hat`` is the observer's ``nu_hat_model`` with p and q replaced by
+    low-pass filtered gyro rates (the observer is then built with ``gyro_aided=True``).
 
     First-order low-pass ``y_dot = omega_lp (u - y)``, discretised exactly (ZOH). Its phase lag
     at frequency w is ``atan(w / omega_lp)`` plus the gyro latency and half a sample; the
@@ -325,16 +341,26 @@ class GyroRates:
         self.cutoff = float(cutoff)
         self.sample_time = float(sample_time)
         self.a = float(np.exp(-self.cutoff * self.sample_time))
-        self.outputs = {}
+        self.inputs = {"y_gyro": Port((6,), _UGYRO), "nu_hat_model": Port((6,), U_VEL6)}
+        self.outputs = {
+            "nu_hat": Signal(
+                (6,),
+                ("dof",),
+                _UV,
+                "observer: low-frequency velocity estimate "
+                "(p, q from the gyros when rate_source = gyro)",
+            )
+        }
 
-    def reset(self, t0: float, bus: dict) -> None:
+    def reset(self, t0: float, bus: Bus) -> None:
         self.y = None
+        bus["nu_hat"] = bus["nu_hat_model"]
 
-    def update(self, t: float, bus: dict) -> None:
-        g = np.asarray(bus.get("y_gyro", np.full(6, np.nan)), dtype=float)[3:5]
+    def update(self, t: float, bus: Bus) -> None:
+        g = bus["y_gyro"][3:5]
         if np.all(np.isfinite(g)):
             self.y = g.copy() if self.y is None else self.a * self.y + (1 - self.a) * g
-        if self.y is not None and "nu_hat" in bus:
-            nu = np.array(bus["nu_hat"], dtype=float)
+        nu = np.array(bus["nu_hat_model"], dtype=float)
+        if self.y is not None:
             nu[3:5] = self.y
-            bus["nu_hat"] = nu
+        bus["nu_hat"] = nu

@@ -11,17 +11,8 @@ from typing import Any
 import yaml
 from pydantic import BaseModel, ValidationError
 
+from posmoor.errors import ScenarioError  # noqa: F401  (defined in the leaf, re-exported)
 from posmoor.scenario.models import Scenario
-
-
-class ScenarioError(ValueError):
-    """Invalid scenario: ``problems`` holds one message per problem (field path, value, rule)."""
-
-    def __init__(self, problems: list[str], source: str = "scenario"):
-        self.problems = list(problems)
-        self.source = source
-        text = "\n".join(f"  - {p}" for p in self.problems)
-        super().__init__(f"{source}: {len(self.problems)} problem(s)\n{text}")
 
 
 def builtin_names() -> list[str]:

@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from posmoor.seeding import rng_for
 from posmoor.sensors.base import DelayLine, FaultState, GaussMarkov
 from posmoor.sensors.config import GyroConfig
-from posmoor.simulation.engine import Signal, rng_for
+from posmoor.signals import U_VEL6, Bus, Port, Signal
 
 
 class Gyro:
@@ -23,6 +24,7 @@ class Gyro:
         self.cfg = cfg
         self.sample_time = float(sample_time)
         self.seed = int(seed)
+        self.inputs = {"nu": Port((6,), U_VEL6)}
         self.outputs = {
             "y_gyro": Signal(
                 (6,),
@@ -32,7 +34,7 @@ class Gyro:
             ),
         }
 
-    def reset(self, t0: float, bus: dict) -> None:
+    def reset(self, t0: float, bus: Bus) -> None:
         c = self.cfg
         self._noise_rng = rng_for(self.seed, "sensors.gyro.noise")
         self._bias = GaussMarkov(
@@ -45,7 +47,7 @@ class Gyro:
         self._faults = FaultState(self.cfg.faults, 6)
         bus["y_gyro"] = np.full(6, np.nan)
 
-    def update(self, t: float, bus: dict) -> None:
+    def update(self, t: float, bus: Bus) -> None:
         v = np.asarray(self.cfg.noise_std) * self._noise_rng.standard_normal(3)
         w = self._delay.push(bus["nu"][3:] + self._bias.step() + v)
         y = np.full(6, np.nan)

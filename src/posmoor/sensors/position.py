@@ -9,9 +9,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from posmoor.seeding import rng_for
 from posmoor.sensors.base import DelayLine, FaultState, GaussMarkov
 from posmoor.sensors.config import PositionSensorConfig
-from posmoor.simulation.engine import Signal, rng_for
+from posmoor.signals import U_POS6, Bus, Port, Signal
 
 # DOFs a 3-DOF reference (DGNSS + gyrocompass) delivers: x, y, psi.
 HORIZONTAL = (0, 1, 5)
@@ -36,12 +37,10 @@ class PositionReference:
         self.cfg = cfg
         self.sample_time = float(sample_time)
         self.seed = int(seed)
+        self.inputs = {"eta": Port((6,), U_POS6)}
         self.outputs = {
             "y_position": Signal(
-                (6,),
-                ("dof",),
-                "m (surge, sway, heave), rad (roll, pitch, yaw)",
-                "position reference measurement (NaN: no fix)",
+                (6,), ("dof",), U_POS6, "position reference measurement (NaN: no fix)"
             ),
         }
         mask = np.ones(6, dtype=bool)
@@ -50,7 +49,7 @@ class PositionReference:
             mask[list(HORIZONTAL)] = True
         self.mask = mask
 
-    def reset(self, t0: float, bus: dict) -> None:
+    def reset(self, t0: float, bus: Bus) -> None:
         c = self.cfg
         self._noise_rng = rng_for(self.seed, "sensors.position.noise")
         self._bias = GaussMarkov(
@@ -63,7 +62,7 @@ class PositionReference:
         self._faults = FaultState(self.cfg.faults, 6)
         bus["y_position"] = np.full(6, np.nan)
 
-    def update(self, t: float, bus: dict) -> None:
+    def update(self, t: float, bus: Bus) -> None:
         # Noise and drift are drawn every sample, faults or not, so that a fault window does
         # not shift the random streams of the rest of the run.
         v = np.asarray(self.cfg.noise_std) * self._noise_rng.standard_normal(6)

@@ -1,7 +1,7 @@
 """Line-tension sensors: load cells at the fairleads, reading the mooring's true tensions.
 
-The engine puts the fairlead tension of every line on the bus (``bus["line_tension"]``, [N])
-whenever the mooring has lines (quasi-static or dynamic); the sensor adds a relative and an
+It reads the fairlead tension of every line, ``line_tension`` [N], which the plant
+(quasi-static lines) or the dynamic-lines block produces; the sensor adds a relative and an
 absolute white noise, a Gauss-Markov drift of the zero point, and dropout / freeze windows.
 """
 
@@ -9,9 +9,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from posmoor.seeding import rng_for
 from posmoor.sensors.base import FaultState, GaussMarkov
 from posmoor.sensors.config import TensionSensorConfig
-from posmoor.simulation.bus import Signal, rng_for
+from posmoor.signals import Bus, Port, Signal
 
 
 class TensionSensor:
@@ -42,11 +43,12 @@ class TensionSensor:
         self.sample_time = float(sample_time)
         self.seed = int(seed)
         self.n = int(n_lines)
+        self.inputs = {"line_tension": Port((self.n,), "N")}
         self.outputs = {
             "y_tension": Signal((self.n,), ("line",), "N", "measured fairlead tension (load cell)")
         }
 
-    def reset(self, t0: float, bus: dict) -> None:
+    def reset(self, t0: float, bus: Bus) -> None:
         self._rng = rng_for(self.seed, "sensors.tension.noise")
         self._drift = GaussMarkov(
             np.full(self.n, self.cfg.bias_std),
@@ -57,8 +59,8 @@ class TensionSensor:
         self._faults = FaultState(self.cfg.faults, self.n)
         bus["y_tension"] = np.full(self.n, np.nan)
 
-    def update(self, t: float, bus: dict) -> None:
-        true = np.asarray(bus.get("line_tension", np.zeros(self.n)), dtype=float)
+    def update(self, t: float, bus: Bus) -> None:
+        true = bus["line_tension"]
         v = self._rng.standard_normal((2, self.n))
         y = (
             true * (1.0 + self.cfg.relative_noise_std * v[0])

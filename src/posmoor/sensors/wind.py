@@ -3,26 +3,54 @@
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import NDArray
 
+from posmoor.seeding import rng_for
 from posmoor.sensors.base import FaultState
 from posmoor.sensors.config import WindSensorConfig
-from posmoor.simulation.engine import Signal, rng_for
+from posmoor.signals import Bus, Signal
 
 
 class WindSensor:
-    """Discrete block writing ``bus["y_wind"]`` = [speed (m/s), going-to direction (rad)].
+    """Discrete block writing ``y_wind`` = [speed (m/s), going-to direction (rad)].
 
-    The true speed is ``plant.wind_half[2 k]`` at ``t = k dt`` (the plant stores the wind at
-    every half step); the direction is the scenario's ``wind.direction_deg`` (going to,
-    clockwise from North, conventions.md), in radians in the record.
+    The true speed is ``wind_half[2 k]`` at ``t = k dt`` (the plant's wind record at every
+    half step, given when the block is built); the direction is the scenario's
+    ``wind.direction_deg`` (going to, clockwise from North, conventions.md), in radians.
+
+    Parameters
+    ----------
+    cfg : WindSensorConfig
+    sample_time : float
+        [s]
+    seed : int
+        Scenario seed; the stream is ``sensors.wind``.
+    wind_half : (2 n + 3,) array
+        The plant's wind speed at every half time step. [m/s]
+    dt : float
+        The plant's time step. [s]
+    direction_deg : float
+        Mean going-to wind direction. [deg]
     """
 
     name = "wind_sensor"
 
-    def __init__(self, cfg: WindSensorConfig, sample_time: float, seed: int):
+    def __init__(
+        self,
+        cfg: WindSensorConfig,
+        sample_time: float,
+        seed: int,
+        wind_half: NDArray[np.float64],
+        dt: float,
+        direction_deg: float,
+    ):
         self.cfg = cfg
         self.sample_time = float(sample_time)
         self.seed = int(seed)
+        self.wind_half = np.asarray(wind_half, dtype=float)
+        self.dt = float(dt)
+        self.direction_deg = float(direction_deg)
+        self.inputs: dict = {}
         self.outputs = {
             "y_wind": Signal(
                 (2,),
@@ -32,20 +60,19 @@ class WindSensor:
             ),
         }
 
-    def reset(self, t0: float, bus: dict) -> None:
+    def reset(self, t0: float, bus: Bus) -> None:
         self._rng = rng_for(self.seed, "sensors.wind")
         self._faults = FaultState(self.cfg.faults, 2)
         bus["y_wind"] = np.full(2, np.nan)
 
-    def update(self, t: float, bus: dict) -> None:
-        sc, plant = bus["scenario"], bus["plant"]
-        k = int(round(t / sc.dt))
-        speed = float(plant.wind_half[min(2 * k, plant.wind_half.size - 1)])
+    def update(self, t: float, bus: Bus) -> None:
+        k = int(round(t / self.dt))
+        speed = float(self.wind_half[min(2 * k, self.wind_half.size - 1)])
         n = self._rng.standard_normal(2)
         y = np.array(
             [
                 max(0.0, speed + self.cfg.speed_noise_std * n[0]),
-                np.deg2rad(sc.wind.direction_deg + self.cfg.direction_noise_std_deg * n[1]),
+                np.deg2rad(self.direction_deg + self.cfg.direction_noise_std_deg * n[1]),
             ]
         )
         y = self._faults.apply(t, y)

@@ -11,7 +11,7 @@ from numba import njit
 from numpy.typing import NDArray
 
 from posmoor.constants import RHO_SEA
-from posmoor.simulation.engine import Signal
+from posmoor.signals import U_LOAD6, Bus, Port, Signal
 from posmoor.thrusters.allocation import (
     DOFS_3,
     DOFS_5,
@@ -32,7 +32,7 @@ _SPEED_BW, _RAMP_BW, _SUBSTEP = 2.0, 1.0, 0.02  # [rad/s], [rad/s], [s]
 # Tolerance when comparing event times with sample instants k * sample_time. [s]
 _T_EPS = 1e-9
 
-_DOF_UNITS = "N (surge, sway, heave), N m (roll, pitch, yaw)"
+_DOF_UNITS = U_LOAD6
 
 
 @njit(cache=True)
@@ -69,8 +69,8 @@ def thruster_load(alpha: Array, thrust: Array, positions: Array) -> Array:
     return tau
 
 
-def _thruster_signal(units: str, long_name: str, r: int) -> Signal:
-    return Signal((r,), ("thruster",), units, long_name)
+def _thruster_signal(units: str, long_name: str, r: int, record: bool = True) -> Signal:
+    return Signal((r,), ("thruster",), units, long_name, record=record)
 
 
 def _dof_signal(long_name: str) -> Signal:
@@ -80,9 +80,9 @@ def _dof_signal(long_name: str) -> Signal:
 class AllocationBlock:
     """Thrust allocation in the loop: tau_demand -> thrust and azimuth commands.
 
-    Reads ``bus["tau_demand"]`` (6,) [N, N m] written by a controller earlier in the block
-    list; when no other block writes it, the configuration's open-loop ``demand`` is used
-    (zero before ``demand_start``, ramped over ``demand_ramp``) and written to the bus, so
+    Reads ``tau_demand`` (6,) [N, N m] of a controller; built with ``open_loop=True`` (no
+    controller in the diagram) it produces ``tau_demand`` itself from the configuration's
+    open-loop ``demand`` (zero before ``demand_start``, ramped over ``demand_ramp``), so
     that ``tau_demand`` is always the demand in effect. Writes ``thrust_cmd`` (r,) [N] (the
     propeller thrust to ask for: the allocated thrust, divided by the remaining share for a
     thruster known to have lost some), ``alpha_cmd`` (r,) [rad], ``allocation_residual``
@@ -91,28 +91,46 @@ class AllocationBlock:
     :class:`~posmoor.thrusters.allocation.AllocationResult`).
 
     Failures are taken into account at the first update at or after ``time +
-    detection_delay`` at which the thruster block has injected them (a frozen thruster is
-    then held at the angle the thruster block reports); the allocator redistributes and an
-    event with the shortfall is appended to ``bus["events"]``.
+    detection_delay`` at which the thruster block has injected them (``thruster_fault_angle``,
+    one sample late; a frozen thruster is then held at the angle the thruster block reports);
+    the allocator redistributes and an event with the shortfall is logged.
 
     Parameters
     ----------
     config : ThrustersConfig
     thrusters : list of ThrusterData
         At the scenario's scale, with the forbidden sectors.
+    open_loop : bool, optional
+        Produce ``tau_demand`` from ``config.demand`` (no controller in the diagram);
+        default: when ``config.demand`` is given.
+    with_thrusters : bool
+        A :class:`ThrusterBlock` is in the diagram (its ``azimuth`` and fault report are read).
     """
 
     name = "allocation"
 
-    def __init__(self, config: ThrustersConfig, thrusters: list[ThrusterData]) -> None:
+    def __init__(
+        self,
+        config: ThrustersConfig,
+        thrusters: list[ThrusterData],
+        open_loop: bool | None = None,
+        with_thrusters: bool = True,
+    ) -> None:
         self.config = config
         self.thrusters = list(thrusters)
         self.sample_time = float(config.allocation_sample_time)
         self.dofs = DOFS_3 if config.dofs == 3 else DOFS_5
         self._dof_idx = np.array(self.dofs)
+        self.open_loop = config.demand is not None if open_loop is None else bool(open_loop)
         r = len(self.thrusters)
+        self.inputs: dict[str, Port] = {}
+        if not self.open_loop:
+            self.inputs["tau_demand"] = Port((6,), U_LOAD6)
+        if with_thrusters:
+            nf = len(config.failures)
+            self.inputs["azimuth"] = Port((r,), "rad", delayed=True)
+            self.inputs["thruster_fault_angle"] = Port((nf,), "rad", delayed=True)
         self.outputs = {
-            "tau_demand": _dof_signal("load demanded of the thrusters, body axes about CO"),
             "thrust_cmd": _thruster_signal("N", "commanded thrust, negative astern", r),
             "alpha_cmd": _thruster_signal("rad", "commanded azimuth angle from body x to y", r),
             "allocation_residual": _dof_signal(
@@ -122,9 +140,12 @@ class AllocationBlock:
                 (), (), "1", "unmet share of the demand, scaled norm (0 = met)"
             ),
         }
+        if self.open_loop:
+            self.outputs["tau_demand"] = _dof_signal(
+                "load demanded of the thrusters, body axes about CO"
+            )
         self._demand_vec = np.zeros(6) if config.demand is None else np.array(config.demand)
         self.allocator: QPAllocator | PseudoInverseAllocator | None = None
-        self._own: Any = None
         self._pending: list[tuple[int, Any]] = []
 
     def _make_allocator(self) -> QPAllocator | PseudoInverseAllocator:
@@ -143,37 +164,37 @@ class AllocationBlock:
             return self._demand_vec * min(1.0, (t - c.demand_start) / c.demand_ramp)
         return self._demand_vec.copy()
 
-    def reset(self, t0: float, bus: dict) -> None:
+    def reset(self, t0: float, bus: Bus) -> None:
         """Fresh allocator (no failures), zero commands at the installed angles."""
         self.allocator = self._make_allocator()
         self._pending = sorted(enumerate(self.config.failures), key=lambda kf: kf[1].time)
         r = len(self.thrusters)
         self._cmd_factor = np.ones(r)
         self._lossy = False
-        if "tau_demand" in bus:  # a controller reset before us owns the demand
-            self._own = None
-        else:
-            self._own = bus["tau_demand"] = self.open_loop_demand(t0)
+        self._injected = "thruster_fault_angle" in bus
+        self._azimuth = "azimuth" in bus
+        if self.open_loop:
+            bus["tau_demand"] = self.open_loop_demand(t0)
         bus["thrust_cmd"] = np.zeros(r)
         bus["alpha_cmd"] = np.array([t.alpha0 for t in self.thrusters])
         bus["allocation_residual"] = np.zeros(6)
         bus["allocation_shortfall"] = 0.0
 
-    def _notice_failures(self, t: float, bus: dict) -> list[str]:
+    def _notice_failures(self, t: float, bus: Bus) -> list[str]:
         """Hand the allocator the failures that are due and known; returns their names."""
-        injected = bus.get("thruster_faults")
+        injected = bus["thruster_fault_angle"] if self._injected else None
         noticed, keep = [], []
         for k, f in self._pending:
             due = t >= f.time + f.detection_delay - _T_EPS
             # with a thruster block in the loop, wait until it has injected the failure
-            known = injected is None or k in injected
+            known = injected is None or bool(np.isfinite(injected[k]))
             if not (due and known):
                 keep.append((k, f))
                 continue
             i = f.thruster - 1
             angle = None
             if f.mode == "frozen" and injected is not None:
-                angle = injected[k]["angle"]
+                angle = float(injected[k])
             self.allocator.mark_failed(i, f.mode, angle=angle, fraction=f.fraction)
             if f.mode == "thrust_loss" and f.fraction is not None and f.fraction < 1.0:
                 self._cmd_factor[i] = 1.0 - f.fraction
@@ -182,17 +203,16 @@ class AllocationBlock:
         self._pending = keep
         return noticed
 
-    def update(self, t: float, bus: dict) -> None:
+    def update(self, t: float, bus: Bus) -> None:
         """Allocate the demand in effect at ``t`` over the next ``sample_time``."""
-        d = bus.get("tau_demand")
-        if d is not None and d is not self._own:
-            demand = np.asarray(d, dtype=np.float64)
-        else:
+        if self.open_loop:
             demand = self.open_loop_demand(t)
-            self._own = bus["tau_demand"] = demand
+            bus["tau_demand"] = demand
+        else:
+            demand = bus["tau_demand"].copy()
         noticed = self._notice_failures(t, bus) if self._pending else []
         if isinstance(self.allocator, QPAllocator):
-            az = bus.get("azimuth")
+            az = bus["azimuth"].copy() if self._azimuth else None
             res = self.allocator.allocate(demand, dt=self.sample_time, alpha_present=az)
         else:
             res = self.allocator.allocate(demand)
@@ -206,7 +226,7 @@ class AllocationBlock:
         bus["allocation_residual"] = residual
         bus["allocation_shortfall"] = res.shortfall
         for what in noticed:
-            bus["events"].append(
+            bus.events.append(
                 (
                     t,
                     f"allocation: failure of {what} taken into account, demand "
@@ -225,7 +245,8 @@ class ThrusterBlock:
     angles, so the roll and pitch moments of the deep thrusters are in it. Also writes
     ``thrust`` [N], ``azimuth`` [rad], ``shaft_speed`` [rev/s], ``power`` [W] (motor shaft
     power 2 pi n Q_m, what the power plant supplies, before motor losses) per thruster, and
-    ``thruster_faults`` (failure number -> what was injected) for the allocation block.
+    ``thruster_fault_angle`` (one entry per configured failure: the azimuth [rad] at which it
+    was injected, NaN before) for the allocation block.
 
     Parameters
     ----------
@@ -248,7 +269,18 @@ class ThrusterBlock:
         self.scale = float(scale)
         self.positions = np.array([t.position for t in self.thrusters])
         r = len(self.thrusters)
+        self.inputs = {
+            "thrust_cmd": Port((r,), "N"),
+            "alpha_cmd": Port((r,), "rad"),
+        }
         self.outputs = {
+            "thruster_fault_angle": Signal(
+                (len(config.failures),),
+                ("failure",),
+                "rad",
+                "azimuth at which each configured failure was injected (NaN: not yet)",
+                record=False,
+            ),
             "tau_thrusters": _dof_signal("load delivered by the thrusters, T(alpha) f"),
             "thrust": _thruster_signal(
                 "N", "delivered thrust along the azimuth, negative astern", r
@@ -269,7 +301,7 @@ class ThrusterBlock:
             max_substep=_SUBSTEP / rt,
         )
 
-    def reset(self, t0: float, bus: dict) -> None:
+    def reset(self, t0: float, bus: Bus) -> None:
         """Fresh bank: shafts at rest, azimuths at their installed angles, no failures."""
         self.bank = self._make_bank()
         self._t_last = float(t0)
@@ -277,17 +309,18 @@ class ThrusterBlock:
         self._cmd = np.zeros(r)
         self._alpha_cmd = self.bank.alpha.copy()
         self._pending = sorted(enumerate(self.config.failures), key=lambda kf: kf[1].time)
-        bus["thruster_faults"] = {}
+        self._fault_angle = np.full(len(self.config.failures), np.nan)
+        bus["thruster_fault_angle"] = self._fault_angle
         self._write(bus, self.bank.output())
 
-    def _write(self, bus: dict, out: Any) -> None:
+    def _write(self, bus: Bus, out: Any) -> None:
         bus["tau_thrusters"] = thruster_load(out.alpha, out.thrust, self.positions)
         bus["thrust"] = out.thrust
         bus["azimuth"] = out.alpha
         bus["shaft_speed"] = out.n
         bus["power"] = out.motor_power
 
-    def _inject(self, t: float, bus: dict) -> bool:
+    def _inject(self, t: float, bus: Bus) -> bool:
         keep, any_new = [], False
         for k, f in self._pending:
             if t < f.time - _T_EPS:
@@ -296,18 +329,19 @@ class ThrusterBlock:
             i = f.thruster - 1
             self.bank.mark_failed(i, f.mode, fraction=f.fraction)
             angle = float(self.bank.alpha[i])
-            bus["thruster_faults"][k] = {"thruster": f.thruster, "mode": f.mode, "angle": angle}
+            self._fault_angle[k] = angle
+            bus["thruster_fault_angle"] = self._fault_angle
             extra = {
                 "stopped": "drive tripped, shaft running down",
                 "frozen": f"azimuth stuck at {math.degrees(angle):.1f} deg",
                 "thrust_loss": f"{100 * (f.fraction or 0.0):.0f} % of its thrust lost",
             }[f.mode]
-            bus["events"].append((t, f"thruster {f.thruster} failed ({f.mode}): {extra}"))
+            bus.events.append((t, f"thruster {f.thruster} failed ({f.mode}): {extra}"))
             any_new = True
         self._pending = keep
         return any_new
 
-    def update(self, t: float, bus: dict) -> None:
+    def update(self, t: float, bus: Bus) -> None:
         """Advance the bank to ``t``, inject due failures, take the new commands."""
         h = t - self._t_last
         out = self.bank.step(h, self._cmd, self._alpha_cmd) if h > _T_EPS else None
@@ -317,8 +351,8 @@ class ThrusterBlock:
         if out is None:
             out = self.bank.output()
         # copies: the commands are held until the next update whatever the bus does
-        self._cmd = np.array(bus.get("thrust_cmd", self._cmd), dtype=np.float64)
-        self._alpha_cmd = np.array(bus.get("alpha_cmd", self._alpha_cmd), dtype=np.float64)
+        self._cmd = np.array(bus["thrust_cmd"], dtype=np.float64)
+        self._alpha_cmd = np.array(bus["alpha_cmd"], dtype=np.float64)
         self._write(bus, out)
 
 
@@ -334,7 +368,9 @@ def _scenario_vessel(scenario: Any) -> Any:
     return vessel
 
 
-def build_blocks(config: ThrustersConfig, scenario: Any, plant: Any = None) -> list:
+def build_blocks(
+    config: ThrustersConfig, scenario: Any, plant: Any = None, open_loop: bool | None = None
+) -> list:
     """The allocation and thruster blocks of a scenario, in execution order.
 
     Parameters
@@ -344,6 +380,9 @@ def build_blocks(config: ThrustersConfig, scenario: Any, plant: Any = None) -> l
     plant : Plant or None
         ``plant.vessel`` is the vessel at the scenario's scale; None resolves the vessel from
         the scenario (for building the blocks before the :class:`Simulation`).
+    open_loop : bool, optional
+        No controller in the diagram: the allocation produces ``tau_demand`` from
+        ``config.demand`` (default: when the scenario's control mode is passive).
 
     Returns
     -------
@@ -361,8 +400,11 @@ def build_blocks(config: ThrustersConfig, scenario: Any, plant: Any = None) -> l
         return []
     vessel = plant.vessel if plant is not None else _scenario_vessel(scenario)
     thrusters = resolve_thrusters(config, vessel)
+    if open_loop is None:
+        ctl = getattr(scenario, "control", None)
+        open_loop = ctl is None or ctl.mode == "passive"
     return [
-        AllocationBlock(config, thrusters),
+        AllocationBlock(config, thrusters, open_loop=open_loop),
         ThrusterBlock(config, thrusters, scale=float(vessel.scale)),
     ]
 
@@ -423,3 +465,19 @@ def fuel_summary(ds: Any, config: ThrustersConfig) -> dict:
         "power_plant": pp.model_dump(),
         "scale": scale,
     }
+
+
+#: Signals this package's blocks can produce, and what in a scenario switches them on.
+PROVIDES = {
+    "thrust_cmd": "the allocation (thrusters.enabled: true)",
+    "alpha_cmd": "the allocation (thrusters.enabled: true)",
+    "azimuth": "the thruster bank (thrusters.enabled: true)",
+}
+
+
+def scenario_blocks(scenario: Any, plant: Any) -> list:
+    """The allocation and thruster blocks of a scenario's ``thrusters`` section."""
+    th = scenario.thrusters
+    if th is None or not th.enabled:
+        return []
+    return build_blocks(th, scenario, plant)

@@ -48,8 +48,9 @@ mooring:
       time: 1800.0         # [s] after one full 1200-s statistics window (issue 7)
 control:
   mode: pid                # fixed setpoint + PID; the study's variants change this
+  feedback: true-state     # the laws see the true eta, nu: this study has no sensors/observer
   sample_time: 1.0         # [s] controller and reference model
-  thruster_depth: null     # [m] null: the CyberRig I azimuths, 23 m below the waterline
+  thruster_depth: null     # [m] null: the vessel's own azimuths (CyberRig I: 23 m down)
   pid:                     # closed-loop periods below the moored ones (151, 148, 104 s)
     surge: {period: 100.0, damping_ratio: 0.8, integral_factor: 0.1}  # [s, -, -] as thesis-study
     sway: {period: 100.0, damping_ratio: 0.8, integral_factor: 0.1}   # [s, -, -]

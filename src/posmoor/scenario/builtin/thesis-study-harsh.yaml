@@ -59,7 +59,7 @@ observer:
 control:
   mode: pid+rpd            # passive | pid | pid+rpd | dp
   sample_time: 1.0         # [s] controller and reference model
-  thruster_depth: null     # [m] null: the CyberRig I azimuths, 23 m below the waterline
+  thruster_depth: null     # [m] null: the vessel's own azimuths (CyberRig I: 23 m down)
   pid:
     surge: {period: 100.0, damping_ratio: 0.8, integral_factor: 0.1}  # [s, -, -]
     sway: {period: 100.0, damping_ratio: 0.8, integral_factor: 0.1}   # [s, -, -]
