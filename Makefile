@@ -25,6 +25,7 @@ demo: $(VENV)/.base
 test: $(VENV)/.test
 	$(BIN)/ruff check src tests benchmarks tools
 	$(BIN)/ruff format --check src tests benchmarks tools
+	$(BIN)/lint-imports
 	PYTHONBREAKPOINT=0 $(BIN)/python -m pytest
 
 bench: $(VENV)/.test

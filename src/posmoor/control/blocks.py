@@ -43,19 +43,9 @@ _RATE_INPUTS = {"observer": ("nu_hat", U_VEL6), "gyro": ("y_gyro", _U_GYRO), "tr
 FEEDBACK_INPUTS = {"observer": ("eta_hat", "nu_hat"), "true-state": ("eta", "nu")}
 
 
-def __getattr__(name: str):
-    # Deprecated (issue 10): the thruster depth now comes from the scenario's vessel data.
-    if name == "CYBERRIG1_THRUSTER_DEPTH":
-        import warnings
-
-        warnings.warn(
-            "posmoor.control.blocks.CYBERRIG1_THRUSTER_DEPTH is deprecated: the laws take the "
-            "thruster depth from the vessel's thrusters (posmoor.thrusters.rig.thruster_depth)",
-            DeprecationWarning,
-            stacklevel=2,
-        )
-        return 23.0
-    raise AttributeError(name)
+#: Deprecated, used by no law (issue 10): the depth of the CyberRig I azimuths, 23 m full
+#: scale. The laws take the depth from the vessel's thrusters (thrusters.rig.thruster_depth).
+CYBERRIG1_THRUSTER_DEPTH = 23.0
 
 
 def _scenario_error(problems: list[str], name: str) -> ScenarioError:

@@ -12,16 +12,14 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from posmoor.vessel.kinematics import Rpsi
+from posmoor.vessel.kinematics import (
+    Rpsi,
+    wrap_angle,  # noqa: F401  (re-exported)
+)
 
 Array = NDArray[np.float64]
 
 H = (0, 1, 5)  # surge, sway, yaw: the horizontal DOFs in a 6-vector
-
-
-def wrap_angle(a: Array | float) -> Array:
-    """Angle(s) wrapped into [-pi, pi). [rad]"""
-    return (np.asarray(a, dtype=float) + np.pi) % (2.0 * np.pi) - np.pi
 
 
 @dataclass

@@ -10,8 +10,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from posmoor.control.pid import wrap_angle
 from posmoor.signals import U_ACC3, U_POS3, U_POS6, U_VEL3, Bus, Port, Signal
+from posmoor.vessel.kinematics import wrap_angle
 
 Array = NDArray[np.float64]
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 from numba import njit
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 Array = NDArray[np.float64]
 
@@ -117,3 +117,8 @@ def rzyx_entries(phi: float, theta: float, psi: float) -> tuple:
         ct * sf,
         ct * cf,
     )
+
+
+def wrap_angle(a: ArrayLike | float) -> NDArray[np.float64]:
+    """Angle(s) wrapped into [-pi, pi). [rad]"""
+    return (np.asarray(a, dtype=float) + np.pi) % (2.0 * np.pi) - np.pi
