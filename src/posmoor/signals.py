@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import difflib
 from collections.abc import Iterable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Protocol
 
 import numpy as np
@@ -178,6 +178,10 @@ class Wiring:
         Signal name -> name of its producing block (or ``"plant"``).
     defaults : dict
         Optional inputs without a producer: signal name -> the blocks reading its default.
+    signals : dict
+        Every produced signal (with its producer's sample time).
+    plant_inputs : dict
+        What the plant reads from the bus.
     """
 
     order: list
@@ -185,6 +189,7 @@ class Wiring:
     producers: dict[str, str]
     defaults: dict[str, list[str]]
     signals: dict[str, Signal]
+    plant_inputs: dict[str, Port] = field(default_factory=dict)
 
 
 def _inputs(block) -> Mapping[str, Port]:
@@ -275,7 +280,7 @@ def wire(
         raise WiringError("\n".join(problems))
     order = _schedule(blocks, names, producer)
     bus = Bus(signals, produced=signals, defaults=default_fill)
-    return Wiring(order, bus, producer, defaults, signals)
+    return Wiring(order, bus, producer, defaults, signals, dict(plant_inputs or {}))
 
 
 def _missing(block: str, name: str, producer: Mapping[str, str], providers: Mapping) -> str:
@@ -330,9 +335,10 @@ def _schedule(blocks: list, names: list[str], producer: Mapping[str, str]) -> li
 def signal_table(wiring: Wiring) -> str:
     """The wired signals as a Markdown table (name, producer, shape, units, consumers)."""
     readers: dict[str, list[str]] = {}
-    for b in wiring.order:
-        for name, port in _inputs(b).items():
-            tag = getattr(b, "name", "?") + (" (delayed)" if port.delayed else "")
+    consumers = [(getattr(b, "name", "?"), _inputs(b)) for b in wiring.order]
+    for bn, ports in consumers + [(PLANT, wiring.plant_inputs)]:
+        for name, port in ports.items():
+            tag = bn + (" (delayed)" if port.delayed else "")
             readers.setdefault(name, []).append(tag)
     rows = ["| signal | producer | shape | units | read by |", "|---|---|---|---|---|"]
     for name, sig in wiring.signals.items():
