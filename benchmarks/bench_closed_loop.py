@@ -7,7 +7,10 @@ QP allocation and azimuth-thruster dynamics. Each block's ``update`` is wrapped 
 ``time.perf_counter`` here (not in the engine), and so is the compiled plant kernel
 (``posmoor.simulation.kernel.integrate``); what is left is the engine's own loop.
 
-Prints a table, asserts nothing (target: >= 500x real time on one core). Run:
+In one run it times the scenario with every block on and the same scenario with the blocks
+off (passive: no control, thrusters, sensors or observer), and prints both real-time factors,
+their ratio (issue 10: target >= 0.6, aim 0.8; >= 1500x real time with the blocks on) and
+the engine's own share (target < 5 %). Prints tables, asserts nothing. Run:
 ``.venv/bin/python benchmarks/bench_closed_loop.py [--duration S] [--scenario NAME]``.
 Pin it to one core with ``taskset -c 0`` (numba and BLAS are single-threaded here).
 """
@@ -26,7 +29,11 @@ from posmoor.scenario.loader import load_scenario  # noqa: E402
 from posmoor.simulation import kernel as K  # noqa: E402
 from posmoor.simulation.engine import Simulation  # noqa: E402
 
-TARGET = 500.0  # [-] real-time factor asked for
+TARGET = 1500.0  # [-] real-time factor asked for, blocks on (issue 10)
+RATIO_TARGET = 0.6  # [-] blocks-on / blocks-off real-time factor (issue 10; aim 0.8)
+ENGINE_TARGET = 0.05  # [-] the engine's own share of the wall time
+#: the same scenario with every discrete block off
+BLOCKS_OFF = ["control.mode=passive", "thrusters.enabled=false", "sensors=null", "observer=null"]
 
 
 class _Clock:
@@ -46,9 +53,11 @@ class _Clock:
             self.calls += 1
 
 
-def run(scenario: str = "thesis-study", duration: float | None = None) -> dict:
+def run(
+    scenario: str = "thesis-study", duration: float | None = None, overrides: list | None = None
+) -> dict:
     """One timed run; returns the wall time, real-time factor and the time per part."""
-    ov = [] if duration is None else [f"duration={duration}"]
+    ov = ([] if duration is None else [f"duration={duration}"]) + list(overrides or [])
     sc = load_scenario(scenario, ov)
     sim = Simulation(sc)
     clocks = {}
@@ -105,7 +114,20 @@ def main(argv=None) -> None:
     ap.add_argument("--scenario", default="thesis-study")
     ap.add_argument("--duration", type=float, default=None, help="simulated time [s]")
     a = ap.parse_args(argv)
-    print(table(run(a.scenario, a.duration)))
+    on = run(a.scenario, a.duration)
+    off = run(a.scenario, a.duration, BLOCKS_OFF)
+    print(table(on))
+    print()
+    print(table(off).replace("closed loop", "blocks off:", 1))
+    ratio = on["rtf"] / off["rtf"]
+    engine = on["parts"]["engine loop (bus, recording)"][0] / on["wall"]
+    print()
+    print(
+        f"real-time factor blocks on {on['rtf']:.0f}x, blocks off {off['rtf']:.0f}x: ratio "
+        f"{ratio:.2f} (target >= {RATIO_TARGET}: {'met' if ratio >= RATIO_TARGET else 'NOT met'}"
+        f"); engine share {100 * engine:.1f} % (target < {100 * ENGINE_TARGET:.0f} %: "
+        f"{'met' if engine < ENGINE_TARGET else 'NOT met'})"
+    )
 
 
 if __name__ == "__main__":
