@@ -121,7 +121,7 @@ class Bus:
     event log, a list of ``(t [s], text)``.
     """
 
-    __slots__ = ("_a", "_produced", "events", "specs")
+    __slots__ = ("_a", "_produced", "events", "specs", "buffer", "offsets", "n_recorded")
 
     def __init__(
         self,
@@ -129,10 +129,22 @@ class Bus:
         produced: Iterable[str] | None = None,
         defaults: Mapping[str, tuple[tuple, float]] | None = None,
     ):
-        self.specs = dict(specs)
-        self._a: dict[str, np.ndarray] = {
-            n: np.full(s.shape, np.nan, dtype=float) for n, s in self.specs.items()
-        }
+        # One contiguous buffer holds every signal (each array is a view into it), the
+        # recorded ones first: a recorder copies ``buffer[:n_recorded]`` in one operation.
+        names = sorted(specs, key=lambda n: not specs[n].record)  # stable: recorded first
+        self.specs = {n: specs[n] for n in names}
+        sizes = [int(np.prod(self.specs[n].shape, dtype=int)) for n in names]
+        self.buffer = np.full(sum(sizes), np.nan)
+        self.offsets: dict[str, tuple[int, int]] = {}
+        self._a: dict[str, np.ndarray] = {}
+        off = 0
+        for n, size in zip(names, sizes, strict=True):
+            self.offsets[n] = (off, off + size)
+            self._a[n] = self.buffer[off : off + size].reshape(self.specs[n].shape)
+            off += size
+        self.n_recorded = sum(
+            sz for n, sz in zip(names, sizes, strict=True) if self.specs[n].record
+        )
         for n, (shape, fill) in (defaults or {}).items():
             self._a[n] = np.full(shape, fill, dtype=float)
             self._a[n].flags.writeable = False  # nobody produces it: read-only

@@ -199,6 +199,8 @@ class Simulation:
         tau_ext = np.zeros(6)
         # the plant's side of the bus: what it writes before every update, what it holds
         tau_thr, tau_dyn = bus["tau_thrusters"], bus["tau_mooring_dynamic"]
+        # true line tensions before every update (the catenary solve also warm-starts the
+        # kernel's next one: skipping it when nobody reads them moves results by ~1e-11)
         has_lines = self.wiring.producers.get("line_tension") == PLANT
 
         def plant_to_bus(k: int) -> None:

@@ -3,8 +3,9 @@
 The compiled kernel writes the plant's rows (state, loads, wave elevation and, for
 quasi-static lines, the fairlead and anchor tensions) on the output grid into the arrays
 held here; the blocks' recorded signals are sampled from the bus as zero-order-hold series
-(:meth:`Recorder.hold`). Line tensions have one record whatever the mooring type: the
-kernel's for quasi-static lines, the dynamic-lines block's signals for lumped-mass lines.
+(:meth:`Recorder.hold`, one copy of the bus's recorded region per output row). Line
+tensions have one record whatever the mooring type: the kernel's for quasi-static lines, the
+dynamic-lines block's signals for lumped-mass lines.
 """
 
 from __future__ import annotations
@@ -49,21 +50,19 @@ class Recorder:
         self.x = np.full((n_out, 12), np.nan)
         self.loads = np.full((n_out, K.N_LOADS, 6), np.nan)
         self.zeta = np.full(n_out, np.nan)
-        dyn = all(n in bus for n in _TENSIONS)
-        n_t = bus[_TENSIONS[0]].shape[0] if dyn else n_lines
+        self._dyn = all(n in bus for n in _TENSIONS)
+        n_t = bus[_TENSIONS[0]].shape[0] if self._dyn else n_lines
         #: (n_out, lines, 2): fairlead, anchor [N]
         self.tensions = np.full((n_out, n_t, 2), np.nan)
-        self._kernel_tensions = self.tensions if not dyn else np.full((n_out, 0, 2), np.nan)
+        self._kernel_tensions = self.tensions if not self._dyn else np.full((n_out, 0, 2), np.nan)
         self.signals = {
             n: s
-            for n, s in signals.items()
+            for n, s in bus.specs.items()
             if s.record and producers.get(n) != "plant" and n not in _TENSIONS
         }
-        self.series = {n: np.full((n_out, *s.shape), np.nan) for n, s in self.signals.items()}
-        pairs = [(self.series[n], bus[n]) for n in self.signals]
-        if dyn:
-            pairs += [(self.tensions[:, :, j], bus[n]) for j, n in enumerate(_TENSIONS)]
-        self._pairs = pairs
+        self._bus = bus
+        self._region = bus.buffer[: bus.n_recorded]  # every recorded signal, contiguous
+        self._table = np.full((n_out, bus.n_recorded), np.nan)
 
     @property
     def kernel_tensions(self) -> np.ndarray:
@@ -74,13 +73,16 @@ class Recorder:
         """Record the bus values (constant over plant steps ``k0 .. k1 - 1``) on their rows."""
         r0, r1 = -(-k0 // self.stride), -(-k1 // self.stride)
         if r1 > r0:
-            for rec, value in self._pairs:
-                rec[r0:r1] = value
+            self._table[r0:r1] = self._region
 
     def hold_row(self, row: int) -> None:
         """Record the bus values on one row (the final state's)."""
-        for rec, value in self._pairs:
-            rec[row] = value
+        self._table[row] = self._region
+
+    def series(self, name: str, rows: int) -> np.ndarray:
+        """The recorded series of one bus signal, (rows, *shape)."""
+        a, b = self._bus.offsets[name]
+        return self._table[:rows, a:b].reshape(rows, *self._bus.specs[name].shape)
 
     def rows_done(self, k_done: int, completed: bool) -> int:
         """Rows holding data after ``k_done`` steps (at least one)."""
@@ -95,11 +97,14 @@ class Recorder:
         out = {
             n: (
                 ("time", *s.dims),
-                self.series[n][:rows],
+                self.series(n, rows).copy(),
                 {"units": s.units, "long_name": s.long_name},
             )
             for n, s in self.signals.items()
         }
+        if self._dyn:
+            for j, n in enumerate(_TENSIONS):
+                self.tensions[:rows, :, j] = self.series(n, rows)
         if self.tensions.shape[1]:
             out["line_tension_fairlead"] = (
                 ("time", "line"),
