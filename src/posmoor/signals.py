@@ -268,6 +268,7 @@ def wire(
     defaults: dict[str, list[str]] = {}
     default_fill: dict[str, tuple[tuple, float]] = {}
     problems: list[str] = []
+    missing: dict[str, list[str]] = {}  # signal -> the blocks that read it
     for _, bn, ports in consumers:
         for name, port in ports.items():
             if name not in producer:
@@ -275,7 +276,7 @@ def wire(
                     defaults.setdefault(name, []).append(bn)
                     default_fill.setdefault(name, (tuple(port.shape), float(port.default)))
                     continue
-                problems.append(_missing(bn, name, producer, providers))
+                missing.setdefault(name, []).append(bn)
                 continue
             sig = signals[name]
             if tuple(sig.shape) != tuple(port.shape):
@@ -288,6 +289,9 @@ def wire(
                     f"block {bn!r} reads {name!r} in units {port.units!r}, but "
                     f"{producer[name]!r} writes it in {sig.units!r}"
                 )
+    problems = [
+        _missing(who, name, producer, providers) for name, who in missing.items()
+    ] + problems
     if problems:
         raise WiringError("\n".join(problems))
     order = _schedule(blocks, names, producer)
@@ -295,8 +299,12 @@ def wire(
     return Wiring(order, bus, producer, defaults, signals, dict(plant_inputs or {}))
 
 
-def _missing(block: str, name: str, producer: Mapping[str, str], providers: Mapping) -> str:
-    text = f"block {block!r} reads {name!r}, but no block produces it"
+def _missing(blocks: list[str], name: str, producer: Mapping[str, str], providers: Mapping) -> str:
+    if len(blocks) == 1:
+        text = f"block {blocks[0]!r} reads {name!r}, but no block produces it"
+    else:
+        who = ", ".join(repr(b) for b in blocks)
+        text = f"blocks {who} read {name!r}, but no block produces it"
     if name in providers:
         return text + f"; it could be provided by {providers[name]}"
     close = difflib.get_close_matches(name, list(producer) + list(providers), n=3)

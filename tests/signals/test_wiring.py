@@ -125,7 +125,8 @@ def test_controller_without_observer_or_true_state_feedback_is_refused_before_t0
     with pytest.raises(ScenarioError) as err:
         Simulation(sc)
     msg = str(err.value)
-    assert "block 'controller' reads 'eta_hat', but no block produces it" in msg
+    assert "blocks 'reference_model', 'controller' read 'eta_hat', but no block produces" in msg
+    assert "block 'controller' reads 'nu_hat', but no block produces it" in msg
     assert "observer.kind: passive or ekf" in msg and "control.feedback: true-state" in msg
     # said explicitly, the true state is fed back
     sim = Simulation(posmoor.load_scenario("storm-reliability", CALM))
