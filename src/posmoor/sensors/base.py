@@ -33,12 +33,11 @@ class GaussMarkov:
         self.a = float(np.exp(-h / T))
         self.rng = rng
         self.value = self.sigma * rng.standard_normal(self.sigma.size)
+        self._gain = self.sigma * np.sqrt(1 - self.a**2)  # formed once, not per sample
 
     def step(self) -> Array:
         """Advance one sample and return the new value."""
-        self.value = self.a * self.value + self.sigma * np.sqrt(1 - self.a**2) * (
-            self.rng.standard_normal(self.sigma.size)
-        )
+        self.value = self.a * self.value + self._gain * self.rng.standard_normal(self.sigma.size)
         return self.value
 
 
@@ -79,6 +78,8 @@ class FaultState:
 
     def apply(self, t: float, y: Array) -> Array:
         """The output at ``t``: ``y`` itself (remembered), NaN, or the frozen last output."""
+        if not self.faults:  # nothing to freeze or drop: no need to remember
+            return y
         kind = fault_at(t, self.faults)
         if kind == "dropout":
             return np.full(y.shape, np.nan)

@@ -45,10 +45,11 @@ class Gyro:
         )
         self._delay = DelayLine(c.latency_samples)
         self._faults = FaultState(self.cfg.faults, 6)
+        self._noise_std = np.asarray(c.noise_std)
         bus["y_gyro"] = np.full(6, np.nan)
 
     def update(self, t: float, bus: Bus) -> None:
-        v = np.asarray(self.cfg.noise_std) * self._noise_rng.standard_normal(3)
+        v = self._noise_std * self._noise_rng.standard_normal(3)
         w = self._delay.push(bus["nu"][3:] + self._bias.step() + v)
         y = np.full(6, np.nan)
         y[3:] = w

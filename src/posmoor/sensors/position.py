@@ -60,12 +60,13 @@ class PositionReference:
         )
         self._delay = DelayLine(c.latency_samples)
         self._faults = FaultState(self.cfg.faults, 6)
+        self._noise_std = np.asarray(c.noise_std)
         bus["y_position"] = np.full(6, np.nan)
 
     def update(self, t: float, bus: Bus) -> None:
         # Noise and drift are drawn every sample, faults or not, so that a fault window does
         # not shift the random streams of the rest of the run.
-        v = np.asarray(self.cfg.noise_std) * self._noise_rng.standard_normal(6)
+        v = self._noise_std * self._noise_rng.standard_normal(6)
         b = self._bias.step()
         y = self._delay.push(bus["eta"] + b + v)
         y[~self.mask] = np.nan
