@@ -26,6 +26,7 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 from posmoor.scenario.loader import load_scenario  # noqa: E402
+from posmoor.simulation import engine as E  # noqa: E402
 from posmoor.simulation import kernel as K  # noqa: E402
 from posmoor.simulation.engine import Simulation  # noqa: E402
 
@@ -67,16 +68,22 @@ def run(
         clocks[b.name] = (c, b.sample_time)
     kernel = _Clock(K.integrate)
     K.integrate = kernel
+    # the true line tensions the plant puts on the bus before each update (a catenary solve)
+    lines = _Clock(E.spread_force_kernel)
+    E.spread_force_kernel = lines
     try:
         res = sim.run()
     finally:
         K.integrate = kernel.fn
+        E.spread_force_kernel = lines.fn
     ds = res.dataset
     wall = float(ds.attrs["wall_time_s"])
     # the engine calls the kernel once before its clock starts (compilation / cache load)
     kernel_in_run = kernel.seconds - sim.compile_time
     parts = {name: (c.seconds, c.calls, h) for name, (c, h) in clocks.items()}
     parts["plant kernel (RK4, waves, wind, lines)"] = (kernel_in_run, kernel.calls - 1, sc.dt)
+    if lines.calls:
+        parts["plant: line tensions for the bus"] = (lines.seconds, lines.calls, float("nan"))
     engine = wall - sum(p[0] for p in parts.values())
     parts["engine loop (bus, recording)"] = (engine, 0, float("nan"))
     return {
