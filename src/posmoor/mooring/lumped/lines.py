@@ -1,0 +1,443 @@
+"""The public class: N dynamic lumped-mass lines with fixed anchors and prescribed fairleads."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from posmoor.constants import GRAVITY, RHO_SEA
+from posmoor.mooring.catenary import catenary_profile, solve_catenary
+from posmoor.mooring.line_types import LineType
+from posmoor.mooring.lumped.kernels import (
+    lumped_advance,
+    lumped_end_forces,
+    lumped_energy,
+    lumped_forces,
+)
+from posmoor.mooring.lumped.stability import rk2_stable_dt
+
+# Python interface
+# --------------------------------------------------------------------------------------------
+
+
+def _per_line(value, n: int, name: str) -> NDArray[np.float64]:
+    arr = np.broadcast_to(np.asarray(value, dtype=float), (n,)).copy()
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name}={value!r} must be finite")
+    return arr
+
+
+class LumpedMassLines:
+    """N dynamic lumped-mass mooring lines with fixed anchors and prescribed fairleads (NED).
+
+    State and properties are plain arrays so that the simulation engine can call the Numba
+    core (``lumped_advance``) directly from compiled code; this class owns them and offers the
+    Python-level API. Build it with ``from_catenary``.
+
+    Time stepping: an IMEX midpoint rule (``lumped_advance``), sub-stepped inside the vessel
+    step with the fairlead position and velocity interpolated linearly. Every force is taken
+    explicitly with the midpoint (RK2) rule, MoorDyn's default scheme, except the seabed
+    damper and friction, which are linear in the node velocity and taken implicitly
+    (trapezoidal). Why: with MoorDyn's seabed damping (3e5 Pa s/m) a laid chain node has an
+    eigenvalue near -270 1/s, which caps a fully explicit RK2 step at 7 ms (MoorDyn runs at
+    5 ms); taken implicitly it sets no limit, and the step is then bounded by the axial waves
+    (the highest axial mode, omega = 2 c / l0 with c = sqrt(EA/m) about 2 km/s for chain) and
+    the seabed spring: ``rk2_stable_dt`` gives 34 ms for the north-sea chain in 68 m
+    segments, and the default sub-step is 0.8 of it. Semi-implicit (symplectic) Euler would
+    halve the force evaluations but is first order in the velocity forces (Kelvin-Voigt
+    damping, drag) and unstable on the strongly damped slack segments at this step; RK4 costs
+    twice the evaluations for a stability interval only 1.4 times longer. Second order in
+    time: the energy error of a conservative run falls at least as dt^2 (about dt^3 measured,
+    as RK2's energy error on oscillations is |R(i y)|^2 - 1 = y^4/4 per step).
+
+    Attributes
+    ----------
+    r, v : ndarray, shape (L, n+1, 3)
+        Node positions [m] and velocities [m/s], NED, anchor first.
+    seg_length, ea, ba, mass_per_length, wet_weight, diameter : ndarray, shape (L,)
+        Unstretched segment length [m], EA [N], BA [N s], mass [kg/m], submerged weight [N/m],
+        hydrodynamic diameter [m].
+    cd_normal, cd_axial, ca_normal, ca_axial : ndarray, shape (L,)
+        Morison coefficients (axial drag per diameter D, thesis eq. 2.16a).
+    water_depth, kb, cb, mu, v_fric : float
+        Seabed depth [m], stiffness [Pa/m], damping [Pa s/m], friction coefficient [-],
+        friction saturation speed [m/s].
+    current : ndarray, shape (3,)
+        Uniform current velocity (NED). [m/s]
+    dt : float
+        Largest sub-step; ``step`` uses ceil(dt_vessel/dt) equal sub-steps. [s]
+    free_end : ndarray of bool, shape (L,)
+        Released lines.
+    t : float
+        Time of the state. [s]
+    """
+
+    def __init__(
+        self,
+        r: NDArray[np.float64],
+        seg_length: NDArray[np.float64],
+        ea: NDArray[np.float64],
+        ba: NDArray[np.float64],
+        mass_per_length: NDArray[np.float64],
+        diameter: NDArray[np.float64],
+        cd_normal: NDArray[np.float64],
+        cd_axial: NDArray[np.float64],
+        ca_normal: NDArray[np.float64],
+        ca_axial: NDArray[np.float64],
+        water_depth: float,
+        *,
+        current: ArrayLike = (0.0, 0.0),
+        seabed_stiffness: float = 3.0e6,
+        seabed_damping: float = 3.0e5,
+        seabed_friction: float = 0.0,
+        friction_velocity: float = 0.01,
+        rho_water: float = RHO_SEA,
+        g: float = GRAVITY,
+        dt: float | None = None,
+    ) -> None:
+        self.r = np.ascontiguousarray(r, dtype=float)
+        n_lines = self.r.shape[0]
+        self.v = np.zeros_like(self.r)
+        self.seg_length = _per_line(seg_length, n_lines, "seg_length")
+        self.ea = _per_line(ea, n_lines, "ea")
+        self.ba = _per_line(ba, n_lines, "ba")
+        self.mass_per_length = _per_line(mass_per_length, n_lines, "mass_per_length")
+        self.diameter = _per_line(diameter, n_lines, "diameter")
+        self.cd_normal = _per_line(cd_normal, n_lines, "cd_normal")
+        self.cd_axial = _per_line(cd_axial, n_lines, "cd_axial")
+        self.ca_normal = _per_line(ca_normal, n_lines, "ca_normal")
+        self.ca_axial = _per_line(ca_axial, n_lines, "ca_axial")
+        self.rho_water = float(rho_water)
+        self.g = float(g)
+        # Submerged weight from the same diameter that carries buoyancy and added mass (the
+        # volume-equivalent one), so that w = (m - rho A) g exactly as in eq. 2.15.
+        area = 0.25 * np.pi * self.diameter**2
+        self.wet_weight = (self.mass_per_length - rho_water * area) * g
+        self.water_depth = float(water_depth)
+        self.kb = float(seabed_stiffness)
+        self.cb = float(seabed_damping)
+        self.mu = float(seabed_friction)
+        self.v_fric = float(friction_velocity)
+        cur = np.zeros(3)
+        c_in = np.asarray(current, dtype=float).ravel()
+        cur[: c_in.size] = c_in
+        self.current = cur
+        self.free_end = np.zeros(n_lines, dtype=np.bool_)
+        self.t = 0.0
+        self.dt = float(dt) if dt is not None else 0.8 * self.stable_dt()
+        self._r_mid = np.empty_like(self.r)
+        self._v_mid = np.empty_like(self.r)
+        self._fnet = np.zeros_like(self.r)
+        self._acc = np.zeros_like(self.r)
+        self._damp = np.zeros((n_lines, self.n_segments + 1, 2))
+        self._segf = np.empty((n_lines, self.n_segments, 8))
+        self._rig = np.zeros((n_lines, 3))
+        self._t_fair = np.zeros(n_lines)
+        self._t_anchor = np.zeros(n_lines)
+        self._update_forces()
+
+    # ---- construction ----------------------------------------------------------------------
+
+    @classmethod
+    def from_catenary(
+        cls,
+        anchors: ArrayLike,
+        fairleads: ArrayLike,
+        length: float | ArrayLike,
+        line_type: LineType | Sequence[LineType],
+        n_segments: int,
+        water_depth: float,
+        current: ArrayLike = (0.0, 0.0),
+        *,
+        damping_ratio: float = 0.5,
+        internal_damping: float | ArrayLike | None = None,
+        seabed_stiffness: float = 3.0e6,
+        seabed_damping: float = 3.0e5,
+        seabed_friction: float = 0.0,
+        friction_velocity: float = 0.01,
+        rho_water: float = RHO_SEA,
+        g: float = GRAVITY,
+        dt: float | None = None,
+    ) -> LumpedMassLines:
+        """Lines whose nodes start on the static elastic catenary, at rest.
+
+        Parameters
+        ----------
+        anchors, fairleads : array_like, shape (L, 3)
+            Anchor and fairlead positions, NED. An anchor at z = water_depth lies on the seabed
+            (the catenary then has touchdown). [m]
+        length : float or array_like, shape (L,)
+            Unstretched line length. [m]
+        line_type : LineType or sequence of LineType
+            One per line, or one for all. Uses ``mass_per_length``, ``d_volume`` (for
+            buoyancy, drag and added mass), ``ea``, ``cd_normal``, ``cd_axial``, ``ca_normal``,
+            ``ca_axial``.
+        n_segments : int
+            Segments per line (>= 2).
+        water_depth : float
+            Seabed depth. [m]
+        current : array_like, shape (2,) or (3,)
+            Uniform current velocity vector (north, east[, down]). [m/s]
+        damping_ratio : float
+            Internal damping as a fraction of critical for the highest axial mode of the
+            discretised line: BA = zeta l0 sqrt(EA m) (the axial modes of ``rk2_stable_dt``).
+            0.5 keeps the highest axial modes well damped and leaves the largest stable step
+            (about 35 ms for 68 m chain segments; at 0.8 the slack-segment damper halves it).
+            Ignored when ``internal_damping`` is given. [-]
+        internal_damping : float or array_like, optional
+            BA, the Kelvin-Voigt coefficient (axial force per strain rate). [N s]
+        seabed_stiffness, seabed_damping : float
+            Per unit contact area (D times length); MoorDyn's defaults. [Pa/m], [Pa s/m]
+        seabed_friction : float
+            Coulomb friction coefficient (0: off, MoorDyn's default; chain about 1.0). The
+            initial catenary uses the same value. [-]
+        friction_velocity : float
+            Sliding speed at which friction saturates. [m/s]
+        rho_water, g : float
+            [kg/m^3], [m/s^2]
+        dt : float, optional
+            Largest sub-step [s]; default 0.8 x ``stable_dt()``.
+
+        Returns
+        -------
+        LumpedMassLines
+        """
+        anc = np.atleast_2d(np.asarray(anchors, dtype=float))
+        fai = np.atleast_2d(np.asarray(fairleads, dtype=float))
+        if anc.shape != fai.shape or anc.shape[1] != 3:
+            raise ValueError(
+                f"anchors {anc.shape} and fairleads {fai.shape} must both have shape (L, 3)"
+            )
+        n_lines = anc.shape[0]
+        if int(n_segments) < 2:
+            raise ValueError(f"n_segments={n_segments!r} must be >= 2")
+        n_segments = int(n_segments)
+        lengths = _per_line(length, n_lines, "length")
+        types = [line_type] * n_lines if isinstance(line_type, LineType) else list(line_type)
+        if len(types) != n_lines:
+            raise ValueError(f"{len(types)} line types given for {n_lines} lines")
+        mass = np.array([lt.mass_per_length for lt in types])
+        diam = np.array([lt.d_volume for lt in types])
+        ea = np.array([lt.ea for lt in types])
+        wet = (mass - rho_water * 0.25 * np.pi * diam**2) * g
+        seg = lengths / n_segments
+        if internal_damping is None:
+            ba = damping_ratio * seg * np.sqrt(ea * mass)
+        else:
+            ba = _per_line(internal_damping, n_lines, "internal_damping")
+        r = np.empty((n_lines, n_segments + 1, 3))
+        for i in range(n_lines):
+            r[i] = _catenary_nodes(
+                anc[i], fai[i], lengths[i], ea[i], wet[i], seabed_friction, water_depth,
+                n_segments,
+            )  # fmt: skip
+        return cls(
+            r,
+            seg,
+            ea,
+            ba,
+            mass,
+            diam,
+            [lt.cd_normal for lt in types],
+            [lt.cd_axial for lt in types],
+            [lt.ca_normal for lt in types],
+            [lt.ca_axial for lt in types],
+            water_depth,
+            current=current,
+            seabed_stiffness=seabed_stiffness,
+            seabed_damping=seabed_damping,
+            seabed_friction=seabed_friction,
+            friction_velocity=friction_velocity,
+            rho_water=rho_water,
+            g=g,
+            dt=dt,
+        )
+
+    # ---- properties ------------------------------------------------------------------------
+
+    @property
+    def n_lines(self) -> int:
+        return self.r.shape[0]
+
+    @property
+    def n_segments(self) -> int:
+        return self.r.shape[1] - 1
+
+    def stable_dt(self) -> float:
+        """Largest stable RK2 sub-step over all lines (``rk2_stable_dt``). [s]"""
+        steps = []
+        for i in range(self.n_lines):
+            h = rk2_stable_dt(
+                self.seg_length[i], self.ea[i], self.ba[i], self.mass_per_length[i],
+                self.diameter[i], self.ca_normal[i], self.ca_axial[i], self.kb, self.cb,
+                self.rho_water, self.n_segments,
+            )  # fmt: skip
+            steps.append(h)
+        return min(steps)
+
+    def _args(self, relax: float = 0.0) -> tuple:
+        return (
+            self.seg_length, self.ea, self.ba, self.mass_per_length, self.wet_weight,
+            self.diameter, self.cd_normal, self.cd_axial, self.ca_normal, self.ca_axial,
+            self.rho_water, self.water_depth, self.kb, self.cb, self.mu, self.v_fric,
+            self.current, float(relax),
+        )  # fmt: skip
+
+    def _update_forces(self) -> None:
+        lumped_forces(
+            self.r, self.v, *self._args(), self.free_end, self._fnet, self._acc, self._damp,
+            self._segf,
+        )  # fmt: skip
+        self._end_forces(np.zeros((self.n_lines, 3)))
+
+    # ---- time stepping ---------------------------------------------------------------------
+
+    def step(
+        self,
+        t: float,
+        dt_vessel: float,
+        fairlead_pos0: ArrayLike,
+        fairlead_pos1: ArrayLike,
+        fairlead_vel0: ArrayLike,
+        fairlead_vel1: ArrayLike,
+    ) -> NDArray[np.float64]:
+        """Advance the lines from t to t + dt_vessel and return the forces on the rig.
+
+        Parameters
+        ----------
+        t : float
+            Start time of the vessel step (must equal the state's time). [s]
+        dt_vessel : float
+            Vessel step. [s]
+        fairlead_pos0, fairlead_pos1 : array_like, shape (L, 3)
+            Fairlead positions at t and t + dt_vessel, NED. [m]
+        fairlead_vel0, fairlead_vel1 : array_like, shape (L, 3)
+            Fairlead velocities at t and t + dt_vessel, NED. [m/s]
+
+        Returns
+        -------
+        ndarray, shape (L, 3)
+            Force of each line on the rig at t + dt_vessel, NED: the fairlead node force (the
+            line's pull plus the node's share of weight, drag and seabed load) less the node's
+            inertia m a (with added mass) at the prescribed acceleration (v1 - v0)/dt_vessel.
+            Zero for a released line. [N]
+        """
+        if abs(t - self.t) > 1e-9 * max(1.0, abs(t)):
+            raise ValueError(f"t={t!r} s is not the time of the line state ({self.t!r} s)")
+        fp0 = np.ascontiguousarray(fairlead_pos0, dtype=float).reshape(self.n_lines, 3)
+        fp1 = np.ascontiguousarray(fairlead_pos1, dtype=float).reshape(self.n_lines, 3)
+        fv0 = np.ascontiguousarray(fairlead_vel0, dtype=float).reshape(self.n_lines, 3)
+        fv1 = np.ascontiguousarray(fairlead_vel1, dtype=float).reshape(self.n_lines, 3)
+        n_sub = max(1, math.ceil(dt_vessel / self.dt - 1e-9))
+        lumped_advance(
+            self.r, self.v, float(dt_vessel), n_sub, fp0, fp1, fv0, fv1, self.free_end,
+            *self._args(), self._r_mid, self._v_mid, self._fnet, self._acc, self._damp,
+            self._segf,
+        )  # fmt: skip
+        self.t = t + dt_vessel
+        return self._end_forces((fv1 - fv0) / dt_vessel)
+
+    def _end_forces(self, fair_acc: NDArray[np.float64]) -> NDArray[np.float64]:
+        lumped_end_forces(
+            self.r, self._fnet, fair_acc, self.seg_length, self.mass_per_length, self.diameter,
+            self.ca_normal, self.ca_axial, self.rho_water, self.free_end, self._rig,
+            self._t_fair, self._t_anchor,
+        )  # fmt: skip
+        return self._rig.copy()
+
+    def settle(
+        self, duration: float = 120.0, relax: float = 0.5, tol: float = 1e-7, check: float = 5.0
+    ) -> float:
+        """Relax the lines to static equilibrium with both ends held (dynamic relaxation).
+
+        Adds a mass-proportional damper ``relax`` m v to every node (about critical for the
+        slow catenary modes) and steps until the fairlead tensions change by less than ``tol``
+        (relative) over ``check`` seconds, or ``duration`` passes. Time does not advance.
+
+        Returns
+        -------
+        float
+            The last relative change of the fairlead tensions. [-]
+        """
+        n = self.n_segments
+        fp = self.r[:, n, :].copy()
+        zero = np.zeros_like(fp)
+        n_sub = max(1, math.ceil(check / self.dt - 1e-9))
+        t_prev = self.tensions()[0]
+        change = math.inf
+        elapsed = 0.0
+        while elapsed < duration:
+            lumped_advance(
+                self.r, self.v, float(check), n_sub, fp, fp, zero, zero, self.free_end,
+                *self._args(relax), self._r_mid, self._v_mid, self._fnet, self._acc,
+                self._damp, self._segf,
+            )  # fmt: skip
+            elapsed += check
+            self._end_forces(zero)
+            t_now = self.tensions()[0]
+            change = float(np.max(np.abs(t_now - t_prev) / np.maximum(t_now, 1.0)))
+            t_prev = t_now
+            if change < tol:
+                break
+        self.v[:] = 0.0
+        self._update_forces()
+        return change
+
+    # ---- outputs and events ----------------------------------------------------------------
+
+    def tensions(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Fairlead and anchor tensions: magnitudes of the end-node forces (conventions.md).
+
+        Returns
+        -------
+        tuple of ndarray, shape (L,)
+            ``(fairlead, anchor)``; a released line's fairlead tension is 0. [N]
+        """
+        return self._t_fair.copy(), self._t_anchor.copy()
+
+    def node_forces(self) -> NDArray[np.float64]:
+        """Net force on every node at the current state, NED, shape (L, n+1, 3). [N]"""
+        return self._fnet.copy()
+
+    def energy(self) -> NDArray[np.float64]:
+        """Kinetic, elastic, gravitational-buoyant and seabed-spring energy per line. [J]"""
+        return lumped_energy(
+            self.r, self.v, self.seg_length, self.ea, self.mass_per_length, self.wet_weight,
+            self.diameter, self.ca_normal, self.ca_axial, self.rho_water, self.water_depth,
+            self.kb,
+        )  # fmt: skip
+
+    def release(self, i: int) -> None:
+        """Line failure at the fairlead: line ``i`` (0-based) becomes free at its top end.
+
+        Its fairlead node keeps its position and velocity and moves under the line's own
+        forces from now on; it no longer pulls on the rig.
+        """
+        if not 0 <= i < self.n_lines:
+            raise ValueError(f"line index i={i!r} must be in 0..{self.n_lines - 1}")
+        self.free_end[i] = True
+        self._update_forces()
+
+
+def _catenary_nodes(anchor, fairlead, length, ea, w, cb, depth, n_segments):
+    """NED node positions on the elastic catenary between anchor and fairlead (anchor first)."""
+    d = fairlead[:2] - anchor[:2]
+    x_f = float(np.hypot(d[0], d[1]))
+    z_f = float(anchor[2] - fairlead[2])  # height of the fairlead above the anchor
+    on_seabed = abs(anchor[2] - depth) < 1e-6 * max(1.0, depth)
+    res = solve_catenary(x_f, z_f, length, ea, w, cb, seabed=on_seabed)
+    prof = catenary_profile(
+        x_f, z_f, length, ea, w, cb, seabed=on_seabed, n_nodes=n_segments + 1, result=res
+    )
+    u = d / x_f if x_f > 0.0 else np.zeros(2)
+    nodes = np.empty((n_segments + 1, 3))
+    nodes[:, 0] = anchor[0] + prof.x * u[0]
+    nodes[:, 1] = anchor[1] + prof.x * u[1]
+    nodes[:, 2] = anchor[2] - prof.z
+    # The profile ends on the fairlead up to the solver tolerance; pin the ends exactly.
+    nodes[0] = anchor
+    nodes[-1] = fairlead
+    return nodes
