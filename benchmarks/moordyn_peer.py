@@ -10,7 +10,6 @@ about x: y -> -y, z -> -z) happens only here, at the boundary.
 from __future__ import annotations
 
 import contextlib
-import math
 import os
 import tempfile
 from dataclasses import dataclass, field
@@ -61,8 +60,8 @@ class MoorDynPeer:
         Hydrodynamic (volume-equivalent) diameter [m], mass per length [kg/m], axial stiffness
         [N], internal damping BA [N s] (the same numbers as the posmoor model).
     cd_normal, cd_axial, ca_normal, ca_axial : ndarray, shape (N,)
-        Morison coefficients. ``cd_axial`` is posmoor's (thesis eq. 2.16a, per diameter D);
-        MoorDyn's axial drag is per perimeter pi D, so ``CdAx = cd_axial / pi`` is written.
+        Morison coefficients, with the same definitions in both codes (normal drag per
+        diameter D, axial drag ``CdAx`` per perimeter pi D), so they are written as they are.
     water_depth : float
         [m]
     kb, cb : float
@@ -145,7 +144,7 @@ class MoorDynPeer:
                 f"type{i + 1} {_f(self.diameter[i])} {_f(self.mass_per_length[i])} "
                 f"{_f(self.ea[i])} {_f(self.ba[i])} 0.0 {_f(self.cd_normal[i])} "
                 f"{_f(self.ca_normal[i])} "
-                f"{_f(self.cd_axial[i] / math.pi)} {_f(self.ca_axial[i])}"
+                f"{_f(self.cd_axial[i])} {_f(self.ca_axial[i])}"
             )
         out += [
             "---------------------- POINTS ----------------------------------------------",

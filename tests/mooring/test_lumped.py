@@ -22,6 +22,8 @@ FAIRLEAD = np.array([[59.0, 47.5, 15.0]])
 
 
 def north_sea_line(n_segments: int = 20, **kwargs) -> LumpedMassLines:
+    # Frictionless seabed unless asked (MoorDyn's default, and the catenary checks below).
+    kwargs.setdefault("seabed_friction", 0.0)
     return LumpedMassLines.from_catenary(
         ANCHOR, FAIRLEAD, LENGTH, CHAIN, n_segments, DEPTH, **kwargs
     )
@@ -55,7 +57,7 @@ def test_static_state_converges_to_catenary_with_segments():
         change = lines.settle(duration=300.0)
         assert change < 1e-6
         if ref is None:
-            # Frictionless seabed in both (the lumped model's default, as MoorDyn's).
+            # Frictionless seabed in both (MoorDyn's default).
             ref = solve_catenary(x_f, DEPTH - 15.0, LENGTH, lines.ea[0], lines.wet_weight[0], 0.0)
         t_f, t_a = lines.tensions()
         errors.append((abs(t_f[0] / ref.t_f - 1.0), abs(t_a[0] / ref.t_a - 1.0)))
@@ -241,3 +243,87 @@ def test_seabed_friction_holds_the_laid_chain():
         laid[0] = False
         moved.append(np.max(np.linalg.norm(lines.r[0, laid, :2] - r0[laid, :2], axis=1)))
     assert moved[1] < 0.5 * moved[0]
+
+
+def test_forced_surge_damping_with_a_moordyn_line_type_matches_moordyn():
+    """Energy the lines take per cycle of a 5 m, 30 s surge: within 1 % of MoorDyn v2.
+
+    The line type's ``cd_axial`` goes to MoorDyn unchanged as ``CdAx``: both codes apply it to
+    the surface pi D per length (MoorDyn v2 line types, MoorPy's library). Measured 0.2 %;
+    with the axial drag on D instead (the definition before), 7.6 % less damping than MoorDyn.
+    """
+    peer_mod = _peer_module()
+    lines = north_sea_line(20)
+    lines.settle()
+    peer = peer_mod.MoorDynPeer.from_lumped(lines, dt=0.005, ic_threshold=1e-9)
+    peer.init()
+    period, amp, dt_v, n_cyc = 30.0, 5.0, 0.1, 3
+    w = 2.0 * math.pi / period
+
+    def fairlead(t):
+        s = min(t / period, 1.0)  # one period of smooth ramp
+        g, dg = s * s * (3.0 - 2.0 * s), (6.0 * s * (1.0 - s) / period if t < period else 0.0)
+        x, xd = amp * math.sin(w * t), amp * w * math.cos(w * t)
+        return FAIRLEAD + [[g * x, 0.0, 0.0]], np.array([[g * xd + dg * x, 0.0, 0.0]])
+
+    work = np.zeros(2)
+    try:
+        for k in range(int(round((n_cyc + 2) * period / dt_v))):
+            t = k * dt_v
+            p0, v0 = fairlead(t)
+            p1, v1 = fairlead(t + dt_v)
+            ours = lines.step(t, dt_v, p0, p1, v0, v1)[0]
+            theirs = peer.step(t, dt_v, p0, p1)[0]
+            if t >= 2.0 * period - 1e-9:  # after the ramp and one settling cycle
+                dx = (p1 - p0)[0]
+                work -= (ours @ dx, theirs @ dx)
+    finally:
+        peer.close()
+    per_cycle = work / n_cyc
+    assert per_cycle[1] > 5e5  # the motion really dissipates energy [J per cycle]
+    assert per_cycle[0] == pytest.approx(per_cycle[1], rel=0.01)
+
+
+def test_dynamic_lines_at_rest_agree_with_the_catenary_with_its_friction():
+    """Same layout, same line type (friction 1.0 for chain): the settled lumped-mass lines
+    approach the catenary's fairlead tension as the segments shrink (0.9 % at 20 segments,
+    0.2 % at 80, measured), instead of the frictionless state 2.4 % below it (the 1 076 kN
+    against 1 108 kN on line 1 of the issue).
+
+    Not 0.1 %: the relaxation from the catenary's nodes pulls some line off the seabed and
+    friction keeps that slide (see ``LumpedMassLines.settle``).
+    """
+    from posmoor.mooring.layouts import load_layout
+
+    ms = load_layout("north-sea")
+    qs = np.array([s.t_fair for s in ms.line_states(np.zeros(6))])
+    types = [c.segments[0].line_type for c in ms.lines]
+    errors = {}
+    for n in (20, 80):
+        pick = slice(None) if n == 80 else slice(0, 1)  # every line at 80, line 1 at 20
+        lines = LumpedMassLines.from_catenary(
+            ms.anchors[pick], ms.fairleads_body[pick], ms.length[pick], types[pick], n, ms.depth
+        )
+        np.testing.assert_array_equal(lines.mu, [t.seabed_friction for t in types][pick])
+        lines.settle()
+        errors[n] = np.abs(lines.tensions()[0] / qs[pick] - 1.0)
+    assert np.max(errors[80]) < 2.5e-3 and errors[20][0] < 1e-2
+    assert errors[20][0] > 3.0 * errors[80][0]
+    # the same line without friction settles to the frictionless state, far from it
+    plain = LumpedMassLines.from_catenary(
+        ms.anchors[:1], ms.fairleads_body[:1], ms.length[:1], types[:1], 20, ms.depth,
+        seabed_friction=0.0,
+    )  # fmt: skip
+    plain.settle()
+    assert plain.tensions()[0][0] / qs[0] - 1.0 < -0.02
+
+
+def test_static_friction_holds_the_settled_state():
+    """A velocity-regularised friction alone vanishes at rest and the laid chain would creep
+    back to the frictionless state; with the stick springs it stays where it settled."""
+    lines = north_sea_line(20, seabed_friction=1.0)
+    lines.settle()
+    t0 = lines.tensions()[0].copy()
+    hold(lines, 60.0)
+    np.testing.assert_allclose(lines.tensions()[0], t0, rtol=1e-5)
+    assert np.max(np.abs(lines.v)) < 1e-4

@@ -110,11 +110,16 @@ class LineType:
         Volume-equivalent (hydrodynamic) diameter on which the drag and added-mass coefficients
         are based. [m]
     cd_normal, cd_axial : float
-        Drag coefficients, normal and tangential, per ``d_volume``. [-]
+        Drag coefficients with MoorDyn's and MoorPy's definitions (``Cd``, ``CdAx``): the
+        normal drag acts on the projected area ``d_volume`` per length, the axial drag on the
+        surface pi ``d_volume`` per length, so a MoorDyn or MoorPy line type is copied as it
+        is. [-]
     ca_normal, ca_axial : float
-        Added-mass coefficients, normal and tangential. [-]
+        Added-mass coefficients, normal and tangential (MoorDyn ``Ca``, ``CaAx``). [-]
     seabed_friction : float
-        Coulomb friction coefficient of the line on the seabed (axial). [-]
+        Coulomb friction coefficient of the line on the seabed [-]: the quasi-static
+        catenary's ``CB`` (MoorPy) and the kinetic friction coefficient of the dynamic lines
+        (MoorDyn v2's, Housner et al. 2022, with its linear-damping regularisation).
     load_strain : tuple of tuple of float, optional
         Nonlinear load-strain curve ``((strain...), (tension...))`` in [-] and [N], strictly
         increasing, starting at (0, 0). ``None`` for a linear-elastic line (T = EA strain).

@@ -16,7 +16,7 @@ from numba import njit
 @njit(cache=True, fastmath=True)
 def lumped_forces(
     r, v, seg_length, ea, ba, mass, wet, diam, cdn, cdt, can, cat,
-    rho_w, depth, kb, cb, mu, v_fric, current, relax, free_end, fnet, acc, damp, segf,
+    rho_w, depth, kb, cb, mu, v_fric, stick, current, relax, free_end, fnet, acc, damp, segf,
 ):  # fmt: skip
     """Net force on every node and acceleration of every free node (thesis eq. 2.13-2.19).
 
@@ -39,14 +39,26 @@ def lumped_forces(
     diam : ndarray, shape (L,)
         Hydrodynamic (volume-equivalent) diameter D. [m]
     cdn, cdt, can, cat : ndarray, shape (L,)
-        Normal and tangential drag (eq. 2.16, per D) and added-mass (eq. 2.17) coefficients.
+        Normal and tangential drag and added-mass (eq. 2.17) coefficients, with MoorDyn's and
+        MoorPy's definitions (Hall 2015, MoorDyn v2 line types ``Cd``, ``CdAx``): the normal
+        drag acts on the projected area D per length, the axial drag on the surface pi D per
+        length (eq. 2.16a/b with D and pi D).
     rho_w, depth : float
         Water density [kg/m^3], seabed depth (NED z of the seabed) [m].
     kb, cb : float
         Seabed stiffness [Pa/m] and damping [Pa s/m] per contact area (D x half-segment length).
-    mu, v_fric : float
-        Seabed Coulomb friction coefficient [-] and the sliding speed at which it saturates
-        [m/s] (regularised friction: below it the force is viscous).
+    mu : ndarray, shape (L,)
+        Seabed (kinetic) friction coefficient of each line [-].
+    v_fric : float
+        Sliding speed at which friction saturates [m/s]: MoorDyn v2's linear-damping
+        regularisation (Housner, Hall et al. 2022, NREL/CP-5000-82033: friction
+        -mu N v / max(|v|, v_c), v_c = 1 / FricDamp, FricDamp 200 s/m by default).
+    stick : ndarray, shape (L, n+1, 2)
+        Horizontal deflection of each laid node from its stick point [m] (state, advanced by
+        ``lumped_advance``). A velocity-regularised friction vanishes at rest, so on its own
+        it lets a laid line creep to the frictionless equilibrium; the stick spring (the
+        seabed's normal stiffness per contact area, k_b D l, in shear) holds what friction
+        holds at rest, up to the capacity mu N less the damping part of the friction.
     current : ndarray, shape (3,)
         Uniform current velocity, NED. [m/s]
     relax : float
@@ -57,10 +69,11 @@ def lumped_forces(
         Output: net force on each node (tension, damping, weight, drag, seabed) [N] and the
         acceleration [m/s^2] from all of it except the seabed damper and friction (zero on
         prescribed nodes).
-    damp : ndarray, shape (L, n+1, 2)
+    damp : ndarray, shape (L, n+1, 3)
         Output: the left-out seabed terms as damping rates [1/s], vertical (c_b D l times the
         vertical inverse mass) and horizontal (regularised friction mu N / max(|v_h|, v_fric)
-        over the normal-direction mass): the full acceleration is acc - damp v. They are stiff
+        over the normal-direction mass): the full acceleration is acc - damp v; and the
+        largest stick deflection the friction capacity left allows [m]. The rates are stiff
         (about 270 1/s for chain with MoorDyn's c_b), so ``lumped_advance`` integrates them
         implicitly.
     segf : ndarray, shape (L, n, 8)
@@ -73,7 +86,7 @@ def lumped_forces(
         inv_l0 = 1.0 / l0
         area = 0.25 * math.pi * diam[i] * diam[i]
         half_cn = 0.5 * rho_w * cdn[i] * diam[i]
-        half_ct = 0.5 * rho_w * cdt[i] * diam[i]
+        half_ct = 0.5 * rho_w * cdt[i] * math.pi * diam[i]  # CdAx on the surface pi D
         # Node mass matrix with added mass (eq. 2.17 moved to the left-hand side):
         # M = a I + b q q^T, a = m + rho V Ca_n, b = rho V (Ca_t - Ca_n) per unit carried
         # length; its inverse is (I - b/(a+b) q q^T)/a (Sherman-Morrison), so no 3x3 solve is
@@ -173,24 +186,41 @@ def lumped_forces(
             by = 0.0
             gz = 0.0
             gh = 0.0
+            d_max = 0.0
             pen = r[i, k, 2] - depth
             inv_a = inv_a_int if k < n else inv_a_end
             if pen > 0.0:
                 cz = cb * diam[i] * lh
-                bs = -pen * kb * diam[i] * lh
+                ks = kb * diam[i] * lh
+                bs = -pen * ks
                 bd = -cz * v[i, k, 2]
                 gz = cz * (1.0 - beta * qz * qz) * inv_a
-                if mu > 0.0:
+                if mu[i] > 0.0:
+                    # Friction (MoorDyn v2, Housner et al. 2022): mu N against the sliding
+                    # velocity, linear below v_fric (taken implicitly, as a damping rate) ...
                     vh = math.sqrt(v[i, k, 0] * v[i, k, 0] + v[i, k, 1] * v[i, k, 1])
-                    ch = mu * abs(bs + bd) / max(vh, v_fric)
+                    f_cap = mu[i] * abs(bs + bd)
+                    ch = f_cap / max(vh, v_fric)
                     bx = -ch * v[i, k, 0]
                     by = -ch * v[i, k, 1]
                     gh = ch * inv_a
+                    # ... plus the stick spring with what capacity is left (none when sliding
+                    # at v_fric or faster), explicit like the normal spring of the same k.
+                    d_max = max(f_cap - ch * vh, 0.0) / ks
+                    sx = stick[i, k, 0]
+                    sy = stick[i, k, 1]
+                    sd = math.sqrt(sx * sx + sy * sy)
+                    if sd > d_max:
+                        sx *= d_max / sd
+                        sy *= d_max / sd
+                    fx -= ks * sx
+                    fy -= ks * sy
             fnet[i, k, 0] = fx + bx
             fnet[i, k, 1] = fy + by
             fnet[i, k, 2] = fz + bs + bd
             damp[i, k, 0] = gz
             damp[i, k, 1] = gh
+            damp[i, k, 2] = d_max
             if k == 0 or (k == n and not free_end[i]):
                 acc[i, k, 0] = 0.0
                 acc[i, k, 1] = 0.0
@@ -219,7 +249,7 @@ def _set_fairleads(r, v, free_end, fp0, fp1, fv0, fv1, s):
 def lumped_advance(
     r, v, dt_vessel, n_sub, fp0, fp1, fv0, fv1, free_end,
     seg_length, ea, ba, mass, wet, diam, cdn, cdt, can, cat,
-    rho_w, depth, kb, cb, mu, v_fric, current, relax,
+    rho_w, depth, kb, cb, mu, v_fric, stick, current, relax,
     r_mid, v_mid, fnet, acc, damp, segf,
 ):  # fmt: skip
     """Advance all lines over one vessel step with ``n_sub`` IMEX midpoint (RK2) sub-steps.
@@ -250,7 +280,7 @@ def lumped_advance(
     seg_length ... relax
         As for ``lumped_forces``.
     r_mid, v_mid, fnet, acc, damp, segf : ndarray
-        Work arrays (shapes of r, r, r, r, (L, n+1, 2) and (L, n, 8)); ``fnet`` holds the node
+        Work arrays (shapes of r, r, r, r, (L, n+1, 3) and (L, n, 8)); ``fnet`` holds the node
         forces of the final state on return.
     """
     h = dt_vessel / n_sub
@@ -260,7 +290,8 @@ def lumped_advance(
         _set_fairleads(r, v, free_end, fp0, fp1, fv0, fv1, s / n_sub)
         lumped_forces(
             r, v, seg_length, ea, ba, mass, wet, diam, cdn, cdt, can, cat,
-            rho_w, depth, kb, cb, mu, v_fric, current, relax, free_end, fnet, acc, damp, segf,
+            rho_w, depth, kb, cb, mu, v_fric, stick, current, relax, free_end, fnet, acc, damp,
+            segf,
         )  # fmt: skip
         for i in range(n_lines):
             for k in range(nn):
@@ -275,7 +306,8 @@ def lumped_advance(
         _set_fairleads(r_mid, v_mid, free_end, fp0, fp1, fv0, fv1, (s + 0.5) / n_sub)
         lumped_forces(
             r_mid, v_mid, seg_length, ea, ba, mass, wet, diam, cdn, cdt, can, cat,
-            rho_w, depth, kb, cb, mu, v_fric, current, relax, free_end, fnet, acc, damp, segf,
+            rho_w, depth, kb, cb, mu, v_fric, stick, current, relax, free_end, fnet, acc, damp,
+            segf,
         )  # fmt: skip
         for i in range(n_lines):
             for k in range(nn):
@@ -287,10 +319,25 @@ def lumped_advance(
                 v[i, k, 0] = (v[i, k, 0] * (1.0 - gh) + h * acc[i, k, 0]) / (1.0 + gh)
                 v[i, k, 1] = (v[i, k, 1] * (1.0 - gh) + h * acc[i, k, 1]) / (1.0 + gh)
                 v[i, k, 2] = (v[i, k, 2] * (1.0 - gz) + h * acc[i, k, 2]) / (1.0 + gz)
+                # Stick deflection: the node's slide over the sub-step, capped at what the
+                # midpoint friction capacity holds (the rest is slip); zero off the seabed.
+                if r[i, k, 2] > depth and mu[i] > 0.0:
+                    sx = stick[i, k, 0] + h * v_mid[i, k, 0]
+                    sy = stick[i, k, 1] + h * v_mid[i, k, 1]
+                    sd = math.sqrt(sx * sx + sy * sy)
+                    d_max = damp[i, k, 2]
+                    if sd > d_max:
+                        sx *= d_max / sd
+                        sy *= d_max / sd
+                    stick[i, k, 0] = sx
+                    stick[i, k, 1] = sy
+                else:
+                    stick[i, k, 0] = 0.0
+                    stick[i, k, 1] = 0.0
     _set_fairleads(r, v, free_end, fp0, fp1, fv0, fv1, 1.0)
     lumped_forces(
         r, v, seg_length, ea, ba, mass, wet, diam, cdn, cdt, can, cat,
-        rho_w, depth, kb, cb, mu, v_fric, current, relax, free_end, fnet, acc, damp, segf,
+        rho_w, depth, kb, cb, mu, v_fric, stick, current, relax, free_end, fnet, acc, damp, segf,
     )  # fmt: skip
 
 

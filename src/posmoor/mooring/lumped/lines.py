@@ -19,9 +19,6 @@ from posmoor.mooring.lumped.kernels import (
 )
 from posmoor.mooring.lumped.stability import rk2_stable_dt
 
-# Python interface
-# --------------------------------------------------------------------------------------------
-
 
 def _per_line(value, n: int, name: str) -> NDArray[np.float64]:
     arr = np.broadcast_to(np.asarray(value, dtype=float), (n,)).copy()
@@ -61,10 +58,16 @@ class LumpedMassLines:
         Unstretched segment length [m], EA [N], BA [N s], mass [kg/m], submerged weight [N/m],
         hydrodynamic diameter [m].
     cd_normal, cd_axial, ca_normal, ca_axial : ndarray, shape (L,)
-        Morison coefficients (axial drag per diameter D, thesis eq. 2.16a).
-    water_depth, kb, cb, mu, v_fric : float
-        Seabed depth [m], stiffness [Pa/m], damping [Pa s/m], friction coefficient [-],
-        friction saturation speed [m/s].
+        Morison coefficients with MoorDyn's definitions (``Cd``, ``CdAx``, ``Ca``, ``CaAx``):
+        normal drag per projected area D, axial drag per surface area pi D (thesis eq.
+        2.16a/b), so a MoorDyn or MoorPy line type means the same here.
+    mu : ndarray, shape (L,)
+        Seabed friction coefficient of each line [-] (its line type's ``seabed_friction``).
+    water_depth, kb, cb, v_fric : float
+        Seabed depth [m], stiffness [Pa/m], damping [Pa s/m], friction saturation speed
+        [m/s] (MoorDyn v2's 1 / FricDamp).
+    stick : ndarray, shape (L, n+1, 2)
+        Horizontal deflection of every laid node from its stick point (static friction). [m]
     current : ndarray, shape (3,)
         Uniform current velocity (NED). [m/s]
     dt : float
@@ -92,8 +95,8 @@ class LumpedMassLines:
         current: ArrayLike = (0.0, 0.0),
         seabed_stiffness: float = 3.0e6,
         seabed_damping: float = 3.0e5,
-        seabed_friction: float = 0.0,
-        friction_velocity: float = 0.01,
+        seabed_friction: float | ArrayLike = 0.0,
+        friction_velocity: float = 0.005,
         rho_water: float = RHO_SEA,
         g: float = GRAVITY,
         dt: float | None = None,
@@ -119,8 +122,12 @@ class LumpedMassLines:
         self.water_depth = float(water_depth)
         self.kb = float(seabed_stiffness)
         self.cb = float(seabed_damping)
-        self.mu = float(seabed_friction)
+        self.mu = _per_line(seabed_friction, n_lines, "seabed_friction")
+        if np.any(self.mu < 0.0):
+            raise ValueError(f"seabed_friction={seabed_friction!r} must be >= 0")
         self.v_fric = float(friction_velocity)
+        if not (math.isfinite(self.v_fric) and self.v_fric > 0.0):
+            raise ValueError(f"friction_velocity={friction_velocity!r} must be > 0 m/s")
         cur = np.zeros(3)
         c_in = np.asarray(current, dtype=float).ravel()
         cur[: c_in.size] = c_in
@@ -132,7 +139,8 @@ class LumpedMassLines:
         self._v_mid = np.empty_like(self.r)
         self._fnet = np.zeros_like(self.r)
         self._acc = np.zeros_like(self.r)
-        self._damp = np.zeros((n_lines, self.n_segments + 1, 2))
+        self.stick = np.zeros((n_lines, self.n_segments + 1, 2))
+        self._damp = np.zeros((n_lines, self.n_segments + 1, 3))
         self._segf = np.empty((n_lines, self.n_segments, 8))
         self._rig = np.zeros((n_lines, 3))
         self._t_fair = np.zeros(n_lines)
@@ -156,8 +164,8 @@ class LumpedMassLines:
         internal_damping: float | ArrayLike | None = None,
         seabed_stiffness: float = 3.0e6,
         seabed_damping: float = 3.0e5,
-        seabed_friction: float = 0.0,
-        friction_velocity: float = 0.01,
+        seabed_friction: float | ArrayLike | None = None,
+        friction_velocity: float = 0.005,
         rho_water: float = RHO_SEA,
         g: float = GRAVITY,
         dt: float | None = None,
@@ -174,7 +182,7 @@ class LumpedMassLines:
         line_type : LineType or sequence of LineType
             One per line, or one for all. Uses ``mass_per_length``, ``d_volume`` (for
             buoyancy, drag and added mass), ``ea``, ``cd_normal``, ``cd_axial``, ``ca_normal``,
-            ``ca_axial``.
+            ``ca_axial`` and ``seabed_friction``.
         n_segments : int
             Segments per line (>= 2).
         water_depth : float
@@ -191,11 +199,13 @@ class LumpedMassLines:
             BA, the Kelvin-Voigt coefficient (axial force per strain rate). [N s]
         seabed_stiffness, seabed_damping : float
             Per unit contact area (D times length); MoorDyn's defaults. [Pa/m], [Pa s/m]
-        seabed_friction : float
-            Coulomb friction coefficient (0: off, MoorDyn's default; chain about 1.0). The
-            initial catenary uses the same value. [-]
+        seabed_friction : float or array_like, optional
+            Seabed friction coefficient per line (0: off); default each line type's
+            ``seabed_friction``, the value the quasi-static catenary uses, so both models
+            start from the same state. The initial catenary uses the same value. [-]
         friction_velocity : float
-            Sliding speed at which friction saturates. [m/s]
+            Sliding speed at which friction saturates: MoorDyn v2's 1 / FricDamp (its default
+            FricDamp is 200 s/m; Housner et al. 2022). [m/s]
         rho_water, g : float
             [kg/m^3], [m/s^2]
         dt : float, optional
@@ -223,6 +233,10 @@ class LumpedMassLines:
         diam = np.array([lt.d_volume for lt in types])
         ea = np.array([lt.ea for lt in types])
         wet = (mass - rho_water * 0.25 * np.pi * diam**2) * g
+        if seabed_friction is None:
+            mu = np.array([lt.seabed_friction for lt in types])
+        else:
+            mu = _per_line(seabed_friction, n_lines, "seabed_friction")
         seg = lengths / n_segments
         if internal_damping is None:
             ba = damping_ratio * seg * np.sqrt(ea * mass)
@@ -231,7 +245,7 @@ class LumpedMassLines:
         r = np.empty((n_lines, n_segments + 1, 3))
         for i in range(n_lines):
             r[i] = _catenary_nodes(
-                anc[i], fai[i], lengths[i], ea[i], wet[i], seabed_friction, water_depth,
+                anc[i], fai[i], lengths[i], ea[i], wet[i], mu[i], water_depth,
                 n_segments,
             )  # fmt: skip
         return cls(
@@ -249,7 +263,7 @@ class LumpedMassLines:
             current=current,
             seabed_stiffness=seabed_stiffness,
             seabed_damping=seabed_damping,
-            seabed_friction=seabed_friction,
+            seabed_friction=mu,
             friction_velocity=friction_velocity,
             rho_water=rho_water,
             g=g,
@@ -283,7 +297,7 @@ class LumpedMassLines:
             self.seg_length, self.ea, self.ba, self.mass_per_length, self.wet_weight,
             self.diameter, self.cd_normal, self.cd_axial, self.ca_normal, self.ca_axial,
             self.rho_water, self.water_depth, self.kb, self.cb, self.mu, self.v_fric,
-            self.current, float(relax),
+            self.stick, self.current, float(relax),
         )  # fmt: skip
 
     def _update_forces(self) -> None:
@@ -356,6 +370,14 @@ class LumpedMassLines:
         Adds a mass-proportional damper ``relax`` m v to every node (about critical for the
         slow catenary modes) and steps until the fairlead tensions change by less than ``tol``
         (relative) over ``check`` seconds, or ``duration`` passes. Time does not advance.
+
+        With seabed friction a static state depends on how the line got there. The initial
+        catenary has friction fully mobilised towards the anchor along the laid part, as the
+        quasi-static catenary assumes, but its nodes lie on the curve, so the straight
+        segments of the suspended part are a little short: it relaxes by pulling line off the
+        seabed, and friction keeps that slide (and ratchets the swings of the relaxation). On
+        the north-sea chain the settled fairlead tension is then 0.9 % below the catenary's
+        at 20 segments and 0.2 % at 80 (without friction, the frictionless state: 2.4 %).
 
         Returns
         -------
