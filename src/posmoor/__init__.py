@@ -5,7 +5,7 @@ Quick use from a notebook::
     import posmoor
     sc = posmoor.load_scenario("default")
     res = posmoor.simulate(sc, duration=600)
-    res.dataset          # xarray.Dataset (conventions.md)
+    res.dataset          # xarray.Dataset (docs/conventions.md)
     res.summary()
 """
 

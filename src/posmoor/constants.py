@@ -1,4 +1,4 @@
-"""Physical constants and defaults (conventions.md: SI units, full scale by default)."""
+"""Physical constants and defaults (docs/conventions.md: SI units, full scale by default)."""
 
 GRAVITY = 9.81  # [m/s^2]
 RHO_SEA = 1025.0  # sea water [kg/m^3]

@@ -157,7 +157,7 @@ def realise_waves(
     """One random realisation of an irregular sea (thesis eq. 2.9, errata item 4).
 
     The band [omega_min, omega_max] is cut into `n_components` equal bins; one frequency is
-    drawn uniformly inside each bin (so the record has no repetition period, conventions.md),
+    drawn uniformly inside each bin (so the record has no repetition period, docs/conventions.md),
     each with amplitude ``a_k = sqrt(2 S(omega_k) d_omega)`` and a uniform random phase.
 
     Parameters

@@ -1,6 +1,6 @@
 """Wind: NPD/ISO 19901-1 gust spectrum and profile, gust time series, wind loads (thesis eq. 2.11).
 
-The loads are the force and moment ON the rig in the body frame about CO (conventions.md), with
+The loads are the force and moment ON the rig in the body frame about CO (docs/conventions.md), with
 coefficients tabulated against the angle the relative wind comes from (clockwise from the bow).
 """
 

@@ -226,7 +226,7 @@ def studless_chain(d: float, grade: str = "R4", rho_water: float = RHO_SEA) -> L
         library ``MoorProps_default.yaml``, EA from DNV-OS-E301 2013), volume-equivalent
         diameter 1.80 d (steel 7850 kg/m^3), Cd 1.333 normal / 0.639 axial (DNV-OS-E301 2.4 /
         1.15 rescaled to 1.8 d), Ca 1.0 / 0.5 (BV NR 493, 2021), MBL from ``chain_mbl``
-        (DNV-OS-E302), seabed friction 1.0 (references.md). EA and mass do not depend on the
+        (DNV-OS-E302), seabed friction 1.0 (docs/references.md). EA and mass do not depend on the
         grade.
     """
     _check_d(d)
@@ -313,7 +313,7 @@ def six_strand_wire(
         633.358e6 d^2 N, volume-equivalent diameter 0.80 d; fibre core mass 3610.9 d^2, EA
         3.67e10 d^2, MBL 584.175e6 d^2, 0.82 d. Cd 1.2 normal per nominal diameter
         (DNV-OS-E301), rescaled to ``d_volume``; axial Cd 0.008 (OrcaFlex wizard; check);
-        Ca 1.0 / 0.0; seabed friction 0.5 (references.md).
+        Ca 1.0 / 0.0; seabed friction 0.5 (docs/references.md).
     """
     _check_d(d)
     if core == "iwrc":
@@ -338,7 +338,7 @@ def six_strand_wire(
 
 def _wire(name, kind, d, m, dv, ea, mbl, cd_normal, rho_water, source) -> LineType:
     """A steel wire rope: axial Cd 0.008 per nominal d (OrcaFlex wizard; check), Ca 1.0 / 0.0,
-    seabed friction 0.5 (references.md); the rest as given."""
+    seabed friction 0.5 (docs/references.md); the rest as given."""
     return LineType(
         name=name,
         kind=kind,

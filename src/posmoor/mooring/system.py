@@ -2,7 +2,7 @@
 
 Each line is the elastic catenary of :mod:`posmoor.mooring.catenary` (Jonkman 2007) between a
 fixed anchor and a fairlead that moves with the rig, ``r_f = p + R(Theta) r_b`` (Fossen 2021
-eq. 2.18). Loads are on the rig, in body axes about CO (conventions.md); the stiffness is the
+eq. 2.18). Loads are on the rig, in body axes about CO (docs/conventions.md); the stiffness is the
 MoorPy form (Hall, ``Body.getStiffnessA``) derived below from each line's 2x2 stiffness.
 """
 
@@ -453,7 +453,7 @@ class MooringSystem:
         return self._earth(eta[:3], Rzyx(eta[3], eta[4], eta[5]), active)[0]
 
     def force(self, eta: Array, active: NDArray[np.bool_] | None = None) -> Array:
-        """Line load on the rig in body axes about CO (conventions.md). [N, N m]
+        """Line load on the rig in body axes about CO (docs/conventions.md). [N, N m]
 
         ``tau = [R^T F; R^T M]`` with F, M the NED force and moment (see ``force_earth``).
         """

@@ -115,7 +115,7 @@ def max_force(
 def capability_envelope(
     thrusters: Sequence[ThrusterData], n_directions: int = 72, n_polygon: int = 64
 ) -> Envelope:
-    """Capability intact and with each single thruster stopped (the ALS case, references.md).
+    """Capability intact and with each single thruster stopped (the ALS case, docs/references.md).
 
     Parameters
     ----------

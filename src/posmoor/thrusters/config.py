@@ -33,7 +33,7 @@ class _Model(BaseModel):
 
 
 class ThrusterFailure(_Model):
-    """One thruster failure event (ALS: worst single thruster failure, references.md)."""
+    """One thruster failure event (ALS: worst single thruster failure, docs/references.md)."""
 
     thruster: int = Field(ge=1, le=64, description="Thruster number, counted from 1 [-]; 1..r")
     time: float = Field(ge=0.0, le=_MAX_TIME, description="Time the failure happens [s]")
@@ -192,7 +192,7 @@ def thrusters_from_extras(
 ) -> tuple[list[ThrusterData], float]:
     """The thrusters a vessel file describes in ``extras.thrusters``, at the file's scale.
 
-    Layout (SI, body frame about CO, z down; conventions.md)::
+    Layout (SI, body frame about CO, z down; docs/conventions.md)::
 
         thrusters:
           scale: 1.0        # Froude scale the data are given at (1 = full scale)

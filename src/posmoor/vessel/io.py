@@ -1,6 +1,6 @@
 """Reading and writing vessel files (YAML): the 6-DOF matrices of a rig and where they came from.
 
-Layout of a vessel file (SI units, posmoor's body frame about CO, conventions.md)::
+Layout of a vessel file (SI units, posmoor's body frame about CO, docs/conventions.md)::
 
     name: cyberrig1
     description: free text

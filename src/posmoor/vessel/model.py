@@ -39,7 +39,7 @@ class WindAreas:
 
 @dataclass
 class Vessel:
-    """A rig's 6-DOF matrices, in posmoor's body frame about CO (conventions.md).
+    """A rig's 6-DOF matrices, in posmoor's body frame about CO (docs/conventions.md).
 
     The process plant model (thesis eq. 2.32 with errata 7) is
     ``M_RB nu_dot + M_A nu_r_dot + C_RB(nu) nu + C_A(nu_r) nu_r + D_L nu_r

@@ -411,7 +411,7 @@ class LumpedMassLines:
     # ---- outputs and events ----------------------------------------------------------------
 
     def tensions(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        """Fairlead and anchor tensions: magnitudes of the end-node forces (conventions.md).
+        """Fairlead and anchor tensions: magnitudes of the end-node forces (docs/conventions.md).
 
         Returns
         -------

@@ -1,4 +1,4 @@
-"""Azimuth thruster data: the 4 MW reference unit (references.md, Smogeli 2006), one
+"""Azimuth thruster data: the 4 MW reference unit (docs/references.md, Smogeli 2006), one
 thruster's parameters, propeller power, layout checks, the CyberRig I set (thesis
 Appendix D) and Froude scaling of a thruster."""
 
@@ -18,7 +18,7 @@ from posmoor.thrusters.azimuth.angles import TWO_PI, _sector_length, in_sector
 Array = NDArray[np.float64]
 
 
-# Full-scale 4 MW azimuth thruster (references.md, Thrusters: Smogeli 2006 / MarPowSim).
+# Full-scale 4 MW azimuth thruster (docs/references.md, Thrusters: Smogeli 2006 / MarPowSim).
 D_4MW = 4.0  # propeller diameter [m]
 KT0_4MW = 0.445  # bollard-pull thrust coefficient, forward [-]
 KQ0_4MW = 0.0666  # bollard-pull torque coefficient, forward [-]
@@ -49,7 +49,7 @@ class ThrusterData:
     """One azimuth thruster: placement, propeller, shaft drive and azimuth servo.
 
     Defaults are the full-scale 4 MW unit of Smogeli (2006) as used in NTNU's MarPowSim
-    (references.md): D = 4 m, KT0 = 0.445, KQ0 = 0.0666, I_s = 25e3 kg m^2, P_max = 4 MW. The
+    (docs/references.md): D = 4 m, KT0 = 0.445, KQ0 = 0.0666, I_s = 25e3 kg m^2, P_max = 4 MW. The
     remaining defaults are assumptions typical of such a unit and say so; replace them with the
     maker's data when it is known.
 
@@ -57,7 +57,7 @@ class ThrusterData:
     ----------
     position : (3,) tuple of float
         Propeller hub in the body frame about CO, x forward, y starboard, z DOWN
-        (conventions.md). CyberRig I thrusters 23 m below the waterline have z = +23
+        (docs/conventions.md). CyberRig I thrusters 23 m below the waterline have z = +23
         (thesis-errata item 23; Appendix D writes -23 in its own convention). [m]
     alpha0 : float
         Installed / initial azimuth angle, from the body x-axis towards y (so positive turns
@@ -249,7 +249,7 @@ def check_layout(thrusters: Sequence[ThrusterData], min_distance: float | None =
     for i in range(len(pos)):
         for j in range(i + 1, len(pos)):
             if np.linalg.norm(pos[i] - pos[j]) < min_distance:
-                # numbering from 1 in anything a user reads (conventions.md)
+                # numbering from 1 in anything a user reads (docs/conventions.md)
                 raise ValueError(
                     f"ThrusterData.position: thrusters {i + 1} and {j + 1} are at the same "
                     f"place {tuple(float(v) for v in pos[i])} m (closer than {min_distance:.3g} "
