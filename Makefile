@@ -25,10 +25,14 @@ demo: $(VENV)/.base
 test: $(VENV)/.test
 	$(BIN)/ruff check src tests benchmarks tools
 	$(BIN)/ruff format --check src tests benchmarks tools
+	$(BIN)/python -m mypy
+	@# .gitignore must not hide tracked files (only checked in a git checkout)
+	@if git rev-parse --git-dir >/dev/null 2>&1 && [ -n "$$(git ls-files -ci --exclude-standard)" ]; then \
+		echo ".gitignore hides tracked files:"; git ls-files -ci --exclude-standard; exit 1; fi
 	PYTHONBREAKPOINT=0 $(BIN)/python -m pytest
 
 bench: $(VENV)/.test
 	$(BIN)/python benchmarks/run_all.py
 
 clean:
-	rm -rf $(VENV) posmoor-demo .pytest_cache
+	rm -rf $(VENV) posmoor-demo .pytest_cache .mypy_cache

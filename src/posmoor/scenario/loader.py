@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import difflib
 import math
+from collections.abc import Iterable
 from importlib import resources
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import yaml
 from pydantic import BaseModel, ValidationError
@@ -43,7 +44,7 @@ def builtin_text(name: str) -> str:
     return (resources.files("posmoor.scenario") / "builtin" / f"{name}.yaml").read_text()
 
 
-def _suggest(word: str, options) -> str:
+def _suggest(word: object, options: Iterable[str]) -> str:
     close = difflib.get_close_matches(str(word), list(options), n=1, cutoff=0.6)
     return f" (did you mean '{close[0]}'?)" if close else ""
 
@@ -65,7 +66,7 @@ def _model_at(path: tuple) -> type[BaseModel] | None:
         if sub is None:
             return None
         model = sub
-    return model
+    return cast(type[BaseModel], model)
 
 
 def _describe_allowed(loc: tuple) -> str:
@@ -104,7 +105,7 @@ def format_validation_error(err: ValidationError) -> list[str]:
             continue
         if typ == "value_error":
             msg = str(e.get("msg", "")).removeprefix("Value error, ")
-            prefixed = path == "(top level)" or msg.startswith(loc[-1] if loc else "")
+            prefixed = path == "(top level)" or msg.startswith(str(loc[-1]) if loc else "")
             out.append(msg if prefixed or msg.split(" ")[0].startswith(path) else f"{path}: {msg}")
             continue
         if typ == "missing":

@@ -135,7 +135,7 @@ class Results:
 
     @property
     def completed(self) -> bool:
-        return self.dataset.attrs.get("completed", "true") == "true"
+        return bool(self.dataset.attrs.get("completed", "true") == "true")
 
     def summary(self) -> dict:
         """Statistics per variable and DOF (mean, std, min, max; MPM where it applies)."""
@@ -193,7 +193,7 @@ class Results:
         """Write ``results.nc``, ``summary.json`` and the plots into ``outdir``."""
         outdir = Path(outdir)
         outdir.mkdir(parents=True, exist_ok=True)
-        files = {
+        files: dict[str, Path | list[Path]] = {
             "results": self.to_netcdf(outdir / "results.nc"),
             "summary": self.write_summary(outdir / "summary.json"),
         }
