@@ -11,12 +11,9 @@ from numpy.typing import ArrayLike, NDArray
 from posmoor.constants import GRAVITY, RHO_SEA
 from posmoor.mooring.catenary import catenary_profile, solve_catenary
 from posmoor.mooring.line_types import LineType
-from posmoor.mooring.lumped.kernels import (
-    lumped_advance,
-    lumped_end_forces,
-    lumped_energy,
-    lumped_forces,
-)
+from posmoor.mooring.lumped import packed
+from posmoor.mooring.lumped.kernels import lumped_energy
+from posmoor.mooring.lumped.packed import LineData
 from posmoor.mooring.lumped.stability import rk2_stable_dt
 
 
@@ -145,6 +142,15 @@ class LumpedMassLines:
         self._rig = np.zeros((n_lines, 3))
         self._t_fair = np.zeros(n_lines)
         self._t_anchor = np.zeros(n_lines)
+        # Packed for the compiled kernels (one structref, see posmoor.mooring.lumped.packed):
+        # it shares these arrays; the scalars are fixed from here on.
+        self._data = LineData(
+            self.seg_length, self.ea, self.ba, self.mass_per_length, self.wet_weight,
+            self.diameter, self.cd_normal, self.cd_axial, self.ca_normal, self.ca_axial,
+            self.rho_water, self.water_depth, self.kb, self.cb, self.mu, self.v_fric,
+            self.stick, self.current, self.free_end, self._r_mid, self._v_mid, self._fnet,
+            self._acc, self._damp, self._segf, self._rig, self._t_fair, self._t_anchor,
+        )  # fmt: skip
         self._update_forces()
 
     # ---- construction ----------------------------------------------------------------------
@@ -292,19 +298,8 @@ class LumpedMassLines:
             steps.append(h)
         return min(steps)
 
-    def _args(self, relax: float = 0.0) -> tuple:
-        return (
-            self.seg_length, self.ea, self.ba, self.mass_per_length, self.wet_weight,
-            self.diameter, self.cd_normal, self.cd_axial, self.ca_normal, self.ca_axial,
-            self.rho_water, self.water_depth, self.kb, self.cb, self.mu, self.v_fric,
-            self.stick, self.current, float(relax),
-        )  # fmt: skip
-
     def _update_forces(self) -> None:
-        lumped_forces(
-            self.r, self.v, *self._args(), self.free_end, self._fnet, self._acc, self._damp,
-            self._segf,
-        )  # fmt: skip
+        packed.forces(self.r, self.v, self._data, 0.0)
         self._end_forces(np.zeros((self.n_lines, 3)))
 
     # ---- time stepping ---------------------------------------------------------------------
@@ -346,20 +341,12 @@ class LumpedMassLines:
         fv0 = np.ascontiguousarray(fairlead_vel0, dtype=float).reshape(self.n_lines, 3)
         fv1 = np.ascontiguousarray(fairlead_vel1, dtype=float).reshape(self.n_lines, 3)
         n_sub = max(1, math.ceil(dt_vessel / self.dt - 1e-9))
-        lumped_advance(
-            self.r, self.v, float(dt_vessel), n_sub, fp0, fp1, fv0, fv1, self.free_end,
-            *self._args(), self._r_mid, self._v_mid, self._fnet, self._acc, self._damp,
-            self._segf,
-        )  # fmt: skip
+        packed.advance(self.r, self.v, self._data, float(dt_vessel), n_sub, fp0, fp1, fv0, fv1, 0.0)
         self.t = t + dt_vessel
         return self._end_forces((fv1 - fv0) / dt_vessel)
 
     def _end_forces(self, fair_acc: NDArray[np.float64]) -> NDArray[np.float64]:
-        lumped_end_forces(
-            self.r, self._fnet, fair_acc, self.seg_length, self.mass_per_length, self.diameter,
-            self.ca_normal, self.ca_axial, self.rho_water, self.free_end, self._rig,
-            self._t_fair, self._t_anchor,
-        )  # fmt: skip
+        packed.end_forces(self.r, self._data, fair_acc)
         return self._rig.copy()
 
     def settle(
@@ -392,11 +379,9 @@ class LumpedMassLines:
         change = math.inf
         elapsed = 0.0
         while elapsed < duration:
-            lumped_advance(
-                self.r, self.v, float(check), n_sub, fp, fp, zero, zero, self.free_end,
-                *self._args(relax), self._r_mid, self._v_mid, self._fnet, self._acc,
-                self._damp, self._segf,
-            )  # fmt: skip
+            packed.advance(
+                self.r, self.v, self._data, float(check), n_sub, fp, fp, zero, zero, float(relax)
+            )
             elapsed += check
             self._end_forces(zero)
             t_now = self.tensions()[0]
