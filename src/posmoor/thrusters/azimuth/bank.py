@@ -9,6 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from posmoor.thrusters.azimuth import packed
 from posmoor.thrusters.azimuth.angles import TWO_PI, _sector_length, wrap_pi
 from posmoor.thrusters.azimuth.data import ThrusterData, check_layout
 from posmoor.thrusters.azimuth.kernels import (
@@ -21,11 +22,11 @@ from posmoor.thrusters.azimuth.kernels import (
     _P_TFWD,
     _P_TM,
     _P_TREV,
-    _advance_bank,
     _derived_params,
     _outputs,
     _shaft_loads,
 )
+from posmoor.thrusters.azimuth.packed import BankData
 
 Array = NDArray[np.float64]
 
@@ -59,6 +60,27 @@ class BankOutput:
     motor_power: Array
 
 
+class _State:
+    """A state array of the bank, shared with its packed kernel data: assigning to it fills
+    the array in place (same shape and dtype), so the compiled step sees the new values."""
+
+    def __set_name__(self, owner: type, name: str) -> None:
+        self.slot = "_" + name + "_buf"
+
+    def __get__(self, obj: object, objtype: type | None = None) -> NDArray:
+        return getattr(obj, self.slot)
+
+    def __set__(self, obj: object, value: ArrayLike) -> None:
+        buf = getattr(obj, self.slot, None)
+        if buf is None:
+            setattr(obj, self.slot, np.ascontiguousarray(value))
+            return
+        new = np.asarray(value, dtype=buf.dtype)
+        if new.shape != buf.shape:
+            raise ValueError(f"{self.slot[1:-4]} has shape {new.shape}, expected {buf.shape}")
+        buf[...] = new
+
+
 class ThrusterBank:
     """All thrusters of a rig as one block with explicit state (Q_m, n, alpha per thruster).
 
@@ -90,6 +112,16 @@ class ThrusterBank:
     ramped speed reference) so that the engine can checkpoint and restore it; nothing else is
     kept between steps.
     """
+
+    Q_m = _State()
+    n = _State()
+    xi = _State()
+    n_d = _State()
+    alpha = _State()
+    Q_c = _State()
+    tripped = _State()
+    frozen = _State()
+    thrust_factor = _State()
 
     def __init__(
         self,
@@ -150,6 +182,12 @@ class ThrusterBank:
         self.tripped = np.zeros(r, dtype=bool)
         self.frozen = np.zeros(r, dtype=bool)
         self.thrust_factor = np.ones(r)
+        # Packed for the compiled step (posmoor.thrusters.azimuth.packed); it shares the state
+        # arrays above, which assignments to them therefore fill in place.
+        self._data = BankData(
+            self.Q_m, self.n, self.xi, self.n_d, self.Q_c, self.alpha, self.tripped,
+            self.frozen, self.thrust_factor, self._p, self._rate, self._sectors, self._nsec,
+        )  # fmt: skip
 
     @property
     def size(self) -> int:
@@ -203,26 +241,7 @@ class ThrusterBank:
         if not (math.isfinite(dt) and dt > 0.0):
             raise ValueError(f"dt = {dt!r}: must be > 0 s")
         nsub = max(1, math.ceil(dt / self._h_max - 1e-9))
-        out = _advance_bank(
-            self.Q_m,
-            self.n,
-            self.xi,
-            self.n_d,
-            cmd,
-            thrust_mode,
-            self.tripped,
-            self._p,
-            dt,
-            nsub,
-            self.Q_c,
-            self.alpha,
-            self._cmd_vec(alpha_cmd),
-            self._rate,
-            self.frozen,
-            self._sectors,
-            self._nsec,
-            self.thrust_factor,
-        )
+        out = packed.advance(self._data, cmd, thrust_mode, self._cmd_vec(alpha_cmd), dt, nsub)
         return BankOutput(out[0], out[1], out[2], out[3], out[4], out[5], out[6])
 
     def mark_failed(self, i: int, mode: str, *, fraction: float | None = None) -> None:
