@@ -1,10 +1,11 @@
 """Packed data of the lumped-mass kernels: one numba structref instead of 30 arguments.
 
 Why a structref and not a typed NamedTuple (issue 10 item 5; measured on this project's
-2-core machine, ``benchmarks/bench_kernel_packing.py``): numba types a tuple argument by typing
-every field on every call, so a NamedTuple of 16 arrays cost *more* per call (14-18 us) than 16
-positional arguments (9-10 us); a structref proxy carries its numba type and unboxes as one
-pointer (3-6 us), and ``cache=True`` works with it (the type is registered at import). The
+2-core machine with ``benchmarks/bench_kernel_packing.py``, same kernel, same process): numba
+types a tuple argument field by field on every call, so a NamedTuple of the 25 fields costs
+more per call than the 34 positional arguments (1.2-1.6 times, 25-32 us against 20 us), while a
+structref proxy carries its numba type and unboxes as one pointer (0.6-0.75 times, 12-15 us);
+``cache=True`` works with it (the type is registered at import). The
 struct holds the same array buffers as :class:`~posmoor.mooring.lumped.lines.LumpedMassLines`
 (arrays are shared, not copied), so in-place updates of the state (stick deflections, released
 lines, work arrays) are seen by both; its scalars are fixed when it is built.

@@ -1,0 +1,159 @@
+"""Call overhead of the compiled kernels: packed data (structref) against the same kernel
+called with its arguments one by one, and against a typed NamedTuple (issue 10 item 5).
+
+Every variant runs the same compiled kernel on a problem too small to take time (one line of
+two segments and one sub-step; a bank step of 1 ms), so the difference is the cost of entering
+compiled code: numba types and unboxes every argument on every call. Same process, same data;
+medians over passes. Prints, asserts nothing. Run:
+``PYTHONPATH=src python3 benchmarks/bench_kernel_packing.py``.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import NamedTuple
+
+import numpy as np
+from numba import njit
+
+from posmoor.mooring.line_types import studless_chain
+from posmoor.mooring.lumped import LumpedMassLines
+from posmoor.mooring.lumped import packed as lumped_packed
+from posmoor.mooring.lumped.kernels import lumped_advance
+from posmoor.thrusters.azimuth import ThrusterBank, cyberrig1_thrusters
+from posmoor.thrusters.azimuth import packed as bank_packed
+from posmoor.thrusters.azimuth.kernels import _advance_bank
+
+
+class LineTuple(NamedTuple):
+    """The fields of ``lumped.packed.LineData`` as a typed NamedTuple (the alternative)."""
+
+    seg_length: np.ndarray
+    ea: np.ndarray
+    ba: np.ndarray
+    mass: np.ndarray
+    wet: np.ndarray
+    diam: np.ndarray
+    cdn: np.ndarray
+    cdt: np.ndarray
+    can: np.ndarray
+    cat: np.ndarray
+    rho_w: float
+    depth: float
+    kb: float
+    cb: float
+    mu: np.ndarray
+    v_fric: float
+    stick: np.ndarray
+    current: np.ndarray
+    free_end: np.ndarray
+    r_mid: np.ndarray
+    v_mid: np.ndarray
+    fnet: np.ndarray
+    acc: np.ndarray
+    damp: np.ndarray
+    segf: np.ndarray
+
+
+@njit(cache=True)
+def advance_tuple(r, v, d, dt_vessel, n_sub, fp0, fp1, fv0, fv1, relax):
+    lumped_advance(
+        r, v, dt_vessel, n_sub, fp0, fp1, fv0, fv1, d.free_end,
+        d.seg_length, d.ea, d.ba, d.mass, d.wet, d.diam, d.cdn, d.cdt, d.can, d.cat,
+        d.rho_w, d.depth, d.kb, d.cb, d.mu, d.v_fric, d.stick, d.current, relax,
+        d.r_mid, d.v_mid, d.fnet, d.acc, d.damp, d.segf,
+    )  # fmt: skip
+
+
+def per_call_us(fn, n: int = 4000, passes: int = 7) -> float:
+    """Median over ``passes`` of the mean time per call of ``fn()``. [us]"""
+    fn()  # compile or load from the cache
+    times = []
+    for _ in range(passes):
+        t0 = time.perf_counter()
+        for _ in range(n):
+            fn()
+        times.append((time.perf_counter() - t0) / n * 1e6)
+    return float(np.median(times))
+
+
+def lumped_variants() -> dict[str, float]:
+    anchor = np.array([[300.0, 0.0, 200.0]])
+    fair = np.array([[0.0, 0.0, 15.0]])
+    lines = LumpedMassLines.from_catenary(anchor, fair, 400.0, studless_chain(0.084), 2, 200.0)
+    d = lines._data
+    r, v = lines.r, lines.v
+    fp = r[:, -1, :].copy()
+    z = np.zeros_like(fp)
+    args = (
+        lines.seg_length, lines.ea, lines.ba, lines.mass_per_length, lines.wet_weight,
+        lines.diameter, lines.cd_normal, lines.cd_axial, lines.ca_normal, lines.ca_axial,
+        lines.rho_water, lines.water_depth, lines.kb, lines.cb, lines.mu, lines.v_fric,
+        lines.stick, lines.current, 0.0,
+        lines._r_mid, lines._v_mid, lines._fnet, lines._acc, lines._damp, lines._segf,
+    )  # fmt: skip
+    tup = LineTuple(
+        *args[:18], lines.free_end, lines._r_mid, lines._v_mid, lines._fnet, lines._acc,
+        lines._damp, lines._segf,
+    )  # fmt: skip
+    h = 1e-3
+    return {
+        "positional (34 arguments)": per_call_us(
+            lambda: lumped_advance(r, v, h, 1, fp, fp, z, z, lines.free_end, *args)
+        ),
+        "NamedTuple (10 arguments)": per_call_us(
+            lambda: advance_tuple(r, v, tup, h, 1, fp, fp, z, z, 0.0)
+        ),
+        "structref (10 arguments)": per_call_us(
+            lambda: lumped_packed.advance(r, v, d, h, 1, fp, fp, z, z, 0.0)
+        ),
+    }
+
+
+def bank_variants() -> dict[str, float]:
+    bank = ThrusterBank(cyberrig1_thrusters())
+    cmd = np.full(bank.size, 2.0e5)
+    a_cmd = bank.alpha.copy()
+    d = bank._data
+    return {
+        "positional (18 arguments)": per_call_us(
+            lambda: _advance_bank(
+                bank.Q_m,
+                bank.n,
+                bank.xi,
+                bank.n_d,
+                cmd,
+                True,
+                bank.tripped,
+                bank._p,
+                1e-3,
+                1,
+                bank.Q_c,
+                bank.alpha,
+                a_cmd,
+                bank._rate,
+                bank.frozen,
+                bank._sectors,
+                bank._nsec,
+                bank.thrust_factor,
+            )  # fmt: skip
+        ),
+        "structref (6 arguments)": per_call_us(
+            lambda: bank_packed.advance(d, cmd, True, a_cmd, 1e-3, 1)
+        ),
+    }
+
+
+def main() -> None:
+    for title, results in (
+        ("lumped-mass lines, lumped_advance", lumped_variants()),
+        ("thruster bank, _advance_bank", bank_variants()),
+    ):
+        base = next(iter(results.values()))
+        print(f"{title}: time per call [us] (ratio to the positional call)")
+        for name, us in results.items():
+            print(f"  {name:28s} {us:8.2f}   {us / base:5.2f}")
+
+
+if __name__ == "__main__":
+    main()
