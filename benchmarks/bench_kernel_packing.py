@@ -20,6 +20,9 @@ from posmoor.mooring.line_types import studless_chain
 from posmoor.mooring.lumped import LumpedMassLines
 from posmoor.mooring.lumped import packed as lumped_packed
 from posmoor.mooring.lumped.kernels import lumped_advance
+from posmoor.thrusters.allocation import QPAllocator
+from posmoor.thrusters.allocation import packed as qp_packed
+from posmoor.thrusters.allocation.kernels import _qp_direct
 from posmoor.thrusters.azimuth import ThrusterBank, cyberrig1_thrusters
 from posmoor.thrusters.azimuth import packed as bank_packed
 from posmoor.thrusters.azimuth.kernels import _advance_bank
@@ -144,11 +147,42 @@ def bank_variants() -> dict[str, float]:
     }
 
 
+def qp_variants() -> dict[str, float]:
+    alloc = QPAllocator(cyberrig1_thrusters())
+    demand = np.array([1.0e6, 5.0e5, 0.0, 0.0, 0.0, 2.0e7])
+    alloc.allocate(demand, dt=0.5)  # builds the layout and its packed data
+    ct, b_tmpl, n_eq, layout, fw, iw, poly_nx, poly_ny = alloc._layout(alloc._n_pk)
+    d = alloc._packed[alloc._n_pk]
+    f = alloc._fail
+    none = np.zeros(0)
+
+    def positional():
+        a = alloc.alpha.copy()
+        return _qp_direct(
+            ct, b_tmpl, alloc._g_inv, alloc._a, n_eq, fw, iw, demand, alloc._dof_idx,
+            alloc._scales, a, none, f.frozen, layout, alloc._rot, alloc._rot_slot,
+            alloc._rate_rot, 0.5, False, alloc._sector_rot, alloc._nsec_rot, poly_nx, poly_ny,
+            alloc._poly_b, alloc._f0, alloc._frz, alloc._frz_slot, f.frozen_angle,
+            alloc.positions, alloc._power_coeff, alloc._sat_level,
+        )  # fmt: skip
+
+    def structref():
+        return qp_packed.solve(d, demand, alloc.alpha.copy(), none, 0.5, False)
+
+    return {
+        "positional (31 arguments)": per_call_us(positional, n=2000),
+        "structref (6 arguments)": per_call_us(structref, n=2000),
+    }
+
+
 def main() -> None:
-    for title, results in (
+    rows = [
         ("lumped-mass lines, lumped_advance", lumped_variants()),
         ("thruster bank, _advance_bank", bank_variants()),
-    ):
+    ]
+    if _qp_direct is not None:
+        rows.append(("QP allocation, _qp_direct (solve included)", qp_variants()))
+    for title, results in rows:
         base = next(iter(results.values()))
         print(f"{title}: time per call [us] (ratio to the positional call)")
         for name, us in results.items():

@@ -9,6 +9,7 @@ import numpy as np
 import quadprog
 from numpy.typing import ArrayLike, NDArray
 
+from posmoor.thrusters.allocation import packed
 from posmoor.thrusters.allocation.common import (
     AllocationResult,
     FailureMode,
@@ -23,11 +24,11 @@ from posmoor.thrusters.allocation.kernels import (
     _NO_ANGLES,
     _QPGEN2,
     _loads,
-    _qp_direct,
     _qp_finish,
     _qp_setup,
 )
 from posmoor.thrusters.allocation.matrices import DOFS_3, extended_configuration_matrix
+from posmoor.thrusters.allocation.packed import QPData
 from posmoor.thrusters.azimuth import (
     ThrusterData,
     check_layout,
@@ -165,6 +166,7 @@ class QPAllocator:
         self._poly_b = -self.capacity[rot] * f.factor[rot] / self._f0 * inner
         self._sat_level = self.capacity * f.factor * math.cos(math.pi / self.n_polygon)
         self._layouts: dict[int, tuple] = {}
+        self._packed: dict[int, QPData] = {}  # per layout, for the compiled call
         self._dt_last: float | None = -1.0  # dt of the last call (never negative): n_pk valid
         self._n_pk = 0
 
@@ -356,39 +358,16 @@ class QPAllocator:
         f = self._fail
         alpha = self.alpha.copy()  # the linearisation angles, set up in place
         if self._direct:
-            ierr, iters, out = _qp_direct(
-                ct,
-                b_tmpl,
-                self._g_inv,
-                self._a,
-                n_eq,
-                fw,
-                iw,
-                demand,
-                self._dof_idx,
-                self._scales,
-                alpha,
-                measured,
-                f.frozen,
-                layout,
-                self._rot,
-                self._rot_slot,
-                self._rate_rot,
-                dt_f,
-                dt is None,
-                self._sector_rot,
-                self._nsec_rot,
-                poly_nx,
-                poly_ny,
-                self._poly_b,
-                self._f0,
-                self._frz,
-                self._frz_slot,
-                f.frozen_angle,
-                self.positions,
-                self._power_coeff,
-                self._sat_level,
-            )
+            d = self._packed.get(self._n_pk)
+            if d is None:  # packed once per layout (see posmoor.thrusters.allocation.packed)
+                d = self._packed[self._n_pk] = QPData(
+                    ct, b_tmpl, self._g_inv, self._a, n_eq, fw, iw, self._dof_idx, self._scales,
+                    f.frozen, layout, self._rot, self._rot_slot, self._rate_rot,
+                    self._sector_rot, self._nsec_rot, poly_nx, poly_ny, self._poly_b, self._f0,
+                    self._frz, self._frz_slot, f.frozen_angle, self.positions,
+                    self._power_coeff, self._sat_level,
+                )  # fmt: skip
+            ierr, iters, out = packed.solve(d, demand, alpha, measured, dt_f, dt is None)
             self.alpha = alpha
             if ierr == 1:
                 raise ValueError("constraints are inconsistent, no solution")
