@@ -24,17 +24,13 @@ from __future__ import annotations
 
 import argparse
 import math
-import os
-import sys
 import time
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-
-from moordyn_peer import MoorDynPeer  # noqa: E402
-from posmoor.mooring.line_types import studless_chain  # noqa: E402
-from posmoor.mooring.lumped import LumpedMassLines  # noqa: E402
+from posmoor.mooring.line_types import studless_chain
+from posmoor.mooring.lumped import LumpedMassLines
+from posmoor.mooring.moordyn_peer import MoorDynPeer
 
 DEPTH, LENGTH, RADIUS, N_SEG = 200.0, 1365.0, 1400.0, 20
 DT_VESSEL, RAMP = 0.1, 100.0

@@ -2,8 +2,6 @@
 
 import dataclasses
 import math
-import os
-import sys
 
 import numpy as np
 import pytest
@@ -162,12 +160,8 @@ def test_current_drags_a_settled_line_downstream():
 
 def _peer_module():
     pytest.importorskip("moordyn")
-    bench = os.path.join(os.path.dirname(__file__), "..", "..", "benchmarks")
-    sys.path.insert(0, os.path.abspath(bench))
-    try:
-        import moordyn_peer
-    finally:
-        sys.path.pop(0)
+    from posmoor.mooring import moordyn_peer
+
     return moordyn_peer
 
 

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import importlib.util
 from pathlib import Path
 
 import numpy as np
@@ -117,9 +116,8 @@ def test_other_boundary_errors(tmp_path):
 
 
 def test_builtin_files_are_what_tools_make_vessels_generates():
-    spec = importlib.util.spec_from_file_location("make_vessels", ROOT / "tools/make_vessels.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    for name, data in mod.build().items():
-        on_disk = yaml.safe_load((mod.OUT / f"{name}.yaml").read_text(encoding="utf-8"))
+    from posmoor.vessel.builtin import VESSEL_DIR, build
+
+    for name, data in build().items():
+        on_disk = yaml.safe_load((VESSEL_DIR / f"{name}.yaml").read_text(encoding="utf-8"))
         assert on_disk == data, name

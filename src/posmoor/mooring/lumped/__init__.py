@@ -2,7 +2,7 @@
 
 N lines of n equal segments each, anchor node fixed, fairlead node driven by the rig motion,
 compiled with Numba and sub-stepped inside the vessel step. Frames: NED positions, seabed at
-z = +water_depth. The peer is MoorDyn v2 (see ``benchmarks/moordyn_peer.py``).
+z = +water_depth. The peer is MoorDyn v2 (see ``posmoor.mooring.moordyn_peer``).
 
 Modules: :mod:`.kernels` (compiled forces, advance, end forces, energy), :mod:`.stability`
 (RK2 step-size estimate), :mod:`.lines` (the :class:`LumpedMassLines` class). Every public
