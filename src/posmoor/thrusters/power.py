@@ -10,6 +10,8 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from posmoor.thrusters.azimuth.data import ThrusterData, propeller_power
+
 Array = NDArray[np.float64]
 
 # Part-load SFOC of a typical medium-speed four-stroke diesel generator set on marine diesel
@@ -114,3 +116,32 @@ def fuel_rate(
     # g/h = (g/h per kW of rating) * kW of rating, per set
     kg_s = n * _flow_per_rating(load) * (rating / 1e3) / 1e3 / 3600.0
     return FuelRate(kg_per_s=kg_s, tonnes_per_day=kg_s * 86400.0 / 1e3, load=load, sfoc=sfoc(load))
+
+
+def equal_share_power(tau: ArrayLike, unit: ThrusterData, n_thrusters: int) -> Array:
+    """Shaft power of a horizontal load shared equally by ``n_thrusters`` identical units.
+
+    Each unit gives |[X, Y]| / n along the load and takes the bollard |T|^(3/2) power of
+    :func:`~posmoor.thrusters.azimuth.propeller_power` (thesis eq. 2.28e-2.29): a lower bound
+    of what an allocator needs (no yaw moment, no thrust lost to interaction), used by the
+    reliability study as a power proxy of a demand record.
+
+    Parameters
+    ----------
+    tau : array_like, shape (n, >= 2)
+        Load records, surge X and sway Y first. [N]
+    unit : ThrusterData
+        One thruster (e.g. the 4 MW unit of ``cyberrig1_thrusters()``).
+    n_thrusters : int
+        Units sharing the load (>= 1).
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        Total shaft power. [W]
+    """
+    if int(n_thrusters) < 1:
+        raise ValueError(f"n_thrusters = {n_thrusters!r}: must be >= 1")
+    t = np.asarray(tau, dtype=np.float64)
+    share = np.hypot(t[:, 0], t[:, 1]) / int(n_thrusters)
+    return int(n_thrusters) * propeller_power(share, unit)
