@@ -5,7 +5,7 @@ PYTHON ?= python3
 VENV   ?= .venv
 BIN    := $(VENV)/bin
 
-.PHONY: demo test lint bench clean
+.PHONY: demo test lint bench studies clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -23,8 +23,8 @@ demo: $(VENV)/.base
 	$(BIN)/posmoor run default -o posmoor-demo
 
 test: $(VENV)/.test
-	$(BIN)/ruff check src tests benchmarks tools
-	$(BIN)/ruff format --check src tests benchmarks tools
+	$(BIN)/ruff check src tests benchmarks tools studies
+	$(BIN)/ruff format --check src tests benchmarks tools studies
 	$(BIN)/python -m mypy
 	@# .gitignore must not hide tracked files (only checked in a git checkout)
 	@if git rev-parse --git-dir >/dev/null 2>&1 && [ -n "$$(git ls-files -ci --exclude-standard)" ]; then \
@@ -33,6 +33,12 @@ test: $(VENV)/.test
 
 bench: $(VENV)/.test
 	$(BIN)/python benchmarks/run_all.py
+
+# Regenerate the study documents (docs/closed-loop-study.md, docs/reliability-study.md, their
+# figures and tables) from the scripts in studies/: hours of simulation on 2 cores.
+studies: $(VENV)/.test
+	$(BIN)/python studies/closed_loop_study.py --out docs --jobs 2
+	$(BIN)/python studies/reliability_study.py --out docs --workers 2 --cache .studies-cache.json
 
 clean:
 	rm -rf $(VENV) posmoor-demo .pytest_cache .mypy_cache

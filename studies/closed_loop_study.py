@@ -1,7 +1,7 @@
 """Regenerate the numbers and figures of docs/closed-loop-study.md (posmoor issue 6).
 
-    python tools/closed_loop_study.py --out docs [--parts full,model,stability] [--jobs 2]
-                                      [--duration S]
+    python studies/closed_loop_study.py --out docs [--parts full,model,stability] [--jobs 2]
+                                        [--duration S]      (or: make studies)
 
 Parts: ``full`` (thesis study, two sea states, passive / PID / PID+RPD with observer, true
 states, gyro rates, DP reference), ``model`` (the 1:100 tank case with camera delay),
@@ -20,6 +20,9 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
+
+from posmoor.analysis.delay import delayed_rates
+from posmoor.analysis.signals import band_power, band_std, transfer_at
 
 # Variants of the full-scale study: name -> overrides of the thesis-study scenario.
 NOISE_FREE = "sensors.position.noise_std=[0,0,0,0,0,0],sensors.position.bias_std=[0,0,0,0,0,0]"
@@ -46,15 +49,6 @@ BANDS = {
 }
 
 
-def band_std(t, x, lo, hi, nperseg=4096):
-    """Standard deviation of x inside [lo, hi) rad/s, from its Welch spectrum. [unit of x]"""
-    from posmoor.analysis.spectra import response_spectrum
-
-    w, S = response_spectrum(t, x, nperseg=min(nperseg, len(x)))
-    k = (w >= lo) & (w < hi)
-    return float(np.sqrt(np.trapezoid(S[k], w[k]))) if k.sum() > 1 else 0.0
-
-
 def _series(ds):
     """Signals whose band content is tabulated: name -> (values, unit)."""
     out = {}
@@ -75,12 +69,10 @@ def resonance_energy_flow(ds, keep, plant, band=(0.1, 0.25)) -> dict:
     """Where the thrusters put energy in the roll/pitch resonance band, and the observer lag.
 
     Mean power of the delivered thrust's roll and pitch moments (-l_z Y p, +l_z X q, errata
-    23) with every signal band-passed to ``band`` [rad/s] (positive: energy INTO the mode),
-    and the phase lag of the observer's surge / sway velocity behind the true one at the
-    pitch / roll natural frequency (the PID's D-term acts on it). [kW, deg]
+    23) in ``band`` [rad/s] (positive: energy INTO the mode; ``band_power``), and the phase
+    lag of the observer's surge / sway velocity behind the true one at the pitch / roll
+    natural frequency (the PID's D-term acts on it; ``transfer_at``). [kW, deg]
     """
-    from scipy.signal import butter, csd, sosfiltfilt
-
     from posmoor.control.blocks import CYBERRIG1_THRUSTER_DEPTH
 
     out = {
@@ -92,30 +84,20 @@ def resonance_energy_flow(ds, keep, plant, band=(0.1, 0.25)) -> dict:
     if "tau_thrusters" not in ds:
         return out
     t = ds.time.values[keep]
-    fs = 1.0 / float(t[1] - t[0])
-    sos = butter(
-        4, [band[0] / (2 * np.pi), band[1] / (2 * np.pi)], btype="band", fs=fs, output="sos"
-    )
-
-    def bp(x):
-        return sosfiltfilt(sos, np.nan_to_num(np.asarray(x, dtype=float)[keep]))
-
     lz = CYBERRIG1_THRUSTER_DEPTH
-    X, Y = bp(ds.tau_thrusters.sel(dof="surge").values), bp(ds.tau_thrusters.sel(dof="sway").values)
-    q, p = bp(ds.nu.sel(dof="pitch").values), bp(ds.nu.sel(dof="roll").values)
-    out["pitch_power_from_thrust_kW"] = float(np.mean(lz * X * q) / 1e3)
-    out["roll_power_from_thrust_kW"] = float(np.mean(-lz * Y * p) / 1e3)
+    X = lz * ds.tau_thrusters.sel(dof="surge").values[keep]
+    Y = -lz * ds.tau_thrusters.sel(dof="sway").values[keep]
+    q, p = ds.nu.sel(dof="pitch").values[keep], ds.nu.sel(dof="roll").values[keep]
+    out["pitch_power_from_thrust_kW"] = band_power(t, X, q, *band) / 1e3
+    out["roll_power_from_thrust_kW"] = band_power(t, Y, p, *band) / 1e3
     if "nu_hat" in ds:
+        segment = (min(2048, int(keep.sum())) + 0.5) * float(t[1] - t[0])
         for i, dof, mode in ((0, "surge", "pitch"), (1, "sway", "roll")):
             wn = 2 * np.pi / plant.natural_periods[mode]
-            f, P = csd(
-                ds.nu.values[keep, i],
-                ds.nu_hat.values[keep, i],
-                fs=fs,
-                nperseg=min(2048, int(keep.sum())),
+            _, lag = transfer_at(
+                t, ds.nu.values[keep, i], ds.nu_hat.values[keep, i], wn, segment=segment
             )
-            j = int(np.argmin(np.abs(2 * np.pi * f - wn)))
-            out[f"{dof}_velocity_lag_deg"] = float(-np.rad2deg(np.angle(P[j])))
+            out[f"{dof}_velocity_lag_deg"] = lag
     return out
 
 
@@ -246,23 +228,6 @@ MODEL_VARIANTS = {
 MODEL_BAND = (1.0, 2.5)
 
 
-def transfer_at(t, x, y, wn: float, t0: float = 20.0) -> tuple[float, float]:
-    """H1 estimate of the transfer x -> y at wn: (gain [-], phase lag of y behind x [deg]).
-
-    ``H1 = S_xy / S_xx`` from Welch cross-spectra with 40 s segments (model scale).
-    """
-    from scipy.signal import csd, welch
-
-    k = t >= t0
-    fs = 1.0 / float(t[1] - t[0])
-    x, y = np.nan_to_num(x[k]), np.nan_to_num(y[k])
-    f, Pxy = csd(x, y, fs=fs, nperseg=int(40 * fs))
-    _, Pxx = welch(x, fs=fs, nperseg=int(40 * fs))
-    j = int(np.argmin(np.abs(2 * np.pi * f - wn)))
-    H = Pxy[j] / Pxx[j]
-    return float(abs(H)), float(-np.rad2deg(np.angle(H)))
-
-
 def rate_lag_deg(ds, i: int, wn: float, t0: float = 20.0) -> float:
     """Phase lag of nu_hat behind nu in DOF i at wn, from their cross-spectrum. [deg]"""
     return transfer_at(ds.time.values, ds.nu.values[:, i], ds.nu_hat.values[:, i], wn, t0)[1]
@@ -286,7 +251,7 @@ def run_model_variant(job):
         row[f"{dof}_band_std"] = band_std(t[keep], x[keep], *MODEL_BAND, nperseg=2048)
         row[f"{dof}_std"] = float(np.std(x[keep]))
         wn = 2 * np.pi / res.plant.natural_periods[dof]
-        gain, lag = transfer_at(t, ds.nu.values[:, i], ds.nu_hat.values[:, i], wn)
+        gain, lag = transfer_at(t, ds.nu.values[:, i], ds.nu_hat.values[:, i], wn, t0=20.0)
         row[f"{dof}_rate_gain"], row[f"{dof}_rate_lag_deg"] = gain, lag
         row[f"{dof}_omega_n"] = wn
         # the horizontal thrust that makes the mode's moment: sway for roll, surge for pitch
@@ -294,7 +259,7 @@ def run_model_variant(job):
         thr_gain, thr_lag = 1.0, 0.0
         if "tau_thrusters" in ds and "allocation_residual" in ds and ov.find("thrusters") >= 0:
             thr_gain, thr_lag = transfer_at(
-                t, ds.tau_demand.sel(dof=h).values, ds.tau_thrusters.sel(dof=h).values, wn
+                t, ds.tau_demand.sel(dof=h).values, ds.tau_thrusters.sel(dof=h).values, wn, 20.0
             )
         row[f"{dof}_thruster_gain"], row[f"{dof}_thruster_lag_deg"] = thr_gain, thr_lag
         zeta = (
@@ -348,54 +313,12 @@ def part_model(out: Path, jobs: int, duration: float | None) -> dict:
 
 
 # -- part 3: linear stability ----------------------------------------------------------------
-def delay_ss(tau: float, sections: int = 8):
-    """SISO (A, B, C, D) of a delay tau as a cascade of all-pass sections (1 - s/a)/(1 + s/a).
-
-    a = 2 sections / tau; the phase is ``-2 n atan(w tau / 2 n)``, about ``-w tau`` for
-    w tau << n, and the gain is 1 at every frequency. [s]
-    """
-    a = 2 * sections / tau
-    A, B, C, D = np.array([[-a]]), np.array([[1.0]]), np.array([[2 * a]]), np.array([[-1.0]])
-    A1, B1, C1, D1 = A, B, C, D
-    for _ in range(sections - 1):  # series connection: (A1, B1, C1, D1) then one section
-        n = A1.shape[0]
-        A1 = np.block([[A1, np.zeros((n, 1))], [B @ C1, A]])
-        B1 = np.vstack([B1, B @ D1])
-        C1 = np.hstack([D @ C1, C])
-        D1 = D @ D1
-    return A1, B1, C1, D1
 
 
 def design_zeta(sc, dof: str) -> float:
     """Damping ratio the scenario's RPD design adds to roll or pitch. [-]"""
     r = sc.control.rpd
     return r.roll_added_damping if dof == "roll" else r.pitch_added_damping
-
-
-def delayed_rates(tau: float, sections: int = 8, gain: float = 1.0):
-    """Observer hook of the stability analysis: nu_hat = gain x nu delayed by tau for p, q.
-
-    Everything else passes exactly (eta_hat = eta, the other rates true). [s, -]
-    """
-    from posmoor.analysis.stability import LinearSystem
-
-    D = np.zeros((12, 18))
-    D[:, :12] = np.eye(12)
-    if tau <= 0.0:
-        D[9, 9] = D[10, 10] = gain
-        return LinearSystem(np.zeros((0, 0)), np.zeros((0, 18)), np.zeros((12, 0)), D)
-    a, b, c, d = delay_ss(tau, sections)
-    n = a.shape[0]
-    A = np.zeros((2 * n, 2 * n))
-    B = np.zeros((2 * n, 18))
-    C = np.zeros((12, 2 * n))
-    for j, col in enumerate((9, 10)):  # nu.roll (p), nu.pitch (q)
-        sl = slice(j * n, (j + 1) * n)
-        A[sl, sl] = a
-        B[sl, col] = b[:, 0]
-        C[col, sl] = gain * c[0]
-        D[col, col] = gain * d[0, 0]
-    return LinearSystem(A, B, C, D)
 
 
 def _tracked_zeta(model, D_dir, s_end: float, dof: str, hook, steps: int = 20) -> float:

@@ -3,7 +3,7 @@
 Regenerates docs/reliability-study.md, docs/reliability-study.csv and
 docs/figures/reliability-*.png from the built-in scenarios storm-reliability and line-break:
 
-    python tools/reliability_study.py --out docs [--workers 3] [--cache runs.pkl]
+    python studies/reliability_study.py --out docs [--workers 3] [--cache runs.json]
 
 Every variant runs on the scenario's seed. The reliability index is computed offline for all
 variants the same way (posmoor.analysis.reliability_post: the setpoint-chasing block's
@@ -17,12 +17,15 @@ from __future__ import annotations
 import argparse
 import csv
 import math
-import pickle
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
 import numpy as np
+
+from posmoor.analysis.records import dump_records, load_records
+from posmoor.thrusters.azimuth import cyberrig1_thrusters
+from posmoor.thrusters.power import equal_share_power
 
 #: Smogeli (2006) 4 MW azimuth (references.md): bollard KT0, KQ0, diameter [m].
 KT0, KQ0, D_PROP = 0.445, 0.0666, 4.0
@@ -111,18 +114,6 @@ RUNS = [
 ]
 
 
-def propeller_power_proxy(tau: np.ndarray) -> np.ndarray:
-    """Shaft power of the horizontal thrust shared equally by the 8 azimuths [W].
-
-    The bollard |T|^(3/2) law of thesis eq. 2.28e-2.29, ``P = 2 pi KQ / KT^1.5 |T|^1.5 /
-    (sqrt(rho) D)`` per thruster (Smogeli 2006 4 MW unit), with T = |[X, Y]| / 8: a lower
-    bound of what an allocator needs (no yaw moment, no thrust lost to thruster interaction).
-    """
-    f = np.hypot(tau[:, 0], tau[:, 1]) / N_THRUSTERS
-    c = 2.0 * math.pi * KQ0 / KT0**1.5 / (math.sqrt(RHO) * D_PROP)
-    return N_THRUSTERS * c * f**1.5
-
-
 def _run(job: tuple[str, str, list[str]]) -> dict:
     from posmoor.analysis.reliability_post import reliability_index
     from posmoor.scenario.loader import load_scenario
@@ -174,7 +165,8 @@ def _run(job: tuple[str, str, list[str]]) -> dict:
         tau = np.nan_to_num(tau)
         nu = np.asarray(ds.nu.values, dtype=float)
         p_mech = np.abs(np.sum(tau * nu, axis=1))
-        p_prop = propeller_power_proxy(tau)
+        # bollard |T|^(3/2) power of the load shared by the eight 4 MW units (a lower bound)
+        p_prop = equal_share_power(tau, cyberrig1_thrusters()[0], N_THRUSTERS)
         row["energy_mech"] = float(np.trapezoid(p_mech, t) / 3.6e9)  # [MWh]
         row["energy_prop"] = float(np.trapezoid(p_prop, t) / 3.6e9)  # [MWh]
         row["power_prop_mean"] = float(np.mean(p_prop) / 1e6)  # [MW]
@@ -517,7 +509,7 @@ def report(by: dict, tables: dict, wall_total: float) -> str:
     m = lambda r: r["max_tension"] / 1e6  # noqa: E731
     return f"""# Reliability study: setpoint chasing and backstepping on the north-sea spread
 
-posmoor issue 7. Regenerate with `python tools/reliability_study.py --out docs`: {n_runs}
+posmoor issue 7. Regenerate with `python studies/reliability_study.py --out docs`: {n_runs}
 runs, {walls / 60:.0f} min of run time in all, about {walls / 180:.0f} min of wall time in the
 default 3 worker processes on this project's 2-core machines (measured under load from other
 work). Tables: `docs/reliability-study.csv`
@@ -794,18 +786,19 @@ def main() -> None:
     ap.add_argument(
         "--cache",
         default=None,
-        help="pickle of the reduced runs: runs found there are not repeated; written after each",
+        help="JSON file of the reduced runs (posmoor.analysis.records): runs found there are "
+        "not repeated; written after each",
     )
     ap.add_argument("--render-only", action="store_true", help="render from --cache")
     a = ap.parse_args()
     out = Path(a.out)
     t0 = time.perf_counter()
     if a.render_only:
-        rows, wall = pickle.loads(Path(a.cache).read_bytes())
+        rows, wall = load_records(a.cache)
     else:
         rows, done = [], set()
         if a.cache and Path(a.cache).exists():  # reuse the runs already made
-            rows = pickle.loads(Path(a.cache).read_bytes())[0]
+            rows = load_records(a.cache)[0]
             done = {(r["case"], r["variant"]) for r in rows}
         todo = [job for job in RUNS if job[:2] not in done]
         with ProcessPoolExecutor(a.workers) as ex:
@@ -815,7 +808,7 @@ def main() -> None:
                 print(f"{r['case']:>10} {r['variant']:<40} {r['wall_s']:6.1f} s{note}", flush=True)
                 rows.append(r)
                 if a.cache:  # after every run, so that a failure loses nothing
-                    Path(a.cache).write_bytes(pickle.dumps((rows, time.perf_counter() - t0)))
+                    dump_records((rows, time.perf_counter() - t0), a.cache)
         wall = time.perf_counter() - t0
     render(rows, out, wall)
     print(f"wrote {out / 'reliability-study.md'} ({wall:.0f} s of runs)")
