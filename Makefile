@@ -37,6 +37,7 @@ bench: $(VENV)/.test
 # Regenerate the study documents (docs/closed-loop-study.md, docs/reliability-study.md, their
 # figures and tables) from the scripts in studies/: hours of simulation on 2 cores.
 studies: $(VENV)/.test
+	$(BIN)/python -m pip install -q -e ".[studies]"
 	$(BIN)/python studies/closed_loop_study.py --out docs --jobs 2
 	$(BIN)/python studies/reliability_study.py --out docs --workers 2 --cache .studies-cache.json
 

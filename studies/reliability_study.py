@@ -477,8 +477,22 @@ def _div(r: dict) -> str:
     )
 
 
+def _template(name: str):
+    """A Jinja2 template beside this script: the study's prose, in Markdown."""
+    import jinja2
+
+    env = jinja2.Environment(
+        loader=jinja2.FileSystemLoader(Path(__file__).parent),
+        undefined=jinja2.StrictUndefined,
+        keep_trailing_newline=True,
+        autoescape=False,  # Markdown, not HTML
+    )
+    return env.get_template(name)
+
+
 def report(by: dict, tables: dict, wall_total: float) -> str:
-    """The Markdown report: the tables from the runs and the prose, numbers filled in."""
+    """The Markdown report: the prose of ``studies/reliability-study.md.j2`` with the tables
+    and numbers from the runs filled in."""
     g = lambda c, n: _get(by, c, n)  # noqa: E731
     sp, spid, sch = g("storm", "passive"), g("storm", "fixed + PID"), g("storm", "chasing + PID")
     sbs, sbo = g("storm", "backstepping"), g("storm", "backstepping + observer")
@@ -507,276 +521,15 @@ def report(by: dict, tables: dict, wall_total: float) -> str:
     walls = sum(r["wall_s"] for rs in by.values() for r in rs)
     n_runs = sum(len(rs) for rs in by.values())
     m = lambda r: r["max_tension"] / 1e6  # noqa: E731
-    return f"""# Reliability study: setpoint chasing and backstepping on the north-sea spread
-
-posmoor issue 7. Regenerate with `python studies/reliability_study.py --out docs`: {n_runs}
-runs, {walls / 60:.0f} min of run time in all, about {walls / 180:.0f} min of wall time in the
-default 3 worker processes on this project's 2-core machines (measured under load from other
-work). Tables: `docs/reliability-study.csv`
-and below; figures: `docs/figures/reliability-*.png`. Scenarios: `storm-reliability` and
-`line-break` (built in; every number commented with its unit and source).
-
-Conventions: NED earth frame (x north, y east), body x forward, SI units. Waves, wind and
-current are given by the direction they travel **towards**, clockwise from North: the storm
-here has `direction_deg: 180`, i.e. it comes **from the north**, a head sea for heading 0.
-Lines are numbered from 1; their anchors lie at azimuths 40, 50 (lines 1, 2: north-east),
-130, 140, 220, 230, 310, 320 deg (lines 7, 8: north-west), so a storm from the north loads
-lines 1, 2, 7 and 8 (windward) and slackens 3-6.
-
-## 1. The storm and the cases
-
-All three environmental loads come from the north, collinear: on a spread moored rig the
-mean wave drift, wind and current loads then add, which is the design combination (and the
-rig's head sea, so the hydrodynamic database is used at its main heading). A passive survey
-with wind 30 m/s and current 1 m/s near the northern North Sea 100-year contour (Hs 14.5-14.9
-m at Tp 15.4-15.8 s, references.md) shows that those sea states are far beyond this spread:
-
-{survey_table(by["survey"] + [sp])}
-(last row: the storm chosen.) At Hs 12-14 m the passive worst line reaches
-{min(r["max_util"] for r in by["survey"]):.2f}-{max(r["max_util"] for r in by["survey"]):.2f} of
-its MBL (7.21 MN) and the index is well below zero: no controller comparison "near the limit"
-is possible there, because the passive reference is already broken. The study storm is
-therefore **Hs 10 m, Tp 14 s** (the median Tp given Hs = 10 m of the Johannessen-Nygaard /
-Haver model; about a 1-year 3-hour sea state of its marginal Weibull, marked "check" in
-references.md), **wind 26 m/s, current 0.8 m/s**, all from the north, 3 hours, seed 1. There
-the passive worst line reaches {sp["max_util"]:.2f} MBL ({m(sp):.2f} MN, line
-{sp["max_tension_line"]}) and its index, by the study's moving-window measure, falls to
-{sp["offline_min"]:.2f}: below the threshold delta_s = {THRESHOLD:g}, so thruster assistance is
-needed, and the storm is where the choice of controller matters. (The moving-window minimum is a
-severe measure: the lowest of about 160 overlapping 20-minute windows, each extrapolated to a
-3-hour extreme.)
-
-The **line-break** case is the same storm with windward line 1 breaking at t = 1800 s. Passive,
-the rig then reaches {lp["max_util"]:.2f} MBL on line {lp["max_tension_line"]} and an index of
-{lp["offline_min"]:.2f}.
-
-Variants (same seed, same storm):
-
-- **fixed + PID**: PID (periods 100/100/90 s, integral factor 0.1) on a fixed setpoint at
-  the mooring centre, through the reference model; ideal actuator (the demand is delivered).
-- **chasing + PID**: the same PID on the setpoint of the setpoint-chasing block (defaults:
-  1200-s window, 60-s updates, Weibull route, threshold 3, mbl_cov 0.1, 20-m safety radius,
-  2 m per update).
-- **backstepping**: `control.mode: backstepping` with the chasing block (sec. 3.9: law and
-  chasing work together; the block publishes the dynamic allowance D_i and the index scale the
-  barrier uses), block defaults except `bias_gain: 0` (section 4). "gust allowance": the
-  chasing block's `route: gust` (D = k sigma, eq. 3.44) instead of the Weibull/Gumbel route.
-
-Measures, the same for every variant:
-
-- **Reliability index, offline**: `posmoor.analysis.reliability_post.reliability_index` on the
-  recorded `line_tension_fairlead`, sampled at 1 s, over a 1200-s window moved every 60 s: the
-  chasing block's own statistics (Weibull fit of the window's peaks, Gumbel law of the 3-hour
-  maximum, eq. 3.42-3.43, with the block's gust-factor fallbacks), delta = (T_c - T - D) /
-  sqrt((0.1 T_c)^2 + sigma_ex^2). The minimum over lines and windows is tabulated. It
-  reproduces the block's online index to 2e-3 relative (test_reliability_study.py; the small
-  difference is finding 1 below). **Online**: the chasing block's recorded
-  `reliability_index` (t >= 1200 s) and, for backstepping, delta_s + the recorded
-  `reliability_margin` (its barrier's instantaneous quasi-static index with the chasing block's
-  allowance).
-- **Max. line tension** and **max. offset** |(x, y)| over the 3 hours (0.2-s samples).
-- **Thruster energy**. The ideal actuator records the delivered load `tau_thrusters_cmd`, not
-  a power. Two measures: the integral of the bollard-pull shaft power of the horizontal thrust
-  shared equally by the eight 4 MW azimuths, P = 8 * 2 pi KQ / KT^1.5 (F/8)^1.5 / (sqrt(rho) D)
-  (thesis eq. 2.28e-2.29, Smogeli 2006 unit: KT0 0.445, KQ0 0.0666, D 4 m), a lower bound of
-  what an allocator needs; and the mechanical work integral of |tau . nu| that the brief
-  names (small, because a station-keeping rig hardly moves: it measures work done on the
-  rig, not fuel). The two "QP thrusters" rows use `thrusters: {{method: qp}}` and its recorded
-  shaft `power`.
-
-## 2. Results
-
-{tables["storm"]}
-{tables["line-break"]}
-![comparison](figures/reliability-comparison.png)
-
-![index over time](figures/reliability-index-time.png)
-
-{tables["loops"]}
-{tables["qp"]}
-{tables["qp-lb"]}
-## 3. What the numbers say
-
-**Fixed setpoint + PID on the intact spread.** With integral action the PID holds the rig at
-the mooring centre (max offset {spid["max_offset"]:.1f} m), so every line stays near its
-pretension: max tension {m(spid):.2f} MN ({spid["max_util"]:.2f} MBL), minimum index
-{spid["offline_min"]:.2f}. The price is that the thrusters carry the whole mean environmental
-load: a mean horizontal thrust of {spid["thrust_mean"]:.2f} MN. The eight azimuths together
-deliver at most about {cap / 1e6:.1f} MN at bollard pull (4 MW each, Smogeli's coefficients), so
-**with the ideal actuator this loop asks for more than the rig has**; its bollard-law power,
-{spid["power_prop_mean"]:.0f} MW mean, is more than the 32 MW installed. With the QP allocation
-and the azimuth-thruster dynamics in the loop ("QP thrusters" tables) the thrust saturates
-(mean {sqp["thrust_mean"]:.2f} MN delivered), the rig is pushed downwind (mean x
-{mx(sqp):.1f} m, max offset {sqp["max_offset"]:.1f} m) and the smallest index falls to
-{_f(sqp["offline_min"])}, max tension {m(sqp):.2f} MN, at {_f(sqp.get("power_recorded_mean"))} MW
-mean recorded shaft power.
-
-**Setpoint chasing + PID, intact.** With the ideal actuator, chasing moves the setpoint up to
-{float(np.max(sch["series"]["sp_x"])):.1f} m upwind to unload the windward lines: minimum index
-{sch["offline_min"]:.2f} against {spid["offline_min"]:.2f} for the fixed setpoint, max tension
-{m(sch):.2f} against {m(spid):.2f} MN, at
-{100 * (sch["energy_prop"] / spid["energy_prop"] - 1):+.0f} % thruster energy (bollard proxy).
-Both are far above the threshold: **a fixed setpoint with integral action and unlimited thrust
-leaves chasing almost nothing to gain**, because a rig held at the centre already has every
-line at its pretension, and the dynamic part of the tension hardly depends on the setpoint.
-**Where chasing does help is with real thrusters.** With the QP allocation the fixed setpoint
-cannot be held, and chasing moves the setpoint up to
-{float(np.max(scqp["series"]["sp_x"])):.1f} m north (the safety radius is 20 m), which brings
-the rig's mean position back to x = {mx(scqp):.1f} m (fixed: {mx(sqp):.1f} m): smallest index
-{_f(scqp["offline_min"])} against {_f(sqp["offline_min"])}, max tension {m(scqp):.2f} against
-{m(sqp):.2f} MN, max offset {scqp["max_offset"]:.1f} against {sqp["max_offset"]:.1f} m, for
-{100 * (scqp.get("energy_recorded", np.nan) / sqp.get("energy_recorded", np.nan) - 1):+.0f} %
-recorded thruster energy. In effect the chasing setpoint makes the saturated loop push harder
-upwind; the reliability criterion tells it in which direction and how far.
-
-**After the line break.** Ideal actuator: fixed + PID minimum index {lpid["offline_min"]:.2f},
-max tension {m(lpid):.2f} MN; chasing + PID {lch["offline_min"]:.2f} and {m(lch):.2f} MN.
-{
-        "Chasing does better"
-        if lch["offline_min"] > lpid["offline_min"]
-        else "Chasing does **not** do better"
-    } here: with unlimited thrust holding the rig near the centre,
-the break of line 1 moves its share onto line 2 and the thrusters, and the chasing objective
-(eq. 3.48, the weighted **sum** of squared shortfalls from the target index) trades the worst
-line against the others rather than maximising the smallest index, and it reacts only as its
-1200-s windows fill with post-break statistics. **With the QP thrusters the picture turns:**
-the saturated fixed-setpoint loop lets the rig fall back onto line 2 (smallest index
-{_f(lqp["offline_min"])}, max tension {m(lqp):.2f} MN, offset {lqp["max_offset"]:.1f} m),
-while chasing moves the setpoint to relieve it and reaches {_f(lcqp["offline_min"])}
-({m(lcqp):.2f} MN, {lcqp["max_offset"]:.1f} m) at
-{100 * (lcqp["energy_recorded"] / lqp["energy_recorded"] - 1):+.0f} % recorded thruster energy:
-the largest gain of chasing in the study, although neither meets the threshold of
-{THRESHOLD:g} after the break in this storm. Backstepping with the QP thrusters:
-{_f(lbq["offline_min"])} ({m(lbq):.2f} MN, {lbq["max_offset"]:.1f} m, {_div(lbq)}). Passive,
-the broken spread reaches {lp["max_util"]:.2f} MBL and an index of {lp["offline_min"]:.2f}, offset
-{lp["max_offset"]:.1f} m.
-
-**Without integral action (PD)**, the rig settles downwind: fixed + PD max offset
-{spd["max_offset"]:.1f} m, index {spd["offline_min"]:.2f}; chasing + PD (incremental update,
-which works off the static offset) {scpd["max_offset"]:.1f} m and {scpd["offline_min"]:.2f}.
-{
-        "Chasing brings the offset back"
-        if scpd["max_offset"] < spd["max_offset"]
-        else "Chasing does not reduce the offset"
-    } but {"raises" if scpd["offline_min"] > spd["offline_min"] else "does not raise"} the smallest
-index, for the reason above (its incremental setpoint also wanders: up to
-{float(np.max(scpd["series"]["sp_x"])):.1f} m north and {pd_y:.1f} m sideways). The honest
-summary: **with unlimited thrust, chasing does not beat a fixed setpoint on the minimum
-index, with or without integral action, intact or after the break; with the real, saturating
-thrusters it does, a little on the intact spread ({_f(sqp["offline_min"])} -> {
-        _f(scqp["offline_min"])
-    }) and clearly after the line break ({_f(lqp["offline_min"])} -> {_f(lcqp["offline_min"])})**.
-
-**Backstepping** acts only where it is needed: the ramp f of eq. 3.54 is zero while every
-margin delta - delta_s exceeds 3 (law off, passive mooring) and one below a margin of 1. In the
-intact storm (true states, Weibull allowance) it keeps every line above the threshold by both
-measures (offline {sbs["offline_min"]:.2f}, online {_f(sbs.get("online_bs_min"))}) with a mean
-thrust of {sbs["thrust_mean"]:.2f} MN, {100 * sbs["energy_prop"] / spid["energy_prop"]:.0f} % of
-the PID's thruster energy, letting the rig move up to {sbs["max_offset"]:.1f} m (max tension
-{m(sbs):.2f} MN, {sbs["max_util"]:.2f} MBL). That is the best reliability per unit of energy in
-the study, but only with the ideal actuator, and the law is **fragile** (section 4). With
-the QP thrusters the law is {_div(sbq)} (the thrust saturates, so the run-away of finding 2
-cannot happen) but it **no longer keeps the index above the threshold**: offline
-{_f(sbq["offline_min"])}, its own online index {_f(sbq.get("online_bs_min"))}, max tension
-{m(sbq):.2f} MN, at {_f(sbq.get("power_recorded_mean"))} MW mean recorded power; with the
-observer {_div(sboq)}, index {_f(sboq["offline_min"])}; after the line break
-{_f(lbq["offline_min"])}. The barrier argument assumes the demanded tau is delivered; the law
-switches on late (margin below 3) and then asks for more than the azimuths give, whereas the
-PID has been pushing all along.
-
-## 4. Backstepping: nominal index, observer, Lyapunov function
-
-{tables["bs"]}
-- **Nominal case, every index above the threshold**: yes for "backstepping" (true states,
-  Weibull allowance, ideal actuator, 3 h bounded): offline minimum {sbs["offline_min"]:.2f},
-  online {_f(sbs.get("online_bs_min"))}; **not** with the QP thrusters
-  ({_f(sbq["offline_min"])}, section 3). With the gust-factor allowance the loop is bounded in every
-  case run (storm {_div(sg)}, storm with observer {_div(sgo)}, line break {_div(lg)}) and its
-  own online index stays above 3 ({_f(sg.get("online_bs_min"))}, {_f(sgo.get("online_bs_min"))},
-  {_f(lg.get("online_bs_min"))}), but by the Weibull measure the index falls to
-  {sg["offline_min"]:.2f} / {sgo["offline_min"]:.2f} / {lg["offline_min"]:.2f}: the Gaussian gust
-  factor underestimates the extreme of a tension dominated by slow drift, so the law believes it
-  has margin it does not have. Without the chasing block (allowance 0, the quasi-static index
-  only) the law hardly ever switches on (mean f {snc["ramp_mean"]:.3f}) and the offline index
-  is {snc["offline_min"]:.2f}, as passive.
-- **With the observer** (`observer: {{kind: passive}}`, `sensors: {{}}`): with the gust
-  allowance the closed loop is {_div(sgo)}; |eta_hat - eta| in (x, y) stays below
-  {_f(sgo.get("observer_max_error"), "{:.1f}")} m, which is the wave-frequency motion the
-  observer leaves out of its low-frequency estimate. With the Weibull allowance it
-  **{_div(sbo)}**, and so does the line-break run ({_div(lbs)}) and the run with the block's
-  default bias adaptation, `bias_gain: 0.1` ({_div(sdef)}); the table's rows for those runs
-  cover the run up to its last 1800-s checkpoint before the divergence. The causes are
-  findings 2 and 3.
-- **Lyapunov function**: in calm water with the rig released 30 m south (windward lines 1 and
-  8 loaded), the law forced fully on (f = 1) and the passive observer in the loop, the recorded
-  `lyapunov` V falls from {calm["V_first"]:.3g} J to {calm["V_last"]:.3g} J in 900 s; it grows
-  in {calm["V_increases"]} of {calm["V_steps"]} steps, by at most {calm["V_largest_increase"]:.3g}
-  J ({calm["V_largest_increase"] / calm["V_first"]:.1e} of V(0)): the O(sample time) and
-  observer-error terms the block's notes predict. In the storm V is bounded but not decreasing,
-  as it must be: the waves and the slow drift feed it (V' = -w^T K1 P^-1 w - z2^T K2 z2 + the
-  disturbance's work), and most of the time f < 1, where the design makes no claim.
-
-![Lyapunov](figures/reliability-lyapunov.png)
-
-## 5. Findings in other modules (not fixed here)
-
-1. **`bus["line_tension"]` is not the tension at the state the blocks see**
-   (`src/posmoor/simulation/engine.py` line 487, `bus["line_tension"] = p.ml[8].copy()`). The
-   kernel leaves in `ml[8]` the fairlead tension of the last RK4 stage evaluated (the k4 stage
-   of the previous step, `src/posmoor/simulation/kernel.py`), while the recorded
-   `line_tension_fairlead` is the k1 stage at the step's start state. Reproduction: run
-   `storm-reliability` with `setpoint_chasing={{}}`, `setpoint_chasing.window=300`, 400 s, and
-   compare the block's `_tw[0].values()` with `line_tension_fairlead` at 1-s samples: up to
-   15.6 N apart (1.3e-5 relative), enough to move the Weibull index by 3e-4. Fix: call
-   `spread_force_kernel(x[:6], *p.ml[:8], np.zeros(6), p.ml[8], p.ml[9])` before writing the
-   bus, as line 453 does at t = 0 (or keep a copy of the k1-stage tensions in the kernel).
-2. **The backstepping law diverges when its allowance jumps**
-   (`src/posmoor/control/backstepping.py`, `BacksteppingBlock.update`/`evaluate`, `barrier`).
-   The law holds the chasing block's `line_tension_allowance` D_i constant, but the block
-   re-estimates it every `update_interval` from a Weibull fit, and it jumps (in the observer
-   run the smallest margin fell from 3.07 to 0.64 at t = 6119 s, a chasing update, with no
-   change in tension, and back to 3.55 one update later). A jump to a margin <= 0 puts
-   `barrier` on its floor (1e-3 m_on, gradient -1/m ~ -1000), the backward difference
-   `(gradB - gradB_prev) / h` of one sample multiplies it, and the ideal actuator delivers
-   tens of MN (the demand alternated +20/-4.5 MN before the divergence; the thrusters can give
-   about {cap / 1e6:.0f} MN). Reproduction: `posmoor run storm-reliability --set
-   control.mode=backstepping --set setpoint_chasing={{}} --set "observer={{kind: passive}}"
-   --set "sensors={{}}"` diverges at t = 6239.8 s; `posmoor run line-break --set
-   control.mode=backstepping --set setpoint_chasing={{}}` at t = 5341.2 s. Proposed fix: blend
-   D_i and s_i in over one update interval (continuous margins, so B is continuous in time),
-   drop the d gradB/dt term on a sample where the statistics changed, cap the barrier force
-   (e.g. at the attainable thrust) instead of flooring the margin at 1e-3 m_on, and saturate
-   tau at the thruster envelope.
-3. **The bias adaptation winds up while the law is ramped down** (same file, `update`:
-   `b_hat += h f Gamma R z2`). It is frozen only at f = 0; for 0 < f < 1 with the rig far from
-   its setpoint (the chasing setpoint walks to the 20-m safety radius while the ramped law does
-   not hold the rig there) b_hat integrated to -7.8 MN in surge by t = 8900 s, and the run with
-   the default `bias_gain: 0.1` diverges at t = 9179.4 s (`posmoor run storm-reliability --set
-   control.mode=backstepping --set setpoint_chasing={{}} --set backstepping.bias_gain=0.1`).
-   Proposed fix: adapt only at f = 1 (where the error equation holds) and project b_hat onto a
-   bounded set (|b_hat| below the attainable thrust). The study scenarios set `bias_gain: 0`.
-4. **Setpoint chasing in "absolute" mode assumes the loop holds the rig on its setpoint**
-   (`src/posmoor/guidance/setpoint_chasing.py`, `_chase`): with a loop that does not (the ramped
-   backstepping law, or saturated thrusters) it keeps adding `max_step` towards its optimum and
-   parks the setpoint on the safety circle (x = +20 m here, 30 m upwind of the passive rig).
-   Proposed fix: limit the setpoint to a band around the measured mean position, or use the
-   incremental mode when the positioning loop has no integral action.
-5. **A statistics window too short for the sea state is reported as a bare `ValueError` at
-   run time** (`SetpointChasingBlock.reset` -> `check_window`, raised from `Simulation.run`),
-   not as a `ScenarioError` when the scenario is built (`scenario_blocks` only wraps the
-   blocks' constructors). Reproduction: `posmoor run storm-reliability --set
-   setpoint_chasing.window=60`. Fix: call `check_window` in `scenario_blocks` (the sea state
-   is known there), or wrap `reset` errors the same way.
-
-## 6. Limits of this study
-
-One seed per variant (no Gumbel fit to per-seed maxima, references.md), quasi-static lines,
-the ideal actuator outside the "QP thrusters" tables (unlimited thrust, which flatters the PID
-and lets the backstepping law's demand run away), thruster energy by the bollard-law proxy
-there (the QP runs used `posmoor.thrusters` allocation/azimuth code that had uncommitted
-changes in the working tree when this study was run), and a storm of about a 1-year return
-period, chosen because the 100-year contour sea states break the passive spread.
-"""
+    survey_util_min = min(r["max_util"] for r in by["survey"])
+    survey_util_max = max(r["max_util"] for r in by["survey"])
+    names = dict(locals())
+    names.update(
+        format=format, float=float, int=int, abs=abs, min=min, max=max, len=len, np=np,
+        math=math, survey_table=survey_table, _f=_f, _div=_div, THRESHOLD=THRESHOLD,
+        N_THRUSTERS=N_THRUSTERS, WINDOW=WINDOW, MBL_COV=MBL_COV,
+    )  # fmt: skip
+    return _template("reliability-study.md.j2").render(**names)
 
 
 def main() -> None:
