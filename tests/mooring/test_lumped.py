@@ -280,12 +280,9 @@ def test_forced_surge_damping_with_a_moordyn_line_type_matches_moordyn():
 
 def test_dynamic_lines_at_rest_agree_with_the_catenary_with_its_friction():
     """Same layout, same line type (friction 1.0 for chain): the settled lumped-mass lines
-    approach the catenary's fairlead tension as the segments shrink (0.9 % at 20 segments,
-    0.2 % at 80, measured), instead of the frictionless state 2.4 % below it (the 1 076 kN
-    against 1 108 kN on line 1 of the issue).
-
-    Not 0.1 %: the relaxation from the catenary's nodes pulls some line off the seabed and
-    friction keeps that slide (see ``LumpedMassLines.settle``).
+    give the catenary's fairlead tension to 0.1 % at 80 segments (0.07 % measured; 0.63 % at
+    20, converging as the segments shrink), instead of the frictionless state 2.4 % below it
+    (the 1 076 kN against 1 108 kN on line 1 of the issue).
     """
     from posmoor.mooring.layouts import load_layout
 
@@ -301,7 +298,7 @@ def test_dynamic_lines_at_rest_agree_with_the_catenary_with_its_friction():
         np.testing.assert_array_equal(lines.mu, [t.seabed_friction for t in types][pick])
         lines.settle()
         errors[n] = np.abs(lines.tensions()[0] / qs[pick] - 1.0)
-    assert np.max(errors[80]) < 2.5e-3 and errors[20][0] < 1e-2
+    assert np.max(errors[80]) < 1e-3 and errors[20][0] < 1e-2
     assert errors[20][0] > 3.0 * errors[80][0]
     # the same line without friction settles to the frictionless state, far from it
     plain = LumpedMassLines.from_catenary(

@@ -350,27 +350,53 @@ class LumpedMassLines:
         return self._rig.copy()
 
     def settle(
-        self, duration: float = 120.0, relax: float = 0.5, tol: float = 1e-7, check: float = 5.0
+        self,
+        duration: float = 120.0,
+        relax: float | None = None,
+        tol: float | None = None,
+        check: float = 5.0,
     ) -> float:
         """Relax the lines to static equilibrium with both ends held (dynamic relaxation).
 
-        Adds a mass-proportional damper ``relax`` m v to every node (about critical for the
-        slow catenary modes) and steps until the fairlead tensions change by less than ``tol``
-        (relative) over ``check`` seconds, or ``duration`` passes. Time does not advance.
+        Adds a mass-proportional damper ``relax`` m v to every node and steps until the
+        fairlead tensions change by less than ``tol`` (relative) over ``check`` seconds, or
+        ``duration`` passes. Time does not advance.
 
         With seabed friction a static state depends on how the line got there. The initial
         catenary has friction fully mobilised towards the anchor along the laid part, as the
         quasi-static catenary assumes, but its nodes lie on the curve, so the straight
-        segments of the suspended part are a little short: it relaxes by pulling line off the
-        seabed, and friction keeps that slide (and ratchets the swings of the relaxation). On
-        the north-sea chain the settled fairlead tension is then 0.9 % below the catenary's
-        at 20 segments and 0.2 % at 80 (without friction, the frictionless state: 2.4 %).
+        segments of the suspended part are a little short and it relaxes by pulling line off
+        the seabed; friction keeps that slide and ratchets every overshoot of the relaxation
+        (at relax 0.5 1/s the north-sea chain then settles 0.2 % below the catenary's
+        tension even at 80 segments). With friction the default damper is therefore heavier,
+        10 1/s, and the tolerance tighter, 1e-9 (an overdamped relaxation changes little per
+        check long before it is static): the settled state is then static and within 0.63 %
+        of the catenary's fairlead tension at 20 segments, 0.07 % at 80 (line 1 of
+        ``north-sea``; without friction the frictionless state, 2.4 % below).
+
+        Parameters
+        ----------
+        duration : float
+            Longest relaxation. [s]
+        relax : float, optional
+            Relaxation damper; default 0.5 (about critical for the slow catenary modes), 10
+            when a line has seabed friction. [1/s]
+        tol : float, optional
+            Relative change of the fairlead tensions over ``check`` that ends the relaxation;
+            default 1e-7, 1e-9 with seabed friction. [-]
+        check : float
+            Interval over which the change is measured. [s]
 
         Returns
         -------
         float
             The last relative change of the fairlead tensions. [-]
         """
+        friction = bool(np.any(self.mu > 0.0))
+        if relax is None:
+            relax = 10.0 if friction else 0.5
+        if tol is None:
+            tol = 1e-9 if friction else 1e-7
         n = self.n_segments
         fp = self.r[:, n, :].copy()
         zero = np.zeros_like(fp)
