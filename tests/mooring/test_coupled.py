@@ -122,16 +122,12 @@ DYN = ["mooring={type: dynamic, layout: north-sea, segments: 20}"]
 def test_dynamic_lines_hold_the_rig_where_the_catenaries_do():
     # A steady 1.5 MN push: the lumped-mass lines (drag-free once still) must settle at the
     # quasi-static equilibrium; 20 segments carry ~0.6 % of discretisation error in tension.
-    # The lumped-mass seabed is frictionless (friction is optional there, and a static
-    # Coulomb state depends on the loading history), so the reference is the frictionless
-    # catenary of the same layout.
-    import yaml
+    # Both models use the layout's line type as it is, seabed friction included (the dynamic
+    # lines start from the catenary with friction mobilised towards the anchors, as the
+    # quasi-static lines assume).
+    from posmoor.mooring.layouts import load_layout
 
-    from posmoor.mooring.layouts import _data_dir, layout_from_dict
-
-    d = yaml.safe_load((_data_dir() / "north-sea.yaml").read_text())
-    d["line_type"]["seabed_friction"] = 0.0
-    system = layout_from_dict(d)
+    system = load_layout("north-sea")
     vessel = Simulation(posmoor.load_scenario("default", QS + CALM)).plant.vessel
     load = np.array([1.5e6, 0, 0, 0, 0, 0])
     eta = system.equilibrium(load, G=vessel.G, dofs=6)
