@@ -58,7 +58,7 @@ def _flow_per_rating(load: Array) -> Array:
         x < low, idle + (flow_low - idle) * x / low, np.interp(x, SFOC_LOAD, SFOC_G_PER_KWH) * x
     )
     # an overloaded set (load > 1) burns at the 100 % SFOC for the power it delivers
-    return np.where(load > 1.0, full_flow * load, part)
+    return np.asarray(np.where(load > 1.0, full_flow * load, part), dtype=np.float64)
 
 
 def sfoc(load: ArrayLike) -> Array:
