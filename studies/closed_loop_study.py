@@ -7,7 +7,9 @@ Parts: ``full`` (thesis study, two sea states, passive / PID / PID+RPD with obse
 states, gyro rates, DP reference), ``model`` (the 1:100 tank case with camera delay),
 ``stability`` (linear closed-loop analysis and root locus). Each part writes JSON into
 ``OUT/figures/closed-loop/`` and figures beside it; ``--duration`` shortens every run (the
-report uses the full 3 hours, 1080 s at model scale).
+report uses the full 3 hours, 1080 s at model scale). Then ``tables.md`` is written from the
+JSON files and ``OUT/closed-loop-study.md`` is rendered from the prose in
+``studies/closed-loop-study.md.j2`` with those tables filled in (``--parts none``: only that).
 """
 
 from __future__ import annotations
@@ -591,6 +593,43 @@ def write_tables(out: Path) -> Path:
     return path
 
 
+def _table_sections(tables_md: Path) -> dict[str, list[str]]:
+    """The tables of ``tables.md`` by their ``###`` heading (a heading may hold several)."""
+    sections: dict[str, list[str]] = {}
+    head, block = None, []
+    for line in [*tables_md.read_text().splitlines(), ""]:
+        if line.startswith("|") and head is not None:
+            block.append(line)
+            continue
+        if block:
+            sections.setdefault(head, []).append("\n".join(block))
+            block = []
+        if line.startswith("### "):
+            head = line[4:]
+    return sections
+
+
+def write_document(docs: Path, tables_md: Path) -> Path:
+    """``docs/closed-loop-study.md``: the prose of ``studies/closed-loop-study.md.j2`` with the
+    tables of ``tables.md`` filled in (Jinja2)."""
+    import jinja2
+
+    sections = _table_sections(tables_md)
+
+    def table(heading: str, k: int = 0) -> str:
+        return sections[heading][k]
+
+    env = jinja2.Environment(
+        loader=jinja2.FileSystemLoader(Path(__file__).parent),
+        undefined=jinja2.StrictUndefined,
+        keep_trailing_newline=True,
+        autoescape=False,  # Markdown, not HTML
+    )
+    path = docs / "closed-loop-study.md"
+    path.write_text(env.get_template("closed-loop-study.md.j2").render(table=table))
+    return path
+
+
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default="docs", help="documentation folder (figures go below it)")
@@ -619,7 +658,9 @@ def main(argv=None) -> None:
         model_rows = json.loads((out / "model.json").read_text())
     if "stability" in parts:
         part_stability(out, model_rows)
-    print(f"tables: {write_tables(out)}")
+    tables = write_tables(out)
+    print(f"tables: {tables}")
+    print(f"document: {write_document(Path(a.out), tables)}")
 
 
 if __name__ == "__main__":
