@@ -83,7 +83,10 @@ def run(duration: float) -> None:
     chain = studless_chain(0.084, "R4")
     anchors, fair_body = north_sea_layout()
     motion = RigMotion(fair_body)
-    lines = LumpedMassLines.from_catenary(anchors, fair_body, LENGTH, chain, N_SEG, DEPTH)
+    # frictionless seabed in both codes (the peer is written without MoorDyn's friction)
+    lines = LumpedMassLines.from_catenary(
+        anchors, fair_body, LENGTH, chain, N_SEG, DEPTH, seabed_friction=0.0
+    )
     tic = time.perf_counter()
     lines.settle()
     t_settle = time.perf_counter() - tic
