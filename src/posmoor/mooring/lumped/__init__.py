@@ -4,9 +4,10 @@ N lines of n equal segments each, anchor node fixed, fairlead node driven by the
 compiled with Numba and sub-stepped inside the vessel step. Frames: NED positions, seabed at
 z = +water_depth. The peer is MoorDyn v2 (see ``posmoor.mooring.moordyn_peer``).
 
-Modules: :mod:`.kernels` (compiled forces, advance, end forces, energy), :mod:`.stability`
-(RK2 step-size estimate), :mod:`.lines` (the :class:`LumpedMassLines` class). Every public
-name stays importable from ``posmoor.mooring.lumped``.
+Modules: :mod:`.kernels` (compiled forces, advance, end forces, energy), :mod:`.packed` (the
+same kernels on one packed structref), :mod:`.stability` (RK2 step-size estimate),
+:mod:`.lines` (the :class:`LumpedMassLines` class). Every public name stays importable from
+``posmoor.mooring.lumped``.
 """
 
 from posmoor.mooring.lumped.kernels import (

@@ -3,8 +3,9 @@ pseudo-inverse on fixed angles, and a QP for rotatable azimuths (extended-thrust
 
 Modules: :mod:`.matrices` (T(alpha), T_e, DOF sets), :mod:`.common` (result, failure book,
 demand helpers), :mod:`.pseudo_inverse`, :mod:`.kernels` (compiled QP set-up and unpacking,
-quadprog's routine called from compiled code), :mod:`.qp` (the QP allocator). Every public
-name stays importable from ``posmoor.thrusters.allocation``.
+quadprog's routine called from compiled code), :mod:`.packed` (the compiled QP call on one
+packed structref), :mod:`.qp` (the QP allocator). Every public name stays importable from
+``posmoor.thrusters.allocation``.
 """
 
 from posmoor.thrusters.allocation.common import AllocationResult, FailureMode

@@ -4,8 +4,8 @@ Shaft model of Smogeli et al. (2005) as stated in thesis eq. 2.28-2.29; Appendix
 
 Modules: :mod:`.angles` (wrapping, forbidden sectors), :mod:`.data` (one thruster's data,
 the CyberRig I set, Froude scaling), :mod:`.kernels` (compiled shaft and servo steps),
-:mod:`.bank` (the thruster bank). Every public name stays importable from
-``posmoor.thrusters.azimuth``.
+:mod:`.packed` (the bank step on one packed structref), :mod:`.bank` (the thruster bank).
+Every public name stays importable from ``posmoor.thrusters.azimuth``.
 """
 
 from posmoor.thrusters.azimuth.angles import TWO_PI, in_sector, wrap_pi
