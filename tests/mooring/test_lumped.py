@@ -318,3 +318,10 @@ def test_static_friction_holds_the_settled_state():
     hold(lines, 60.0)
     np.testing.assert_allclose(lines.tensions()[0], t0, rtol=1e-5)
     assert np.max(np.abs(lines.v)) < 1e-4
+
+
+def test_lines_without_any_stable_step_are_refused_before_running():
+    with pytest.raises(ValueError, match=r"seabed_damping=0\.0 Pa s/m must both be > 0"):
+        north_sea_line(20, seabed_damping=0.0)
+    with pytest.raises(ValueError, match=r"dt=-1\.0 must be a sub-step > 0 s"):
+        north_sea_line(20, dt=-1.0)

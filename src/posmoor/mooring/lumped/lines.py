@@ -131,7 +131,17 @@ class LumpedMassLines:
         self.current = cur
         self.free_end = np.zeros(n_lines, dtype=np.bool_)
         self.t = 0.0
+        if dt is not None and not (math.isfinite(dt) and dt > 0.0):
+            raise ValueError(f"dt={dt!r} must be a sub-step > 0 s")
         self.dt = float(dt) if dt is not None else 0.8 * self.stable_dt()
+        if not self.dt > 0.0:
+            # RK2 amplifies every undamped oscillation: the axial modes need internal damping
+            # and the seabed spring needs its damper, or no step is stable
+            raise ValueError(
+                f"no stable sub-step: internal damping ba={self.ba.tolist()!r} N s and "
+                f"seabed_damping={self.cb!r} Pa s/m must both be > 0 for the explicit RK2 "
+                "scheme, or give dt explicitly"
+            )
         self._r_mid = np.empty_like(self.r)
         self._v_mid = np.empty_like(self.r)
         self._fnet = np.zeros_like(self.r)
