@@ -14,10 +14,16 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from posmoor.control.backstepping import BacksteppingConfig
 from posmoor.control.config import ControlConfig
+from posmoor.environment import spectra
 from posmoor.guidance.setpoint_chasing import SetpointChasingConfig
 from posmoor.navigation.config import ObserverConfig
 from posmoor.sensors.config import SensorsConfig
 from posmoor.thrusters.config import ThrustersConfig
+
+MIN_CHECKPOINT_STEPS = 500
+"""Fewest plant steps between two checkpoints: a flush rewrites results.nc (issue 12)."""
+SEED_MAX = 2**63 - 1
+"""Largest seed: results.nc stores it as a signed 64-bit integer."""
 
 _CFG = ConfigDict(extra="forbid", allow_inf_nan=False, validate_assignment=True)
 
@@ -42,7 +48,10 @@ class Waves(_Model):
     hs: float = Field(5.0, ge=0.0, le=30.0, description="Significant wave height Hs [m]")
     tp: float = Field(10.0, gt=0.0, le=40.0, description="Peak period Tp [s]")
     gamma: float | None = Field(
-        None, ge=1.0, le=10.0, description="JONSWAP peak enhancement [-]; null: DNV rule"
+        None,
+        ge=spectra.GAMMA_MIN,
+        le=spectra.GAMMA_MAX,
+        description="JONSWAP peak enhancement [-] (jonswap only; ittc: 3.3 only); null: DNV rule",
     )
     direction_deg: Direction = Field(180.0, description="Mean going-to direction [deg]")
     spreading_s: float | None = Field(
@@ -67,6 +76,16 @@ class Waves(_Model):
                 f"waves.gamma = {self.gamma}: the ITTC form holds gamma 3.3 only (errata 2); "
                 "use spectrum: jonswap for another gamma"
             )
+        if self.gamma is not None and self.spectrum in ("pierson-moskowitz", "torsethaugen"):
+            raise ValueError(
+                f"waves.gamma = {self.gamma}: spectrum {self.spectrum} has no peak enhancement "
+                "factor; allowed: null (or spectrum: jonswap)"
+            )
+        if self.spectrum != "none" and self.hs > 0:
+            try:  # the spectrum code's own rules, so that what validates also runs
+                spectra.make_spectrum(self.spectrum, self.hs, self.tp, self.gamma)
+            except ValueError as err:
+                raise ValueError(f"waves: {err}") from None
         if self.spectrum != "none" and self.hs > 0:
             # Breaking limit on steepness: Hs / (g Tp^2 / 2 pi) <= 1/15 (DNV-RP-C205 3.5.5.4).
             wavelength = 9.81 * self.tp**2 / (2 * 3.141592653589793)
@@ -157,10 +176,18 @@ class Mooring(_Model):
         None, description="Tune G_mo (surge, sway, yaw diagonal) to these moored periods [s]"
     )
     stiffness: list[float] | list[list[float]] | None = Field(
-        None, description="G_mo as 6 diagonal entries or a 6x6 matrix [N/m, N, N m/rad]"
+        None,
+        description="G_mo as 6 diagonal entries or a 6x6 matrix [N/m, N, N m/rad]; "
+        "diagonal >= 0 unless allow_unphysical",
     )
     damping: list[float] | None = Field(
-        None, description="D_mo as 6 diagonal entries [N s/m, N m s/rad]"
+        None,
+        description="D_mo as 6 diagonal entries [N s/m, N m s/rad]; >= 0 unless allow_unphysical",
+    )
+    allow_unphysical: bool = Field(
+        False,
+        description="Accept negative mooring stiffness or damping (energy-feeding lines), "
+        "e.g. for a stability study; false: refuse them",
     )
     failures: list[LineFailure] = Field(
         default_factory=list, description="Lines that break during the run"
@@ -199,7 +226,32 @@ class Mooring(_Model):
             )
         if self.damping is not None and len(self.damping) != 6:
             raise ValueError(f"mooring.damping: {len(self.damping)} entries given, 6 allowed")
+        if not self.allow_unphysical:
+            if self.damping is not None and min(self.damping) < 0:
+                i = min(range(6), key=lambda j: self.damping[j])
+                raise ValueError(
+                    f"mooring.damping[{i + 1}] = {self.damping[i]}: negative damping feeds "
+                    "energy into the motion; allowed: >= 0 (or mooring.allow_unphysical: true)"
+                )
+            diag = _stiffness_diagonal(self.stiffness)
+            if diag and min(diag) < 0:
+                i = min(range(6), key=lambda j: diag[j])
+                raise ValueError(
+                    f"mooring.stiffness: diagonal entry {i + 1} = {diag[i]} is negative (the "
+                    "lines would push the rig away); allowed: >= 0 (or mooring.allow_unphysical: "
+                    "true)"
+                )
         return self
+
+
+def _stiffness_diagonal(s) -> list[float]:
+    if s is None or len(s) != 6:
+        return []
+    if all(isinstance(v, float | int) for v in s):
+        return [float(v) for v in s]
+    if all(isinstance(r, list) and len(r) == 6 for r in s):
+        return [float(s[i][i]) for i in range(6)]
+    return []
 
 
 class Initial(_Model):
@@ -221,7 +273,10 @@ class Output(_Model):
         None, gt=0.0, description="Results sample interval [s] (a multiple of dt); null: dt"
     )
     checkpoint_interval: float = Field(
-        1800.0, gt=0.0, description="Simulated time between partial results flushes [s]"
+        1800.0,
+        gt=0.0,
+        description="Simulated time between partial results flushes [s]; at least "
+        f"{MIN_CHECKPOINT_STEPS} steps of dt (each flush writes the file)",
     )
 
 
@@ -246,7 +301,9 @@ class Scenario(_Model):
     water_depth: float = Field(200.0, gt=0.0, le=12000.0, description="Water depth [m]")
     duration: float = Field(10800.0, gt=0.0, le=30 * 86400.0, description="Simulated time [s]")
     dt: float = Field(0.2, gt=0.0, le=60.0, description="Plant integration step (RK4) [s]")
-    seed: int = Field(1, ge=0, description="Seed of every random source (conventions.md)")
+    seed: int = Field(
+        1, ge=0, le=SEED_MAX, description="Seed of every random source (conventions.md) [-]"
+    )
     waves: Waves = Field(default_factory=Waves, description="Irregular waves")
     wind: Wind = Field(default_factory=Wind, description="Wind")
     current: Current = Field(default_factory=Current, description="Current")
@@ -308,6 +365,14 @@ class Scenario(_Model):
                         f"control.sample_time = {self.control.sample_time} s must "
                         f"be a whole multiple of dt = {self.dt} s"
                     )
+        if self.output.checkpoint_interval < MIN_CHECKPOINT_STEPS * self.dt and (
+            self.output.checkpoint_interval < self.duration
+        ):
+            raise ValueError(
+                f"output.checkpoint_interval = {self.output.checkpoint_interval} s: each "
+                f"checkpoint rewrites results.nc; allowed: >= {MIN_CHECKPOINT_STEPS} steps "
+                f"({MIN_CHECKPOINT_STEPS * self.dt:.6g} s with dt = {self.dt} s) or >= duration"
+            )
         if self.output.interval is not None:
             k = self.output.interval / self.dt
             if abs(k - round(k)) > 1e-9 or round(k) < 1:
