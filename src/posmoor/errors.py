@@ -63,8 +63,8 @@ class PosmoorError(Exception):
         super().__init__(self._text())
 
     def _text(self) -> str:
-        if len(self.problems) == 1 and self.source is None:
-            return self.problems[0]
+        if len(self.problems) == 1:
+            return self.problems[0] if self.source is None else f"{self.source}: {self.problems[0]}"
         text = "\n".join(f"  - {p}" for p in self.problems)
         return f"{self.source or 'input'}: {len(self.problems)} problem(s)\n{text}"
 
@@ -78,6 +78,10 @@ class ScenarioError(InputError):
 
     def __init__(self, problems: str | list[str] | None = None, source: str = "scenario"):
         super().__init__(problems, source)
+
+    def _text(self) -> str:
+        text = "\n".join(f"  - {p}" for p in self.problems)
+        return f"{self.source}: {len(self.problems)} problem(s)\n{text}"
 
 
 class VesselError(InputError):

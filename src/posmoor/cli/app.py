@@ -12,9 +12,11 @@ from rich.console import Console
 from rich.markup import escape
 from rich.table import Table
 
+from posmoor.cli.errors import PosmoorGroup, fail, print_warning, version_callback
 from posmoor.constants import CONVENTIONS_HELP
 
 app = typer.Typer(
+    cls=PosmoorGroup,
     help="posmoor: thruster-assisted position mooring of semi-submersibles.\n\n" + CONVENTIONS_HELP,
     epilog=CONVENTIONS_HELP,
     no_args_is_help=True,
@@ -55,11 +57,19 @@ _register_blocks()
 
 out = Console()
 err = Console(stderr=True)
+_fail = fail  # messages printed literally: brackets are units, not Rich markup
 
 
-def _fail(message: str, code: int = 2) -> None:
-    err.print(f"[bold red]error:[/] {message}", highlight=False, soft_wrap=True)
-    raise typer.Exit(code)
+@app.callback()
+def _root(
+    version: Annotated[
+        bool,
+        typer.Option(
+            "--version", callback=version_callback, is_eager=True, help="Print the version"
+        ),
+    ] = False,
+) -> None:
+    """posmoor: thruster-assisted position mooring of semi-submersibles."""
 
 
 def _load(scenario: str, overrides: list[str] | None):
@@ -85,12 +95,18 @@ def run(
         list[str] | None, typer.Option("--set", help="Override: key.path=value")
     ] = None,
     plots: Annotated[bool, typer.Option(help="Write PNG plots")] = True,
+    overwrite: Annotated[
+        bool, typer.Option(help="Replace the results of an earlier run in the output folder")
+    ] = False,
+    allow_long: Annotated[
+        bool, typer.Option(help="Accept runs of more plant steps than POSMOOR_MAX_STEPS")
+    ] = False,
 ) -> None:
     """Run a scenario; write results.nc, summary.json and plots into a folder."""
     from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
-    from posmoor.scenario.loader import ScenarioError
-    from posmoor.simulation.engine import Simulation, SimulationDiverged
+    from posmoor.scenario.validate import check_output_dir, default_output_dir, prepare
+    from posmoor.simulation.engine import SimulationDiverged
 
     ov = list(set_ or [])
     if duration is not None:
@@ -98,11 +114,12 @@ def run(
     if seed is not None:
         ov.append(f"seed={seed}")
     sc = _load(scenario, ov)
-    outdir = output or Path(f"posmoor-out-{sc.name}")
-    try:
-        sim = Simulation(sc)
-    except ScenarioError as e:
-        _fail(str(e))
+    outdir = output or default_output_dir(sc)
+    check_output_dir(outdir, overwrite)  # before any work: found at the first checkpoint is late
+    prep = prepare(sc, allow_long=allow_long)  # the same path as scenario check
+    for w in prep.warnings:
+        print_warning(w)
+    sim = prep.simulation
     ckpt_path = outdir / "results.nc"
 
     def checkpoint(partial) -> None:
@@ -132,12 +149,12 @@ def run(
         else ""
     )
     out.print(
-        f"[bold]{sc.name}[/]: {s['duration_s']:.0f} s simulated, real-time factor "
-        f"{s['real_time_factor']:.0f}x{compiled}; results in [bold]{outdir}[/]"
+        f"[bold]{escape(sc.name)}[/]: {s['duration_s']:.0f} s simulated, real-time factor "
+        f"{s['real_time_factor']:.0f}x{compiled}; results in [bold]{escape(str(outdir))}[/]"
     )
     for key, val in files.items():
         for v in val if isinstance(val, list) else [val]:
-            out.print(f"  {key}: {v}")
+            out.print(f"  {escape(str(key))}: {escape(str(v))}")
     if not res.completed:
         err.print("[yellow]interrupted: partial results written (completed = false)[/]")
         raise typer.Exit(130)
@@ -151,11 +168,24 @@ def plot(
     """Plot a results file: 6-DOF time series, footprint, response spectra."""
     from posmoor.simulation.results import open_results
 
-    if not results.exists():
+    if results.is_dir():
+        _fail(f"{results} is a folder; allowed: a results.nc file written by posmoor run")
+    if not results.is_file():
         _fail(f"results file not found: {results}")
-    res = open_results(results)
-    for p in res.plot(output or results.parent):
-        out.print(f"  {p}")
+    with open(results, "rb") as fh:
+        magic = fh.read(8)
+    # NetCDF-4 is HDF5 (\x89HDF), NetCDF classic starts with CDF
+    if not (magic.startswith(b"\x89HDF") or magic.startswith(b"CDF")):
+        _fail(f"{results} is not a NetCDF file; allowed: a results.nc written by posmoor run")
+    try:
+        res = open_results(results)
+    except (OSError, ValueError, KeyError) as e:
+        _fail(f"{results} is not a posmoor results file ({type(e).__name__}: {e})")
+    target = output or results.parent
+    if target.exists() and not target.is_dir():
+        _fail(f"--output {target} is a file; allowed: a folder for the PNGs")
+    for p in res.plot(target):
+        out.print(f"  {escape(str(p))}")
 
 
 @scenario_app.command("list", epilog=CONVENTIONS_HELP)
@@ -187,20 +217,29 @@ def scenario_check(
         list[str] | None, typer.Option("--set", help="Override: key.path=value")
     ] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Machine-readable output")] = False,
+    output: Annotated[
+        Path | None,
+        typer.Option("-o", "--output", help="Also check this output folder, as run would"),
+    ] = None,
+    overwrite: Annotated[bool, typer.Option(help="As run --overwrite")] = False,
+    allow_long: Annotated[bool, typer.Option(help="As run --allow-long")] = False,
 ) -> None:
-    """Validate a scenario and print derived quantities (periods, wave statistics, dt)."""
+    """Validate a scenario as run would (builds everything, does not integrate); print derived
+    quantities (periods, wave statistics, dt)."""
     from posmoor.scenario.check import derived_quantities
-    from posmoor.scenario.loader import ScenarioError
+    from posmoor.scenario.validate import check_output_dir, prepare
 
     sc = _load(file, set_)
-    try:
-        info = derived_quantities(sc)
-    except ScenarioError as e:
-        _fail(str(e))
+    if output is not None:
+        check_output_dir(output, overwrite)
+    prep = prepare(sc, allow_long=allow_long)
+    for w in prep.warnings:
+        print_warning(w)
+    info = derived_quantities(sc, prep.simulation.plant)
     if as_json:
         sys.stdout.write(json.dumps(info, indent=2) + "\n")
         return
-    out.print(f"[green]valid[/]: scenario [bold]{sc.name}[/]")
+    out.print(f"[green]valid[/]: scenario [bold]{escape(sc.name)}[/]")
     for section, values in info.items():
         t = Table(title=escape(section), show_header=False)
         for k, v in values.items():

@@ -55,7 +55,7 @@ def stability(
     ] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Machine-readable output")] = False,
     plot: Annotated[
-        Path | None, typer.Option(help="Root-locus PNG (default stability-NAME.png)")
+        Path | None, typer.Option(help="Write the root-locus PNG to this file (none unless asked)")
     ] = None,
     velocity_amplitude: Annotated[
         float, typer.Option(help="Velocity amplitude at which D_Q is linearised [m/s, rad/s]")
@@ -88,8 +88,10 @@ def stability(
         abs(v["d_yp"]["destabilising_gain"]) / max(v["d_yp"]["gain_tested"], 1.0),
     )
     s_max = min(1.5 * crit, 10.0) if np.isfinite(crit) else 3.0
-    png = plot or Path(f"stability-{sc.name}.png")
-    if np.any(d_dir):
+    png = plot  # files only where asked (issue 11): no PNG into the working folder by default
+    if png is not None and png.is_dir():
+        _fail(f"--plot {png} is a folder; allowed: a PNG file name")
+    if png is not None and np.any(d_dir):
         kw = {"velocity_amplitude": velocity_amplitude, "thruster_time_constant": thruster_lag}
         plot_root_locus(model, d_dir, np.linspace(-s_max, s_max, 121), png, **kw)
         report["root_locus_png"] = str(png)

@@ -8,14 +8,17 @@ cli_mooring.mooring)`` or ``app.registered_commands += cli_mooring.app.registere
 from __future__ import annotations
 
 import json
+import math
 import sys
 import warnings
 from pathlib import Path
 from typing import Annotated
 
+import numpy as np
 import typer
 from rich.console import Console
 
+from posmoor.cli.errors import fail
 from posmoor.constants import CONVENTIONS_HELP
 
 MOORING_HELP = (
@@ -41,9 +44,7 @@ out = Console()
 err = Console(stderr=True)
 
 
-def _fail(message: str, code: int = 2) -> None:
-    err.print(f"[bold red]error:[/] {message}", highlight=False, soft_wrap=True)
-    raise typer.Exit(code)
+_fail = fail  # messages printed literally: brackets are units, not Rich markup
 
 
 def _parse_load(text: str | None) -> list[float] | None:
@@ -55,21 +56,23 @@ def _parse_load(text: str | None) -> list[float] | None:
         _fail(f"--load={text!r} must be 3 numbers X,Y,N [N, N, N m] or 6 (X,Y,Z,K,M,N)")
     if len(vals) not in (3, 6):
         _fail(f"--load={text!r} has {len(vals)} numbers; give 3 (X,Y,N) or 6 (X,Y,Z,K,M,N)")
+    if not all(math.isfinite(v) for v in vals):
+        _fail(f"--load={text!r}: allowed: finite numbers")
     return vals
 
 
 def _from_scenario(name: str, fairlead_z, vessel: str):
     """A scenario (built-in name or YAML) stands for its mooring layout, fairleads and vessel."""
-    import yaml
-
+    from posmoor.errors import LayoutError
     from posmoor.mooring.layouts import list_layouts
+    from posmoor.safe_yaml import load_yaml_file
     from posmoor.scenario.loader import ScenarioError, builtin_names, load_scenario
 
     p = Path(name)
     if name in list_layouts():
         return name, fairlead_z, vessel
     if p.suffix in (".yaml", ".yml") and p.exists():
-        data = yaml.safe_load(p.read_text()) or {}
+        data = load_yaml_file(p, LayoutError, "layout or scenario file")
         if isinstance(data, dict) and "azimuths_deg" in data:  # a layout file
             return name, fairlead_z, vessel
     elif name not in builtin_names():
@@ -135,9 +138,24 @@ def mooring(
             warnings.simplefilter("ignore", MooringWarning)
             system = load_layout(layout, fairlead_z=fairlead_z)
         v = load_vessel(vessel)
+        if load_vals is not None:
+            # the lines break long before a load beyond all their MBLs is held: say so, rather
+            # than let the equilibrium solver wander
+            cap = float(np.sum(system.mbl))
+            fh = math.hypot(load_vals[0], load_vals[1])
+            if fh > cap:
+                _fail(
+                    f"--load={load!r}: horizontal load {fh:.4g} N exceeds the sum of the "
+                    f"lines' MBL ({cap:.4g} N) of layout {system.name!r}; no equilibrium "
+                    "exists; allowed: a load the lines can hold"
+                )
         rep = mooring_report(system, M=v.M, G=v.G, load=load_vals, dofs=dofs)
     except (MooringError, ValueError, FileNotFoundError) as e:
         _fail(str(e))
+    except typer.Exit:
+        raise
+    except RuntimeError as e:  # the equilibrium solver did not converge under this load
+        _fail(f"--load={load!r}: {e}; allowed: a load the layout can hold")
     if as_json:
         sys.stdout.write(json.dumps(rep.to_dict(), indent=2) + "\n")
     else:

@@ -49,10 +49,16 @@ def parse_variant(text: str) -> tuple[str, list[str]]:
     ValueError
         For an empty name or an item without ``=``.
     """
-    name, _, rest = text.partition(":")
+    name, colon, rest = text.partition(":")
     name = name.strip()
     if not name:
         raise ValueError(f"--variant {text!r}: give name:key=value[,key=value]")
+    if not colon and ("=" in name or any(c.isspace() for c in name)):
+        # "a control.mode=pid" would silently run the baseline under that name (issue 11)
+        raise ValueError(
+            f"--variant {text!r}: no 'name:' before the overrides; allowed: "
+            "name:key=value[,key=value] (e.g. pid:control.mode=pid) or a bare name"
+        )
     items, depth, cur = [], 0, ""
     for ch in rest:
         depth += ch in "[{("

@@ -7,7 +7,7 @@ import numpy as np
 from posmoor.scenario.models import Scenario
 
 
-def derived_quantities(sc: Scenario) -> dict:
+def derived_quantities(sc: Scenario, plant=None) -> dict:
     """Natural periods, wave statistics and time-step adequacy of a validated scenario.
 
     Raises :class:`~posmoor.scenario.loader.ScenarioError` for problems that need the vessel
@@ -15,7 +15,8 @@ def derived_quantities(sc: Scenario) -> dict:
     """
     from posmoor.simulation.engine import build_plant
 
-    plant = build_plant(sc, 1)
+    if plant is None:
+        plant = build_plant(sc, 1)
     v = plant.vessel
     info: dict = {
         "vessel": {

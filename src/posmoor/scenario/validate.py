@@ -1,0 +1,316 @@
+"""One validation path for ``posmoor run`` and ``posmoor scenario check``.
+
+:func:`prepare` builds everything a run builds (vessel, database, plant, mooring, every block
+and their wiring) without integrating, and adds the cross-checks that need the built plant
+(depths against draught and fairleads, sensor rates against the run, wave band against the
+database, rate sources that exist). ``scenario check`` calls it and stops; ``run`` calls it and
+integrates. So the two refuse the same inputs, before any work, naming the field.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from posmoor.errors import (
+    InputError,
+    OutputPathError,
+    PosmoorError,
+    ResourceLimitError,
+    ScenarioError,
+    excerpt,
+)
+from posmoor.scenario.models import Scenario
+
+__all__ = [
+    "DEFAULT_MAX_STEPS",
+    "Prepared",
+    "check_output_dir",
+    "default_output_dir",
+    "max_steps",
+    "prepare",
+    "safe_name",
+]
+
+DEFAULT_MAX_STEPS = 5_000_000
+"""Most plant steps a run may take without ``--allow-long`` (``POSMOOR_MAX_STEPS``) [-]."""
+
+STEPS_PER_SECOND = 2.0e4
+"""Rough throughput of the compiled plant loop on one core, for the estimate in the refusal
+(measured on the default storm: 54 000 steps in about 2-3 s of wall time) [1/s]."""
+
+MAX_PATH_BYTES = 4096
+MAX_NAME_BYTES = 255
+RESULT_FILES = ("results.nc", "summary.json")
+
+
+@dataclass
+class Prepared:
+    """A scenario built and checked, ready to run."""
+
+    scenario: Scenario
+    simulation: object
+    warnings: list[str] = field(default_factory=list)
+
+
+def max_steps() -> int:
+    """The step limit: :data:`DEFAULT_MAX_STEPS` or ``POSMOOR_MAX_STEPS`` from the environment."""
+    raw = os.environ.get("POSMOOR_MAX_STEPS")
+    if raw is None:
+        return DEFAULT_MAX_STEPS
+    try:
+        v = int(float(raw))
+    except ValueError:
+        raise InputError(
+            f"environment variable POSMOOR_MAX_STEPS = {excerpt(raw)}: allowed: a whole number > 0"
+        ) from None
+    if v <= 0:
+        raise InputError(f"environment variable POSMOOR_MAX_STEPS = {raw}: allowed: > 0")
+    return v
+
+
+def _check_steps(sc: Scenario, allow_long: bool) -> None:
+    n = int(round(sc.duration / sc.dt))
+    limit = max_steps()
+    if n > limit and not allow_long:
+        secs = n / STEPS_PER_SECOND
+        raise ResourceLimitError(
+            f"duration = {sc.duration} s with dt = {sc.dt} s is {n:.3g} plant steps, more "
+            f"than the limit of {limit:.3g} (about {_human(secs)} of wall time at "
+            f"~{STEPS_PER_SECOND:.0e} steps/s, more with dynamic lines or control); "
+            "allowed: pass --allow-long (or Python allow_long=True), or raise POSMOOR_MAX_STEPS",
+            sc.name,
+        )
+
+
+def _human(seconds: float) -> str:
+    if seconds < 120:
+        return f"{seconds:.0f} s"
+    if seconds < 7200:
+        return f"{seconds / 60:.0f} min"
+    if seconds < 2 * 86400:
+        return f"{seconds / 3600:.1f} h"
+    return f"{seconds / 86400:.1f} days"
+
+
+def _late_events(sc: Scenario) -> list[str]:
+    """Faults and failures timed at or after the end of the run (they never happen)."""
+    out = []
+    T = sc.duration
+    for i, f in enumerate(sc.mooring.failures):
+        if f.time is not None and f.time >= T:
+            out.append(
+                f"mooring.failures[{i + 1}].time = {f.time} s is at or after the end "
+                f"of the run (duration = {T} s): line {f.line} never breaks"
+            )
+    if sc.thrusters is not None:
+        for i, f in enumerate(sc.thrusters.failures):
+            if f.time >= T:
+                out.append(
+                    f"thrusters.failures[{i + 1}].time = {f.time} s is at or after the "
+                    f"end of the run (duration = {T} s): thruster {f.thruster} never fails"
+                )
+    if sc.sensors is not None:
+        for name in ("position", "gyro", "wind", "tension"):
+            s = getattr(sc.sensors, name, None)
+            for i, w in enumerate(getattr(s, "faults", []) or []):
+                if w.start >= T:
+                    out.append(
+                        f"sensors.{name}.faults[{i + 1}].start = {w.start} s is at or "
+                        f"after the end of the run (duration = {T} s): it never happens"
+                    )
+    return out
+
+
+def _rate_sources(sc: Scenario) -> list[str]:
+    """Roll-pitch damping reading a rate source that is not in the loop (raise at build)."""
+    ctl = sc.control
+    if ctl is None or not getattr(ctl, "rpd_on", False):
+        return []
+    src = ctl.rpd.rate_source
+    if src == "gyro" and (sc.sensors is None or not sc.sensors.gyro.enabled):
+        return [
+            "control.rpd.rate_source = 'gyro' but the rate gyros are off; allowed: set "
+            "sensors.gyro.enabled: true, or rate_source observer or true"
+        ]
+    if src == "observer" and (sc.observer is None or sc.observer.kind == "none"):
+        return [
+            "control.rpd.rate_source = 'observer' but there is no observer; allowed: set "
+            "observer.kind passive or ekf, or rate_source gyro or true"
+        ]
+    return []
+
+
+def _built_checks(sc: Scenario, sim) -> tuple[list[str], list[str]]:
+    """Cross-checks that need the built plant: (problems, warnings)."""
+    problems: list[str] = []
+    warnings: list[str] = []
+    plant = sim.plant
+    v = plant.vessel
+    draught = float(getattr(v, "draught", 0.0) or 0.0)
+    if draught > 0 and sc.water_depth <= draught:
+        problems.append(
+            f"water_depth = {sc.water_depth} m is not below the vessel's draught "
+            f"({draught:.4g} m); allowed: water_depth > {draught:.4g} m"
+        )
+    system = plant.mooring_system
+    if system is not None:
+        zf = float(np.max(system.fairleads_body[:, 2]))
+        if sc.water_depth <= zf:
+            problems.append(
+                f"water_depth = {sc.water_depth} m is not below the fairleads "
+                f"({zf:.4g} m below the waterline); allowed: water_depth > {zf:.4g} m"
+            )
+        if abs(system.depth - sc.water_depth) > 0.01 * sc.water_depth:
+            problems.append(
+                f"water_depth = {sc.water_depth} m but the layout "
+                f"{excerpt(sc.mooring.layout)} puts its anchors at {system.depth:.4g} "
+                "m; allowed: the same depth within 1 % (edit one of them)"
+            )
+    for b in sim.blocks:
+        st = float(getattr(b, "sample_time", 0.0))
+        if st > sc.duration / 2:
+            problems.append(
+                f"block {getattr(b, 'name', type(b).__name__)}: sample_time = {st} s "
+                f"gives fewer than 2 samples in duration = {sc.duration} s; allowed: "
+                f"sample_time <= {sc.duration / 2:.6g} s"
+            )
+    waves_asked = sc.waves.spectrum != "none" and sc.waves.hs > 0
+    if waves_asked and plant.waves is None:
+        warnings.append(
+            f"waves.hs = {sc.waves.hs} m but the vessel has no hydrodynamic database "
+            "(hydro: null): the run has no wave loads"
+        )
+    if waves_asked and plant.waves is not None:
+        comps = plant.waves
+        hm0 = 4.0 * float(np.sqrt(0.5 * np.sum(np.asarray(comps.amplitude) ** 2)))
+        if not (np.isfinite(hm0) and hm0 >= 0.5 * sc.waves.hs):
+            db = plant.hydro
+            band = f"{comps.omega.min():.3f} .. {comps.omega.max():.3f}"
+            dbb = (
+                f"; the database covers {float(db.omega.min()):.3f} .. "
+                f"{float(db.omega.max()):.3f} rad/s"
+                if db is not None
+                else ""
+            )
+            problems.append(
+                f"waves: the components ({band} rad/s) carry Hm0 = {hm0:.3g} m of "
+                f"the requested hs = {sc.waves.hs} m{dbb}; allowed: a band holding "
+                "the spectrum's energy (check waves.tp, omega_min, omega_max, hydro)"
+            )
+    return problems, warnings
+
+
+def prepare(sc: Scenario, *, allow_long: bool = False) -> Prepared:
+    """Build and check everything a run needs, without integrating.
+
+    Parameters
+    ----------
+    sc : Scenario
+        A validated scenario.
+    allow_long : bool
+        Accept runs of more than :func:`max_steps` plant steps.
+
+    Returns
+    -------
+    Prepared
+        The built :class:`~posmoor.simulation.engine.Simulation` and warnings.
+
+    Raises
+    ------
+    ScenarioError
+        Every problem found, each naming its field; :class:`ResourceLimitError` for a run
+        beyond the step limit.
+    """
+    from posmoor.simulation.engine import Simulation
+
+    _check_steps(sc, allow_long)
+    problems = _rate_sources(sc)
+    if problems:
+        raise ScenarioError(problems, sc.name)
+    try:
+        sim = Simulation(sc)
+    except PosmoorError:
+        raise
+    except (
+        ValueError,
+        KeyError,
+        IndexError,
+        TypeError,
+        ArithmeticError,
+        np.linalg.LinAlgError,
+    ) as err:
+        # a block refusing its configuration with a plain exception: still the user's input
+        raise ScenarioError(
+            [f"the run cannot be built: {type(err).__name__}: {excerpt(str(err), 300)}"], sc.name
+        ) from None
+    problems, warnings = _built_checks(sc, sim)
+    if problems:
+        raise ScenarioError(problems, sc.name)
+    return Prepared(sc, sim, _late_events(sc) + warnings)
+
+
+_UNSAFE = re.compile(r"[^A-Za-z0-9._-]+")
+
+
+def safe_name(name: str, limit: int = 80) -> str:
+    """A scenario name made safe as one folder name: no separators, no ``..``, bounded length."""
+    s = _UNSAFE.sub("_", str(name)).strip("._-")
+    s = re.sub(r"\.{2,}", "_", s)[:limit]
+    return s or "unnamed"
+
+
+def default_output_dir(sc: Scenario) -> Path:
+    """``posmoor-out-NAME`` in the working folder, from the sanitised scenario name."""
+    return Path(f"posmoor-out-{safe_name(sc.name)}")
+
+
+def check_output_dir(path: Path, overwrite: bool = False) -> None:
+    """Refuse an output folder that cannot be written or would overwrite results, before a run.
+
+    Raises
+    ------
+    OutputPathError
+        The path is a file, too long, under a file, not writable, or a folder holding
+        ``results.nc`` / ``summary.json`` (unless ``overwrite``).
+    """
+    p = Path(path)
+    src = "--output"
+    raw = os.fsencode(str(p))
+    if len(raw) > MAX_PATH_BYTES or any(len(part) > MAX_NAME_BYTES for part in raw.split(b"/")):
+        raise OutputPathError(
+            f"{excerpt(str(p))}: too long; allowed: at most {MAX_NAME_BYTES} "
+            f"bytes per name and {MAX_PATH_BYTES} in all",
+            src,
+        )
+    if p.exists() and not p.is_dir():
+        raise OutputPathError(f"{excerpt(str(p))} is a file; allowed: a folder (new or empty)", src)
+    if p.is_dir():
+        held = [f for f in RESULT_FILES if (p / f).exists()]
+        if held and not overwrite:
+            raise OutputPathError(
+                f"{excerpt(str(p))} already holds results ({', '.join(held)}); "
+                "allowed: a new folder, or pass --overwrite",
+                src,
+            )
+        target = p
+    else:
+        target = p.parent if str(p.parent) else Path(".")
+        while not target.exists() and target != target.parent:
+            target = target.parent
+        if target.exists() and not target.is_dir():
+            raise OutputPathError(
+                f"{excerpt(str(p))}: {target} is a file, not a folder; "
+                "allowed: a path under a folder",
+                src,
+            )
+    if not os.access(target, os.W_OK | os.X_OK):
+        raise OutputPathError(
+            f"{excerpt(str(p))}: the folder {target} is not writable; "
+            "allowed: a folder you can write to",
+            src,
+        )
