@@ -260,7 +260,7 @@ def read_text_file(
         if p.is_dir():
             raise error(f"{source} is a folder; allowed: a {what} (YAML file)", source)
         if not p.is_file():
-            raise error(f"{what} not found: {source}", source)
+            raise error(f"{what} not found: it does not exist; allowed: an existing file", source)
         n = p.stat().st_size
         if n > lim.max_bytes:
             raise ResourceLimitError(

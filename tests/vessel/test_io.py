@@ -101,14 +101,14 @@ def test_other_boundary_errors(tmp_path):
     with pytest.raises(ValueError, match="does not equal mass"):
         vessel_from_dict(data)
     data = _minimal() | {"colour": "red"}
-    with pytest.raises(ValueError, match="unknown keys.*colour"):
+    with pytest.raises(ValueError, match="colour: unknown key"):
         vessel_from_dict(data)
     data = _minimal() | {"mass": -1.0}
-    with pytest.raises(ValueError, match=r"mass = -1\.0; allowed: a number > 0"):
+    with pytest.raises(ValueError, match=r"mass = -1\.0: Input should be greater than 0"):
         vessel_from_dict(data)
     data = _minimal()
     del data["matrices"]["G"]
-    with pytest.raises(ValueError, match=r"missing matrix matrices\.G"):
+    with pytest.raises(ValueError, match=r"matrices\.G: required field is missing"):
         vessel_from_dict(data)
     p = tmp_path / "bad.yaml"
     p.write_text("name: [unclosed\n")

@@ -283,5 +283,17 @@ def load(path) -> HydroDatabase:
     """Read a database written by :func:`save`."""
     import xarray as xr
 
-    with xr.open_dataset(path, engine="h5netcdf") as ds:
+    from posmoor.errors import HydroFileError
+    from posmoor.hydro.schema import check_dataset
+
+    try:
+        ds_cm = xr.open_dataset(path, engine="h5netcdf")
+    except (OSError, ValueError) as err:
+        raise HydroFileError(
+            f"not a NetCDF-4 file ({type(err).__name__}: {err}); allowed: a posmoor "
+            "hydrodynamic database",
+            str(path),
+        ) from None
+    with ds_cm as ds:
+        check_dataset(ds, str(path))
         return from_dataset(ds.load())

@@ -10,10 +10,11 @@ from importlib import resources
 from typing import Any
 
 import numpy as np
-import yaml
 from numpy.typing import ArrayLike, NDArray
 
+from posmoor.errors import LayoutError
 from posmoor.mooring.catenary import catenary_kernel
+from posmoor.mooring.layout_schema import validate_layout
 from posmoor.mooring.line_types import (
     LineComposition,
     LineType,
@@ -261,11 +262,13 @@ def layout_from_dict(data: dict[str, Any], **overrides: Any) -> MooringSystem:
     (``half_x``, ``half_y`` [m]) with ``fairlead_z`` [m, body z down]; optional ``hull_half``
     [m]. ``overrides`` replace keys (e.g. ``fairlead_z=0.0``).
     """
+    if not isinstance(data, dict):
+        raise LayoutError(
+            f"the layout must be a mapping of keys, got {type(data).__name__}", "layout"
+        )
     d = {**data, **{k: v for k, v in overrides.items() if v is not None}}
     name = str(d.get("name", "layout"))
-    for key in ("depth", "azimuths_deg", "anchor_radius", "line_type"):
-        if key not in d:
-            raise MooringError(f"layout {name!r}: missing key {key!r}")
+    d = validate_layout(d, repr(name))  # every key, unit and range (layout_schema.py)
     lt = _line_type_from(d["line_type"], f"layout {name!r}: line_type")
     if "fairleads_body" in d:
         fb = np.asarray(d["fairleads_body"], dtype=float)
@@ -298,9 +301,11 @@ def load_layout(name: str = DEFAULT_LAYOUT, **overrides: Any) -> MooringSystem:
     """
     from pathlib import Path
 
+    from posmoor.safe_yaml import load_yaml_file, load_yaml_text
+
     p = Path(name)
-    if p.suffix in (".yaml", ".yml") and p.exists():
-        text = p.read_text()
+    if p.suffix in (".yaml", ".yml") or p.exists() or "/" in str(name):
+        data = load_yaml_file(p, LayoutError, "layout file")
     else:
         f = _data_dir() / f"{name}.yaml"
         if not f.is_file():
@@ -308,5 +313,5 @@ def load_layout(name: str = DEFAULT_LAYOUT, **overrides: Any) -> MooringSystem:
                 f"layout={name!r} is not a built-in layout ({', '.join(list_layouts())}) "
                 "or a YAML file"
             )
-        text = f.read_text()
-    return layout_from_dict(yaml.safe_load(text), **overrides)
+        data = load_yaml_text(f.read_text(), f"built-in layout {name!r}", LayoutError)
+    return layout_from_dict(data, **overrides)

@@ -16,6 +16,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
+from posmoor.errors import LayoutError
 from posmoor.mooring.catenary import catenary_kernel
 from posmoor.mooring.line_types import LineComposition
 from posmoor.mooring.linear import LinearMooring
@@ -43,7 +44,7 @@ class MooringWarning(UserWarning):
     """A layout that works but is outside good practice (taut, anchor uplift, MBL close)."""
 
 
-class MooringError(ValueError):
+class MooringError(LayoutError):
     """A layout that cannot work (the message names the field, its value and what is allowed)."""
 
 

@@ -22,6 +22,8 @@ from posmoor.thrusters.config import ThrustersConfig
 
 MIN_CHECKPOINT_STEPS = 500
 """Fewest plant steps between two checkpoints: a flush rewrites results.nc (issue 12)."""
+HYDRO_TOLERANCE = 0.02
+"""Largest relative difference of displacement and heave restoring, database vs vessel [-]."""
 SEED_MAX = 2**63 - 1
 """Largest seed: results.nc stores it as a signed 64-bit integer."""
 
@@ -288,6 +290,12 @@ class Scenario(_Model):
     vessel: str = Field("cyberrig1", description="Built-in vessel name or path to a vessel YAML")
     hydro: str | None = Field(
         None, description="Hydrodynamic database (built-in name or NetCDF path); null: vessel's"
+    )
+    hydro_consistency: Literal["error", "warn"] = Field(
+        "error",
+        description="A database whose displacement or waterplane area (heave restoring) "
+        f"differs from the vessel's by more than {100 * HYDRO_TOLERANCE:g} %: error (refuse) "
+        "or warn; in a file also written hydro: {database: NAME, consistency: warn}",
     )
     scale: float = Field(
         1.0,

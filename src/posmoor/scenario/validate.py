@@ -179,6 +179,9 @@ def _built_checks(sc: Scenario, sim) -> tuple[list[str], list[str]]:
                 f"gives fewer than 2 samples in duration = {sc.duration} s; allowed: "
                 f"sample_time <= {sc.duration / 2:.6g} s"
             )
+    if plant.hydro is not None:
+        for msg in _hydro_consistency(sc, v, plant.hydro):
+            (warnings if sc.hydro_consistency == "warn" else problems).append(msg)
     waves_asked = sc.waves.spectrum != "none" and sc.waves.hs > 0
     if waves_asked and plant.waves is None:
         warnings.append(
@@ -205,6 +208,36 @@ def _built_checks(sc: Scenario, sim) -> tuple[list[str], list[str]]:
     return problems, warnings
 
 
+def _hydro_consistency(sc: Scenario, vessel, db) -> list[str]:
+    """Database against vessel: displacement and waterplane area (heave restoring).
+
+    Both are at the scenario's scale and density here. Roll and pitch restoring are not
+    compared: databases differ in whether C44/C55 hold the gravity term m g z_G.
+    """
+    from posmoor.scenario.models import HYDRO_TOLERANCE as tol
+
+    out = []
+    name = excerpt(sc.hydro or vessel.hydro)
+    fix = "allowed: a database of this hull (or hydro_consistency: warn)"
+    if db.displaced_volume is not None:
+        disp_db = db.rho * db.displaced_volume
+        if abs(disp_db - vessel.mass) > tol * vessel.mass:
+            out.append(
+                f"hydro = {name}: displacement rho V = {disp_db:.5g} kg differs from the "
+                f"vessel's mass {vessel.mass:.5g} kg by {100 * abs(disp_db / vessel.mass - 1):.1f} "
+                f"% (> {100 * tol:g} %); {fix}"
+            )
+    c33_db, c33_v = float(db.restoring[2, 2]), float(vessel.G[2, 2])
+    if c33_v > 0 and abs(c33_db - c33_v) > tol * c33_v:
+        rg = db.rho * db.g
+        out.append(
+            f"hydro = {name}: waterplane area C33 / (rho g) = {c33_db / rg:.5g} m^2 differs "
+            f"from the vessel's {c33_v / rg:.5g} m^2 (heave restoring {c33_db:.5g} vs "
+            f"{c33_v:.5g} N/m, > {100 * tol:g} %); {fix}"
+        )
+    return out
+
+
 def prepare(sc: Scenario, *, allow_long: bool = False) -> Prepared:
     """Build and check everything a run needs, without integrating.
 
@@ -229,6 +262,15 @@ def prepare(sc: Scenario, *, allow_long: bool = False) -> Prepared:
     from posmoor.simulation.engine import Simulation
 
     _check_steps(sc, allow_long)
+    notes = []
+    if sc.mooring.type == "none" and sc.mooring.layout is not None:
+        # no lines: the (full-scale) layout is not needed at any scale, and not loaded
+        notes.append(
+            f"mooring.layout = {excerpt(sc.mooring.layout)} is not used with mooring.type none"
+        )
+        sc = sc.model_copy(
+            update={"mooring": sc.mooring.model_copy(update={"layout": None, "fairlead_z": None})}
+        )
     problems = _rate_sources(sc)
     if problems:
         raise ScenarioError(problems, sc.name)
@@ -251,7 +293,7 @@ def prepare(sc: Scenario, *, allow_long: bool = False) -> Prepared:
     problems, warnings = _built_checks(sc, sim)
     if problems:
         raise ScenarioError(problems, sc.name)
-    return Prepared(sc, sim, _late_events(sc) + warnings)
+    return Prepared(sc, sim, notes + _late_events(sc) + warnings)
 
 
 _UNSAFE = re.compile(r"[^A-Za-z0-9._-]+")

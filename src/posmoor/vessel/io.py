@@ -32,7 +32,9 @@ from typing import Any
 import numpy as np
 import yaml
 
+from posmoor.errors import VesselError
 from posmoor.vessel.model import Vessel, WindAreas
+from posmoor.vessel.schema import validate_vessel
 
 MATRIX_NAMES = ("M_RB", "M_A", "D_L", "D_Q", "G")
 _REQUIRED_MATRICES = ("M_RB", "M_A", "D_L", "G")
@@ -49,6 +51,7 @@ _TOP_KEYS = {
     "wind",
     "extras",
     "source",
+    "allow_unphysical",
 }
 _WIND_KEYS = (
     "frontal_area",
@@ -80,14 +83,13 @@ def _resolve(name_or_path: str | Path) -> tuple[str, str]:
         res = _vessel_dir() / f"{s}.yaml"
         if res.is_file():
             return res.read_text(encoding="utf-8"), f"built-in vessel {s!r}"
-        raise ValueError(
+        raise VesselError(
             f"vessel {s!r}: no built-in vessel of that name and not a path; "
             f"allowed: one of {list_vessels()} or a path to a .yaml file"
         )
-    p = Path(s)
-    if not p.is_file():
-        raise ValueError(f"vessel file {str(p)!r} does not exist; allowed: an existing .yaml file")
-    return p.read_text(encoding="utf-8"), str(p)
+    from posmoor.safe_yaml import read_text_file
+
+    return read_text_file(Path(s), VesselError, "vessel file"), s
 
 
 def load_vessel(name_or_path: str | Path) -> Vessel:
@@ -105,18 +107,26 @@ def load_vessel(name_or_path: str | Path) -> Vessel:
         Missing file, unknown key, malformed matrix or non-physical scalar, naming the field,
         the value and what is allowed.
     """
+    from posmoor.safe_yaml import load_yaml_text
+
     text, where = _resolve(name_or_path)
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as err:
-        raise ValueError(f"{where}: not valid YAML ({err})") from None
+    data = load_yaml_text(text, where, VesselError)
+    if data is None:
+        raise VesselError("the vessel file is empty (or holds only comments)", where)
+    if isinstance(data, dict) and not where.startswith("built-in"):
+        hydro = data.get("hydro")
+        # a database path in a vessel file is relative to that file, wherever posmoor runs
+        if isinstance(hydro, str) and ("/" in hydro or hydro.endswith(".nc")):
+            if not Path(hydro).is_absolute():
+                data = {**data, "hydro": str(Path(where).parent / hydro)}
     return vessel_from_dict(data, where=where)
 
 
 def vessel_from_dict(data: Any, where: str = "vessel") -> Vessel:
     """Build and validate a :class:`Vessel` from the mapping of a vessel file."""
     if not isinstance(data, Mapping):
-        raise ValueError(f"{where}: top level is {type(data).__name__}; allowed: a mapping")
+        raise VesselError(f"{where}: top level is {type(data).__name__}; allowed: a mapping")
+    validate_vessel(dict(data), where)  # keys, types, units and ranges (vessel/schema.py)
     unknown = set(data) - _TOP_KEYS
     if unknown:
         raise ValueError(f"{where}: unknown keys {sorted(unknown)}; allowed: {sorted(_TOP_KEYS)}")
@@ -186,6 +196,16 @@ def vessel_from_dict(data: Any, where: str = "vessel") -> Vessel:
     if hydro is not None and not isinstance(hydro, str):
         raise ValueError(f"{where}: hydro = {hydro!r}; allowed: a database name, a path or null")
 
+    if not data.get("allow_unphysical", False):
+        for m in ("M_A", "D_L", "D_Q"):
+            dg = np.diag(mats[m])
+            if np.any(dg < 0):
+                i = int(np.argmin(dg))
+                raise VesselError(
+                    f"matrices.{m}[{i + 1},{i + 1}] = {dg[i]:.4g}: a negative diagonal feeds "
+                    "energy into the motion; allowed: >= 0 (or allow_unphysical: true)",
+                    where,
+                )
     return Vessel(
         name=str(data["name"]),
         mass=mass,
