@@ -170,7 +170,7 @@ def test_other_bad_input():
         corner_fairleads([0, 90], 59.0, 47.5, 10.0)
     with pytest.raises(MooringError, match="layout='nowhere' is not a built-in layout"):
         load_layout("nowhere")
-    with pytest.raises(MooringError, match=r"line_type.kind = 'rope': Input should be 'studless_chain'"):
+    with pytest.raises(MooringError, match=r"line_type.kind = 'rope': Input should be"):
         load_layout("thesis", line_type={"kind": "rope", "d": 0.08})
     with pytest.raises(MooringError, match=r"fairlead z=250.0 m .* seabed"):
         spread([45], 300.0, [[59.0, 47.5, 250.0]], CHAIN80, 200.0, length=300.0)

@@ -129,43 +129,43 @@ def vessel_from_dict(data: Any, where: str = "vessel") -> Vessel:
     validate_vessel(dict(data), where)  # keys, types, units and ranges (vessel/schema.py)
     unknown = set(data) - _TOP_KEYS
     if unknown:
-        raise ValueError(f"{where}: unknown keys {sorted(unknown)}; allowed: {sorted(_TOP_KEYS)}")
+        raise VesselError(f"{where}: unknown keys {sorted(unknown)}; allowed: {sorted(_TOP_KEYS)}")
     for key in ("name", "mass", "matrices"):
         if key not in data:
-            raise ValueError(f"{where}: missing required field {key!r}")
+            raise VesselError(f"{where}: missing required field {key!r}")
 
     mass = _positive(data["mass"], "mass", where)
     rho = _positive(data.get("rho", 1025.0), "rho", where)
     scale = _positive(data.get("scale", 1.0), "scale", where)
     draught = _number(data.get("draught", 0.0), "draught", where)
     if draught < 0:
-        raise ValueError(f"{where}: draught = {draught!r}; allowed: >= 0 [m]")
+        raise VesselError(f"{where}: draught = {draught!r}; allowed: >= 0 [m]")
     try:
         r_g = np.asarray(data.get("r_g", [0.0, 0.0, 0.0]), dtype=float)
     except (TypeError, ValueError):
-        raise ValueError(f"{where}: r_g = {data.get('r_g')!r}; allowed: 3 numbers [m]") from None
+        raise VesselError(f"{where}: r_g = {data.get('r_g')!r}; allowed: 3 numbers [m]") from None
     if r_g.shape != (3,) or not np.all(np.isfinite(r_g)):
-        raise ValueError(f"{where}: r_g = {data.get('r_g')!r}; allowed: 3 finite numbers [m]")
+        raise VesselError(f"{where}: r_g = {data.get('r_g')!r}; allowed: 3 finite numbers [m]")
 
     mats_in = data["matrices"]
     if not isinstance(mats_in, Mapping):
-        raise ValueError(f"{where}: matrices = {mats_in!r}; allowed: a mapping of {MATRIX_NAMES}")
+        raise VesselError(f"{where}: matrices = {mats_in!r}; allowed: a mapping of {MATRIX_NAMES}")
     unknown = set(mats_in) - set(MATRIX_NAMES)
     if unknown:
-        raise ValueError(
+        raise VesselError(
             f"{where}: unknown matrices {sorted(unknown)}; allowed: {list(MATRIX_NAMES)}"
         )
     mats = {}
     for m in MATRIX_NAMES:
         if m not in mats_in:
             if m in _REQUIRED_MATRICES:
-                raise ValueError(f"{where}: missing matrix matrices.{m}")
+                raise VesselError(f"{where}: missing matrix matrices.{m}")
             mats[m] = np.zeros((6, 6))
             continue
         mats[m] = parse_matrix(mats_in[m], f"{where}: matrices.{m}")
     # M_RB's translational block is m I (thesis eq. 2.25a); a mismatch is a typo in the file.
     if not np.allclose(np.diag(mats["M_RB"])[:3], mass, rtol=1e-9, atol=0.0):
-        raise ValueError(
+        raise VesselError(
             f"{where}: matrices.M_RB diagonal {np.diag(mats['M_RB'])[:3].tolist()} does not "
             f"equal mass = {mass!r}; allowed: M_RB[0,0] = M_RB[1,1] = M_RB[2,2] = mass"
         )
@@ -174,27 +174,27 @@ def vessel_from_dict(data: Any, where: str = "vessel") -> Vessel:
     w = data.get("wind")
     if w is not None:
         if not isinstance(w, Mapping):
-            raise ValueError(f"{where}: wind = {w!r}; allowed: a mapping or null")
+            raise VesselError(f"{where}: wind = {w!r}; allowed: a mapping or null")
         allowed = set(_WIND_KEYS) | {"coefficients"}
         if set(w) - allowed or set(_WIND_KEYS) - set(w):
-            raise ValueError(
+            raise VesselError(
                 f"{where}: wind keys {sorted(w)}; allowed: {sorted(allowed)} "
                 f"(all but 'coefficients' required)"
             )
         vals = {k: _number(w[k], f"wind.{k}", where) for k in _WIND_KEYS}
         for k in ("frontal_area", "lateral_area", "length_overall"):
             if vals[k] < 0:
-                raise ValueError(f"{where}: wind.{k} = {vals[k]!r}; allowed: >= 0")
+                raise VesselError(f"{where}: wind.{k} = {vals[k]!r}; allowed: >= 0")
         wind = WindAreas(**vals, coefficients=str(w.get("coefficients", "semisub-default")))
 
     extras = data.get("extras") or {}
     source = data.get("source") or {}
     for key, val in (("extras", extras), ("source", source)):
         if not isinstance(val, Mapping):
-            raise ValueError(f"{where}: {key} = {val!r}; allowed: a mapping")
+            raise VesselError(f"{where}: {key} = {val!r}; allowed: a mapping")
     hydro = data.get("hydro")
     if hydro is not None and not isinstance(hydro, str):
-        raise ValueError(f"{where}: hydro = {hydro!r}; allowed: a database name, a path or null")
+        raise VesselError(f"{where}: hydro = {hydro!r}; allowed: a database name, a path or null")
 
     if not data.get("allow_unphysical", False):
         for m in ("M_A", "D_L", "D_Q"):
@@ -239,26 +239,26 @@ def parse_matrix(value: Any, field: str) -> np.ndarray:
     if isinstance(value, Mapping):
         unknown = set(value) - {"diag", "offdiag"}
         if unknown or "diag" not in value:
-            raise ValueError(
+            raise VesselError(
                 f"{field} = {dict(value)!r}; allowed: a 6x6 list of lists or a mapping "
                 "{diag: [6 numbers], offdiag: {'i,j': number}} with 1-based i != j"
             )
         diag = value["diag"]
         if not isinstance(diag, list | tuple) or len(diag) != 6:
-            raise ValueError(f"{field}.diag = {diag!r}; allowed: a list of 6 numbers")
+            raise VesselError(f"{field}.diag = {diag!r}; allowed: a list of 6 numbers")
         M = np.diag([_number(x, f"{field}.diag", "") for x in diag])
         off = value.get("offdiag") or {}
         if not isinstance(off, Mapping):
-            raise ValueError(f"{field}.offdiag = {off!r}; allowed: a mapping 'i,j': number")
+            raise VesselError(f"{field}.offdiag = {off!r}; allowed: a mapping 'i,j': number")
         for key, x in off.items():
             try:
                 i, j = (int(s) for s in str(key).split(","))
             except ValueError:
-                raise ValueError(
+                raise VesselError(
                     f"{field}.offdiag key {key!r}; allowed: 'i,j' with integers 1..6"
                 ) from None
             if not (1 <= i <= 6 and 1 <= j <= 6) or i == j:
-                raise ValueError(
+                raise VesselError(
                     f"{field}.offdiag key {key!r}; allowed: 'i,j' with 1 <= i, j <= 6, i != j"
                 )
             M[i - 1, j - 1] = _number(x, f"{field}.offdiag[{key}]", "")
@@ -266,31 +266,31 @@ def parse_matrix(value: Any, field: str) -> np.ndarray:
     try:
         M = np.array(value, dtype=float)
     except (TypeError, ValueError):
-        raise ValueError(
+        raise VesselError(
             f"{field} = {value!r}; allowed: a 6x6 list of numbers or {{diag:, offdiag:}}"
         ) from None
     if M.shape != (6, 6):
-        raise ValueError(
+        raise VesselError(
             f"{field} has shape {M.shape} (value {value!r}); allowed: 6 rows of 6 numbers"
         )
     if not np.all(np.isfinite(M)):
-        raise ValueError(f"{field} = {value!r} has non-finite entries; allowed: finite numbers")
+        raise VesselError(f"{field} = {value!r} has non-finite entries; allowed: finite numbers")
     return M
 
 
 def _number(x: Any, field: str, where: str) -> float:
     prefix = f"{where}: " if where else ""
     if isinstance(x, bool) or not isinstance(x, int | float):
-        raise ValueError(f"{prefix}{field} = {x!r}; allowed: a finite number")
+        raise VesselError(f"{prefix}{field} = {x!r}; allowed: a finite number")
     if not np.isfinite(x):
-        raise ValueError(f"{prefix}{field} = {x!r}; allowed: a finite number")
+        raise VesselError(f"{prefix}{field} = {x!r}; allowed: a finite number")
     return float(x)
 
 
 def _positive(x: Any, field: str, where: str) -> float:
     v = _number(x, field, where)
     if v <= 0:
-        raise ValueError(f"{where}: {field} = {x!r}; allowed: a number > 0")
+        raise VesselError(f"{where}: {field} = {x!r}; allowed: a number > 0")
     return v
 
 
