@@ -184,7 +184,11 @@ def plot(
     target = output or results.parent
     if target.exists() and not target.is_dir():
         _fail(f"--output {target} is a file; allowed: a folder for the PNGs")
-    for p in res.plot(target):
+    try:
+        paths = res.plot(target)
+    except (KeyError, ValueError, AttributeError) as e:  # a NetCDF file of something else
+        _fail(f"{results} is not a posmoor results file ({type(e).__name__}: {e})")
+    for p in paths:
         out.print(f"  {escape(str(p))}")
 
 
