@@ -300,6 +300,12 @@ BUILD: list[tuple[str, dict, type, str]] = [
         S,
         "sample_time",
     ),
+    (
+        "thrusters-above-water",
+        {"control": {"mode": "pid", "thruster_depth": -50.0}},
+        S,
+        "control.thruster_depth",
+    ),
     ("waves-band-outside-db", {"waves.omega_min": 5.0, "waves.omega_max": 6.0}, S, "waves"),
 ]
 

@@ -145,12 +145,33 @@ def _rate_sources(sc: Scenario) -> list[str]:
     return []
 
 
+def _thruster_depths(sc: Scenario, vessel) -> list[str]:
+    """Thrusters must be under water (z down): a propeller in air gives no thrust."""
+    out = []
+    ctl = sc.control
+    if ctl is not None and ctl.thruster_depth is not None and ctl.thruster_depth <= 0:
+        out.append(
+            f"control.thruster_depth = {ctl.thruster_depth} m puts the thrusters at or above "
+            "the waterline (z is down); allowed: > 0 m below the waterline"
+        )
+    if sc.thrusters is not None and sc.thrusters.enabled:
+        units = ((vessel.extras or {}).get("thrusters") or {}).get("units") or []
+        for i, u in enumerate(units):
+            pos = u.get("position") if isinstance(u, dict) else None
+            if isinstance(pos, list | tuple) and len(pos) == 3 and float(pos[2]) <= 0:
+                out.append(
+                    f"vessel {excerpt(sc.vessel)}: extras.thrusters.units[{i + 1}].position z = "
+                    f"{pos[2]} m is at or above the waterline (z down); allowed: > 0"
+                )
+    return out
+
+
 def _built_checks(sc: Scenario, sim) -> tuple[list[str], list[str]]:
     """Cross-checks that need the built plant: (problems, warnings)."""
-    problems: list[str] = []
-    warnings: list[str] = []
     plant = sim.plant
     v = plant.vessel
+    problems: list[str] = _thruster_depths(sc, v)
+    warnings: list[str] = []
     draught = float(getattr(v, "draught", 0.0) or 0.0)
     if draught > 0 and sc.water_depth <= draught:
         problems.append(
