@@ -118,3 +118,15 @@ def test_hydro_path_is_relative_to_the_vessel_file(tmp_path):
     d = copy.deepcopy(BASE) | {"hydro": "db/rig.nc"}
     (sub / "v.yaml").write_text(yaml.safe_dump(d))
     assert load_vessel(sub / "v.yaml").hydro == str(sub / "db" / "rig.nc")
+
+
+def test_wind_coefficient_file_missing_keys_named(tmp_path):
+    from posmoor.environment.wind import load_wind_coefficients
+
+    f = tmp_path / "w.yaml"
+    f.write_text("name: x\nangle_deg: [0, 360]\nangle_deg: [0, 180]\n")
+    with pytest.raises(VesselError, match="duplicate key 'angle_deg'"):
+        load_wind_coefficients(f)
+    f.write_text("name: x\nangle_deg: [0, 360]\n")
+    with pytest.raises(VesselError, match="keys C_X, C_Y, C_Z, C_K, C_M, C_N are missing"):
+        load_wind_coefficients(f)

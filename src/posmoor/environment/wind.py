@@ -11,7 +11,6 @@ from importlib import resources
 from pathlib import Path
 
 import numpy as np
-import yaml
 from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
@@ -218,12 +217,24 @@ def load_wind_coefficients(name_or_path: str | Path = "semisub-default") -> dict
     ValueError
         If the table does not span 0 to 360 degrees or an array has the wrong length.
     """
+    from posmoor.errors import VesselError
+    from posmoor.safe_yaml import load_yaml_file, load_yaml_text
+
     key = str(name_or_path)
     if key in _BUILTIN:
         text = resources.files("posmoor").joinpath("data", _BUILTIN[key]).read_text()
+        raw = load_yaml_text(text, key, VesselError)
     else:
-        text = Path(name_or_path).read_text()
-    raw = yaml.safe_load(text)
+        raw = load_yaml_file(Path(name_or_path), VesselError, "wind coefficient file")
+    missing = [
+        k for k in ("angle_deg", *COEFFICIENT_NAMES) if not isinstance(raw, dict) or k not in raw
+    ]
+    if missing:
+        raise VesselError(
+            f"wind coefficients: keys {', '.join(missing)} are missing; allowed: a mapping with "
+            f"angle_deg and {', '.join(COEFFICIENT_NAMES)}",
+            key,
+        )
     angle_deg = np.asarray(raw["angle_deg"], dtype=float)
     if angle_deg[0] != 0.0 or angle_deg[-1] != 360.0 or np.any(np.diff(angle_deg) <= 0.0):
         raise ValueError(
