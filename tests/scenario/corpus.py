@@ -306,6 +306,18 @@ BUILD: list[tuple[str, dict, type, str]] = [
         S,
         "control.thruster_depth",
     ),
+    (
+        "observer-gain-minus-1e6",
+        {"sensors": {"position": {}}, "observer": {"kind": "passive", "raw": {"K1": [-1e6] * 12}}},
+        S,
+        "observer gains: the estimation error grows",
+    ),
+    (
+        "observer-gain-too-stiff",
+        {"sensors": {"position": {}}, "observer": {"kind": "passive", "raw": {"K2": [1e6] * 6}}},
+        S,
+        "too fast for the observer's RK4 step",
+    ),
     ("waves-band-outside-db", {"waves.omega_min": 5.0, "waves.omega_max": 6.0}, S, "waves"),
 ]
 

@@ -166,11 +166,59 @@ def _thruster_depths(sc: Scenario, vessel) -> list[str]:
     return out
 
 
+RK4_REAL_LIMIT = 2.78
+"""|lambda h| beyond which classical RK4 is unstable on the negative real axis [-]."""
+
+
+def _observer_stability(sim) -> list[str]:
+    """The passive observer's error dynamics: stable, and stable at its RK4 sample time.
+
+    With the plant equal to the observer's model, the estimation error obeys
+    ``e' = F e`` with ``F`` the Jacobian of the observer's right-hand side (thesis eq. 3.1)
+    in its own state; a gain of the wrong sign (``observer.raw.K1 = -1e6``) gives an
+    eigenvalue with a positive real part, an excessive one an eigenvalue beyond RK4's
+    stability bound at the observer's sample time. Found here, before the run, instead of a
+    quadratic-programme failure minutes into it.
+    """
+    from posmoor.navigation.model import N_STATE, npo_rhs
+    from posmoor.navigation.observers import PassiveObserver
+
+    out = []
+    for b in sim.blocks:
+        if not isinstance(b, PassiveObserver):
+            continue
+        n = N_STATE  # xi (12), eta, b, nu (6 each)
+        y, have, tau = np.zeros(6), np.ones(6), np.zeros(6)
+        args = (y, have, tau, b.gains, b.model, b.Minv, b.Aw)
+        F = np.empty((n, n))
+        for j in range(n):
+            dx = np.zeros(n)
+            dx[j] = 1e-6
+            F[:, j] = (npo_rhs(dx, *args) - npo_rhs(-dx, *args)) / 2e-6
+        lam = np.linalg.eigvals(F)
+        scale = float(np.max(np.abs(lam))) if lam.size else 0.0
+        worst = lam[int(np.argmax(lam.real))]
+        if worst.real > 1e-6 * max(scale, 1.0):
+            out.append(
+                f"observer gains: the estimation error grows (eigenvalue {worst.real:.3g} "
+                f"{worst.imag:+.3g}j 1/s of the error dynamics, thesis eq. 3.1); check the signs "
+                "and sizes of observer.raw K1..K4; allowed: gains whose error dynamics decay"
+            )
+        elif scale * b.sample_time > RK4_REAL_LIMIT:
+            out.append(
+                f"observer gains: fastest error mode {scale:.3g} 1/s is too fast for the "
+                f"observer's RK4 step {b.sample_time} s (|lambda h| = {scale * b.sample_time:.3g}"
+                f" > {RK4_REAL_LIMIT}); allowed: smaller gains (observer.raw) or a shorter "
+                f"observer.sample_time (<= {RK4_REAL_LIMIT / scale:.3g} s)"
+            )
+    return out
+
+
 def _built_checks(sc: Scenario, sim) -> tuple[list[str], list[str]]:
     """Cross-checks that need the built plant: (problems, warnings)."""
     plant = sim.plant
     v = plant.vessel
-    problems: list[str] = _thruster_depths(sc, v)
+    problems: list[str] = _thruster_depths(sc, v) + _observer_stability(sim)
     warnings: list[str] = []
     draught = float(getattr(v, "draught", 0.0) or 0.0)
     if draught > 0 and sc.water_depth <= draught:
