@@ -39,9 +39,9 @@ __all__ = [
 DEFAULT_MAX_STEPS = 5_000_000
 """Most plant steps a run may take without ``--allow-long`` (``POSMOOR_MAX_STEPS``) [-]."""
 
-STEPS_PER_SECOND = 2.0e4
-"""Rough throughput of the compiled plant loop on one core, for the estimate in the refusal
-(measured on the default storm: 54 000 steps in about 2-3 s of wall time) [1/s]."""
+STEPS_PER_SECOND = 2.0e3
+"""Rough throughput for the estimate in the refusal: the default storm (quasi-static lines,
+dt 0.2 s) ran at 370x real time, 1 850 steps/s, on the 2-core development machine [1/s]."""
 
 MAX_PATH_BYTES = 4096
 MAX_NAME_BYTES = 255
@@ -81,7 +81,7 @@ def _check_steps(sc: Scenario, allow_long: bool) -> None:
         raise ResourceLimitError(
             f"duration = {sc.duration} s with dt = {sc.dt} s is {n:.3g} plant steps, more "
             f"than the limit of {limit:.3g} (about {_human(secs)} of wall time at "
-            f"~{STEPS_PER_SECOND:.0e} steps/s, more with dynamic lines or control); "
+            f"~{STEPS_PER_SECOND:.0e} steps/s as with quasi-static lines); "
             "allowed: pass --allow-long (or Python allow_long=True), or raise POSMOOR_MAX_STEPS",
             sc.name,
         )
