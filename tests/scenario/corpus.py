@@ -318,6 +318,19 @@ BUILD: list[tuple[str, dict, type, str]] = [
         S,
         "too fast for the observer's RK4 step",
     ),
+    (
+        "observer-passivity",
+        {"sensors": {"position": {}}, "observer": {"kind": "passive", "omega_b": [10.0] * 6}},
+        S,
+        "passivity",
+    ),
+    ("initial-surge-beyond-bound", {"initial.position": [1e6, 0.0, 0.0]}, S, "initial.position[1]"),
+    (
+        "initial-roll-beyond-bound",
+        {"initial.angles_deg": [80.0, 0.0, 0.0]},
+        S,
+        "initial.angles_deg[1]",
+    ),
     ("waves-band-outside-db", {"waves.omega_min": 5.0, "waves.omega_max": 6.0}, S, "waves"),
 ]
 

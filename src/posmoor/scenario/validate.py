@@ -214,11 +214,36 @@ def _observer_stability(sim) -> list[str]:
     return out
 
 
+def _initial_state(sc: Scenario, plant) -> list[str]:
+    """An initial state beyond the divergence bounds is an input error, not a divergence."""
+    x0 = np.concatenate(
+        [sc.initial.position, np.deg2rad(sc.initial.angles_deg), sc.initial.velocity]
+    )
+    bound = np.asarray(plant.bound, dtype=float)
+    fields = (
+        [("initial.position", i, "m") for i in range(3)]
+        + [("initial.angles_deg", i, "deg") for i in range(3)]
+        + [("initial.velocity", i, "m/s or rad/s") for i in range(6)]
+    )
+    out = []
+    for k, (name, i, unit) in enumerate(fields):
+        if abs(x0[k]) >= bound[k]:
+            given = sc.initial.angles_deg[i] if "angles" in name else x0[k]
+            limit = np.rad2deg(bound[k]) if "angles" in name else bound[k]
+            out.append(
+                f"{name}[{i + 1}] = {given:.6g} {unit}: beyond the bound {limit:.3g} {unit} at "
+                "which a run is declared diverged; allowed: |value| < the bound"
+            )
+    return out
+
+
 def _built_checks(sc: Scenario, sim) -> tuple[list[str], list[str]]:
     """Cross-checks that need the built plant: (problems, warnings)."""
     plant = sim.plant
     v = plant.vessel
-    problems: list[str] = _thruster_depths(sc, v) + _observer_stability(sim)
+    problems: list[str] = (
+        _initial_state(sc, plant) + _thruster_depths(sc, v) + _observer_stability(sim)
+    )
     warnings: list[str] = []
     draught = float(getattr(v, "draught", 0.0) or 0.0)
     if draught > 0 and sc.water_depth <= draught:
