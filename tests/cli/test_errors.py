@@ -90,13 +90,17 @@ def test_bad_arguments_give_one_clear_error(tmp_path, no_run, case):
     assert needle in r.output, r.output
 
 
-def test_overwrite_and_allow_long_let_the_run_start(tmp_path, no_run):
+def test_overwrite_and_allow_long_let_the_run_start(tmp_path, no_run, monkeypatch):
     _files(tmp_path)
-    r = runner.invoke(app, ["run", "default", *FAST, "-o", str(tmp_path / "done"), "--overwrite"])
-    assert r.exit_code == 70 and "BOOM" in r.output
+    lin = ["--set", "mooring={type: linear, natural_periods: {surge: 166, sway: 157, yaw: 139}}"]
     r = runner.invoke(
-        app, ["scenario", "check", "model-tank", "--set", "dt=1e-5", "--allow-long", "--json"]
+        app, ["run", "default", *FAST, *lin, "-o", str(tmp_path / "done"), "--overwrite"]
     )
+    assert r.exit_code == 70 and "BOOM" in r.output
+    monkeypatch.setenv("POSMOOR_MAX_STEPS", "100")  # 500 steps: beyond it
+    r = runner.invoke(app, ["scenario", "check", "default", *FAST, *lin])
+    assert r.exit_code == 2 and "500 plant steps" in r.output and "--allow-long" in r.output
+    r = runner.invoke(app, ["scenario", "check", "default", *FAST, *lin, "--allow-long"])
     assert r.exit_code == 0, r.output
 
 
