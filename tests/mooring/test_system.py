@@ -230,7 +230,7 @@ def test_equilibrium_balances_load_and_small_load_is_linear():
 
     system = quiet_layout("north-sea")
     load = np.array([2e6, -1e6, 0, 0, 0, 5e6])
-    eta = system.equilibrium(load)
+    eta = system.equilibrium(load, frame="body")
     assert np.max(np.abs((system.force(eta) + load)[[0, 1, 5]])) < 1e-3 * 100
     # Small load: eta_h = K_h^-1 load_h to second order.
     small = 1e-3 * load
@@ -240,7 +240,7 @@ def test_equilibrium_balances_load_and_small_load_is_linear():
     np.testing.assert_allclose(e_small[[0, 1, 5]], lin, rtol=2e-3)
     # 6 DOF with hydrostatics: tau_moor - tau_ballast + load - G eta = 0.
     G = load_vessel("cyberrig1").G
-    e6 = system.equilibrium(load, G=G, dofs=6)
+    e6 = system.equilibrium(load, frame="body", G=G, dofs=6)
     ballast = np.zeros(6)
     ballast[2:5] = system.force(np.zeros(6))[2:5]
     r = system.force(e6) - ballast + load - G @ e6
@@ -286,3 +286,28 @@ def test_linearised_mooring_is_the_rest_stiffness():
     tau_lin = lin.force(eta, np.zeros(6))
     tau = system.force(eta) - system.force(np.zeros(6))
     assert tau_lin[0] == pytest.approx(tau[0], rel=5e-3)
+
+
+def test_equilibrium_under_earth_fixed_load_solves_the_earth_frame_balance():
+    # An environmental load from fixed directions: [F_n; M_n] in NED. The rig yaws, so in
+    # body axes the load turns; the earth-frame balance F_moor,n(eta) + F_n = 0 is solved
+    # independently with SciPy (hybrid Powell) on the NED line load.
+    from scipy.optimize import root
+
+    system = quiet_layout("north-sea")
+    load = np.array([2e6, -1.5e6, 0, 0, 0, 8e7])  # a large yaw moment: the rig turns ~4 deg
+    eta = system.equilibrium(load, tol=1e-7)
+    assert abs(np.degrees(eta[5])) > 2.0
+
+    def balance(z):
+        e = np.array([z[0], z[1], 0.0, 0.0, 0.0, z[2]])
+        return (system.force_earth(e) + load)[[0, 1, 5]] / np.array([1e6, 1e6, 1e8])
+
+    sol = root(balance, np.zeros(3), method="hybr", tol=1e-12)
+    assert np.max(np.abs(balance(sol.x))) < 1e-9
+    np.testing.assert_allclose(eta[[0, 1, 5]], sol.x, rtol=0, atol=1e-6)
+    # Held in body axes the same numbers give another equilibrium (the 6 %).
+    eb = system.equilibrium(load, frame="body", tol=1e-7)
+    assert np.max(np.abs(eb[[0, 1]] - eta[[0, 1]])) > 1e-3 * np.hypot(eta[0], eta[1])
+    with pytest.raises(ValueError, match="frame='ned'"):
+        system.equilibrium(load, frame="ned")

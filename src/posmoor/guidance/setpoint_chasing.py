@@ -810,10 +810,10 @@ def steady_position(
     z = sp.copy()
     for _ in range(200):
         f_ned = fe + Kc @ (sp - z)
-        # equilibrium() takes the load in body axes: rotate the NED load by the heading.
+        # the load in body axes (the rotation by the heading is the chasing model's own)
         c, s = math.cos(z[2]), math.sin(z[2])
         body = np.array([c * f_ned[0] + s * f_ned[1], -s * f_ned[0] + c * f_ned[1], f_ned[2]])
-        e = system.equilibrium(body, active=act, eta0=_eta6(z), tol=1e-6)
+        e = system.equilibrium(body, frame="body", active=act, eta0=_eta6(z), tol=1e-6)
         z_new = e[[0, 1, 5]]
         if np.max(np.abs(z_new - z)) < tol:
             return z_new

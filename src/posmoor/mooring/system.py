@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 import warnings
 from dataclasses import dataclass, field
+from typing import Literal
 
 import numpy as np
 from numba import njit
@@ -536,6 +537,7 @@ class MooringSystem:
         self,
         load: Array,
         *,
+        frame: Literal["earth", "body"] = "earth",
         G: Array | None = None,
         dofs: int = 3,
         active: NDArray[np.bool_] | None = None,
@@ -543,19 +545,24 @@ class MooringSystem:
         tol: float = 1e-3,
         max_iter: int = 100,
     ) -> Array:
-        """Static equilibrium of the moored rig under a mean load (held fixed in body axes).
+        """Static equilibrium of the moored rig under a mean load, fixed in earth or body axes.
 
         3 DOF: ``tau_moor,h(x, y, psi) + load_h = 0`` with heave, roll, pitch held at 0.
         6 DOF: ``tau_moor(eta) - tau_ballast + load - G eta = 0``, with ``tau_ballast`` the
         heave, roll and pitch part of the intact rest load (the rig is ballasted to its draft
         with the mooring attached) and G the hydrostatic restoring (thesis eq. 2.26).
-        Newton with the analytic Jacobian (``stiffness_body``) and step halving.
+        An earth-fixed load ``[F_n; M_n]`` (wind, current and mean wave drift from fixed
+        directions) acts on the rig as ``[R^T F_n; R^T M_n]``: it turns in body axes as the rig
+        yaws. Newton with the analytic Jacobian (``stiffness_body`` plus the derivative of that
+        rotation, ``d(R^T) v = R^T S(v) d omega``) and step halving.
 
         Parameters
         ----------
         load : (6,) or (3,) array
-            Mean environmental load on the rig, body axes about CO; 3 entries are
-            ``[X, Y, N]``. [N, N m]
+            Mean load on the rig about CO; 3 entries are ``[X, Y, N]``. [N, N m]
+        frame : {"earth", "body"}
+            Axes the load is fixed in: ``"earth"`` (default; NED, as environmental loads from
+            fixed directions are) or ``"body"`` (turns with the rig, e.g. a thrust).
         G : (6, 6) array
             Hydrostatic restoring (required for 6 DOF). [N/m, N, N m]
         dofs : {3, 6}
@@ -576,6 +583,8 @@ class MooringSystem:
             load = np.array([load[0], load[1], 0.0, 0.0, 0.0, load[2]])
         if dofs not in (3, 6):
             raise ValueError(f"dofs={dofs!r} must be 3 or 6")
+        if frame not in ("earth", "body"):
+            raise ValueError(f"frame={frame!r} must be 'earth' or 'body'")
         if dofs == 6 and G is None:
             raise ValueError("dofs=6 needs the hydrostatic restoring matrix G")
         idx = [0, 1, 5] if dofs == 3 else list(range(6))
@@ -585,9 +594,16 @@ class MooringSystem:
             ballast[2:5] = self.rest_load()[2:5]
         scale = np.array([1.0, 1.0, 1.0, 100.0, 100.0, 100.0])[idx]
         eta = np.zeros(6) if eta0 is None else np.asarray(eta0, dtype=float).copy()
+        earth = frame == "earth"
+
+        def load_body(e):
+            if not earth:
+                return load
+            R = Rzyx(e[3], e[4], e[5])
+            return np.concatenate((R.T @ load[:3], R.T @ load[3:]))
 
         def resid(e):
-            r = self.force(e, active) - ballast + load - (Gm @ e if dofs == 6 else 0.0)
+            r = self.force(e, active) - ballast + load_body(e) - (Gm @ e if dofs == 6 else 0.0)
             return r[idx]
 
         r = resid(eta)
@@ -595,6 +611,12 @@ class MooringSystem:
             if np.max(np.abs(r) / scale) <= tol:
                 return eta
             J = self.stiffness_body(eta, active) + (Gm if dofs == 6 else 0.0)
+            if earth:
+                # -d(R^T v)/d Theta = -R^T S(v) R T^-1 for a fixed NED vector v
+                R = Rzyx(eta[3], eta[4], eta[5])
+                B = R @ np.linalg.inv(Tzyx(eta[3], eta[4]))
+                J[:3, 3:] -= R.T @ Smtrx(load[:3]) @ B
+                J[3:, 3:] -= R.T @ Smtrx(load[3:]) @ B
             step = np.linalg.solve(J[np.ix_(idx, idx)], r)
             lam = 1.0
             m0 = np.linalg.norm(r / scale)
@@ -612,8 +634,8 @@ class MooringSystem:
                 break
             eta, r = trial, rt
         raise RuntimeError(
-            f"mooring equilibrium did not converge under load {load.tolist()} "
-            f"(residual {np.max(np.abs(r) / scale):.3g} N)"
+            f"mooring equilibrium did not converge under the {frame}-fixed load "
+            f"{load.tolist()} (residual {np.max(np.abs(r) / scale):.3g} N)"
         )
 
     # --- offsets ---------------------------------------------------------------------------
