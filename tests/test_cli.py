@@ -6,6 +6,7 @@ import pytest
 import xarray as xr
 from typer.testing import CliRunner
 
+import posmoor
 from posmoor.cli import app
 
 runner = CliRunner()
@@ -62,18 +63,22 @@ def test_run_writes_results_summary_and_plots(tmp_path):
         ],
     )
     assert r.exit_code == 0, r.output
-    ds = xr.open_dataset(out / "results.nc", engine="h5netcdf")
+    raw = xr.open_dataset(out / "results.nc", engine="h5netcdf")
+    assert raw.attrs["Conventions"] == "CF-1.10" and "eta_surge" in raw  # per-DOF in the file
+    raw.close()
+    ds = posmoor.open_results(out / "results.nc").dataset
     assert ds.attrs["seed"] == 3 and float(ds.time[-1]) == 120.0
     for v in ("eta", "nu", "tau_wave1", "tau_wave2", "tau_wind", "tau_current", "tau_mooring"):
         assert ds[v].dims == ("time", "dof") and "units" in ds[v].attrs
     assert list(ds.dof.values) == ["surge", "sway", "heave", "roll", "pitch", "yaw"]
     s = json.loads((out / "summary.json").read_text())
-    surge = ds.eta.sel(dof="surge").values
+    # statistics exclude the start-up (recorded in the file and in the summary)
+    assert s["_run"]["startup_s"] == ds.attrs["startup_s"] > 0
+    surge = ds.eta.sel(dof="surge").values[ds.time.values >= ds.attrs["startup_s"]]
     assert abs(s["eta"]["surge"]["mean"] - surge.mean()) < 1e-12
     assert abs(s["eta"]["surge"]["max"] - surge.max()) < 1e-12
     for png in ("timeseries.png", "footprint.png", "response_spectra.png"):
         assert (out / png).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    ds.close()
     r = runner.invoke(app, ["plot", str(out / "results.nc"), "-o", str(tmp_path / "p")])
     assert r.exit_code == 0 and (tmp_path / "p" / "footprint.png").exists()
 

@@ -9,11 +9,8 @@ import pytest
 import xarray as xr
 from scipy.optimize import minimize_scalar
 
-from posmoor.analysis.statistics import (
-    most_probable_maximum_rayleigh,
-    summary_statistics,
-    zero_upcrossing_period,
-)
+from posmoor.analysis.statistics import most_probable_maximum_rayleigh, zero_upcrossing_period
+from posmoor.analysis.summary import summary_statistics
 
 DOF = ["surge", "sway", "heave", "roll", "pitch", "yaw"]
 
@@ -45,10 +42,24 @@ def _dataset() -> tuple[xr.Dataset, np.ndarray, np.ndarray, np.ndarray]:
 def test_summary_statistics_match_sinusoids_and_are_json_safe():
     ds, means, amps, periods = _dataset()
     s = summary_statistics(ds)
-    assert set(s) == {"eta", "nu", "tau_current", "wave_elevation", "line_tension_fairlead"}
+    assert set(s) == {
+        "eta",
+        "nu",
+        "tau_current",
+        "wave_elevation",
+        "line_tension_fairlead",
+        "offset_horizontal",
+    }
     assert list(s["eta"]) == DOF
     for j, dof in enumerate(DOF):
         e = s["eta"][dof]
+        if dof in ("roll", "pitch", "yaw"):  # angles in degrees, keys ending _deg
+            assert e["units"] == "deg"
+            e = {
+                k.removesuffix("_deg"): v * (np.pi / 180 if k.endswith("_deg") else 1)
+                for k, v in e.items()
+                if isinstance(v, float)
+            }
         # Whole periods in the record: the sample mean and std are the analytic ones.
         assert e["mean"] == pytest.approx(means[j], abs=1e-6 * amps[j])
         assert e["std"] == pytest.approx(amps[j] / np.sqrt(2.0), rel=1e-4)
@@ -58,11 +69,21 @@ def test_summary_statistics_match_sinusoids_and_are_json_safe():
         assert e["tz"] == pytest.approx(periods[j], rel=1e-4)
         n = 1000.0 / periods[j]
         mpm = means[j] + amps[j] / np.sqrt(2.0) * np.sqrt(2.0 * np.log(n))
-        assert e["mpm"] == pytest.approx(mpm, rel=1e-4)
+        assert e["mpm_max"] == pytest.approx(mpm, rel=1e-4)
+        assert e["mpm_min"] == pytest.approx(2 * means[j] - mpm, rel=1e-4)
         # d/dt of A sin(w t) has amplitude A w.
         assert s["nu"][dof]["max"] == pytest.approx(amps[j] * 2 * np.pi / periods[j], rel=1e-3)
     c = s["tau_current"]["yaw"]
-    assert c == {"mean": 3e6, "std": 0.0, "min": 3e6, "max": 3e6, "tz": None, "mpm": None}
+    assert c["units"] == "N m"
+    assert {k: c[k] for k in ("mean", "std", "min", "max", "tz", "mpm_max", "mpm_min")} == {
+        "mean": 3e6,
+        "std": 0.0,
+        "min": 3e6,
+        "max": 3e6,
+        "tz": None,
+        "mpm_max": None,
+        "mpm_min": None,
+    }
     assert s["wave_elevation"]["std"] == pytest.approx(1.5 / np.sqrt(2.0), rel=1e-4)
     assert s["line_tension_fairlead"]["2"]["tz"] == pytest.approx(12.5, rel=1e-4)
 
@@ -70,7 +91,7 @@ def test_summary_statistics_match_sinusoids_and_are_json_safe():
     assert json.loads(text) == s
     for name in ("eta", "nu", "tau_current"):
         for stats in s[name].values():
-            assert all(v is None or type(v) is float for v in stats.values())
+            assert all(v is None or type(v) in (float, str) for v in stats.values())
 
 
 def test_zero_upcrossing_period_of_gaussian_process_follows_rice():
@@ -125,5 +146,5 @@ def test_nan_padding_of_an_interrupted_run_is_skipped():
     eta[:, 5] = np.nan
     s = summary_statistics(ds.assign(eta=(("time", "dof"), eta)), variables=["eta"])
     assert s["eta"]["surge"]["max"] == pytest.approx(means[0] + amps[0], abs=1e-4 * amps[0])
-    assert s["eta"]["yaw"] == dict.fromkeys(("mean", "std", "min", "max", "tz", "mpm"))
+    assert all(v is None for k, v in s["eta"]["yaw"].items() if k != "units")
     json.dumps(s, allow_nan=False)

@@ -6,11 +6,7 @@ Naess and Moan 2013, ch. 7) and the zero-upcrossing period counted from the reco
 
 from __future__ import annotations
 
-from collections.abc import Iterable
-from typing import Any
-
 import numpy as np
-import xarray as xr
 from numpy.typing import ArrayLike
 
 
@@ -84,75 +80,3 @@ def most_probable_maximum_rayleigh(std: float, duration: float, tz: float) -> fl
     if n <= 1.0:
         raise ValueError(f"duration / tz = {n:g} must exceed 1 (duration={duration}, tz={tz})")
     return float(std * np.sqrt(2.0 * np.log(n)))
-
-
-def _stats(t: np.ndarray, x: np.ndarray, duration: float) -> dict[str, float | None]:
-    """mean, std, min, max, T_z and the Rayleigh most probable maximum level of one series."""
-    # An interrupted run may leave NaN padding; NaN is not valid JSON, so skip such samples.
-    ok = np.isfinite(x)
-    t, x = t[ok], x[ok]
-    if x.size == 0:
-        return dict.fromkeys(("mean", "std", "min", "max", "tz", "mpm"))
-    mean = float(np.mean(x))
-    std = float(np.std(x))
-    out: dict[str, float | None] = {
-        "mean": mean,
-        "std": std,
-        "min": float(np.min(x)),
-        "max": float(np.max(x)),
-        "tz": None,
-        "mpm": None,
-    }
-    # A constant load (current, mean wind) has no maxima to speak of.
-    if std > 0.0:
-        tz = zero_upcrossing_period(t, x)
-        out["tz"] = tz
-        if tz is not None and duration > tz:
-            out["mpm"] = mean + most_probable_maximum_rayleigh(std, duration, tz)
-    return out
-
-
-def summary_statistics(
-    ds: xr.Dataset, variables: Iterable[str] | None = None, duration: float | None = None
-) -> dict[str, Any]:
-    """JSON-safe summary of every time series in a results dataset.
-
-    Parameters
-    ----------
-    ds : xarray.Dataset
-        Results with dimension ``time`` [s] (conventions.md, Results).
-    variables : iterable of str, optional
-        Names to summarise. Default: every data variable along ``time``, i.e. ``eta``,
-        ``nu``, every ``tau_*``, ``wave_elevation`` and later line tensions and thrusts.
-    duration : float, optional
-        Duration the most probable maximum refers to. Default: the record length. [s]
-
-    Returns
-    -------
-    dict
-        ``{name: {label: stats}}`` for variables with a second dimension (labels are the
-        coordinate values as str: ``"surge"``, ``"1"``), ``{name: stats}`` for 1-D ones.
-        ``stats`` has ``mean``, ``std``, ``min``, ``max`` [unit of the variable], ``tz`` [s]
-        and ``mpm`` (mean + sigma sqrt(2 ln(duration / tz)), the Rayleigh most probable
-        maximum level, narrow-band assumption) [unit]; the last two are None where they do
-        not apply. Non-finite samples are skipped. Only Python floats, str and None, so
-        ``json.dumps(..., allow_nan=False)`` takes it as is.
-    """
-    t = np.asarray(ds["time"].values, dtype=float)
-    length = float(t[-1] - t[0]) if t.size else 0.0
-    dur = length if duration is None else float(duration)
-    names = [n for n in ds.data_vars if "time" in ds[n].dims] if variables is None else variables
-
-    summary: dict[str, Any] = {}
-    for name in names:
-        da = ds[name].transpose("time", ...)
-        if da.ndim == 1:
-            summary[str(name)] = _stats(t, np.asarray(da.values, dtype=float), dur)
-            continue
-        (dim,) = da.dims[1:]
-        labels = da[dim].values if dim in da.coords else np.arange(da.shape[1])
-        summary[str(name)] = {
-            str(label): _stats(t, np.asarray(da.values[:, j], dtype=float), dur)
-            for j, label in enumerate(labels)
-        }
-    return summary

@@ -246,6 +246,13 @@ class Scenario(_Model):
     water_depth: float = Field(200.0, gt=0.0, le=12000.0, description="Water depth [m]")
     duration: float = Field(10800.0, gt=0.0, le=30 * 86400.0, description="Simulated time [s]")
     dt: float = Field(0.2, gt=0.0, le=60.0, description="Plant integration step (RK4) [s]")
+    startup: float | None = Field(
+        None,
+        ge=0.0,
+        description="Start-up at the head of the record: recorded, but excluded from every "
+        "statistic, summary and extreme [s]; null: 3 periods of the slowest moored mode "
+        "(surge, sway or yaw), at most half the duration",
+    )
     seed: int = Field(1, ge=0, description="Seed of every random source (conventions.md)")
     waves: Waves = Field(default_factory=Waves, description="Irregular waves")
     wind: Wind = Field(default_factory=Wind, description="Wind")
@@ -287,6 +294,11 @@ class Scenario(_Model):
     def _check(self) -> Scenario:
         if self.dt > self.duration:
             raise ValueError(f"dt = {self.dt} s is longer than duration = {self.duration} s")
+        if self.startup is not None and self.startup >= self.duration:
+            raise ValueError(
+                f"startup = {self.startup} s leaves no record to analyse: it must be shorter "
+                f"than duration = {self.duration} s"
+            )
         if self.setpoint_chasing is not None or (
             self.control is not None and self.control.mode == "backstepping"
         ):

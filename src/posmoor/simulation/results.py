@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import datetime as _dt
 import json
 import os
+import re
 from pathlib import Path
 
 import numpy as np
@@ -111,9 +113,260 @@ def make_dataset(
             "completed": "true" if completed else "false",
             "events": json.dumps([[float(te), str(txt)] for te, txt in (events or [])]),
             "conventions": CONVENTIONS_HELP,
+            "created": _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"),
+            "git_revision": git_revision(),
+            **_source_files(scenario),
         },
     )
+    if getattr(scenario, "startup", None) is not None:
+        ds.attrs["startup_s"] = float(scenario.startup)
     return ds
+
+
+def git_revision() -> str:
+    """The git revision of the posmoor source tree, ``""`` when it is not a git checkout."""
+    import subprocess
+
+    here = Path(__file__).resolve().parent
+    try:
+        out = subprocess.run(
+            ["git", "rev-parse", "--short=12", "HEAD"],
+            cwd=here,
+            capture_output=True,
+            text=True,
+            timeout=5,
+            check=False,
+        )
+    except (OSError, subprocess.SubprocessError):
+        return ""
+    rev = out.stdout.strip() if out.returncode == 0 else ""
+    if rev:
+        dirty = subprocess.run(
+            ["git", "status", "--porcelain", "--untracked-files=no"],
+            cwd=here,
+            capture_output=True,
+            text=True,
+            timeout=5,
+            check=False,
+        )
+        if dirty.returncode == 0 and dirty.stdout.strip():
+            rev += "-dirty"
+    return rev
+
+
+def _source_files(scenario) -> dict[str, str]:
+    """The vessel and layout files of a scenario as text, so a results file is self-contained."""
+    from importlib import resources
+
+    out: dict[str, str] = {}
+
+    def text(name: str, package: str, folder: str) -> str:
+        p = Path(name)
+        if p.suffix in (".yaml", ".yml") and p.is_file():
+            return p.read_text(encoding="utf-8")
+        res = resources.files(package) / folder / f"{name}.yaml"
+        return res.read_text(encoding="utf-8") if res.is_file() else ""
+
+    vessel = getattr(scenario, "vessel", None)
+    if isinstance(vessel, str):
+        out["vessel_file"] = text(vessel, "posmoor.scenario", "vessels")
+    mooring = getattr(scenario, "mooring", None)
+    layout = getattr(mooring, "layout", None)
+    if isinstance(layout, str):
+        out["layout_file"] = text(layout, "posmoor.mooring", "data")
+    return out
+
+
+# --------------------------------------------------------------------------------------------
+# CF-1.10 files: the in-memory (time, dof) layout is converted at the file boundary
+# --------------------------------------------------------------------------------------------
+
+#: CF standard names of posmoor quantities (CF standard name table, v84); others have none.
+STANDARD_NAMES = {
+    "time": "time",
+    "eta_roll": "platform_roll",
+    "eta_pitch": "platform_pitch",
+    "eta_yaw": "platform_yaw",
+}
+_TRANSLATIONS = ("surge", "sway", "heave")
+_DOF_H = ("surge", "sway", "yaw")
+#: posmoor unit strings that udunits does not know, and their udunits spelling
+_UDUNITS = {"-": "1", "rev/s": "s-1", "": "1"}
+_PART = re.compile(r"\s*([^,(]+?)\s*\(([^)]*)\)")
+
+
+def _component_unit(units: str, label: str) -> str:
+    """The unit of one DOF from a 6-DOF string ``"m (surge, sway, heave), rad (roll, ...)"``."""
+    parts = _PART.findall(units)
+    if parts:
+        rot = label in ("roll", "pitch", "yaw")
+        if len(parts) == 1:
+            return parts[0][0]
+        return parts[1][0] if rot else parts[0][0]
+    if "," in units:  # "m/s, rad/s": translations, rotations
+        a, b = (u.strip() for u in units.split(",", 1))
+        return b if label in ("roll", "pitch", "yaw") else a
+    return units.strip()
+
+
+def _udunits(units: str) -> str:
+    return _UDUNITS.get(units.strip(), units.strip())
+
+
+def to_cf(ds: xr.Dataset) -> xr.Dataset:
+    """The results dataset in CF-1.10 form, as ``results.nc`` holds it.
+
+    Every variable along ``dof`` (6) or ``dof_h`` (surge, sway, yaw) becomes one variable per
+    DOF, ``<name>_<dof>``, with one udunits unit (``eta_surge`` [m], ``eta_roll`` [rad],
+    ``tau_wind_yaw`` [N m]) and, where CF has one, a ``standard_name``; the attributes
+    ``posmoor_vector``/``posmoor_component`` say how to put them together again
+    (:func:`from_cf`). Events become the variables ``event_time`` and ``event_description``
+    along ``event``; ``completed`` and the start-up become the flag variables
+    ``run_completed`` and ``in_startup``. Global attributes: ``Conventions``, ``history``,
+    ``source`` and the provenance (creation time, posmoor version, git revision, the scenario,
+    vessel and layout files).
+    """
+    data: dict = {}
+    for name, da in ds.data_vars.items():
+        name = str(name)
+        attrs = dict(da.attrs)
+        units = str(attrs.pop("units", ""))
+        long = str(attrs.pop("long_name", name))
+        dim = next((d for d in da.dims if d in ("dof", "dof_h")), None)
+        if dim is None:
+            a = {**attrs, "long_name": long, "units": _udunits(units)}
+            if units == "rev/s":
+                a["long_name"] = f"{long} (revolutions per second)"
+            data[name] = da.copy(deep=False).assign_attrs(a)
+            continue
+        labels = (
+            [str(v) for v in da[dim].values]
+            if dim in ds.coords
+            else list(DOF_NAMES if dim == "dof" else _DOF_H)
+        )
+        for j, label in enumerate(labels):
+            key = f"{name}_{label}"
+            comp = da.isel({dim: j}, drop=True)
+            a = {
+                **attrs,
+                "long_name": f"{long}: {label}",
+                "units": _udunits(_component_unit(units, label)),
+                "posmoor_vector": name,
+                "posmoor_component": label,
+                "posmoor_dimension": dim,
+            }
+            if key in STANDARD_NAMES:
+                a["standard_name"] = STANDARD_NAMES[key]
+            data[key] = comp.assign_attrs(a)
+    out = xr.Dataset(data)
+    out = out.drop_vars([c for c in ("dof", "dof_h") if c in out.coords])
+    out["time"].attrs.update(
+        {"standard_name": "time", "units": "s", "axis": "T", "long_name": "simulated time"}
+    )
+    for d in ("line", "thruster"):
+        if d in out.coords:
+            out[d].attrs.update({"long_name": f"{d} number (1-based)", "units": "1"})
+    ev = json.loads(ds.attrs.get("events", "[]") or "[]")
+    out["event_time"] = (
+        ("event",),
+        np.array([float(e[0]) for e in ev], dtype=float),
+        {"long_name": "time of a discrete event (line break, fault, mode switch)", "units": "s"},
+    )
+    out["event_description"] = (
+        ("event",),
+        np.array([str(e[1]) for e in ev], dtype=object),
+        {"long_name": "what happened at event_time"},
+    )
+    done = ds.attrs.get("completed", "true") == "true"
+    out["run_completed"] = (
+        (),
+        np.int8(done),
+        {
+            "long_name": "the run reached its duration (0: interrupted, partial results)",
+            "flag_values": np.array([0, 1], dtype=np.int8),
+            "flag_meanings": "interrupted completed",
+        },
+    )
+    from posmoor.analysis.summary import startup_mask
+
+    out["in_startup"] = (
+        ("time",),
+        startup_mask(ds).astype(np.int8),
+        {
+            "long_name": "sample inside the start-up, excluded from every statistic",
+            "flag_values": np.array([0, 1], dtype=np.int8),
+            "flag_meanings": "analysed start_up",
+        },
+    )
+    attrs = {k: v for k, v in ds.attrs.items() if k not in ("events", "completed", "conventions")}
+    version = str(ds.attrs.get("posmoor_version", ""))
+    created = str(ds.attrs.get("created", ""))
+    attrs.update(
+        {
+            "Conventions": "CF-1.10",
+            "source": f"posmoor {version}".strip(),
+            "history": f"{created} created by posmoor {version}".strip(),
+            "references": "thesis: thruster-assisted position mooring of CyberRig I, NTNU 2014",
+            "posmoor_conventions": ds.attrs.get("conventions", CONVENTIONS_HELP),
+        }
+    )
+    for k, v in list(attrs.items()):
+        if isinstance(v, bool):
+            attrs[k] = np.int8(v)
+    out.attrs = attrs
+    return out
+
+
+def from_cf(ds: xr.Dataset) -> xr.Dataset:
+    """The in-memory layout of a results file: per-DOF variables back to (time, dof).
+
+    Files written before CF (``eta`` (time, dof), events as JSON) are returned as they are.
+    """
+    if "Conventions" not in ds.attrs:
+        return ds
+    groups: dict[str, list[str]] = {}
+    for name, da in ds.data_vars.items():
+        if "posmoor_vector" in da.attrs:
+            groups.setdefault(da.attrs["posmoor_vector"], []).append(str(name))
+    data = {}
+    for vec, names in groups.items():
+        first = ds[names[0]]
+        dim = first.attrs.get("posmoor_dimension", "dof")
+        labels = [ds[n].attrs["posmoor_component"] for n in names]
+        arr = xr.concat([ds[n] for n in names], dim=dim)
+        if dim == "dof":
+            arr = arr.assign_coords(dof=("dof", labels, {"long_name": "degree of freedom"}))
+            order = [d for d in DOF_NAMES if d in labels]
+            arr = arr.sel(dof=order)
+        units = [ds[n].attrs.get("units", "") for n in names]
+        by = dict(zip(labels, units, strict=True))
+        # back to the composite string of the in-memory layout, "m (surge, ...), rad (...)"
+        groups_u: dict[str, list[str]] = {}
+        for lab in (d for d in (*DOF_NAMES, "surge", "sway", "yaw") if d in by):
+            if lab not in groups_u.get(by[lab], []):
+                groups_u.setdefault(by[lab], []).append(lab)
+        arr.attrs = {
+            "units": ", ".join(f"{u} ({', '.join(labs)})" for u, labs in groups_u.items()),
+            "long_name": str(first.attrs.get("long_name", vec)).rsplit(":", 1)[0],
+        }
+        data[vec] = arr.transpose("time", dim, ...)
+    skip = {n for ns in groups.values() for n in ns}
+    skip |= {"event_time", "event_description", "run_completed", "in_startup"}
+    for name, da in ds.data_vars.items():
+        if name not in skip:
+            data[str(name)] = da
+    out = xr.Dataset(data, coords={k: v for k, v in ds.coords.items() if k != "event"})
+    attrs = dict(ds.attrs)
+    for k in ("Conventions", "source", "history", "references"):
+        attrs.pop(k, None)
+    attrs["conventions"] = attrs.pop("posmoor_conventions", CONVENTIONS_HELP)
+    if "event_time" in ds:
+        ev = zip(ds["event_time"].values, ds["event_description"].values, strict=True)
+        attrs["events"] = json.dumps([[float(t), str(txt)] for t, txt in ev])
+    if "run_completed" in ds:
+        attrs["completed"] = "true" if int(ds["run_completed"].values) else "false"
+    out.attrs = attrs
+    return out
 
 
 class Results:
@@ -132,23 +385,53 @@ class Results:
         self.dataset = dataset
         self.scenario = scenario
         self.plant = plant
+        if "startup_s" not in dataset.attrs and scenario is not None:
+            from posmoor.simulation.initial import startup_duration
+
+            periods = plant.natural_periods if plant is not None else None
+            dataset.attrs["startup_s"] = startup_duration(scenario, periods)
+
+    @property
+    def startup(self) -> float:
+        """Start-up at the head of the record, excluded from every statistic. [s]"""
+        return float(self.dataset.attrs.get("startup_s", 0.0))
+
+    @property
+    def eta(self) -> xr.DataArray:
+        """NED position and Euler angles (time, dof). [m, rad]"""
+        return self.dataset["eta"]
+
+    @property
+    def nu(self) -> xr.DataArray:
+        """Body velocities (time, dof). [m/s, rad/s]"""
+        return self.dataset["nu"]
 
     @property
     def completed(self) -> bool:
         return self.dataset.attrs.get("completed", "true") == "true"
 
     def summary(self) -> dict:
-        """Statistics per variable and DOF (mean, std, min, max; MPM where it applies)."""
-        from posmoor.analysis.statistics import summary_statistics
+        """Statistics and both-sided extremes per variable, DOF and line, start-up excluded.
+
+        See :func:`posmoor.analysis.summary.summary_statistics`; ``_run`` adds the run's
+        facts (scenario, seed, duration, start-up, the window the statistics use [s]).
+        """
+        from posmoor.analysis.summary import summary_statistics
 
         out = summary_statistics(self.dataset)
+        t = self.dataset.time.values
+        t_end = float(t[-1]) if t.size else 0.0
         out["_run"] = {
             "scenario": self.scenario.name if self.scenario is not None else "",
             "seed": int(self.dataset.attrs.get("seed", -1)),
-            "duration_s": float(self.dataset.time.values[-1]) if self.dataset.time.size else 0.0,
+            "duration_s": t_end,
+            "startup_s": self.startup,
+            "statistics_window_s": [min(self.startup, t_end), t_end],
             "completed": self.completed,
             "real_time_factor": float(self.dataset.attrs.get("real_time_factor", np.nan)),
             "posmoor_version": self.dataset.attrs.get("posmoor_version", ""),
+            "git_revision": self.dataset.attrs.get("git_revision", ""),
+            "units": "SI; keys ending _deg in degrees; every entry names its units",
         }
         if self.plant is not None:
             out["_run"]["natural_periods_s"] = self.plant.natural_periods
@@ -160,13 +443,21 @@ class Results:
         return out
 
     def to_netcdf(self, path: str | os.PathLike) -> Path:
-        """Write NetCDF4 (h5netcdf) atomically: a partial file never replaces a good one."""
+        """Write CF-1.10 NetCDF4 (h5netcdf, :func:`to_cf`) atomically.
+
+        A partial file never replaces a good one.
+        """
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
         tmp = path.with_name(path.name + ".part")
+        cf = to_cf(self.dataset)
         # Lossless compression: a 3-hour run is ~4x smaller, at ~0.5 s of write time.
-        enc = {v: {"zlib": True, "complevel": 4} for v in self.dataset.data_vars}
-        self.dataset.to_netcdf(tmp, engine="h5netcdf", encoding=enc)
+        enc = {
+            v: {"zlib": True, "complevel": 4}
+            for v in cf.data_vars
+            if cf[v].ndim and cf[v].dtype.kind in "fiub"
+        }
+        cf.to_netcdf(tmp, engine="h5netcdf", encoding=enc)
         os.replace(tmp, path)
         return path
 
@@ -203,6 +494,6 @@ class Results:
 
 
 def open_results(path: str | os.PathLike) -> Results:
-    """Open a ``results.nc`` written by posmoor."""
+    """Open a ``results.nc`` written by posmoor (CF-1.10, or the earlier (time, dof) files)."""
     with xr.open_dataset(path, engine="h5netcdf") as ds:
-        return Results(ds.load())
+        return Results(from_cf(ds.load()))

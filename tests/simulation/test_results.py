@@ -1,0 +1,92 @@
+"""results.nc follows CF-1.10, is self-contained, and reads back (issue 11 item 4)."""
+
+from __future__ import annotations
+
+import datetime as dt
+import json
+
+import cf_xarray  # noqa: F401  (registers the .cf accessor)
+import numpy as np
+import pytest
+import xarray as xr
+from cf_xarray.units import units as ureg
+
+import posmoor
+from posmoor.simulation.results import STANDARD_NAMES, from_cf, open_results, to_cf
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    sc = posmoor.load_scenario(
+        "line-break",
+        ["duration=120", "output.interval=1.0", "mooring.failures=[{line: 1, time: 60.0}]"],
+    )
+    res = posmoor.simulate(sc)
+    out = tmp_path_factory.mktemp("run")
+    res.save(out, plots=False)
+    return res, out
+
+
+def test_results_file_is_cf_1_10(run):
+    res, out = run
+    with xr.open_dataset(out / "results.nc", engine="h5netcdf") as f:
+        ds = f.load()
+    assert ds.attrs["Conventions"] == "CF-1.10"
+    for key in ("history", "source", "posmoor_version", "git_revision", "scenario"):
+        assert key in ds.attrs
+    dt.datetime.fromisoformat(ds.attrs["created"])
+    # One unit per variable, and udunits/pint can parse it (cf-xarray's unit registry).
+    for name, da in {**ds.data_vars, **ds.coords}.items():
+        if da.dtype.kind not in "fiu" or "flag_values" in da.attrs:  # flags carry no unit
+            continue
+        assert "units" in da.attrs, name
+        ureg.Unit(da.attrs["units"])  # raises on a composite or unknown unit
+        assert "," not in da.attrs["units"], name
+        assert da.attrs.get("long_name"), name
+    # 6-DOF vectors are split: translations and rotations in their own units.
+    assert ds["eta_surge"].attrs["units"] == "m"
+    assert ds["eta_roll"].attrs["units"] == "rad"
+    assert ureg.Unit(ds["tau_wind_yaw"].attrs["units"]) == ureg.Unit("N m")
+    assert ureg.Quantity(1.0, ds["eta_pitch"].attrs["units"]).to(
+        "degree"
+    ).magnitude == pytest.approx(180.0 / np.pi)
+    # Standard names where CF has one; cf-xarray finds them and the time axis.
+    assert ds.cf.standard_names["platform_roll"] == ["eta_roll"]
+    assert set(STANDARD_NAMES.values()) <= set(ds.cf.standard_names)
+    assert ds.cf["T"].name == "time"
+    # Booleans and events are data.
+    assert int(ds["run_completed"]) == 1
+    assert list(ds["run_completed"].attrs["flag_meanings"].split()) == ["interrupted", "completed"]
+    assert ds["event_time"].values.tolist() == [60.0]
+    assert "line 1 broke" in str(ds["event_description"].values[0])
+    assert "events" not in ds.attrs and "completed" not in ds.attrs
+    k = ds["in_startup"].values
+    assert k.dtype == np.int8 and k[0] == 1 and k[-1] == 0
+    assert float(ds.attrs["startup_s"]) == pytest.approx(res.startup)
+    # Self-contained: the vessel and layout files are embedded.
+    from importlib import resources
+
+    layout = (resources.files("posmoor.mooring") / "data" / "north-sea.yaml").read_text()
+    vessel = (resources.files("posmoor.scenario") / "vessels" / "cyberrig1.yaml").read_text()
+    assert ds.attrs["layout_file"] == layout
+    assert ds.attrs["vessel_file"] == vessel
+
+
+def test_results_file_reads_back_with_eta_and_nu(run, tmp_path):
+    res, out = run
+    back = open_results(out / "results.nc")
+    assert back.completed
+    for name, da in res.dataset.data_vars.items():
+        assert back.dataset[name].dims == da.dims, name
+        np.testing.assert_array_equal(back.dataset[name].values, da.values, err_msg=name)
+    assert list(back.eta.dof.values) == list(res.eta.dof.values)
+    np.testing.assert_array_equal(back.nu.values, res.nu.values)
+    assert json.loads(back.dataset.attrs["events"]) == json.loads(res.dataset.attrs["events"])
+    assert back.startup == res.startup
+    # A file of the earlier layout ((time, dof) variables, JSON events) still opens.
+    old = res.dataset.copy()
+    old.attrs = {k: v for k, v in old.attrs.items() if isinstance(v, str | int | float)}
+    old.to_netcdf(tmp_path / "old.nc", engine="h5netcdf")
+    legacy = open_results(tmp_path / "old.nc")
+    np.testing.assert_array_equal(legacy.eta.values, res.eta.values)
+    assert from_cf(to_cf(res.dataset))["eta"].attrs["units"].startswith("m (surge")
