@@ -1,4 +1,4 @@
-"""Standard figures of a results dataset: 6-DOF motions, footprint chart, response spectra.
+"""Standard figures of a results dataset: motions, footprint, spectra, line tensions, thrusters.
 
 Object-oriented matplotlib on the Agg canvas (no pyplot state), so figures can be made in
 worker processes and saved as PNG; the response spectra follow thesis Figs. 4.10-4.11.
@@ -6,7 +6,7 @@ worker processes and saved as PNG; the response spectra follow thesis Figs. 4.10
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -17,6 +17,7 @@ from matplotlib.figure import Figure
 from numpy.typing import ArrayLike, NDArray
 
 from posmoor.analysis.spectra import response_spectrum
+from posmoor.analysis.summary import startup_mask
 
 Array = NDArray[np.float64]
 
@@ -44,6 +45,68 @@ def _dof_series(ds: xr.Dataset, variable: str, dof: str) -> tuple[Array, str]:
     return (x * _RAD2DEG, base[1]) if is_rot else (x, base[0])
 
 
+def run_title(ds: xr.Dataset) -> str:
+    """``scenario: Hs x m, Tp y s, seed n`` from a results dataset's attributes."""
+    import yaml
+
+    sc = yaml.safe_load(ds.attrs.get("scenario", "") or "") or {}
+    name = sc.get("name", "posmoor run")
+    waves = sc.get("waves") or {}
+    parts = [str(name)]
+    if waves.get("spectrum", "none") != "none" and waves.get("hs"):
+        parts.append(f"Hs {float(waves['hs']):g} m, Tp {float(waves['tp']):g} s")
+    else:
+        parts.append("no waves")
+    parts.append(f"seed {ds.attrs.get('seed', sc.get('seed', '?'))}")
+    return ", ".join(parts)
+
+
+def _startup(ds: xr.Dataset) -> float:
+    return float(ds.attrs.get("startup_s", 0.0))
+
+
+def _events(ds: xr.Dataset) -> list[tuple[float, str]]:
+    import json
+
+    return [(float(t), str(x)) for t, x in json.loads(ds.attrs.get("events", "[]") or "[]")]
+
+
+def mark_time_axes(ax: Axes, ds: xr.Dataset, label: bool = False) -> None:
+    """Shade the excluded start-up and mark the run's events on a time axes.
+
+    Parameters
+    ----------
+    ax : Axes
+        Axes with time [s] on x.
+    ds : xarray.Dataset
+        Results with attributes ``startup_s`` [s] and ``events``.
+    label : bool
+        Give the artists legend labels (one axes per figure does).
+    """
+    t0 = float(ds["time"].values[0]) if ds["time"].size else 0.0
+    ts = _startup(ds)
+    if ts > 0.0:
+        ax.axvspan(
+            t0,
+            t0 + ts,
+            color="0.85",
+            zorder=0,
+            label="start-up (excluded from statistics)" if label else None,
+        )
+    for k, (te, text) in enumerate(_events(ds)):
+        ax.axvline(te, color="tab:red", ls="--", lw=1.0, label=text if label else None)
+        if label:
+            ax.annotate(
+                text,
+                (te, 1.0),
+                xycoords=("data", "axes fraction"),
+                xytext=(3, -10 - 10 * k),
+                textcoords="offset points",
+                fontsize=7,
+                color="tab:red",
+            )
+
+
 def plot_timeseries(ds: xr.Dataset, variable: str = "eta") -> Figure:
     """Six panels of a 6-DOF variable against time: translations left, rotations right.
 
@@ -68,11 +131,35 @@ def plot_timeseries(ds: xr.Dataset, variable: str = "eta") -> Figure:
             ax = axes[row, col]
             x, unit = _dof_series(ds, variable, dof)
             ax.plot(t, x, lw=0.8)
+            mark_time_axes(ax, ds, label=(row, col) == (0, 0))
             ax.set_ylabel(f"{dof} [{unit}]")
             ax.grid(True, alpha=0.3)
         axes[-1, col].set_xlabel("time [s]")
-    fig.suptitle(f"{variable} (NED; rotations in degrees)")
+    if _startup(ds) > 0.0 or _events(ds):
+        axes[0, 0].legend(loc="best", fontsize=7)
+    fig.suptitle(f"{run_title(ds)}\n{variable} (NED; rotations in degrees)")
     return fig
+
+
+#: Offset limits drawn on the footprint, as fractions of the water depth (the usual
+#: connected-riser operating and survival limits of a drilling semi; say so in the legend).
+OFFSET_LIMITS_OF_DEPTH = (0.05, 0.10)
+
+
+def _circle(ax: Axes, r: float, **kw) -> None:
+    a = np.linspace(0.0, 2.0 * np.pi, 181)
+    ax.plot(r * np.sin(a), r * np.cos(a), **kw)
+
+
+def _setpoint(ds: xr.Dataset) -> tuple[float, float] | None:
+    import yaml
+
+    sc = yaml.safe_load(ds.attrs.get("scenario", "") or "") or {}
+    ctrl = sc.get("control") or {}
+    if not ctrl or ctrl.get("mode", "passive") == "passive":
+        return None
+    sp = (ctrl.get("reference") or {}).get("setpoint", [0.0, 0.0])
+    return float(sp[0]), float(sp[1])
 
 
 def plot_footprint(ds: xr.Dataset, n_arrows: int = 12) -> Figure:
@@ -81,6 +168,11 @@ def plot_footprint(ds: xr.Dataset, n_arrows: int = 12) -> Figure:
     NED x (North) goes on the vertical axis and y (East) on the horizontal one, so the plot
     reads like a nautical chart rather than like the x-y axes of the state vector. Arrows
     point along the heading psi (clockwise from North) at ``n_arrows`` evenly spaced times.
+    The first axes also shows the static equilibrium (``equilibrium_north_m``), the setpoint
+    of a holding controller, offset-limit circles at :data:`OFFSET_LIMITS_OF_DEPTH` of the
+    water depth and the offset at which a line reaches its MBL (``offset_at_mbl_m``) when the
+    dataset has them; with anchors (``anchor_north``/``anchor_east``) a second axes draws the
+    whole spread.
 
     Parameters
     ----------
@@ -92,14 +184,16 @@ def plot_footprint(ds: xr.Dataset, n_arrows: int = 12) -> Figure:
     Returns
     -------
     matplotlib.figure.Figure
-        One axes, equal aspect.
+        One axes (the trace), two with anchors (trace, spread); equal aspect.
     """
     north = np.asarray(ds["eta"].sel(dof="surge").values, dtype=float)
     east = np.asarray(ds["eta"].sel(dof="sway").values, dtype=float)
     psi = np.asarray(ds["eta"].sel(dof="yaw").values, dtype=float)
+    spread = "anchor_north" in ds and "anchor_east" in ds
 
-    fig = _figure(7.0, 7.0)
-    ax = fig.subplots()
+    fig = _figure(13.0 if spread else 7.0, 7.0)
+    axes = fig.subplots(1, 2) if spread else [fig.subplots()]
+    ax = axes[0]
     ax.plot(east, north, lw=0.8, label="trace")
     ax.plot(east[0], north[0], "o", color="tab:green", label="start")
     ax.plot(east[-1], north[-1], "s", color="tab:red", label="end")
@@ -121,14 +215,59 @@ def plot_footprint(ds: xr.Dataset, n_arrows: int = 12) -> Figure:
     )
     # Legends have no handler for quiver arrows: stand in with an arrow-shaped marker.
     ax.plot([], [], ls="", marker=r"$\rightarrow$", ms=12, color="tab:orange", label="heading")
+    if "equilibrium_north_m" in ds.attrs:
+        ax.plot(
+            ds.attrs["equilibrium_east_m"],
+            ds.attrs["equilibrium_north_m"],
+            "D",
+            color="k",
+            ms=7,
+            label="static equilibrium (mean loads)",
+        )
+    sp = _setpoint(ds)
+    if sp is not None:
+        ax.plot(sp[1], sp[0], "P", color="tab:purple", ms=9, label="setpoint")
+    depth = ds.attrs.get("water_depth_m")
+    if depth is not None:
+        for frac, ls in zip(OFFSET_LIMITS_OF_DEPTH, (":", "--"), strict=True):
+            _circle(
+                ax,
+                frac * float(depth),
+                color="tab:gray",
+                ls=ls,
+                lw=1.0,
+                label=f"offset limit {100 * frac:g} % of depth ({frac * float(depth):.0f} m)",
+            )
+    if "offset_at_mbl_m" in ds.attrs:
+        r = float(ds.attrs["offset_at_mbl_m"])
+        _circle(ax, r, color="tab:red", lw=1.0, label=f"a line reaches MBL ({r:.1f} m)")
     ax.set_xlabel("East, y [m]")
     ax.set_ylabel("North, x [m]")
     ax.set_aspect("equal", adjustable="datalim")
     ax.grid(True, alpha=0.3)
-    ax.legend(loc="best")
+    ax.legend(loc="best", fontsize=7)
     ax.set_title("Footprint (chart view: North up, East right)")
     # Keep the arrows inside the view when the trace is smaller than they are.
     ax.margins(0.15)
+    if spread:
+        a2 = axes[1]
+        an, ae = ds["anchor_north"].values, ds["anchor_east"].values
+        en, ee = float(np.mean(north)), float(np.mean(east))
+        for i, (n_, e_) in enumerate(zip(an, ae, strict=True)):
+            a2.plot([ee, e_], [en, n_], "-", color="tab:blue", lw=0.8)
+            a2.plot(e_, n_, "ks", ms=4)
+            a2.annotate(f"{i + 1}", (e_, n_), textcoords="offset points", xytext=(4, 4))
+        a2.plot([], [], "ks", ms=4, label="anchors (line numbers)")
+        a2.plot(east, north, lw=0.8, color="tab:orange", label="trace")
+        if depth is not None:
+            _circle(a2, max(OFFSET_LIMITS_OF_DEPTH) * float(depth), color="tab:gray", ls="--")
+        a2.set_xlabel("East, y [m]")
+        a2.set_ylabel("North, x [m]")
+        a2.set_aspect("equal", adjustable="datalim")
+        a2.grid(True, alpha=0.3)
+        a2.legend(loc="best", fontsize=7)
+        a2.set_title("Spread: anchors and lines (to the mean position)")
+    fig.suptitle(run_title(ds))
     return fig
 
 
@@ -172,20 +311,21 @@ def plot_response_spectra(
         Six DOF axes (3 x 2), plus a full-width wave axes on top when a wave spectrum or
         ``wave_elevation`` is available. Rotations in [deg^2 s/rad].
     """
-    t = np.asarray(ds["time"].values, dtype=float)
+    keep = ~startup_mask(ds)
+    t = np.asarray(ds["time"].values, dtype=float)[keep]
     if wave_omega is None and "wave_spectrum_omega" in ds.attrs:
         wave_omega, wave_S = ds.attrs["wave_spectrum_omega"], ds.attrs.get("wave_spectrum_S")
     waves: list[tuple[Array, Array, str]] = []
     if wave_omega is not None and wave_S is not None:
         waves.append((np.asarray(wave_omega, float), np.asarray(wave_S, float), "input"))
     if "wave_elevation" in ds:
-        w, s = response_spectrum(t, ds["wave_elevation"].values, nperseg=nperseg)
+        w, s = response_spectrum(t, ds["wave_elevation"].values[keep], nperseg=nperseg)
         waves.append((w, s, "wave_elevation (Welch)"))
 
     spectra: dict[str, tuple[Array, Array, str]] = {}
     for dof in TRANSLATIONS + ROTATIONS:
         x, unit = _dof_series(ds, "eta", dof)
-        w, s = response_spectrum(t, x, nperseg=nperseg)
+        w, s = response_spectrum(t, x[keep], nperseg=nperseg)
         spectra[dof] = (w, s, unit)
 
     nyquist = float(np.pi / (t[1] - t[0]))
@@ -194,30 +334,172 @@ def plot_response_spectra(
         limits += [_band_limit(w, s) for w, s, _ in waves]
         omega_max = min(1.2 * max(limits), nyquist)
 
+    # Log axes: the slow-drift peak is orders of magnitude above the wave-frequency response.
+    positive = [w[w > 0.0] for w, _, _ in spectra.values()] + [w[w > 0.0] for w, _, _ in waves]
+    omega_min = min(float(w.min()) for w in positive if w.size)
+    marks = _frequency_marks(ds)
+
     fig = _figure(11.0, 9.5 if waves else 7.5)
     grid = fig.add_gridspec(4 if waves else 3, 2)
     offset = 0
     if waves:
         ax_w = fig.add_subplot(grid[0, :])
         for w, s, label in waves:
-            ax_w.plot(w, s, lw=1.0, label=label)
+            ax_w.loglog(w, s, lw=1.0, label=label)
         ax_w.set_ylabel("wave S [m^2 s/rad]")
         ax_w.set_xlabel("omega [rad/s]")
-        ax_w.set_xlim(0.0, omega_max)
-        ax_w.legend(loc="best")
-        ax_w.grid(True, alpha=0.3)
+        ax_w.set_xlim(omega_min, omega_max)
+        _decades(ax_w, np.concatenate([s[w <= omega_max] for w, s, _ in waves]))
+        _mark_frequencies(ax_w, marks, None, label=True)
+        ax_w.legend(loc="best", fontsize=7)
+        ax_w.grid(True, which="both", alpha=0.3)
         offset = 1
     for col, group in enumerate((TRANSLATIONS, ROTATIONS)):
         for row, dof in enumerate(group):
             ax: Axes = fig.add_subplot(grid[row + offset, col])
             w, s, unit = spectra[dof]
-            ax.plot(w, s, lw=1.0)
-            ax.set_xlim(0.0, omega_max)
+            ok = w > 0.0
+            ax.loglog(w[ok], s[ok], lw=1.0)
+            ax.set_xlim(omega_min, omega_max)
+            _decades(ax, s[ok & (w <= omega_max)])
+            _mark_frequencies(ax, marks, dof, label=not waves and (row, col) == (0, 0))
             ax.set_ylabel(f"{dof} S [{unit}^2 s/rad]")
-            ax.grid(True, alpha=0.3)
+            ax.grid(True, which="both", alpha=0.3)
             if row == len(group) - 1:
                 ax.set_xlabel("omega [rad/s]")
-    fig.suptitle("Response spectra of eta (one-sided, about the mean)")
+    fig.suptitle(
+        f"{run_title(ds)}\nResponse spectra of eta (one-sided, about the mean; start-up "
+        "excluded; dotted: natural frequencies, dashed: wave peak)"
+    )
+    return fig
+
+
+#: Decades of spectral density shown below the peak of a log spectrum axes.
+DECADES = 6
+
+
+def _decades(ax: Axes, s: Array) -> None:
+    """Show :data:`DECADES` decades below the peak (the Welch noise floor is not of interest)."""
+    s = s[np.isfinite(s) & (s > 0.0)]
+    if s.size:
+        top = float(s.max())
+        ax.set_ylim(top * 10.0**-DECADES, 3.0 * top)
+
+
+def _frequency_marks(ds: xr.Dataset) -> dict[str, float]:
+    """Natural frequencies by DOF and the wave peak ``"wave peak"`` [rad/s] a dataset states."""
+    import yaml
+
+    out = {}
+    for dof in TRANSLATIONS + ROTATIONS:
+        T = float(ds.attrs.get(f"natural_period_{dof}_s", np.inf))
+        if np.isfinite(T) and T > 0.0:
+            out[dof] = 2.0 * np.pi / T
+    sc = yaml.safe_load(ds.attrs.get("scenario", "") or "") or {}
+    waves = sc.get("waves") or {}
+    if waves.get("spectrum", "none") != "none" and waves.get("hs") and waves.get("tp"):
+        out["wave peak"] = 2.0 * np.pi / float(waves["tp"])
+    return out
+
+
+def _mark_frequencies(ax: Axes, marks: dict[str, float], dof: str | None, label: bool) -> None:
+    """The wave peak on every axes; a DOF's own natural frequency on its axes (all on waves)."""
+    for name, w in marks.items():
+        if name == "wave peak":
+            ax.axvline(w, color="tab:blue", ls="--", lw=0.8, label="wave peak" if label else None)
+        elif dof is None or name == dof:
+            ax.axvline(
+                w, color="tab:red", ls=":", lw=1.0, label=f"natural {name}" if label else None
+            )
+            if dof is not None:
+                ax.annotate(
+                    f"T_n {2 * np.pi / w:.0f} s" if w < 0.5 else f"T_n {2 * np.pi / w:.1f} s",
+                    (w, 1.0),
+                    xycoords=("data", "axes fraction"),
+                    xytext=(3, -12),
+                    textcoords="offset points",
+                    fontsize=7,
+                    color="tab:red",
+                )
+
+
+def plot_line_tensions(ds: xr.Dataset, variable: str = "line_tension_fairlead") -> Figure:
+    """Each line's tension against time beside its MBL, start-up and events marked.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        Results with ``variable`` (time, line) [N]; optionally ``line_mbl`` (line) [N].
+    variable : str
+        ``line_tension_fairlead`` or ``line_tension_anchor``.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One axes per line (two columns), tension in [kN], y from 0 to past the MBL.
+    """
+    da = ds[variable].transpose("time", "line")
+    t = np.asarray(ds["time"].values, dtype=float)
+    n = da.shape[1]
+    rows = int(np.ceil(n / 2))
+    fig = _figure(11.0, 1.6 * rows + 1.2)
+    axes = np.atleast_2d(fig.subplots(rows, 2 if n > 1 else 1, sharex=True, squeeze=False))
+    mbl = ds["line_mbl"].values if "line_mbl" in ds else None
+    labels = da["line"].values if "line" in da.coords else np.arange(1, n + 1)
+    where = "fairlead" if variable.endswith("fairlead") else "anchor"
+    for i in range(rows * axes.shape[1]):
+        ax = axes.flat[i]
+        if i >= n:
+            ax.set_visible(False)
+            continue
+        x = np.asarray(da.values[:, i], dtype=float) / 1e3
+        ax.plot(t, x, lw=0.7, label=f"{where} tension")
+        mark_time_axes(ax, ds, label=i == 0)
+        top = np.nanmax(x) if np.isfinite(x).any() else 1.0
+        if mbl is not None:
+            ax.axhline(mbl[i] / 1e3, color="tab:red", lw=1.0, label="MBL" if i == 0 else None)
+            top = max(top, mbl[i] / 1e3)
+        ax.set_ylim(0.0, 1.08 * top)
+        ax.set_ylabel(f"line {labels[i]} [kN]")
+        ax.grid(True, alpha=0.3)
+    for ax in axes[-1]:
+        ax.set_xlabel("time [s]")
+    axes.flat[0].legend(loc="lower right", fontsize=7)
+    fig.suptitle(f"{run_title(ds)}\nline tension at the {where} against MBL")
+    return fig
+
+
+def plot_thrusters(ds: xr.Dataset) -> Figure:
+    """Thrust and power of every thruster against time, start-up and events marked.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        Results with ``thrust`` (time, thruster) [N] and optionally ``power`` [W].
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Thrust [kN] on top, power [kW] below (with the total), one line per thruster.
+    """
+    t = np.asarray(ds["time"].values, dtype=float)
+    names = [v for v in ("thrust", "power") if v in ds]
+    fig = _figure(11.0, 3.2 * len(names) + 0.8)
+    axes = np.atleast_1d(fig.subplots(len(names), 1, sharex=True, squeeze=False)[:, 0])
+    for ax, name in zip(axes, names, strict=True):
+        da = ds[name].transpose("time", "thruster")
+        labels = da["thruster"].values if "thruster" in da.coords else range(1, da.shape[1] + 1)
+        scale, unit = (1e-3, "kN") if name == "thrust" else (1e-3, "kW")
+        for j, lab in enumerate(labels):
+            ax.plot(t, da.values[:, j] * scale, lw=0.7, label=f"thruster {lab}")
+        if name == "power":
+            ax.plot(t, np.nansum(da.values, axis=1) * scale, "k", lw=1.0, label="total")
+        mark_time_axes(ax, ds, label=ax is axes[0])
+        ax.set_ylabel(f"{name} [{unit}]")
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc="upper right", fontsize=7, ncol=4)
+    axes[-1].set_xlabel("time [s]")
+    fig.suptitle(f"{run_title(ds)}\nthrust and power per thruster")
     return fig
 
 
@@ -244,18 +526,23 @@ def plot_all(
     Returns
     -------
     list of Path
-        ``timeseries.png``, ``footprint.png``, ``response_spectra.png`` in ``outdir``.
+        ``timeseries.png``, ``footprint.png``, ``response_spectra.png`` in ``outdir``, and
+        ``line_tensions.png`` with mooring lines, ``thrusters.png`` with thrusters.
     """
     out = Path(outdir)
     out.mkdir(parents=True, exist_ok=True)
-    figures: Sequence[tuple[str, Figure]] = (
-        ("timeseries.png", plot_timeseries(ds)),
-        ("footprint.png", plot_footprint(ds)),
-        ("response_spectra.png", plot_response_spectra(ds, wave_omega, wave_S)),
-    )
+    figures: list[tuple[str, Callable[[], Figure]]] = [
+        ("timeseries.png", lambda: plot_timeseries(ds)),
+        ("footprint.png", lambda: plot_footprint(ds)),
+        ("response_spectra.png", lambda: plot_response_spectra(ds, wave_omega, wave_S)),
+    ]
+    if "line_tension_fairlead" in ds:
+        figures.append(("line_tensions.png", lambda: plot_line_tensions(ds)))
+    if "thrust" in ds:
+        figures.append(("thrusters.png", lambda: plot_thrusters(ds)))
     paths = []
-    for name, fig in figures:
+    for name, make in figures:
         path = out / name
-        fig.savefig(path, dpi=dpi, format="png")
+        make().savefig(path, dpi=dpi, format="png")
         paths.append(path)
     return paths

@@ -302,7 +302,7 @@ def solve_static_equilibrium(scenario: Scenario, plant: Plant | None = None) -> 
     restoring = _restoring(plant, scenario.mooring.type == "dynamic")
 
     ctrl = scenario.control
-    held = ctrl is not None and ctrl.mode in HOLDING_MODES and scenario.thrusters is not None
+    held = ctrl is not None and ctrl.mode in HOLDING_MODES
     eta = np.zeros(6)
     eta[5] = psi0
     free = list(range(6))

@@ -369,6 +369,55 @@ def from_cf(ds: xr.Dataset) -> xr.Dataset:
     return out
 
 
+#: Offset directions for the offset at which a line reaches MBL (clockwise from North). [deg]
+MBL_DIRECTIONS_DEG = tuple(range(0, 360, 45))
+
+
+def annotate(ds: xr.Dataset, scenario, plant) -> xr.Dataset:
+    """Add what the plots and a reader need beside the time series (in place).
+
+    Attributes ``natural_period_<dof>_s`` [s], ``equilibrium_north_m``/``_east_m`` and
+    ``equilibrium_yaw_deg`` (static equilibrium under the mean environment,
+    :func:`posmoor.simulation.initial.static_equilibrium`), ``water_depth_m``; with mooring
+    lines the variables ``line_mbl`` [N], ``anchor_north``/``anchor_east`` [m] (line) and the
+    attribute ``offset_at_mbl_m``, the smallest horizontal offset at which a line reaches its
+    MBL over eight directions [m]. Nothing is added twice.
+    """
+    if "natural_period_surge_s" in ds.attrs:
+        return ds
+    for dof, T in (plant.natural_periods or {}).items():
+        ds.attrs[f"natural_period_{dof}_s"] = float(T)
+    ds.attrs["water_depth_m"] = float(scenario.water_depth)
+    from posmoor.simulation.initial import solve_static_equilibrium
+
+    try:
+        eq = solve_static_equilibrium(scenario, plant)
+    except (RuntimeError, ValueError, np.linalg.LinAlgError):
+        eq = None  # no restoring against the mean load (e.g. DP without thrusters)
+    if eq is not None:
+        ds.attrs["equilibrium_north_m"] = float(eq.eta[0])
+        ds.attrs["equilibrium_east_m"] = float(eq.eta[1])
+        ds.attrs["equilibrium_yaw_deg"] = float(np.degrees(eq.eta[5]))
+    system = plant.mooring_system
+    if system is not None and "line" in ds.dims and ds.sizes["line"] == system.n_lines:
+        ds["line_mbl"] = (
+            ("line",),
+            np.asarray(system.mbl, dtype=float),
+            {"units": "N", "long_name": "minimum breaking load of the line (weakest segment)"},
+        )
+        for k, name in ((0, "north"), (1, "east")):
+            ds[f"anchor_{name}"] = (
+                ("line",),
+                np.asarray(system.anchors[:, k], dtype=float),
+                {"units": "m", "long_name": f"anchor position, NED {name}"},
+            )
+        offs = [system.offset_at_mbl(d)[0] for d in MBL_DIRECTIONS_DEG]
+        finite = [o for o in offs if np.isfinite(o)]
+        if finite:
+            ds.attrs["offset_at_mbl_m"] = float(min(finite))
+    return ds
+
+
 class Results:
     """Results of one run.
 
@@ -390,6 +439,8 @@ class Results:
 
             periods = plant.natural_periods if plant is not None else None
             dataset.attrs["startup_s"] = startup_duration(scenario, periods)
+        if plant is not None and scenario is not None:
+            annotate(dataset, scenario, plant)
 
     @property
     def startup(self) -> float:
