@@ -13,7 +13,12 @@ from typer.testing import CliRunner
 
 from posmoor.cli import mooring as cli_mooring
 from posmoor.mooring.layouts import load_layout
-from posmoor.mooring.report import mooring_report, plot_offset_tension, plot_plan
+from posmoor.mooring.report import (
+    mooring_report,
+    offset_tension_figure,
+    plot_offset_tension,
+    plot_plan,
+)
 from posmoor.mooring.system import MooringWarning
 from posmoor.vessel.calibrate import natural_modes
 from posmoor.vessel.io import load_vessel
@@ -77,6 +82,28 @@ def test_plots_are_written(tmp_path):
     p2 = plot_plan(system, tmp_path / "plan.png")
     for p in (p1, p2):
         assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_offset_tension_curves_reach_mbl():
+    # The north-sea lines reach MBL at 50-53 m along the axes (40 m on the diagonals): the
+    # curves go past it, and each tension axes shows the MBL and the offsets at MBL.
+    system = quiet("north-sea")
+    fig = offset_tension_figure(system, n=9)
+    surge_t, sway_t = fig.axes[3], fig.axes[4]
+    assert fig.axes[5].get_xlabel() == "yaw [deg]"
+    for ax, d in ((surge_t, 0.0), (sway_t, 90.0)):
+        assert ax.get_ylabel() == "fairlead tension [kN]"
+        o = system.offset_at_mbl(d)[0]
+        assert 45.0 < o < 60.0
+        lines = ax.get_lines()
+        x = lines[0].get_xdata()
+        assert x.max() >= o and x.min() <= -system.offset_at_mbl(d + 180.0)[0]
+        peak = np.nanmax([ln.get_ydata() for ln in lines[: system.n_lines]])
+        assert peak * 1e3 >= system.mbl.min()
+        marks = [ln.get_xdata()[0] for ln in lines if ln.get_linestyle() == ":"]
+        assert any(np.isclose(m, o) for m in marks)
+    assert fig.axes[0].get_ylabel() == "restoring X [MN]"
+    assert surge_t.get_xlabel() == "x offset (North) [m]"
 
 
 # --- CLI ------------------------------------------------------------------------------------

@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from matplotlib.figure import Figure
 from numpy.typing import NDArray
 
 from posmoor.constants import DOF_NAMES
@@ -181,6 +182,92 @@ def mooring_report(
     )  # fmt: skip
 
 
+def _curve_points(system: MooringSystem, x: Array, direction: float | None, yaw: bool):
+    """``offset_curve`` point by point; NaN where a catenary passes its strain limit."""
+    force = np.full((x.size, 6), np.nan)
+    tf = np.full((x.size, system.n_lines), np.nan)
+    for k, v in enumerate(x):
+        try:
+            c = system.offset_curve(np.array([v]), direction, yaw=yaw)
+        except (RuntimeError, ValueError):
+            continue  # beyond the strain at which the elastic catenary converges: past MBL
+        force[k], tf[k] = c["force"][0], c["t_fair"][0]
+    return force, tf
+
+
+def offset_tension_figure(
+    system: MooringSystem,
+    *,
+    max_offset: float | None = None,
+    max_yaw_deg: float = 10.0,
+    n: int = 61,
+) -> Figure:
+    """Offset-tension curves (surge, sway, yaw): restoring load and each line's tension.
+
+    Parameters
+    ----------
+    system : MooringSystem
+    max_offset : float, optional
+        Largest offset each way. Default: 10 % past the largest offset at which a line reaches
+        its MBL along North and East, both signs (``offset_at_mbl``), at most the water depth,
+        so that every curve reaches MBL. [m]
+    max_yaw_deg : float
+        Largest yaw each way. [deg]
+    n : int
+        Points per curve.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        2 x 3 axes: restoring [MN, MN m] above, fairlead tension [kN] with each line's MBL
+        and the offsets at MBL marked below.
+    """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    at_mbl = {d: system.offset_at_mbl(d)[0] for d in (0.0, 90.0, 180.0, 270.0)}
+    if max_offset is None:
+        finite = [o for o in at_mbl.values() if np.isfinite(o)]
+        max_offset = min(1.1 * max(finite), system.depth) if finite else 0.15 * system.depth
+    off = np.linspace(-max_offset, max_offset, n)
+    yaw = np.radians(np.linspace(-max_yaw_deg, max_yaw_deg, n))
+    fig = Figure(figsize=(13, 7), layout="constrained")
+    FigureCanvasAgg(fig)
+    axes = fig.subplots(2, 3, sharex="col")
+    specs = [("surge", off, 0.0, False, 0, "x offset (North) [m]", "X [MN]", (0.0, 180.0)),
+             ("sway", off, 90.0, False, 1, "y offset (East) [m]", "Y [MN]", (90.0, 270.0)),
+             ("yaw", yaw, None, True, 5, "yaw [deg]", "N [MN m]", None)]  # fmt: skip
+    mbl = system.mbl
+    for j, (title, x, d, is_yaw, dof, xl, yl, dirs) in enumerate(specs):
+        force, tf = _curve_points(system, x, d, is_yaw)
+        xp = np.degrees(x) if is_yaw else x
+        axes[0, j].plot(xp, force[:, dof] * 1e-6, "k")
+        axes[0, j].set_ylabel(f"restoring {yl}")
+        axes[0, j].set_title(f"{system.name}: {title}")
+        for i in range(system.n_lines):
+            axes[1, j].plot(xp, tf[:, i] / 1e3, lw=1.0, label=f"line {i + 1}")
+        for m in np.unique(mbl):
+            axes[1, j].axhline(m / 1e3, color="r", ls="--", label="MBL")
+        if dirs is not None:
+            for sign, dd in zip((1.0, -1.0), dirs, strict=True):
+                o = at_mbl[dd]
+                if np.isfinite(o) and o <= max_offset:
+                    for ax in axes[:, j]:
+                        lbl = "offset at MBL" if sign > 0 and ax is axes[1, j] else None
+                        ax.axvline(sign * o, color="tab:gray", ls=":", label=lbl)
+        axes[1, j].set_xlabel(xl)
+        axes[1, j].set_ylabel("fairlead tension [kN]")
+        for ax in axes[:, j]:
+            ax.grid(True, alpha=0.3)
+    axes[1, 2].legend(fontsize=7, ncol=2)
+    axes[1, 0].legend(
+        [h for h in axes[1, 0].get_lines() if h.get_label() in ("MBL", "offset at MBL")],
+        ["MBL", "offset at MBL"],
+        fontsize=7,
+    )
+    fig.suptitle(f"offset-tension curves of {system.name} (other DOFs at rest), out to MBL")
+    return fig
+
+
 def plot_offset_tension(
     system: MooringSystem,
     path: str | Path,
@@ -189,38 +276,10 @@ def plot_offset_tension(
     max_yaw_deg: float = 10.0,
     n: int = 61,
 ) -> Path:
-    """Offset-tension curves (surge, sway, yaw): restoring load and each line's tension (PNG)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    max_offset = 0.15 * system.depth if max_offset is None else max_offset
-    off = np.linspace(-max_offset, max_offset, n)
-    yaw = np.radians(np.linspace(-max_yaw_deg, max_yaw_deg, n))
-    fig, axes = plt.subplots(2, 3, figsize=(13, 7), sharex="col")
-    specs = [("surge", off, 0.0, False, 0, "x offset [m]", "X [MN]", 1e-6),
-             ("sway", off, 90.0, False, 1, "y offset [m]", "Y [MN]", 1e-6),
-             ("yaw", yaw, None, True, 5, "yaw [deg]", "N [MN m]", 1e-6)]  # fmt: skip
-    mbl = system.mbl
-    for j, (title, x, d, is_yaw, dof, xl, yl, sc) in enumerate(specs):
-        c = system.offset_curve(x, d, yaw=is_yaw)
-        xp = np.degrees(x) if is_yaw else x
-        axes[0, j].plot(xp, c["force"][:, dof] * sc, "k")
-        axes[0, j].set_ylabel(f"restoring {yl}")
-        axes[0, j].set_title(f"{system.name}: {title}")
-        for i in range(system.n_lines):
-            axes[1, j].plot(xp, c["t_fair"][:, i] / 1e3, label=f"line {i + 1}")
-        axes[1, j].axhline(mbl.min() / 1e3, color="r", ls="--", label="MBL")
-        axes[1, j].set_xlabel(xl)
-        axes[1, j].set_ylabel("fairlead tension [kN]")
-        for ax in axes[:, j]:
-            ax.grid(True, alpha=0.3)
-    axes[1, 2].legend(fontsize=7, ncol=2)
-    fig.tight_layout()
+    """Offset-tension curves out to MBL as PNG (see :func:`offset_tension_figure`)."""
+    fig = offset_tension_figure(system, max_offset=max_offset, max_yaw_deg=max_yaw_deg, n=n)
     path = Path(path)
     fig.savefig(path, dpi=110)
-    plt.close(fig)
     return path
 
 
