@@ -1,11 +1,12 @@
 # posmoor: the two commands of the README.
 #   make demo  -> sets up .venv and runs the default scenario into ./posmoor-demo/
 #   make test  -> sets up .venv (with test extras) and runs ruff and the test suite
+#   make docs  -> builds the documentation site into ./site/ (MkDocs, warnings as errors)
 PYTHON ?= python3
 VENV   ?= .venv
 BIN    := $(VENV)/bin
 
-.PHONY: demo test lint bench clean
+.PHONY: demo test lint bench docs clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -30,5 +31,12 @@ test: $(VENV)/.test
 bench: $(VENV)/.test
 	$(BIN)/python benchmarks/run_all.py
 
+$(VENV)/.docs: pyproject.toml | $(BIN)/python
+	$(BIN)/python -m pip install -q -e ".[docs]"
+	touch $(VENV)/.base $@
+
+docs: $(VENV)/.docs
+	NO_MKDOCS_2_WARNING=1 $(BIN)/python -m mkdocs build --strict -d site
+
 clean:
-	rm -rf $(VENV) posmoor-demo .pytest_cache
+	rm -rf $(VENV) posmoor-demo .pytest_cache site

@@ -1,0 +1,52 @@
+# posmoor documentation site: `make docs` builds it into site/ (MkDocs + mkdocstrings).
+site_name: posmoor
+site_description: Simulation, design and control of thruster-assisted position mooring
+docs_dir: docs
+site_dir: site
+strict: true
+# generated tables of the studies, linked from their pages
+not_in_nav: |
+  /figures/**
+theme:
+  name: material
+  features: [navigation.sections, content.code.copy]
+nav:
+  - Home: index.md
+  - "Tutorial: your own rig and mooring": tutorial-own-rig.md
+  - Results and extremes: results.md
+  - Studies:
+      - CyberRig I hydrodynamic database: hydro-cyberrig1.md
+      - Closed-loop study (thesis Table 4.4 redone): closed-loop-study.md
+      - Reliability study (storm and line break): reliability-study.md
+  - API reference:
+      - Simulation: api/simulation.md
+      - Mooring: api/mooring.md
+      - Analysis: api/analysis.md
+      - Scenario: api/scenario.md
+markdown_extensions:
+  - admonition
+  - tables
+  - toc:
+      permalink: true
+  - pymdownx.superfences
+  - pymdownx.highlight
+plugins:
+  - search
+  - mkdocstrings:
+      default_handler: python
+      handlers:
+        python:
+          paths: [src]
+          options:
+            docstring_style: numpy
+            show_source: false
+            show_root_heading: true
+            heading_level: 2
+            members_order: source
+            filters: ["!^_"]
+            show_signature_annotations: true
+            separate_signature: true
+validation:
+  omitted_files: warn
+  absolute_links: warn
+  unrecognized_links: warn
