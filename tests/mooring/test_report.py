@@ -131,7 +131,7 @@ def test_help_states_conventions():
         "TOWARDS",
         "clockwise from North",
         "SI units",
-        "body axes about CO",
+        "fixed in earth (NED) axes",
     ):
         assert phrase in text, phrase
 

@@ -25,7 +25,7 @@ MOORING_HELP = (
     "periods with the vessel; the offset at which a line reaches MBL in 8 directions; intact "
     "and one-line-broken mean offset and maximum tension under --load. Line azimuths are "
     "clockwise from the rig's x-axis (North at rest); lines are numbered from 1; --load is the "
-    "mean load ON the rig in body axes about CO."
+    "mean environmental load ON the rig about CO, fixed in earth (NED) axes as the rig yaws."
 )
 
 app = typer.Typer(
@@ -96,7 +96,8 @@ def mooring(
     load: Annotated[
         str | None,
         typer.Option(
-            help="Mean load on the rig, body axes about CO: 'X,Y,N' [N, N, N m] or 'X,Y,Z,K,M,N'"
+            help="Mean environmental load on the rig about CO, fixed in earth (NED) axes: "
+            "'X,Y,N' [N, N, N m] or 'X,Y,Z,K,M,N'"
         ),
     ] = None,
     dofs: Annotated[

@@ -43,7 +43,7 @@ class MooringReport:
     offset_at_mbl : list of dict
         ``direction_deg``, ``offset`` [m] and ``line`` reaching MBL first.
     load : list of float or None
-        Mean load on the rig, body axes about CO. [N, N m]
+        Mean environmental load on the rig about CO, fixed in earth (NED) axes. [N, N m]
     cases : list of dict
         Intact (``broken`` None) and one-line-broken static equilibria under ``load``.
     warnings : list of str
@@ -108,7 +108,7 @@ class MooringReport:
                 o["offset"]) else f"{o['offset']:.1f} m (line {o['line']})"  # fmt: skip
             out.append(f"Offset at MBL towards {o['direction_deg']:5.1f} deg: {off}")
         if self.load is not None:
-            out.append(f"Mean load (body axes, {self.dofs} DOF): {self.load}")
+            out.append(f"Mean load (earth-fixed, {self.dofs} DOF): {self.load}")
             for c in self.cases:
                 what = "intact" if c["broken"] is None else f"line {c['broken']} broken"
                 out.append(
@@ -140,7 +140,8 @@ def mooring_report(
         (``K v = w^2 M v`` with K = G + G_mo, ``posmoor.vessel.calibrate.natural_modes``) and
         the 6-DOF equilibria. [kg, kg m, kg m^2], [N/m, N, N m]
     load : (3,) or (6,) array, optional
-        Mean environmental load, body axes about CO. [N, N m]
+        Mean environmental load about CO, fixed in earth (NED) axes (``equilibrium``'s
+        default: it stays put as the rig yaws). [N, N m]
     dofs : {3, 6}
         Equilibrium DOFs for the load cases.
     directions_deg : tuple of float

@@ -513,14 +513,16 @@ class Results:
         return path
 
     def write_summary(self, path: str | os.PathLike) -> Path:
+        """Write :meth:`summary` as strict JSON (a non-finite number, e.g. the infinite
+        period of an unrestrained DOF, becomes ``null``)."""
         path = Path(path)
         tmp = path.with_name(path.name + ".part")
-        tmp.write_text(json.dumps(self.summary(), indent=2, default=float))
+        tmp.write_text(json.dumps(_finite(self.summary()), indent=2, allow_nan=False))
         os.replace(tmp, path)
         return path
 
     def plot(self, outdir: str | os.PathLike) -> list[Path]:
-        """Write the standard PNG plots (time series, footprint, response spectra)."""
+        """Write the standard PNG plots (:func:`posmoor.analysis.plots.plot_all`)."""
         from posmoor.analysis.plots import plot_all
 
         ws = self.plant.wave_spectrum if self.plant is not None else None
@@ -542,6 +544,19 @@ class Results:
         if plots:
             files["plots"] = self.plot(outdir)
         return files
+
+
+def _finite(x):
+    """A JSON-safe copy: numpy scalars to Python, non-finite floats to None."""
+    if isinstance(x, dict):
+        return {str(k): _finite(v) for k, v in x.items()}
+    if isinstance(x, list | tuple | np.ndarray):
+        return [_finite(v) for v in x]
+    if isinstance(x, np.generic):
+        x = x.item()
+    if isinstance(x, float) and not np.isfinite(x):
+        return None
+    return x
 
 
 def open_results(path: str | os.PathLike) -> Results:
