@@ -108,21 +108,24 @@ def test_response_spectra_on_log_axes_with_natural_and_wave_peak_frequencies(res
 def test_footprint_with_anchors_equilibrium_setpoint_and_limits(res):
     ds = res.dataset
     fig = plot_footprint(ds)
-    trace, spread = fig.axes
+    trace, against, spread = fig.axes
     labels = [ln.get_label() for ln in trace.get_lines()]
     assert "setpoint" in labels and "static equilibrium (mean loads)" in labels
     r_mbl = ds.attrs["offset_at_mbl_m"]
     assert 30.0 < r_mbl < 60.0
-    circ = [ln for ln in trace.get_lines() if ln.get_label().startswith("a line reaches MBL")][0]
+    lines = against.get_lines()
+    circ = [ln for ln in lines if ln.get_label().startswith("a line reaches MBL")][0]
     np.testing.assert_allclose(np.hypot(circ.get_xdata(), circ.get_ydata()), r_mbl)
-    limits = [ln for ln in trace.get_lines() if ln.get_label().startswith("offset limit")]
-    assert len(limits) == 2
+    limits = [ln for ln in lines if ln.get_label().startswith("offset limit")]
+    radii = sorted(float(np.hypot(ln.get_xdata(), ln.get_ydata())[0]) for ln in limits)
+    np.testing.assert_allclose(radii, [0.05 * 200.0, 0.10 * 200.0])
+    for a in fig.axes:
+        assert a.get_xlabel() == "East, y [m]" and a.get_ylabel() == "North, x [m]"
     # The spread: one marker per anchor at the anchor's (East, North).
     anchors = [ln for ln in spread.get_lines() if ln.get_marker() == "s" and len(ln.get_xdata())]
     assert len(anchors) == ds.sizes["line"]
     east = sorted(float(ln.get_xdata()[0]) for ln in anchors)
     np.testing.assert_allclose(east, np.sort(ds["anchor_east"].values))
-    assert spread.get_xlabel() == "East, y [m]" and spread.get_ylabel() == "North, x [m]"
 
 
 def test_save_writes_every_cli_plot(res, tmp_path):

@@ -168,11 +168,12 @@ def plot_footprint(ds: xr.Dataset, n_arrows: int = 12) -> Figure:
     NED x (North) goes on the vertical axis and y (East) on the horizontal one, so the plot
     reads like a nautical chart rather than like the x-y axes of the state vector. Arrows
     point along the heading psi (clockwise from North) at ``n_arrows`` evenly spaced times.
-    The first axes also shows the static equilibrium (``equilibrium_north_m``), the setpoint
-    of a holding controller, offset-limit circles at :data:`OFFSET_LIMITS_OF_DEPTH` of the
-    water depth and the offset at which a line reaches its MBL (``offset_at_mbl_m``) when the
-    dataset has them; with anchors (``anchor_north``/``anchor_east``) a second axes draws the
-    whole spread.
+    The first axes (the trace, zoomed) also shows the static equilibrium
+    (``equilibrium_north_m``) and the setpoint of a holding controller; when the dataset knows
+    the water depth or the offset at MBL, a second axes draws the trace against offset-limit
+    circles at :data:`OFFSET_LIMITS_OF_DEPTH` of the depth and the offset at which a line
+    reaches its MBL (``offset_at_mbl_m``); with anchors (``anchor_north``/``anchor_east``) a
+    last axes draws the whole spread.
 
     Parameters
     ----------
@@ -184,15 +185,17 @@ def plot_footprint(ds: xr.Dataset, n_arrows: int = 12) -> Figure:
     Returns
     -------
     matplotlib.figure.Figure
-        One axes (the trace), two with anchors (trace, spread); equal aspect.
+        Axes: trace, [limits], [spread]; equal aspect.
     """
     north = np.asarray(ds["eta"].sel(dof="surge").values, dtype=float)
     east = np.asarray(ds["eta"].sel(dof="sway").values, dtype=float)
     psi = np.asarray(ds["eta"].sel(dof="yaw").values, dtype=float)
     spread = "anchor_north" in ds and "anchor_east" in ds
+    limits = "water_depth_m" in ds.attrs or "offset_at_mbl_m" in ds.attrs
+    n_ax = 1 + int(limits) + int(spread)
 
-    fig = _figure(13.0 if spread else 7.0, 7.0)
-    axes = fig.subplots(1, 2) if spread else [fig.subplots()]
+    fig = _figure(7.0 if n_ax == 1 else 6.0 * n_ax, 7.0 if n_ax == 1 else 6.5)
+    axes = list(np.atleast_1d(fig.subplots(1, n_ax))) if n_ax > 1 else [fig.subplots()]
     ax = axes[0]
     ax.plot(east, north, lw=0.8, label="trace")
     ax.plot(east[0], north[0], "o", color="tab:green", label="start")
@@ -227,20 +230,6 @@ def plot_footprint(ds: xr.Dataset, n_arrows: int = 12) -> Figure:
     sp = _setpoint(ds)
     if sp is not None:
         ax.plot(sp[1], sp[0], "P", color="tab:purple", ms=9, label="setpoint")
-    depth = ds.attrs.get("water_depth_m")
-    if depth is not None:
-        for frac, ls in zip(OFFSET_LIMITS_OF_DEPTH, (":", "--"), strict=True):
-            _circle(
-                ax,
-                frac * float(depth),
-                color="tab:gray",
-                ls=ls,
-                lw=1.0,
-                label=f"offset limit {100 * frac:g} % of depth ({frac * float(depth):.0f} m)",
-            )
-    if "offset_at_mbl_m" in ds.attrs:
-        r = float(ds.attrs["offset_at_mbl_m"])
-        _circle(ax, r, color="tab:red", lw=1.0, label=f"a line reaches MBL ({r:.1f} m)")
     ax.set_xlabel("East, y [m]")
     ax.set_ylabel("North, x [m]")
     ax.set_aspect("equal", adjustable="datalim")
@@ -249,8 +238,33 @@ def plot_footprint(ds: xr.Dataset, n_arrows: int = 12) -> Figure:
     ax.set_title("Footprint (chart view: North up, East right)")
     # Keep the arrows inside the view when the trace is smaller than they are.
     ax.margins(0.15)
+    depth = ds.attrs.get("water_depth_m")
+    if limits:
+        al = axes[1]
+        al.plot(east, north, lw=0.8, label="trace")
+        if "equilibrium_north_m" in ds.attrs:
+            al.plot(ds.attrs["equilibrium_east_m"], ds.attrs["equilibrium_north_m"], "D", color="k")
+        if depth is not None:
+            for frac, ls in zip(OFFSET_LIMITS_OF_DEPTH, (":", "--"), strict=True):
+                _circle(
+                    al,
+                    frac * float(depth),
+                    color="tab:gray",
+                    ls=ls,
+                    lw=1.0,
+                    label=f"offset limit {100 * frac:g} % of depth ({frac * float(depth):.0f} m)",
+                )
+        if "offset_at_mbl_m" in ds.attrs:
+            r = float(ds.attrs["offset_at_mbl_m"])
+            _circle(al, r, color="tab:red", lw=1.0, label=f"a line reaches MBL ({r:.1f} m)")
+        al.set_xlabel("East, y [m]")
+        al.set_ylabel("North, x [m]")
+        al.set_aspect("equal", adjustable="datalim")
+        al.grid(True, alpha=0.3)
+        al.legend(loc="best", fontsize=7)
+        al.set_title("Offset against the limits (from the mooring centre)")
     if spread:
-        a2 = axes[1]
+        a2 = axes[-1]
         an, ae = ds["anchor_north"].values, ds["anchor_east"].values
         en, ee = float(np.mean(north)), float(np.mean(east))
         for i, (n_, e_) in enumerate(zip(an, ae, strict=True)):
