@@ -139,3 +139,17 @@ def test_save_writes_every_cli_plot(res, tmp_path):
     ]
     for n in names:
         assert (tmp_path / n).read_bytes()[:4] == b"\x89PNG"
+
+
+def test_no_statistic_of_the_summary_uses_the_startup(res):
+    ds = res.dataset
+    keep = ds.time.values >= ds.attrs["startup_s"]
+    s = res.summary()
+    assert s["_run"]["statistics_window_s"] == [ds.attrs["startup_s"], float(ds.time[-1])]
+    x = ds["eta"].sel(dof="surge").values[keep]
+    assert s["eta"]["surge"]["mean"] == pytest.approx(x.mean(), rel=1e-12)
+    assert s["eta"]["surge"]["min"] == x.min()
+    tension = ds["line_tension_fairlead"].values[keep, 0]
+    assert s["line_tension_fairlead"]["1"]["max"] == tension.max()
+    power = np.clip(ds["power"].values[keep], 0.0, None).sum(axis=1)
+    assert s["fuel"]["mean_power_W"] == pytest.approx(power.mean(), rel=1e-9)

@@ -488,9 +488,12 @@ class Results:
             out["_run"]["natural_periods_s"] = self.plant.natural_periods
         th = getattr(self.scenario, "thrusters", None)
         if th is not None and "power" in self.dataset:
+            from posmoor.analysis.summary import startup_mask
             from posmoor.thrusters.blocks import fuel_summary
 
-            out["fuel"] = fuel_summary(self.dataset, th)
+            # power and fuel of the analysed window, as every other statistic
+            keep = np.flatnonzero(~startup_mask(self.dataset))
+            out["fuel"] = fuel_summary(self.dataset.isel(time=keep), th)
         return out
 
     def to_netcdf(self, path: str | os.PathLike) -> Path:
