@@ -1,11 +1,12 @@
 # posmoor: the two commands of the README.
 #   make demo  -> sets up .venv and runs the default scenario into ./posmoor-demo/
 #   make test  -> sets up .venv (with test extras) and runs ruff and the test suite
+#   make docs  -> builds the documentation site into ./site/ (MkDocs, warnings as errors)
 PYTHON ?= python3
 VENV   ?= .venv
 BIN    := $(VENV)/bin
 
-.PHONY: demo test lint bench studies clean
+.PHONY: demo test lint bench studies docs clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -41,5 +42,12 @@ studies: $(VENV)/.test
 	$(BIN)/python studies/closed_loop_study.py --out docs --jobs 2
 	$(BIN)/python studies/reliability_study.py --out docs --workers 2 --cache .studies-cache.json
 
+$(VENV)/.docs: pyproject.toml | $(BIN)/python
+	$(BIN)/python -m pip install -q -e ".[docs]"
+	touch $(VENV)/.base $@
+
+docs: $(VENV)/.docs
+	NO_MKDOCS_2_WARNING=1 $(BIN)/python -m mkdocs build --strict -d site
+
 clean:
-	rm -rf $(VENV) posmoor-demo .pytest_cache .mypy_cache
+	rm -rf $(VENV) posmoor-demo .pytest_cache .mypy_cache site
