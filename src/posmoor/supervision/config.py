@@ -1,0 +1,386 @@
+"""Configuration of the supervisory layer (pydantic): sea-state estimation, fault detectors,
+reference voting and the supervisor's switching rules.
+
+Every field has a unit and a range; a mistake is refused with the field, the value and what is
+allowed. Thresholds are in SI units (the signal catalogue :data:`SIGNALS` gives each unit);
+only keys ending in ``_deg`` are in degrees (conventions.md).
+"""
+
+from __future__ import annotations
+
+import difflib
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+_CFG = ConfigDict(extra="forbid", allow_inf_nan=False, validate_assignment=True)
+
+#: Control modes in increasing order of thruster use (the supervisor escalates upwards).
+MODES: tuple[str, ...] = ("passive", "damping", "positioning", "reliability", "dp-assist")
+ModeName = Literal["passive", "damping", "positioning", "reliability", "dp-assist"]
+
+#: Signals a switching rule may watch: name -> (unit, meaning). Produced by the estimators and
+#: detectors of this package or by the plant's measurements (wired next to the supervisor).
+SIGNALS: dict[str, tuple[str, str]] = {
+    "hs": ("m", "estimated significant wave height"),
+    "tp": ("s", "estimated spectral peak period"),
+    "wind_speed": ("m/s", "measured mean wind speed"),
+    "current_speed": ("m/s", "current speed"),
+    "offset": ("m", "horizontal distance of the estimated position from the setpoint"),
+    "tension_max": ("N", "largest measured or estimated line tension"),
+    "tension_margin_min": ("-", "smallest (MBL - T)/MBL over the lines"),
+    "reliability_index_min": ("-", "smallest line reliability index"),
+    "mean_env_load": ("N", "horizontal magnitude of the observer's bias (mean environment)"),
+    "lines_broken": ("-", "number of lines detected broken"),
+    "thrusters_failed": ("-", "number of thrusters detected failed"),
+    "references_valid": ("-", "number of position references accepted by the voter"),
+}
+
+
+class _Model(BaseModel):
+    model_config = _CFG
+
+
+def _did_you_mean(name: str, known) -> str:
+    close = difflib.get_close_matches(name, list(known), n=1)
+    return f"; did you mean '{close[0]}'?" if close else ""
+
+
+# -- supervisor -------------------------------------------------------------------------------
+
+
+class SwitchRule(_Model):
+    """One switching rule: while ``signal <comparison> threshold`` holds, ask for ``mode``.
+
+    The rule engages when the comparison becomes true and releases only when the signal has
+    come back past the threshold by ``hysteresis`` (for ``>``: released at
+    ``signal <= threshold - hysteresis``; for ``<``: at ``signal >= threshold + hysteresis``).
+    """
+
+    signal: str = Field(description="Signal name, one of posmoor.supervision.config.SIGNALS")
+    comparison: Literal[">", ">=", "<", "<="] = Field(description="How signal meets threshold")
+    threshold: float = Field(ge=-1e12, le=1e12, description="Threshold [unit of the signal]")
+    hysteresis: float = Field(
+        0.0, ge=0.0, le=1e12, description="Release band [unit of the signal], >= 0"
+    )
+    mode: ModeName = Field(description=f"Mode asked for while engaged, one of {MODES}")
+    immediate: bool = Field(
+        False,
+        description="Escalate at once, before the dwell time has passed (only to a mode higher "
+        "than the present one; see the average-dwell-time argument in the supervisor)",
+    )
+
+    @property
+    def upward(self) -> bool:
+        return self.comparison in (">", ">=")
+
+
+class SupervisorConfig(_Model):
+    """The supervisor: its rules, default mode and minimum dwell time."""
+
+    initial_mode: ModeName = Field("passive", description="Mode at t = 0")
+    default_mode: ModeName = Field("passive", description="Mode asked for when no rule is engaged")
+    dwell_time: float = Field(
+        120.0,
+        gt=0.0,
+        le=86400.0,
+        description="Minimum time between two switches [s], in (0, 86400]; at least the "
+        "controller sample time",
+    )
+    rules: list[SwitchRule] = Field(default_factory=list, description="Switching rules")
+    transfer_rate: list[float] = Field(
+        [2.0e5, 2.0e5, 2.0e7],
+        min_length=3,
+        max_length=3,
+        description="Bumpless transfer: bound on the rate of change of the commanded "
+        "[X, Y, N] after a switch [N/s, N/s, N m/s], each > 0",
+    )
+
+    @model_validator(mode="after")
+    def _check(self) -> SupervisorConfig:
+        problems = []
+        for i, r in enumerate(self.rules):
+            if r.signal not in SIGNALS:
+                problems.append(
+                    f"rules[{i}].signal = '{r.signal}' is not a known signal"
+                    f"{_did_you_mean(r.signal, SIGNALS)} (known: {', '.join(SIGNALS)})"
+                )
+        for i, a in enumerate(self.rules):
+            for j in range(i + 1, len(self.rules)):
+                b = self.rules[j]
+                if a.signal != b.signal or a.mode == b.mode:
+                    continue
+                if a.hysteresis > 0.0 or b.hysteresis > 0.0:
+                    continue
+                if a.upward == b.upward:
+                    if a.threshold == b.threshold:
+                        problems.append(
+                            f"rules[{i}] and rules[{j}] watch '{a.signal}' {a.comparison} "
+                            f"{a.threshold} for different modes ('{a.mode}', '{b.mode}') "
+                            "without hysteresis: give one a hysteresis > 0 or another threshold"
+                        )
+                    continue
+                up, down = (a, b) if a.upward else (b, a)
+                if up.threshold <= down.threshold:
+                    problems.append(
+                        f"rules[{i}] and rules[{j}]: thresholds overlap without hysteresis "
+                        f"('{a.signal}' {a.comparison} {a.threshold} -> '{a.mode}' and "
+                        f"{b.comparison} {b.threshold} -> '{b.mode}' are both true or meet at "
+                        "one value): give hysteresis > 0 or separate the thresholds"
+                    )
+        if any(not x > 0.0 for x in self.transfer_rate):
+            problems.append(f"transfer_rate = {self.transfer_rate}: each entry must be > 0")
+        if problems:
+            raise ValueError("; ".join(problems))
+        return self
+
+    def check_sample_time(self, controller_sample_time: float, field: str = "supervisor") -> None:
+        """Refuse a dwell time shorter than the controller's sample time.
+
+        Raises
+        ------
+        ValueError
+            Naming ``<field>.dwell_time``, its value and the sample time.
+        """
+        if self.dwell_time < controller_sample_time:
+            raise ValueError(
+                f"{field}.dwell_time = {self.dwell_time} s is shorter than the controller "
+                f"sample time {controller_sample_time} s: it must be >= the sample time (a "
+                "mode must hold for at least one control update)"
+            )
+
+
+# -- detectors --------------------------------------------------------------------------------
+
+
+class CusumDesign(_Model):
+    """A CUSUM's design: the change to detect and the accepted false-alarm rate."""
+
+    shift: float = Field(
+        2.0, gt=0.0, le=100.0, description="Change to detect, in fault-free sigmas [-]"
+    )
+    mean_time_between_false_alarms: float = Field(
+        3.15e8,
+        gt=0.0,
+        le=1e12,
+        description="Target fault-free mean time to a false alarm [s] (default 10 years)",
+    )
+
+
+class TensionLineBreakConfig(_Model):
+    """Broken line from load cells: the fairlead tension collapses."""
+
+    collapse_ratio: float = Field(
+        0.3,
+        gt=0.0,
+        lt=1.0,
+        description="Alarm when measured tension < ratio x expected tension [-], in (0, 1)",
+    )
+    confirm_time: float = Field(
+        0.5, ge=0.0, le=60.0, description="The collapse must persist this long [s], in [0, 60]"
+    )
+    reference_time_constant: float = Field(
+        600.0,
+        gt=0.0,
+        le=1e5,
+        description="Time constant of the slow mean used as expected tension when no mooring "
+        "model prediction is given [s]",
+    )
+
+
+class ResidualLineBreakConfig(_Model):
+    """Broken line without load cells: CUSUM on the observer bias against the mooring model."""
+
+    sample_time: float = Field(
+        2.0,
+        gt=0.0,
+        le=600.0,
+        description="Interval of the residual samples [s]; choose it at least the residual's "
+        "decorrelation time (the design assumes white samples)",
+    )
+    noise_std: list[float] = Field(
+        [2.0e5, 2.0e5, 2.0e7],
+        min_length=3,
+        max_length=3,
+        description="Fault-free std of the bias residual [X, Y, N] [N, N, N m], each > 0",
+    )
+    baseline_time_constant: float = Field(
+        900.0,
+        gt=0.0,
+        le=1e6,
+        description="Time constant of the slow baseline the residual is taken against [s]",
+    )
+    mean_time_between_false_alarms: float = Field(
+        3.15e8, gt=0.0, le=1e12, description="Target for all lines together [s]"
+    )
+
+    @model_validator(mode="after")
+    def _check(self) -> ResidualLineBreakConfig:
+        if any(not s > 0.0 for s in self.noise_std):
+            raise ValueError(f"noise_std = {self.noise_std}: each entry must be > 0")
+        return self
+
+
+class ThrusterMonitorConfig(_Model):
+    """Failed thruster: measured shaft speed, azimuth (and thrust) against the command."""
+
+    shaft_time_constant: float = Field(
+        2.0, gt=0.0, le=60.0, description="Expected shaft speed lag behind the command [s]"
+    )
+    speed_tolerance: float = Field(
+        0.15,
+        gt=0.0,
+        le=1.0,
+        description="Alarm on |n - n_expected| > tolerance x n_max [-], in (0, 1]",
+    )
+    azimuth_rate_deg: float = Field(
+        10.0, gt=0.0, le=360.0, description="Azimuth slew rate limit [deg/s]"
+    )
+    azimuth_tolerance_deg: float = Field(
+        15.0, gt=0.0, le=180.0, description="Alarm on azimuth error above this [deg]"
+    )
+    thrust_tolerance: float = Field(
+        0.2,
+        gt=0.0,
+        le=1.0,
+        description="Alarm on |T - T_expected| > tolerance x T_max [-] (when thrust is measured)",
+    )
+    confirm_time: float = Field(
+        1.0, ge=0.0, le=60.0, description="An error must persist this long [s]"
+    )
+
+
+class ReferenceSpec(_Model):
+    """One position reference system."""
+
+    name: str = Field(min_length=1, max_length=40, description="Label used in events")
+    kind: Literal["dgnss", "hydroacoustic", "laser", "taut-wire", "other"] = Field("dgnss")
+    noise_std: float = Field(gt=0.0, le=100.0, description="Horizontal noise std [m], > 0")
+
+
+class VotingConfig(_Model):
+    """Position reference voting: weighting, median voting, drift/jump/freeze, exclusion."""
+
+    references: list[ReferenceSpec] = Field(description="The references, at least two")
+    method: Literal["weighted", "median"] = Field(
+        "weighted",
+        description="weighted: inverse-variance mean of the accepted references, checked "
+        "against the observer's prediction; median: the median of three or more is the arbiter",
+    )
+    prediction_std: float = Field(
+        0.3,
+        gt=0.0,
+        le=100.0,
+        description="Std of the observer's predicted position used as arbiter [m]",
+    )
+    jump_limit: float = Field(
+        3.0, gt=0.0, le=1e4, description="A step between two fixes above this is a jump [m]"
+    )
+    freeze_time: float = Field(
+        5.0, gt=0.0, le=3600.0, description="Unchanged value this long is a freeze [s]"
+    )
+    drift: CusumDesign = Field(
+        default_factory=lambda: CusumDesign(shift=2.0),
+        description="CUSUM on each reference's innovation (in its sigma); a 2-sigma design "
+        "catches a DGNSS drift-off of 5 cm/s before 1 m",
+    )
+    sample_time: float = Field(1.0, gt=0.0, le=60.0, description="Voter update interval [s]")
+    readmit_time: float = Field(
+        60.0,
+        gt=0.0,
+        le=86400.0,
+        description="An excluded reference consistent this long comes back [s]",
+    )
+
+    @model_validator(mode="after")
+    def _check(self) -> VotingConfig:
+        n = len(self.references)
+        if n < 2:
+            raise ValueError(
+                f"references: {n} given; voting needs at least two position references (a "
+                "single reference cannot be voted on)"
+            )
+        if self.method == "median" and n < 3:
+            raise ValueError(
+                f"method = 'median' needs at least three references (references: {n} given); "
+                "use method = 'weighted' with the observer's prediction as arbiter"
+            )
+        names = [r.name for r in self.references]
+        if len(set(names)) != n:
+            raise ValueError(f"references: names must differ, got {names}")
+        return self
+
+
+class GyroMonitorConfig(_Model):
+    """Gyro faults: range, freeze, jump and bias drift against a second rate source."""
+
+    noise_std: list[float] = Field(
+        min_length=1, max_length=3, description="Noise std of each gyro [rad/s], each > 0"
+    )
+    max_rate: float = Field(0.2, gt=0.0, le=10.0, description="Physical rate limit [rad/s]")
+    reference_std: float = Field(
+        0.002,
+        gt=0.0,
+        le=1.0,
+        description="Std of the arbiter rate (differentiated heading) [rad/s]",
+    )
+    freeze_time: float = Field(5.0, gt=0.0, le=3600.0, description="[s]")
+    jump_limit: float = Field(0.05, gt=0.0, le=10.0, description="Step between samples [rad/s]")
+    drift: CusumDesign = Field(default_factory=lambda: CusumDesign(shift=1.0))
+    sample_time: float = Field(1.0, gt=0.0, le=60.0, description="[s]")
+    readmit_time: float = Field(60.0, gt=0.0, le=86400.0, description="[s]")
+
+    @model_validator(mode="after")
+    def _check(self) -> GyroMonitorConfig:
+        if any(not s > 0.0 for s in self.noise_std):
+            raise ValueError(f"noise_std = {self.noise_std}: each entry must be > 0")
+        return self
+
+
+# -- sea state --------------------------------------------------------------------------------
+
+
+class SeaStateConfig(_Model):
+    """Sea-state estimation from wave-frequency motions (and a wave radar)."""
+
+    dofs: list[Literal["surge", "sway", "heave", "roll", "pitch", "yaw"]] = Field(
+        ["heave", "roll", "pitch"],
+        min_length=2,
+        description="Measured motions used (two or more; heave, roll and pitch carry little "
+        "slow motion)",
+    )
+    sample_time: float = Field(1.0, gt=0.0, le=10.0, description="Motion sampling [s]")
+    window: float = Field(
+        1200.0, ge=120.0, le=10800.0, description="Analysis window [s], in [120, 10800]"
+    )
+    segment: float = Field(
+        200.0, ge=30.0, le=3600.0, description="Welch segment length [s] (<= window / 2)"
+    )
+    update_interval: float = Field(60.0, gt=0.0, le=3600.0, description="[s]")
+    omega_min: float = Field(0.3, gt=0.0, le=5.0, description="Wave band low end [rad/s]")
+    omega_max: float = Field(1.6, gt=0.0, le=10.0, description="Wave band high end [rad/s]")
+    tp_min: float = Field(4.0, gt=1.0, le=30.0, description="Smallest Tp searched [s]")
+    tp_max: float = Field(20.0, gt=1.0, le=40.0, description="Largest Tp searched [s]")
+    gamma: float | None = Field(
+        None, ge=1.0, le=7.0, description="JONSWAP gamma; null: DNV default from Hs and Tp"
+    )
+    spreading_s: float | None = Field(
+        None, gt=0.0, le=100.0, description="cos-2s spreading of the model; null long-crested"
+    )
+    heading_step_deg: float = Field(5.0, gt=0.0, le=45.0, description="Direction grid [deg]")
+
+    @model_validator(mode="after")
+    def _check(self) -> SeaStateConfig:
+        if self.omega_max <= self.omega_min:
+            raise ValueError(
+                f"omega_max = {self.omega_max} rad/s must exceed omega_min = {self.omega_min}"
+            )
+        if self.tp_max <= self.tp_min:
+            raise ValueError(f"tp_max = {self.tp_max} s must exceed tp_min = {self.tp_min} s")
+        if self.segment > 0.5 * self.window:
+            raise ValueError(
+                f"segment = {self.segment} s is longer than window / 2 = {0.5 * self.window} s"
+            )
+        if len(set(self.dofs)) != len(self.dofs):
+            raise ValueError(f"dofs = {self.dofs}: each DOF once")
+        return self

@@ -1,0 +1,347 @@
+"""Fault detectors: broken mooring line (from load cells, or from the observer's bias against
+the mooring model) and failed thruster (command against measurement).
+
+Each detector is a small class with explicit state and a ``step(t, ...)`` on plain arrays; it
+returns the alarm state and appends an :class:`~posmoor.supervision.events.Event` (time,
+isolated component in user numbering, statistic) the first time a component is declared
+failed. Design and false-alarm arguments are in each class's docstring.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+
+from posmoor.supervision.config import (
+    ResidualLineBreakConfig,
+    TensionLineBreakConfig,
+    ThrusterMonitorConfig,
+)
+from posmoor.supervision.cusum import design_threshold, siegmund_arl
+from posmoor.supervision.events import Event
+
+Array = NDArray[np.float64]
+BoolArray = NDArray[np.bool_]
+
+
+class TensionLineBreakDetector:
+    """Broken line from fairlead load cells: the tension collapses.
+
+    Line i is declared broken when ``T_i < collapse_ratio * T_expected,i`` without a break for
+    ``confirm_time``. ``T_expected`` is the mooring model's tension at the estimated position
+    when the wiring provides it; otherwise a slow exponential mean of the measurement
+    (time constant ``reference_time_constant``), frozen for a line once its collapse starts.
+    After a break at the fairlead the tension falls to the load cell's noise, after a break
+    lower down to the weight of the hanging piece; with the default ratio 0.3 both are caught
+    within ``confirm_time`` plus one sample. A fault-free catenary line whose tension dips
+    below 30 % of its mean for ``confirm_time`` is a slack line at risk of snap loads and
+    deserves an alarm anyway.
+
+    Parameters
+    ----------
+    config : TensionLineBreakConfig
+    n_lines : int
+    """
+
+    source = "line-break/tension"
+
+    def __init__(self, config: TensionLineBreakConfig, n_lines: int):
+        self.config = config
+        self.n = int(n_lines)
+        self.reference = np.full(self.n, np.nan)
+        self.low_since = np.full(self.n, np.nan)
+        self.broken = np.zeros(self.n, dtype=bool)
+        self.events: list[Event] = []
+        self._t = None
+
+    def step(self, t: float, tension: Array, expected: Array | None = None) -> BoolArray:
+        """Update with the measured (and optionally the model's) fairlead tensions.
+
+        Parameters
+        ----------
+        t : float
+            [s]
+        tension : (n_lines,) array
+            Measured fairlead tensions (NaN: no reading). [N]
+        expected : (n_lines,) array, optional
+            The mooring model's intact tensions at the estimated position. [N]
+
+        Returns
+        -------
+        (n_lines,) bool array
+            Lines declared broken (latched).
+        """
+        c = self.config
+        T = np.asarray(tension, dtype=float)
+        dt = 0.0 if self._t is None else t - self._t
+        self._t = t
+        if expected is None:
+            first = np.isnan(self.reference) & np.isfinite(T)
+            self.reference[first] = T[first]
+            a = 1.0 - math.exp(-dt / c.reference_time_constant)
+            track = np.isfinite(T) & np.isnan(self.low_since) & ~self.broken
+            self.reference[track] += a * (T[track] - self.reference[track])
+            ref = self.reference
+        else:
+            ref = np.asarray(expected, dtype=float)
+        low = np.isfinite(T) & (c.collapse_ratio * ref > T) & ~self.broken
+        self.low_since[~low & ~self.broken] = np.nan
+        start = low & np.isnan(self.low_since)
+        self.low_since[start] = t
+        new = low & (t - self.low_since >= c.confirm_time - 1e-9)
+        for i in np.flatnonzero(new):
+            self.broken[i] = True
+            self.events.append(
+                Event(
+                    t,
+                    "alarm",
+                    self.source,
+                    f"line {i + 1} broken: tension {T[i]:.4g} N below {c.collapse_ratio} x "
+                    f"expected {ref[i]:.4g} N for {t - self.low_since[i]:.3g} s",
+                    f"line {i + 1}",
+                    {"tension": T[i], "expected": ref[i], "ratio": T[i] / ref[i]},
+                )
+            )
+        return self.broken
+
+
+class ResidualLineBreakDetector:
+    """Broken line without load cells: a multi-hypothesis CUSUM on the observer's bias.
+
+    The observer models the intact mooring, so after line i breaks its bias estimate
+    ``b_hat`` (horizontal [X, Y, N], the frame the wiring gives, body axes about CO) absorbs
+    the load that line no longer carries: ``b_hat -> b_env - f_i(eta_hat)``, with ``f_i`` the
+    model's load of line i on the rig in the same frame. With the residual
+    ``r = b_hat - b_ref`` (``b_ref`` a slow baseline of the fault-free bias, frozen at an
+    alarm) and fault-free covariance ``Sigma = diag(noise_std^2)``, each hypothesis "line i
+    broke" has the signature ``d_i = -f_i`` and the log-likelihood-ratio increment
+    ``s_i = d_i^T Sigma^-1 r - q_i / 2``, ``q_i = d_i^T Sigma^-1 d_i`` (Basseville and
+    Nikiforov 1993, sec. 7.2, known change direction). Each ``g_i = max(0, g_i + s_i)``; the
+    first to pass ``h_i`` isolates the line. In standardised units this is the scalar CUSUM
+    with ``k = sqrt(q_i)/2`` on ``h_i / sqrt(q_i)``, so :func:`design_threshold` sets ``h_i``
+    for the target mean time between false alarms, shared among the lines (each gets
+    ``n_lines`` times the target). Thresholds are designed once with the signatures at the
+    initial position (``line_forces0``).
+
+    The design assumes white residual samples at ``sample_time``: choose it at least the
+    decorrelation time of the fault-free bias residual. Expected delay for a full break:
+    ``siegmund_arl(h, k, 2k) * sample_time`` (see :attr:`expected_delay`), plus the
+    observer's own bias time constant, which the wiring adds.
+
+    Parameters
+    ----------
+    config : ResidualLineBreakConfig
+    line_forces0 : (n_lines, 3) array
+        Each line's horizontal load [X, Y, N] on the rig at the initial position. [N, N, N m]
+    """
+
+    source = "line-break/residual"
+
+    def __init__(self, config: ResidualLineBreakConfig, line_forces0: Array):
+        self.config = config
+        f0 = np.asarray(line_forces0, dtype=float)
+        self.n = f0.shape[0]
+        self.w = 1.0 / np.asarray(config.noise_std, dtype=float) ** 2
+        q = np.einsum("ij,j,ij->i", f0, self.w, f0)
+        self.snr = np.sqrt(q)  # design shift per line [sigma]
+        t_fa = config.mean_time_between_false_alarms * self.n
+        self.h_std = np.array(
+            [design_threshold(s, t_fa, config.sample_time, two_sided=False) for s in self.snr]
+        )
+        self.h = self.h_std * self.snr  # threshold on the LLR statistic
+        self.expected_delay = np.array(
+            [
+                siegmund_arl(h, 0.5 * s, s) * config.sample_time
+                for h, s in zip(self.h_std, self.snr, strict=True)
+            ]
+        )
+        self.g = np.zeros(self.n)
+        self.baseline: Array | None = None
+        self.broken = np.zeros(self.n, dtype=bool)
+        self.events: list[Event] = []
+        self._t_last = -math.inf
+
+    def step(self, t: float, bias: Array, line_forces: Array) -> BoolArray:
+        """Update with the observer's bias and the model's per-line loads at t.
+
+        Samples closer than ``sample_time`` to the last one used are ignored.
+
+        Parameters
+        ----------
+        t : float
+            [s]
+        bias : (3,) array
+            Observer bias estimate, horizontal [X, Y, N]. [N, N, N m]
+        line_forces : (n_lines, 3) array
+            The intact model's load of each line at the estimated position. [N, N, N m]
+
+        Returns
+        -------
+        (n_lines,) bool array
+            Lines declared broken (latched).
+        """
+        c = self.config
+        if t - self._t_last < c.sample_time - 1e-9:
+            return self.broken
+        dt = c.sample_time if math.isfinite(self._t_last) else 0.0
+        self._t_last = t
+        b = np.asarray(bias, dtype=float)
+        if self.baseline is None:
+            self.baseline = b.copy()
+            return self.broken
+        r = b - self.baseline
+        d = -np.asarray(line_forces, dtype=float)
+        s = d @ (self.w * r) - 0.5 * np.einsum("ij,j,ij->i", d, self.w, d)
+        self.g = np.where(self.broken, 0.0, np.maximum(0.0, self.g + s))
+        over = self.g >= self.h
+        if np.any(over):
+            i = int(np.argmax(np.where(over, self.g / self.h, -np.inf)))
+            self.broken[i] = True
+            self.events.append(
+                Event(
+                    t,
+                    "alarm",
+                    self.source,
+                    f"line {i + 1} broken: bias residual matches its load (CUSUM "
+                    f"{self.g[i]:.4g} >= {self.h[i]:.4g})",
+                    f"line {i + 1}",
+                    {"statistic": self.g[i], "threshold": self.h[i]},
+                )
+            )
+            self.g[:] = 0.0
+            # the bias now carries the lost line: restart the baseline from here
+            self.baseline = b.copy()
+        elif not np.any(self.g > 0.0):
+            # update the slow baseline only while no hypothesis is accumulating evidence
+            a = 1.0 - math.exp(-dt / c.baseline_time_constant)
+            self.baseline += a * r
+        return self.broken
+
+
+def _wrap(a: Array) -> Array:
+    return (a + np.pi) % (2.0 * np.pi) - np.pi
+
+
+class ThrusterMonitor:
+    """Failed thruster: measured shaft speed, azimuth and thrust against what the command
+    should give.
+
+    Expected shaft speed: the command through a first-order lag ``shaft_time_constant`` (the
+    closed speed loop of an electric drive); expected azimuth: the command through the slew
+    rate limit. A thruster whose |speed error| exceeds ``speed_tolerance * n_max`` (or azimuth
+    error ``azimuth_tolerance_deg``, or thrust error ``thrust_tolerance * T_max``) for
+    ``confirm_time`` is declared failed, with the quantity that isolated it. The tolerances
+    sit well above the model mismatch of a healthy drive, so a healthy thruster never alarms
+    (tests show zero alarms on healthy shafts with measurement noise); a trip (shaft runs
+    down) or a frozen azimuth is found within ``confirm_time`` plus the time the error needs
+    to grow past the tolerance.
+
+    Parameters
+    ----------
+    config : ThrusterMonitorConfig
+    n_max : (n,) array
+        Maximum shaft speed of each thruster. [rev/s]
+    thrust_max : (n,) array, optional
+        Maximum thrust (for the thrust check). [N]
+    """
+
+    source = "thruster"
+
+    def __init__(
+        self, config: ThrusterMonitorConfig, n_max: Array, thrust_max: Array | None = None
+    ):
+        self.config = config
+        self.n_max = np.asarray(n_max, dtype=float)
+        self.n = self.n_max.size
+        self.thrust_max = None if thrust_max is None else np.asarray(thrust_max, dtype=float)
+        self.n_exp: Array | None = None
+        self.alpha_exp: Array | None = None
+        self.bad_since = np.full(self.n, np.nan)
+        self.failed = np.zeros(self.n, dtype=bool)
+        self.events: list[Event] = []
+        self._t = None
+        self._rate = math.radians(config.azimuth_rate_deg)
+        self._atol = math.radians(config.azimuth_tolerance_deg)
+
+    def step(
+        self,
+        t: float,
+        n_cmd: Array,
+        n_meas: Array,
+        alpha_cmd: Array | None = None,
+        alpha_meas: Array | None = None,
+        thrust_cmd: Array | None = None,
+        thrust_meas: Array | None = None,
+    ) -> BoolArray:
+        """Update with commands and measurements at time t.
+
+        Parameters
+        ----------
+        n_cmd, n_meas : (n,) arrays
+            Commanded and measured shaft speed. [rev/s]
+        alpha_cmd, alpha_meas : (n,) arrays, optional
+            Commanded and measured azimuth. [rad]
+        thrust_cmd, thrust_meas : (n,) arrays, optional
+            Commanded and measured thrust. [N]
+
+        Returns
+        -------
+        (n,) bool array
+            Thrusters declared failed (latched).
+        """
+        c = self.config
+        n_cmd = np.asarray(n_cmd, dtype=float)
+        dt = 0.0 if self._t is None else t - self._t
+        self._t = t
+        if self.n_exp is None:
+            self.n_exp = np.asarray(n_meas, dtype=float).copy()
+            if alpha_meas is not None:
+                self.alpha_exp = np.asarray(alpha_meas, dtype=float).copy()
+        else:
+            self.n_exp += (1.0 - math.exp(-dt / c.shaft_time_constant)) * (n_cmd - self.n_exp)
+            if alpha_cmd is not None and self.alpha_exp is not None:
+                da = _wrap(np.asarray(alpha_cmd, dtype=float) - self.alpha_exp)
+                self.alpha_exp = _wrap(
+                    self.alpha_exp + np.clip(da, -self._rate * dt, self._rate * dt)
+                )
+        e_n = np.abs(np.asarray(n_meas, dtype=float) - self.n_exp) / self.n_max
+        bad_n = e_n > c.speed_tolerance
+        bad_a = np.zeros(self.n, dtype=bool)
+        e_a = np.zeros(self.n)
+        if alpha_meas is not None and self.alpha_exp is not None:
+            e_a = np.abs(_wrap(np.asarray(alpha_meas, dtype=float) - self.alpha_exp))
+            bad_a = e_a > self._atol
+        bad_t = np.zeros(self.n, dtype=bool)
+        e_t = np.zeros(self.n)
+        if thrust_cmd is not None and thrust_meas is not None and self.thrust_max is not None:
+            e_t = np.abs(np.asarray(thrust_meas) - np.asarray(thrust_cmd)) / self.thrust_max
+            bad_t = e_t > c.thrust_tolerance
+        bad = (bad_n | bad_a | bad_t) & ~self.failed
+        self.bad_since[~bad & ~self.failed] = np.nan
+        self.bad_since[bad & np.isnan(self.bad_since)] = t
+        new = bad & (t - self.bad_since >= c.confirm_time - 1e-9)
+        for i in np.flatnonzero(new):
+            self.failed[i] = True
+            what = [
+                n
+                for n, b in (("shaft speed", bad_n[i]), ("azimuth", bad_a[i]), ("thrust", bad_t[i]))
+                if b
+            ]
+            self.events.append(
+                Event(
+                    t,
+                    "alarm",
+                    self.source,
+                    f"thruster {i + 1} failed: {', '.join(what)} off the command",
+                    f"thruster {i + 1}",
+                    {
+                        "speed_error": e_n[i],
+                        "azimuth_error": e_a[i],
+                        "thrust_error": e_t[i],
+                        "quantity": ", ".join(what),
+                    },
+                )
+            )
+        return self.failed

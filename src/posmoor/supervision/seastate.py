@@ -1,0 +1,423 @@
+"""Sea-state estimation from the rig's wave-frequency motions (the wave-buoy analogy) and
+from a wave radar's elevation record.
+
+Method (Nielsen 2006, parametric form of Tannuri, Sparano, Simos and Da Cruz 2003,
+re-derived). For linear wave-frequency motions y_i of a rig in a sea with directional
+spectrum ``E(omega, theta) = S(omega) D(theta)``, the one-sided cross-spectra of the motions
+are ``Phi_ij(omega) = int conj(H_i(omega, beta)) H_j(omega, beta) E(omega, theta) dtheta``
+with ``beta = theta - psi`` the relative heading and H the motion transfer function (RAO).
+With a JONSWAP ``S = Hs^2 S_1(omega; Tp, gamma)`` and a long-crested or cos-2s ``D``
+around a mean direction, ``Phi = Hs^2 G(Tp, theta_m)``: for given (Tp, theta_m) the best Hs^2
+is the linear least-squares solution, so the search runs over two parameters (a grid, then
+Nelder-Mead). Each DOF is normalised by its measured band energy so that heave (m) and roll
+and pitch (rad) weigh alike; the complex cross-spectra (co- and quadrature) resolve the
+direction's sign, which auto-spectra alone leave ambiguous.
+
+Latency: an estimate at time t uses the motions of ``[t - window, t]`` (Welch cross-spectra
+with Hann segments). For a slowly changing sea it describes the sea at ``t - window/2``, and
+it is refreshed every ``update_interval``, so its age is between window/2 and
+window/2 + update_interval; a step change shows fully one window later.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.optimize import minimize, minimize_scalar
+from scipy.signal import csd, welch
+
+from posmoor.constants import DOF_NAMES
+from posmoor.environment.spectra import dnv_gamma, jonswap
+from posmoor.environment.waves import cos2s_pdf
+from posmoor.supervision.config import SeaStateConfig
+
+Array = NDArray[np.float64]
+CArray = NDArray[np.complex128]
+
+
+@dataclass
+class RaoTable:
+    """Motion transfer functions of the rig on a frequency and relative-heading grid.
+
+    Attributes
+    ----------
+    omega : (nw,) array
+        [rad/s]
+    heading : (nb,) array
+        Relative propagation heading, increasing in [0, 2 pi) (conventions.md). [rad]
+    H : (nw, nb, 6) complex array
+        Motion per unit wave amplitude at CO: ``eta_i = Re{a H_i exp(i (omega t + eps))}`` for
+        the elevation ``a cos(omega t + eps)`` at CO. [m/m, rad/m]
+    """
+
+    omega: Array
+    heading: Array
+    H: CArray
+
+    def at(self, omega: Array, heading: float) -> CArray:
+        """H interpolated (linear, real and imaginary parts) at omega and one heading."""
+        h = self.heading
+        b = float(np.mod(heading, 2.0 * np.pi))
+        hh = np.concatenate([h, [h[0] + 2.0 * np.pi]])
+        Hh = np.concatenate([self.H, self.H[:, :1]], axis=1)
+        j1 = int(np.clip(np.searchsorted(hh, b, side="right"), 1, hh.size - 1))
+        w = (b - hh[j1 - 1]) / (hh[j1] - hh[j1 - 1])
+        Hb = (1.0 - w) * Hh[:, j1 - 1] + w * Hh[:, j1]
+        re = np.stack([np.interp(omega, self.omega, Hb[:, i].real) for i in range(6)], axis=-1)
+        im = np.stack([np.interp(omega, self.omega, Hb[:, i].imag) for i in range(6)], axis=-1)
+        return re + 1j * im
+
+
+def motion_rao(
+    vessel,
+    db,
+    omega: Array | None = None,
+    stiffness: Array | None = None,
+    frequency_dependent: bool = False,
+) -> RaoTable:
+    """Linear frequency-domain motion RAOs of the moored rig (Faltinsen 1990 eq. 3.1-3.2).
+
+    ``H(omega, beta) = [-omega^2 (M_RB + A) + i omega (B + D_L) + G + K]^-1 X(omega, beta)``.
+
+    Parameters
+    ----------
+    vessel : posmoor.vessel.model.Vessel
+        M_RB, M_A, D_L, G about CO.
+    db : posmoor.hydro.HydroDatabase
+        Excitation X per unit amplitude (and A(omega), B(omega)).
+    omega : (nw,) array, optional
+        Frequencies; default the database's. [rad/s]
+    stiffness : (6, 6) array, optional
+        Mooring stiffness at the working point (linearised catenaries). [N/m, N, N m]
+    frequency_dependent : bool, optional
+        False (default): the constant added mass and linear damping of posmoor's process plant
+        (so the RAOs are those of the simulated rig); True: A(omega) and B(omega) + D_L.
+
+    Returns
+    -------
+    RaoTable
+    """
+    w = np.asarray(db.omega if omega is None else omega, dtype=float)
+    K = np.zeros((6, 6)) if stiffness is None else np.asarray(stiffness, dtype=float)
+    H = np.empty((w.size, db.heading.size, 6), dtype=complex)
+    for i, wi in enumerate(w):
+        if frequency_dependent:
+            A = db.added_mass_at(wi)
+            B = db.damping_at(wi) + vessel.D_L
+        else:
+            A, B = vessel.M_A, vessel.D_L
+        Z = -(wi**2) * (vessel.M_RB + A) + 1j * wi * B + vessel.G + K
+        X = db.excitation_at(np.full(db.heading.size, wi), db.heading)  # (nb, 6)
+        H[i] = np.linalg.solve(Z, X.T).T
+    return RaoTable(omega=w, heading=np.asarray(db.heading, dtype=float), H=H)
+
+
+def linear_response(
+    rao: RaoTable, waves, psi: float, t: Array, dofs: tuple[int, ...] = (2, 3, 4)
+) -> Array:
+    """Wave-frequency motions by linear superposition of the wave components.
+
+    ``y_i(t) = sum_k a_k Re{H_i(omega_k, theta_k - psi) exp(i (omega_k t + eps_k))}`` at CO.
+
+    Parameters
+    ----------
+    rao : RaoTable
+    waves : posmoor.environment.waves.WaveComponents
+    psi : float
+        Rig heading. [rad]
+    t : (N,) array
+        [s]
+    dofs : tuple of int
+        DOF indices to return (0-based, surge..yaw).
+
+    Returns
+    -------
+    (N, len(dofs)) array
+        [m, rad]
+    """
+    t = np.asarray(t, dtype=float)
+    out = np.zeros((t.size, len(dofs)))
+    for k in range(waves.n):
+        Hk = rao.at(np.array([waves.omega[k]]), waves.direction[k] - psi)[0]
+        ph = np.exp(1j * (waves.omega[k] * t + waves.phase[k]))
+        for c, d in enumerate(dofs):
+            out[:, c] += waves.amplitude[k] * (Hk[d] * ph).real
+    return out
+
+
+def elevation_spectrum(
+    zeta: Array, sample_time: float, segment: float, omega_min: float
+) -> tuple[Array, Array, float]:
+    """Welch spectrum of a wave elevation record and its Hm0 = 4 sqrt(m0).
+
+    Returns
+    -------
+    omega : array
+        [rad/s]
+    S : array
+        One-sided spectral density per rad/s. [m^2 s/rad]
+    hm0 : float
+        From the bins above omega_min. [m]
+    """
+    f, p = welch(zeta, fs=1.0 / sample_time, nperseg=int(round(segment / sample_time)))
+    w = 2.0 * np.pi * f
+    S = p / (2.0 * np.pi)
+    band = w >= omega_min
+    m0 = float(np.sum(S[band]) * (w[1] - w[0]))
+    return w, S, 4.0 * math.sqrt(max(m0, 0.0))
+
+
+class SeaStateEstimator:
+    """Windowed sea-state estimator: Hs, Tp and mean direction from motions (and radar).
+
+    Feed one sample per ``sample_time`` with :meth:`step`; every ``update_interval`` once the
+    window is full it re-estimates (see the module docstring for the method and latency).
+
+    Parameters
+    ----------
+    config : SeaStateConfig
+    rao : RaoTable
+        The rig's motion RAOs (:func:`motion_rao`).
+
+    Attributes
+    ----------
+    estimate : (4,) array
+        [Hs [m], Tp [s], mean going-to direction clockwise from North [rad], fit residual
+        (0 perfect, 1 nothing explained) [-]]; NaN until the first full window.
+    t_estimate : float
+        Time of the last estimate. [s]
+    """
+
+    def __init__(self, config: SeaStateConfig, rao: RaoTable):
+        self.config = c = config
+        self.rao = rao
+        self.dofs = tuple(DOF_NAMES.index(d) for d in c.dofs)
+        self.nbuf = int(round(c.window / c.sample_time))
+        self.nseg = int(round(c.segment / c.sample_time))
+        self.buf = np.zeros((self.nbuf, len(self.dofs)))
+        self.psi = np.zeros(self.nbuf)
+        self.zeta = np.full(self.nbuf, np.nan)
+        self.count = 0
+        self.estimate = np.full(4, np.nan)
+        self.t_estimate = -math.inf
+        # Welch bins in the band and the RAOs there on a direction grid
+        f = np.fft.rfftfreq(self.nseg, d=c.sample_time)
+        w = 2.0 * np.pi * f
+        self.band = (w >= c.omega_min) & (w <= c.omega_max)
+        self.omega = w[self.band]
+        nb = int(round(360.0 / c.heading_step_deg))
+        self.beta_grid = np.arange(nb) * 2.0 * np.pi / nb
+        # The expected Welch estimate is the true cross-spectrum seen through the Hann
+        # window's spectral kernel |W(d omega)|^2 (Bendat and Piersol 2010, sec. 11.5); the RAOs
+        # of a rig change fast near resonances, so the model is smoothed the same way (else
+        # the fitted Tp is biased low by ~2 % and Hs high by ~6 %).
+        dw = 2.0 * np.pi / (self.nseg * c.sample_time)
+        d = np.linspace(-3.0, 3.0, 25) * dw
+        hann = np.hanning(self.nseg + 1)[:-1]
+        n = np.arange(self.nseg) * c.sample_time
+        K = np.abs(np.exp(-1j * np.outer(d, n)) @ hann) ** 2
+        self._K = K / K.sum()
+        self._wf = np.maximum(self.omega[:, None] + d[None, :], 1e-3)  # (nf, nm)
+        Hg = np.stack([rao.at(self._wf.ravel(), b)[:, self.dofs] for b in self.beta_grid])
+        Hg = Hg.reshape(nb, *self._wf.shape, len(self.dofs))
+        C = np.conj(Hg)[..., :, None] * Hg[..., None, :]  # (nb, nf, nm, nd, nd)
+        if c.spreading_s is not None:
+            # circular convolution of the long-crested kernel with cos-2s, on the same grid
+            dth = self.beta_grid[1] - self.beta_grid[0]
+            wts = cos2s_pdf(self.beta_grid, c.spreading_s) * dth
+            wts /= wts.sum()
+            Cs = np.zeros_like(C)
+            for j, wj in enumerate(wts):
+                if wj > 1e-6:
+                    Cs += wj * np.roll(C, -j, axis=0)
+            C = Cs
+        self._Cf = C
+        self._C = np.einsum("m,bfmij->bfij", self._K, C)  # smoothed RAO products
+
+    def _kernel_fine(self, beta: float) -> CArray:
+        """conj(H_i) H_j at a relative mean heading, fine grid. (nf, nm, nd, nd)"""
+        nb = self.beta_grid.size
+        x = np.mod(beta, 2.0 * np.pi) / (2.0 * np.pi) * nb
+        j0 = int(math.floor(x)) % nb
+        w = x - math.floor(x)
+        return (1.0 - w) * self._Cf[j0] + w * self._Cf[(j0 + 1) % nb]
+
+    def _kernel(self, beta: float) -> CArray:
+        """Window-smoothed conj(H_i) H_j at a relative mean heading. (nf, nd, nd)"""
+        nb = self.beta_grid.size
+        x = np.mod(beta, 2.0 * np.pi) / (2.0 * np.pi) * nb
+        j0 = int(math.floor(x)) % nb
+        w = x - math.floor(x)
+        return (1.0 - w) * self._C[j0] + w * self._C[(j0 + 1) % nb]
+
+    def _model(self, tp: float, gamma: float, beta: float | None = None) -> CArray:
+        """Expected Welch cross-spectra per unit Hs^2: (nf, nd, nd), or (nb, nf, nd, nd) on
+        the direction grid when beta is None."""
+        S1 = self._K * jonswap(self._wf, 1.0, tp, gamma)  # (nf, nm)
+        if beta is None:
+            return np.einsum("fm,bfmij->bfij", S1, self._Cf)
+        return np.einsum("fm,fmij->fij", S1, self._kernel_fine(beta))
+
+    def measured_cross_spectra(self, y: Array) -> CArray:
+        """Welch cross-spectra of the motions in the band, per rad/s. (nf, nd, nd)"""
+        c = self.config
+        nd = y.shape[1]
+        P = np.empty((self.omega.size, nd, nd), dtype=complex)
+        for i in range(nd):
+            for j in range(i, nd):
+                _, p = csd(
+                    y[:, i], y[:, j], fs=1.0 / c.sample_time, nperseg=self.nseg, detrend="linear"
+                )
+                P[:, i, j] = p[self.band] / (2.0 * np.pi)
+                P[:, j, i] = np.conj(P[:, i, j])
+        return P
+
+    def fit(self, P: CArray, spectrum: Array | None = None) -> tuple[float, float, float, float]:
+        """Fit (Hs, Tp, relative mean heading) to measured cross-spectra.
+
+        Parameters
+        ----------
+        P : (nf, nd, nd) complex array
+            :meth:`measured_cross_spectra`.
+        spectrum : (nf,) array, optional
+            A measured wave spectrum on the same bins (wave radar): then only the heading is
+            fitted and Hs, Tp are the radar's.
+
+        Returns
+        -------
+        hs [m], tp [s], beta [rad], residual [-]
+        """
+        c = self.config
+        scale = 1.0 / np.sqrt(np.maximum(np.einsum("fii->i", P).real, 1e-300))
+        Wm = scale[:, None] * scale[None, :]
+        Pw = P * Wm
+        norm = float(np.sum(np.abs(Pw) ** 2))
+
+        def solve(G: CArray) -> tuple[float, float]:
+            G = G * Wm
+            gg = float(np.sum(np.abs(G) ** 2))
+            a = max(float(np.sum((np.conj(G) * Pw).real)) / gg, 0.0) if gg > 0 else 0.0
+            return a, float(np.sum(np.abs(Pw - a * G) ** 2)) / norm
+
+        if spectrum is not None:
+            Sm = spectrum[:, None, None]
+            res = [solve(Sm * self._C[j])[1] for j in range(self.beta_grid.size)]
+            j = int(np.argmin(res))
+            r = minimize_scalar(
+                lambda b: solve(Sm * self._kernel(b))[1],
+                bounds=(self.beta_grid[j] - 0.1, self.beta_grid[j] + 0.1),
+                method="bounded",
+            )
+            return math.nan, math.nan, float(np.mod(r.x, 2.0 * np.pi)), float(r.fun)
+
+        gamma0 = 3.3 if c.gamma is None else c.gamma
+        tps = np.arange(c.tp_min, c.tp_max + 1e-9, 0.5)
+        gg = np.empty((tps.size, self.beta_grid.size))
+        gp = np.empty_like(gg)
+        for i, tp in enumerate(tps):
+            G = self._model(tp, gamma0) * Wm  # (nb, nf, nd, nd)
+            gg[i] = np.sum(np.abs(G) ** 2, axis=(1, 2, 3))
+            gp[i] = np.sum((np.conj(G) * Pw).real, axis=(1, 2, 3))
+        a = np.maximum(gp / gg, 0.0)
+        J = (norm - 2.0 * a * gp + a * a * gg) / norm
+        it, ib = np.unravel_index(int(np.argmin(J)), J.shape)
+        hs_g = math.sqrt(a[it, ib])
+        x0 = [tps[it], self.beta_grid[ib]]
+
+        def objective(x, hs_g):
+            tp, beta = x
+            if not c.tp_min <= tp <= c.tp_max:
+                return 1e3
+            g = c.gamma if c.gamma is not None else dnv_gamma(max(hs_g, 0.1), tp)
+            return solve(self._model(tp, g, beta))[1]
+
+        # gamma follows the estimate (DNV default from Hs and Tp): a fixed-point iteration
+        # on Hs around the two-parameter search (three passes settle it to < 0.5 %)
+        for _ in range(1 if c.gamma is not None else 3):
+            r = minimize(
+                objective,
+                x0=x0,
+                args=(hs_g,),
+                method="Nelder-Mead",
+                options={
+                    "xatol": 1e-3,
+                    "fatol": 1e-8,
+                    "initial_simplex": [x0, [x0[0] + 0.5, x0[1]], [x0[0], x0[1] + 0.1]],
+                },
+            )
+            x0 = [float(r.x[0]), float(r.x[1])]
+            g = c.gamma if c.gamma is not None else dnv_gamma(max(hs_g, 0.1), x0[0])
+            a_best, resid = solve(self._model(x0[0], g, x0[1]))
+            hs_g = math.sqrt(a_best)
+        tp, beta = x0
+        return math.sqrt(a_best), tp, float(np.mod(beta, 2.0 * np.pi)), resid
+
+    def estimate_window(self, y: Array, psi: Array, zeta: Array | None = None) -> Array:
+        """Estimate from one window of records (no state used).
+
+        Parameters
+        ----------
+        y : (N, len(dofs)) array
+            Motions in ``config.dofs`` order. [m, rad]
+        psi : (N,) array
+            Rig heading. [rad]
+        zeta : (N,) array, optional
+            Wave radar elevation at CO (positive up). [m]
+
+        Returns
+        -------
+        (4,) array
+            Hs [m], Tp [s], going-to direction clockwise from North [rad], residual [-].
+        """
+        c = self.config
+        psi_m = math.atan2(float(np.mean(np.sin(psi))), float(np.mean(np.cos(psi))))
+        P = self.measured_cross_spectra(np.asarray(y, dtype=float))
+        if zeta is not None and np.all(np.isfinite(zeta)):
+            w, S, hs = elevation_spectrum(zeta, c.sample_time, c.segment, c.omega_min)
+            Sb = S[self.band]
+            # Tp: the JONSWAP peak that fits the radar spectrum best (finer than one bin)
+            tp = minimize_scalar(
+                lambda tp: float(np.sum((Sb - jonswap(self.omega, hs, tp, c.gamma)) ** 2)),
+                bounds=(c.tp_min, c.tp_max),
+                method="bounded",
+            ).x
+            _, _, beta, resid = self.fit(P, spectrum=Sb)
+            return np.array([hs, float(tp), np.mod(beta + psi_m, 2.0 * np.pi), resid])
+        hs, tp, beta, resid = self.fit(P)
+        return np.array([hs, tp, np.mod(beta + psi_m, 2.0 * np.pi), resid])
+
+    def step(self, t: float, motions: Array, psi: float, zeta: float = math.nan) -> Array:
+        """Add one sample (every ``sample_time``) and re-estimate when due.
+
+        Parameters
+        ----------
+        t : float
+            [s]
+        motions : (6,) array
+            Measured eta (only ``config.dofs`` are used). [m, rad]
+        psi : float
+            Measured heading. [rad]
+        zeta : float, optional
+            Wave radar elevation (NaN: no radar). [m]
+
+        Returns
+        -------
+        (4,) array
+            :attr:`estimate`.
+        """
+        i = self.count % self.nbuf
+        self.buf[i] = np.asarray(motions, dtype=float)[list(self.dofs)]
+        self.psi[i] = psi
+        self.zeta[i] = zeta
+        self.count += 1
+        if self.count >= self.nbuf and t - self.t_estimate >= self.config.update_interval - 1e-9:
+            order = np.roll(np.arange(self.nbuf), -(self.count % self.nbuf))
+            z = self.zeta[order]
+            self.estimate = self.estimate_window(
+                self.buf[order], self.psi[order], z if np.all(np.isfinite(z)) else None
+            )
+            self.t_estimate = t
+        return self.estimate
