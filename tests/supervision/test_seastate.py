@@ -1,0 +1,131 @@
+"""Sea-state estimation: RAOs against their quasi-static limit, Hs/Tp/direction from motions
+of synthetic seas (linear superposition) and of a posmoor time-domain run, and from a radar."""
+
+import math
+
+import numpy as np
+import pytest
+
+from posmoor.environment.spectra import jonswap
+from posmoor.environment.waves import realise_waves
+from posmoor.hydro import load_database
+from posmoor.supervision.config import SeaStateConfig
+from posmoor.supervision.seastate import (
+    SeaStateEstimator,
+    elevation_spectrum,
+    linear_response,
+    motion_rao,
+)
+from posmoor.vessel.io import load_vessel
+
+HS, TP = 6.0, 11.0  # [m], [s]
+DIRECTION = math.radians(200.0)  # going to, clockwise from North
+PSI = math.radians(30.0)  # rig heading: relative heading 170 deg, near head sea
+
+
+@pytest.fixture(scope="module")
+def rig():
+    v = load_vessel("cyberrig1")
+    db = load_database(v.hydro)
+    return v, db, motion_rao(v, db, omega=np.linspace(0.03, 2.5, 989))
+
+
+@pytest.fixture(scope="module")
+def estimator(rig):
+    return SeaStateEstimator(SeaStateConfig(window=1800.0), rig[2])
+
+
+def _sea(seed, n=400, spreading=None):
+    spec = lambda w: jonswap(w, HS, TP)
+    return realise_waves(spec, n, 0.2, 2.0, DIRECTION, np.random.default_rng(seed), spreading)
+
+
+def test_heave_rao_tends_to_one_in_long_waves(rig):
+    # omega -> 0: the rig follows the surface, heave = X3/C33 = rho g A_wp / C33 = 1
+    _, _, rao = rig
+    assert abs(rao.H[0, 0, 2]) == pytest.approx(1.0, abs=0.03)
+    # and the rig filters short waves out: heave RAO below 1 % at 2 rad/s
+    assert abs(rao.at(np.array([2.0]), math.pi)[0, 2]) < 0.01
+
+
+def test_hs_tp_direction_from_motions_of_synthetic_seas(rig, estimator):
+    t = np.arange(0.0, 1800.0, 1.0)
+    est = []
+    for seed in range(6):
+        y = linear_response(rig[2], _sea(seed), PSI, t)
+        est.append(estimator.estimate_window(y, np.full(t.size, PSI)))
+    est = np.array(est)
+    # stated tolerance (30-min window, heave/roll/pitch): Hs each within 20 %, mean within
+    # 5 %; Tp within 10 %; direction within 3 deg (measured spread: Hs ~7 %, Tp ~1.5 %)
+    assert np.all(np.abs(est[:, 0] / HS - 1.0) < 0.20)
+    assert abs(est[:, 0].mean() / HS - 1.0) < 0.05
+    assert np.all(np.abs(est[:, 1] / TP - 1.0) < 0.10)
+    err = np.degrees(np.angle(np.exp(1j * (est[:, 2] - DIRECTION))))
+    assert np.all(np.abs(err) < 3.0)
+
+
+def test_wave_radar_gives_hs_and_tp_and_motions_the_direction(rig, estimator):
+    t = np.arange(0.0, 1800.0, 1.0)
+    sea = _sea(1)
+    zeta = sea.elevation(t)
+    hs_realised = 4.0 * math.sqrt(0.5 * np.sum(sea.amplitude**2))
+    y = linear_response(rig[2], sea, PSI, t)
+    hs, tp, d, _ = estimator.estimate_window(y, np.full(t.size, PSI), zeta)
+    assert hs == pytest.approx(hs_realised, rel=0.08)
+    assert tp == pytest.approx(TP, rel=0.05)
+    assert abs(math.degrees(np.angle(np.exp(1j * (d - DIRECTION))))) < 3.0
+    # the radar's own Hm0 is the direct 4 sqrt(m0) of the record
+    assert elevation_spectrum(zeta, 1.0, 200.0, 0.3)[2] == pytest.approx(hs, rel=1e-12)
+
+
+def test_short_crested_sea_with_a_spread_model(rig):
+    est = SeaStateEstimator(SeaStateConfig(window=1800.0, spreading_s=8.0), rig[2])
+    t = np.arange(0.0, 1800.0, 1.0)
+    r = []
+    for seed in range(3):
+        y = linear_response(rig[2], _sea(seed, spreading=8.0), PSI, t)
+        r.append(est.estimate_window(y, np.full(t.size, PSI)))
+    r = np.array(r)
+    assert abs(r[:, 0].mean() / HS - 1.0) < 0.15
+    err = np.degrees(np.angle(np.exp(1j * (r[:, 2] - DIRECTION))))
+    assert np.all(np.abs(err) < 10.0)
+
+
+def test_windowed_step_latency_and_heading_conversion(rig):
+    cfg = SeaStateConfig(window=1200.0, update_interval=300.0, sample_time=1.0)
+    est = SeaStateEstimator(cfg, rig[2])
+    t = np.arange(0.0, 1800.0, 1.0)
+    y = linear_response(rig[2], _sea(2), PSI, t)
+    eta = np.zeros((t.size, 6))
+    eta[:, 2:5] = y
+    times = []
+    for k, tk in enumerate(t):
+        e = est.step(tk, eta[k], PSI)
+        if k < 1199:
+            assert np.all(np.isnan(e))  # no estimate before one full window
+        if est.t_estimate == tk:
+            times.append(tk)
+    assert times == [1199.0, 1499.0, 1799.0]  # then every update_interval
+    err = math.degrees(np.angle(np.exp(1j * (est.estimate[2] - DIRECTION))))
+    assert abs(err) < 3.0 and est.estimate[0] == pytest.approx(HS, rel=0.2)
+
+
+@pytest.mark.slow
+def test_hs_from_the_motions_of_a_posmoor_time_domain_run(rig):
+    """Independent of the estimator's linear model: the 6-DOF plant with quadratic damping,
+    catenaries, slow drift, wind and current (the default scenario, Hs 6 m Tp 11 s)."""
+    import posmoor
+
+    sc = posmoor.load_scenario("default", ["waves.hs=6", "waves.tp=11", "waves.gamma=null"])
+    ds = posmoor.simulate(sc, duration=2000.0, seed=3).dataset
+    keep = ds.time.values >= 200.0
+    eta = ds.eta.values[keep][::5]  # output every 0.4 s -> 2 s samples
+    zeta = ds.wave_elevation.values[keep][::5]
+    est = SeaStateEstimator(SeaStateConfig(window=1800.0, sample_time=2.0), rig[2])
+    n = est.nbuf
+    hs, tp, d, _ = est.estimate_window(eta[:n, 2:5], eta[:n, 5])
+    hs_radar = elevation_spectrum(zeta[:n], 2.0, 200.0, 0.3)[2]
+    assert hs == pytest.approx(6.0, rel=0.10)
+    assert hs == pytest.approx(hs_radar, rel=0.10)
+    assert tp == pytest.approx(11.0, rel=0.10)
+    assert abs(math.degrees(np.angle(np.exp(1j * (d - math.pi))))) < 5.0  # going south
