@@ -213,6 +213,22 @@ class ResidualLineBreakConfig(_Model):
     mean_time_between_false_alarms: float = Field(
         3.15e8, gt=0.0, le=1e12, description="Target for all lines together [s]"
     )
+    isolation_margin: float = Field(
+        4.6,
+        gt=0.0,
+        le=100.0,
+        description="After detection, the best line must lead the next by this generalised "
+        "log-likelihood ratio [-] (4.6 = odds of 100 to 1)",
+    )
+    isolation_time: float = Field(
+        60.0, ge=0.0, le=3600.0, description="Longest wait for that margin [s]"
+    )
+    warmup: float = Field(
+        120.0,
+        ge=0.0,
+        le=1e5,
+        description="Initial averaging of the baseline before detection starts [s]",
+    )
 
     @model_validator(mode="after")
     def _check(self) -> ResidualLineBreakConfig:

@@ -110,20 +110,27 @@ class TensionLineBreakDetector:
 class ResidualLineBreakDetector:
     """Broken line without load cells: a multi-hypothesis CUSUM on the observer's bias.
 
-    The observer models the intact mooring, so after line i breaks its bias estimate
-    ``b_hat`` (horizontal [X, Y, N], the frame the wiring gives, body axes about CO) absorbs
-    the load that line no longer carries: ``b_hat -> b_env - f_i(eta_hat)``, with ``f_i`` the
-    model's load of line i on the rig in the same frame. With the residual
-    ``r = b_hat - b_ref`` (``b_ref`` a slow baseline of the fault-free bias, frozen at an
-    alarm) and fault-free covariance ``Sigma = diag(noise_std^2)``, each hypothesis "line i
-    broke" has the signature ``d_i = -f_i`` and the log-likelihood-ratio increment
-    ``s_i = d_i^T Sigma^-1 r - q_i / 2``, ``q_i = d_i^T Sigma^-1 d_i`` (Basseville and
-    Nikiforov 1993, sec. 7.2, known change direction). Each ``g_i = max(0, g_i + s_i)``; the
-    first to pass ``h_i`` isolates the line. In standardised units this is the scalar CUSUM
-    with ``k = sqrt(q_i)/2`` on ``h_i / sqrt(q_i)``, so :func:`design_threshold` sets ``h_i``
-    for the target mean time between false alarms, shared among the lines (each gets
-    ``n_lines`` times the target). Thresholds are designed once with the signatures at the
-    initial position (``line_forces0``).
+    The observer models the intact mooring, so after line i breaks its bias estimate ``b_hat``
+    (horizontal [X, Y, N], the frame the wiring gives, body axes about CO) absorbs the load that
+    line no longer carries: ``b_hat -> b_env - f_i(eta_hat)``, with ``f_i`` the model's load of
+    line i on the rig in the same frame. With the residual ``r = b_hat - b_ref`` (``b_ref`` a
+    slow baseline of the fault-free bias: the mean over ``warmup``, then exponential forgetting
+    with ``baseline_time_constant``; held during isolation and learned afresh after an alarm)
+    and fault-free covariance ``Sigma = diag(noise_std^2)``, each hypothesis "line i broke" has
+    the signature ``d_i = -f_i`` and the log-likelihood-ratio increment ``s_i = d_i^T Sigma^-1 r
+    - q_i / 2``, ``q_i = d_i^T Sigma^-1 d_i`` (Basseville and Nikiforov 1993, sec. 7.2, known
+    change direction). Each ``g_i = max(0, g_i + s_i)``; the first to pass ``h_i`` detects the
+    break. Isolation then accumulates the residual sum S and ranks the lines by the GLR over an
+    unknown magnitude, ``Lambda_i = (d_i^T Sigma^-1 S)^2 / (2 m q_i)`` (direction, not size: the
+    observer's bias is still converging, and a partial change of one line must not pass for a
+    weaker neighbour), until the best leads the runner-up by ``isolation_margin`` or
+    ``isolation_time`` has passed (the event then names the line it could not be told from:
+    neighbouring lines of one corner have nearly the same signature).
+
+    In standardised units this is the scalar CUSUM with ``k = sqrt(q_i)/2`` on ``h_i /
+    sqrt(q_i)``, so :func:`design_threshold` sets ``h_i`` for the target mean time between false
+    alarms, shared among the lines (each gets ``n_lines`` times the target). Thresholds are
+    designed once with the signatures at the initial position (``line_forces0``).
 
     The design assumes white residual samples at ``sample_time``: choose it at least the
     decorrelation time of the fault-free bias residual. Expected delay for a full break:
@@ -162,6 +169,8 @@ class ResidualLineBreakDetector:
         self.broken = np.zeros(self.n, dtype=bool)
         self.events: list[Event] = []
         self._t_last = -math.inf
+        self._t_detect: float | None = None
+        self._k = 0
 
     def step(self, t: float, bias: Array, line_forces: Array) -> BoolArray:
         """Update with the observer's bias and the model's per-line loads at t.
@@ -185,38 +194,71 @@ class ResidualLineBreakDetector:
         c = self.config
         if t - self._t_last < c.sample_time - 1e-9:
             return self.broken
-        dt = c.sample_time if math.isfinite(self._t_last) else 0.0
         self._t_last = t
         b = np.asarray(bias, dtype=float)
+        self._k += 1
         if self.baseline is None:
             self.baseline = b.copy()
+            return self.broken
+        # growing-memory mean during the warm-up, then exponential forgetting
+        a = max(1.0 / self._k, 1.0 - math.exp(-c.sample_time / c.baseline_time_constant))
+        if self._k * c.sample_time <= c.warmup:
+            self.baseline += a * (b - self.baseline)
             return self.broken
         r = b - self.baseline
         d = -np.asarray(line_forces, dtype=float)
         s = d @ (self.w * r) - 0.5 * np.einsum("ij,j,ij->i", d, self.w, d)
         self.g = np.where(self.broken, 0.0, np.maximum(0.0, self.g + s))
-        over = self.g >= self.h
-        if np.any(over):
-            i = int(np.argmax(np.where(over, self.g / self.h, -np.inf)))
-            self.broken[i] = True
-            self.events.append(
-                Event(
-                    t,
-                    "alarm",
-                    self.source,
-                    f"line {i + 1} broken: bias residual matches its load (CUSUM "
-                    f"{self.g[i]:.4g} >= {self.h[i]:.4g})",
-                    f"line {i + 1}",
-                    {"statistic": self.g[i], "threshold": self.h[i]},
+        if self._t_detect is None:
+            if np.any(self.g >= self.h):
+                self._t_detect = t
+                self._sum = np.zeros(3)
+                self._m = 0
+            else:
+                # the baseline follows the slow environment only while nothing is found
+                self.baseline += a * r
+        if self._t_detect is not None:
+            # isolation by direction (GLR over an unknown magnitude: the observer's bias is
+            # still converging, and a partial change of one line must not pass for a weaker
+            # neighbour): Lambda_i = (d_i' W S)^2 / (2 m q_i), S the residual sum since detection
+            self._sum += r
+            self._m += 1
+            q = np.einsum("ij,j,ij->i", d, self.w, d)
+            proj = d @ (self.w * self._sum)
+            lam = np.where(self.broken | (proj <= 0.0), 0.0, proj**2 / (2.0 * self._m * q))
+            order = np.argsort(lam)[::-1]
+            i = int(order[0])
+            j = int(order[1]) if self.n > 1 else i
+            lead = float(lam[i] - (lam[j] if j != i else 0.0))
+            if lead >= c.isolation_margin or t - self._t_detect >= c.isolation_time - 1e-9:
+                self.broken[i] = True
+                note = "" if lead >= c.isolation_margin else f" (ambiguous with line {j + 1})"
+                self.events.append(
+                    Event(
+                        t,
+                        "alarm",
+                        self.source,
+                        f"line {i + 1} broken: bias residual matches its load (CUSUM "
+                        f"{self.g[i]:.4g}, threshold {self.h[i]:.4g}, detected at "
+                        f"{self._t_detect:.6g} s; isolation lead {lead:.3g} over line "
+                        f"{j + 1}){note}",
+                        f"line {i + 1}",
+                        {
+                            "statistic": self.g[i],
+                            "threshold": self.h[i],
+                            "lead": lead,
+                            "runner_up": j + 1,
+                            "detected_at": self._t_detect,
+                            "ambiguous": float(lead < c.isolation_margin),
+                        },
+                    )
                 )
-            )
-            self.g[:] = 0.0
-            # the bias now carries the lost line: restart the baseline from here
-            self.baseline = b.copy()
-        elif not np.any(self.g > 0.0):
-            # update the slow baseline only while no hypothesis is accumulating evidence
-            a = 1.0 - math.exp(-dt / c.baseline_time_constant)
-            self.baseline += a * r
+                self.g[:] = 0.0
+                self._t_detect = None
+                # the bias now carries the lost line (and is still converging): learn the
+                # baseline afresh over a new warm-up before watching the other lines
+                self.baseline = None
+                self._k = 0
         return self.broken
 
 
