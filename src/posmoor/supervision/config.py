@@ -290,7 +290,11 @@ class VotingConfig(_Model):
         description="Std of the observer's predicted position used as arbiter [m]",
     )
     jump_limit: float = Field(
-        3.0, gt=0.0, le=1e4, description="A step between two fixes above this is a jump [m]"
+        3.0,
+        gt=0.0,
+        le=1e4,
+        description="Largest true motion between two fixes [m]; a step beyond it plus six "
+        "noise sigmas is a jump",
     )
     freeze_time: float = Field(
         5.0, gt=0.0, le=3600.0, description="Unchanged value this long is a freeze [s]"

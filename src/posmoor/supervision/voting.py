@@ -24,7 +24,9 @@ class SignalVoter:
 
     Each step, for every reference i with a valid sample:
 
-    * **jump**: the step from its previous sample is longer than ``jump_limit`` -> excluded;
+    * **jump**: the step from its previous sample is longer than ``jump_limit`` plus six
+      noise sigmas of a difference (``jump_gate``) -> excluded (smaller jumps are caught by
+      the drift test within a sample or two);
     * **freeze**: its value has not changed for ``freeze_time`` -> excluded (a live sensor
       with noise never repeats a value exactly);
     * **range**: a component beyond ``max_abs`` -> excluded;
@@ -84,6 +86,10 @@ class SignalVoter:
         self.freeze_time = float(freeze_time)
         self.readmit_time = float(readmit_time)
         self.max_abs = float(max_abs)
+        # a jump: a step beyond the largest true motion between two samples plus six noise
+        # sigmas of the difference of two fixes (Rayleigh tail exp(-18) ~ 1.5e-8 per sample)
+        self.jump_gate = self.jump_limit + 6.0 * math.sqrt(2.0) * self.sigma
+        self._inv_var = 1.0 / self.sigma**2
         self.source = source
         self.k = 0.5 * drift.shift
         self.h = design_threshold(
@@ -157,23 +163,28 @@ class SignalVoter:
         (dim,) array
             Inverse-variance mean of the accepted references (NaN if none). [units]
         """
+        # plain floats: n and dim are small, and NumPy's per-call cost would dominate
         y = np.asarray(values, dtype=float).reshape(self.n, self.dim)
-        ok = np.all(np.isfinite(y), axis=1)
-        for i in np.flatnonzero(ok):
-            step = y[i] - self.last[i]
-            moved = not np.all(np.isfinite(step)) or np.any(step != 0.0)
-            if moved:
-                self.changed_at[i] = t
-            elif np.isnan(self.changed_at[i]):
+        Y = y.tolist()
+        ok = [all(math.isfinite(v) for v in row) for row in Y]
+        last = self.last.tolist()
+        for i in range(self.n):
+            if not ok[i]:
+                continue
+            step = [a - b for a, b in zip(Y[i], last[i], strict=True)]
+            finite = all(math.isfinite(v) for v in step)
+            if not finite or any(v != 0.0 for v in step) or math.isnan(self.changed_at[i]):
                 self.changed_at[i] = t
             if not self.accepted[i]:
                 continue
-            if np.all(np.isfinite(step)) and float(np.linalg.norm(step)) > self.jump_limit:
+            jump = math.sqrt(sum(v * v for v in step)) if finite else 0.0
+            peak = max(abs(v) for v in Y[i])
+            if jump > self.jump_gate[i]:
                 self._exclude(
                     t,
                     i,
-                    f"jump of {np.linalg.norm(step):.3g} > {self.jump_limit:.3g}",
-                    {"step": float(np.linalg.norm(step)), "limit": self.jump_limit},
+                    f"jump of {jump:.3g} > {self.jump_gate[i]:.3g}",
+                    {"step": jump, "limit": float(self.jump_gate[i])},
                 )
             elif t - self.changed_at[i] >= self.freeze_time - 1e-9:
                 self._exclude(
@@ -182,38 +193,42 @@ class SignalVoter:
                     f"frozen for {t - self.changed_at[i]:.3g} s",
                     {"frozen_for": t - self.changed_at[i]},
                 )
-            elif np.any(np.abs(y[i]) > self.max_abs):
+            elif peak > self.max_abs:
                 self._exclude(
                     t,
                     i,
                     f"out of range (|value| > {self.max_abs:.3g})",
-                    {"value": float(np.max(np.abs(y[i]))), "limit": self.max_abs},
+                    {"value": peak, "limit": self.max_abs},
                 )
-        for i in np.flatnonzero(ok):
-            m, sm = self._arbiter(i, y, ok, prediction)
+        ok_arr = np.array(ok)
+        for i in range(self.n):
+            if not ok[i]:
+                continue
+            m, sm = self._arbiter(i, y, ok_arr, prediction)
             if m is None:
                 continue
-            z = (y[i] - m) / math.sqrt(self.sigma[i] ** 2 + sm**2)
+            inv = 1.0 / math.sqrt(self.sigma[i] ** 2 + sm**2)
+            dev = [a - b for a, b in zip(Y[i], m.tolist(), strict=True)]
+            z = [v * inv for v in dev]
             if self.accepted[i]:
-                self.g_plus[i] = np.maximum(0.0, self.g_plus[i] + z - self.k)
-                self.g_minus[i] = np.maximum(0.0, self.g_minus[i] - z - self.k)
-                stat = float(max(self.g_plus[i].max(), self.g_minus[i].max()))
+                gp, gm = self.g_plus[i], self.g_minus[i]
+                stat = 0.0
+                for c in range(self.dim):
+                    gp[c] = max(0.0, gp[c] + z[c] - self.k)
+                    gm[c] = max(0.0, gm[c] - z[c] - self.k)
+                    stat = max(stat, gp[c], gm[c])
                 if stat >= self.h:
+                    norm = math.sqrt(sum(v * v for v in dev))
                     self._exclude(
                         t,
                         i,
-                        f"drift (CUSUM {stat:.3g} >= {self.h:.3g}, innovation "
-                        f"{np.array2string(y[i] - m, precision=3)})",
-                        {
-                            "statistic": stat,
-                            "threshold": self.h,
-                            "innovation": float(np.linalg.norm(y[i] - m)),
-                        },
+                        f"drift (CUSUM {stat:.3g} >= {self.h:.3g}, innovation {norm:.3g})",
+                        {"statistic": stat, "threshold": self.h, "innovation": norm},
                     )
             else:
                 live = t - self.changed_at[i] < self.freeze_time
-                if live and np.all(np.abs(z) <= 3.0):
-                    if np.isnan(self.consistent_since[i]):
+                if live and all(abs(v) <= 3.0 for v in z):
+                    if math.isnan(self.consistent_since[i]):
                         self.consistent_since[i] = t
                     elif t - self.consistent_since[i] >= self.readmit_time - 1e-9:
                         self.accepted[i] = True
@@ -229,11 +244,12 @@ class SignalVoter:
                         )
                 else:
                     self.consistent_since[i] = np.nan
-        self.last[ok] = y[ok]
-        use = ok & self.accepted
-        w = np.where(use, 1.0 / self.sigma**2, 0.0)
-        self.weights = w / w.sum() if w.sum() > 0.0 else w
-        if not np.any(use):
+        self.last[ok_arr] = y[ok_arr]
+        use = ok_arr & self.accepted
+        w = np.where(use, self._inv_var, 0.0)
+        tot = float(w.sum())
+        self.weights = w / tot if tot > 0.0 else w
+        if tot == 0.0:
             return np.full(self.dim, np.nan)
         return self.weights[use] @ y[use]
 
