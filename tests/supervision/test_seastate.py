@@ -129,3 +129,16 @@ def test_hs_from_the_motions_of_a_posmoor_time_domain_run(rig):
     assert hs == pytest.approx(hs_radar, rel=0.10)
     assert tp == pytest.approx(11.0, rel=0.10)
     assert abs(math.degrees(np.angle(np.exp(1j * (d - math.pi))))) < 5.0  # going south
+
+
+def test_cross_spectra_match_scipy_csd(estimator):
+    from scipy.signal import csd
+
+    rng = np.random.default_rng(0)
+    y = rng.standard_normal((1800, 3)).cumsum(axis=0) * 0.01 + rng.standard_normal((1800, 3))
+    P = estimator.measured_cross_spectra(y)
+    for i in range(3):
+        for j in range(3):
+            _, p = csd(y[:, i], y[:, j], fs=1.0, nperseg=estimator.nseg, detrend="linear")
+            ref = p[estimator.band] / (2.0 * np.pi)
+            assert np.allclose(P[:, i, j], ref, rtol=1e-10, atol=1e-14 * np.abs(ref).max())

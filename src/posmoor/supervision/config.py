@@ -376,7 +376,13 @@ class SeaStateConfig(_Model):
     segment: float = Field(
         200.0, ge=30.0, le=3600.0, description="Welch segment length [s] (<= window / 2)"
     )
-    update_interval: float = Field(60.0, gt=0.0, le=3600.0, description="[s]")
+    update_interval: float = Field(
+        300.0,
+        gt=0.0,
+        le=3600.0,
+        description="Re-estimation interval [s] (the estimate describes the sea window/2 ago "
+        "anyway)",
+    )
     omega_min: float = Field(0.3, gt=0.0, le=5.0, description="Wave band low end [rad/s]")
     omega_max: float = Field(1.6, gt=0.0, le=10.0, description="Wave band high end [rad/s]")
     tp_min: float = Field(4.0, gt=1.0, le=30.0, description="Smallest Tp searched [s]")

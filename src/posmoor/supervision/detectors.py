@@ -14,6 +14,7 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
+from posmoor.supervision import _kernels as K
 from posmoor.supervision.config import (
     ResidualLineBreakConfig,
     TensionLineBreakConfig,
@@ -55,6 +56,8 @@ class TensionLineBreakDetector:
         self.broken = np.zeros(self.n, dtype=bool)
         self.events: list[Event] = []
         self._t = None
+        self._code = np.zeros(self.n, dtype=np.int64)
+        self._ref = np.zeros(self.n)
 
     def step(self, t: float, tension: Array, expected: Array | None = None) -> BoolArray:
         """Update with the measured (and optionally the model's) fairlead tensions.
@@ -74,34 +77,27 @@ class TensionLineBreakDetector:
             Lines declared broken (latched).
         """
         c = self.config
-        T = np.asarray(tension, dtype=float)
+        T = np.ascontiguousarray(tension, dtype=float)
         dt = 0.0 if self._t is None else t - self._t
         self._t = t
-        if expected is None:
-            first = np.isnan(self.reference) & np.isfinite(T)
-            self.reference[first] = T[first]
-            a = 1.0 - math.exp(-dt / c.reference_time_constant)
-            track = np.isfinite(T) & np.isnan(self.low_since) & ~self.broken
-            self.reference[track] += a * (T[track] - self.reference[track])
-            ref = self.reference
-        else:
-            ref = np.asarray(expected, dtype=float)
-        low = np.isfinite(T) & (c.collapse_ratio * ref > T) & ~self.broken
-        self.low_since[~low & ~self.broken] = np.nan
-        start = low & np.isnan(self.low_since)
-        self.low_since[start] = t
-        new = low & (t - self.low_since >= c.confirm_time - 1e-9)
-        for i in np.flatnonzero(new):
-            self.broken[i] = True
+        have = expected is not None
+        exp = np.ascontiguousarray(expected, dtype=float) if have else self._ref
+        K.tension_step(
+            float(t), dt, T, exp, have, c.collapse_ratio, c.confirm_time,
+            c.reference_time_constant, self.reference, self.low_since, self.broken,
+            self._code, self._ref,
+        )  # fmt: skip
+        for i in np.flatnonzero(self._code):
+            ref = float(self._ref[i])
             self.events.append(
                 Event(
                     t,
                     "alarm",
                     self.source,
                     f"line {i + 1} broken: tension {T[i]:.4g} N below {c.collapse_ratio} x "
-                    f"expected {ref[i]:.4g} N for {t - self.low_since[i]:.3g} s",
+                    f"expected {ref:.4g} N for {t - self.low_since[i]:.3g} s",
                     f"line {i + 1}",
-                    {"tension": T[i], "expected": ref[i], "ratio": T[i] / ref[i]},
+                    {"tension": float(T[i]), "expected": ref, "ratio": float(T[i]) / ref},
                 )
             )
         return self.broken
@@ -262,10 +258,6 @@ class ResidualLineBreakDetector:
         return self.broken
 
 
-def _wrap(a: Array) -> Array:
-    return (a + np.pi) % (2.0 * np.pi) - np.pi
-
-
 class ThrusterMonitor:
     """Failed thruster: measured shaft speed, azimuth and thrust against what the command
     should give.
@@ -306,6 +298,11 @@ class ThrusterMonitor:
         self._t = None
         self._rate = math.radians(config.azimuth_rate_deg)
         self._atol = math.radians(config.azimuth_tolerance_deg)
+        self._zeros = np.zeros(self.n)
+        self._code = np.zeros(self.n, dtype=np.int64)
+        self._en = np.zeros(self.n)
+        self._ea = np.zeros(self.n)
+        self._et = np.zeros(self.n)
 
     def step(
         self,
@@ -334,43 +331,29 @@ class ThrusterMonitor:
             Thrusters declared failed (latched).
         """
         c = self.config
-        n_cmd = np.asarray(n_cmd, dtype=float)
+        f = np.ascontiguousarray
+        n_cmd, n_meas = f(n_cmd, dtype=float), f(n_meas, dtype=float)
         dt = 0.0 if self._t is None else t - self._t
         self._t = t
         if self.n_exp is None:
-            self.n_exp = np.asarray(n_meas, dtype=float).copy()
-            if alpha_meas is not None:
-                self.alpha_exp = np.asarray(alpha_meas, dtype=float).copy()
-        else:
-            self.n_exp += (1.0 - math.exp(-dt / c.shaft_time_constant)) * (n_cmd - self.n_exp)
-            if alpha_cmd is not None and self.alpha_exp is not None:
-                da = _wrap(np.asarray(alpha_cmd, dtype=float) - self.alpha_exp)
-                self.alpha_exp = _wrap(
-                    self.alpha_exp + np.clip(da, -self._rate * dt, self._rate * dt)
-                )
-        e_n = np.abs(np.asarray(n_meas, dtype=float) - self.n_exp) / self.n_max
-        bad_n = e_n > c.speed_tolerance
-        bad_a = np.zeros(self.n, dtype=bool)
-        e_a = np.zeros(self.n)
-        if alpha_meas is not None and self.alpha_exp is not None:
-            e_a = np.abs(_wrap(np.asarray(alpha_meas, dtype=float) - self.alpha_exp))
-            bad_a = e_a > self._atol
-        bad_t = np.zeros(self.n, dtype=bool)
-        e_t = np.zeros(self.n)
-        if thrust_cmd is not None and thrust_meas is not None and self.thrust_max is not None:
-            e_t = np.abs(np.asarray(thrust_meas) - np.asarray(thrust_cmd)) / self.thrust_max
-            bad_t = e_t > c.thrust_tolerance
-        bad = (bad_n | bad_a | bad_t) & ~self.failed
-        self.bad_since[~bad & ~self.failed] = np.nan
-        self.bad_since[bad & np.isnan(self.bad_since)] = t
-        new = bad & (t - self.bad_since >= c.confirm_time - 1e-9)
-        for i in np.flatnonzero(new):
-            self.failed[i] = True
-            what = [
-                n
-                for n, b in (("shaft speed", bad_n[i]), ("azimuth", bad_a[i]), ("thrust", bad_t[i]))
-                if b
-            ]
+            self.n_exp = n_meas.copy()
+            self.alpha_exp = None if alpha_meas is None else f(alpha_meas, dtype=float).copy()
+        have_a = alpha_cmd is not None and alpha_meas is not None and self.alpha_exp is not None
+        have_t = thrust_cmd is not None and thrust_meas is not None and self.thrust_max is not None
+        z = self._zeros
+        K.thruster_step(
+            float(t), dt, n_cmd, n_meas, have_a,
+            f(alpha_cmd, dtype=float) if have_a else z, f(alpha_meas, dtype=float) if have_a else z,
+            have_t, f(thrust_cmd, dtype=float) if have_t else z,
+            f(thrust_meas, dtype=float) if have_t else z, self.n_max,
+            self.thrust_max if have_t else z + 1.0, c.shaft_time_constant, self._rate,
+            c.speed_tolerance, self._atol, c.thrust_tolerance, c.confirm_time, self.n_exp,
+            self.alpha_exp if have_a else self._zeros.copy(), self.bad_since, self.failed,
+            self._code, self._en, self._ea, self._et,
+        )  # fmt: skip
+        for i in np.flatnonzero(self._code):
+            bits = int(self._code[i])
+            what = [n for b, n in ((1, "shaft speed"), (2, "azimuth"), (4, "thrust")) if bits & b]
             self.events.append(
                 Event(
                     t,
@@ -379,9 +362,9 @@ class ThrusterMonitor:
                     f"thruster {i + 1} failed: {', '.join(what)} off the command",
                     f"thruster {i + 1}",
                     {
-                        "speed_error": e_n[i],
-                        "azimuth_error": e_a[i],
-                        "thrust_error": e_t[i],
+                        "speed_error": float(self._en[i]),
+                        "azimuth_error": float(self._ea[i]),
+                        "thrust_error": float(self._et[i]),
                         "quantity": ", ".join(what),
                     },
                 )

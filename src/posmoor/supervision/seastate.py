@@ -27,7 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 from scipy.optimize import minimize, minimize_scalar
-from scipy.signal import csd, welch
+from scipy.signal import welch
 
 from posmoor.constants import DOF_NAMES
 from posmoor.environment.spectra import dnv_gamma, jonswap
@@ -208,6 +208,12 @@ class SeaStateEstimator:
         w = 2.0 * np.pi * f
         self.band = (w >= c.omega_min) & (w <= c.omega_max)
         self.omega = w[self.band]
+        self._hann = np.hanning(self.nseg + 1)[:-1]
+        tt = np.column_stack([np.ones(self.nseg), np.arange(self.nseg, dtype=float)])
+        self._detrend = tt @ np.linalg.pinv(tt)  # projection on a straight line
+        # one-sided density per rad/s: 2 / (fs sum w^2) per Hz, divided by 2 pi (the band
+        # never holds the zero or Nyquist bin, which would not be doubled)
+        self._psd_scale = 2.0 * c.sample_time / np.sum(self._hann**2) / (2.0 * np.pi)
         nb = int(round(360.0 / c.heading_step_deg))
         self.beta_grid = np.arange(nb) * 2.0 * np.pi / nb
         # The expected Welch estimate is the true cross-spectrum seen through the Hann
@@ -262,18 +268,21 @@ class SeaStateEstimator:
         return np.einsum("fm,fmij->fij", S1, self._kernel_fine(beta))
 
     def measured_cross_spectra(self, y: Array) -> CArray:
-        """Welch cross-spectra of the motions in the band, per rad/s. (nf, nd, nd)"""
-        c = self.config
-        nd = y.shape[1]
-        P = np.empty((self.omega.size, nd, nd), dtype=complex)
-        for i in range(nd):
-            for j in range(i, nd):
-                _, p = csd(
-                    y[:, i], y[:, j], fs=1.0 / c.sample_time, nperseg=self.nseg, detrend="linear"
-                )
-                P[:, i, j] = p[self.band] / (2.0 * np.pi)
-                P[:, j, i] = np.conj(P[:, i, j])
-        return P
+        """Welch cross-spectra of the motions in the band, per rad/s. (nf, nd, nd)
+
+        Hann segments of ``segment`` with 50 % overlap, each detrended linearly; one-sided,
+        ``P_ij = conj(Y_i) Y_j`` averaged (the convention of ``scipy.signal.csd``, which the
+        tests check it against). Written out because csd would run once per DOF pair with
+        its own per-segment least-squares detrend, ten times slower.
+        """
+        n = self.nseg
+        x = np.asarray(y, dtype=float)
+        starts = np.arange(0, x.shape[0] - n + 1, n // 2)
+        seg = np.stack([x[s0 : s0 + n] for s0 in starts])  # (ns, n, nd)
+        seg = seg - self._detrend @ seg  # remove each segment's least-squares line
+        X = np.fft.rfft(seg * self._hann[None, :, None], axis=1)[:, self.band]  # (ns, nf, nd)
+        P = np.einsum("sfi,sfj->fij", np.conj(X), X) / starts.size
+        return P * self._psd_scale
 
     def fit(self, P: CArray, spectrum: Array | None = None) -> tuple[float, float, float, float]:
         """Fit (Hs, Tp, relative mean heading) to measured cross-spectra.
@@ -314,11 +323,13 @@ class SeaStateEstimator:
             return math.nan, math.nan, float(np.mod(r.x, 2.0 * np.pi)), float(r.fun)
 
         gamma0 = 3.3 if c.gamma is None else c.gamma
-        tps = np.arange(c.tp_min, c.tp_max + 1e-9, 0.5)
+        tps = np.arange(c.tp_min, c.tp_max + 1e-9, 1.0)
         gg = np.empty((tps.size, self.beta_grid.size))
         gp = np.empty_like(gg)
         for i, tp in enumerate(tps):
-            G = self._model(tp, gamma0) * Wm  # (nb, nf, nd, nd)
+            # coarse search: spectrum at the bin centres times the smoothed RAO products
+            # (the window-consistent model is used in the refinement below)
+            G = jonswap(self.omega, 1.0, tp, gamma0)[None, :, None, None] * self._C * Wm
             gg[i] = np.sum(np.abs(G) ** 2, axis=(1, 2, 3))
             gp[i] = np.sum((np.conj(G) * Pw).real, axis=(1, 2, 3))
         a = np.maximum(gp / gg, 0.0)
@@ -335,16 +346,17 @@ class SeaStateEstimator:
             return solve(self._model(tp, g, beta))[1]
 
         # gamma follows the estimate (DNV default from Hs and Tp): a fixed-point iteration
-        # on Hs around the two-parameter search (three passes settle it to < 0.5 %)
-        for _ in range(1 if c.gamma is not None else 3):
+        # on Hs around the two-parameter search (two or three passes settle it to < 0.5 %)
+        for _ in range(1 if c.gamma is not None else 4):
+            hs_prev = hs_g
             r = minimize(
                 objective,
                 x0=x0,
                 args=(hs_g,),
                 method="Nelder-Mead",
                 options={
-                    "xatol": 1e-3,
-                    "fatol": 1e-8,
+                    "xatol": 0.02,
+                    "fatol": 1e-6,
                     "initial_simplex": [x0, [x0[0] + 0.5, x0[1]], [x0[0], x0[1] + 0.1]],
                 },
             )
@@ -352,6 +364,8 @@ class SeaStateEstimator:
             g = c.gamma if c.gamma is not None else dnv_gamma(max(hs_g, 0.1), x0[0])
             a_best, resid = solve(self._model(x0[0], g, x0[1]))
             hs_g = math.sqrt(a_best)
+            if abs(hs_g - hs_prev) <= 0.005 * hs_g:
+                break
         tp, beta = x0
         return math.sqrt(a_best), tp, float(np.mod(beta, 2.0 * np.pi)), resid
 

@@ -12,6 +12,7 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
+from posmoor.supervision import _kernels as K
 from posmoor.supervision.config import CusumDesign, GyroMonitorConfig, VotingConfig
 from posmoor.supervision.cusum import design_threshold
 from posmoor.supervision.events import Event
@@ -90,6 +91,11 @@ class SignalVoter:
         # sigmas of the difference of two fixes (Rayleigh tail exp(-18) ~ 1.5e-8 per sample)
         self.jump_gate = self.jump_limit + 6.0 * math.sqrt(2.0) * self.sigma
         self._inv_var = 1.0 / self.sigma**2
+        self._nopred = np.zeros(self.dim)
+        self._fused = np.zeros(self.dim)
+        self._code = np.zeros(self.n, dtype=np.int64)
+        self._stat = np.zeros(self.n)
+        self._innov = np.zeros(self.n)
         self.source = source
         self.k = 0.5 * drift.shift
         self.h = design_threshold(
@@ -110,42 +116,6 @@ class SignalVoter:
     def _label(self, i: int) -> str:
         return f"reference {i + 1} ({self.names[i]})"
 
-    def _exclude(self, t: float, i: int, why: str, values: dict) -> None:
-        self.accepted[i] = False
-        self.consistent_since[i] = np.nan
-        self.g_plus[i] = 0.0
-        self.g_minus[i] = 0.0
-        self.events.append(
-            Event(
-                t,
-                "exclude",
-                self.source,
-                f"{self._label(i)} excluded: {why}",
-                self._label(i),
-                values,
-            )
-        )
-
-    def _arbiter(self, i: int, y: Array, ok: Array, prediction: Array | None):
-        """Leave-one-out arbiter value and std for reference i (None if there is none)."""
-        others = ok & self.accepted
-        others[i] = False
-        if self.method == "median" and others.sum() >= 2:
-            idx = np.flatnonzero(others)
-            return np.median(y[idx], axis=0), float(np.median(self.sigma[idx]))
-        w = []
-        v = []
-        for j in np.flatnonzero(others):
-            w.append(1.0 / self.sigma[j] ** 2)
-            v.append(y[j])
-        if prediction is not None and np.all(np.isfinite(prediction)):
-            w.append(1.0 / self.prediction_std**2)
-            v.append(np.asarray(prediction, dtype=float))
-        if not w:
-            return None, None
-        w = np.asarray(w)
-        return (w[:, None] * np.asarray(v)).sum(axis=0) / w.sum(), float(1.0 / math.sqrt(w.sum()))
-
     def step(self, t: float, values: Array, prediction: Array | None = None) -> Array:
         """Vote on one set of samples.
 
@@ -163,95 +133,41 @@ class SignalVoter:
         (dim,) array
             Inverse-variance mean of the accepted references (NaN if none). [units]
         """
-        # plain floats: n and dim are small, and NumPy's per-call cost would dominate
-        y = np.asarray(values, dtype=float).reshape(self.n, self.dim)
-        Y = y.tolist()
-        ok = [all(math.isfinite(v) for v in row) for row in Y]
-        last = self.last.tolist()
-        for i in range(self.n):
-            if not ok[i]:
-                continue
-            step = [a - b for a, b in zip(Y[i], last[i], strict=True)]
-            finite = all(math.isfinite(v) for v in step)
-            if not finite or any(v != 0.0 for v in step) or math.isnan(self.changed_at[i]):
-                self.changed_at[i] = t
-            if not self.accepted[i]:
-                continue
-            jump = math.sqrt(sum(v * v for v in step)) if finite else 0.0
-            peak = max(abs(v) for v in Y[i])
-            if jump > self.jump_gate[i]:
-                self._exclude(
-                    t,
-                    i,
-                    f"jump of {jump:.3g} > {self.jump_gate[i]:.3g}",
-                    {"step": jump, "limit": float(self.jump_gate[i])},
-                )
-            elif t - self.changed_at[i] >= self.freeze_time - 1e-9:
-                self._exclude(
-                    t,
-                    i,
-                    f"frozen for {t - self.changed_at[i]:.3g} s",
-                    {"frozen_for": t - self.changed_at[i]},
-                )
-            elif peak > self.max_abs:
-                self._exclude(
-                    t,
-                    i,
-                    f"out of range (|value| > {self.max_abs:.3g})",
-                    {"value": peak, "limit": self.max_abs},
-                )
-        ok_arr = np.array(ok)
-        for i in range(self.n):
-            if not ok[i]:
-                continue
-            m, sm = self._arbiter(i, y, ok_arr, prediction)
-            if m is None:
-                continue
-            inv = 1.0 / math.sqrt(self.sigma[i] ** 2 + sm**2)
-            dev = [a - b for a, b in zip(Y[i], m.tolist(), strict=True)]
-            z = [v * inv for v in dev]
-            if self.accepted[i]:
-                gp, gm = self.g_plus[i], self.g_minus[i]
-                stat = 0.0
-                for c in range(self.dim):
-                    gp[c] = max(0.0, gp[c] + z[c] - self.k)
-                    gm[c] = max(0.0, gm[c] - z[c] - self.k)
-                    stat = max(stat, gp[c], gm[c])
-                if stat >= self.h:
-                    norm = math.sqrt(sum(v * v for v in dev))
-                    self._exclude(
-                        t,
-                        i,
-                        f"drift (CUSUM {stat:.3g} >= {self.h:.3g}, innovation {norm:.3g})",
-                        {"statistic": stat, "threshold": self.h, "innovation": norm},
-                    )
+        y = np.ascontiguousarray(values, dtype=float).reshape(self.n, self.dim)
+        have = prediction is not None
+        pred = np.asarray(prediction, dtype=float) if have else self._nopred
+        if have and not np.all(np.isfinite(pred)):
+            have, pred = False, self._nopred
+        K.vote_step(
+            float(t), y, have, pred, self.sigma, self._inv_var, self.method == "median",
+            self.prediction_std, self.jump_gate, self.freeze_time, self.readmit_time,
+            self.max_abs, self.k, self.h, self.last, self.changed_at, self.accepted,
+            self.consistent_since, self.g_plus, self.g_minus, self._fused, self.weights,
+            self._code, self._stat, self._innov,
+        )  # fmt: skip
+        if self._code.any():
+            self._events(t)
+        return self._fused.copy()
+
+    def _events(self, t: float) -> None:
+        for i in np.flatnonzero(self._code):
+            c, st, lab = int(self._code[i]), float(self._stat[i]), self._label(i)
+            if c == K.READMIT:
+                msg, kind, vals = f"readmitted: consistent for {st:.3g} s", "readmit", {}
+            elif c == K.JUMP:
+                msg = f"excluded: jump of {st:.3g} > {self.jump_gate[i]:.3g}"
+                kind, vals = "exclude", {"step": st, "limit": float(self.jump_gate[i])}
+            elif c == K.FREEZE:
+                msg, kind, vals = f"excluded: frozen for {st:.3g} s", "exclude", {"frozen_for": st}
+            elif c == K.RANGE:
+                msg = f"excluded: out of range (|value| {st:.3g} > {self.max_abs:.3g})"
+                kind, vals = "exclude", {"value": st, "limit": self.max_abs}
             else:
-                live = t - self.changed_at[i] < self.freeze_time
-                if live and all(abs(v) <= 3.0 for v in z):
-                    if math.isnan(self.consistent_since[i]):
-                        self.consistent_since[i] = t
-                    elif t - self.consistent_since[i] >= self.readmit_time - 1e-9:
-                        self.accepted[i] = True
-                        self.events.append(
-                            Event(
-                                t,
-                                "readmit",
-                                self.source,
-                                f"{self._label(i)} readmitted: consistent for "
-                                f"{t - self.consistent_since[i]:.3g} s",
-                                self._label(i),
-                            )
-                        )
-                else:
-                    self.consistent_since[i] = np.nan
-        self.last[ok_arr] = y[ok_arr]
-        use = ok_arr & self.accepted
-        w = np.where(use, self._inv_var, 0.0)
-        tot = float(w.sum())
-        self.weights = w / tot if tot > 0.0 else w
-        if tot == 0.0:
-            return np.full(self.dim, np.nan)
-        return self.weights[use] @ y[use]
+                inn = float(self._innov[i])
+                msg = f"excluded: drift (CUSUM {st:.3g} >= {self.h:.3g}, innovation {inn:.3g})"
+                kind = "exclude"
+                vals = {"statistic": st, "threshold": self.h, "innovation": inn}
+            self.events.append(Event(t, kind, self.source, f"{lab} {msg}", lab, vals))
 
 
 def position_voter(config: VotingConfig) -> SignalVoter:

@@ -1,0 +1,212 @@
+"""Per-step cost of the supervisory components (issue 13), against a PID step and the whole
+closed loop measured in the same process.
+
+Times ``step`` of the supervisor (four storm rules), the load-cell and bias-residual line-break
+detectors (eight lines), the thruster monitor (eight thrusters), the position-reference voter
+(three references), the gyro monitor and the sea-state estimator (a sample, and the spectral
+fit it runs every ``update_interval``). Baseline: one ``NonlinearPID`` force + integrate step;
+peer: the ``thesis-study`` closed loop (every block on), as wall time per simulated second.
+Prints a table, asserts nothing (target: all of it together under 10 % of the closed loop).
+Run: ``python benchmarks/bench_supervision.py [--closed-loop-duration S]``; pin it to one
+core with ``taskset -c 0``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import time
+
+os.environ.setdefault("NUMBA_NUM_THREADS", "1")
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import numpy as np  # noqa: E402
+
+from posmoor.control.pid import NonlinearPID, PIDGains  # noqa: E402
+from posmoor.supervision import config as C  # noqa: E402
+from posmoor.supervision.detectors import (  # noqa: E402
+    ResidualLineBreakDetector,
+    TensionLineBreakDetector,
+    ThrusterMonitor,
+)
+from posmoor.supervision.seastate import RaoTable, SeaStateEstimator  # noqa: E402
+from posmoor.supervision.supervisor import Supervisor  # noqa: E402
+from posmoor.supervision.voting import gyro_monitor, position_voter  # noqa: E402
+
+
+def per_call(fn, n: int) -> float:
+    """Best of three timings of n calls of fn(k), per call (k runs on across the three, so
+    the components see time move forward). [s]"""
+    best = np.inf
+    fn(0)  # compile / warm up
+    for r in range(3):
+        t0 = time.perf_counter()
+        for k in range(1 + r * n, 1 + (r + 1) * n):
+            fn(k)
+        best = min(best, (time.perf_counter() - t0) / n)
+    return best
+
+
+def components(rng: np.random.Generator) -> dict[str, tuple[float, float]]:
+    """name -> (seconds per call, sample time [s])."""
+    out = {}
+    gains = PIDGains(
+        Kp=np.diag([1e6, 1e6, 1e9]), Kd=np.diag([1e7] * 2 + [1e10]), Ki=np.diag([1e3, 1e3, 1e6])
+    )
+    pid = NonlinearPID(gains)
+    eta, nu, zero = np.array([1.0, -2.0, 0.01]), np.array([0.1, 0.0, 0.001]), np.zeros(3)
+
+    def pid_step(k):
+        pid.force(eta, nu, zero, zero)
+        pid.integrate(0.2, eta, zero)
+
+    out["PID step (baseline)"] = (per_call(pid_step, 5000), 0.2)
+
+    sup = Supervisor(
+        C.SupervisorConfig(
+            dwell_time=600.0,
+            rules=[
+                {
+                    "signal": "hs",
+                    "comparison": ">",
+                    "threshold": 3.0,
+                    "hysteresis": 0.5,
+                    "mode": "damping",
+                },
+                {
+                    "signal": "hs",
+                    "comparison": ">",
+                    "threshold": 6.0,
+                    "hysteresis": 0.5,
+                    "mode": "positioning",
+                },
+                {
+                    "signal": "offset",
+                    "comparison": ">",
+                    "threshold": 15.0,
+                    "hysteresis": 2.0,
+                    "mode": "positioning",
+                },
+                {
+                    "signal": "lines_broken",
+                    "comparison": ">=",
+                    "threshold": 1.0,
+                    "mode": "reliability",
+                    "immediate": True,
+                },
+            ],
+        )
+    )
+    sig = np.column_stack(
+        [4.0 + rng.standard_normal(5000), 10 + rng.standard_normal(5000), np.zeros(5000)]
+    )
+    out["supervisor"] = (per_call(lambda k: sup.step(float(k), sig[k % 5000]), 5000), 1.0)
+
+    T = 1.2e6 * (1.0 + 0.1 * rng.standard_normal((5000, 8)))
+    det_t = TensionLineBreakDetector(C.TensionLineBreakConfig(), 8)
+    out["line break, load cells (8 lines)"] = (
+        per_call(lambda k: det_t.step(0.2 * k, T[k % 5000]), 5000),
+        0.2,
+    )
+
+    f = rng.normal(0.0, 1e6, (8, 3))
+    cfg_r = C.ResidualLineBreakConfig(warmup=0.0)
+    det_r = ResidualLineBreakDetector(cfg_r, f)
+    b = rng.normal(0.0, 2e5, (5000, 3))
+    out["line break, bias residual (8 lines)"] = (
+        per_call(lambda k: det_r.step(2.0 * k, b[k % 5000], f), 5000),
+        2.0,
+    )
+
+    mon = ThrusterMonitor(C.ThrusterMonitorConfig(), np.full(8, 2.5))
+    n_cmd = 1.5 + 0.02 * rng.standard_normal((5000, 8))
+    a_cmd = 0.01 * rng.standard_normal((5000, 8))
+    out["thruster monitor (8 thrusters)"] = (
+        per_call(
+            lambda k: mon.step(
+                0.2 * k, n_cmd[k % 5000], n_cmd[k % 5000], a_cmd[k % 5000], a_cmd[k % 5000]
+            ),
+            5000,
+        ),
+        0.2,
+    )
+
+    refs = [{"name": n, "noise_std": s} for n, s in (("dgnss", 0.1), ("hpr", 0.5), ("laser", 0.2))]
+    vot = position_voter(C.VotingConfig(references=refs))
+    y = rng.normal(0.0, 0.2, (5000, 3, 2))
+    p = np.zeros(2)
+    out["position voter (3 references)"] = (
+        per_call(lambda k: vot.step(float(k), y[k % 5000], p), 5000),
+        1.0,
+    )
+    gyr = gyro_monitor(C.GyroMonitorConfig(noise_std=[5e-4]))
+    g = rng.normal(0.0, 5e-4, (5000, 1))
+    out["gyro monitor (1 gyro)"] = (
+        per_call(lambda k: gyr.step(float(k), g[k % 5000], [0.0]), 5000),
+        1.0,
+    )
+
+    # sea state: a synthetic RAO table (the cost does not depend on the numbers)
+    w = np.linspace(0.05, 2.5, 200)
+    hd = np.radians(np.arange(0.0, 360.0, 15.0))
+    H = 1.0 / (1.0 + w[:, None, None] ** 2) * np.exp(1j * hd[None, :, None]) * np.ones((1, 1, 6))
+    cfg_s = C.SeaStateConfig(window=1200.0, update_interval=3600.0)
+    est = SeaStateEstimator(cfg_s, RaoTable(w, hd, H))
+    m = rng.normal(0.0, 0.1, (1000, 6))
+    out["sea state: one sample"] = (
+        per_call(lambda k: est.step(float(k), m[k % 1000], 0.0), 1000),
+        1.0,
+    )
+    yw = rng.normal(0.0, 0.1, (1200, 3))
+    psi = np.zeros(1200)
+    out["sea state: spectral fit (every 300 s)"] = (
+        per_call(lambda k: est.estimate_window(yw, psi), 3),
+        300.0,
+    )
+    return out
+
+
+def closed_loop(duration: float) -> float:
+    """Wall time per simulated second of the thesis-study closed loop. [s/s]"""
+    import posmoor
+
+    sc = posmoor.load_scenario("thesis-study")
+    posmoor.simulate(sc, duration=60.0, seed=1)  # compile / load the cache
+    res = posmoor.simulate(sc, duration=duration, seed=1)
+    return 1.0 / float(res.dataset.attrs["real_time_factor"])
+
+
+def main(argv=None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--closed-loop-duration", type=float, default=600.0, help="[s]")
+    a = ap.parse_args(argv)
+    parts = components(np.random.default_rng(1))
+    loop = closed_loop(a.closed_loop_duration)
+    pid = parts["PID step (baseline)"][0]
+    print(
+        f"closed loop thesis-study: {loop * 1e3:.3f} ms wall per simulated second "
+        f"({1.0 / loop:.0f}x real time)\n"
+    )
+    print(
+        "| component | per call [us] | x PID step | sample time [s] "
+        "| per simulated s [us] | share of closed loop [%] |"
+    )
+    print("|---|---|---|---|---|---|")
+    total = 0.0
+    for name, (sec, h) in parts.items():
+        per_s = sec / h
+        if not name.startswith("PID"):
+            total += per_s
+        print(
+            f"| {name} | {sec * 1e6:.1f} | {sec / pid:.2f} | {h:g} | {per_s * 1e6:.1f} "
+            f"| {100 * per_s / loop:.2f} |"
+        )
+    print(
+        f"\nall supervision together: {total * 1e6:.0f} us per simulated second = "
+        f"{100 * total / loop:.1f} % of the closed loop (target < 10 %)"
+    )
+
+
+if __name__ == "__main__":
+    main()
