@@ -3,8 +3,15 @@ long fault-free residuals, and the detection delay of a given change."""
 
 import numpy as np
 import pytest
+from scipy.signal import lfilter
 
-from posmoor.supervision.cusum import Cusum, design_threshold, detection_delay, siegmund_arl
+from posmoor.supervision.cusum import (
+    Cusum,
+    design_threshold,
+    detection_delay,
+    integral_time_scale,
+    siegmund_arl,
+)
 
 
 @pytest.mark.parametrize(
@@ -74,3 +81,34 @@ def test_step_and_run_agree_and_nan_is_ignored():
     before = b.statistic.copy()
     b.step(np.nan)
     assert np.array_equal(b.statistic, before)
+
+
+def _gauss_markov(rng, n, dt, tau):
+    """Unit-variance first-order Gauss-Markov record (AR(1) filter of white noise)."""
+    a = np.exp(-dt / tau)
+    x, _ = lfilter([np.sqrt(1.0 - a * a)], [1.0, -a], rng.standard_normal(n), zi=[0.0])
+    return x[1000:]  # drop the start-up transient
+
+
+def test_integral_time_scale_of_a_gauss_markov_residual():
+    x = _gauss_markov(np.random.default_rng(8), 400_000, 0.5, 20.0)
+    assert integral_time_scale(x, 0.5) == pytest.approx(20.0, rel=0.15)
+
+
+def test_sampling_a_correlated_residual_every_three_time_scales_keeps_the_design():
+    """The white-sample design holds on a Gauss-Markov residual decimated to 3 tau."""
+    rng = np.random.default_rng(9)
+    dt, tau = 1.0, 5.0
+    x = _gauss_markov(rng, 3_000_000, dt, tau)
+    ts = 3.0 * integral_time_scale(x[:200_000], dt)
+    step = max(1, int(round(ts / dt)))
+    t_fa = 600.0 * step  # ~ 600 decimated samples between false alarms
+    h = design_threshold(2.0, t_fa, step * dt, two_sided=True)
+    alarms = Cusum(1.0, 2.0, h).run(x[::step]).sum()
+    measured = x.size * dt / alarms
+    # correlation exp(-3) between samples: the rate stays within 30 % of the design
+    assert measured == pytest.approx(t_fa, rel=0.3)
+    # while the undecimated record at the same per-sample design alarms far too often
+    h1 = design_threshold(2.0, 600.0, dt, two_sided=True)
+    fast = x.size * dt / Cusum(1.0, 2.0, h1).run(x).sum()
+    assert fast < 0.2 * 600.0

@@ -95,6 +95,38 @@ def detection_delay(h: float, shift: float, change: float, sample_time: float) -
     return siegmund_arl(h, 0.5 * shift, change) * sample_time
 
 
+def integral_time_scale(x: Array, sample_time: float) -> float:
+    """Integral time scale of a stationary record, ``T = dt (1/2 + sum_k rho_k)`` summed to the
+    first zero crossing of the autocorrelation rho (trapezoidal rule; Bendat and Piersol
+    2010, sec. 5.1). [s]
+
+    A CUSUM designed for white samples keeps its false-alarm rate on a correlated residual
+    when it samples the residual every two to three integral time scales (the correlation
+    between samples is then ``exp(-2)`` to ``exp(-3)`` for a Gauss-Markov residual); use this
+    to choose a detector's ``sample_time`` from a fault-free record.
+
+    Parameters
+    ----------
+    x : (N,) array
+        Fault-free residual record. [any unit]
+    sample_time : float
+        Its sample interval. [s]
+
+    Returns
+    -------
+    float
+        [s]; for a first-order Gauss-Markov process with time constant tau, about tau.
+    """
+    z = np.asarray(x, dtype=float) - np.mean(x)
+    n = z.size
+    f = np.fft.rfft(z, 2 * n)
+    acf = np.fft.irfft(f * np.conj(f))[:n]
+    rho = acf / acf[0]
+    neg = np.flatnonzero(rho <= 0.0)
+    m = int(neg[0]) if neg.size else n
+    return float(sample_time * (0.5 + np.sum(rho[1:m])))
+
+
 @njit(cache=True)
 def _scan(z: Array, k: float, h: float, two_sided: bool) -> tuple:
     """Run the standardised CUSUM over z, restarting at 0 after each alarm."""
