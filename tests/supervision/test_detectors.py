@@ -5,6 +5,7 @@ import math
 
 import numpy as np
 import pytest
+from pydantic import ValidationError
 
 from posmoor.mooring.layouts import load_layout
 from posmoor.supervision.config import (
@@ -199,3 +200,22 @@ def test_thruster_monitor_quiet_on_healthy_drives_and_isolates_failures_within_5
         assert [e.component for e in mon.events] == [f"thruster {bad + 1}"]
         assert what in mon.events[0].values["quantity"]
         assert mon.events[0].time - 300.0 < 5.0
+
+
+def test_bad_construction_is_refused_with_the_argument():
+    with pytest.raises(ValueError, match="n_lines = 0"):
+        TensionLineBreakDetector(TensionLineBreakConfig(), 0)
+    with pytest.raises(ValueError, match=r"line_forces0 has shape \(8,\)"):
+        ResidualLineBreakDetector(ResidualLineBreakConfig(), np.ones(8))
+    f = np.ones((3, 3))
+    f[1] = 0.0
+    with pytest.raises(ValueError, match=r"line\(s\) 2 carry no load"):
+        ResidualLineBreakDetector(ResidualLineBreakConfig(), f)
+    with pytest.raises(ValueError, match="n_max"):
+        ThrusterMonitor(ThrusterMonitorConfig(), np.array([2.5, 0.0]))
+    with pytest.raises(ValueError, match="thrust_max"):
+        ThrusterMonitor(ThrusterMonitorConfig(), np.array([2.5, 2.5]), np.array([1e5]))
+    with pytest.raises(ValidationError, match="collapse_ratio"):
+        TensionLineBreakConfig(collapse_ratio=1.2)
+    with pytest.raises(ValidationError, match="noise_std"):
+        ResidualLineBreakConfig(noise_std=[1.0, 0.0, 1.0])

@@ -7,12 +7,13 @@ engine wraps them as blocks.
 """
 
 from posmoor.supervision.config import MODES, SIGNALS, SupervisorConfig
-from posmoor.supervision.cusum import Cusum, design_threshold, siegmund_arl
+from posmoor.supervision.cusum import Cusum, design_threshold, integral_time_scale, siegmund_arl
 from posmoor.supervision.detectors import (
     ResidualLineBreakDetector,
     TensionLineBreakDetector,
     ThrusterMonitor,
 )
+from posmoor.supervision.estimates import MeanEnvironmentEstimator, tension_margins
 from posmoor.supervision.events import Event
 from posmoor.supervision.seastate import SeaStateEstimator, motion_rao
 from posmoor.supervision.supervisor import (
@@ -30,6 +31,7 @@ __all__ = [
     "BumplessTransfer",
     "Cusum",
     "Event",
+    "MeanEnvironmentEstimator",
     "ResidualLineBreakDetector",
     "SeaStateEstimator",
     "SignalVoter",
@@ -40,7 +42,9 @@ __all__ = [
     "design_threshold",
     "dwell_time_bound",
     "gyro_monitor",
+    "integral_time_scale",
     "motion_rao",
     "position_voter",
     "siegmund_arl",
+    "tension_margins",
 ]

@@ -50,6 +50,8 @@ class TensionLineBreakDetector:
 
     def __init__(self, config: TensionLineBreakConfig, n_lines: int):
         self.config = config
+        if int(n_lines) < 1:
+            raise ValueError(f"n_lines = {n_lines!r} is invalid: it must be >= 1")
         self.n = int(n_lines)
         self.reference = np.full(self.n, np.nan)
         self.low_since = np.full(self.n, np.nan)
@@ -145,6 +147,17 @@ class ResidualLineBreakDetector:
     def __init__(self, config: ResidualLineBreakConfig, line_forces0: Array):
         self.config = config
         f0 = np.asarray(line_forces0, dtype=float)
+        if f0.ndim != 2 or f0.shape[1] != 3 or f0.shape[0] < 1 or not np.all(np.isfinite(f0)):
+            raise ValueError(
+                f"line_forces0 has shape {f0.shape}: it must be (n_lines, 3) finite [X, Y, N] "
+                "loads of each line at the initial position"
+            )
+        dead = np.flatnonzero(~np.any(f0 != 0.0, axis=1))
+        if dead.size:
+            raise ValueError(
+                f"line_forces0: line(s) {', '.join(str(i + 1) for i in dead)} carry no load "
+                "at the initial position, so their break leaves no signature in the bias"
+            )
         self.n = f0.shape[0]
         self.w = 1.0 / np.asarray(config.noise_std, dtype=float) ** 2
         q = np.einsum("ij,j,ij->i", f0, self.w, f0)
@@ -287,8 +300,17 @@ class ThrusterMonitor:
         self, config: ThrusterMonitorConfig, n_max: Array, thrust_max: Array | None = None
     ):
         self.config = config
-        self.n_max = np.asarray(n_max, dtype=float)
+        self.n_max = np.atleast_1d(np.asarray(n_max, dtype=float))
         self.n = self.n_max.size
+        if not np.all(self.n_max > 0.0):
+            raise ValueError(f"n_max = {self.n_max.tolist()}: each entry must be > 0 [rev/s]")
+        if thrust_max is not None and not (
+            np.size(thrust_max) == self.n and np.all(np.asarray(thrust_max) > 0.0)
+        ):
+            raise ValueError(
+                f"thrust_max = {np.asarray(thrust_max).tolist()}: one entry > 0 [N] per "
+                f"thruster ({self.n})"
+            )
         self.thrust_max = None if thrust_max is None else np.asarray(thrust_max, dtype=float)
         self.n_exp: Array | None = None
         self.alpha_exp: Array | None = None

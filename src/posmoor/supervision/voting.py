@@ -80,6 +80,12 @@ class SignalVoter:
         self.names = list(names)
         self.n = len(self.names)
         self.sigma = np.asarray(sigma, dtype=float)
+        if self.sigma.shape != (self.n,) or not np.all(self.sigma > 0.0):
+            raise ValueError(
+                f"sigma = {self.sigma.tolist()}: one noise std > 0 per reference ({self.n})"
+            )
+        if method not in ("weighted", "median"):
+            raise ValueError(f"method = {method!r}: one of 'weighted', 'median'")
         self.dim = int(dim)
         self.method = method
         self.prediction_std = float(prediction_std)
