@@ -142,3 +142,26 @@ def test_cross_spectra_match_scipy_csd(estimator):
             _, p = csd(y[:, i], y[:, j], fs=1.0, nperseg=estimator.nseg, detrend="linear")
             ref = p[estimator.band] / (2.0 * np.pi)
             assert np.allclose(P[:, i, j], ref, rtol=1e-10, atol=1e-14 * np.abs(ref).max())
+
+
+def test_compiled_misfit_equals_the_numpy_model(estimator):
+    from posmoor.environment.spectra import jonswap as jonswap_np
+    from posmoor.supervision import _kernels as K
+
+    w = np.linspace(0.2, 2.0, 50)
+    for tp, g in ((8.0, 1.0), (11.0, 1.8), (15.0, 5.0)):
+        ref = jonswap_np(w, 1.0, tp, g)
+        assert np.allclose([K.jonswap_unit(x, tp, g) for x in w], ref, rtol=1e-12)
+    rng = np.random.default_rng(0)
+    est = estimator
+    nd = len(est.dofs)
+    P = est._model(10.0, 2.0, 2.0) * 4.0 + 1e-3 * rng.standard_normal((est.omega.size, nd, nd))
+    Wm = np.ones((nd, nd)) / np.abs(P).max()
+    Pw = P * Wm
+    norm = float(np.sum(np.abs(Pw) ** 2))
+    for tp, g, beta in ((9.0, 1.5, 1.0), (10.0, 2.0, 2.0), (14.0, 3.3, 5.9)):
+        G = est._model(tp, g, beta) * Wm
+        a = max(float(np.sum((np.conj(G) * Pw).real)) / float(np.sum(np.abs(G) ** 2)), 0.0)
+        r = float(np.sum(np.abs(Pw - a * G) ** 2)) / norm
+        ak, rk = K.seastate_misfit(tp, g, beta, est._wf, est._K, est._Cf, Wm, Pw, norm)
+        assert ak == pytest.approx(a, rel=1e-10) and rk == pytest.approx(r, rel=1e-8, abs=1e-14)

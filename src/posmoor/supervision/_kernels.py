@@ -287,3 +287,53 @@ def vote_step(
         weights[i] /= wsum
         for c in range(dim):
             fused[c] += weights[i] * y[i, c]
+
+
+@njit(cache=True)
+def jonswap_unit(w, tp, gamma):
+    """DNV-RP-C205 JONSWAP for Hs = 1 m, the formula of
+    :func:`posmoor.environment.spectra.jonswap` (a test holds them equal), compiled for the
+    sea-state fit. [m^2 s/rad]"""
+    wp = 2.0 * math.pi / tp
+    sigma = 0.07 if w <= wp else 0.09
+    peak = math.exp(-0.5 * ((w - wp) / (sigma * wp)) ** 2)
+    pm = 5.0 / 16.0 * wp**4 * w**-5 * math.exp(-1.25 * (w / wp) ** -4)
+    return (1.0 - 0.287 * math.log(gamma)) * pm * gamma**peak
+
+
+@njit(cache=True)
+def seastate_misfit(tp, gamma, beta, wf, K, Cf, Wm, Pw, norm):
+    """Best Hs^2 and relative misfit of the window-consistent model (SeaStateEstimator).
+
+    ``G_fij = sum_m K_m S_1(wf_fm) C_fmij(beta)``, C linear on the periodic heading grid;
+    ``a = max(Re<G W, P W> / |G W|^2, 0)``, misfit ``|P W - a G W|^2 / norm``.
+    """
+    nb, nf, nm, nd, _ = Cf.shape
+    x = (beta % (2.0 * math.pi)) / (2.0 * math.pi) * nb
+    j0 = int(math.floor(x)) % nb
+    j1 = (j0 + 1) % nb
+    u = x - math.floor(x)
+    G = np.zeros((nf, nd, nd), dtype=np.complex128)
+    for f in range(nf):
+        for m in range(nm):
+            s = K[m] * jonswap_unit(wf[f, m], tp, gamma)
+            for i in range(nd):
+                for j in range(nd):
+                    G[f, i, j] += s * ((1.0 - u) * Cf[j0, f, m, i, j] + u * Cf[j1, f, m, i, j])
+    gg = 0.0
+    gp = 0.0
+    for f in range(nf):
+        for i in range(nd):
+            for j in range(nd):
+                g = G[f, i, j] * Wm[i, j]
+                G[f, i, j] = g
+                gg += g.real * g.real + g.imag * g.imag
+                gp += g.real * Pw[f, i, j].real + g.imag * Pw[f, i, j].imag
+    a = max(gp / gg, 0.0) if gg > 0.0 else 0.0
+    r = 0.0
+    for f in range(nf):
+        for i in range(nd):
+            for j in range(nd):
+                d = Pw[f, i, j] - a * G[f, i, j]
+                r += d.real * d.real + d.imag * d.imag
+    return a, r / norm

@@ -32,6 +32,7 @@ from scipy.signal import welch
 from posmoor.constants import DOF_NAMES
 from posmoor.environment.spectra import dnv_gamma, jonswap
 from posmoor.environment.waves import cos2s_pdf
+from posmoor.supervision import _kernels as K
 from posmoor.supervision.config import SeaStateConfig
 
 Array = NDArray[np.float64]
@@ -323,7 +324,7 @@ class SeaStateEstimator:
             return math.nan, math.nan, float(np.mod(r.x, 2.0 * np.pi)), float(r.fun)
 
         gamma0 = 3.3 if c.gamma is None else c.gamma
-        tps = np.arange(c.tp_min, c.tp_max + 1e-9, 1.0)
+        tps = np.arange(c.tp_min, c.tp_max + 1e-9, 0.5)
         gg = np.empty((tps.size, self.beta_grid.size))
         gp = np.empty_like(gg)
         for i, tp in enumerate(tps):
@@ -343,11 +344,13 @@ class SeaStateEstimator:
             if not c.tp_min <= tp <= c.tp_max:
                 return 1e3
             g = c.gamma if c.gamma is not None else dnv_gamma(max(hs_g, 0.1), tp)
-            return solve(self._model(tp, g, beta))[1]
+            return K.seastate_misfit(tp, g, beta, self._wf, self._K, self._Cf, Wm, Pw, norm)[1]
 
         # gamma follows the estimate (DNV default from Hs and Tp): a fixed-point iteration
-        # on Hs around the two-parameter search (two or three passes settle it to < 0.5 %)
-        for _ in range(1 if c.gamma is not None else 4):
+        # on Hs around the two-parameter search, to 0.1 %. The misfit valley along Hs-Tp is
+        # flat (the rig sees mostly the spectrum's low-frequency flank): stopping at 0.5 %
+        # left Hs 3 % low, a fixed three passes 2 % high (20 seeds; converged: +0.3 %).
+        for _ in range(1 if c.gamma is not None else 8):
             hs_prev = hs_g
             r = minimize(
                 objective,
@@ -355,8 +358,8 @@ class SeaStateEstimator:
                 args=(hs_g,),
                 method="Nelder-Mead",
                 options={
-                    "xatol": 0.02,
-                    "fatol": 1e-6,
+                    "xatol": 0.01,
+                    "fatol": 1e-8,
                     "initial_simplex": [x0, [x0[0] + 0.5, x0[1]], [x0[0], x0[1] + 0.1]],
                 },
             )
@@ -364,7 +367,7 @@ class SeaStateEstimator:
             g = c.gamma if c.gamma is not None else dnv_gamma(max(hs_g, 0.1), x0[0])
             a_best, resid = solve(self._model(x0[0], g, x0[1]))
             hs_g = math.sqrt(a_best)
-            if abs(hs_g - hs_prev) <= 0.005 * hs_g:
+            if abs(hs_g - hs_prev) <= 0.001 * hs_g:
                 break
         tp, beta = x0
         return math.sqrt(a_best), tp, float(np.mod(beta, 2.0 * np.pi)), resid
