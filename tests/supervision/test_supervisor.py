@@ -211,3 +211,14 @@ def test_fast_switching_destabilises_and_the_dwell_bound_restores_decay():
     assert growth(0.5 * np.pi / math.sqrt(10.0)) > 1e3
     for phase in (1.0, 1.3, 2.0):
         assert growth(phase * tau) < 1e-3
+
+
+def test_events_serialise_to_plain_json():
+    import json
+
+    sup = Supervisor(_storm(dwell=10.0))
+    sup.step(10.0, np.array([4.0, 0.0]))  # the initial mode holds from t0 = 0 for the dwell
+    sup.step(12.0, np.array([7.0, 1.0]))  # a line break escalates at once
+    d = json.loads(json.dumps([e.to_dict() for e in sup.events]))
+    assert [e["component"] for e in d] == ["damping", "reliability"]
+    assert d[1]["values"]["lines_broken"] == 1.0 and d[1]["kind"] == "mode-switch"
