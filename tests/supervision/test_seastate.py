@@ -165,3 +165,23 @@ def test_compiled_misfit_equals_the_numpy_model(estimator):
         r = float(np.sum(np.abs(Pw - a * G) ** 2)) / norm
         ak, rk = K.seastate_misfit(tp, g, beta, est._wf, est._K, est._Cf, Wm, Pw, norm)
         assert ak == pytest.approx(a, rel=1e-10) and rk == pytest.approx(r, rel=1e-8, abs=1e-14)
+
+
+def test_documented_latency_a_step_in_hs_shows_fully_one_window_later(rig):
+    """Hs 3 m until t = 1200 s, then 6 m: half-way (in variance) at window/2, full at window."""
+    cfg = SeaStateConfig(window=1200.0)
+    est = SeaStateEstimator(cfg, rig[2])
+    t = np.arange(0.0, 2400.0, 1.0)
+    calm = realise_waves(
+        lambda w: jonswap(w, 3.0, TP), 400, 0.2, 2.0, DIRECTION, np.random.default_rng(21)
+    )
+    y = np.where(
+        (t < 1200.0)[:, None],
+        linear_response(rig[2], calm, PSI, t),
+        linear_response(rig[2], _sea(22), PSI, t),
+    )
+    psi = np.full(t.size, PSI)
+    hs = [est.estimate_window(y[e - 1200 : e], psi[:1200])[0] for e in (1200, 1800, 2400)]
+    assert hs[0] == pytest.approx(3.0, rel=0.2)
+    assert hs[1] == pytest.approx(math.sqrt(0.5 * (3.0**2 + HS**2)), rel=0.2)
+    assert hs[2] == pytest.approx(HS, rel=0.2)
