@@ -222,3 +222,25 @@ def test_events_serialise_to_plain_json():
     d = json.loads(json.dumps([e.to_dict() for e in sup.events]))
     assert [e["component"] for e in d] == ["damping", "reliability"]
     assert d[1]["values"]["lines_broken"] == 1.0 and d[1]["kind"] == "mode-switch"
+
+
+def test_the_documented_rule_set_is_valid():
+    import re
+    from pathlib import Path
+
+    import yaml
+
+    text = (Path(__file__).parents[2] / "docs" / "supervision.md").read_text()
+    block = re.search(r"```yaml\n(supervisor:.*?)```", text, re.S).group(1)
+    cfg = SupervisorConfig(**yaml.safe_load(block)["supervisor"])
+    sup = Supervisor(cfg)
+    assert sup.signals == (
+        "hs",
+        "offset",
+        "reliability_index_min",
+        "lines_broken",
+        "tension_margin_min",
+    )
+    # a storm with a slack reliability index: reliability wins over positioning
+    sup.step(700.0, np.array([7.0, 5.0, 2.5, 0.0, 0.6]))
+    assert sup.mode == "reliability"
