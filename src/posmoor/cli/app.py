@@ -49,6 +49,9 @@ def _register_blocks() -> None:
     app.add_typer(cli_thrusters.app, name="thrusters")
     app.add_typer(cli_observer.app, name="observer")
     app.add_typer(cli_control.app)  # posmoor stability, posmoor compare
+    from posmoor.cli import hydro_tools  # posmoor hydro fit-radiation, posmoor rao
+
+    hydro_app.registered_commands += hydro_tools.app.registered_commands
 
 
 _register_blocks()

@@ -9,6 +9,7 @@ clockwise seen from above (towards starboard), in radians. Readers convert on lo
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -49,6 +50,9 @@ class HydroDatabase:
         [m^3]
     attrs : dict
         Provenance (source files, program, mesh, notes).
+    radiation : RadiationModel or None
+        State-space fluid-memory model (:func:`posmoor.hydro.radiation.fit_radiation`), with
+        the A_inf it was fitted against; stored as the ``radiation_*`` NetCDF variables.
     """
 
     omega: Array
@@ -65,6 +69,7 @@ class HydroDatabase:
     water_depth: float = np.inf
     displaced_volume: float | None = None
     attrs: dict = field(default_factory=dict)
+    radiation: Any = None
 
     # -- interpolation helpers -------------------------------------------------------------
     # Linear in omega (values held at the end points outside the tabulated range) and linear
@@ -222,6 +227,10 @@ def to_dataset(db: HydroDatabase):
         data["added_mass_zero"] = (dims6, db.added_mass_zero, {})
     if db.added_mass_inf is not None:
         data["added_mass_inf"] = (dims6, db.added_mass_inf, {})
+    if db.radiation is not None:
+        from posmoor.hydro.radiation import to_variables
+
+        data.update(to_variables(db.radiation))
     # NetCDF attributes hold numbers and strings only (h5netcdf refuses booleans).
     attrs = {
         k: (v if isinstance(v, int | float | str) and not isinstance(v, bool) else str(v))
@@ -235,6 +244,10 @@ def to_dataset(db: HydroDatabase):
         conventions="posmoor: body x fwd, y stbd, z down about CO; heading = relative "
         "propagation direction, clockwise, 0 following; X per unit amplitude, Re{X e^(i w t)}",
     )
+    if db.radiation is not None:
+        attrs["radiation_omega_min"], attrs["radiation_omega_max"] = db.radiation.omega_range
+        for k, v in db.radiation.attrs.items():
+            attrs[f"radiation_attr_{k}"] = v if isinstance(v, int | float | str) else str(v)
     return xr.Dataset(
         data,
         coords={
@@ -256,6 +269,10 @@ def from_dataset(ds) -> HydroDatabase:
     rho = float(a.pop("rho", 1025.0))
     g = float(a.pop("g", 9.81))
     a.pop("conventions", None)
+    from posmoor.hydro.radiation import from_dataset as radiation_from_dataset
+
+    radiation = radiation_from_dataset(ds)
+    a = {k: v for k, v in a.items() if not k.startswith("radiation_")}
     return HydroDatabase(
         omega=ds["omega"].values.astype(float),
         heading=ds["heading"].values.astype(float),
@@ -271,6 +288,7 @@ def from_dataset(ds) -> HydroDatabase:
         water_depth=np.inf if depth < 0 else depth,
         displaced_volume=None if vol < 0 else vol,
         attrs=a,
+        radiation=radiation,
     )
 
 

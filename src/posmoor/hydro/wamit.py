@@ -359,3 +359,37 @@ def read_wamit(
         water_depth=water_depth,
         attrs=attrs,
     )
+
+
+def read_frc(path: str | Path) -> dict:
+    """Mass, external damping and external stiffness matrices of a WAMIT ``.frc`` (alternative
+    form 2: IMASS, EXDAMP, EXSTIF each 1 followed by a 6 x 6 matrix), in posmoor axes.
+
+    Parameters
+    ----------
+    path : str or Path
+
+    Returns
+    -------
+    dict
+        ``mass``, ``damping``, ``stiffness``: (6, 6) arrays about the WAMIT origin (CO),
+        converted with the DOF signs s_i s_j [SI, dimensional as WAMIT reads them];
+        ``rho`` [kg/m^3]; ``xcg`` (3,) [m, posmoor axes].
+    """
+    with open(path) as f:
+        lines = [ln.split() for ln in f.read().splitlines()[1:] if ln.split()]
+    rho = float(lines[1][0])
+    xcg = np.array([float(v) for v in lines[2][:3]]) * DOF_SIGN[:3]
+    k = 3
+    out: dict = {"rho": rho, "xcg": xcg}
+    s2 = np.outer(DOF_SIGN, DOF_SIGN)
+    for name in ("mass", "damping", "stiffness"):
+        flag = int(float(lines[k][0]))
+        k += 1
+        if flag == 1:
+            m = np.array([[float(v) for v in lines[k + r][:6]] for r in range(6)])
+            k += 6
+            out[name] = m * s2
+        else:
+            out[name] = np.zeros((6, 6))
+    return out

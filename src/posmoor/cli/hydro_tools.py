@@ -1,0 +1,73 @@
+"""``posmoor hydro fit-radiation``: a Typer sub-app, thin (no physics here)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.console import Console
+from rich.markup import escape
+from rich.table import Table
+
+from posmoor.constants import CONVENTIONS_HELP
+
+app = typer.Typer(help="Hydrodynamic database tools.", no_args_is_help=True)
+out = Console()
+err = Console(stderr=True)
+
+
+def _fail(message: str, code: int = 2) -> None:
+    err.print(f"[bold red]error:[/] {escape(message)}", highlight=False, soft_wrap=True)
+    raise typer.Exit(code)
+
+
+@app.command("fit-radiation", epilog=CONVENTIONS_HELP)
+def fit_radiation_cmd(
+    database: Annotated[
+        str, typer.Argument(help="Built-in database name, posmoor .nc file or WAMIT stem")
+    ],
+    output: Annotated[
+        Path, typer.Option("-o", "--output", help="NetCDF file to write (database + fit)")
+    ],
+    tol: Annotated[
+        float, typer.Option(help="Relative tolerance of the order selection, 0 < tol < 1")
+    ] = 0.02,
+    max_order: Annotated[int, typer.Option(help="Largest number of states per DOF pair")] = 20,
+) -> None:
+    """Fit the state-space fluid-memory model K(jw) = B(w) + jw (A(w) - A_inf) per DOF pair
+    (stable, passive, A(0) kept), store it and A_inf with the database, print the orders and
+    errors."""
+    import numpy as np
+
+    from posmoor.hydro import load_database, save
+    from posmoor.hydro.radiation import DOF, RadiationFitError, fit_radiation, passivity_grid
+
+    try:
+        db = load_database(database)
+    except (FileNotFoundError, ValueError) as e:
+        _fail(str(e))
+    try:
+        model = fit_radiation(db, tol=tol, max_order=max_order)
+    except RadiationFitError as e:
+        _fail(str(e))
+    db.radiation = model
+    if db.added_mass_inf is None:
+        db.added_mass_inf = model.added_mass_inf
+    save(db, output)
+    t = Table(title=f"radiation fit ({model.attrs.get('added_mass_inf_source')} A_inf)")
+    for c in ("DOF pair", "states", "max err A [%]", "max err B [%]"):
+        t.add_column(c)
+    for p in model.pairs:
+        t.add_row(
+            f"{DOF[p.i]}-{DOF[p.j]}",
+            str(p.order),
+            f"{100 * p.error_A:.2f}",
+            f"{100 * p.error_B:.2f}",
+        )
+    out.print(t)
+    grid = passivity_grid(np.array(model.omega_range))
+    out.print(
+        f"states {model.n_states}; largest pole real part {model.max_real_pole():.3g} 1/s; "
+        f"passivity margin {model.passivity_margin(grid):.2g}; wrote {output}"
+    )
