@@ -20,8 +20,10 @@ Array = NDArray[np.float64]
 
 
 @njit(cache=True)
-def _deriv(t, z, Minv, Cres, Bext, Ar, Br, Cr, omega, amp, phase, Xre, Xim, dz):
-    nx = Ar.shape[0]
+def _deriv(t, z, Minv, Cres, Bext, rad, jin, iout, omega, amp, phase, Xre, Xim, dz):
+    """dz/dt of [eta, nu, x]; rad = (6, nx) rows diag, up, lo, b, c of the modal radiation
+    model (RadiationModel.sparse_state_space), jin/iout its input and output DOFs."""
+    nx = rad.shape[1]
     tau = np.zeros(6)
     for k in range(omega.size):
         ph = omega[k] * t + phase[k]
@@ -33,26 +35,27 @@ def _deriv(t, z, Minv, Cres, Bext, Ar, Br, Cr, omega, amp, phase, Xre, Xim, dz):
         acc = tau[i]
         for j in range(6):
             acc -= Cres[i, j] * z[j] + Bext[i, j] * z[6 + j]
-        for m in range(nx):
-            acc -= Cr[i, m] * z[12 + m]
         tau[i] = acc
+    # memory load mu = Cr x and the states' derivatives, O(nx)
+    for m in range(nx):
+        xm = z[12 + m]
+        tau[iout[m]] -= rad[4, m] * xm
+        a = rad[0, m] * xm + rad[3, m] * z[6 + jin[m]]
+        if m + 1 < nx:
+            a += rad[1, m] * z[13 + m]
+        if m > 0:
+            a += rad[2, m] * z[11 + m]
+        dz[12 + m] = a
     for i in range(6):
         dz[i] = z[6 + i]
         a = 0.0
         for j in range(6):
             a += Minv[i, j] * tau[j]
         dz[6 + i] = a
-    for m in range(nx):
-        a = 0.0
-        for q in range(nx):
-            a += Ar[m, q] * z[12 + q]
-        for j in range(6):
-            a += Br[m, j] * z[6 + j]
-        dz[12 + m] = a
 
 
 @njit(cache=True)
-def cummins_rk4(dt, n_steps, Minv, Cres, Bext, Ar, Br, Cr, omega, amp, phase, Xre, Xim, z0):
+def cummins_rk4(dt, n_steps, Minv, Cres, Bext, rad, jin, iout, omega, amp, phase, Xre, Xim, z0):
     """Integrate Cummins' equation with RK4; returns eta and nu at every step.
 
     Parameters
@@ -64,8 +67,11 @@ def cummins_rk4(dt, n_steps, Minv, Cres, Bext, Ar, Br, Cr, omega, amp, phase, Xr
         (M_RB + A_inf)^-1 (or (M_RB + A)^-1 without memory).
     Cres, Bext : (6, 6) arrays
         Restoring and linear (non-radiation) damping. [N/m, N s/m, ...]
-    Ar, Br, Cr : arrays
-        Radiation states (nx, nx), (nx, 6), (6, nx); nx = 0 for no memory.
+    rad : (5, nx) array
+        Rows diag, up, lo, b, c of :meth:`RadiationModel.sparse_state_space`; nx = 0 for no
+        memory.
+    jin, iout : (nx,) int arrays
+        Input and output DOF of each radiation state.
     omega, amp, phase : (N,) arrays
         Incident wave components at CO: zeta = sum a_k cos(omega_k t + phase_k).
     Xre, Xim : (N, 6) arrays
@@ -87,18 +93,19 @@ def cummins_rk4(dt, n_steps, Minv, Cres, Bext, Ar, Br, Cr, omega, amp, phase, Xr
     k4 = np.empty(n)
     zt = np.empty(n)
     out[0] = z[:12]
+    args = (Minv, Cres, Bext, rad, jin, iout, omega, amp, phase, Xre, Xim)
     for step in range(n_steps):
         t = step * dt
-        _deriv(t, z, Minv, Cres, Bext, Ar, Br, Cr, omega, amp, phase, Xre, Xim, k1)
+        _deriv(t, z, *args, k1)
         for i in range(n):
             zt[i] = z[i] + 0.5 * dt * k1[i]
-        _deriv(t + 0.5 * dt, zt, Minv, Cres, Bext, Ar, Br, Cr, omega, amp, phase, Xre, Xim, k2)
+        _deriv(t + 0.5 * dt, zt, *args, k2)
         for i in range(n):
             zt[i] = z[i] + 0.5 * dt * k2[i]
-        _deriv(t + 0.5 * dt, zt, Minv, Cres, Bext, Ar, Br, Cr, omega, amp, phase, Xre, Xim, k3)
+        _deriv(t + 0.5 * dt, zt, *args, k3)
         for i in range(n):
             zt[i] = z[i] + dt * k3[i]
-        _deriv(t + dt, zt, Minv, Cres, Bext, Ar, Br, Cr, omega, amp, phase, Xre, Xim, k4)
+        _deriv(t + dt, zt, *args, k4)
         for i in range(n):
             z[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
         out[step + 1] = z[:12]
@@ -175,31 +182,33 @@ def simulate_free_floating(
     if memory:
         if db.radiation is None:
             raise ValueError("memory=True needs db.radiation: run fit_radiation first")
-        Ar, Br, Cr = db.radiation.state_space()
+        diag, up, lo, b, jin, c, iout = db.radiation.sparse_state_space()
+        rad = np.ascontiguousarray(np.stack([diag, up, lo, b, c]))
         Mtot = mass + db.radiation.added_mass_inf
-        fastest = float(np.abs(np.linalg.eigvals(Ar)).max())
+        fastest = float(np.abs(np.linalg.eigvals(db.radiation.state_space()[0])).max())
         if fastest * dt > 2.5:
             raise ValueError(
                 f"dt = {dt} s too long for the radiation states (fastest |pole| "
                 f"{fastest:.3g} 1/s; RK4 needs |pole| dt < 2.8)"
             )
     else:
-        Ar, Br, Cr = np.zeros((0, 0)), np.zeros((0, 6)), np.zeros((6, 0))
+        rad = np.zeros((5, 0))
+        jin = iout = np.zeros(0, dtype=np.int64)
         am = db.added_mass[0] if constant_added_mass is None else constant_added_mass
         Mtot = mass + am
         if constant_damping is not None:
             Bext = Bext + constant_damping
     n_steps = int(round(duration / dt))
-    z0 = np.zeros(12 + Ar.shape[0])
+    z0 = np.zeros(12 + rad.shape[1])
     out = cummins_rk4(
         float(dt),
         n_steps,
         np.ascontiguousarray(np.linalg.inv(Mtot)),
         np.ascontiguousarray(Cres),
         np.ascontiguousarray(Bext),
-        np.ascontiguousarray(Ar),
-        np.ascontiguousarray(Br),
-        np.ascontiguousarray(Cr),
+        rad,
+        jin,
+        iout,
         omega,
         np.ascontiguousarray(amplitude, dtype=float),
         np.ascontiguousarray(phase, dtype=float),

@@ -312,6 +312,50 @@ class RadiationModel:
             k += n
         return Ar, Br, Cr
 
+    def sparse_state_space(self) -> tuple[Array, Array, Array, Array, NDArray, Array, NDArray]:
+        """The model in the O(nx) form the compiled plant uses (the modal realisation has at
+        most two entries per row of Ar, one input and one output per state).
+
+        Returns
+        -------
+        diag, up, lo : (nx,) arrays
+            Ar[k, k], Ar[k, k + 1], Ar[k, k - 1] (zero where out of range). [1/s]
+        b : (nx,) array
+            Input gain of state k.
+        j_in : (nx,) int array
+            DOF (0-based) whose velocity drives state k.
+        c : (nx,) array
+            Output gain of state k.
+        i_out : (nx,) int array
+            DOF (0-based) whose memory load state k feeds.
+
+        Raises
+        ------
+        ValueError
+            A realisation that is not in modal (block 2 x 2) form.
+        """
+        Ar, Br, Cr = self.state_space()
+        nx = Ar.shape[0]
+        diag = np.diagonal(Ar).copy()
+        up = np.zeros(nx)
+        lo = np.zeros(nx)
+        up[:-1] = np.diagonal(Ar, 1)
+        lo[1:] = np.diagonal(Ar, -1)
+        rebuilt = np.diag(diag) + np.diag(up[:-1], 1) + np.diag(lo[1:], -1)
+        if not np.array_equal(rebuilt, Ar) or np.any(np.count_nonzero(Br, axis=1) > 1):
+            raise ValueError("radiation model is not in modal form; refit it")
+        j_in = np.argmax(np.abs(Br), axis=1)
+        i_out = np.argmax(np.abs(Cr), axis=0)
+        return (
+            diag,
+            up,
+            lo,
+            Br[np.arange(nx), j_in].copy(),
+            j_in.astype(np.int64),
+            Cr[i_out, np.arange(nx)].copy(),
+            i_out.astype(np.int64),
+        )
+
     def max_real_pole(self) -> float:
         """Largest real part of the model's eigenvalues (< 0: asymptotically stable). [1/s]"""
         return max(float(np.linalg.eigvals(p.A).real.max()) for p in self.pairs)
