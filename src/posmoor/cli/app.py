@@ -52,6 +52,7 @@ def _register_blocks() -> None:
     from posmoor.cli import hydro_tools  # posmoor hydro fit-radiation, posmoor rao
 
     hydro_app.registered_commands += hydro_tools.app.registered_commands
+    app.registered_commands += hydro_tools.rao_app.registered_commands
 
 
 _register_blocks()

@@ -71,3 +71,55 @@ def fit_radiation_cmd(
         f"states {model.n_states}; largest pole real part {model.max_real_pole():.3g} 1/s; "
         f"passivity margin {model.passivity_margin(grid):.2g}; wrote {output}"
     )
+
+
+rao_app = typer.Typer(help="Frequency-domain response.", no_args_is_help=True)
+
+
+@rao_app.command("rao", epilog=CONVENTIONS_HELP)
+def rao_cmd(
+    scenario: Annotated[str, typer.Argument(help="Built-in scenario name or YAML file")],
+    output: Annotated[Path, typer.Option("-o", "--output", help="Output folder")] = Path(
+        "posmoor-rao"
+    ),
+    controller: Annotated[
+        bool, typer.Option(help="Include the linearised PID + RPD (true states)")
+    ] = False,
+    added_mass: Annotated[
+        str, typer.Option(help="'database' (A(omega)) or 'vessel' (the plant's constant M_A)")
+    ] = "database",
+    plot: Annotated[bool, typer.Option(help="Write rao.png")] = True,
+) -> None:
+    """RAOs of the moored rig (mooring linearised) and its response spectra in the scenario's
+    sea state: rao.nc, rao.png and a table of significant responses (4 sqrt m0)."""
+    from posmoor.analysis.rao import plot_rao, scenario_rao
+    from posmoor.scenario.loader import ScenarioError, load_scenario
+
+    try:
+        sc = load_scenario(scenario, None)
+    except ScenarioError as e:
+        _fail(str(e))
+    try:
+        ds = scenario_rao(sc, controller=controller, added_mass=added_mass)
+    except (ValueError, ScenarioError) as e:
+        _fail(str(e))
+    output.mkdir(parents=True, exist_ok=True)
+    ds.to_netcdf(output / "rao.nc", engine="h5netcdf")
+    if plot:
+        plot_rao(ds).savefig(output / "rao.png", dpi=110)
+    t = Table(title=f"{sc.name}: relative heading {ds.attrs['relative_heading_deg']:.0f} deg")
+    for c in ("DOF", "peak RAO", "at period [s]", "significant response"):
+        t.add_column(c)
+    w = ds["omega"].values
+    for k, d in enumerate(ds["dof"].values):
+        r = ds["rao"].sel(dof=d).values
+        i = int(r.argmax())
+        f, u = (57.29577951308232, "deg") if k >= 3 else (1.0, "m")
+        t.add_row(
+            str(d),
+            f"{r[i] * f:.3g} {u}/m",
+            f"{2 * 3.141592653589793 / w[i]:.3g}",
+            f"{float(ds['significant_response'].sel(dof=d)) * f:.3g} {u}",
+        )
+    out.print(t)
+    out.print(f"wrote {output / 'rao.nc'}" + (f", {output / 'rao.png'}" if plot else ""))
