@@ -136,6 +136,7 @@ def simulate_free_floating(
     restoring_extra: Array | None = None,
     constant_added_mass: Array | None = None,
     constant_damping: Array | None = None,
+    eta0: Array | None = None,
 ) -> CumminsResult:
     """Response of the rig (no mooring unless ``restoring_extra``) to long-crested waves.
 
@@ -157,6 +158,8 @@ def simulate_free_floating(
         value; ``constant_damping`` default zero).
     damping_extra, restoring_extra : (6, 6) arrays or None
         Linear viscous damping and extra stiffness (mooring). [N s/m, ..., N/m, ...]
+    eta0 : (6,) array or None
+        Initial displacement (a decay test), at rest. [m, rad]
 
     Returns
     -------
@@ -169,6 +172,9 @@ def simulate_free_floating(
         a diverging run (non-finite state), with the time it happened.
     """
     omega = np.ascontiguousarray(omega, dtype=float)
+    if omega.size == 0:  # still water (a decay test)
+        omega = np.array([1.0])
+        amplitude, phase = np.zeros(1), np.zeros(1)
     if not dt > 0 or dt > 0.2 * 2 * np.pi / omega.max():
         raise ValueError(
             f"dt = {dt!r} s; allowed: 0 < dt <= {0.2 * 2 * np.pi / omega.max():.4g} s "
@@ -200,6 +206,8 @@ def simulate_free_floating(
             Bext = Bext + constant_damping
     n_steps = int(round(duration / dt))
     z0 = np.zeros(12 + rad.shape[1])
+    if eta0 is not None:
+        z0[:6] = eta0
     out = cummins_rk4(
         float(dt),
         n_steps,

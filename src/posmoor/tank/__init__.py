@@ -1,0 +1,1 @@
+"""Model tests: import tank records, plan Froude-scaled tests, compare simulation and tank."""

@@ -1,0 +1,225 @@
+"""Model-test workflow: import with a channel mapping, Froude-scaled plan against the MCLab,
+and simulation-versus-tank comparison on a synthetic test with a hidden damping change and on
+the thesis's own decay tests (Tables 4.2 and 4.3)."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+import yaml
+
+from posmoor.environment.waves import WaveComponents, wavenumber
+from posmoor.tank.compare import compare_decay, compare_rao, reconstruct_waves, replay
+from posmoor.tank.io import TankError, check_mapping, import_tank
+from posmoor.tank.plan import make_plan
+
+DEG = np.pi / 180
+NPERSEG = 8192
+
+
+@pytest.fixture(scope="module")
+def rig():
+    from posmoor.scenario.loader import load_scenario
+    from posmoor.simulation.engine import resolve_vessel_and_database
+
+    sc = load_scenario("model-tank")
+    vessel, db = resolve_vessel_and_database(sc)
+    return sc, vessel, db
+
+
+def _still() -> WaveComponents:
+    z = np.zeros(0)
+    return WaveComponents(z, z, z, z, z, z)
+
+
+def _write_csv(path, columns: dict) -> None:
+    names = list(columns)
+    arr = np.column_stack([columns[n] for n in names])
+    np.savetxt(path, arr, delimiter=",", header=",".join(names), comments="")
+
+
+MAPPING = {
+    "scale": 100,
+    "frame": "z-up",
+    "test": "waves",
+    "shortest_wave_period": 0.6,
+    "channels": {
+        "time": {"channel": "Time", "unit": "s"},
+        "wave_elevation": {"channel": "WaveProbe", "unit": "mm"},
+        "heave": {"channel": "Z", "unit": "mm"},
+        "pitch": {"channel": "Theta", "unit": "deg"},
+    },
+}
+
+
+def test_import_converts_units_and_frame(tmp_path):
+    t = np.arange(0, 20, 0.02)
+    _write_csv(
+        tmp_path / "r.csv",
+        {"Time": t, "WaveProbe": 10 * np.cos(t), "Z": 5 + 0 * t, "Theta": 2 + 0 * t},
+    )
+    ds = import_tank(tmp_path / "r.csv", check_mapping(MAPPING))
+    np.testing.assert_allclose(ds["wave_elevation"].values, 0.01 * np.cos(t))  # up stays up
+    # z-up frame: heave up 5 mm is -0.005 m (z down), pitch flips sign with y
+    assert ds["eta"].sel(dof="heave").values[0] == pytest.approx(-0.005)
+    assert ds["eta"].sel(dof="pitch").values[0] == pytest.approx(-2 * DEG)
+    assert np.isnan(ds["eta"].sel(dof="surge").values).all()
+    full = import_tank(tmp_path / "r.csv", check_mapping(MAPPING), full_scale=True)
+    assert full["time"].values[-1] == pytest.approx(t[-1] * 10)
+    assert full["eta"].sel(dof="heave").values[0] == pytest.approx(-0.5)
+    assert full["eta"].sel(dof="pitch").values[0] == pytest.approx(-2 * DEG)
+
+
+def test_import_refuses_bad_input(tmp_path):
+    t = np.arange(0, 20, 0.02)
+    _write_csv(tmp_path / "r.csv", {"Time": t, "WaveProbe": t, "Z": t})  # no Theta
+    with pytest.raises(TankError, match="channels.pitch.channel = 'Theta'"):
+        import_tank(tmp_path / "r.csv", check_mapping(MAPPING))
+    bad = dict(
+        MAPPING, channels=dict(MAPPING["channels"], pitch={"channel": "Theta", "unit": "mm"})
+    )
+    with pytest.raises(TankError, match="channels.pitch.unit = 'mm' is a length"):
+        check_mapping(bad)
+    no_time = dict(MAPPING, channels={k: v for k, v in MAPPING["channels"].items() if k != "time"})
+    with pytest.raises(TankError, match="channels.time: missing"):
+        check_mapping(no_time)
+    slow = np.arange(0, 20, 0.2)  # 5 Hz for 0.6 s waves: 3 samples per period
+    _write_csv(tmp_path / "s.csv", {"Time": slow, "WaveProbe": slow, "Z": slow, "Theta": slow})
+    with pytest.raises(TankError, match="sample rate 5 Hz too low"):
+        import_tank(tmp_path / "s.csv", check_mapping(MAPPING))
+
+
+def test_plan_is_froude_scaled_and_checked_against_the_mclab():
+    plan = make_plan(
+        {
+            "scale": 100,
+            "water_depth": 150,
+            "thruster_max_thrust": 2e5,
+            "sea_states": [{"name": "thesis", "hs": 6.0, "tp": 12.5, "duration": 10800}],
+            "lines": [
+                {"name": "chain", "mass_per_length": 150, "axial_stiffness": 8e8, "length": 1000}
+            ],
+        }
+    )
+    s = plan["sea_states"][0]
+    assert s["height"] == pytest.approx(0.06) and s["period"] == pytest.approx(1.25)
+    assert s["duration"] == pytest.approx(1080.0)
+    assert plan["lines"][0]["mass_per_length"] == pytest.approx(150 / 1e4 * 1000 / 1025)
+    assert plan["lines"][0]["axial_stiffness"] == pytest.approx(8e8 / 1e6 * 1000 / 1025)
+    assert plan["thruster_max_thrust"] == pytest.approx(0.2 * 1000 / 1025)
+    assert plan["violations"] == []
+    storm = make_plan(
+        {
+            "scale": 100,
+            "water_depth": 300,
+            "mooring_radius": 900,
+            "sea_states": [{"name": "storm", "hs": 16.0, "tp": 17.0}],
+        }
+    )
+    text = " | ".join(storm["violations"])
+    assert "height 0.16 m model above the wave maker's irregular limit 0.15 m" in text
+    assert "period 1.7 s model outside the wave maker's irregular range 0.6-1.5 s" in text
+    assert "water_depth = 300 m -> 3 m model: deeper than the tank (1.5 m)" in text
+    assert "mooring_radius = 900 m -> spread 18 m model: wider than the tank (6.45 m)" in text
+    with pytest.raises(TankError, match="scale"):
+        make_plan({"scale": 0.5, "water_depth": 100, "sea_states": []})
+
+
+def test_thesis_decay_tests_table_4_2(rig):
+    # free decays of the calibrated model-scale rig against thesis Table 4.2 (T0, zeta)
+    _, vessel, db = rig
+    t = np.arange(0, 60, 0.01)
+    table = {2: (2.1994, 0.0152, 0.01), 3: (3.8488, 0.0597, 1 * DEG), 4: (3.8217, 0.0659, 1 * DEG)}
+    for i, (t0, zeta, x0) in table.items():
+        eta0 = np.zeros(6)
+        eta0[i] = x0
+        x = replay(db, vessel, _still(), t, np.pi, eta0=eta0)[:, i]
+        r = compare_decay(t, x, x)
+        assert r["measured"]["T0"] == pytest.approx(t0, rel=0.01), i
+        assert r["measured"]["zeta"] == pytest.approx(zeta, rel=0.05), i
+
+
+def test_thesis_moored_periods_table_4_3(rig):
+    from posmoor.analysis.stability import analyse_scenario
+
+    sc, vessel, db = rig
+    _, model = analyse_scenario(sc)
+    t = np.arange(0, 150, 0.02)
+    for i, t0 in {0: 16.6436, 1: 15.7633, 5: 13.9242}.items():
+        eta0 = np.zeros(6)
+        eta0[i] = 0.05 if i < 3 else 2 * DEG
+        x = replay(db, vessel, _still(), t, np.pi, eta0=eta0, restoring_extra=model.G_mo)[:, i]
+        r = compare_decay(t, x, x)
+        assert r["measured"]["T0"] == pytest.approx(t0, rel=0.03), i
+
+
+@pytest.mark.slow
+def test_synthetic_tank_test_finds_hidden_damping_change(rig, tmp_path):
+    _, vessel, db = rig
+    hidden = 0.30  # heave and pitch linear damping of the "tank" rig are 30 % higher
+    DL = vessel.D_L.copy()
+    DL[2, 2] *= 1 + hidden
+    DL[4, 4] *= 1 + hidden
+    truth = dataclasses.replace(vessel, D_L=DL)
+    rng = np.random.default_rng(11)
+    fs = 50.0
+    # 1) pitch decay, written as a z-up record in degrees with 0.005 deg noise
+    t = np.arange(0, 40, 1 / fs)
+    eta0 = np.zeros(6)
+    eta0[4] = 3 * DEG
+    x = replay(db, truth, _still(), t, np.pi, eta0=eta0)[:, 4]
+    _write_csv(
+        tmp_path / "decay.csv",
+        {"Time": t, "Theta": -x / DEG + 0.005 * rng.standard_normal(t.size)},
+    )
+    mp = dict(
+        MAPPING, test="decay", channels={k: MAPPING["channels"][k] for k in ("time", "pitch")}
+    )
+    (tmp_path / "decay.yaml").write_text(yaml.safe_dump(mp))
+    meas = import_tank(tmp_path / "decay.csv", tmp_path / "decay.yaml")
+    xm = meas["eta"].sel(dof="pitch").values
+    e0 = np.zeros(6)
+    e0[4] = xm[0]
+    xs = replay(db, vessel, _still(), meas.time.values, np.pi, eta0=e0)[:, 4]
+    r = compare_decay(meas.time.values, xm, xs)
+    M = vessel.M_RB + vessel.M_A
+    w0 = np.sqrt(vessel.G[4, 4] / M[4, 4])
+    dzeta_true = hidden * vessel.D_L[4, 4] / (2 * w0 * M[4, 4])
+    assert r["zeta_difference"] == pytest.approx(dzeta_true, rel=0.10)
+    assert r["T0_ratio"] == pytest.approx(1.0, abs=0.01)
+    fs = 20.0  # 12 samples in the shortest (0.6 s) wave period
+    # 2) broadband irregular waves (1-6 rad/s model), elevation and motions with sensor
+    # noise; the heave resonance (2.2 s) stands out of the wave-frequency RAO, pitch's does not
+    t = np.arange(0, 1200, 1 / fs)
+    n = 300
+    w = np.sort(rng.uniform(1.0, 6.0, n))
+    a = np.full(n, 0.03 / np.sqrt(n))
+    waves = WaveComponents(
+        w, a, rng.uniform(0, 2 * np.pi, n), np.zeros(n), wavenumber(w), np.full(n, 5 / n)
+    )
+    zeta = waves.elevation(t)
+    y = replay(db, truth, waves, t, np.pi)
+    _write_csv(
+        tmp_path / "waves.csv",
+        {
+            "Time": t,
+            "WaveProbe": 1e3 * zeta + 0.2 * rng.standard_normal(t.size),
+            "Z": -1e3 * y[:, 2] + 0.2 * rng.standard_normal(t.size),
+            "Theta": -y[:, 4] / DEG + 0.01 * rng.standard_normal(t.size),
+        },
+    )
+    (tmp_path / "waves.yaml").write_text(yaml.safe_dump(MAPPING))
+    meas = import_tank(tmp_path / "waves.csv", tmp_path / "waves.yaml")
+    tm = meas.time.values
+    zm = meas["wave_elevation"].values
+    rec = reconstruct_waves(tm, zm, 0.0, omega_band=(0.8, 7.0))
+    # the band-limited reconstruction reproduces the record but for the probe noise (and the
+    # periodic-extension mismatch at the two ends)
+    assert np.sqrt(np.mean((rec.elevation(tm) - (zm - zm.mean())) ** 2)) < 0.05 * np.std(zm)
+    sim = replay(db, vessel, rec, tm, np.pi)
+    c = compare_rao(tm, zm, meas["eta"].sel(dof="heave").values, sim[:, 2], nperseg=NPERSEG)
+    assert c["n_band"] >= 4
+    w3 = np.sqrt(vessel.G[2, 2] / M[2, 2])
+    assert c["omega_n"]["measured"] == pytest.approx(w3, rel=0.02)
+    dzeta3 = hidden * vessel.D_L[2, 2] / (2 * w3 * M[2, 2])
+    assert c["zeta_difference"] == pytest.approx(dzeta3, rel=0.10)
