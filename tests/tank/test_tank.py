@@ -223,3 +223,83 @@ def test_synthetic_tank_test_finds_hidden_damping_change(rig, tmp_path):
     assert c["omega_n"]["measured"] == pytest.approx(w3, rel=0.02)
     dzeta3 = hidden * vessel.D_L[2, 2] / (2 * w3 * M[2, 2])
     assert c["zeta_difference"] == pytest.approx(dzeta3, rel=0.10)
+
+
+def test_cli_tank_import_compare_and_plan(rig, tmp_path):
+    import json
+
+    from typer.testing import CliRunner
+
+    from posmoor.cli.app import app
+
+    _, vessel, db = rig
+    DL = vessel.D_L.copy()
+    DL[3, 3] *= 1.25  # hidden: roll damping 25 % higher
+    truth = dataclasses.replace(vessel, D_L=DL)
+    t = np.arange(0, 40, 0.02)
+    eta0 = np.zeros(6)
+    eta0[3] = 4 * DEG
+    x = replay(db, truth, _still(), t, np.pi / 2, eta0=eta0)[:, 3]
+    _write_csv(tmp_path / "d.csv", {"Time": t, "Phi": x / DEG})
+    mp = {
+        "scale": 100,
+        "test": "decay",
+        "channels": {
+            "time": {"channel": "Time", "unit": "s"},
+            "roll": {"channel": "Phi", "unit": "deg"},
+        },
+    }
+    (tmp_path / "d.yaml").write_text(yaml.safe_dump(mp))
+    run = CliRunner().invoke
+    r = run(
+        app,
+        [
+            "tank",
+            "import",
+            str(tmp_path / "d.csv"),
+            str(tmp_path / "d.yaml"),
+            "-o",
+            str(tmp_path / "d.nc"),
+        ],
+    )
+    assert r.exit_code == 0, r.output
+    r = run(
+        app,
+        [
+            "tank",
+            "compare",
+            str(tmp_path / "d.nc"),
+            "-o",
+            str(tmp_path / "c.json"),
+            "--heading-deg",
+            "90",
+        ],
+    )
+    assert r.exit_code == 0, r.output
+    rep = json.loads((tmp_path / "c.json").read_text())["decay"]["roll"]
+    M = vessel.M_RB + vessel.M_A
+    w0 = np.sqrt(vessel.G[3, 3] / M[3, 3])
+    assert rep["zeta_difference"] == pytest.approx(
+        0.25 * vessel.D_L[3, 3] / (2 * w0 * M[3, 3]), rel=0.10
+    )
+    # a mapping naming a channel the file lacks
+    mp["channels"]["pitch"] = {"channel": "Theta", "unit": "deg"}
+    (tmp_path / "bad.yaml").write_text(yaml.safe_dump(mp))
+    r = run(
+        app,
+        [
+            "tank",
+            "import",
+            str(tmp_path / "d.csv"),
+            str(tmp_path / "bad.yaml"),
+            "-o",
+            str(tmp_path / "x.nc"),
+        ],
+    )
+    assert r.exit_code == 2 and "Theta" in r.output
+    # a plan beyond the wave maker
+    plan = {"scale": 100, "water_depth": 100, "sea_states": [{"name": "storm", "hs": 20, "tp": 14}]}
+    (tmp_path / "p.yaml").write_text(yaml.safe_dump(plan))
+    r = run(app, ["tank", "plan", str(tmp_path / "p.yaml"), "-o", str(tmp_path / "p.json")])
+    assert r.exit_code == 1 and "irregular limit" in r.output
+    assert json.loads((tmp_path / "p.json").read_text())["violations"]

@@ -53,6 +53,9 @@ def _register_blocks() -> None:
 
     hydro_app.registered_commands += hydro_tools.app.registered_commands
     app.registered_commands += hydro_tools.rao_app.registered_commands
+    from posmoor.cli import tank as cli_tank
+
+    app.add_typer(cli_tank.app, name="tank")  # posmoor tank import | plan | compare
 
 
 _register_blocks()

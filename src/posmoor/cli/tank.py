@@ -1,0 +1,162 @@
+"""``posmoor tank import | plan | compare``: a Typer sub-app, thin (no physics here)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.console import Console
+from rich.markup import escape
+from rich.table import Table
+
+from posmoor.constants import CONVENTIONS_HELP
+
+app = typer.Typer(
+    help="Model tests: import tank records, plan tests, compare simulation and tank.\n\n"
+    + CONVENTIONS_HELP,
+    no_args_is_help=True,
+)
+out = Console()
+err = Console(stderr=True)
+
+
+def _fail(message: str, code: int = 2) -> None:
+    err.print(f"[bold red]error:[/] {escape(message)}", highlight=False, soft_wrap=True)
+    raise typer.Exit(code)
+
+
+@app.command("import", epilog=CONVENTIONS_HELP)
+def tank_import(
+    data: Annotated[Path, typer.Argument(help="CSV (header of channel names) or MAT record")],
+    mapping: Annotated[Path, typer.Argument(help="YAML mapping: channels, units, frame, scale")],
+    output: Annotated[Path, typer.Option("-o", "--output", help="NetCDF file to write")] = Path(
+        "tank.nc"
+    ),
+    full_scale: Annotated[bool, typer.Option(help="Froude-scale to full scale")] = False,
+) -> None:
+    """Read a tank record into posmoor's results format (eta [m, rad], wave_elevation [m])."""
+    from posmoor.tank.io import TankError, import_tank
+
+    try:
+        ds = import_tank(data, mapping, full_scale=full_scale)
+    except (TankError, FileNotFoundError) as e:
+        _fail(str(e))
+    ds.to_netcdf(output, engine="h5netcdf")
+    dofs = [str(d) for d in ds.dof.values if not bool(ds["eta"].sel(dof=d).isnull().all())]
+    out.print(
+        f"{ds.sizes['time']} samples, {float(ds.time[-1]):.4g} s, DOFs {', '.join(dofs)}"
+        f"{', wave elevation' if 'wave_elevation' in ds else ''}; wrote {output}"
+    )
+
+
+@app.command("plan", epilog=CONVENTIONS_HELP)
+def tank_plan(
+    plan: Annotated[Path, typer.Argument(help="YAML test plan (full-scale values)")],
+    output: Annotated[Path, typer.Option("-o", "--output", help="JSON plan to write")] = Path(
+        "tank-plan.json"
+    ),
+) -> None:
+    """Froude-scale a test plan and check it against the tank (default MCLab); exit 1 when
+    the plan goes beyond the tank's limits (the plan is written anyway)."""
+    import yaml
+
+    from posmoor.tank.io import TankError
+    from posmoor.tank.plan import make_plan
+
+    try:
+        data = yaml.safe_load(plan.read_text())
+        p = make_plan(data if isinstance(data, dict) else {})
+    except (OSError, yaml.YAMLError, TankError) as e:
+        _fail(str(e))
+    output.write_text(json.dumps(p, indent=2))
+    t = Table(title=f"model tests at 1:{p['scale']:g} in {p['tank']}")
+    for c in ("sea state", "kind", "H/Hs [m]", "T/Tp [s]", "duration [s]"):
+        t.add_column(c)
+    for s in p["sea_states"]:
+        t.add_row(
+            s["name"], s["kind"], f"{s['height']:.3g}", f"{s['period']:.3g}", f"{s['duration']:.4g}"
+        )
+    out.print(t)
+    for v in p["violations"]:
+        err.print(f"[bold red]beyond the tank:[/] {escape(v)}", highlight=False, soft_wrap=True)
+    out.print(f"wrote {output}")
+    if p["violations"]:
+        raise typer.Exit(1)
+
+
+@app.command("compare", epilog=CONVENTIONS_HELP)
+def tank_compare(
+    measured: Annotated[
+        Path, typer.Argument(help="Record from 'posmoor tank import' (model scale)")
+    ],
+    scenario: Annotated[
+        str, typer.Option(help="Model-scale scenario whose vessel and database are replayed")
+    ] = "model-tank",
+    heading_deg: Annotated[
+        float, typer.Option(help="Relative wave heading (0 following, 180 head sea) [deg]")
+    ] = 180.0,
+    output: Annotated[Path, typer.Option("-o", "--output", help="JSON report")] = Path(
+        "tank-compare.json"
+    ),
+) -> None:
+    """Replay the measured wave elevation (or the measured initial offset of a decay test)
+    into the model-scale linear plant and compare: statistics, decay periods and damping,
+    H1 RAOs with coherence and their resonance damping."""
+    import numpy as np
+    import xarray as xr
+
+    from posmoor.environment.waves import WaveComponents
+    from posmoor.scenario.loader import ScenarioError, load_scenario
+    from posmoor.simulation.engine import resolve_vessel_and_database
+    from posmoor.tank import compare as tc
+
+    try:
+        ds = xr.load_dataset(measured, engine="h5netcdf")
+    except (OSError, ValueError) as e:
+        _fail(f"{measured}: {e}")
+    if float(ds.attrs.get("scale", 1.0)) == 1.0 and float(ds.attrs.get("model_scale", 1)) != 1:
+        _fail(f"{measured}: imported at full scale; compare works at model scale")
+    try:
+        sc = load_scenario(scenario, None)
+        vessel, db = resolve_vessel_and_database(sc)
+    except ScenarioError as e:
+        _fail(str(e))
+    if db is None:
+        _fail(f"scenario {scenario!r}: no hydrodynamic database (hydro, waves)")
+    t = ds.time.values
+    eta = ds["eta"].values
+    have = [k for k in range(6) if not np.all(np.isnan(eta[:, k]))]
+    beta = np.deg2rad(heading_deg)
+    report: dict = {"measured": str(measured), "scenario": scenario, "test": ds.attrs.get("test")}
+    if ds.attrs.get("test") == "decay":
+        report["decay"] = {}
+        for k in have:
+            e0 = np.zeros(6)
+            e0[k] = eta[0, k]
+            z = np.zeros(0)
+            sim = tc.replay(db, vessel, WaveComponents(z, z, z, z, z, z), t, beta, eta0=e0)
+            try:
+                report["decay"][tc.DOF[k]] = tc.compare_decay(t, eta[:, k], sim[:, k])
+            except ValueError as e:
+                report["decay"][tc.DOF[k]] = {"error": str(e)}
+    else:
+        if "wave_elevation" not in ds:
+            _fail(f"{measured}: no wave_elevation channel to replay (mapping channels)")
+        zeta = ds["wave_elevation"].values
+        waves = tc.reconstruct_waves(t, zeta, 0.0, omega_band=(0.5 * db.omega[0], db.omega[-1]))
+        sim = tc.replay(db, vessel, waves, t, beta)
+        report["statistics"] = {
+            "measured": tc.statistics(eta),
+            "simulated": tc.statistics(np.where(np.isnan(eta), np.nan, sim)),
+        }
+        report["rao"] = {}
+        for k in have:
+            c = tc.compare_rao(t, zeta, eta[:, k], sim[:, k])
+            report["rao"][tc.DOF[k]] = {
+                key: v for key, v in c.items() if not isinstance(v, np.ndarray)
+            }
+    output.write_text(json.dumps(report, indent=2, default=float))
+    out.print_json(json.dumps(report, default=float))
+    out.print(f"wrote {output}")
