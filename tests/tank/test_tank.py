@@ -191,7 +191,7 @@ def test_synthetic_tank_test_finds_hidden_damping_change(rig, tmp_path):
     # 2) broadband irregular waves (1-6 rad/s model), elevation and motions with sensor
     # noise; the heave resonance (2.2 s) stands out of the wave-frequency RAO, pitch's does not
     t = np.arange(0, 1200, 1 / fs)
-    n = 300
+    n = 1500  # dense enough that the narrow heave resonance (zeta 1.5 %) sees many
     w = np.sort(rng.uniform(1.0, 6.0, n))
     a = np.full(n, 0.03 / np.sqrt(n))
     waves = WaveComponents(

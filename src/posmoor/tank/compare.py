@@ -129,11 +129,13 @@ def compare_rao(
     t: Array, zeta: Array, y_measured: Array, y_simulated: Array, nperseg: int | None = None
 ) -> dict:
     """H1 RAOs (elevation -> response) of measurement and simulation, and the resonance
-    damping of each from a single-DOF fit of |H| around the peak.
+    damping of each.
 
-    The fit uses the contiguous points around the highest coherent peak with |H| >= 30 % of
-    it and measured coherence >= 0.8, with
-    the excitation per unit wave taken as constant over that band.
+    The band is the contiguous points around the highest coherent peak of the simulated RAO
+    with |H| >= 30 % of it and measured coherence >= 0.8. The simulated damping and natural
+    frequency come from a single-DOF fit of |H_s| there (excitation taken as constant over
+    the band); the measured damping from the ratio H_s / H_m = Z_m / Z_s of the impedances,
+    since both records saw the same waves.
 
     Returns
     -------
@@ -169,8 +171,15 @@ def compare_rao(
     if band.sum() < 4:
         out.update(zeta_ratio=float("nan"), zeta_difference=float("nan"))
         return out
-    _, wn_m, z_m = _fit_sdof(w[band], a_m[band])
+    _, wn_m, _ = _fit_sdof(w[band], a_m[band])
     _, wn_s, z_s = _fit_sdof(w[band], a_s[band])
+    # The simulation saw the same waves, so H_s / H_m = Z_m / Z_s (impedances, X cancels);
+    # with the simulated SDOF Z_s ~ 1 - r^2 + 2 i zeta_s r the measured damping follows
+    # pointwise from Im Z_m = 2 zeta_m r, averaged with the coherence as weight. The ratio of
+    # two H1 estimates on the same segments cancels most of the window bias of either.
+    r = w[band] / wn_s
+    zm_pts = np.imag((Hs[band] / Hm[band]) * (1 - r**2 + 2j * z_s * r)) / (2 * r)
+    z_m = float(np.average(zm_pts, weights=cm[band]))
     out.update(
         omega_n={"measured": wn_m, "simulated": wn_s},
         zeta={"measured": z_m, "simulated": z_s},
