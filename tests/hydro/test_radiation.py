@@ -164,3 +164,14 @@ def test_cli_fit_radiation_writes_the_fit_and_refuses_bad_tol(tmp_path):
     assert back.radiation is not None and back.radiation.max_real_pole() < 0
     r = CliRunner().invoke(app, ["hydro", "fit-radiation", str(SEMI), "-o", str(out), "--tol", "2"])
     assert r.exit_code == 2 and "tol = 2.0" in r.output
+
+
+def test_fit_without_wamit_a_inf_estimates_it_and_still_fits(db):
+    import dataclasses
+
+    d = dataclasses.replace(db, added_mass_inf=None, radiation=None)
+    m = fit_radiation(d)
+    assert m.attrs["added_mass_inf_source"].startswith("estimated")
+    np.testing.assert_allclose(np.diag(m.added_mass_inf), np.diag(db.added_mass_inf), rtol=0.06)
+    assert max(max(p.error_A, p.error_B) for p in m.pairs) < 0.05
+    assert m.max_real_pole() < 0
