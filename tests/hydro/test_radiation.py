@@ -175,3 +175,22 @@ def test_fit_without_wamit_a_inf_estimates_it_and_still_fits(db):
     np.testing.assert_allclose(np.diag(m.added_mass_inf), np.diag(db.added_mass_inf), rtol=0.06)
     assert max(max(p.error_A, p.error_B) for p in m.pairs) < 0.05
     assert m.max_real_pole() < 0
+
+
+def test_froude_scaling_carries_the_fit(db):
+    from posmoor.vessel.scaling import scale_hydro
+
+    lam = 0.01  # full -> 1:100 model in fresh water
+    small = scale_hydro(db, lam, 1000.0)
+    m, m1 = db.radiation, small.radiation
+    w = db.omega
+    # scaled model against the scaled data, as the full-scale model against its data
+    ws = w / np.sqrt(lam)
+    for k in (2, 3, 4):
+        b = small.damping[:, k, k]
+        np.testing.assert_allclose(m1.damping(ws)[:, k, k], b, rtol=0, atol=0.05 * np.abs(b).max())
+    e = (1000.0 / db.rho) * lam**2.5
+    np.testing.assert_allclose(
+        m1.transfer(w / np.sqrt(lam))[:, 2, 2], e * m.transfer(w)[:, 2, 2], rtol=1e-10
+    )
+    np.testing.assert_allclose(m1.added_mass_inf[2, 2], small.added_mass_inf[2, 2], rtol=1e-12)

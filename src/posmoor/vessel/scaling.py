@@ -275,6 +275,28 @@ def scale_hydro(db: HydroDatabase, lam: float, rho_to: float | None = None) -> H
         water_depth=db.water_depth * lam,
         displaced_volume=None if db.displaced_volume is None else db.displaced_volume * lam**3,
         attrs=attrs,
+        radiation=_scale_radiation(db.radiation, lam, e_mass, e_damp),
+    )
+
+
+def _scale_radiation(model, lam: float, e_mass: Array, e_damp: Array):
+    """The fluid-memory model at the new scale: K'(j w') = e_damp K(j w' sqrt(lam)), so with
+    K = C (sI - A)^-1 B the realisation becomes A / sqrt(lam), B / sqrt(lam), e_damp C."""
+    if model is None:
+        return None
+    import dataclasses
+
+    r = np.sqrt(lam)
+    pairs = [
+        dataclasses.replace(p, A=p.A / r, B=p.B / r, C=p.C * e_damp[p.i, p.j]) for p in model.pairs
+    ]
+    lo, hi = model.omega_range
+    return dataclasses.replace(
+        model,
+        pairs=pairs,
+        added_mass_inf=model.added_mass_inf * e_mass,
+        omega_range=(lo / r, hi / r),
+        attrs=dict(model.attrs, scaling=f"Froude-scaled by lambda = {lam:g}"),
     )
 
 
