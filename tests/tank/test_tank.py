@@ -217,6 +217,12 @@ def test_synthetic_tank_test_finds_hidden_damping_change(rig, tmp_path):
     # periodic-extension mismatch at the two ends)
     assert np.sqrt(np.mean((rec.elevation(tm) - (zm - zm.mean())) ** 2)) < 0.05 * np.std(zm)
     sim = replay(db, vessel, rec, tm, np.pi)
+    from posmoor.tank.compare import compare_spectra
+
+    sp = compare_spectra(tm, meas["eta"].sel(dof="heave").values, sim[:, 2])
+    # more damping in the tank: less heave variance than the model predicts, same peak
+    assert sp["m0_measured"] < sp["m0_simulated"]
+    assert sp["omega_peak_measured"] == pytest.approx(sp["omega_peak_simulated"], rel=0.05)
     c = compare_rao(tm, zm, meas["eta"].sel(dof="heave").values, sim[:, 2], nperseg=NPERSEG)
     assert c["n_band"] >= 4
     w3 = np.sqrt(vessel.G[2, 2] / M[2, 2])

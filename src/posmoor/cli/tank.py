@@ -102,8 +102,8 @@ def tank_compare(
     ),
 ) -> None:
     """Replay the measured wave elevation (or the measured initial offset of a decay test)
-    into the model-scale linear plant and compare: statistics, decay periods and damping,
-    H1 RAOs with coherence and their resonance damping."""
+    into the model-scale linear plant and compare: statistics, spectra, decay periods and
+    damping, H1 RAOs with coherence and their resonance damping."""
     import numpy as np
     import xarray as xr
 
@@ -151,6 +151,7 @@ def tank_compare(
             "measured": tc.statistics(eta),
             "simulated": tc.statistics(np.where(np.isnan(eta), np.nan, sim)),
         }
+        report["spectra"] = {tc.DOF[k]: tc.compare_spectra(t, eta[:, k], sim[:, k]) for k in have}
         report["rao"] = {}
         for k in have:
             c = tc.compare_rao(t, zeta, eta[:, k], sim[:, k])

@@ -82,6 +82,29 @@ def statistics(eta: Array) -> dict:
     return out
 
 
+def compare_spectra(t: Array, x_measured: Array, x_simulated: Array) -> dict:
+    """Welch response spectra of both records: zeroth moment (variance), peak frequency and
+    the largest difference of the spectra relative to the measured peak.
+
+    Returns
+    -------
+    dict
+        ``m0_measured``, ``m0_simulated`` [unit^2], ``omega_peak_measured``,
+        ``omega_peak_simulated`` [rad/s], ``max_relative_difference`` [-].
+    """
+    from posmoor.analysis.spectra import response_spectrum, spectral_moment
+
+    w, sm = response_spectrum(t, x_measured)
+    _, ss = response_spectrum(t, x_simulated)
+    return {
+        "m0_measured": spectral_moment(w, sm, 0),
+        "m0_simulated": spectral_moment(w, ss, 0),
+        "omega_peak_measured": float(w[np.argmax(sm)]),
+        "omega_peak_simulated": float(w[np.argmax(ss)]),
+        "max_relative_difference": float(np.max(np.abs(sm - ss)) / max(sm.max(), 1e-300)),
+    }
+
+
 def compare_decay(
     t: Array, x_measured: Array, x_simulated: Array, threshold: float | None = None
 ) -> dict:
