@@ -51,6 +51,13 @@ def _register_blocks() -> None:
     app.add_typer(cli_thrusters.app, name="thrusters")
     app.add_typer(cli_observer.app, name="observer")
     app.add_typer(cli_control.app)  # posmoor stability, posmoor compare
+    from posmoor.cli import hydro_tools  # posmoor hydro fit-radiation, posmoor rao
+
+    hydro_app.registered_commands += hydro_tools.app.registered_commands
+    app.registered_commands += hydro_tools.rao_app.registered_commands
+    from posmoor.cli import tank as cli_tank
+
+    app.add_typer(cli_tank.app, name="tank")  # posmoor tank import | plan | compare
 
 
 _register_blocks()
