@@ -18,6 +18,12 @@ nav:
       - CyberRig I hydrodynamic database: hydro-cyberrig1.md
       - Closed-loop study (thesis Table 4.4 redone): closed-loop-study.md
       - Reliability study (storm and line break): reliability-study.md
+      - Wave-frequency fidelity (fluid memory, QTFs, RAOs, tank): hydro-fidelity.md
+      - Supervision and fault detection (groundwork): supervision.md
+  - Reference:
+      - Conventions: conventions.md
+      - References: references.md
+      - Input validation and limits: input-validation.md
   - API reference:
       - Simulation: api/simulation.md
       - Mooring: api/mooring.md

@@ -146,7 +146,8 @@ def test_divergence_is_diagnosed():
         _run(
             CALM
             + [
-                "mooring={type: linear, stiffness: [-2e6, 1e5, 0, 0, 0, 1e8]}",
+                "mooring={type: linear, stiffness: [-2e6, 1e5, 0, 0, 0, 1e8], "
+                "allow_unphysical: true}",
                 "initial.position=[1,0,0]",
             ],
             3000.0,

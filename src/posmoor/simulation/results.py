@@ -197,7 +197,7 @@ _PART = re.compile(r"\s*([^,(]+?)\s*\(([^)]*)\)")
 
 def _component_unit(units: str, label: str) -> str:
     """The unit of one DOF from a 6-DOF string ``"m (surge, sway, heave), rad (roll, ...)"``."""
-    parts = _PART.findall(units)
+    parts: list[tuple[str, str]] = _PART.findall(units)
     if parts:
         rot = label in ("roll", "pitch", "yaw")
         if len(parts) == 1:
