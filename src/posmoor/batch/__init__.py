@@ -1,0 +1,36 @@
+"""Batch runs: plans of many cases on ``dask.distributed``, a resumable results store.
+
+Quick use::
+
+    import posmoor.batch
+    report = posmoor.batch.run("quick", "store/")       # LocalCluster on this machine
+    ds = posmoor.batch.open("store/")                   # one dataset, a dimension per axis
+"""
+
+from __future__ import annotations
+
+from posmoor.batch.plan import (
+    BatchError,
+    Plan,
+    builtin_names,
+    builtin_text,
+    expand,
+    load_plan,
+)
+from posmoor.batch.results import open_store
+from posmoor.batch.runner import BatchReport, run
+
+open = open_store  # noqa: A001 - posmoor.batch.open(store), as the issue names it
+
+__all__ = [
+    "BatchError",
+    "BatchReport",
+    "Plan",
+    "builtin_names",
+    "builtin_text",
+    "expand",
+    "load_plan",
+    "open",
+    "open_store",
+    "run",
+]

@@ -1,0 +1,108 @@
+"""The record a batch keeps of each case: the maxima and statistics operability needs.
+
+A 3-hour case's time series is ~10 MB; a 1 000-case batch keeps instead a few hundred numbers
+per case (the full series only when the plan asks, ``store_timeseries: true``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import xarray as xr
+
+from posmoor.constants import DOF_NAMES
+
+
+def _thruster_capacity(scenario, plant) -> np.ndarray | None:
+    th = getattr(scenario, "thrusters", None)
+    if th is None or plant is None or not getattr(th, "enabled", True):
+        return None
+    from posmoor.thrusters.config import resolve_thrusters
+
+    try:
+        return np.array([t.thrust_capacity for t in resolve_thrusters(th, plant.vessel)])
+    except Exception:  # noqa: BLE001 - a vessel without azimuth data: no utilisation
+        return None
+
+
+def case_record(results) -> xr.Dataset:
+    """Reduce one run to its batch record (no time dimension).
+
+    Parameters
+    ----------
+    results : posmoor.simulation.results.Results
+
+    Returns
+    -------
+    xarray.Dataset
+        ``offset_max`` [m] (largest horizontal distance of CO from the mooring centre),
+        ``offset_mean`` [m]; ``eta_mean``, ``eta_std``, ``eta_min``, ``eta_max`` per DOF [m,
+        rad]; ``roll_pitch_max`` [rad] (largest |roll| or |pitch|); ``tension_max`` per line
+        [N] and ``line_utilisation_max`` [-] (max fairlead tension / MBL over the lines);
+        ``thruster_utilisation_max`` [-] (max |thrust| / capacity), ``power_mean`` [W] and
+        ``fuel_tonnes_per_day`` [t/day] when the run has thrusters (NaN otherwise);
+        ``completed`` (1 when the run reached its duration).
+    """
+    ds = results.dataset
+    sc = results.scenario
+    plant = results.plant
+    eta = np.asarray(ds["eta"].values)
+    r = np.hypot(eta[:, 0], eta[:, 1])
+    data: dict = {
+        "offset_max": ((), float(r.max()), {"units": "m", "long_name": "largest offset"}),
+        "offset_mean": ((), float(r.mean()), {"units": "m", "long_name": "mean offset"}),
+        "roll_pitch_max": (
+            (),
+            float(np.abs(eta[:, 3:5]).max()),
+            {"units": "rad", "long_name": "largest |roll| or |pitch|"},
+        ),
+        "completed": ((), int(results.completed), {"long_name": "run reached its duration"}),
+    }
+    for stat, fn in (("mean", np.mean), ("std", np.std), ("min", np.min), ("max", np.max)):
+        data[f"eta_{stat}"] = (
+            ("dof",),
+            fn(eta, axis=0),
+            {"units": "m (surge, sway, heave), rad (roll, pitch, yaw)", "long_name": f"{stat}"},
+        )
+    nan = float("nan")
+    util = nan
+    if "line_tension_fairlead" in ds:
+        t = np.asarray(ds["line_tension_fairlead"].values)
+        tmax = np.nanmax(t, axis=0)
+        data["tension_max"] = (
+            ("line",),
+            tmax,
+            {"units": "N", "long_name": "largest fairlead tension per line"},
+        )
+        ms = getattr(plant, "mooring_system", None)
+        if ms is not None:
+            util = float(np.nanmax(tmax / np.asarray(ms.mbl, dtype=float)))
+    data["line_utilisation_max"] = (
+        (),
+        util,
+        {"units": "1", "long_name": "largest fairlead tension / MBL over the lines"},
+    )
+    tu, pm, fuel = nan, nan, nan
+    cap = _thruster_capacity(sc, plant)
+    if "thrust" in ds and cap is not None and cap.size == ds.sizes.get("thruster", -1):
+        tu = float(np.nanmax(np.abs(np.asarray(ds["thrust"].values)) / cap))
+    if "power" in ds:
+        summ = results.summary().get("fuel", {})
+        pm = float(summ.get("mean_power_full_scale_W", nan))
+        fuel = float(summ.get("fuel_tonnes_per_day", nan))
+    elif sc is not None and getattr(sc, "thrusters", None) is None:
+        pm, fuel = 0.0, 0.0  # no thrusters in the loop: no propulsion power or fuel
+    data["thruster_utilisation_max"] = (
+        (),
+        tu,
+        {"units": "1", "long_name": "largest |thrust| / thrust capacity"},
+    )
+    data["power_mean"] = ((), pm, {"units": "W", "long_name": "mean thruster power, full scale"})
+    data["fuel_tonnes_per_day"] = (
+        (),
+        fuel,
+        {"units": "t/day", "long_name": "mean fuel rate of the thrusters and hotel load"},
+    )
+    coords = {"dof": ("dof", list(DOF_NAMES))}
+    if "line" in ds.coords:
+        coords["line"] = ("line", np.asarray(ds["line"].values))
+    return xr.Dataset(data, coords=coords)
