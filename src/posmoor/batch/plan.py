@@ -40,8 +40,9 @@ class Plan(BaseModel):
     ``product`` maps an axis name to its list of values. An axis named by a scenario key path
     (``waves.hs``, ``seed``) takes plain values; any other name is a grouped axis whose values
     are mappings of key paths to values (a sea state ``{waves.hs: 5, waves.tp: 10}``, a control
-    mode ``{control: null, thrusters: null}``). ``cases``, a list of such mappings, is crossed
-    with the product as one more axis named ``case``.
+    mode ``{label: passive, control: null, thrusters: null}``; ``label`` names the value and is
+    not an override). ``cases``, a list of such mappings, is crossed with the product as one
+    more axis named ``case``.
     """
 
     model_config = ConfigDict(extra="forbid")
@@ -61,6 +62,9 @@ class Plan(BaseModel):
     )
     store_timeseries: bool = Field(
         False, description="Also store each case's full time series (large)"
+    )
+    operability: dict[str, Any] | None = Field(
+        None, description="Operability settings (posmoor.analysis.operability.OperabilityConfig)"
     )
 
     @field_validator("product")
@@ -138,11 +142,14 @@ def _axis_overrides(name: str, value: Any) -> list[str]:
             ],
             "plan",
         )
-    return _as_overrides(value)
+    return _as_overrides({k: v for k, v in value.items() if k != "label"})
 
 
 def _label(value: Any) -> str:
+    """A case's name on an axis: a grouped value's ``label``, or its overrides."""
     if isinstance(value, dict):
+        if "label" in value:
+            return str(value["label"])
         return ",".join(f"{k}={v}" for k, v in value.items())
     return str(value)
 

@@ -17,12 +17,13 @@ def _axis_coords(name: str, values: list[Any]) -> dict:
     plain = all(isinstance(v, (int, float, str, bool)) for v in values)
     if plain and len(set(values)) == len(values):
         return {name: (name, list(values))}
-    labels = [
-        ",".join(f"{k}={v}" for k, v in x.items()) if isinstance(x, dict) else str(x)
-        for x in values
-    ]
+    from posmoor.batch.plan import _label
+
+    labels = [_label(x) for x in values]
+    if len(set(labels)) != len(labels):
+        labels = [f"{i}: {x}" for i, x in enumerate(labels)]
     coords: dict = {name: (name, labels)}
-    keys = {k for v in values if isinstance(v, dict) for k in v}
+    keys = {k for v in values if isinstance(v, dict) for k in v if k != "label"}
     for k in sorted(keys):
         col = [v.get(k) if isinstance(v, dict) else None for v in values]
         if all(isinstance(c, (int, float)) and not isinstance(c, bool) for c in col):

@@ -141,7 +141,7 @@ def _client(scheduler: str | None, workers: int | None, connect_timeout: float):
         n_workers=n,
         threads_per_worker=1,
         processes=True,
-        dashboard_address=None,
+        dashboard_address=":0",  # a free port: never clashes with a running cluster
         silence_logs=40,
     )
     return Client(cluster), cluster

@@ -38,6 +38,7 @@ app.add_typer(hydro_app, name="hydro")
 
 def _register_blocks() -> None:
     """Commands that live beside their block's code (thin Typer apps of their own)."""
+    from posmoor.cli import batch as cli_batch
     from posmoor.cli import control as cli_control
     from posmoor.cli import mooring as cli_mooring
     from posmoor.cli import observer as cli_observer
@@ -49,6 +50,7 @@ def _register_blocks() -> None:
     app.add_typer(cli_thrusters.app, name="thrusters")
     app.add_typer(cli_observer.app, name="observer")
     app.add_typer(cli_control.app)  # posmoor stability, posmoor compare
+    app.add_typer(cli_batch.app)  # posmoor batch ..., posmoor operability
 
 
 _register_blocks()

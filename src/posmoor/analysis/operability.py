@@ -1,0 +1,424 @@
+"""Operability of a moored rig over a site's weather, from a batch of time-domain cases.
+
+Each case (sea state x heading x control mode x seed) gives the maxima of the criteria
+(offset, line utilisation, roll/pitch, thruster utilisation); the seeds' maxima are fitted
+with a Gumbel law (:func:`posmoor.analysis.extremes.fit_gumbel`) and taken to the reference
+duration (a 3-hour sea state) by the max-stability of the Gumbel law: the largest of n
+independent Gumbel(u, 1/alpha) maxima is Gumbel(u + ln(n) / alpha, 1/alpha) (Coles 2001,
+sec. 3.1.4; the consecutive short windows are taken as independent). A sea state passes when
+every criterion's most probable 3-hour maximum is within its limit. The limiting Hs per
+heading and mode interpolates the governing criterion's ratio to its limit in Hs; the
+operability is the site's probability of Hs below that limit, weighted over the wave sectors.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+import xarray as xr
+from pydantic import BaseModel, ConfigDict, Field
+
+from posmoor.analysis.extremes import fit_gumbel
+
+#: record variable of each criterion (posmoor.batch.extract) and the factor to its limit's unit
+CRITERIA = {
+    "offset": ("offset_max", 1.0, "m"),
+    "line_utilisation": ("line_utilisation_max", 1.0, "-"),
+    "roll_pitch_deg": ("roll_pitch_max", 180.0 / math.pi, "deg"),
+    "thruster_utilisation": ("thruster_utilisation_max", 1.0, "-"),
+}
+
+
+class _M(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class Criteria(_M):
+    """Operating limits (null: not checked)."""
+
+    offset: float | None = Field(20.0, gt=0, description="Watch circle: largest offset [m]")
+    line_utilisation: float | None = Field(
+        0.5, gt=0, le=1.0, description="Largest fairlead tension / MBL [-]"
+    )
+    roll_pitch_deg: float | None = Field(4.0, gt=0, le=45.0, description="|roll|, |pitch| [deg]")
+    thruster_utilisation: float | None = Field(
+        0.95, gt=0, le=1.5, description="Largest |thrust| / capacity [-]"
+    )
+
+
+class Axes(_M):
+    """Which plan axis is which."""
+
+    sea_state: str = Field("sea_state", description="Axis of the sea states (Hs, Tp, ...)")
+    heading: str = Field("heading", description="Axis of the wave directions")
+    mode: str = Field("mode", description="Axis of the control modes")
+    seed: str = Field("seed", description="Axis of the seeds")
+
+
+class OperabilityConfig(_M):
+    """The ``operability`` section of a plan."""
+
+    site: str | dict[str, Any] = Field("north-sea", description="Built-in site or parameters")
+    axes: Axes = Field(default_factory=Axes)
+    criteria: Criteria = Field(default_factory=Criteria)
+    reference_duration: float = Field(
+        10800.0, gt=0, description="Duration the extremes are taken to [s] (a sea state)"
+    )
+    confidence: float = Field(0.9, gt=0, lt=1, description="Level of the Gumbel intervals [-]")
+    use_upper_bound: bool = Field(
+        False, description="Judge on the interval's upper end, not the most probable value"
+    )
+    rig_heading_deg: float = Field(0.0, description="Rig heading [deg] clockwise from North")
+    symmetry: Literal["none", "port-starboard", "double"] = Field(
+        "double", description="Rig symmetry used to map the site's sectors to the headings run"
+    )
+    windows_hours: list[float] = Field(
+        default_factory=lambda: [6.0, 12.0, 24.0, 48.0, 72.0], description="Window lengths [h]"
+    )
+    series_years: float = Field(20.0, gt=0, le=1000, description="Synthetic series length [y]")
+    series_seed: int = Field(0, ge=0, description="Seed of the synthetic series")
+    hindcast: str | None = Field(None, description="Hindcast CSV instead of a synthetic series")
+
+
+def _fold(rel: np.ndarray, symmetry: str) -> np.ndarray:
+    """Relative wave direction folded by the rig's symmetry [deg]."""
+    r = np.mod(rel, 360.0)
+    if symmetry in ("port-starboard", "double"):
+        r = np.minimum(r, 360.0 - r)  # [0, 180]
+    if symmetry == "double":
+        r = np.minimum(r, 180.0 - r)  # [0, 90]
+    return r
+
+
+def _axis_values(ds: xr.Dataset, axis: str, key: str) -> np.ndarray:
+    """Numeric values of ``key`` along ``axis`` (a key axis or a grouped axis' coordinate)."""
+    if axis == key and np.issubdtype(ds[axis].dtype, np.number):
+        return np.asarray(ds[axis].values, dtype=float)
+    name = f"{axis}:{key}"
+    if name in ds.coords:
+        return np.asarray(ds[name].values, dtype=float)
+    raise ValueError(
+        f"axis '{axis}' does not set {key}; the operability needs it (coordinates: "
+        f"{', '.join(str(c) for c in ds.coords)})"
+    )
+
+
+@dataclass
+class Operability:
+    """Results of :func:`evaluate`: an xarray dataset and the inputs used."""
+
+    dataset: xr.Dataset
+    site: Any
+    config: OperabilityConfig
+    series: Any = None
+
+    def summary(self) -> dict:
+        ds = self.dataset
+        out: dict = {"site": self.site.name, "modes": {}}
+        for m in ds["mode"].values:
+            d = ds.sel(mode=m)
+            out["modes"][str(m)] = {
+                "operability": float(d["operability"]),
+                "hours_per_year": float(d["hours_per_year"]),
+                "hs_limit_m": {
+                    f"{h:g}": float(v)
+                    for h, v in zip(ds["heading"].values, d["hs_limit"].values, strict=True)
+                },
+                "window_probability": {
+                    f"{w:g} h": float(v)
+                    for w, v in zip(
+                        ds["window"].values, d["window_probability"].values, strict=True
+                    )
+                },
+                "fuel_tonnes_per_year": float(d["fuel_tonnes_per_year"]),
+            }
+        return out
+
+
+def _extreme(values: np.ndarray, n_windows: float, confidence: float) -> tuple[float, float, float]:
+    """Most probable reference-duration maximum and its interval from the seeds' maxima."""
+    v = values[np.isfinite(values)]
+    if v.size == 0:
+        return (np.nan, np.nan, np.nan)
+    if v.size < 3 or np.std(v) == 0.0:
+        m = float(v.max())  # too few seeds for a fit: the largest seen
+        return (m, m, m)
+    g = fit_gumbel(v, method="mle", confidence=confidence)
+    shift = math.log(n_windows) / g.alpha if n_windows > 1 else 0.0
+    return (g.u + shift, g.u_ci[0] + shift, g.u_ci[1] + shift)
+
+
+def evaluate(ds: xr.Dataset, config: OperabilityConfig | dict, case_duration: float) -> Operability:
+    """Pass/fail per sea state, heading and mode; limiting Hs; operability; windows; fuel.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        :func:`posmoor.batch.open` of the plan's store.
+    config : OperabilityConfig or dict
+    case_duration : float
+        Simulated duration of each case [s] (after any transient the record includes).
+    """
+    from posmoor.metocean import get_site, site_from_parameters, synthetic_series
+    from posmoor.metocean.series import read_hindcast_csv, window_probability
+
+    cfg = config if isinstance(config, OperabilityConfig) else OperabilityConfig(**config)
+    ax = cfg.axes
+    for a in (ax.sea_state, ax.heading, ax.mode, ax.seed):
+        if a not in ds.dims:
+            raise ValueError(
+                f"operability.axes: '{a}' is not an axis of the plan ({list(ds.dims)})"
+            )
+    site = get_site(cfg.site) if isinstance(cfg.site, str) else site_from_parameters(cfg.site)
+    hs = _axis_values(ds, ax.sea_state, "waves.hs")
+    tp = _axis_values(ds, ax.sea_state, "waves.tp")
+    heads = _axis_values(ds, ax.heading, "waves.direction_deg")
+    modes = [str(m) for m in ds[ax.mode].values]
+    order = (ax.sea_state, ax.heading, ax.mode, ax.seed)
+    n_win = max(1.0, cfg.reference_duration / case_duration)
+    names = [k for k, v in cfg.criteria.model_dump().items() if v is not None]
+    ns, nh, nm = len(hs), len(heads), len(modes)
+    est = np.full((len(names), ns, nh, nm, 3), np.nan)
+    for c, name in enumerate(names):
+        var, factor, _ = CRITERIA[name]
+        arr = ds[var].transpose(*order).values * factor
+        for i in range(ns):
+            for j in range(nh):
+                for k in range(nm):
+                    est[c, i, j, k] = _extreme(arr[i, j, k], n_win, cfg.confidence)
+    limits = np.array([getattr(cfg.criteria, n) for n in names], dtype=float)
+    judged = est[..., 2] if cfg.use_upper_bound else est[..., 0]
+    ratio = judged / limits[:, None, None, None]
+    gov = np.nanmax(np.where(np.isfinite(ratio), ratio, -np.inf), axis=0)
+    done = (ds["status"].transpose(*order).values == 1).all(axis=-1)
+    passed = (gov <= 1.0) & done
+    # limiting Hs per heading and mode, from the states sorted by Hs
+    srt = np.argsort(hs)
+    lim = np.zeros((nh, nm))
+    for j in range(nh):
+        for k in range(nm):
+            r = gov[srt, j, k]
+            ok = passed[srt, j, k]
+            fail = np.flatnonzero(~ok)
+            if fail.size == 0:
+                lim[j, k] = hs[srt][-1]  # all pass: credited up to the largest state run
+            elif fail[0] == 0:
+                lim[j, k] = 0.0  # the smallest state fails: no workable weather credited
+            else:
+                i0, i1 = fail[0] - 1, fail[0]
+                h0, h1, r0, r1 = hs[srt][i0], hs[srt][i1], r[i0], r[i1]
+                f = (1.0 - r0) / (r1 - r0) if np.isfinite(r1) and r1 > r0 else 0.0
+                lim[j, k] = h0 + np.clip(f, 0.0, 1.0) * (h1 - h0)
+    # operability per heading and mode, and weighted over the site's sectors
+    op_head = site.hs.cdf(lim)
+    rel = np.asarray(site.sectors_deg) - cfg.rig_heading_deg
+    f_sec = _fold(rel, cfg.symmetry)
+    f_run = _fold(heads - cfg.rig_heading_deg, cfg.symmetry)
+    near = np.argmin(np.abs(f_sec[:, None] - f_run[None, :]), axis=1)  # sector -> heading run
+    p_sec = np.asarray(site.sector_probability)
+    op_mode = (p_sec[:, None] * op_head[near, :]).sum(axis=0)
+    # weather windows from a series with persistence
+    if cfg.hindcast:
+        ser = read_hindcast_csv(cfg.hindcast)
+    else:
+        ser = synthetic_series(site, cfg.series_years, cfg.series_seed)
+    f_ser = _fold(ser.direction_deg - cfg.rig_heading_deg, cfg.symmetry)
+    near_ser = np.argmin(np.abs(f_ser[:, None] - f_run[None, :]), axis=1)
+    winp = np.zeros((nm, len(cfg.windows_hours)))
+    ser_op = np.zeros(nm)
+    for k in range(nm):
+        ok = ser.hs <= lim[near_ser, k]
+        ser_op[k] = ok.mean()
+        winp[k] = window_probability(ok, ser.dt_hours, cfg.windows_hours)
+    # annual fuel: mean over seeds, interpolated in Hs, weighted by the Hs marginal and sectors
+    fuel = ds["fuel_tonnes_per_day"].transpose(*order).values
+    fuel_mean = np.nanmean(np.where(np.isfinite(fuel), fuel, np.nan), axis=-1)
+    hq = np.linspace(0.0, site.hs_return_value(100.0), 400)
+    w = np.diff(site.hs.cdf(np.concatenate([[0.0], 0.5 * (hq[1:] + hq[:-1]), [np.inf]])))
+    fuel_year = np.zeros(nm)
+    for k in range(nm):
+        per_head = np.array(
+            [np.interp(hq, hs[srt], np.nan_to_num(fuel_mean[srt, j, k])) @ w for j in range(nh)]
+        )
+        fuel_year[k] = 365.25 * (p_sec * per_head[near]).sum()
+    cname = np.array(names)
+    out = xr.Dataset(
+        {
+            "estimate": (
+                ("criterion", "sea_state", "heading", "mode"),
+                est[..., 0],
+                {"long_name": "most probable reference-duration maximum (Gumbel over seeds)"},
+            ),
+            "estimate_lo": (("criterion", "sea_state", "heading", "mode"), est[..., 1]),
+            "estimate_hi": (("criterion", "sea_state", "heading", "mode"), est[..., 2]),
+            "limit": (("criterion",), limits),
+            "ratio": (("criterion", "sea_state", "heading", "mode"), ratio),
+            "governing_ratio": (("sea_state", "heading", "mode"), gov),
+            "passed": (("sea_state", "heading", "mode"), passed),
+            "hs_limit": (("heading", "mode"), lim, {"units": "m"}),
+            "operability_heading": (("heading", "mode"), op_head, {"units": "1"}),
+            "operability": (("mode",), op_mode, {"units": "1"}),
+            "hours_per_year": (("mode",), op_mode * 8766.0, {"units": "h"}),
+            "series_operability": (("mode",), ser_op, {"units": "1"}),
+            "window_probability": (("mode", "window"), winp, {"units": "1"}),
+            "fuel_tonnes_per_year": (("mode",), fuel_year, {"units": "t"}),
+        },
+        coords={
+            "criterion": cname,
+            "sea_state": np.arange(ns),
+            "hs": ("sea_state", hs, {"units": "m"}),
+            "tp": ("sea_state", tp, {"units": "s"}),
+            "heading": ("heading", heads, {"units": "deg", "long_name": "waves going to"}),
+            "mode": modes,
+            "window": ("window", np.asarray(cfg.windows_hours, float), {"units": "h"}),
+        },
+        attrs={
+            "site": site.name,
+            "site_reference": site.reference,
+            "case_duration_s": float(case_duration),
+            "reference_duration_s": float(cfg.reference_duration),
+            "series_years": float(ser.years),
+        },
+    )
+    return Operability(out, site, cfg, ser)
+
+
+def plot(result: Operability, outdir: str | Path) -> list[Path]:
+    """Operability polar per mode, scatter with pass/fail, limiting Hs per heading, fuel."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from posmoor.metocean import scatter_from_site
+
+    outdir = Path(outdir)
+    outdir.mkdir(parents=True, exist_ok=True)
+    ds, site, cfg = result.dataset, result.site, result.config
+    modes = [str(m) for m in ds["mode"].values]
+    heads = ds["heading"].values
+    files = []
+    # polar: operability per wave direction (all 360 deg through the rig's symmetry)
+    theta = np.arange(0.0, 361.0, 5.0)
+    f_run = _fold(heads - cfg.rig_heading_deg, cfg.symmetry)
+    near = np.argmin(np.abs(_fold(theta - cfg.rig_heading_deg, cfg.symmetry)[:, None] - f_run), 1)
+    fig = plt.figure(figsize=(5.5, 5.5))
+    axp = fig.add_subplot(projection="polar")
+    axp.set_theta_zero_location("N")
+    axp.set_theta_direction(-1)
+    for m in modes:
+        op = ds["operability_heading"].sel(mode=m).values[near]
+        axp.plot(
+            np.radians(theta),
+            100 * op,
+            label=f"{m}: {100 * float(ds.operability.sel(mode=m)):.1f} %",
+        )
+    axp.set_title("Operability [%] by wave direction (going to, from North)", fontsize=9)
+    axp.legend(loc="lower left", fontsize=8, bbox_to_anchor=(-0.1, -0.12))
+    files.append(outdir / "operability_polar.png")
+    fig.savefig(files[-1], dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    # scatter diagram with the simulated states' pass/fail (worst heading) and Hs limits
+    sc = scatter_from_site(site, 1.0, 1.0)
+    fig, axs = plt.subplots(
+        1, len(modes), figsize=(5 * len(modes), 4.5), sharey=True, squeeze=False
+    )
+    for a, m in zip(axs[0], modes, strict=True):
+        pm = np.ma.masked_less(100 * sc.probability, 1e-4)
+        im = a.pcolormesh(
+            sc.tp_edges, sc.hs_edges, pm, cmap="Blues", norm=matplotlib.colors.LogNorm()
+        )
+        worst = ds["passed"].sel(mode=m).all("heading").values
+        a.scatter(
+            ds.tp.values[worst],
+            ds.hs.values[worst],
+            marker="o",
+            c="tab:green",
+            label="pass (all headings)",
+        )
+        a.scatter(
+            ds.tp.values[~worst],
+            ds.hs.values[~worst],
+            marker="x",
+            c="tab:red",
+            label="fail (a heading)",
+        )
+        for h in heads:
+            a.axhline(float(ds.hs_limit.sel(mode=m, heading=h)), lw=0.8, ls="--", color="k")
+        a.set_title(f"{m}: limiting Hs per heading (dashed)", fontsize=9)
+        a.set_xlabel("Tp [s]")
+        a.set_xlim(2, 22)
+        a.legend(fontsize=7, loc="upper left")
+    axs[0][0].set_ylabel("Hs [m]")
+    fig.colorbar(im, ax=axs[0].tolist(), label="probability [%]")
+    files.append(outdir / "scatter_pass_fail.png")
+    fig.savefig(files[-1], dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    # limiting Hs per heading
+    fig, a = plt.subplots(figsize=(5.5, 3.8))
+    for m in modes:
+        a.plot(heads, ds["hs_limit"].sel(mode=m).values, "o-", label=m)
+    a.set_xlabel("wave direction, going to [deg]")
+    a.set_ylabel("limiting Hs [m]")
+    a.grid(alpha=0.3)
+    a.legend()
+    files.append(outdir / "limiting_hs.png")
+    fig.savefig(files[-1], dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    # annual fuel per mode
+    fig, a = plt.subplots(figsize=(4.5, 3.5))
+    a.bar(modes, ds["fuel_tonnes_per_year"].values, color="tab:orange")
+    a.set_ylabel("fuel [t/year] (thrusters + hotel when on)")
+    files.append(outdir / "annual_fuel.png")
+    fig.savefig(files[-1], dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    return files
+
+
+def site_plan(
+    site,
+    hs_values: list[float],
+    headings_deg: list[float],
+    seeds: list[int],
+    modes: dict[str, dict],
+    base: str,
+    duration: float,
+    name: str = "operability",
+) -> dict:
+    """A plan over a site's sea states: Tp the median given Hs, wind and current from the site.
+
+    Wind and current go with the waves (collinear, the worst case for a spread mooring).
+    """
+    states = []
+    for h in hs_values:
+        tp = float(site.tp.median(h))
+        states.append(
+            {
+                "waves.hs": float(h),
+                "waves.tp": round(tp, 2),
+                "waves.gamma": None,
+                "wind.speed": round(float(site.wind_current.wind_speed(h)), 2),
+                "current.speed": round(float(site.wind_current.current_speed(h)), 3),
+            }
+        )
+    heads = [
+        {"waves.direction_deg": d, "wind.direction_deg": d, "current.direction_deg": d}
+        for d in headings_deg
+    ]
+    return {
+        "name": name,
+        "version": 1,
+        "base": base,
+        "set": [f"duration={duration}"],
+        "product": {
+            "sea_state": states,
+            "heading": heads,
+            "mode": [modes[m] for m in modes],
+            "seed": list(seeds),
+        },
+        "operability": {"site": site.name},
+    }

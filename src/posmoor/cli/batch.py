@@ -1,0 +1,228 @@
+"""``posmoor batch`` and ``posmoor operability``: batch runs and operability (thin CLI)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.console import Console
+from rich.markup import escape
+from rich.table import Table
+from typer.core import TyperGroup
+
+from posmoor.constants import CONVENTIONS_HELP
+
+
+class _BatchGroup(TyperGroup):
+    """``posmoor batch PLAN.yaml`` means ``posmoor batch run PLAN.yaml``."""
+
+    def resolve_command(self, ctx, args):
+        if args and args[0] not in self.commands and not args[0].startswith("-"):
+            args = ["run", *args]
+        return super().resolve_command(ctx, args)
+
+
+app = typer.Typer(help="Batch runs and operability.\n\n" + CONVENTIONS_HELP, no_args_is_help=True)
+batch_app = typer.Typer(
+    cls=_BatchGroup,
+    help="Batch runs of a plan (a base scenario and a product of overrides) on dask: "
+    "posmoor batch PLAN.yaml | run PLAN | list | show NAME | status STORE.\n\n" + CONVENTIONS_HELP,
+    epilog=CONVENTIONS_HELP,
+    no_args_is_help=True,
+)
+app.add_typer(batch_app, name="batch")
+
+out = Console()
+err = Console(stderr=True)
+
+
+def _fail(message: str, code: int = 2) -> None:
+    err.print(f"[bold red]error:[/] {escape(message)}", highlight=False, soft_wrap=True)
+    raise typer.Exit(code)
+
+
+def _default_store(plan: str) -> Path:
+    from posmoor.batch import load_plan
+
+    return Path(f"posmoor-batch-{load_plan(plan)[0].name}")
+
+
+_STORE = Annotated[
+    Path | None, typer.Option("--store", help="Results store folder (default posmoor-batch-NAME)")
+]
+_SCHED = Annotated[
+    str | None,
+    typer.Option("--scheduler", help="Address of a running dask scheduler (tcp://host:8786)"),
+]
+_WORKERS = Annotated[
+    int | None, typer.Option("--workers", help="LocalCluster worker processes (default: cores)")
+]
+_SERIAL = Annotated[bool, typer.Option("--serial", help="Run in this process, no cluster")]
+_REPLACE = Annotated[
+    bool,
+    typer.Option("--replace-plan", help="Replace the store's manifest of a changed plan"),
+]
+
+
+def _run(plan, store, scheduler, workers, serial, replace_plan, quiet=False):
+    from posmoor.batch import BatchError, run
+    from posmoor.scenario.loader import ScenarioError
+
+    try:
+        store = store or _default_store(plan)
+        rep = run(
+            plan,
+            store,
+            scheduler=scheduler,
+            workers=workers,
+            serial=serial,
+            progress=not quiet,
+            replace_plan=replace_plan,
+        )
+    except (BatchError, ScenarioError) as e:
+        _fail(str(e))
+    out.print(
+        f"plan {rep.plan}: {rep.total} cases, {rep.skipped} already in {rep.store}, "
+        f"{len(rep.computed)} computed, {len(rep.failed)} failed, {rep.wall_s:.1f} s",
+        highlight=False,
+    )
+    for h, msg in rep.failed.items():
+        err.print(f"  failed {h}: {escape(msg)}", highlight=False)
+    return rep
+
+
+@batch_app.command("run", epilog=CONVENTIONS_HELP)
+def run_cmd(
+    plan: Annotated[str, typer.Argument(help="Built-in plan name or plan YAML")],
+    store: _STORE = None,
+    scheduler: _SCHED = None,
+    workers: _WORKERS = None,
+    serial: _SERIAL = False,
+    replace_plan: _REPLACE = False,
+) -> None:
+    """Run the unfinished cases of a plan (a killed batch resumes where it stopped)."""
+    rep = _run(plan, store, scheduler, workers, serial, replace_plan)
+    if rep.failed:
+        raise typer.Exit(1)
+
+
+@batch_app.command("list")
+def list_cmd() -> None:
+    """Built-in plans."""
+    from posmoor.batch import builtin_names, load_plan
+
+    t = Table("plan", "cases", "description")
+    for n in builtin_names():
+        p = load_plan(n)[0]
+        size = 1
+        for v in p.product.values():
+            size *= len(v)
+        size *= len(p.cases or [None])
+        t.add_row(n, str(size), " ".join(p.description.split())[:90])
+    out.print(t)
+
+
+@batch_app.command("show")
+def show_cmd(name: Annotated[str, typer.Argument(help="Built-in plan name")]) -> None:
+    """Print a built-in plan's YAML (to copy and edit)."""
+    from posmoor.batch import BatchError, builtin_text
+
+    try:
+        print(builtin_text(name), end="")
+    except BatchError as e:
+        _fail(str(e))
+
+
+@batch_app.command("status")
+def status_cmd(
+    store: Annotated[Path, typer.Argument(help="Results store folder")],
+    plan: Annotated[str | None, typer.Option("--plan", help="Plan name in the store")] = None,
+) -> None:
+    """Cases done, failed and unfinished in a store."""
+    from posmoor.batch import BatchError, open_store
+
+    try:
+        ds = open_store(store, plan)
+    except BatchError as e:
+        _fail(str(e))
+    a = ds.attrs
+    out.print(
+        f"plan {a['plan']} v{a['plan_version']}: {a['n_cases']} cases, {a['n_done']} done, "
+        f"{a['n_failed']} failed, {a['n_cases'] - a['n_done'] - a['n_failed']} unfinished",
+        highlight=False,
+    )
+
+
+@app.command(epilog=CONVENTIONS_HELP)
+def operability(
+    plan: Annotated[str, typer.Argument(help="Plan with an operability section (name or YAML)")],
+    store: _STORE = None,
+    output: Annotated[
+        Path | None,
+        typer.Option("-o", "--output", help="Plots and JSON (default STORE/operability)"),
+    ] = None,
+    scheduler: _SCHED = None,
+    workers: _WORKERS = None,
+    serial: _SERIAL = False,
+    replace_plan: _REPLACE = False,
+    as_json: Annotated[bool, typer.Option("--json", help="Machine-readable output")] = False,
+) -> None:
+    """Run (or resume) a plan, then judge each sea state, heading and mode against the criteria.
+
+    Prints the limiting Hs per heading and mode, the operability weighted by the site's
+    scatter and sectors, the weather-window probabilities and the annual fuel; writes
+    operability.json and the plots.
+    """
+    from posmoor.analysis.operability import evaluate, plot
+    from posmoor.batch import BatchError, load_plan, open_store
+
+    try:
+        p = load_plan(plan)[0]
+    except BatchError as e:
+        _fail(str(e))
+    if p.operability is None:
+        _fail(
+            f"plan '{p.name}' has no operability section (see posmoor batch show "
+            "operability-north-sea)"
+        )
+    store = store or _default_store(plan)
+    _run(plan, store, scheduler, workers, serial, replace_plan, quiet=as_json)
+    ds = open_store(store, p.name)
+    duration = float(load_plan_duration(plan))
+    try:
+        res = evaluate(ds, p.operability, duration)
+    except ValueError as e:
+        _fail(str(e))
+    outdir = output or Path(store) / "operability"
+    outdir.mkdir(parents=True, exist_ok=True)
+    summ = res.summary()
+    (outdir / "operability.json").write_text(json.dumps(summ, indent=2))
+    files = plot(res, outdir)
+    if as_json:
+        print(json.dumps(summ, indent=2))
+        return
+    t = Table("mode", "operability", "hours/year", "limiting Hs per heading [m]", "fuel [t/y]")
+    for m, d in summ["modes"].items():
+        lim = ", ".join(f"{h}: {v:.1f}" for h, v in d["hs_limit_m"].items())
+        t.add_row(
+            m,
+            f"{100 * d['operability']:.1f} %",
+            f"{d['hours_per_year']:.0f}",
+            lim,
+            f"{d['fuel_tonnes_per_year']:.0f}",
+        )
+    out.print(t)
+    out.print(f"written: {outdir / 'operability.json'}, " + ", ".join(f.name for f in files))
+
+
+def load_plan_duration(plan: str) -> float:
+    """Simulated duration of the plan's cases [s] (all cases of an operability plan share it)."""
+    from posmoor.batch import expand, load_plan
+
+    ex = expand(*load_plan(plan))
+    durs = {float(c.scenario.duration) for c in ex.cases}
+    if len(durs) != 1:
+        raise typer.BadParameter(f"cases of different durations {sorted(durs)}: not supported")
+    return durs.pop()
