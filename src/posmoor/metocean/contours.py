@@ -60,7 +60,8 @@ def contour(
         ``alpha = 3 / (N 8766)`` (virocon ``calculate_alpha``).
     method : {"iform", "isorm", "highest-density"}
         Inverse FORM (Winterstein et al. 1993), inverse SORM (Chai and Leira 2018), or the
-        highest-density contour (Haselsteiner et al. 2017), each as virocon computes it.
+        highest-density contour (Haselsteiner et al. 2017), each as virocon computes it (the
+        highest-density one on a 400 x 800 grid: about 20-60 s).
     n_points : int
         Points on the IFORM/ISORM circle.
     """
