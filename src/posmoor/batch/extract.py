@@ -24,12 +24,32 @@ def _thruster_capacity(scenario, plant) -> np.ndarray | None:
         return None
 
 
-def case_record(results) -> xr.Dataset:
+#: Averaging window of the thruster utilisation [s]: the allocator may drive one azimuth
+#: near its capacity for a few seconds while it turns (seen at Hs 2 m); what limits position
+#: keeping is thrust held for longer, so the utilisation is that of the 1-minute mean thrust.
+THRUST_WINDOW = 60.0
+
+
+def _moving_mean(x: np.ndarray, t: np.ndarray, window: float) -> np.ndarray:
+    """Trailing moving mean over ``window`` seconds along axis 0 (uniform sampling)."""
+    if t.size < 2:
+        return x
+    n = max(1, int(round(window / float(t[1] - t[0]))))
+    if n >= x.shape[0]:
+        return x.mean(axis=0, keepdims=True)
+    c = np.cumsum(np.vstack([np.zeros((1,) + x.shape[1:]), x]), axis=0)
+    return (c[n:] - c[:-n]) / n
+
+
+def case_record(results, transient: float = 0.0) -> xr.Dataset:
     """Reduce one run to its batch record (no time dimension).
 
     Parameters
     ----------
     results : posmoor.simulation.results.Results
+    transient : float
+        Start of the record [s]: the first seconds, while the rig settles from its initial
+        state onto its mean offset (and the controller's integrators fill), are left out.
 
     Returns
     -------
@@ -38,11 +58,16 @@ def case_record(results) -> xr.Dataset:
         ``offset_mean`` [m]; ``eta_mean``, ``eta_std``, ``eta_min``, ``eta_max`` per DOF [m,
         rad]; ``roll_pitch_max`` [rad] (largest |roll| or |pitch|); ``tension_max`` per line
         [N] and ``line_utilisation_max`` [-] (max fairlead tension / MBL over the lines);
-        ``thruster_utilisation_max`` [-] (max |thrust| / capacity), ``power_mean`` [W] and
+        ``thruster_utilisation_max`` [-] (max of the 1-minute mean |thrust| / capacity,
+        :data:`THRUST_WINDOW`), ``power_mean`` [W] and
         ``fuel_tonnes_per_day`` [t/day] when the run has thrusters (NaN otherwise);
         ``completed`` (1 when the run reached its duration).
     """
     ds = results.dataset
+    if transient > 0.0:
+        ds = ds.sel(time=ds["time"] >= transient)
+        if ds.sizes["time"] < 2:
+            raise ValueError(f"transient = {transient} s leaves no record of this run")
     sc = results.scenario
     plant = results.plant
     eta = np.asarray(ds["eta"].values)
@@ -84,7 +109,9 @@ def case_record(results) -> xr.Dataset:
     tu, pm, fuel = nan, nan, nan
     cap = _thruster_capacity(sc, plant)
     if "thrust" in ds and cap is not None and cap.size == ds.sizes.get("thruster", -1):
-        tu = float(np.nanmax(np.abs(np.asarray(ds["thrust"].values)) / cap))
+        th = np.abs(np.asarray(ds["thrust"].values))
+        tm = _moving_mean(th, np.asarray(ds["time"].values), THRUST_WINDOW)
+        tu = float(np.nanmax(tm / cap))
     if "power" in ds:
         summ = results.summary().get("fuel", {})
         pm = float(summ.get("mean_power_full_scale_W", nan))
@@ -94,7 +121,7 @@ def case_record(results) -> xr.Dataset:
     data["thruster_utilisation_max"] = (
         (),
         tu,
-        {"units": "1", "long_name": "largest |thrust| / thrust capacity"},
+        {"units": "1", "long_name": "largest 1-minute mean |thrust| / thrust capacity"},
     )
     data["power_mean"] = ((), pm, {"units": "W", "long_name": "mean thruster power, full scale"})
     data["fuel_tonnes_per_day"] = (

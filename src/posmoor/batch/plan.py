@@ -21,7 +21,7 @@ from posmoor import __version__
 
 #: Version of what a case stores (:mod:`posmoor.batch.extract`); part of every case hash, so
 #: that a change of the stored record never mixes old and new results.
-RECORD_VERSION = 1
+RECORD_VERSION = 2
 
 
 class BatchError(ValueError):
@@ -59,6 +59,9 @@ class Plan(BaseModel):
     )
     cases: list[dict[str, Any]] | None = Field(
         None, description="Explicit list of override mappings, crossed with the product"
+    )
+    transient: float = Field(
+        0.0, ge=0.0, description="Seconds at the start left out of each case's record [s]"
     )
     store_timeseries: bool = Field(
         False, description="Also store each case's full time series (large)"
@@ -196,7 +199,7 @@ def _jsonable(v: Any) -> Any:
 
 def record_spec(plan: Plan) -> dict:
     """What a case stores beyond its summary record (part of the case hash)."""
-    return {"timeseries": bool(plan.store_timeseries)}
+    return {"timeseries": bool(plan.store_timeseries), "transient": float(plan.transient)}
 
 
 def expand(plan: Plan, base_dir: Path | None = None, source: str = "plan") -> ExpandedPlan:
@@ -257,6 +260,15 @@ def expand(plan: Plan, base_dir: Path | None = None, source: str = "plan") -> Ex
                 if key not in seen:
                     seen.add(key)
                     problems.append(msg)
+            continue
+        if plan.transient >= sc.duration:
+            msg = (
+                f"transient = {plan.transient:g} s: must be shorter than the case's duration "
+                f"({sc.duration:g} s)"
+            )
+            if msg not in seen:
+                seen.add(msg)
+                problems.append(msg)
             continue
         cases.append(Case(tuple(idx), label, tuple(ov), sc, case_hash(sc, spec)))
     if problems:

@@ -19,7 +19,9 @@ from posmoor.batch.plan import BatchError, ExpandedPlan, expand, load_plan
 from posmoor.batch.store import Store
 
 
-def run_case(scenario_json: str, timeseries: bool = False) -> dict[str, Any]:
+def run_case(
+    scenario_json: str, timeseries: bool = False, transient: float = 0.0
+) -> dict[str, Any]:
     """Simulate one case (on a worker) and return its record, or its error as text.
 
     Never raises for a failing case: the error (type, message, last frames) comes back as data
@@ -34,7 +36,7 @@ def run_case(scenario_json: str, timeseries: bool = False) -> dict[str, Any]:
 
         sc = scenario_from_dict(json.loads(scenario_json), "case")
         res = simulate(sc)
-        rec = case_record(res)
+        rec = case_record(res, transient)
         out: dict[str, Any] = {"record": rec, "wall": time.perf_counter() - t0}
         if timeseries:
             out["timeseries"] = res.dataset
@@ -196,6 +198,7 @@ def run(
             todo[c.hash] = c
     dup = len(ex.cases) - rep.skipped - len(todo)
     ts = bool(ex.plan.store_timeseries)
+    tr = float(ex.plan.transient)
 
     def _finish(h: str, out: dict) -> None:
         rep.case_wall_s += float(out.get("wall", 0.0))
@@ -212,7 +215,7 @@ def run(
             for h, c in todo.items():
                 bar.submitted += 1
                 bar.update()
-                out = run_case(c.scenario_json(), ts)
+                out = run_case(c.scenario_json(), ts, tr)
                 _finish(h, out)
                 bar.done, bar.failed = len(rep.computed), len(rep.failed)
                 bar.update()
@@ -228,7 +231,7 @@ def run(
             bar = _Progress(progress, len(todo), nw, ex.plan.name)
             futs = {}
             for h, c in todo.items():
-                f = client.submit(run_case, c.scenario_json(), ts, key=f"case-{h}", pure=False)
+                f = client.submit(run_case, c.scenario_json(), ts, tr, key=f"case-{h}", pure=False)
                 futs[f] = h
             bar.submitted = len(futs)
             bar.update()

@@ -218,11 +218,11 @@ def operability(
 
 
 def load_plan_duration(plan: str) -> float:
-    """Simulated duration of the plan's cases [s] (all cases of an operability plan share it)."""
+    """Recorded duration of the plan's cases (duration - transient) [s], one for all cases."""
     from posmoor.batch import expand, load_plan
 
     ex = expand(*load_plan(plan))
-    durs = {float(c.scenario.duration) for c in ex.cases}
+    durs = {float(c.scenario.duration) - ex.plan.transient for c in ex.cases}
     if len(durs) != 1:
         raise typer.BadParameter(f"cases of different durations {sorted(durs)}: not supported")
     return durs.pop()

@@ -1,0 +1,88 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: py:percent
+# ---
+# %% [markdown]
+# # Operability study: CyberRig I on the north-sea spread, passive vs position mooring
+#
+# Regenerates the numbers and figures of `docs/operability-study.md` (posmoor issue 14):
+#
+#     python docs/examples/operability_study.py [--store DIR] [--workers 2]
+#
+# The cases are the built-in plan `operability-north-sea` (`posmoor batch show
+# operability-north-sea`): 7 sea states x 3 headings x 2 modes x 3 seeds = 126 cases of
+# 25 min simulated, the first 5 min left out of the records. A killed run resumes where
+# it stopped (the store keeps finished cases).
+
+# %%
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+import posmoor.batch as batch
+from posmoor.analysis.operability import evaluate, plot
+from posmoor.metocean import contour, get_site
+
+ap = argparse.ArgumentParser()
+ap.add_argument("--store", default="posmoor-batch-operability-north-sea")
+ap.add_argument("--workers", type=int, default=None)
+ap.add_argument(
+    "--out", default=str(Path(__file__).resolve().parents[1] / "figures" / "operability")
+)
+args = ap.parse_args()
+out = Path(args.out)
+
+# %% [markdown]
+# ## The site: northern North Sea (Kvitebjorn model) and its contours
+
+# %%
+site = get_site("north-sea")
+site_numbers = {
+    "hs_return_m": {f"{n} y": site.hs_return_value(n) for n in (1, 10, 100)},
+    "contours": {},
+}
+for method in ("iform", "isorm"):
+    for n in (1, 10, 100):
+        c = contour(site, n, method)
+        site_numbers["contours"][f"{method} {n} y"] = {
+            "hs_max_m": c.hs_max,
+            "tp_at_hs_max_s": c.tp_at_hs_max,
+            "tp_range_hs_above_90pct_s": c.tp_range_at(0.9),
+        }
+
+# %% [markdown]
+# ## Run (or resume) the plan, then judge every case
+
+# %%
+rep = batch.run("operability-north-sea", args.store, workers=args.workers, progress=True)
+plan = batch.load_plan("operability-north-sea")[0]
+ds = batch.open(args.store, plan.name)
+res = evaluate(ds, plan.operability, case_duration=1200.0)
+files = plot(res, out)
+summ = res.summary()
+summ["site_numbers"] = site_numbers
+summ["batch"] = {"cases": rep.total, "computed": len(rep.computed), "failed": len(rep.failed)}
+d = res.dataset
+summ["gain_pm_over_passive"] = {
+    "percentage_points": 100
+    * float(d.operability.sel(mode="pm") - d.operability.sel(mode="passive")),
+    "hours_per_year": float(d.hours_per_year.sel(mode="pm") - d.hours_per_year.sel(mode="passive")),
+}
+summ["governing"] = {
+    f"{m} {h}": [
+        str(
+            d.criterion.values[
+                int(d.ratio.fillna(-1.0).sel(mode=m, heading=h).isel(sea_state=i).argmax())
+            ]
+        )
+        + f" {float(d.governing_ratio.sel(mode=m, heading=h)[i]):.2f} @ Hs {float(d.hs[i]):g}"
+        for i in range(d.sizes["sea_state"])
+    ]
+    for m in d.mode.values
+    for h in d.heading.values
+}
+(out / "operability.json").write_text(json.dumps(summ, indent=2, default=float))
+print(json.dumps(summ, indent=2, default=float))
