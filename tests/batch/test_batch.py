@@ -239,3 +239,38 @@ def test_cli_batch_list_show_and_status(tmp_path):
     pfile.write_text(yaml.safe_dump(dict(SMALL, product={"waves.hss": [1.0]})))
     r = CliRunner().invoke(app, ["batch", str(pfile), "--serial", "--store", str(tmp_path / "s")])
     assert r.exit_code == 2 and "did you mean" in r.output
+
+
+def test_cli_operability_runs_the_plan_and_writes_its_report(tmp_path):
+    from typer.testing import CliRunner
+
+    from posmoor.cli import app
+
+    plan = {
+        "name": "op-small",
+        "base": "default",
+        "set": ["duration=40", "output.interval=1.0"],
+        "transient": 10.0,
+        "product": {
+            "sea_state": [{"waves.hs": 2.0, "waves.tp": 8.8}, {"waves.hs": 4.0, "waves.tp": 10.5}],
+            "heading": [{"label": "180", "waves.direction_deg": 180.0}],
+            "mode": [{"label": "passive"}],
+            "seed": [1, 2, 3],
+        },
+        "operability": {"criteria": {"offset": 20.0}, "series_years": 2},
+    }
+    pfile = tmp_path / "op.yaml"
+    pfile.write_text(yaml.safe_dump(plan))
+    store = tmp_path / "s"
+    r = CliRunner().invoke(
+        app, ["operability", str(pfile), "--store", str(store), "--serial", "--json"]
+    )
+    assert r.exit_code == 0, r.output
+    import json
+
+    rep = json.loads((store / "operability" / "operability.json").read_text())
+    op = rep["modes"]["passive"]["operability"]
+    assert 0.0 <= op <= 1.0
+    assert (store / "operability" / "operability_polar.png").exists()
+    r = CliRunner().invoke(app, ["operability", "quick", "--store", str(tmp_path / "q")])
+    assert r.exit_code == 2 and "no operability section" in r.output
