@@ -315,8 +315,10 @@ def plot(result: Operability, outdir: str | Path) -> list[Path]:
         axp.plot(
             np.radians(theta),
             100 * op,
-            label=f"{m}: {100 * float(ds.operability.sel(mode=m)):.1f} %",
+            label=f"{m}: {100 * float(ds.operability.sel(mode=m)):.2f} %",
         )
+    lo = 100 * float(ds["operability_heading"].min())
+    axp.set_rlim(max(0.0, np.floor(lo) - 1.0), 100.0)  # the differences sit near 100 %
     axp.set_title("Operability [%] by wave direction (going to, from North)", fontsize=9)
     axp.legend(loc="lower left", fontsize=8, bbox_to_anchor=(-0.1, -0.12))
     files.append(outdir / "operability_polar.png")
