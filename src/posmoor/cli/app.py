@@ -40,6 +40,7 @@ app.add_typer(hydro_app, name="hydro")
 
 def _register_blocks() -> None:
     """Commands that live beside their block's code (thin Typer apps of their own)."""
+    from posmoor.cli import batch as cli_batch
     from posmoor.cli import control as cli_control
     from posmoor.cli import mooring as cli_mooring
     from posmoor.cli import observer as cli_observer
@@ -58,6 +59,7 @@ def _register_blocks() -> None:
     from posmoor.cli import tank as cli_tank
 
     app.add_typer(cli_tank.app, name="tank")  # posmoor tank import | plan | compare
+    app.add_typer(cli_batch.app)  # posmoor batch ..., posmoor operability
 
 
 _register_blocks()
