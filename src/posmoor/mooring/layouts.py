@@ -17,6 +17,9 @@ from posmoor.mooring.catenary import catenary_kernel
 from posmoor.mooring.line_types import (
     LineComposition,
     LineType,
+    PointLoad,
+    Segment,
+    polyester,
     six_strand_wire,
     spiral_strand_wire,
     studless_chain,
@@ -46,6 +49,7 @@ _LINE_TYPES = {
     "studlink_chain": studlink_chain,
     "spiral_strand_wire": spiral_strand_wire,
     "six_strand_wire": six_strand_wire,
+    "polyester": polyester,
 }
 
 
@@ -127,7 +131,7 @@ def spread(
     azimuths_deg: ArrayLike,
     anchor_radius: float,
     fairleads_body: ArrayLike,
-    line_type: LineType,
+    line_type: LineType | LineComposition,
     depth: float,
     *,
     length: float | ArrayLike | None = None,
@@ -147,8 +151,10 @@ def spread(
         Horizontal distance of the anchors from the rig centre (CO at rest). [m]
     fairleads_body : (n, 3) array
         Fairlead positions, body frame about CO (z down). [m]
-    line_type : LineType
-        Material of every line (one homogeneous segment).
+    line_type : LineType or LineComposition
+        Material of every line (one homogeneous segment), or the composition of every line
+        (segments anchor to fairlead with their lengths; then neither ``length`` nor
+        ``pretension`` is given). A polyester segment on the seabed at rest is an error.
     depth : float
         Water depth; anchors lie on the seabed. [m]
     length : float or (n,) array, optional
@@ -197,9 +203,18 @@ def spread(
     anchors = np.column_stack(
         (anchor_radius * np.cos(a), anchor_radius * np.sin(a), np.full(n, float(depth)))
     )
-    if (length is None) == (pretension is None):
+    if isinstance(line_type, LineComposition):
+        if length is not None or pretension is not None:
+            raise MooringError(
+                "a line composition carries its segment lengths: give neither length= nor "
+                "pretension="
+            )
+        lines = (line_type,) * n
+    elif (length is None) == (pretension is None):
         raise MooringError("give exactly one of length= or pretension=")
-    if length is not None:
+    if isinstance(line_type, LineComposition):
+        pass
+    elif length is not None:
         lengths = np.broadcast_to(np.asarray(length, dtype=float), (n,)).copy()
         for i, L in enumerate(lengths.tolist()):
             if not (math.isfinite(L) and L > 0.0):
@@ -212,8 +227,16 @@ def spread(
             lengths[i] = length_for_pretension(
                 float(pt[i]), math.hypot(d[0], d[1]), float(-d[2]), line_type
             )
-    lines = tuple(LineComposition.single(line_type, float(L)) for L in lengths)
+    if not isinstance(line_type, LineComposition):
+        lines = tuple(LineComposition.single(line_type, float(L)) for L in lengths)
     system = MooringSystem(anchors, fb, lines, float(depth), name=name)
+    if isinstance(line_type, LineComposition):
+        from posmoor.mooring.composition import check_fibre_off_seabed
+
+        try:
+            check_fibre_off_seabed(system)
+        except ValueError as e:
+            raise MooringError(f"layout {name!r}: {e}") from None
     if warn:
         msgs = system.diagnostics(**diagnostics)
         for m in msgs:
@@ -242,6 +265,8 @@ def _line_type_from(spec: dict[str, Any], where: str) -> LineType:
     d = spec.get("d")
     if not isinstance(d, (int, float)):
         raise MooringError(f"{where}.d={d!r} must be the nominal diameter in m")
+    if "grade" in spec and not kind.endswith("_chain"):
+        raise MooringError(f"{where}.grade={spec['grade']!r}: only chain has a grade")
     kwargs = {"grade": spec["grade"]} if "grade" in spec else {}
     lt = _LINE_TYPES[kind](float(d), **kwargs)
     if "seabed_friction" in spec:
@@ -252,21 +277,61 @@ def _line_type_from(spec: dict[str, Any], where: str) -> LineType:
     return lt
 
 
+def _composition_from(spec: Any, where: str) -> LineComposition:
+    """A ``line_composition`` mapping: ``segments`` (anchor first; each a line type with its
+    ``length`` [m]) and optional ``point_loads`` (``after_segment`` (1-based: the joint at the
+    top of that segment), ``mass`` [kg], ``volume`` [m^3], ``name``)."""
+    if not isinstance(spec, dict) or not isinstance(spec.get("segments"), list):
+        raise MooringError(f"{where}.segments must be a list of segments (anchor first)")
+    segs = []
+    for k, sg in enumerate(spec["segments"]):
+        w = f"{where}.segments[{k + 1}]"
+        if not isinstance(sg, dict):
+            raise MooringError(f"{w}={sg!r} must be a mapping with kind, d and length")
+        length = sg.get("length")
+        if not (isinstance(length, (int, float)) and math.isfinite(length) and length > 0):
+            raise MooringError(f"{w}.length={length!r} must be the unstretched length in m (> 0)")
+        lt_spec = {k2: v for k2, v in sg.items() if k2 != "length"}
+        segs.append(Segment(_line_type_from(lt_spec, w), float(length)))
+    pls = []
+    for k, pl in enumerate(spec.get("point_loads") or []):
+        w = f"{where}.point_loads[{k + 1}]"
+        j = pl.get("after_segment") if isinstance(pl, dict) else None
+        if not (isinstance(j, int) and 1 <= j <= len(segs) - 1):
+            raise MooringError(
+                f"{w}.after_segment={j!r} must be an interior joint 1..{len(segs) - 1} "
+                "(the joint at the top of that segment, counted from the anchor)"
+            )
+        mass, vol = pl.get("mass", 0.0), pl.get("volume", 0.0)
+        for nm, v in (("mass", mass), ("volume", vol)):
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
+                raise MooringError(f"{w}.{nm}={v!r} must be a number >= 0 (kg, m^3)")
+        pls.append(PointLoad(j, float(mass), float(vol), str(pl.get("name", ""))))
+    return LineComposition(tuple(segs), tuple(pls))
+
+
 def layout_from_dict(data: dict[str, Any], **overrides: Any) -> MooringSystem:
     """A spread from a layout mapping (the built-in YAML format).
 
     Keys: ``name``, ``depth`` [m], ``azimuths_deg``, ``anchor_radius`` [m], ``line_type``
-    (``kind``, ``d`` [m], optional ``grade`` and ``seabed_friction``), ``length`` [m] or
-    ``pretension`` [N], and either ``fairleads_body`` ((n, 3) [m]) or ``fairlead_corners``
+    (``kind``, ``d`` [m], optional ``grade`` and ``seabed_friction``) with ``length`` [m] or
+    ``pretension`` [N], or instead ``line_composition`` (``segments`` anchor first, each a
+    line type with ``length`` [m]; ``point_loads`` with ``after_segment``, ``mass`` [kg],
+    ``volume`` [m^3]), and either ``fairleads_body`` ((n, 3) [m]) or ``fairlead_corners``
     (``half_x``, ``half_y`` [m]) with ``fairlead_z`` [m, body z down]; optional ``hull_half``
     [m]. ``overrides`` replace keys (e.g. ``fairlead_z=0.0``).
     """
     d = {**data, **{k: v for k, v in overrides.items() if v is not None}}
     name = str(d.get("name", "layout"))
-    for key in ("depth", "azimuths_deg", "anchor_radius", "line_type"):
+    for key in ("depth", "azimuths_deg", "anchor_radius"):
         if key not in d:
             raise MooringError(f"layout {name!r}: missing key {key!r}")
-    lt = _line_type_from(d["line_type"], f"layout {name!r}: line_type")
+    if ("line_type" in d) == ("line_composition" in d):
+        raise MooringError(f"layout {name!r}: give exactly one of line_type or line_composition")
+    if "line_composition" in d:
+        lt = _composition_from(d["line_composition"], f"layout {name!r}: line_composition")
+    else:
+        lt = _line_type_from(d["line_type"], f"layout {name!r}: line_type")
     if "fairleads_body" in d:
         fb = np.asarray(d["fairleads_body"], dtype=float)
     else:

@@ -34,7 +34,8 @@ class MooringReport:
         Per line (``line`` numbered from 1): ``pretension``, ``h``, ``v`` (fairlead tension
         and its horizontal and vertical components) [N], ``touchdown_length`` (unstretched
         length on the seabed) [m], ``anchor_uplift`` (vertical anchor load, up > 0) [N],
-        ``uplift_angle_deg``, ``mbl`` [N], ``utilisation`` (T/MBL), ``length`` [m], ``azimuth_deg``.
+        ``uplift_angle_deg``, ``mbl`` [N], ``utilisation`` (T/MBL), ``length`` [m], ``azimuth_deg``;
+        per segment and touchdown point as in ``posmoor.mooring.composition.line_details``.
     stiffness : (6, 6) array
         Earth-fixed analytic stiffness at rest, about CO. [N/m, N/rad, N m/m, N m/rad]
     periods : dict
@@ -96,6 +97,25 @@ class MooringReport:
                 f"{ln['touchdown_length']:8.1f} {ln['anchor_uplift'] / 1e3:8.0f} "
                 f"{ln['utilisation']:6.3f}"
             )
+        if any(len(ln.get("segments", ())) > 1 for ln in self.lines):
+            out.append(
+                "Segments (from the anchor): tension at the lower and upper end, laid length, "
+                "T_max/MBL; touchdown point as horizontal distance from the anchor"
+            )
+            for ln in self.lines:
+                td = ln.get("touchdown_segment")
+                where = (
+                    f"touchdown in segment {td}, {ln['touchdown_distance']:.1f} m from the anchor"
+                    if td is not None
+                    else "no seabed contact"
+                )
+                out.append(f"  line {ln['line']}: {where}")
+                for sg in ln.get("segments", ()):
+                    out.append(
+                        f"    {sg['segment']:>2} {sg['name']:28s} {sg['length']:7.1f} m "
+                        f"{sg['t_bottom'] / 1e3:7.0f} -> {sg['t_top'] / 1e3:7.0f} kN, "
+                        f"laid {sg['laid']:6.1f} m, {sg['utilisation']:.3f} MBL"
+                    )
         out.append("Stiffness at rest (earth-fixed, about CO) [N/m, N/rad, N m/m, N m/rad]:")
         for row in self.stiffness:
             out.append("  " + " ".join(f"{v:11.4g}" for v in row))
@@ -145,7 +165,10 @@ def mooring_report(
     directions_deg : tuple of float
         Offset directions for the offset at MBL (clockwise from North). [deg]
     """
+    from posmoor.mooring.composition import line_details
+
     states = system.line_states(np.zeros(6))
+    details = line_details(system)
     mbl = system.mbl
     az = np.degrees(np.arctan2(system.anchors[:, 1], system.anchors[:, 0])) % 360.0
     lines = []
@@ -157,6 +180,8 @@ def mooring_report(
             "anchor_tension": s.t_anchor, "mbl": float(mbl[i]),
             "utilisation": s.t_fair / float(mbl[i]), "active": s.active,
         })  # fmt: skip
+        if details[i] is not None:
+            lines[-1].update(details[i])
     K = system.stiffness()
     periods: dict[str, float] = {}
     if M is not None and G is not None:

@@ -17,6 +17,7 @@ from numba import njit
 from numpy.typing import NDArray
 
 from posmoor.mooring.catenary import catenary_kernel
+from posmoor.mooring.composition import composition_kernel_tuple
 from posmoor.mooring.line_types import LineComposition
 from posmoor.mooring.linear import LinearMooring
 from posmoor.vessel.kinematics import Rzyx, Smtrx, Tzyx, rzyx_entries
@@ -311,20 +312,23 @@ class MooringSystem:
             raise MooringError(f"active has shape {self.active.shape}; it must be ({n},)")
         for i, comp in enumerate(self.lines):
             lbl = f"line {i + 1}"
-            if not comp.is_homogeneous:
+            # Multi-segment lines are solved by posmoor.mooring.composition (issue 15).
+            for k, seg in enumerate(comp.segments):
+                lt = seg.line_type
+                sl = lbl if comp.is_homogeneous else f"{lbl} segment {k + 1}"
+                if not (math.isfinite(lt.ea) and lt.ea > 0.0):
+                    raise MooringError(f"{sl}: ea={lt.ea!r} N must be finite and > 0")
+                if comp.is_homogeneous and not (math.isfinite(lt.w) and lt.w > 0.0):
+                    raise MooringError(
+                        f"{sl}: w={lt.w!r} N/m must be > 0 (a spread line must sink to the seabed)"
+                    )
+                if not (lt.mbl > 0.0):
+                    raise MooringError(f"{sl}: mbl={lt.mbl!r} N must be > 0")
+            if not comp.weight_in_water() > 0.0:
                 raise MooringError(
-                    f"{lbl}: {comp.n_segments} segments / {len(comp.point_loads)} point loads; "
-                    "the quasi-static spread model takes one homogeneous segment per line"
+                    f"{lbl}: submerged weight {comp.weight_in_water():.6g} N must be > 0 "
+                    "(a spread line must sink to the seabed)"
                 )
-            lt = comp.segments[0].line_type
-            if not (math.isfinite(lt.ea) and lt.ea > 0.0):
-                raise MooringError(f"{lbl}: ea={lt.ea!r} N must be finite and > 0")
-            if not (math.isfinite(lt.w) and lt.w > 0.0):
-                raise MooringError(
-                    f"{lbl}: w={lt.w!r} N/m must be > 0 (a spread line must sink to the seabed)"
-                )
-            if not (lt.mbl > 0.0):
-                raise MooringError(f"{lbl}: mbl={lt.mbl!r} N must be > 0")
             za = float(self.anchors[i, 2])
             if abs(za - self.depth) > 1e-6 * self.depth:
                 where = "above" if za < self.depth else "below"
@@ -340,7 +344,11 @@ class MooringSystem:
                 )
             chord = float(np.linalg.norm(self.fairleads_body[i] - self.anchors[i]))
             strain = chord / comp.length - 1.0
-            smax = self.max_strain if self.max_strain is not None else lt.mbl / lt.ea
+            smax = (
+                self.max_strain
+                if self.max_strain is not None
+                else min(g.line_type.mbl / g.line_type.ea for g in comp.segments)
+            )
             if strain > smax:
                 raise MooringError(
                     f"{lbl}: length={comp.length:.6g} m is shorter than the anchor-fairlead chord "
@@ -371,9 +379,17 @@ class MooringSystem:
                 raw.append(None)
                 continue
             h0, v0 = self._hv_rest[i] if _warm else (0.0, 0.0)
-            r = catenary_kernel(
-                x_f, z_f, L[i], EA[i], W[i], CB[i], True, h0, v0, KERNEL_TOL, KERNEL_MAX_ITER
-            )
+            if not self.lines[i].is_homogeneous:
+                r = composition_kernel_tuple(self.lines[i], x_f, z_f, h0, v0)
+                if not r[11]:
+                    raise RuntimeError(
+                        f"line {i + 1}: multi-segment line did not converge at span {x_f!r} m, "
+                        f"rise {z_f!r} m"
+                    )
+            else:
+                r = catenary_kernel(
+                    x_f, z_f, L[i], EA[i], W[i], CB[i], True, h0, v0, KERNEL_TOL, KERNEL_MAX_ITER
+                )
             if not r[11]:
                 r = catenary_kernel(
                     x_f, z_f, L[i], EA[i], W[i], CB[i], True, 0.0, 0.0, KERNEL_TOL, KERNEL_MAX_ITER
@@ -709,6 +725,14 @@ class MooringSystem:
         Keys: ``anchors``, ``fairleads_body``, ``length``, ``ea``, ``w``, ``cb``, ``active``
         (float 1/0), ``hv``.
         """
+        for i, comp in enumerate(self.lines):
+            if not comp.is_homogeneous:
+                raise MooringError(
+                    f"line {i + 1}: {comp.n_segments} segments / {len(comp.point_loads)} point "
+                    "loads; the compiled time-domain kernel takes one homogeneous segment per "
+                    "line (multi-segment lines are solved quasi-statically by MooringSystem; "
+                    "in time they wait for the multi-segment kernel)"
+                )
         c = np.ascontiguousarray
         return {
             "anchors": c(self.anchors, dtype=float),
