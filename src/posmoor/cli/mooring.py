@@ -19,13 +19,16 @@ from rich.console import Console
 from posmoor.constants import CONVENTIONS_HELP
 
 MOORING_HELP = (
-    "Quasi-static mooring report of a layout (built-in: north-sea (default), thesis; or a YAML "
-    "file): per line pretension, horizontal and vertical components, touchdown length, anchor "
+    "Quasi-static mooring report of a layout (built-in: north-sea (default), north-sea-cwc, "
+    "north-sea-cpc, thesis; a YAML file or a MoorDyn .dat file): per line pretension, "
+    "horizontal and vertical components, touchdown length, each segment's tension, anchor "
     "uplift and T/MBL; the 6x6 stiffness at rest (earth-fixed, about CO); moored natural "
     "periods with the vessel; the offset at which a line reaches MBL in 8 directions; intact "
     "and one-line-broken mean offset and maximum tension under --load. Line azimuths are "
     "clockwise from the rig's x-axis (North at rest); lines are numbered from 1; --load is the "
-    "mean load ON the rig in body axes about CO."
+    "mean load ON the rig in body axes about CO. 'posmoor mooring import FILE.dat' reads a "
+    "MoorDyn v1/v2 file (MoorDyn z up, y to port: converted to NED); 'posmoor mooring export "
+    "LAYOUT -o FILE.dat' writes one that MoorDyn runs."
 )
 
 app = typer.Typer(
@@ -93,6 +96,16 @@ def mooring(
             "(built-in name or YAML) whose mooring layout to report"
         ),
     ] = "north-sea",
+    file: Annotated[
+        str | None,
+        typer.Argument(
+            help="With LAYOUT = import: the MoorDyn file to read; with LAYOUT = export: the "
+            "layout (or scenario) to write as a MoorDyn v2 file (to --output)"
+        ),
+    ] = None,
+    output: Annotated[
+        Path | None, typer.Option("-o", "--output", help="MoorDyn file written by export")
+    ] = None,
     load: Annotated[
         str | None,
         typer.Option(
@@ -125,6 +138,20 @@ def mooring(
     from posmoor.mooring.system import MooringError, MooringWarning
     from posmoor.vessel.io import load_vessel
 
+    if layout in ("import", "export"):
+        if file is None:
+            _fail(f"posmoor mooring {layout} needs a FILE (MoorDyn file or layout)")
+        if layout == "export":
+            from posmoor.cli.design import export_layout
+
+            lay, fz, _ = _from_scenario(file, fairlead_z, vessel)
+            export_layout(lay, output, fz)
+            return
+        from posmoor.mooring.moordyn_io import is_moordyn_file
+
+        if not is_moordyn_file(file):
+            _fail(f"posmoor mooring import: {file!r} is not a MoorDyn input file (.dat)")
+        layout = file  # import: report the MoorDyn file like a built-in layout
     load_vals = _parse_load(load)
     if dofs not in (3, 6):
         _fail(f"--dofs={dofs} must be 3 or 6")

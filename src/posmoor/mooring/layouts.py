@@ -346,7 +346,8 @@ def layout_from_dict(data: dict[str, Any], **overrides: Any) -> MooringSystem:
 
 
 def load_layout(name: str = DEFAULT_LAYOUT, **overrides: Any) -> MooringSystem:
-    """A built-in layout by name (``north-sea``, ``thesis``), or a YAML file path.
+    """A built-in layout by name (``north-sea``, ``thesis``), a YAML file or a MoorDyn input
+    file (``.dat``, :func:`posmoor.mooring.moordyn_io.load_moordyn`).
 
     Parameters
     ----------
@@ -364,6 +365,10 @@ def load_layout(name: str = DEFAULT_LAYOUT, **overrides: Any) -> MooringSystem:
     from pathlib import Path
 
     p = Path(name)
+    from posmoor.mooring.moordyn_io import is_moordyn_file, load_moordyn
+
+    if is_moordyn_file(p):
+        return load_moordyn(p, fairlead_z=overrides.get("fairlead_z"))
     if p.suffix in (".yaml", ".yml") and p.exists():
         text = p.read_text()
     else:
