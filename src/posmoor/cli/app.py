@@ -49,6 +49,9 @@ def _register_blocks() -> None:
     app.add_typer(cli_thrusters.app, name="thrusters")
     app.add_typer(cli_observer.app, name="observer")
     app.add_typer(cli_control.app)  # posmoor stability, posmoor compare
+    from posmoor.cli import design as cli_design  # posmoor check, posmoor report (issue 15)
+
+    app.registered_commands += cli_design.app.registered_commands
 
 
 _register_blocks()

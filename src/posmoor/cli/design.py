@@ -46,3 +46,140 @@ def export_layout(layout: str, output: Path | None, fairlead_z: float | None = N
     out.print(
         f"wrote {path} (MoorDyn v2, z up, y to port; {system.n_lines} lines)", highlight=False
     )
+
+
+CHECK_HELP = (
+    "Code checks of a spread mooring (DNV-OS-E301): per line ULS (T_d = gamma_mean T_mean + "
+    "gamma_dyn T_dyn, T_dyn from the most probable maximum over the seeds, against S_C = 0.95 "
+    "MBL after corrosion), ALS (a line broken), anchor loads and uplift, offsets, thruster "
+    "assistance (thrust needed against the thrust the notation credits) and FLS (rainflow, T-N "
+    "curves, Miner, design fatigue factor). PLAN_OR_RESULTS is a check plan (YAML) or results "
+    "of several seeds of one sea state (posmoor run folders or results.nc). Every factor is "
+    "cited; 'check' marks values to verify against the edition in force. Exit code 1 when a "
+    "check fails."
+)
+
+
+@app.command(name="check", help=CHECK_HELP + "\n\n" + CONVENTIONS_HELP, epilog=CONVENTIONS_HELP)
+def check(
+    plan_or_results: list[str] = typer.Argument(..., help="Plan YAML, or results of seeds"),  # noqa: B008
+    consequence_class: int = typer.Option(2, "--cc", help="DNV consequence class (1 or 2)"),
+    life: float = typer.Option(20.0, help="Design life [years]"),
+    offset_limit: float | None = typer.Option(None, help="Allowed horizontal offset [m]"),
+    fls: bool = typer.Option(
+        False, help="Also FLS with the results as the only sea state (probability 1)"
+    ),
+    skip: float = typer.Option(0.0, help="Start-up time dropped from each record [s]"),
+    as_json: bool = typer.Option(False, "--json", help="Machine-readable output"),
+    plot: Path | None = typer.Option(None, help="Write the utilisation bar chart (PNG)"),  # noqa: B008
+) -> None:
+    """Code checks of a mooring from results or a plan."""
+    import json
+    import sys
+
+    from posmoor.design.checks import (
+        CheckPlan,
+        load_plan,
+        load_results,
+        plot_utilisation,
+        run_checks,
+    )
+    from posmoor.design.standards import partial_factors
+
+    try:
+        first = Path(plan_or_results[0])
+        if first.suffix in (".yaml", ".yml"):
+            if len(plan_or_results) > 1:
+                _fail("give one plan YAML, or results files (not both)")
+            plan = load_plan(first)
+        else:
+            partial_factors("ULS", consequence_class)
+            rs = load_results(plan_or_results, "results", skip)
+            plan = CheckPlan(
+                uls=rs, consequence_class=consequence_class, design_life=life,
+                offset_limit=offset_limit, fls=[(rs, 1.0)] if fls else [],
+            )  # fmt: skip
+        res = run_checks(plan)
+    except (ValueError, FileNotFoundError, OSError) as e:
+        _fail(str(e))
+    if plot is not None:
+        plot_utilisation(res, plot)
+    if as_json:
+        sys.stdout.write(json.dumps(_plain(res), indent=2) + "\n")
+    else:
+        out.print(format_checks(res), highlight=False, soft_wrap=True)
+    if res.get("pass") is False:
+        raise typer.Exit(1)
+
+
+def _plain(x):
+    import math
+
+    import numpy as np
+
+    if isinstance(x, dict):
+        return {k: _plain(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_plain(v) for v in x]
+    if isinstance(x, (np.floating, float)):
+        return float(x) if math.isfinite(x) else None
+    if isinstance(x, np.integer):
+        return int(x)
+    if isinstance(x, np.bool_):
+        return bool(x)
+    return x
+
+
+def format_checks(res: dict) -> str:
+    """Plain-text table of a ``run_checks`` result."""
+    lines = [f"Code checks ({res['standard']}), consequence class {res['consequence_class']}, "
+             f"design life {res['design_life_years']:g} years"]  # fmt: skip
+
+    def ok(b):
+        return "pass" if b else "FAIL"
+
+    if "uls" in res:
+        lines.append("ULS (intact):  line  T_mean kN  T_MPM kN  T_d kN  S_C kN  util")
+        for r in res["uls"]:
+            lines.append(
+                f"  {r['line']:>4} {r['t_mean'] / 1e3:10.0f} {r['t_mpm'] / 1e3:9.0f} "
+                f"{r['t_d'] / 1e3:7.0f} {r['s_c'] / 1e3:7.0f} {r['utilisation']:6.3f} "
+                f"{ok(r['pass'])}"
+            )
+        r0 = res["uls"][0]
+        lines.append("  factors: " + "; ".join(r0["factors"]))
+        lines.append(f"  extremes: {r0['extreme_method']}; most loaded line "
+                     f"{res['most_loaded_line']}")  # fmt: skip
+    for a in res.get("als", []):
+        lines.append(f"ALS (line {a['broken']} broken, {a['label']}):")
+        for r in a["lines"]:
+            lines.append(
+                f"  {r['line']:>4} T_d {r['t_d'] / 1e3:7.0f} kN  S_C {r['s_c'] / 1e3:7.0f} kN  "
+                f"{r['utilisation']:6.3f} {ok(r['pass'])}"
+            )
+    for r in res.get("anchors", []):
+        lines.append(
+            f"Anchor {r['line']}: H {r['h_anchor'] / 1e3:.0f} kN, V {r['v_anchor'] / 1e3:.0f} kN, "
+            f"uplift {r['uplift_angle_deg']:.1f} deg {ok(r['pass'])}"
+        )
+    if "offset" in res:
+        o = res["offset"]
+        lim = "" if o["limit"] is None else f" (limit {o['limit']:g} m: {ok(o['pass'])})"
+        lines.append(f"Offset: mean {o['mean']:.1f} m, MPM {o['mpm']:.1f} m{lim}")
+    ta = res.get("thruster_assistance")
+    if ta:
+        lines.append(f"Thruster assistance {ta.get('notation')}: credit {ta.get('credit')}")
+        if "ULS" in ta:
+            lines.append(f"  ULS thrust needed {ta['ULS']['thrust_needed'] / 1e3:.0f} kN")
+    if "fls" in res:
+        lines.append(f"FLS (DFF {res['design_fatigue_factor']}):")
+        for r in res["fls"]:
+            lines.append(
+                f"  line {r['line']} segment {r['segment']} {r['kind']:20s} D/yr "
+                f"{r['damage_per_year']:.3g}  life {r['fatigue_life_years']:.3g} yr  "
+                f"{r['utilisation']:.3f} {ok(r['pass'])}"
+            )
+    lines += [f"NOTE: {n}" for n in res["notes"]]
+    lines.append(f"NOTE: {res['checks_marked']}")
+    lines.append(f"Verdict: {'pass' if res['pass'] else 'FAIL'}")
+    return "\n".join(lines)
