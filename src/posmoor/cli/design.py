@@ -183,3 +183,29 @@ def format_checks(res: dict) -> str:
     lines.append(f"NOTE: {res['checks_marked']}")
     lines.append(f"Verdict: {'pass' if res['pass'] else 'FAIL'}")
     return "\n".join(lines)
+
+
+REPORT_HELP = (
+    "Requirements report of a POSMOOR design as one HTML file with its plots embedded: site, "
+    "metocean (the stated design storm), spread (plan view, line compositions, pretensions), "
+    "static and dynamic analysis, the code checks, the thruster-assistance requirement and the "
+    "Froude-scaled model-test requirements against the MCLab tank (thesis: 40 x 6.45 x 1.5 m, "
+    "Hs < 0.15 m, T 0.6-1.5 s), each with pass/fail. PLAN is a YAML file (see "
+    "posmoor.report.html)."
+)
+
+
+@app.command(name="report", help=REPORT_HELP + "\n\n" + CONVENTIONS_HELP, epilog=CONVENTIONS_HELP)
+def report(
+    plan: Path = typer.Argument(..., help="Report plan YAML"),  # noqa: B008
+    output: Path = typer.Option(Path("report"), "-o", "--output", help="Output folder"),  # noqa: B008
+) -> None:
+    """HTML requirements report of a design plan."""
+    from posmoor.mooring.system import MooringError
+    from posmoor.report.html import build_report
+
+    try:
+        path = build_report(plan, output)
+    except (MooringError, ValueError, FileNotFoundError, OSError) as e:
+        _fail(str(e))
+    out.print(f"report written to {path}", highlight=False)

@@ -40,6 +40,8 @@ __all__ = [
     "design_tension",
     "load_plan",
     "load_results",
+    "plan_from_dict",
+    "plot_utilisation",
     "run_checks",
 ]
 
@@ -616,6 +618,11 @@ def load_plan(path: str | Path) -> CheckPlan:
     data = yaml.safe_load(p.read_text()) or {}
     if not isinstance(data, dict):
         raise ValueError(f"plan {str(p)!r} must be a mapping")
+    return plan_from_dict(data, p.parent)
+
+
+def plan_from_dict(data: dict[str, Any], base: Path) -> CheckPlan:
+    """A check plan from a mapping (the keys of :func:`load_plan`), paths relative to base."""
     known = {"consequence_class", "design_life_years", "uls", "als", "fls", "offset_limit",
              "thruster_assistance", "skip", "name", "description"}  # fmt: skip
     for k in data:
@@ -623,7 +630,7 @@ def load_plan(path: str | Path) -> CheckPlan:
             raise ValueError(f"plan key {k!r} is unknown; use {', '.join(sorted(known))}")
     cc = data.get("consequence_class", 2)
     partial_factors("ULS", cc)  # an unknown class is refused before any results are read
-    base = p.parent
+    base = Path(base)
     skip = float(data.get("skip", 0.0))
 
     def rs(lst, label):
