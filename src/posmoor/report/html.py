@@ -141,7 +141,8 @@ credit <span class="check">{{ thruster.credit }}</span>;
 <p>Froude scale 1:{{ model.scale }} in the {{ model.tank }} ({{ model.tank_source }}).
 Scales passing every item: {{ model.range_txt }}.</p>
 <table><tr><th class="l">item</th><th>full scale</th><th>model scale</th><th>tank limit</th>
-<th class="l">unit</th><th></th></tr>{% for i in model['items'] %}<tr><td class="l">{{ i.name }}</td>
+<th class="l">unit</th><th></th></tr>{% for i in model['items'] %}<tr>
+<td class="l">{{ i.name }}</td>
 <td>{{ "%.4g"|format(i.full) }}</td><td>{{ "%.4g"|format(i.model) }}</td><td>{{ i.limit }}</td>
 <td class="l">{{ i.unit }}</td>
 {{ verdict(i.pass) }}</tr>{% endfor %}
