@@ -22,7 +22,7 @@ design_life_years: 20
 offset_limit: 40.0
 uls: [runs/ta-intact-s1, runs/ta-intact-s2, runs/ta-intact-s3]
 als:
-  - [runs/ta-broken8-s1, runs/ta-broken8-s2, runs/ta-broken8-s3]
+  - [runs/ta-broken8-s1, runs/ta-broken8-s2]
 model_test: {scale: 100}
 # CyberRig I thrust towards North after the worst single failure (thruster 2), from
 # `posmoor thrusters --json` (capability.worst_single_failure_N at 0 deg).

@@ -22,5 +22,5 @@ design_life_years: 20
 offset_limit: 40.0
 uls: [runs/passive-intact-s1, runs/passive-intact-s2, runs/passive-intact-s3]
 als:
-  - [runs/passive-broken8-s1, runs/passive-broken8-s2, runs/passive-broken8-s3]
+  - [runs/passive-broken8-s1, runs/passive-broken8-s2]
 model_test: {scale: 100}

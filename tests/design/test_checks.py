@@ -177,3 +177,30 @@ def test_polyester_tn_curve():
     lt = polyester(0.16)
     # N = K R^-M (API RP 2SK): R = 0.1 -> 0.259 x 10^13.46.
     assert cycles_to_failure(0.1 * lt.mbl, lt) == pytest.approx(0.259 * 10**13.46, rel=1e-12)
+
+
+def test_thruster_assistance_credit_and_use():
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        system = load_layout("north-sea")
+    dt = 1.0
+    t = np.arange(0.0, 3 * 3600.0 + dt, dt)
+    rng = np.random.default_rng(5)
+    seeds = [np.tile((1.1e6 + 1e5 * np.sin(2 * np.pi * t / 12.0 + k))[:, None], (1, 8))
+             + rng.normal(0, 1e3, (t.size, 1)) for k in range(3)]  # fmt: skip
+    rs = _resultset(system, seeds, dt)
+    thrust = np.zeros((t.size, 6))
+    thrust[:, 0] = 2.0e6  # the runs pushed north with 2 MN on average
+    rs.thrust = [thrust] * 3
+    plan = CheckPlan(uls=rs, thruster_notation="TA", available_thrust=2.5e6)
+    ta = run_checks(plan)["thruster_assistance"]
+    # TA credits 70 % of the thrust left after the worst failure: 1.75 MN < 2 MN used.
+    assert ta["credited_thrust"] == pytest.approx(0.7 * 2.5e6)
+    assert ta["ULS"]["thrust_needed"] == 0.0  # the tensions pass without thrust
+    assert ta["ULS"]["thrust_used_mean"] == pytest.approx(2.0e6)
+    assert ta["ULS"]["pass"] is False
+    plan.thruster_notation = "ATA"
+    assert run_checks(plan)["thruster_assistance"]["ULS"]["pass"] is True
+    plan.thruster_notation = "DP2"
+    with pytest.raises(ValueError, match=r"thruster_notation='DP2' must be one of TA, ATA"):
+        run_checks(plan)

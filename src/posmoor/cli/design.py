@@ -169,8 +169,21 @@ def format_checks(res: dict) -> str:
     ta = res.get("thruster_assistance")
     if ta:
         lines.append(f"Thruster assistance {ta.get('notation')}: credit {ta.get('credit')}")
-        if "ULS" in ta:
-            lines.append(f"  ULS thrust needed {ta['ULS']['thrust_needed'] / 1e3:.0f} kN")
+        crit = [("ULS", ta.get("ULS"))] + [
+            (f"ALS line {a['broken']} broken", a.get("thruster_assistance"))
+            for a in res.get("als", [])
+        ]
+        for name, c in crit:
+            if c is None:
+                continue
+            used = c.get("thrust_used_mean")
+            lines.append(
+                f"  {name}: mean thrust needed {c['thrust_needed'] / 1e3:.0f} kN"
+                + ("" if used is None else f", used in the runs {used / 1e3:.0f} kN")
+                + ("" if ta.get("credited_thrust") is None
+                   else f", credited {ta['credited_thrust'] / 1e3:.0f} kN")
+                + (f" {ok(c['pass'])}" if "pass" in c else "")
+            )  # fmt: skip
     if "fls" in res:
         lines.append(f"FLS (DFF {res['design_fatigue_factor']}):")
         for r in res["fls"]:

@@ -80,6 +80,8 @@ class ResultSet:
     system: MooringSystem
     broken: list[int] = field(default_factory=list)
     break_time: float = 0.0
+    thrust: list[np.ndarray] | None = None
+    """Commanded thruster load (nt, 6) per seed, when the runs had thrusters. [N, N m]"""
 
     @property
     def n_seeds(self) -> int:
@@ -120,7 +122,7 @@ def load_results(paths: list[str | Path], label: str = "", skip: float = 0.0) ->
 
     if not paths:
         raise ValueError("results: give at least one results file")
-    ts, ta, et, tm = [], [], [], []
+    ts, ta, et, tm, th = [], [], [], [], []
     dt = None
     system = None
     broken: list[int] = []
@@ -142,6 +144,8 @@ def load_results(paths: list[str | Path], label: str = "", skip: float = 0.0) ->
         ta.append(ds["line_tension_anchor"].values[keep])
         et.append(ds["eta"].values[keep])
         tm.append(ds["tau_mooring"].values[keep])
+        if "tau_thrusters_cmd" in ds:
+            th.append(ds["tau_thrusters_cmd"].values[keep])
         if system is None:
             sc = scenario_from_dict(yaml.safe_load(ds.attrs["scenario"]), str(p))
             over = {} if sc.mooring.fairlead_z is None else {"fairlead_z": sc.mooring.fairlead_z}
@@ -154,7 +158,10 @@ def load_results(paths: list[str | Path], label: str = "", skip: float = 0.0) ->
     n = {a.shape for a in ts}
     if len(n) != 1:
         raise ValueError(f"results: the seeds have different lengths/line counts {sorted(n)}")
-    return ResultSet(label or str(paths[0]), ts, ta, et, tm, dt, system, broken, t_break)
+    return ResultSet(
+        label or str(paths[0]), ts, ta, et, tm, dt, system, broken, t_break,
+        th if len(th) == len(ts) else None,
+    )  # fmt: skip
 
 
 def characteristic_tension(
@@ -409,7 +416,14 @@ def _thrust_needed(rs: ResultSet, rows: list[dict], cc: int, limit_state: str) -
         need = math.inf
     else:
         need = float(brentq(worst, 0.0, mag, xtol=1e-3 * mag))
-    return {"mean_load": load.tolist(), "thrust_needed": need}
+    out = {"mean_load": load.tolist(), "thrust_needed": need}
+    if rs.thrust is not None:
+        # Thrust the runs used: the mean horizontal command and its largest value.
+        h = [np.hypot(t[:, 0], t[:, 1]) for t in rs.thrust]
+        mean_vec = np.mean([t[:, :2].mean(axis=0) for t in rs.thrust], axis=0)
+        out["thrust_used_mean"] = float(np.hypot(*mean_vec))
+        out["thrust_used_max"] = float(max(x.max() for x in h))
+    return out
 
 
 @dataclass
@@ -548,7 +562,11 @@ def run_checks(plan: CheckPlan) -> dict[str, Any]:
         })  # fmt: skip
         for c in [ta.get("ULS"), *[a.get("thruster_assistance") for a in out["als"]]]:
             if c is not None and credited is not None:
-                c["pass"] = bool(credited >= c["thrust_needed"])
+                # The simulated tensions hold only if the runs used no more thrust than the
+                # notation credits: the mean command must not exceed it.
+                used_ok = c.get("thrust_used_mean", 0.0) <= credited
+                c["used_within_credit"] = bool(used_ok)
+                c["pass"] = bool(credited >= c["thrust_needed"] and used_ok)
     if plan.fls:
         rows, dff, notes = _fls(plan)
         out["fls"] = rows
@@ -558,6 +576,10 @@ def run_checks(plan: CheckPlan) -> dict[str, Any]:
     verdicts += [r["pass"] for a in out["als"] for r in a["lines"]]
     verdicts += [r["pass"] for r in out.get("fls", [])]
     verdicts += [r["pass"] for r in out.get("anchors", [])]
+    ta_out = out.get("thruster_assistance", {})
+    verdicts += [c["pass"] for c in [ta_out.get("ULS")] if c and "pass" in c]
+    verdicts += [a["thruster_assistance"]["pass"] for a in out["als"]
+                 if "pass" in a.get("thruster_assistance", {})]  # fmt: skip
     if "pass" in out.get("offset", {}):
         verdicts.append(out["offset"]["pass"])
     out["pass"] = bool(all(verdicts)) if verdicts else None

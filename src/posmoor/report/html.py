@@ -131,9 +131,10 @@ limit {{ checks.offset.limit }} m{% endif %}.</p>{% endif %}
 {% if thruster %}<p>Notation {{ thruster.notation }};
 credit <span class="check">{{ thruster.credit }}</span>;
 {{ thruster.failure_case }}.</p>
-<table><tr><th class="l">criterion</th><th>mean thrust needed [kN]</th><th>credited [kN]</th>
-<th></th></tr>{% for c in thruster.rows %}<tr><td class="l">{{ c.name }}</td>
-<td>{{ c.need }}</td><td>{{ c.credited }}</td>
+<table><tr><th class="l">criterion</th><th>mean thrust needed [kN]</th>
+<th>mean thrust used in the runs [kN]</th><th>credited [kN]</th><th></th></tr>
+{% for c in thruster.rows %}<tr><td class="l">{{ c.name }}</td>
+<td>{{ c.need }}</td><td>{{ c.used }}</td><td>{{ c.credited }}</td>
 {{ verdict(c.pass) }}</tr>{% endfor %}
 </table>{% else %}<p>No thruster assistance in the plan.</p>{% endif %}</section>
 
@@ -270,7 +271,9 @@ def build_report(plan_path: str | Path, outdir: str | Path) -> Path:
                         continue
                     need = c["thrust_needed"]
                     cr = ta.get("credited_thrust")
+                    used = c.get("thrust_used_mean")
                     rows.append({
+                        "used": "-" if used is None else f"{used / 1e3:.0f}",
                         "name": name,
                         "need": "not reachable" if not math.isfinite(need) else f"{need / 1e3:.0f}",
                         "credited": "-" if cr is None else f"{cr / 1e3:.0f}",
