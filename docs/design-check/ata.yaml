@@ -26,4 +26,4 @@ als:
 model_test: {scale: 100}
 # CyberRig I thrust towards North after the worst single failure (thruster 2), from
 # `posmoor thrusters --json` (capability.worst_single_failure_N at 0 deg).
-thruster_assistance: {notation: ATA, available_thrust: 3.54e6}
+thruster_assistance: {notation: ATA, available_thrust: 3540000.0}

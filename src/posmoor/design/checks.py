@@ -380,9 +380,10 @@ def _offset(rs: ResultSet, limit: float | None, duration: float) -> dict[str, An
 def _thrust_needed(rs: ResultSet, rows: list[dict], cc: int, limit_state: str) -> dict[str, Any]:
     """Mean thrust against the mean load that brings every line's T_d down to S_c.
 
-    The mean environmental load is minus the mean mooring load of the runs (3 DOF); the mean
-    tensions follow the quasi-static equilibrium under the load reduced by the thrust, the
-    dynamic parts are kept from the runs (a mean thrust does not damp them).
+    The mean environmental load is minus the mean mooring and thruster loads of the runs
+    (3 DOF); the mean tensions follow the quasi-static equilibrium under the load reduced by
+    the thrust (shifted so that at the runs' own mean thrust they are the simulated means);
+    the dynamic parts are kept from the runs (a mean thrust does not change them).
     """
     from scipy.optimize import brentq
 
@@ -390,18 +391,25 @@ def _thrust_needed(rs: ResultSet, rows: list[dict], cc: int, limit_state: str) -
     act = sysm.active.copy()
     act[rs.broken] = False
     tau = np.mean([m.mean(axis=0) for m in rs.tau_mooring], axis=0)
-    load = -tau[[0, 1, 5]]
+    thr = np.zeros(6)
+    if rs.thrust is not None:
+        thr = np.mean([t.mean(axis=0) for t in rs.thrust], axis=0)
+    # Mean environmental load: it balances the mean mooring and thruster loads.
+    load = -(tau + thr)[[0, 1, 5]]
     mag = float(math.hypot(load[0], load[1]))
+    u_dir = load[:2] / mag if mag > 0.0 else np.zeros(2)
+    f_used = max(-float(thr[:2] @ u_dir), 0.0)  # mean thrust against the load in the runs
     g_mean, g_dyn = partial_factors(limit_state, cc)
     by_line = {r["line"] - 1: r for r in rows}
-    # Offset of the static model's mean tensions from the simulated ones (kept constant).
-    eq0 = sysm.equilibrium(load, dofs=3, active=act)
+    # Static model at the runs' own mean thrust: its tensions shift the simulated means.
+    ld0 = load.copy()
+    ld0[:2] -= f_used * u_dir
+    eq0 = sysm.equilibrium(ld0, dofs=3, active=act)
     t0 = np.array([s.t_fair for s in sysm.line_states(eq0, act)])
 
     def worst(f: float) -> float:
         ld = load.copy()
-        if mag > 0.0:
-            ld[:2] -= f * load[:2] / mag
+        ld[:2] -= f * u_dir
         eq = sysm.equilibrium(ld, dofs=3, active=act)
         t = np.array([s.t_fair for s in sysm.line_states(eq, act)])
         u = []
@@ -646,7 +654,9 @@ def load_plan(path: str | Path) -> CheckPlan:
 def plan_from_dict(data: dict[str, Any], base: Path) -> CheckPlan:
     """A check plan from a mapping (the keys of :func:`load_plan`), paths relative to base."""
     known = {"consequence_class", "design_life_years", "uls", "als", "fls", "offset_limit",
-             "thruster_assistance", "skip", "name", "description"}  # fmt: skip
+             "thruster_assistance", "skip", "name", "description",
+             # keys of a report plan (posmoor report), not used by the checks
+             "site", "layout", "storm", "model_test", "vessel"}  # fmt: skip
     for k in data:
         if k not in known:
             raise ValueError(f"plan key {k!r} is unknown; use {', '.join(sorted(known))}")
@@ -661,6 +671,18 @@ def plan_from_dict(data: dict[str, Any], base: Path) -> CheckPlan:
         return load_results([base / x for x in lst], label, skip)
 
     ta = data.get("thruster_assistance") or {}
+
+    def num(val, where):
+        if val is None:
+            return None
+        try:
+            x = float(val)
+        except (TypeError, ValueError):
+            raise ValueError(f"plan {where}={val!r} must be a number") from None
+        if not (math.isfinite(x) and x >= 0.0):
+            raise ValueError(f"plan {where}={val!r} must be a finite number >= 0")
+        return x
+
     plan = CheckPlan(
         uls=rs(data["uls"], "uls") if "uls" in data else None,
         als=[rs(x, f"als[{j + 1}]") for j, x in enumerate(data.get("als") or [])],
@@ -669,9 +691,9 @@ def plan_from_dict(data: dict[str, Any], base: Path) -> CheckPlan:
             for j, b in enumerate(data.get("fls") or [])
         ],  # fmt: skip
         consequence_class=cc,
-        design_life=float(data.get("design_life_years", 20.0)),
-        offset_limit=data.get("offset_limit"),
+        design_life=num(data.get("design_life_years", 20.0), "design_life_years"),
+        offset_limit=num(data.get("offset_limit"), "offset_limit"),
         thruster_notation=ta.get("notation"),
-        available_thrust=ta.get("available_thrust"),
+        available_thrust=num(ta.get("available_thrust"), "thruster_assistance.available_thrust"),
     )
     return plan
