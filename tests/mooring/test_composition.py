@@ -189,7 +189,7 @@ def test_builtin_composition_layouts_and_system_stiffness():
         det = line_details(sys_)
         assert det[0]["touchdown_segment"] == 1
         assert det[0]["fibre_on_seabed"] is False
-    with pytest.raises(MooringError, match="compiled time-domain kernel"):
+    with pytest.raises(MooringError, match="time-domain simulation"):
         load_layout("north-sea-cwc").kernel_arrays()
 
 

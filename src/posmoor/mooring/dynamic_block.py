@@ -67,6 +67,7 @@ class DynamicMooringBlock:
                 np.sin(np.deg2rad(sc.current.direction_deg)),
             ]
         )
+        sysm.kernel_arrays()  # refuses multi-segment lines by name (lumped model: one type)
         lts = [c.segments[0].line_type for c in sysm.lines]
         self.lines = LumpedMassLines.from_catenary(
             sysm.anchors,

@@ -729,9 +729,9 @@ class MooringSystem:
             if not comp.is_homogeneous:
                 raise MooringError(
                     f"line {i + 1}: {comp.n_segments} segments / {len(comp.point_loads)} point "
-                    "loads; the compiled time-domain kernel takes one homogeneous segment per "
-                    "line (multi-segment lines are solved quasi-statically by MooringSystem; "
-                    "in time they wait for the multi-segment kernel)"
+                    "loads; time-domain simulation (the compiled quasi-static kernel and the "
+                    "lumped-mass lines) takes one homogeneous segment per line; multi-segment "
+                    "lines are solved statically (posmoor mooring, posmoor check) for now"
                 )
         c = np.ascontiguousarray
         return {
