@@ -168,3 +168,42 @@ def test_segments_that_do_not_connect_are_named():
     with pytest.raises(MooringError, match=r"segments do not connect: line 1 ends at free point 7"):
         to_system(parse_moordyn(text))
     assert math.isfinite(load_moordyn(IEA_FILE).depth)
+
+
+V1_IEA = """--------------------- MoorDyn Input File ------------------------------------
+IEA-15 UMaine semi mooring in the MoorDyn v1 layout (same numbers as the v2 file)
+----------------------- LINE DICTIONARY -------------------------------------
+LineType  Diam  MassDenInAir  EA  BA/-zeta  Can  Cat  Cdn  Cdt
+(-)  (m)  (kg/m)  (N)  (Pa-s/-)  (-)  (-)  (-)  (-)
+main  0.333  685.00  3.27E+09  -1.0  0.82  0.27  2.0  0.4
+----------------------- NODE PROPERTIES -------------------------------------
+Node  Type  X  Y  Z  M  V  FX  FY  FZ  CdA  CA
+(-)  (-)  (m)  (m)  (m)  (kg)  (m^3)  (kN)  (kN)  (kN)  (m^2)  (-)
+1   Vessel  -58.000    0.000 -14.000  0  0  0  0  0  0  0
+2   Fixed  -837.600    0.000 -200.000  0  0  0  0  0  0  0
+3   Vessel   29.000   50.229 -14.000  0  0  0  0  0  0  0
+4   Fixed   418.800  725.383 -200.000  0  0  0  0  0  0  0
+5   Vessel   29.000  -50.229 -14.000  0  0  0  0  0  0  0
+6   Fixed   418.800 -725.383 -200.000  0  0  0  0  0  0  0
+----------------------- LINE PROPERTIES -------------------------------------
+Line  LineType  UnstrLen  NumSegs  NodeAnch  NodeFair  Flags/Outputs
+(-)  (-)  (m)  (-)  (-)  (-)  (-)
+1  main  850.0  50  2  1  -
+2  main  850.0  50  4  3  -
+3  main  850.0  50  6  5  -
+----------------------- SOLVER OPTIONS --------------------------------------
+0.001  dtM
+3.0e6  kbot
+3.0e5  cbot
+----------------------- OUTPUTS ---------------------------------------------
+FairTen1
+END
+"""
+
+
+def test_v1_file_reads_like_the_v2_file():
+    from posmoor.mooring.moordyn_io import to_system
+
+    model = parse_moordyn(V1_IEA)
+    assert model.version == 1
+    _same_system(to_system(model), load_moordyn(IEA_FILE), cdax_rtol=1e-15)
