@@ -120,8 +120,8 @@ class _Line:
         self.pw = np.zeros(n + 1)
         for p in comp.point_loads:
             self.pw[p.joint] += p.net_weight(rho_water, g)
-        # buoyant_below[k]: some buoyant element lies at or below the top of segment k
-        # (segment k itself, a lower segment, or a buoy at a joint below its top).
+        # buoyant_below[k]: a buoyant segment among 0..k or a buoy at a joint 1..k (below
+        # segment k's top joint): a touchdown inside segment k would leave it on the seabed.
         bb = np.zeros(n, dtype=bool)
         acc = False
         for k in range(n):
@@ -209,6 +209,7 @@ def _evaluate(ln: _Line, h: float, v: float, contact: bool, detail: bool = False
     laid = np.zeros(n)
     dx_seg = np.zeros(n)
     dz_seg = np.zeros(n)
+    sag = np.zeros(n)
     td_seg = -1
     td_xs = 0.0
     laid_total = 0.0
@@ -271,6 +272,10 @@ def _evaluate(ln: _Line, h: float, v: float, contact: bool, detail: bool = False
                 jzh += r[4]
                 jzv += r[5]
                 vb = vt - w * L
+                if w > 0.0 and vb < 0.0 < vt:
+                    # Lowest point inside the segment (V = 0), below its lower joint by the
+                    # inextensible sag H/w (sqrt(1 + (V_b/H)^2) - 1).
+                    sag[k] = h / w * (math.sqrt(1.0 + (vb / h) ** 2) - 1.0)
                 t_top[k] = math.hypot(h, vt)
                 t_bot[k] = math.hypot(h, vb)
                 t_max[k] = max(t_top[k], t_bot[k])
@@ -300,7 +305,7 @@ def _evaluate(ln: _Line, h: float, v: float, contact: bool, detail: bool = False
     return X, Z, J, {
         "h_a": h_a, "v_a": v_a, "t_top": t_top, "t_bot": t_bot, "t_max": t_max,
         "laid": laid, "laid_total": laid_total, "td_seg": td_seg,
-        "dx_seg": dx_seg, "dz_seg": dz_seg, "td_xs": td_xs,
+        "dx_seg": dx_seg, "dz_seg": dz_seg, "td_xs": td_xs, "sag": sag,
     }  # fmt: skip
 
 
@@ -407,6 +412,14 @@ def solve_composition(
     for k in range(ln.n - 1, -1, -1):
         jx[k] = jx[k + 1] - d["dx_seg"][k]
         jz[k] = jz[k + 1] - d["dz_seg"][k]
+    low = np.minimum(jz[:-1] - d["sag"], jz[:-1])
+    if seabed and np.any(low < -1e-6 * L):
+        k = int(np.argmin(low))
+        raise ValueError(
+            f"segment {k + 1} of the line dips {-low[k]:.3g} m below the seabed: a composition "
+            "whose buoys or buoyant segments would lift a part resting on the seabed (lazy "
+            "wave) is not supported by the quasi-static solver"
+        )
     td = d["td_seg"]
     if td >= 0:
         arc = float(ln.L[:td].sum() + d["laid"][td])
