@@ -81,7 +81,7 @@ class ResultSet:
     broken: list[int] = field(default_factory=list)
     break_time: float = 0.0
     thrust: list[np.ndarray] | None = None
-    """Commanded thruster load (nt, 6) per seed, when the runs had thrusters. [N, N m]"""
+    """Thruster load (nt, 6) per seed, delivered (or commanded, ideal actuator). [N, N m]"""
 
     @property
     def n_seeds(self) -> int:
@@ -144,8 +144,12 @@ def load_results(paths: list[str | Path], label: str = "", skip: float = 0.0) ->
         ta.append(ds["line_tension_anchor"].values[keep])
         et.append(ds["eta"].values[keep])
         tm.append(ds["tau_mooring"].values[keep])
-        if "tau_thrusters_cmd" in ds:
-            th.append(ds["tau_thrusters_cmd"].values[keep])
+        # Delivered thruster load when the thruster block ran (saturation, failures),
+        # otherwise the command of the ideal actuator.
+        for name in ("tau_thrusters", "tau_thrusters_cmd"):
+            if name in ds:
+                th.append(ds[name].values[keep])
+                break
         if system is None:
             sc = scenario_from_dict(yaml.safe_load(ds.attrs["scenario"]), str(p))
             over = {} if sc.mooring.fairlead_z is None else {"fairlead_z": sc.mooring.fairlead_z}
