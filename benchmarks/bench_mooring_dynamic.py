@@ -24,17 +24,13 @@ from __future__ import annotations
 
 import argparse
 import math
-import os
-import sys
 import time
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-
-from moordyn_peer import MoorDynPeer  # noqa: E402
-from posmoor.mooring.line_types import studless_chain  # noqa: E402
-from posmoor.mooring.lumped import LumpedMassLines  # noqa: E402
+from posmoor.mooring.line_types import studless_chain
+from posmoor.mooring.lumped import LumpedMassLines
+from posmoor.mooring.moordyn_peer import MoorDynPeer
 
 DEPTH, LENGTH, RADIUS, N_SEG = 200.0, 1365.0, 1400.0, 20
 DT_VESSEL, RAMP = 0.1, 100.0
@@ -87,7 +83,10 @@ def run(duration: float) -> None:
     chain = studless_chain(0.084, "R4")
     anchors, fair_body = north_sea_layout()
     motion = RigMotion(fair_body)
-    lines = LumpedMassLines.from_catenary(anchors, fair_body, LENGTH, chain, N_SEG, DEPTH)
+    # frictionless seabed in both codes (the peer is written without MoorDyn's friction)
+    lines = LumpedMassLines.from_catenary(
+        anchors, fair_body, LENGTH, chain, N_SEG, DEPTH, seabed_friction=0.0
+    )
     tic = time.perf_counter()
     lines.settle()
     t_settle = time.perf_counter() - tic

@@ -91,10 +91,7 @@ def test_round_trip_is_lossless(source, tmp_path):
 
 def test_moordyn_runs_the_exported_file(tmp_path):
     moordyn = pytest.importorskip("moordyn")
-    import sys
-
-    sys.path.insert(0, str(Path(__file__).parents[2] / "benchmarks"))
-    from moordyn_peer import _quiet
+    from posmoor.mooring.moordyn_peer import _quiet
 
     system = load_moordyn(IEA_FILE)
     f = export_moordyn(system, tmp_path / "iea.dat", options={"threshIC": "1e-6"})
