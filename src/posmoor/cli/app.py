@@ -60,6 +60,9 @@ def _register_blocks() -> None:
 
     app.add_typer(cli_tank.app, name="tank")  # posmoor tank import | plan | compare
     app.add_typer(cli_batch.app)  # posmoor batch ..., posmoor operability
+    from posmoor.cli import design as cli_design  # posmoor check, posmoor report (issue 15)
+
+    app.registered_commands += cli_design.app.registered_commands
 
 
 _register_blocks()

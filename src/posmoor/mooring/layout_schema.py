@@ -14,7 +14,15 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 from posmoor.mooring.system import MooringError
 from posmoor.validation import validate_model
 
-__all__ = ["FairleadCorners", "LayoutFile", "LineTypeSpec", "validate_layout"]
+__all__ = [
+    "CompositionSpec",
+    "FairleadCorners",
+    "LayoutFile",
+    "LineTypeSpec",
+    "PointLoadSpec",
+    "SegmentSpec",
+    "validate_layout",
+]
 
 _CFG = ConfigDict(extra="forbid", allow_inf_nan=False)
 
@@ -28,9 +36,9 @@ class LineTypeSpec(BaseModel):
 
     model_config = _CFG
 
-    kind: Literal["studless_chain", "studlink_chain", "spiral_strand_wire", "six_strand_wire"] = (
-        Field(description="Catalogue line type")
-    )
+    kind: Literal[
+        "studless_chain", "studlink_chain", "spiral_strand_wire", "six_strand_wire", "polyester"
+    ] = Field(description="Catalogue line type")
     d: float = Field(ge=0.005, le=0.3, description="Nominal diameter [m], in [0.005, 0.3]")
     grade: Literal["R3", "R3S", "R4", "R4S", "R5"] | None = Field(
         None, description="Chain grade (chains only) [-]; null: R4"
@@ -46,6 +54,43 @@ class LineTypeSpec(BaseModel):
                 f"line_type.grade = {self.grade!r}: a grade applies to chains only; "
                 f"allowed: null for {self.kind}"
             )
+        return self
+
+
+class SegmentSpec(LineTypeSpec):
+    """One segment of a line composition: a catalogue line type and its length (issue 15)."""
+
+    length: float = Field(gt=0.0, le=1e5, description="Unstretched segment length [m]")
+
+
+class PointLoadSpec(BaseModel):
+    """A clump weight or buoy at the joint above segment ``after_segment`` (from the anchor)."""
+
+    model_config = _CFG
+
+    after_segment: int = Field(ge=1, le=100, description="Joint at the top of this segment [-]")
+    mass: float = Field(0.0, ge=0.0, le=1e7, description="Mass in air [kg]")
+    volume: float = Field(0.0, ge=0.0, le=1e5, description="Displaced volume [m^3]")
+    name: str = Field("", description="Label (clump, buoy)")
+
+
+class CompositionSpec(BaseModel):
+    """Segments from the anchor to the fairlead, point loads at the joints (issue 15)."""
+
+    model_config = _CFG
+
+    segments: list[SegmentSpec] = Field(min_length=1, max_length=100, description="Segments")
+    point_loads: list[PointLoadSpec] = Field(default_factory=list, description="Point loads")
+
+    @model_validator(mode="after")
+    def _check(self) -> CompositionSpec:
+        n = len(self.segments)
+        for p in self.point_loads:
+            if not 1 <= p.after_segment <= n - 1:
+                raise ValueError(
+                    f"line_composition.point_loads.after_segment = {p.after_segment}: allowed: "
+                    f"an interior joint 1..{n - 1}"
+                )
         return self
 
 
@@ -72,7 +117,10 @@ class LayoutFile(BaseModel):
     anchor_radius: float = Field(
         gt=0.0, le=1e5, description="Horizontal distance of the anchors from CO [m]"
     )
-    line_type: LineTypeSpec = Field(description="Line type of every line")
+    line_type: LineTypeSpec | None = Field(None, description="Line type of every line")
+    line_composition: CompositionSpec | None = Field(
+        None, description="Segments of every line, instead of line_type and length (issue 15)"
+    )
     length: Positive | list[Positive] | None = Field(
         None, description="Unstretched line length, one or one per line [m]"
     )
@@ -98,7 +146,15 @@ class LayoutFile(BaseModel):
     @model_validator(mode="after")
     def _check(self) -> LayoutFile:
         n = len(self.azimuths_deg)
-        if (self.length is None) == (self.pretension is None):
+        if (self.line_type is None) == (self.line_composition is None):
+            raise ValueError("line_type / line_composition: give exactly one of them")
+        if self.line_composition is not None:
+            if self.length is not None or self.pretension is not None:
+                raise ValueError(
+                    "length / pretension: a line_composition carries its segment lengths; "
+                    "allowed: neither"
+                )
+        elif (self.length is None) == (self.pretension is None):
             raise ValueError("length / pretension: give exactly one of them")
         for key in ("length", "pretension"):
             v = getattr(self, key)
@@ -142,7 +198,10 @@ def validate_layout(data: Any, source: str) -> dict[str, Any]:
     """
     model = validate_model(LayoutFile, data, f"layout {source}", MooringError)
     out = model.model_dump(exclude_none=True)
-    out["line_type"] = model.line_type.model_dump(exclude_none=True)
+    if model.line_type is not None:
+        out["line_type"] = model.line_type.model_dump(exclude_none=True)
+    if model.line_composition is not None:
+        out["line_composition"] = model.line_composition.model_dump(exclude_none=True)
     if model.hull_half is None and "hull_half" in (data or {}):
         out["hull_half"] = None  # an explicit null: no hull check
     return out
