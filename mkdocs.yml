@@ -21,6 +21,7 @@ nav:
       - Wave-frequency fidelity (fluid memory, QTFs, RAOs, tank): hydro-fidelity.md
       - Supervision and fault detection (groundwork): supervision.md
   - Reference:
+      - Architecture (blocks, signals, data path): architecture.md
       - Conventions: conventions.md
       - References: references.md
       - Input validation and limits: input-validation.md

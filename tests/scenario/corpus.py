@@ -302,7 +302,7 @@ BUILD: list[tuple[str, dict, type, str]] = [
     ),
     (
         "thrusters-above-water",
-        {"control": {"mode": "pid", "thruster_depth": -50.0}},
+        {"control": {"mode": "pid", "feedback": "true-state", "thruster_depth": -50.0}},
         S,
         "control.thruster_depth",
     ),
