@@ -20,6 +20,9 @@ nav:
       - Reliability study (storm and line break): reliability-study.md
       - Wave-frequency fidelity (fluid memory, QTFs, RAOs, tank): hydro-fidelity.md
       - Supervision and fault detection (groundwork): supervision.md
+      - Operability over North Sea weather: operability-study.md
+      - Design check of the north-sea spread (DNV-OS-E301): design-check-north-sea.md
+  - Design verification: design.md
   - Reference:
       - Architecture (blocks, signals, data path): architecture.md
       - Conventions: conventions.md

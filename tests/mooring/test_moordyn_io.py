@@ -116,7 +116,7 @@ def test_scenario_and_cli_take_a_moordyn_file():
 
     from posmoor.cli.app import app
     from posmoor.scenario.loader import load_scenario
-    from posmoor.simulation.engine import _load_layout
+    from posmoor.simulation.plant import _load_layout
 
     res = CliRunner().invoke(app, ["mooring", "import", str(IEA_FILE), "--json"])
     assert res.exit_code == 0, res.output
