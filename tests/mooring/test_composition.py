@@ -251,3 +251,14 @@ def test_cli_reports_segments_and_touchdown():
     assert ln["segments"][2]["t_top"] == pytest.approx(ln["pretension"], rel=1e-9)
     assert ln["touchdown_segment"] == 1
     assert 0.0 < ln["touchdown_distance"] < 832.0
+
+
+def test_time_domain_run_on_a_composition_is_refused_naming_the_field():
+    # multi-segment lines are solved statically only: the run's plant refuses them before t = 0
+    from posmoor.errors import ScenarioError
+    from posmoor.scenario.loader import load_scenario
+    from posmoor.simulation.plant import build_plant
+
+    sc = load_scenario("default", ["duration=10", "mooring.layout=north-sea-cwc"])
+    with pytest.raises(ScenarioError, match=r"mooring.layout = 'north-sea-cwc'.*segments"):
+        build_plant(sc, 50)

@@ -284,7 +284,14 @@ def build_plant(sc: Scenario, n_steps: int) -> Plant:
                 brk[f.line - 1] = f.tension
         ballast = np.zeros(6)
         ballast[2:5] = -system.rest_load()[2:5]
-        ml = K.mooring_lines(system.kernel_arrays(), brk, ballast)
+        try:
+            arrays = system.kernel_arrays()
+        except ValueError as err:  # e.g. a multi-segment layout: solved statically only
+            raise _scenario_error(
+                [f"mooring.layout = {sc.mooring.layout!r} with mooring.type quasi-static: {err}"],
+                sc.name,
+            ) from None
+        ml = K.mooring_lines(arrays, brk, ballast)
     else:
         ml = K.mooring_lines(None)
     c = np.ascontiguousarray
