@@ -285,13 +285,13 @@ def build_plant(sc: Scenario, n_steps: int) -> Plant:
         ballast = np.zeros(6)
         ballast[2:5] = -system.rest_load()[2:5]
         try:
-            arrays = system.kernel_arrays()
+            line_arrays = system.kernel_arrays()
         except ValueError as err:  # e.g. a multi-segment layout: solved statically only
             raise _scenario_error(
                 [f"mooring.layout = {sc.mooring.layout!r} with mooring.type quasi-static: {err}"],
                 sc.name,
             ) from None
-        ml = K.mooring_lines(arrays, brk, ballast)
+        ml = K.mooring_lines(line_arrays, brk, ballast)
     else:
         ml = K.mooring_lines(None)
     c = np.ascontiguousarray
