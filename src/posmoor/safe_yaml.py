@@ -156,6 +156,12 @@ def _check_events(text: str, source: str, limits: YamlLimits, error: type[InputE
             elif isinstance(ev, yaml.CollectionEndEvent):
                 depth -= 1
     except yaml.YAMLError as err:
+        if "nesting depth" in str(err):  # PyYAML >= 6.0.5 has a parser depth limit of its own
+            raise ResourceLimitError(
+                f"nesting deeper than {limits.max_depth} levels ({_describe(err)}); allowed: at "
+                "most that many nested mappings or lists",
+                source,
+            ) from None
         raise error(_describe(err), source) from None
     finally:
         loader.dispose()
