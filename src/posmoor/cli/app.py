@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import signal
 import sys
 from pathlib import Path
 from typing import Annotated
@@ -147,12 +148,23 @@ def run(
         disable=not err.is_terminal,
     ) as bar:
         task = bar.add_task(f"simulating {sc.name}", total=sc.duration, t=0.0)
+        terminated: list[int] = []
+
+        def _on_sigterm(signum: int, frame: object) -> None:
+            # issue 12: a SIGTERM (a batch system ending the job, `kill`) is handled like
+            # Ctrl-C: the engine stops at the next chunk and the partial results are written
+            terminated.append(signum)
+            raise KeyboardInterrupt
+
+        previous = signal.signal(signal.SIGTERM, _on_sigterm)
         try:
             res = sim.run(
                 progress=lambda t, T: bar.update(task, completed=t, t=t), checkpoint=checkpoint
             )
         except SimulationDiverged as e:
             _fail(str(e), 3)
+        finally:
+            signal.signal(signal.SIGTERM, previous)
     files = res.save(outdir, plots=plots and res.completed)
     s = res.summary()["_run"]
     compiled = (
@@ -168,8 +180,9 @@ def run(
         for v in val if isinstance(val, list) else [val]:
             out.print(f"  {escape(str(key))}: {escape(str(v))}")
     if not res.completed:
-        err.print("[yellow]interrupted: partial results written (completed = false)[/]")
-        raise typer.Exit(130)
+        why = "terminated (SIGTERM)" if terminated else "interrupted"
+        err.print(f"[yellow]{why}: partial results written (completed = false)[/]")
+        raise typer.Exit(143 if terminated else 130)
 
 
 @app.command(epilog=CONVENTIONS_HELP)

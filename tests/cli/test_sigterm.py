@@ -1,0 +1,39 @@
+"""SIGTERM is handled like Ctrl-C (issue 12): the run stops and keeps what it computed."""
+
+from __future__ import annotations
+
+import signal
+import subprocess
+import sys
+import time
+
+from posmoor.simulation.results import open_results
+
+
+def test_sigterm_writes_the_partial_results_like_ctrl_c(tmp_path):
+    out = tmp_path / "run"
+    duration = 43200.0  # [s] 12 hours: far longer than the test waits
+    cmd = [sys.executable, "-m", "posmoor", "run", "default", "-o", str(out),
+           "--duration", str(duration), "--no-plots",
+           "--set", "output.checkpoint_interval=3600"]  # fmt: skip
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        # the first checkpoint (3600 s simulated) proves the time loop is running
+        deadline = time.monotonic() + 300.0
+        while not (out / "results.nc").exists():
+            assert p.poll() is None, p.communicate()
+            assert time.monotonic() < deadline, "no checkpoint within 300 s"
+            time.sleep(0.1)
+        time.sleep(1.0)  # between two checkpoints (each ~9 s of wall time apart)
+        p.send_signal(signal.SIGTERM)
+        _, stderr = p.communicate(timeout=120)
+    finally:
+        if p.poll() is None:
+            p.kill()
+    assert p.returncode == 143, stderr
+    assert "terminated (SIGTERM)" in stderr
+    res = open_results(out / "results.nc")
+    assert not res.completed
+    t_end = float(res.dataset.time.values[-1])
+    # everything up to the signal is kept: at least the first checkpoint, not the whole run
+    assert 3600.0 <= t_end < duration
