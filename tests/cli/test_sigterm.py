@@ -7,10 +7,20 @@ import subprocess
 import sys
 import time
 
+import pytest
+
 from posmoor.simulation.results import open_results
 
 
-def test_sigterm_writes_the_partial_results_like_ctrl_c(tmp_path):
+@pytest.mark.parametrize(
+    "signals, code, message",
+    [
+        ([signal.SIGTERM], 143, "terminated (SIGTERM)"),
+        ([signal.SIGINT, signal.SIGINT], 130, "interrupted"),  # two quick Ctrl-C
+        ([signal.SIGTERM, signal.SIGTERM], 143, "terminated (SIGTERM)"),
+    ],
+)
+def test_sigterm_writes_the_partial_results_like_ctrl_c(tmp_path, signals, code, message):
     out = tmp_path / "run"
     duration = 43200.0  # [s] 12 hours: far longer than the test waits
     cmd = [sys.executable, "-m", "posmoor", "run", "default", "-o", str(out),
@@ -25,13 +35,15 @@ def test_sigterm_writes_the_partial_results_like_ctrl_c(tmp_path):
             assert time.monotonic() < deadline, "no checkpoint within 300 s"
             time.sleep(0.1)
         time.sleep(1.0)  # between two checkpoints (each ~9 s of wall time apart)
-        p.send_signal(signal.SIGTERM)
+        for sig in signals:
+            p.send_signal(sig)
+            time.sleep(0.05)
         _, stderr = p.communicate(timeout=120)
     finally:
         if p.poll() is None:
             p.kill()
-    assert p.returncode == 143, stderr
-    assert "terminated (SIGTERM)" in stderr
+    assert p.returncode == code, stderr
+    assert message in stderr
     res = open_results(out / "results.nc")
     assert not res.completed
     t_end = float(res.dataset.time.values[-1])

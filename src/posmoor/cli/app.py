@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import signal
 import sys
+import threading
 from pathlib import Path
 from typing import Annotated
 
@@ -148,24 +149,32 @@ def run(
         disable=not err.is_terminal,
     ) as bar:
         task = bar.add_task(f"simulating {sc.name}", total=sc.duration, t=0.0)
-        terminated: list[int] = []
+        signals_seen: list[int] = []
 
-        def _on_sigterm(signum: int, frame: object) -> None:
-            # issue 12: a SIGTERM (a batch system ending the job, `kill`) is handled like
-            # Ctrl-C: the engine stops at the next chunk and the partial results are written
-            terminated.append(signum)
-            raise KeyboardInterrupt
+        def _on_signal(signum: int, frame: object) -> None:
+            # issue 12: SIGTERM (a batch system ending the job, `kill`) is handled like Ctrl-C:
+            # the first one stops the engine at its next chunk; later ones (a second quick
+            # Ctrl-C) are ignored so that the partial results are still written
+            signals_seen.append(signum)
+            if len(signals_seen) == 1:
+                raise KeyboardInterrupt
 
-        previous = signal.signal(signal.SIGTERM, _on_sigterm)
+        main_thread = threading.current_thread() is threading.main_thread()
+        handled = (signal.SIGINT, signal.SIGTERM) if main_thread else ()  # handlers: main only
+        previous = {sig: signal.signal(sig, _on_signal) for sig in handled}
         try:
-            res = sim.run(
-                progress=lambda t, T: bar.update(task, completed=t, t=t), checkpoint=checkpoint
-            )
-        except SimulationDiverged as e:
-            _fail(str(e), 3)
+            try:
+                res = sim.run(
+                    progress=lambda t, T: bar.update(task, completed=t, t=t),
+                    checkpoint=checkpoint,
+                )
+            except SimulationDiverged as e:
+                _fail(str(e), 3)
+            files = res.save(outdir, plots=plots and res.completed)
         finally:
-            signal.signal(signal.SIGTERM, previous)
-    files = res.save(outdir, plots=plots and res.completed)
+            for sig, handler in previous.items():
+                signal.signal(sig, handler)
+    terminated = bool(signals_seen) and signals_seen[0] == signal.SIGTERM
     s = res.summary()["_run"]
     compiled = (
         f" (compiled in {sim.compile_time:.0f} s, cached for the next runs)"
