@@ -204,3 +204,15 @@ def test_thruster_assistance_credit_and_use():
     plan.thruster_notation = "DP2"
     with pytest.raises(ValueError, match=r"thruster_notation='DP2' must be one of TA, ATA"):
         run_checks(plan)
+
+
+def test_results_written_by_posmoor_run_are_read(tmp_path):
+    # posmoor run writes CF-1.10 files (one variable per DOF): the checks read them, with the
+    # same line tensions as the run's own dataset
+    import posmoor
+    from posmoor.design.checks import load_results
+
+    res = posmoor.simulate("default", duration=300.0, seed=3)
+    res.save(tmp_path, plots=False)
+    rs = load_results([tmp_path])
+    np.testing.assert_allclose(rs.tension[0], res.dataset["line_tension_fairlead"].values)

@@ -96,7 +96,12 @@ def _open(path: Path) -> xr.Dataset:
     p = path / "results.nc" if path.is_dir() else path
     if not p.is_file():
         raise FileNotFoundError(f"results={str(path)!r}: no results.nc there")
-    return xr.load_dataset(p, engine="h5netcdf")
+    from posmoor.simulation.results import from_cf
+
+    # posmoor run writes CF-1.10 files (one variable per DOF); from_cf reads those and the
+    # earlier (time, dof) files alike
+    with xr.open_dataset(p, engine="h5netcdf") as ds:
+        return from_cf(ds.load())
 
 
 def load_results(paths: list[str | Path], label: str = "", skip: float = 0.0) -> ResultSet:
