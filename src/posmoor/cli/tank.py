@@ -110,10 +110,12 @@ def tank_compare(
     from posmoor.environment.waves import WaveComponents
     from posmoor.scenario.loader import ScenarioError, load_scenario
     from posmoor.simulation.engine import resolve_vessel_and_database
+    from posmoor.simulation.results import from_cf
     from posmoor.tank import compare as tc
 
     try:
-        ds = xr.load_dataset(measured, engine="h5netcdf")
+        # a tank import or a posmoor run's CF-1.10 file (from_cf reads both)
+        ds = from_cf(xr.load_dataset(measured, engine="h5netcdf"))
     except (OSError, ValueError) as e:
         _fail(f"{measured}: {e}")
     if float(ds.attrs.get("scale", 1.0)) == 1.0 and float(ds.attrs.get("model_scale", 1)) != 1:
