@@ -117,35 +117,15 @@ def main() -> None:
         scv = p.sc.copy()
         scv[K.S_FIRST], scv[K.S_SECOND], scv[K.S_WIND_ON] = first, second, wind
         x = np.zeros(12)
-        outs = (np.zeros((n + 1, 12)), np.zeros((n + 1, 6, 6)), np.zeros(n + 1))
-        args = (
-            p.wind_half,
-            p.mats,
-            p.MA_sym,
-            scv,
-            p.omega,
-            p.amp,
-            p.phase,
-            p.direction,
-            p.cosb,
-            p.sinb,
-            p.kappa,
-            p.headings,
-            p.Xre,
-            p.Xim,
-            p.Dr,
-            p.wind_angles,
-            p.wind_C,
-            np.zeros(6),
-            *outs,
-            p.bound,
-            p.ml,
-            np.zeros((n + 1, p.ml[2].size, 2)),
-            np.zeros(2),
+        data = p.pack(
+            sc=scv,
+            out_x=np.zeros((n + 1, 12)),
+            out_loads=np.zeros((n + 1, 6, 6)),
+            out_zeta=np.zeros(n + 1),
         )
-        K.integrate(x, 0.0, 0, 10, sc.dt, 1, *args)
+        K.integrate(x, 0.0, 0, 10, sc.dt, 1, data)
         t0 = time.perf_counter()
-        K.integrate(x, 0.0, 0, n, sc.dt, 1, *args)
+        K.integrate(x, 0.0, 0, n, sc.dt, 1, data)
         shares[label] = (time.perf_counter() - t0) / n * 1e6
 
     # Baseline: the NumPy plant over 60 s, checked against the kernel first.

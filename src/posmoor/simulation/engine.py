@@ -138,36 +138,6 @@ class Simulation:
                     sc.name,
                 )
 
-    def _kernel_args(self, out_x, out_loads, out_zeta, out_tens, tau_ext, event):
-        p = self.plant
-        return (
-            p.wind_half,
-            p.mats,
-            p.MA_sym,
-            p.sc,
-            p.omega,
-            p.amp,
-            p.phase,
-            p.direction,
-            p.cosb,
-            p.sinb,
-            p.kappa,
-            p.headings,
-            p.Xre,
-            p.Xim,
-            p.Dr,
-            p.wind_angles,
-            p.wind_C,
-            tau_ext,
-            out_x,
-            out_loads,
-            out_zeta,
-            p.bound,
-            p.ml,
-            out_tens,
-            event,
-        )
-
     def run(
         self,
         progress: Callable[[float, float], None] | None = None,
@@ -222,11 +192,18 @@ class Simulation:
         chunk_default = max(1, int(round(min(600.0, sc.duration / 50) / dt)))
         ck_steps = max(1, int(round(sc.output.checkpoint_interval / dt)))
         next_ck = ck_steps
-        args = self._kernel_args(rec.x, rec.loads, rec.zeta, rec.kernel_tensions, tau_ext, event)
+        data = p.pack(
+            tau_ext=tau_ext,
+            out_x=rec.x,
+            out_loads=rec.loads,
+            out_zeta=rec.zeta,
+            out_tens=rec.kernel_tensions,
+            event=event,
+        )
         # Compile the kernel (or load it from numba's cache) before the clock starts, so the
         # real-time factor measures the simulation, not the compiler.
         t_c = _time.perf_counter()
-        K.integrate(x.copy(), 0.0, 0, 0, dt, self.stride, *args)
+        K.integrate(x.copy(), 0.0, 0, 0, dt, self.stride, data)
         self.compile_time = _time.perf_counter() - t_c
         k = 0
         completed = True
@@ -251,7 +228,7 @@ class Simulation:
                 )
                 # bus signals are constant over the chunk (zero-order hold)
                 rec.hold(k, nxt)
-                status = K.integrate(x, k * dt, k, nxt - k, dt, self.stride, *args)
+                status = K.integrate(x, k * dt, k, nxt - k, dt, self.stride, data)
                 if status >= 0:
                     raise SimulationDiverged(_diagnose(sc, p, x, (k + status + 1) * dt))
                 if status <= -2:  # a line broke on tension: log it, go on from that step
@@ -277,7 +254,7 @@ class Simulation:
             rec.x[row] = x
             rec.hold_row(row)
             loads = np.zeros((K.N_LOADS, 6))
-            rec.zeta[row] = K.record_state(n * dt, x, p.wind_half[2 * n], *args[1:18], loads, p.ml)
+            rec.zeta[row] = K.record_state(n * dt, x, p.wind_half[2 * n], data, loads)
             rec.loads[row] = loads
             if n_lines:
                 rec.tensions[row, :, 0] = p.ml[8]

@@ -219,12 +219,8 @@ def _restoring(plant: Plant, dynamic: bool):
     sc[K.S_FIRST] = sc[K.S_SECOND] = sc[K.S_WIND_ON] = 0.0
     sc[K.S_CUR_SPEED] = 0.0
     M = np.linalg.inv(plant.mats[K.I_MINV])
-    empty = np.zeros(0)
-    wt = np.zeros((0, K.N_W, 6))
-    cs = np.zeros((1, 9))
-    work = np.zeros((16, 6))
+    data = plant.pack(sc=sc)
     xdot = np.zeros(12)
-    loads = np.zeros((K.N_LOADS, 6))
     system = plant.mooring_system
     ballast = np.zeros(6)
     if dynamic:
@@ -232,31 +228,7 @@ def _restoring(plant: Plant, dynamic: bool):
 
     def load(eta: Array) -> Array:
         x = np.concatenate((eta, np.zeros(6)))
-        K.rhs(
-            0.0,
-            x,
-            0.0,
-            plant.mats,
-            plant.MA_sym,
-            sc,
-            empty,
-            empty,
-            empty,
-            empty,
-            empty,
-            empty,
-            wt,
-            plant.wind_angles,
-            plant.wind_C,
-            np.zeros(6),
-            xdot,
-            loads,
-            False,
-            work,
-            0,
-            cs,
-            plant.ml,
-        )
+        K.rhs(0.0, x, 0.0, data, xdot, False, 0)
         f = M @ xdot[6:]
         if dynamic:  # lumped-mass lines at rest hang as the layout's catenaries
             f = f + system.force(eta) + ballast

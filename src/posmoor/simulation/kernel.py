@@ -16,6 +16,8 @@ from __future__ import annotations
 
 import numpy as np
 from numba import njit
+from numba.core import types
+from numba.experimental import structref
 
 from posmoor.environment.wind import wind_load_kernel
 from posmoor.hydro.loads import _heading_bracket
@@ -49,6 +51,44 @@ N_LOADS = 6
 # step's relative heading, then their derivatives with respect to the rig's yaw psi.
 W_XRE, W_XIM, W_D, W_SXRE, W_SXIM, W_SD = range(6)
 N_W = 6
+
+#: Field order of :class:`PlantData`: the plant's data, the quasi-static lines (the arrays of
+#: :func:`mooring_lines`, shared), the held external load and the outputs (shared with the
+#: caller's arrays), then the kernel's own scratch arrays.
+FIELDS = (
+    "mats", "MA_sym", "sc", "wind_half", "bound",
+    "omega", "amp", "phase", "direction", "cosb", "sinb", "kappa", "headings", "Xre", "Xim",
+    "Dr", "wind_angles", "wind_C",
+    "anchors", "fairleads_body", "length", "ea", "w", "cb", "active", "hv", "t_fair",
+    "t_anchor", "break_tension", "ballast",
+    "tau_ext", "out_x", "out_loads", "out_zeta", "out_tens", "event",
+    "wt", "cs", "cs_dt", "work", "rk", "loads",
+)  # fmt: skip
+
+
+@structref.register
+class PlantDataType(types.StructRef):
+    """The numba type of :class:`PlantData`."""
+
+    def preprocess_fields(self, fields):
+        return tuple((name, types.unliteral(typ)) for name, typ in fields)
+
+
+class PlantData(structref.StructRefProxy):
+    """Everything :func:`integrate` needs besides the state and the chunk: one numba structref.
+
+    A structref rather than 31 positional arguments or a typed NamedTuple, for the reason
+    measured on the lumped-mass kernels (:mod:`posmoor.mooring.lumped.packed`): numba unboxes
+    every argument (and every field of a tuple) on every call, a structref proxy as one pointer,
+    and ``cache=True`` keeps working (the type is registered at import). The per-chunk restart
+    cost this saves is measured by ``benchmarks/bench_plant_kernel.py``. Arrays are shared,
+    not copied: the engine's in-place updates (held thrust ``tau_ext``, broken lines
+    ``active``, recorder rows) are seen by the kernel and the kernel's (line tensions, warm
+    starts) by the engine. Built by :func:`pack`; fields in the order of :data:`FIELDS`.
+    """
+
+
+structref.define_proxy(PlantData, PlantDataType, list(FIELDS))
 
 
 @njit(cache=True, inline="always")
@@ -182,37 +222,20 @@ def eval_waves(t, x, y, psi, omega, amp, phase, cosb, sinb, kappa, wt, out1, out
 
 
 @njit(cache=True)
-def rhs(
-    t,
-    x,
-    wind_u,
-    mats,
-    MA_sym,
-    sc,
-    omega,
-    amp,
-    phase,
-    cosb,
-    sinb,
-    kappa,
-    wt,
-    wind_angles,
-    wind_C,
-    tau_ext,
-    xdot,
-    loads,
-    record,
-    work,
-    stage,
-    cs,
-    ml,
-):
-    """State derivative of [eta, nu] (12,) at time t; fills ``loads`` when ``record``.
+def rhs(t, x, wind_u, d, xdot, record, stage):
+    """State derivative of [eta, nu] (12,) at time t; fills ``d.loads`` when ``record``.
 
-    ``wind_u`` is the wind speed at this instant [m/s]; ``wt`` the per-step wave tables
-    (:func:`prepare_waves`); ``work`` a (16, 6) scratch array; ``stage`` and ``cs`` as in
-    :func:`eval_waves`; ``ml`` the quasi-static mooring lines (:func:`mooring_lines`).
+    ``wind_u`` is the wind speed at this instant [m/s]; ``d`` the packed plant
+    (:class:`PlantData`): its ``wt`` holds the step's wave tables (:func:`prepare_waves`),
+    ``work`` is a (16, 6) scratch array, ``cs`` and ``stage`` as in :func:`eval_waves`.
     """
+    sc = d.sc
+    mats = d.mats
+    MA_sym = d.MA_sym
+    tau_ext = d.tau_ext
+    loads = d.loads
+    work = d.work
+    omega = d.omega
     phi, theta, psi = x[3], x[4], x[5]
     cph, sph = np.cos(phi), np.sin(phi)
     cth, sth = np.cos(theta), np.sin(theta)
@@ -254,7 +277,21 @@ def rhs(
     # Waves at the rig's position (relative heading frozen over the step, module docstring).
     if omega.size > 0 and (sc[S_FIRST] > 0.5 or sc[S_SECOND] > 0.5):
         eval_waves(
-            t, x[0], x[1], psi, omega, amp, phase, cosb, sinb, kappa, wt, tw1, tw2, stage, cs
+            t,
+            x[0],
+            x[1],
+            psi,
+            omega,
+            d.amp,
+            d.phase,
+            d.cosb,
+            d.sinb,
+            d.kappa,
+            d.wt,
+            tw1,
+            tw2,
+            stage,
+            d.cs,
         )
         if sc[S_FIRST] < 0.5:
             tw1[:] = 0.0
@@ -271,8 +308,8 @@ def rhs(
         twind = wind_load_kernel(
             x[6] - wind_u * cw,
             x[7] - wind_u * sw,
-            wind_angles,
-            wind_C,
+            d.wind_angles,
+            d.wind_C,
             sc[S_AF],
             sc[S_AL],
             sc[S_HF],
@@ -307,13 +344,24 @@ def rhs(
     if sc[S_QS] > 0.5:
         tqs = work[12]
         spread_force_kernel(
-            x[:6], ml[0], ml[1], ml[2], ml[3], ml[4], ml[5], ml[6], ml[7], tqs, ml[8], ml[9]
+            x[:6],
+            d.anchors,
+            d.fairleads_body,
+            d.length,
+            d.ea,
+            d.w,
+            d.cb,
+            d.active,
+            d.hv,
+            tqs,
+            d.t_fair,
+            d.t_anchor,
         )
         for i in range(6):
             tmoor[i] += tqs[i]
             # ballast: heave, roll and pitch trimmed so the rig floats at eta = 0 with its
             # lines attached (their pull at rest is part of the rig's weight distribution)
-            f[i] = ml[11][i]
+            f[i] = d.ballast[i]
     else:
         for i in range(6):
             f[i] = 0.0
@@ -370,199 +418,80 @@ def wave_elevation_at(t, x, y, omega, amp, phase, cosb, sinb, kappa):
 
 
 @njit(cache=True)
-def integrate(
-    x,
-    t0,
-    k0,
-    n_steps,
-    dt,
-    stride,
-    wind_half,
-    mats,
-    MA_sym,
-    sc,
-    omega,
-    amp,
-    phase,
-    direction,
-    cosb,
-    sinb,
-    kappa,
-    headings,
-    Xre,
-    Xim,
-    Dr,
-    wind_angles,
-    wind_C,
-    tau_ext,
-    out_x,
-    out_loads,
-    out_zeta,
-    bound,
-    ml,
-    out_tens,
-    event,
-):
+def integrate(x, t0, k0, n_steps, dt, stride, d):
     """Advance the state ``x`` (12,) in place by ``n_steps`` RK4 steps from global step ``k0``.
 
-    Rows of the outputs are written for every global step that is a multiple of ``stride``,
-    at row ``k // stride``. ``wind_half`` holds the wind speed at every half step. Returns -1
-    when all went well, the local step at which the state left ``bound`` or was not finite
-    (``x`` is then the last good state), or ``-2 - s`` when a line's fairlead tension exceeded
-    its break threshold at local step ``s`` (the line is marked broken, ``event`` holds the line
+    ``d`` is the packed plant (:class:`PlantData`, built by :func:`pack`). Rows of its outputs
+    are written for every global step that is a multiple of ``stride``, at row
+    ``k // stride``; ``d.wind_half`` holds the wind speed at every half step. Returns -1 when
+    all went well, the local step at which the state left ``d.bound`` or was not finite (``x``
+    is then the last good state), or ``-2 - s`` when a line's fairlead tension exceeded its
+    break threshold at local step ``s`` (the line is marked broken, ``d.event`` holds the line
     index and tension; the caller resumes from that step). Line tensions are recorded in
-    ``out_tens`` (rows, lines, [fairlead, anchor]).
+    ``d.out_tens`` (rows, lines, [fairlead, anchor]). Nothing is allocated: the scratch arrays
+    live in ``d``, and the phasor rotations of a time step are kept for the next call.
     """
-    k1 = np.empty(12)
-    k2 = np.empty(12)
-    k3 = np.empty(12)
-    k4 = np.empty(12)
-    xs = np.empty(12)
-    loads = np.zeros((N_LOADS, 6))
-    work = np.zeros((16, 6))
-    wt = np.zeros((omega.size, N_W, 6))
-    cs = np.zeros((omega.size + 1, 9))
-    for k in range(omega.size):
-        cs[k, 2] = np.cos(0.5 * omega[k] * dt)
-        cs[k, 3] = np.sin(0.5 * omega[k] * dt)
-        cs[k, 4] = np.cos(omega[k] * dt)
-        cs[k, 5] = np.sin(omega[k] * dt)
+    sc = d.sc
+    omega = d.omega
+    rk = d.rk
+    k1 = rk[0]
+    k2 = rk[1]
+    k3 = rk[2]
+    k4 = rk[3]
+    xs = rk[4]
+    cs = d.cs
+    if d.cs_dt[0] != dt:
+        for k in range(omega.size):
+            cs[k, 2] = np.cos(0.5 * omega[k] * dt)
+            cs[k, 3] = np.sin(0.5 * omega[k] * dt)
+            cs[k, 4] = np.cos(omega[k] * dt)
+            cs[k, 5] = np.sin(omega[k] * dt)
+        d.cs_dt[0] = dt
+    waves_on = omega.size > 0 and (sc[S_FIRST] > 0.5 or sc[S_SECOND] > 0.5)
+    qs = sc[S_QS] > 0.5
+    wind_half = d.wind_half
+    out_x = d.out_x
     for s in range(n_steps):
         k = k0 + s
         t = t0 + s * dt
-        if omega.size > 0 and (sc[S_FIRST] > 0.5 or sc[S_SECOND] > 0.5):
-            prepare_waves(x[5], headings, Xre, Xim, Dr, direction, wt)
+        if waves_on:
+            prepare_waves(x[5], d.headings, d.Xre, d.Xim, d.Dr, d.direction, d.wt)
         rec = (k % stride) == 0
-        rhs(
-            t,
-            x,
-            wind_half[2 * k],
-            mats,
-            MA_sym,
-            sc,
-            omega,
-            amp,
-            phase,
-            cosb,
-            sinb,
-            kappa,
-            wt,
-            wind_angles,
-            wind_C,
-            tau_ext,
-            k1,
-            loads,
-            rec,
-            work,
-            0,
-            cs,
-            ml,
-        )
-        if sc[S_QS] > 0.5:
-            brk = ml[10]
+        rhs(t, x, wind_half[2 * k], d, k1, rec, 0)
+        if qs:
+            brk = d.break_tension
+            active = d.active
             for i in range(brk.size):
-                if ml[6][i] > 0.5 and ml[8][i] > brk[i]:
-                    ml[6][i] = 0.0
-                    event[0] = i
-                    event[1] = ml[8][i]
+                if active[i] > 0.5 and d.t_fair[i] > brk[i]:
+                    active[i] = 0.0
+                    d.event[0] = i
+                    d.event[1] = d.t_fair[i]
                     return -2 - s
         if rec:
             row = k // stride
             if row < out_x.shape[0]:
                 out_x[row, :] = x
-                out_loads[row, :, :] = loads
-                out_zeta[row] = wave_elevation_at(
-                    t, x[0], x[1], omega, amp, phase, cosb, sinb, kappa
+                d.out_loads[row, :, :] = d.loads
+                d.out_zeta[row] = wave_elevation_at(
+                    t, x[0], x[1], omega, d.amp, d.phase, d.cosb, d.sinb, d.kappa
                 )
-                if sc[S_QS] > 0.5:
-                    for i in range(ml[8].size):
-                        out_tens[row, i, 0] = ml[8][i]
-                        out_tens[row, i, 1] = ml[9][i]
+                if qs:
+                    for i in range(d.t_fair.size):
+                        d.out_tens[row, i, 0] = d.t_fair[i]
+                        d.out_tens[row, i, 1] = d.t_anchor[i]
         for i in range(12):
             xs[i] = x[i] + 0.5 * dt * k1[i]
-        rhs(
-            t + 0.5 * dt,
-            xs,
-            wind_half[2 * k + 1],
-            mats,
-            MA_sym,
-            sc,
-            omega,
-            amp,
-            phase,
-            cosb,
-            sinb,
-            kappa,
-            wt,
-            wind_angles,
-            wind_C,
-            tau_ext,
-            k2,
-            loads,
-            False,
-            work,
-            1,
-            cs,
-            ml,
-        )
+        rhs(t + 0.5 * dt, xs, wind_half[2 * k + 1], d, k2, False, 1)
         for i in range(12):
             xs[i] = x[i] + 0.5 * dt * k2[i]
-        rhs(
-            t + 0.5 * dt,
-            xs,
-            wind_half[2 * k + 1],
-            mats,
-            MA_sym,
-            sc,
-            omega,
-            amp,
-            phase,
-            cosb,
-            sinb,
-            kappa,
-            wt,
-            wind_angles,
-            wind_C,
-            tau_ext,
-            k3,
-            loads,
-            False,
-            work,
-            1,
-            cs,
-            ml,
-        )
+        rhs(t + 0.5 * dt, xs, wind_half[2 * k + 1], d, k3, False, 1)
         for i in range(12):
             xs[i] = x[i] + dt * k3[i]
-        rhs(
-            t + dt,
-            xs,
-            wind_half[2 * k + 2],
-            mats,
-            MA_sym,
-            sc,
-            omega,
-            amp,
-            phase,
-            cosb,
-            sinb,
-            kappa,
-            wt,
-            wind_angles,
-            wind_C,
-            tau_ext,
-            k4,
-            loads,
-            False,
-            work,
-            2,
-            cs,
-            ml,
-        )
+        rhs(t + dt, xs, wind_half[2 * k + 2], d, k4, False, 2)
         ok = True
         for i in range(12):
             xn = x[i] + dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
-            if not np.isfinite(xn) or abs(xn) > bound[i]:
+            if not np.isfinite(xn) or abs(xn) > d.bound[i]:
                 ok = False
             xs[i] = xn
         if not ok:
@@ -573,63 +502,14 @@ def integrate(
 
 
 @njit(cache=True)
-def record_state(
-    t,
-    x,
-    wind_u,
-    mats,
-    MA_sym,
-    sc,
-    omega,
-    amp,
-    phase,
-    direction,
-    cosb,
-    sinb,
-    kappa,
-    headings,
-    Xre,
-    Xim,
-    Dr,
-    wind_angles,
-    wind_C,
-    tau_ext,
-    loads,
-    ml,
-):
-    """Loads and wave elevation at one instant (for the final sample of a run)."""
-    wt = np.zeros((omega.size, N_W, 6))
-    if omega.size > 0:
-        prepare_waves(x[5], headings, Xre, Xim, Dr, direction, wt)
-    xd = np.empty(12)
-    work = np.zeros((16, 6))
-    cs = np.zeros((omega.size + 1, 9))
-    rhs(
-        t,
-        x,
-        wind_u,
-        mats,
-        MA_sym,
-        sc,
-        omega,
-        amp,
-        phase,
-        cosb,
-        sinb,
-        kappa,
-        wt,
-        wind_angles,
-        wind_C,
-        tau_ext,
-        xd,
-        loads,
-        True,
-        work,
-        0,
-        cs,
-        ml,
-    )
-    return wave_elevation_at(t, x[0], x[1], omega, amp, phase, cosb, sinb, kappa)
+def record_state(t, x, wind_u, d, loads):
+    """Loads (into ``loads`` (N_LOADS, 6)) and wave elevation [m] at one instant (for the
+    final sample of a run); uses the scratch arrays of ``d``."""
+    if d.omega.size > 0:
+        prepare_waves(x[5], d.headings, d.Xre, d.Xim, d.Dr, d.direction, d.wt)
+    rhs(t, x, wind_u, d, d.rk[4], True, 0)
+    loads[:, :] = d.loads
+    return wave_elevation_at(t, x[0], x[1], d.omega, d.amp, d.phase, d.cosb, d.sinb, d.kappa)
 
 
 def mooring_lines(arrays: dict | None, break_tension=None, ballast=None):
@@ -670,4 +550,99 @@ def mooring_lines(arrays: dict | None, break_tension=None, ballast=None):
         np.zeros(n),
         np.ascontiguousarray(brk),
         np.zeros(6) if ballast is None else np.asarray(ballast, dtype=float),
+    )
+
+
+def pack(
+    *,
+    mats,
+    MA_sym,
+    sc,
+    wind_half,
+    bound,
+    ml,
+    waves=None,
+    wind=None,
+    tau_ext=None,
+    out_x=None,
+    out_loads=None,
+    out_zeta=None,
+    out_tens=None,
+    event=None,
+) -> PlantData:
+    """The :class:`PlantData` of a plant, its outputs and fresh scratch arrays.
+
+    Parameters
+    ----------
+    mats : (N_MATS, 6, 6) array
+        Stacked matrices, rows ``I_*``. [SI]
+    MA_sym : (6, 6) array
+        Symmetric part of the added mass. [kg, kg m, kg m^2]
+    sc : (N_SC,) array
+        Scalar parameters, slots ``S_*``.
+    wind_half : array
+        Wind speed at every half time step. [m/s]
+    bound : (12,) array
+        Divergence bounds of the state. [m, rad, m/s, rad/s]
+    ml : tuple
+        Quasi-static lines, :func:`mooring_lines` (its arrays are shared, not copied).
+    waves : tuple, optional
+        ``(omega, amp, phase, direction, kappa, headings, Xre, Xim, Dr)`` of the wave
+        components and their load tables (:mod:`posmoor.hydro.loads`); none by default.
+    wind : tuple, optional
+        ``(angles, C)`` of the wind coefficients; none by default.
+    tau_ext : (6,) array, optional
+        Held external load on the rig, body axes [N, N m]; shared (zeros by default).
+    out_x, out_loads, out_zeta, out_tens, event : arrays, optional
+        Output rows (n_out, 12), (n_out, N_LOADS, 6), (n_out,), (n_out, lines, 2) and the
+        line-break event (2,); shared (one row by default).
+    """
+    c = np.ascontiguousarray
+    if waves is None:
+        z = np.zeros(0)
+        e3 = np.zeros((0, 1, 6))
+        waves = (z, z, z, z, z, np.zeros(1), e3, e3, e3)
+    omega, amp, phase, direction, kappa, headings, Xre, Xim, Dr = (c(a, dtype=float) for a in waves)
+    if wind is None:
+        wind = (np.array([0.0, 2 * np.pi]), np.zeros((6, 2)))
+    n_lines = ml[2].size
+    if out_x is None:
+        out_x = np.zeros((1, 12))
+        out_loads = np.zeros((1, N_LOADS, 6))
+        out_zeta = np.zeros(1)
+    if out_tens is None:
+        out_tens = np.zeros((out_x.shape[0], n_lines, 2))
+    n = omega.size
+    return PlantData(
+        c(mats, dtype=float),
+        c(MA_sym, dtype=float),
+        c(sc, dtype=float),
+        c(wind_half, dtype=float),
+        c(bound, dtype=float),
+        omega,
+        amp,
+        phase,
+        direction,
+        np.cos(direction),
+        np.sin(direction),
+        kappa,
+        headings,
+        Xre,
+        Xim,
+        Dr,
+        c(wind[0], dtype=float),
+        c(wind[1], dtype=float),
+        *ml,
+        np.zeros(6) if tau_ext is None else tau_ext,
+        out_x,
+        out_loads,
+        out_zeta,
+        out_tens,
+        np.zeros(2) if event is None else event,
+        np.zeros((n, N_W, 6)),
+        np.zeros((n + 1, 9)),
+        np.full(1, np.nan),
+        np.zeros((16, 6)),
+        np.zeros((5, 12)),
+        np.zeros((N_LOADS, 6)),
     )

@@ -69,6 +69,37 @@ class Plant:
     wave_spectrum: tuple | None = None
     bound: Array = field(default_factory=lambda: np.full(12, np.inf))
 
+    def pack(self, sc: Array | None = None, **outputs) -> K.PlantData:
+        """The plant packed for the compiled kernel (:func:`posmoor.simulation.kernel.pack`).
+
+        ``sc`` replaces the scalar parameters (e.g. with the environment off); ``outputs``
+        are the keyword arrays of the kernel's :func:`~posmoor.simulation.kernel.pack`
+        (``tau_ext``, ``out_x``, ``out_loads``, ``out_zeta``, ``out_tens``, ``event``),
+        shared with the kernel.
+        """
+        waves = (
+            self.omega,
+            self.amp,
+            self.phase,
+            self.direction,
+            self.kappa,
+            self.headings,
+            self.Xre,
+            self.Xim,
+            self.Dr,
+        )
+        return K.pack(
+            mats=self.mats,
+            MA_sym=self.MA_sym,
+            sc=self.sc if sc is None else sc,
+            wind_half=self.wind_half,
+            bound=self.bound,
+            ml=self.ml,
+            waves=waves,
+            wind=(self.wind_angles, self.wind_C),
+            **outputs,
+        )
+
 
 def _natural_periods(M: Array, Gt: Array) -> dict:
     """Undamped periods of the coupled linear system M x'' + Gt x = 0, by dominant DOF [s].
