@@ -170,11 +170,12 @@ def _resolve_paths(data: dict, folder: Path) -> dict:
     return out
 
 
-_HYDRO_KEYS = ("database", "consistency")
+_HYDRO_KEYS = ("database", "consistency", "radiation")
 
 
 def _normalise_hydro(data: dict, source: str) -> dict:
-    """``hydro: {database: X, consistency: warn}`` -> ``hydro: X, hydro_consistency: warn``."""
+    """``hydro: {database: X, consistency: warn, radiation: memory}`` -> ``hydro: X,
+    hydro_consistency: warn, hydro_radiation: memory``."""
     h = data.get("hydro")
     if not isinstance(h, dict):
         return data
@@ -190,4 +191,6 @@ def _normalise_hydro(data: dict, source: str) -> dict:
     out["hydro"] = h.get("database")
     if "consistency" in h:
         out["hydro_consistency"] = h["consistency"]
+    if "radiation" in h:
+        out["hydro_radiation"] = h["radiation"]
     return out

@@ -297,6 +297,15 @@ class Scenario(_Model):
         f"differs from the vessel's by more than {100 * HYDRO_TOLERANCE:g} %: error (refuse) "
         "or warn; in a file also written hydro: {database: NAME, consistency: warn}",
     )
+    hydro_radiation: Literal["memory", "constant"] | None = Field(
+        None,
+        description="Radiation loads of the plant: memory (Cummins' equation: infinite-"
+        "frequency added mass plus the database's fitted state-space fluid memory, from "
+        "posmoor hydro fit-radiation; slow motions keep the database's low-frequency added "
+        "mass) or constant (the vessel's constant added mass M_A, no memory); null: memory "
+        "when the database has a radiation fit, constant otherwise (the built-in cyberrig1 "
+        "database has none); in a file also written hydro: {database: NAME, radiation: memory}",
+    )
     scale: float = Field(
         1.0,
         ge=1.0,

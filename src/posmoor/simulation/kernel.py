@@ -10,6 +10,11 @@ Wave loads: the excitation X_k and drift D_k of each component are interpolated 
 relative heading beta_k - psi once per step, with their derivatives in psi; the RK4 stages use
 the first-order expansion in the yaw change (exact for X, whose interpolation is linear inside a
 heading cell). Phases are exact at every stage.
+
+Radiation: constant added mass (the vessel's M_A in ``mats``), or Cummins' equation (Cummins
+1962; Perez and Fossen 2008) with A_inf in ``mats`` and the fitted state-space fluid memory
+(:mod:`posmoor.hydro.radiation`) as extra plant states in :class:`PlantData` (``xr``).
+Everything the loop needs is packed in one :class:`PlantData` structref (issue 10 item 5).
 """
 
 from __future__ import annotations
@@ -54,7 +59,9 @@ N_W = 6
 
 #: Field order of :class:`PlantData`: the plant's data, the quasi-static lines (the arrays of
 #: :func:`mooring_lines`, shared), the held external load and the outputs (shared with the
-#: caller's arrays), then the kernel's own scratch arrays.
+#: caller's arrays), the kernel's own scratch arrays, then the fluid-memory model (rows diag,
+#: up, lo, b, c of :meth:`~posmoor.hydro.radiation.RadiationModel.sparse_state_space`, its
+#: input and output DOFs), its states ``xr`` and their stage input, derivative and RK4 slopes.
 FIELDS = (
     "mats", "MA_sym", "sc", "wind_half", "bound",
     "omega", "amp", "phase", "direction", "cosb", "sinb", "kappa", "headings", "Xre", "Xim",
@@ -63,6 +70,7 @@ FIELDS = (
     "t_anchor", "break_tension", "ballast",
     "tau_ext", "out_x", "out_loads", "out_zeta", "out_tens", "event",
     "wt", "cs", "cs_dt", "work", "rk", "loads",
+    "rad", "rad_in", "rad_out", "xr", "xr_in", "xr_dot", "rk_r",
 )  # fmt: skip
 
 
@@ -227,7 +235,10 @@ def rhs(t, x, wind_u, d, xdot, record, stage):
 
     ``wind_u`` is the wind speed at this instant [m/s]; ``d`` the packed plant
     (:class:`PlantData`): its ``wt`` holds the step's wave tables (:func:`prepare_waves`),
-    ``work`` is a (16, 6) scratch array, ``cs`` and ``stage`` as in :func:`eval_waves`.
+    ``work`` is a (16, 6) scratch array, ``cs`` and ``stage`` as in :func:`eval_waves`. The
+    fluid-memory states at this stage are read from ``d.xr_in``, their derivative written to
+    ``d.xr_dot`` (the memory is driven by the velocity relative to the current, like the rest
+    of the hydrodynamics, thesis eq. 2.26).
     """
     sc = d.sc
     mats = d.mats
@@ -376,6 +387,20 @@ def rhs(t, x, wind_u, d, xdot, record, stage):
         for j in range(6):
             s += MA[i, j] * nucdot[j] - G[i, j] * x[j]
         f[i] = s
+    # Fluid memory (Cummins 1962): mu = Cr xr, xr_dot = Ar xr + Br nu_r, O(n states) in the
+    # modal form (at most two entries per row of Ar, one input and one output per state).
+    rad = d.rad
+    xr = d.xr_in
+    nx = xr.size
+    for m in range(nx):
+        xm = xr[m]
+        f[d.rad_out[m]] -= rad[4, m] * xm
+        a = rad[0, m] * xm + rad[3, m] * nu_r[d.rad_in[m]]
+        if m + 1 < nx:
+            a += rad[1, m] * xr[m + 1]
+        if m > 0:
+            a += rad[2, m] * xr[m - 1]
+        d.xr_dot[m] = a
     Minv = mats[I_MINV]
     for i in range(6):
         s = 0.0
@@ -451,13 +476,22 @@ def integrate(x, t0, k0, n_steps, dt, stride, d):
     qs = sc[S_QS] > 0.5
     wind_half = d.wind_half
     out_x = d.out_x
+    xr = d.xr
+    xr_in = d.xr_in
+    xr_dot = d.xr_dot
+    rk_r = d.rk_r
+    nx = xr.size
     for s in range(n_steps):
         k = k0 + s
         t = t0 + s * dt
         if waves_on:
             prepare_waves(x[5], d.headings, d.Xre, d.Xim, d.Dr, d.direction, d.wt)
         rec = (k % stride) == 0
+        for m in range(nx):
+            xr_in[m] = xr[m]
         rhs(t, x, wind_half[2 * k], d, k1, rec, 0)
+        for m in range(nx):
+            rk_r[0, m] = xr_dot[m]
         if qs:
             brk = d.break_tension
             active = d.active
@@ -481,12 +515,22 @@ def integrate(x, t0, k0, n_steps, dt, stride, d):
                         d.out_tens[row, i, 1] = d.t_anchor[i]
         for i in range(12):
             xs[i] = x[i] + 0.5 * dt * k1[i]
+        for m in range(nx):
+            xr_in[m] = xr[m] + 0.5 * dt * rk_r[0, m]
         rhs(t + 0.5 * dt, xs, wind_half[2 * k + 1], d, k2, False, 1)
+        for m in range(nx):
+            rk_r[1, m] = xr_dot[m]
         for i in range(12):
             xs[i] = x[i] + 0.5 * dt * k2[i]
+        for m in range(nx):
+            xr_in[m] = xr[m] + 0.5 * dt * rk_r[1, m]
         rhs(t + 0.5 * dt, xs, wind_half[2 * k + 1], d, k3, False, 1)
+        for m in range(nx):
+            rk_r[2, m] = xr_dot[m]
         for i in range(12):
             xs[i] = x[i] + dt * k3[i]
+        for m in range(nx):
+            xr_in[m] = xr[m] + dt * rk_r[2, m]
         rhs(t + dt, xs, wind_half[2 * k + 2], d, k4, False, 2)
         ok = True
         for i in range(12):
@@ -494,10 +538,17 @@ def integrate(x, t0, k0, n_steps, dt, stride, d):
             if not np.isfinite(xn) or abs(xn) > d.bound[i]:
                 ok = False
             xs[i] = xn
+        for m in range(nx):
+            xn = xr[m] + dt / 6.0 * (rk_r[0, m] + 2.0 * rk_r[1, m] + 2.0 * rk_r[2, m] + xr_dot[m])
+            if not np.isfinite(xn):
+                ok = False
+            rk_r[3, m] = xn
         if not ok:
             return s
         for i in range(12):
             x[i] = xs[i]
+        for m in range(nx):
+            xr[m] = rk_r[3, m]
     return -1
 
 
@@ -507,6 +558,7 @@ def record_state(t, x, wind_u, d, loads):
     final sample of a run); uses the scratch arrays of ``d``."""
     if d.omega.size > 0:
         prepare_waves(x[5], d.headings, d.Xre, d.Xim, d.Dr, d.direction, d.wt)
+    d.xr_in[:] = d.xr
     rhs(t, x, wind_u, d, d.rk[4], True, 0)
     loads[:, :] = d.loads
     return wave_elevation_at(t, x[0], x[1], d.omega, d.amp, d.phase, d.cosb, d.sinb, d.kappa)
@@ -569,6 +621,7 @@ def pack(
     out_zeta=None,
     out_tens=None,
     event=None,
+    radiation=None,
 ) -> PlantData:
     """The :class:`PlantData` of a plant, its outputs and fresh scratch arrays.
 
@@ -596,6 +649,11 @@ def pack(
     out_x, out_loads, out_zeta, out_tens, event : arrays, optional
         Output rows (n_out, 12), (n_out, N_LOADS, 6), (n_out,), (n_out, lines, 2) and the
         line-break event (2,); shared (one row by default).
+    radiation : tuple, optional
+        ``(rad, j_in, i_out)`` of the fluid-memory model: ``rad`` (5, nx) the rows diag, up,
+        lo, b, c and ``j_in``, ``i_out`` (nx,) the 0-based input and output DOFs of
+        :meth:`~posmoor.hydro.radiation.RadiationModel.sparse_state_space`; none by default.
+        Its states start at zero (the rig at rest before t = 0).
     """
     c = np.ascontiguousarray
     if waves is None:
@@ -613,6 +671,10 @@ def pack(
     if out_tens is None:
         out_tens = np.zeros((out_x.shape[0], n_lines, 2))
     n = omega.size
+    if radiation is None:
+        radiation = (np.zeros((5, 0)), np.zeros(0, np.int64), np.zeros(0, np.int64))
+    rad = c(radiation[0], dtype=float)
+    nx = rad.shape[1]
     return PlantData(
         c(mats, dtype=float),
         c(MA_sym, dtype=float),
@@ -645,4 +707,11 @@ def pack(
         np.zeros((16, 6)),
         np.zeros((5, 12)),
         np.zeros((N_LOADS, 6)),
+        rad,
+        c(radiation[1], dtype=np.int64),
+        c(radiation[2], dtype=np.int64),
+        np.zeros(nx),
+        np.zeros(nx),
+        np.zeros(nx),
+        np.zeros((5, nx)),
     )

@@ -68,6 +68,11 @@ class Plant:
     ml: tuple = ()
     wave_spectrum: tuple | None = None
     bound: Array = field(default_factory=lambda: np.full(12, np.inf))
+    #: "memory" (Cummins: A_inf in ``mats``, the fitted fluid memory in ``radiation``) or
+    #: "constant" (the vessel's constant M_A)
+    radiation_mode: str = "constant"
+    #: (rad (5, nx), j_in (nx,), i_out (nx,)) of the fluid-memory model, or None
+    radiation: tuple | None = None
 
     def pack(self, sc: Array | None = None, **outputs) -> K.PlantData:
         """The plant packed for the compiled kernel (:func:`posmoor.simulation.kernel.pack`).
@@ -97,6 +102,7 @@ class Plant:
             ml=self.ml,
             waves=waves,
             wind=(self.wind_angles, self.wind_C),
+            radiation=self.radiation,
             **outputs,
         )
 
@@ -144,7 +150,9 @@ def resolve_vessel_and_database(sc: Scenario):
         vessel = scale_vessel(vessel, lam, sc.water_density)
     hydro_name = sc.hydro or vessel.hydro
     db = None
-    if hydro_name and (sc.waves.spectrum != "none" and sc.waves.hs > 0):
+    waves_on = sc.waves.spectrum != "none" and sc.waves.hs > 0
+    # still water needs no database, unless the fluid memory is asked for (decay tests)
+    if hydro_name and (waves_on or sc.hydro_radiation == "memory"):
         try:
             db = load_database(hydro_name)
         except (ValueError, FileNotFoundError, OSError) as err:
@@ -164,7 +172,19 @@ def build_plant(sc: Scenario, n_steps: int) -> Plant:
 
     problems: list[str] = []
     vessel, db = resolve_vessel_and_database(sc)
-    M = vessel.M_RB + vessel.M_A
+    radiation = _radiation_model(sc, vessel, db)
+    if radiation is None:
+        M = vessel.M_RB + vessel.M_A
+        M_kernel = M
+        MA_kernel = vessel.M_A
+        MA_slow = vessel.M_A
+    else:
+        # Cummins: inertia with A_inf, the memory adds (A(0) - A_inf) for slow motions, so
+        # the mooring design and the natural periods use the low-frequency mass M_RB + A(0).
+        MA_kernel = radiation.added_mass_inf
+        M_kernel = vessel.M_RB + MA_kernel
+        MA_slow = _low_frequency_added_mass(db)
+        M = vessel.M_RB + MA_slow
     # Mooring slot.
     system = None
     D_mo = np.diag(sc.mooring.damping) if sc.mooring.damping else np.zeros((6, 6))
@@ -200,6 +220,14 @@ def build_plant(sc: Scenario, n_steps: int) -> Plant:
         mooring = None
     periods = _natural_periods(M, vessel.G + G_mo)
     finite = [T for T in periods.values() if np.isfinite(T)]
+    if radiation is not None:
+        fastest = float(np.abs(np.linalg.eigvals(radiation.state_space()[0])).max())
+        if fastest * sc.dt > 2.5:
+            problems.append(
+                f"dt = {sc.dt} s: too long for the fluid-memory states of hydro.radiation = "
+                f"memory (fastest pole {fastest:.3g} 1/s; RK4 needs |pole| dt < 2.8); allowed: "
+                f"dt <= {2.5 / fastest:.3g} s"
+            )
     if finite and sc.dt > min(finite) / 10:
         dof = min((T, d) for d, T in periods.items())[1]
         problems.append(
@@ -289,9 +317,9 @@ def build_plant(sc: Scenario, n_steps: int) -> Plant:
         wpar = (0.0, 0.0, 0.0, 0.0, 0.0)
 
     mats = np.zeros((K.N_MATS, 6, 6))
-    mats[K.I_MINV] = np.linalg.inv(M)
+    mats[K.I_MINV] = np.linalg.inv(M_kernel)
     mats[K.I_MRB] = vessel.M_RB
-    mats[K.I_MA] = vessel.M_A
+    mats[K.I_MA] = MA_kernel
     mats[K.I_DL] = vessel.D_L
     mats[K.I_DQ] = vessel.D_Q
     mats[K.I_G] = vessel.G
@@ -346,7 +374,7 @@ def build_plant(sc: Scenario, n_steps: int) -> Plant:
     )
     return Plant(
         mats=mats,
-        MA_sym=0.5 * (vessel.M_A + vessel.M_A.T),
+        MA_sym=0.5 * (MA_slow + MA_slow.T),
         sc=scal,
         waves=comps,
         omega=c(arrays[0]),
@@ -371,7 +399,54 @@ def build_plant(sc: Scenario, n_steps: int) -> Plant:
         bound=bound,
         mooring_system=system,
         ml=ml,
+        radiation_mode="constant" if radiation is None else "memory",
+        radiation=None if radiation is None else _radiation_arrays(radiation),
     )
+
+
+def _radiation_model(sc: Scenario, vessel, db):
+    """The fluid-memory model the plant integrates, or None for constant added mass.
+
+    ``hydro_radiation``: "memory" needs a database with a radiation fit (ScenarioError naming
+    the field otherwise), "constant" never uses one, null uses it when the database has one.
+    """
+    fit = None if db is None else db.radiation
+    mode = sc.hydro_radiation or ("memory" if fit is not None else "constant")
+    if mode == "constant":
+        return None
+    if fit is None:
+        name = sc.hydro or vessel.hydro
+        why = (
+            "the scenario has no hydrodynamic database (hydro: null and the vessel names none)"
+            if not name
+            else f"the database {name!r} has no radiation fit"
+        )
+        raise _scenario_error(
+            [
+                f"hydro.radiation = 'memory': {why}; allowed: a database written by "
+                "'posmoor hydro fit-radiation DATABASE -o FILE.nc' (hydro: FILE.nc), or "
+                "hydro.radiation: constant"
+            ],
+            sc.name,
+        )
+    return fit
+
+
+def _low_frequency_added_mass(db) -> Array:
+    """Low-frequency added mass of the database: its A(0) when it has one (the fit is made to
+    keep it), else A at its lowest tabulated frequency (the fit follows the data there).
+
+    The memory plant's natural periods and period-designed mooring use M_RB + this (its slow
+    motions carry it through the memory, on top of A_inf). [kg, kg m, kg m^2]
+    """
+    a = db.added_mass_zero if db.added_mass_zero is not None else db.added_mass[0]
+    return 0.5 * (a + a.T)
+
+
+def _radiation_arrays(model) -> tuple:
+    """(rad (5, nx), j_in, i_out): the modal state space in the kernel's O(nx) form."""
+    diag, up, lo, b, j_in, c, i_out = model.sparse_state_space()
+    return (np.ascontiguousarray(np.stack([diag, up, lo, b, c])), j_in, i_out)
 
 
 def _load_layout(sc: Scenario):
