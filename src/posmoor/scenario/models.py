@@ -16,6 +16,7 @@ from posmoor.control.backstepping import BacksteppingConfig
 from posmoor.control.config import ControlConfig
 from posmoor.environment import spectra
 from posmoor.guidance.setpoint_chasing import SetpointChasingConfig
+from posmoor.hil.config import HilConfig
 from posmoor.navigation.config import ObserverConfig
 from posmoor.sensors.config import SensorsConfig
 from posmoor.thrusters.config import ThrustersConfig
@@ -353,6 +354,11 @@ class Scenario(_Model):
         None,
         description="Thruster assistance: allocation and thruster dynamics in the loop; "
         "null: no thrusters",
+    )
+    hil: HilConfig | None = Field(
+        None,
+        description="Hardware in the loop: NMEA 0183 output, external thruster commands with "
+        "a watchdog, pacing (docs/hil-and-fmu.md); null: none",
     )
 
     @model_validator(mode="after")

@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING
 from posmoor.control import blocks as control_blocks
 from posmoor.errors import ScenarioError
 from posmoor.guidance import blocks as guidance_blocks
+from posmoor.hil import blocks as hil_blocks
 from posmoor.mooring import dynamic_block
 from posmoor.navigation import blocks as navigation_blocks
 from posmoor.scenario.loader import load_scenario
@@ -32,6 +33,7 @@ if TYPE_CHECKING:
 BUILDERS: tuple = (
     dynamic_block,
     navigation_blocks,
+    hil_blocks,  # NMEA out after the sensors; external thrust commands (issue 16)
     guidance_blocks,
     control_blocks,
     thruster_blocks,

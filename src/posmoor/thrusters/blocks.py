@@ -480,4 +480,8 @@ def scenario_blocks(scenario: Any, plant: Any) -> list:
     th = scenario.thrusters
     if th is None or not th.enabled:
         return []
+    hil = getattr(scenario, "hil", None)
+    if hil is not None and hil.commands is not None:
+        # an external controller sends thrust_cmd / alpha_cmd (posmoor.hil): no allocation
+        return build_blocks(th, scenario, plant)[1:]
     return build_blocks(th, scenario, plant)
