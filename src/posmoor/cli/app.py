@@ -65,6 +65,9 @@ def _register_blocks() -> None:
     from posmoor.cli import design as cli_design  # posmoor check, posmoor report (issue 15)
 
     app.registered_commands += cli_design.app.registered_commands
+    from posmoor.cli import hil as cli_hil  # posmoor fmu build (issue 16)
+
+    app.add_typer(cli_hil.app, name="fmu")
 
 
 _register_blocks()
