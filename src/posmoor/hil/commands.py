@@ -260,8 +260,10 @@ class CommandReceiver:
 class Pacer:
     """Discrete block without signals: holds simulated time to the wall clock times ``speed``.
 
-    At each update it sleeps until ``wall0 + t / speed``; when the simulation falls more than
-    one sample behind, it records one event saying so (the machine cannot hold the pace).
+    At each update it sleeps until ``wall0 + t / speed`` (``wall0``: the wall clock at its first
+    update); when the simulation falls more than one sample behind, it re-bases the wall clock
+    there (no burst to catch up), records one event saying so (the machine cannot hold the
+    pace), and ``max_lag`` keeps the largest lag [s].
     """
 
     name = "hil_pacer"
@@ -273,19 +275,25 @@ class Pacer:
         self.outputs: dict = {}
 
     def reset(self, t0: float, bus: Bus) -> None:
-        self.wall0 = time.monotonic() - t0 / self.speed
+        self.wall0: float | None = None  # set by the first update: after the kernel compiles
         self.late_reported = False
         self.max_lag = 0.0
 
     def update(self, t: float, bus: Bus) -> None:
+        if self.wall0 is None:
+            self.wall0 = time.monotonic() - t / self.speed
         lag = (time.monotonic() - self.wall0) - t / self.speed
         if lag < 0:
             time.sleep(-lag)
             return
         self.max_lag = max(self.max_lag, lag)
-        if lag > self.sample_time and not self.late_reported:
-            self.late_reported = True
-            bus.events.append(
-                (t, f"hil pacing: simulation {lag:.2f} s behind the wall clock at speed "
-                    f"{self.speed:g}x (the machine cannot hold this speed)"),
-            )  # fmt: skip
+        if lag > self.sample_time:
+            # soft real time: re-base on the wall clock instead of racing to catch up, so that
+            # a stall does not turn into a burst of messages to the equipment under test
+            self.wall0 += lag
+            if not self.late_reported:
+                self.late_reported = True
+                bus.events.append(
+                    (t, f"hil pacing: simulation {lag:.2f} s behind the wall clock at speed "
+                        f"{self.speed:g}x (the machine cannot hold this speed; re-based)"),
+                )  # fmt: skip
