@@ -105,6 +105,9 @@ def _compare(res, ds):
         assert np.allclose(res["time"], ds["time"].sel(time=t, method="nearest").values)
         scale = max(1.0, float(np.max(np.abs(ref))))
         np.testing.assert_allclose(res[name], ref, rtol=0, atol=1e-6 * scale, err_msg=name)
+        print(
+            f"{name}: largest |FMU - simulate| / scale = {np.max(np.abs(res[name] - ref)) / scale:.2e}"
+        )
 
 
 def test_fmu_passes_fmpy_validation_and_declares_the_interface(rig_fmu):
