@@ -105,9 +105,8 @@ def _compare(res, ds):
         assert np.allclose(res["time"], ds["time"].sel(time=t, method="nearest").values)
         scale = max(1.0, float(np.max(np.abs(ref))))
         np.testing.assert_allclose(res[name], ref, rtol=0, atol=1e-6 * scale, err_msg=name)
-        print(
-            f"{name}: largest |FMU - simulate| / scale = {np.max(np.abs(res[name] - ref)) / scale:.2e}"
-        )
+        worst = np.max(np.abs(res[name] - ref)) / scale
+        print(f"{name}: largest |FMU - simulate| / scale = {worst:.2e}")
 
 
 def test_fmu_passes_fmpy_validation_and_declares_the_interface(rig_fmu):
@@ -156,8 +155,24 @@ def test_bad_build_input_is_refused(tmp_path):
 
 
 def test_step_not_a_multiple_of_dt_is_refused(rig_fmu, tmp_path):
-    with pytest.raises(RuntimeError, match="fmi2DoStep failed"):
-        _simulate(rig_fmu, tmp_path, stop_time=1.0, step_size=0.3, output_interval=0.3)
+    # the slave itself, in this process (no FMU binary loaded: pythonfmu issue 228)
+    import zipfile
+
+    from posmoor.fmu.slave import PosmoorSlave
+
+    with zipfile.ZipFile(rig_fmu) as z:
+        z.extractall(tmp_path)
+    slave = PosmoorSlave(instance_name="t", resources=str(tmp_path / "resources"))
+    slave.setup_experiment(0.0, 2.0, None)
+    slave.exit_initialization_mode()
+    try:
+        assert slave.do_step(0.0, 0.4)
+        with pytest.raises(ValueError, match="0.3 s is not a whole multiple of .* dt = 0.2 s"):
+            slave.do_step(0.4, 0.3)
+    finally:
+        slave.terminate()
+    with pytest.raises(ValueError, match="startTime = 5.0 s; allowed: 0"):
+        slave.setup_experiment(5.0, 10.0, None)
 
 
 def test_open_loop_keeps_sensors_and_drops_the_control_system():
