@@ -88,10 +88,10 @@ def _add_initial_unknowns(fmu: Path) -> None:
             root = ET.fromstring(data)
             ms = root.find("ModelStructure")
             outputs = ms.find("Outputs") if ms is not None else None
-            if outputs is not None and ms.find("InitialUnknowns") is None:
+            if ms is not None and outputs is not None and ms.find("InitialUnknowns") is None:
                 iu = ET.Element("InitialUnknowns")
                 for u in outputs:
-                    ET.SubElement(iu, "Unknown", index=u.get("index"))
+                    ET.SubElement(iu, "Unknown", index=str(u.get("index")))
                 ms.insert(list(ms).index(outputs) + 1, iu)
             data = ET.tostring(root, encoding="UTF-8", xml_declaration=True)
         out.append((info, data))

@@ -24,6 +24,7 @@ from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Integer, Real
 
 from posmoor.constants import DOF_NAMES
 from posmoor.scenario.loader import scenario_from_dict
+from posmoor.scenario.models import Scenario
 from posmoor.signals import U_LOAD6, Bus, Port, Signal
 from posmoor.simulation.engine import Simulation
 
@@ -54,7 +55,7 @@ def open_loop(data: dict) -> dict:
 def _outputs_of(sim: Simulation) -> list[tuple[str, str, int, str]]:
     """(FMU name, signal, index, units) of every output: the sensors' measurements (entries a
     sensor never measures are left out), then the true eta, nu and line tensions."""
-    out = []
+    out: list[tuple[str, str, int, str]] = []
     wired = sim.wiring.signals
     for sig in ("y_position", "y_gyro", "y_wind", "y_tension"):
         if sig not in wired:
@@ -63,7 +64,8 @@ def _outputs_of(sim: Simulation) -> list[tuple[str, str, int, str]]:
         for i in range(n):
             if sig == "y_gyro" and i < 3:
                 continue  # a gyro measures p, q, r only
-            if sig == "y_position" and sim.scenario.sensors.position.dofs == "3dof":
+            sensors = sim.scenario.sensors
+            if sig == "y_position" and sensors is not None and sensors.position.dofs == "3dof":
                 if i not in (0, 1, 5):
                     continue
             label = DOF_NAMES[i] if wired[sig].dims == ("dof",) else str(i + 1)
@@ -198,7 +200,7 @@ class PosmoorSlave(Fmi2Slave):
             )
         )
 
-    def _scenario(self, top: dict | None = None):
+    def _scenario(self, top: dict | None = None) -> Scenario:
         d = yaml.safe_load(yaml.safe_dump(self._data))  # a deep copy
         d["seed"] = int(self._params["seed"])
         for name, v in self._params.items():
@@ -214,7 +216,9 @@ class PosmoorSlave(Fmi2Slave):
         d.update(top or {})
         return scenario_from_dict(d, "fmu parameters")
 
-    def setup_experiment(self, start_time: float, stop_time: float | None, tolerance) -> None:
+    def setup_experiment(
+        self, start_time: float, stop_time: float | None, tolerance: float | None
+    ) -> None:
         if start_time != 0.0:
             raise ValueError(f"startTime = {start_time} s; allowed: 0 (posmoor starts at t = 0)")
         self._stop_time = stop_time
@@ -229,8 +233,8 @@ class PosmoorSlave(Fmi2Slave):
         for _, sig, _, _ in self._outs:
             s = probe.wiring.signals[sig]
             reads[sig] = Port(tuple(s.shape), s.units)
-        self._gate = Gate(sc.dt, reads)
-        self._sim = Simulation(sc, [self._gate], plant=probe.plant)
+        self._gate = gate = Gate(sc.dt, reads)
+        self._sim = Simulation(sc, [gate], plant=probe.plant)
         self._dt = sc.dt
         self._gate.target = 0.0
         self._thread = threading.Thread(target=self._run, name="posmoor-fmu", daemon=True)
@@ -238,6 +242,7 @@ class PosmoorSlave(Fmi2Slave):
         self._receive()
 
     def _run(self) -> None:
+        assert self._gate is not None
         try:
             self._sim.run()
         except _Stop:
@@ -247,6 +252,7 @@ class PosmoorSlave(Fmi2Slave):
             self._gate.to_master.put(None)
 
     def _receive(self) -> None:
+        assert self._gate is not None
         msg = self._gate.to_master.get(timeout=HANDOVER_TIMEOUT)
         if msg is None:
             raise RuntimeError(f"posmoor FMU: the simulation stopped: {self._error}")
@@ -262,11 +268,12 @@ class PosmoorSlave(Fmi2Slave):
                 f"communication step {step_size} s is not a whole multiple of the scenario's "
                 f"dt = {self._dt} s"
             )
+        assert self._gate is not None, "do_step before exit_initialization_mode"
         self._gate.to_engine.put((current_time + step_size, self.u.copy()))
         self._receive()
         return True
 
     def terminate(self) -> None:
-        if self._thread is not None and self._thread.is_alive():
+        if self._gate is not None and self._thread is not None and self._thread.is_alive():
             self._gate.to_engine.put(None)
             self._thread.join(timeout=10.0)

@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
+
+import numpy as np
 
 from posmoor.hil.commands import CommandReceiver, Pacer
 from posmoor.hil.nmea import NmeaEmitter, stamp_of
@@ -78,13 +81,20 @@ def scenario_blocks(scenario: Any, plant: Any) -> list:
             )
         _whole_multiple(c.period, scenario.dt, "hil.commands.period", "dt")
         thrusters = resolve_thrusters(th, plant.vessel)
+        clock: Callable[[float], str] | None = None
+        if emitter is not None:
+            e = emitter
+
+            def clock(t: float) -> str:  # simulated time -> the GGA time field
+                return stamp_of(e.utc(t))
+
         blocks.append(
             CommandReceiver(
                 c,
                 len(thrusters),
-                [t.alpha0 for t in thrusters],
+                np.array([t.alpha0 for t in thrusters]),
                 lock_step=hil.pacing == "lock-step",
-                stamp_of=(lambda t, e=emitter: stamp_of(e.utc(t))) if emitter else None,
+                stamp_of=clock,
                 resend=emitter.resend if emitter else None,
             )
         )

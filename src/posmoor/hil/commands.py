@@ -18,6 +18,7 @@ import select
 import socket
 import time
 import weakref
+from collections.abc import Callable
 
 import numpy as np
 
@@ -128,8 +129,8 @@ class CommandReceiver:
         n_thrusters: int,
         alpha0: np.ndarray,
         lock_step: bool = False,
-        stamp_of=None,
-        resend=None,
+        stamp_of: Callable[[float], str] | None = None,
+        resend: Callable[[], None] | None = None,
     ):
         self.cfg = cfg
         self.sample_time = float(cfg.period)
@@ -156,7 +157,8 @@ class CommandReceiver:
     @property
     def address(self) -> tuple[str, int]:
         """The bound (host, port)."""
-        return self.sock.getsockname()
+        host, port = self.sock.getsockname()
+        return str(host), int(port)
 
     def reset(self, t0: float, bus: Bus) -> None:
         self.thrust = np.zeros(self.n)
@@ -191,7 +193,7 @@ class CommandReceiver:
         self.received += 1
 
     def _drain(self, t: float, bus: Bus) -> list[dict]:
-        out = []
+        out: list[dict] = []
         while True:
             try:
                 data = self.sock.recv(MAX_DATAGRAM + 1)
@@ -236,6 +238,7 @@ class CommandReceiver:
         self._write(bus)
 
     def _lock_step(self, t: float, bus: Bus) -> None:
+        assert self.stamp_of is not None  # lock-step is built with the emitter's clock
         want = self.stamp_of(float(bus["nmea_fix_time"]))
         t_start = time.monotonic()
         deadline = t_start + self._timeout()

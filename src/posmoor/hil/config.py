@@ -8,9 +8,9 @@ from __future__ import annotations
 
 import ipaddress
 from datetime import UTC, datetime
-from typing import Literal
+from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, field_validator, model_validator
 
 _CFG = ConfigDict(extra="forbid", allow_inf_nan=False, validate_assignment=True)
 
@@ -24,6 +24,22 @@ SENTENCES = ("gga", "hdt", "pashr")
 
 class _Model(BaseModel):
     model_config = _CFG
+
+
+def _iso(v: object) -> object:
+    """ISO 8601 text to a datetime (YAML gives a datetime already; JSON and overrides text)."""
+    if isinstance(v, str):
+        try:
+            return datetime.fromisoformat(v)
+        except ValueError:
+            raise ValueError(
+                f"hil.nmea.start_utc = {v!r} is not an ISO 8601 date and time; allowed: "
+                "e.g. 2014-06-01T00:00:00Z"
+            ) from None
+    return v
+
+
+UtcTime = Annotated[datetime, BeforeValidator(_iso)]
 
 
 def _ipv4(value: str, field: str) -> str:
@@ -62,7 +78,7 @@ class NmeaConfig(_Model):
         le=500.0,
         description="Height of the NED origin (CO at rest) above the ellipsoid [m], -500..500",
     )
-    start_utc: datetime | str = Field(
+    start_utc: UtcTime = Field(
         datetime(2014, 6, 1, tzinfo=UTC),
         description="UTC date and time of t = 0 (ISO 8601, e.g. 2014-06-01T00:00:00Z)",
     )
@@ -91,15 +107,7 @@ class NmeaConfig(_Model):
 
     @field_validator("start_utc")
     @classmethod
-    def _utc(cls, v: datetime | str) -> datetime:
-        if isinstance(v, str):  # YAML gives a datetime; JSON and overrides give text
-            try:
-                v = datetime.fromisoformat(v)
-            except ValueError:
-                raise ValueError(
-                    f"hil.nmea.start_utc = {v!r} is not an ISO 8601 date and time; allowed: "
-                    "e.g. 2014-06-01T00:00:00Z"
-                ) from None
+    def _utc(cls, v: datetime) -> datetime:
         return v.replace(tzinfo=UTC) if v.tzinfo is None else v.astimezone(UTC)
 
 
@@ -181,7 +189,7 @@ class HilConfig(_Model):
                 "hil.pacing = 'lock-step' pairs each command with the GGA it answers: it "
                 "needs both hil.nmea and hil.commands; allowed otherwise: real-time or none"
             )
-        if self.pacing == "lock-step" and "gga" not in self.nmea.sentences:
+        if self.pacing == "lock-step" and self.nmea and "gga" not in self.nmea.sentences:
             raise ValueError(
                 f"hil.pacing = 'lock-step' pairs commands with GGA time stamps, but "
                 f"hil.nmea.sentences = {self.nmea.sentences} has no gga"

@@ -93,7 +93,7 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
 
     vessel = load_vessel(args.vessel)
-    th = resolve_thrusters(ThrustersConfig(), vessel)
+    th = resolve_thrusters(ThrustersConfig.model_validate({}), vessel)
     pos = np.array([t.position for t in th])
     fmax = np.array([t.max_thrust or t.bollard_thrust_forward for t in th])
     alloc = Allocator(pos, fmax)

@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 import socket
 import weakref
+from collections.abc import Callable
 from datetime import datetime, timedelta
 from functools import reduce
 
@@ -175,7 +176,13 @@ class NmeaEmitter:
 
     name = "nmea_output"
 
-    def __init__(self, cfg: NmeaConfig, sample_time: float, latency: float = 0.0, sink=None):
+    def __init__(
+        self,
+        cfg: NmeaConfig,
+        sample_time: float,
+        latency: float = 0.0,
+        sink: Callable[[str], None] | None = None,
+    ):
         self.cfg = cfg
         self.sample_time = float(sample_time)
         self.latency = float(latency)
