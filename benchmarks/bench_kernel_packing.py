@@ -89,8 +89,8 @@ def lumped_variants() -> dict[str, float]:
     fp = r[:, -1, :].copy()
     z = np.zeros_like(fp)
     args = (
-        lines.seg_length, lines.ea, lines.ba, lines.mass_per_length, lines.wet_weight,
-        lines.diameter, lines.cd_normal, lines.cd_axial, lines.ca_normal, lines.ca_axial,
+        # the per-line arrays of the homogeneous kernels (the attributes are per element)
+        *lines._line_arrays,
         lines.rho_water, lines.water_depth, lines.kb, lines.cb, lines.mu, lines.v_fric,
         lines.stick, lines.current, 0.0,
         lines._r_mid, lines._v_mid, lines._fnet, lines._acc, lines._damp, lines._segf,

@@ -189,7 +189,7 @@ def test_builtin_composition_layouts_and_system_stiffness():
         det = line_details(sys_)
         assert det[0]["touchdown_segment"] == 1
         assert det[0]["fibre_on_seabed"] is False
-    with pytest.raises(MooringError, match="time-domain simulation"):
+    with pytest.raises(MooringError, match="mooring.type: dynamic"):
         load_layout("north-sea-cwc").kernel_arrays()
 
 
@@ -253,12 +253,15 @@ def test_cli_reports_segments_and_touchdown():
     assert 0.0 < ln["touchdown_distance"] < 832.0
 
 
-def test_time_domain_run_on_a_composition_is_refused_naming_the_field():
-    # multi-segment lines are solved statically only: the run's plant refuses them before t = 0
+def test_quasi_static_time_domain_run_on_a_composition_is_refused_naming_the_field():
+    # the compiled quasi-static kernel takes homogeneous lines: the run's plant refuses a
+    # composition before t = 0 and points to mooring.type: dynamic
     from posmoor.errors import ScenarioError
     from posmoor.scenario.loader import load_scenario
     from posmoor.simulation.plant import build_plant
 
     sc = load_scenario("default", ["duration=10", "mooring.layout=north-sea-cwc"])
-    with pytest.raises(ScenarioError, match=r"mooring.layout = 'north-sea-cwc'.*segments"):
+    with pytest.raises(
+        ScenarioError, match=r"mooring.layout = 'north-sea-cwc'.*segments.*mooring.type: dynamic"
+    ):
         build_plant(sc, 50)

@@ -56,7 +56,8 @@ def test_static_state_converges_to_catenary_with_segments():
         assert change < 1e-6
         if ref is None:
             # Frictionless seabed in both (MoorDyn's default).
-            ref = solve_catenary(x_f, DEPTH - 15.0, LENGTH, lines.ea[0], lines.wet_weight[0], 0.0)
+            ea, w = lines.ea[0, 0], lines.wet_weight[0, 0]
+            ref = solve_catenary(x_f, DEPTH - 15.0, LENGTH, ea, w, 0.0)
         t_f, t_a = lines.tensions()
         errors.append((abs(t_f[0] / ref.t_f - 1.0), abs(t_a[0] / ref.t_a - 1.0)))
     e_f = [e[0] for e in errors]

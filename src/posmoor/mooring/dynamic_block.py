@@ -75,18 +75,30 @@ class DynamicMooringBlock:
                 np.sin(np.deg2rad(sc.current.direction_deg)),
             ]
         )
-        sysm.kernel_arrays()  # refuses multi-segment lines by name (lumped model: one type)
-        lts = [c.segments[0].line_type for c in sysm.lines]
-        self.lines = LumpedMassLines.from_catenary(
-            sysm.anchors,
-            pos,
-            sysm.length,
-            lts,
-            sc.mooring.segments,
-            sysm.depth,
-            current=cur,
-            rho_water=sc.water_density,
-        )
+        if all(c.is_homogeneous for c in sysm.lines):
+            lts = [c.segments[0].line_type for c in sysm.lines]
+            self.lines = LumpedMassLines.from_catenary(
+                sysm.anchors,
+                pos,
+                sysm.length,
+                lts,
+                sc.mooring.segments,
+                sysm.depth,
+                current=cur,
+                rho_water=sc.water_density,
+            )
+        else:
+            # Multi-segment lines (issue 15): elements per composition segment in proportion
+            # to its length, clump weights and buoys as point loads at the joints.
+            self.lines = LumpedMassLines.from_compositions(
+                sysm.anchors,
+                pos,
+                sysm.lines,
+                sc.mooring.segments,
+                sysm.depth,
+                current=cur,
+                rho_water=sc.water_density,
+            )
         self.lines.settle()
         self.lines.t = t0
         self.p0, self.v0 = pos, vel

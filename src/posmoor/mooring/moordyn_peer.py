@@ -57,10 +57,12 @@ class MoorDynPeer:
         Unstretched line lengths. [m]
     n_segments : int
         Segments per line.
-    diameter, mass_per_length, ea, ba : ndarray, shape (N,)
+    diameter, mass_per_length, ea, ba : ndarray, shape (N,) or (N, n)
         Hydrodynamic (volume-equivalent) diameter [m], mass per length [kg/m], axial stiffness
-        [N], internal damping BA [N s] (the same numbers as the posmoor model).
-    cd_normal, cd_axial, ca_normal, ca_axial : ndarray, shape (N,)
+        [N], internal damping BA [N s] (the same numbers as the posmoor model), per line or per
+        element: a line whose elements differ (a composition) is written as one MoorDyn line
+        per run of equal elements, joined by free points.
+    cd_normal, cd_axial, ca_normal, ca_axial : ndarray, shape (N,) or (N, n)
         Morison coefficients, with the same definitions in both codes (normal drag per
         diameter D, axial drag ``CdAx`` per perimeter pi D), so they are written as they are.
     water_depth : float
@@ -76,6 +78,15 @@ class MoorDynPeer:
         (references.md).
     rho_water, g : float
         [kg/m^3], [m/s^2]
+    seg_length : ndarray, shape (N, n), optional
+        Element lengths (default ``length / n_segments``). [m]
+    point_mass, point_volume : ndarray, shape (N, n+1), optional
+        Clump weights and buoys at the nodes where sublines join (MoorDyn free points with
+        this mass [kg] and volume [m^3], CdA = Ca = 0).
+    nodes : ndarray, shape (N, n+1, 3), optional
+        Node positions (NED) that place the free points where sublines join, e.g. posmoor's
+        settled state (default: on the anchor-fairlead chord; MoorDyn's IC solver then has
+        far to go). [m]
     """
 
     anchors: NDArray[np.float64]
@@ -99,16 +110,31 @@ class MoorDynPeer:
     ic_tmax: float = 300.0
     rho_water: float = 1025.0
     g: float = 9.81
+    seg_length: NDArray[np.float64] | None = None
+    point_mass: NDArray[np.float64] | None = None
+    point_volume: NDArray[np.float64] | None = None
+    nodes: NDArray[np.float64] | None = None
     _system: object = field(default=None, init=False, repr=False)
     _tmpdir: object = field(default=None, init=False, repr=False)
 
     @classmethod
     def from_lumped(cls, lines, **kwargs) -> MoorDynPeer:
-        """The MoorDyn twin of a ``LumpedMassLines`` (same lines, segments, coefficients)."""
+        """The MoorDyn twin of a ``LumpedMassLines`` (same lines, segments, coefficients, point
+        loads; a load-strain table is refused, MoorDyn's nonlinear EA files are not written)."""
+        if np.any(lines._ls_n > 0):
+            raise ValueError(
+                "MoorDynPeer: elements with a load-strain table are not written (MoorDyn's "
+                "nonlinear EA lookup files are not supported by the peer); use a linear EA"
+            )
         return cls(
             anchors=lines.r[:, 0, :].copy(),
             fairleads=lines.r[:, -1, :].copy(),
-            length=lines.seg_length * lines.n_segments,
+            nodes=lines.r.copy(),
+            length=lines.seg_length.sum(axis=1),
+            seg_length=lines.seg_length.copy(),
+            point_mass=lines.point_mass.copy(),
+            point_volume=(lines.point_mass * lines.g - lines.point_weight)
+            / (lines.rho_water * lines.g),
             n_segments=lines.n_segments,
             diameter=lines.diameter.copy(),
             mass_per_length=lines.mass_per_length.copy(),
@@ -130,9 +156,51 @@ class MoorDynPeer:
     def n_lines(self) -> int:
         return len(self.length)
 
+    def _element(self, name: str) -> NDArray[np.float64]:
+        # A per-line or per-element property as (N, n).
+        v = np.asarray(getattr(self, name), dtype=float)
+        return np.broadcast_to(v[:, None] if v.ndim == 1 else v, (self.n_lines, self.n_segments))
+
+    def _runs(self) -> list[list[tuple[int, int, int]]]:
+        """Per line, the runs of equal elements: (first element, last + 1, type index)."""
+        props = ("diameter", "mass_per_length", "ea", "ba", "cd_normal", "ca_normal",
+                 "cd_axial", "ca_axial")  # fmt: skip
+        cols = np.stack([self._element(p) for p in props], axis=-1)
+        seg = self._seg()
+        nn = self.n_segments + 1
+        pm = np.zeros((self.n_lines, nn)) if self.point_mass is None else self.point_mass
+        pv = np.zeros((self.n_lines, nn)) if self.point_volume is None else self.point_volume
+        self._types: list[NDArray[np.float64]] = []
+        out = []
+        for i in range(self.n_lines):
+            runs = []
+            k0 = 0
+            for k in range(1, self.n_segments + 1):
+                if (
+                    k == self.n_segments
+                    or pm[i, k] != 0.0
+                    or pv[i, k] != 0.0
+                    or not (np.array_equal(cols[i, k], cols[i, k0]) and seg[i, k] == seg[i, k0])
+                ):
+                    known = [
+                        t for t, row in enumerate(self._types) if np.array_equal(row, cols[i, k0])
+                    ]
+                    if not known:
+                        self._types.append(cols[i, k0])
+                    runs.append((k0, k, known[0] if known else len(self._types) - 1))
+                    k0 = k
+            out.append(runs)
+        return out
+
+    def _seg(self) -> NDArray[np.float64]:
+        if self.seg_length is not None:
+            return np.asarray(self.seg_length, dtype=float)
+        return np.repeat((np.asarray(self.length) / self.n_segments)[:, None], self.n_segments, 1)
+
     def input_text(self) -> str:
         """The MoorDyn v2 input file."""
         n = self.n_lines
+        runs = self._runs()
         out = [
             "--------------------- MoorDyn Input File (posmoor peer) ---------------------",
             "generated by posmoor.mooring.moordyn_peer",
@@ -140,12 +208,10 @@ class MoorDynPeer:
             "TypeName Diam Mass/m EA BA/-zeta EI Cd Ca CdAx CaAx",
             "(name) (m) (kg/m) (N) (N-s/-) (N-m^2) (-) (-) (-) (-)",
         ]
-        for i in range(n):
+        for t, (d, m, ea, ba, cdn, can, cdt, cat) in enumerate(self._types):
             out.append(
-                f"type{i + 1} {_f(self.diameter[i])} {_f(self.mass_per_length[i])} "
-                f"{_f(self.ea[i])} {_f(self.ba[i])} 0.0 {_f(self.cd_normal[i])} "
-                f"{_f(self.ca_normal[i])} "
-                f"{_f(self.cd_axial[i])} {_f(self.ca_axial[i])}"
+                f"type{t + 1} {_f(d)} {_f(m)} {_f(ea)} {_f(ba)} 0.0 {_f(cdn)} {_f(can)} "
+                f"{_f(cdt)} {_f(cat)}"
             )
         out += [
             "---------------------- POINTS ----------------------------------------------",
@@ -154,20 +220,48 @@ class MoorDynPeer:
         ]
         anc = ned_to_md(self.anchors)
         fai = ned_to_md(self.fairleads)
+        pm = np.zeros((n, self.n_segments + 1)) if self.point_mass is None else self.point_mass
+        pv = np.zeros((n, self.n_segments + 1)) if self.point_volume is None else self.point_volume
+        # Point numbering: every line's anchor and fairlead first (2i+1, 2i+2, so that the
+        # coupled points come in line order), then the free joints.
+        lines_out = []
+        free = []
+        pid = 2 * n
+        self._top_line = []
         for i in range(n):
             a, f = anc[i], fai[i]
             out.append(f"{2 * i + 1} Fixed {_f(a[0])} {_f(a[1])} {_f(a[2])} 0 0 0 0")
             out.append(f"{2 * i + 2} Coupled {_f(f[0])} {_f(f[1])} {_f(f[2])} 0 0 0 0")
+            seg = self._seg()[i]
+            lo = 2 * i + 1
+            for j, (k0, k1, t) in enumerate(runs[i]):
+                if j == len(runs[i]) - 1:
+                    hi = 2 * i + 2
+                else:
+                    pid += 1
+                    hi = pid
+                    # joint position: the given node, or on the anchor-fairlead chord (MoorDyn
+                    # finds the static state itself from its IC solver)
+                    if self.nodes is not None:
+                        x = ned_to_md(self.nodes[i, k1])
+                    else:
+                        x = a + (f - a) * float(seg[:k1].sum() / seg.sum())
+                    free.append(
+                        f"{hi} Free {_f(x[0])} {_f(x[1])} {_f(x[2])} {_f(pm[i, k1])} "
+                        f"{_f(pv[i, k1])} 0 0"
+                    )
+                lines_out.append((t, lo, hi, float(seg[k0:k1].sum()), k1 - k0))
+                lo = hi
+            self._top_line.append(len(lines_out))
+        out += free
         out += [
             "---------------------- LINES -----------------------------------------------",
             "ID LineType AttachA AttachB UnstrLen NumSegs LineOutputs",
             "(#) (name) (#) (#) (m) (-) (-)",
         ]
-        for i in range(n):
-            out.append(
-                f"{i + 1} type{i + 1} {2 * i + 1} {2 * i + 2} {_f(self.length[i])} "
-                f"{self.n_segments} -"
-            )
+        self._sublines = lines_out
+        for j, (t, lo, hi, length, nseg) in enumerate(lines_out):
+            out.append(f"{j + 1} type{t + 1} {lo} {hi} {_f(length)} {nseg} -")
         out += [
             "---------------------- OPTIONS ---------------------------------------------",
             f"{_f(self.dt)} dtM",
@@ -229,22 +323,26 @@ class MoorDynPeer:
         """
         import moordyn
 
-        n = self.n_segments
-        return np.array(
-            [
-                np.linalg.norm(moordyn.GetLineNodeForce(moordyn.GetLine(self._system, i + 1), n))
-                for i in range(self.n_lines)
-            ]
-        )
+        out = []
+        for i in range(self.n_lines):
+            j = self._top_line[i]  # 1-based MoorDyn line of the fairlead's subline
+            nseg = self._sublines[j - 1][4]
+            ln = moordyn.GetLine(self._system, j)
+            out.append(np.linalg.norm(moordyn.GetLineNodeForce(ln, nseg)))
+        return np.array(out)
 
     def node_positions(self, line: int) -> NDArray[np.float64]:
         """Node positions of line ``line`` (0-based), NED, shape (n+1, 3). [m]"""
         import moordyn
 
-        ln = moordyn.GetLine(self._system, line + 1)
-        return ned_to_md(
-            np.array([moordyn.GetLineNodePos(ln, k) for k in range(self.n_segments + 1)])
-        )
+        last = self._top_line[line]
+        first = self._top_line[line - 1] + 1 if line > 0 else 1
+        pts = []
+        for j in range(first, last + 1):
+            ln = moordyn.GetLine(self._system, j)
+            nseg = self._sublines[j - 1][4]
+            pts += [moordyn.GetLineNodePos(ln, k) for k in range(0 if j == first else 1, nseg + 1)]
+        return ned_to_md(np.array(pts))
 
     def close(self) -> None:
         import moordyn

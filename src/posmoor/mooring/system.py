@@ -752,9 +752,10 @@ class MooringSystem:
             if not comp.is_homogeneous:
                 raise MooringError(
                     f"line {i + 1}: {comp.n_segments} segments / {len(comp.point_loads)} point "
-                    "loads; time-domain simulation (the compiled quasi-static kernel and the "
-                    "lumped-mass lines) takes one homogeneous segment per line; multi-segment "
-                    "lines are solved statically (posmoor mooring, posmoor check) for now"
+                    "loads; the compiled quasi-static kernel of the time domain takes one "
+                    "homogeneous segment per line; simulate multi-segment lines with "
+                    "mooring.type: dynamic (lumped-mass lines) or solve them statically "
+                    "(posmoor mooring, posmoor check)"
                 )
         c = np.ascontiguousarray
         return {

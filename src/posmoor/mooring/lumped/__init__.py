@@ -1,12 +1,15 @@
 """Dynamic lumped-mass mooring lines (thesis section 2.3.1, eq. 2.13-2.20; Hall & Goupee 2015).
 
-N lines of n equal segments each, anchor node fixed, fairlead node driven by the rig motion,
-compiled with Numba and sub-stepped inside the vessel step. Frames: NED positions, seabed at
+N lines of n segments each (equal, or following a line composition), anchor node fixed,
+fairlead node driven by the rig motion, compiled with Numba and sub-stepped inside the vessel
+step. Frames: NED positions, seabed at
 z = +water_depth. The peer is MoorDyn v2 (see ``posmoor.mooring.moordyn_peer``).
 
 Modules: :mod:`.kernels` (compiled forces, advance, end forces, energy), :mod:`.packed` (the
-same kernels on one packed structref), :mod:`.stability` (RK2 step-size estimate),
-:mod:`.lines` (the :class:`LumpedMassLines` class). Every public name stays importable from
+same kernels on one packed structref), :mod:`.composed` (the kernels with per-element
+properties and point loads, for multi-segment lines), :mod:`.stability` (RK2 step-size
+estimate), :mod:`.lines` (the :class:`LumpedMassLines` class, ``from_catenary`` and
+``from_compositions``). Every public name stays importable from
 ``posmoor.mooring.lumped``.
 """
 

@@ -9,9 +9,11 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from posmoor.constants import GRAVITY, RHO_SEA
-from posmoor.mooring.catenary import catenary_profile, solve_catenary
-from posmoor.mooring.line_types import LineType
-from posmoor.mooring.lumped import packed
+from posmoor.mooring.catenary import _eval_suspended, catenary_profile, solve_catenary
+from posmoor.mooring.composition import solve_composition
+from posmoor.mooring.line_types import LineComposition, LineType
+from posmoor.mooring.lumped import composed, packed
+from posmoor.mooring.lumped.composed import ComposedData, composed_energy
 from posmoor.mooring.lumped.kernels import lumped_energy
 from posmoor.mooring.lumped.packed import LineData
 from posmoor.mooring.lumped.stability import rk2_stable_dt
@@ -22,6 +24,51 @@ def _per_line(value, n: int, name: str) -> NDArray[np.float64]:
     if not np.all(np.isfinite(arr)):
         raise ValueError(f"{name}={value!r} must be finite")
     return arr
+
+
+def _per_element(value, n_lines: int, n: int, name: str) -> NDArray[np.float64]:
+    """A per-line (L,) or per-element (L, n) property as a contiguous (L, n) array."""
+    arr = np.asarray(value, dtype=float)
+    if arr.ndim == 1:
+        arr = arr[:, None] if arr.shape[0] == n_lines else arr[None, :]
+    try:
+        out = np.ascontiguousarray(np.broadcast_to(arr, (n_lines, n)), dtype=float).copy()
+    except ValueError:
+        raise ValueError(
+            f"{name} has shape {np.shape(value)}; give one value, one per line ({n_lines}) or "
+            f"one per element, shape ({n_lines}, {n})"
+        ) from None
+    if not np.all(np.isfinite(out)):
+        raise ValueError(f"{name}={value!r} must be finite")
+    return out
+
+
+def element_counts(lengths: Sequence[float], n_segments: int) -> list[int]:
+    """Elements per composition segment: proportional to its length (largest remainder), at
+    least one each, ``n_segments`` in all, so that element lengths are as even as the
+    segments allow.
+
+    Raises
+    ------
+    ValueError
+        When ``n_segments`` is smaller than the number of composition segments.
+    """
+    lengths = [float(x) for x in lengths]
+    if n_segments < len(lengths):
+        raise ValueError(
+            f"n_segments={n_segments!r} is fewer than the {len(lengths)} segments of the line "
+            "composition; each needs at least one element"
+        )
+    total = sum(lengths)
+    raw = [n_segments * x / total for x in lengths]
+    counts = [max(1, math.floor(r)) for r in raw]
+    while sum(counts) > n_segments:  # the minimum of one pushed the sum over: trim the longest
+        j = max(range(len(counts)), key=lambda m: counts[m] - raw[m] if counts[m] > 1 else -1e9)
+        counts[j] -= 1
+    while sum(counts) < n_segments:
+        j = max(range(len(counts)), key=lambda m: raw[m] - counts[m])
+        counts[j] += 1
+    return counts
 
 
 class LumpedMassLines:
@@ -51,15 +98,20 @@ class LumpedMassLines:
     ----------
     r, v : ndarray, shape (L, n+1, 3)
         Node positions [m] and velocities [m/s], NED, anchor first.
-    seg_length, ea, ba, mass_per_length, wet_weight, diameter : ndarray, shape (L,)
-        Unstretched segment length [m], EA [N], BA [N s], mass [kg/m], submerged weight [N/m],
-        hydrodynamic diameter [m].
-    cd_normal, cd_axial, ca_normal, ca_axial : ndarray, shape (L,)
+    seg_length, ea, ba, mass_per_length, wet_weight, diameter : ndarray, shape (L, n)
+        Per element: unstretched length [m], EA [N], BA [N s], mass [kg/m], submerged weight
+        [N/m], hydrodynamic diameter [m] (uniform along a homogeneous line; those of the
+        composition's segment an element lies in otherwise, see ``from_compositions``).
+    cd_normal, cd_axial, ca_normal, ca_axial : ndarray, shape (L, n)
         Morison coefficients with MoorDyn's definitions (``Cd``, ``CdAx``, ``Ca``, ``CaAx``):
         normal drag per projected area D, axial drag per surface area pi D (thesis eq.
         2.16a/b), so a MoorDyn or MoorPy line type means the same here.
     mu : ndarray, shape (L,)
-        Seabed friction coefficient of each line [-] (its line type's ``seabed_friction``).
+        Seabed friction coefficient of each line [-] (its line type's ``seabed_friction``; a
+        composition's anchor segment's, the one that lies on the seabed).
+    point_mass, point_weight : ndarray, shape (L, n+1)
+        Point load at each node (clump weights, buoys at a composition's joints): mass [kg]
+        and net weight, positive down [N].
     water_depth, kb, cb, v_fric : float
         Seabed depth [m], stiffness [Pa/m], damping [Pa s/m], friction saturation speed
         [m/s] (MoorDyn v2's 1 / FricDamp).
@@ -97,19 +149,47 @@ class LumpedMassLines:
         rho_water: float = RHO_SEA,
         g: float = GRAVITY,
         dt: float | None = None,
+        point_mass: ArrayLike | None = None,
+        point_weight: ArrayLike | None = None,
+        load_strain: Sequence[Sequence[tuple | None]] | None = None,
     ) -> None:
         self.r = np.ascontiguousarray(r, dtype=float)
-        n_lines = self.r.shape[0]
+        n_lines, nn = self.r.shape[0], self.r.shape[1]
+        ne = nn - 1
         self.v = np.zeros_like(self.r)
-        self.seg_length = _per_line(seg_length, n_lines, "seg_length")
-        self.ea = _per_line(ea, n_lines, "ea")
-        self.ba = _per_line(ba, n_lines, "ba")
-        self.mass_per_length = _per_line(mass_per_length, n_lines, "mass_per_length")
-        self.diameter = _per_line(diameter, n_lines, "diameter")
-        self.cd_normal = _per_line(cd_normal, n_lines, "cd_normal")
-        self.cd_axial = _per_line(cd_axial, n_lines, "cd_axial")
-        self.ca_normal = _per_line(ca_normal, n_lines, "ca_normal")
-        self.ca_axial = _per_line(ca_axial, n_lines, "ca_axial")
+        self.seg_length = _per_element(seg_length, n_lines, ne, "seg_length")
+        self.ea = _per_element(ea, n_lines, ne, "ea")
+        self.ba = _per_element(ba, n_lines, ne, "ba")
+        self.mass_per_length = _per_element(mass_per_length, n_lines, ne, "mass_per_length")
+        self.diameter = _per_element(diameter, n_lines, ne, "diameter")
+        self.cd_normal = _per_element(cd_normal, n_lines, ne, "cd_normal")
+        self.cd_axial = _per_element(cd_axial, n_lines, ne, "cd_axial")
+        self.ca_normal = _per_element(ca_normal, n_lines, ne, "ca_normal")
+        self.ca_axial = _per_element(ca_axial, n_lines, ne, "ca_axial")
+        # Point loads at nodes (clump weights, buoys): mass and net weight, positive down.
+        self.point_mass = np.zeros((n_lines, nn))
+        self.point_weight = np.zeros((n_lines, nn))
+        if point_mass is not None:
+            self.point_mass[:] = np.asarray(point_mass, dtype=float)
+        if point_weight is not None:
+            self.point_weight[:] = np.asarray(point_weight, dtype=float)
+        if not (np.all(np.isfinite(self.point_mass)) and np.all(self.point_mass >= 0.0)):
+            raise ValueError("point_mass must be finite and >= 0 kg at every node")
+        if not np.all(np.isfinite(self.point_weight)):
+            raise ValueError("point_weight must be finite at every node")
+        self._pnt = np.ascontiguousarray(np.stack((self.point_mass, self.point_weight), axis=-1))
+        # Load-strain tables per element (fibre ropes), padded: rows (strain, tension).
+        tables = [[None] * ne for _ in range(n_lines)] if load_strain is None else load_strain
+        k_max = max([2] + [len(t[0]) for row in tables for t in row if t is not None])
+        self._ls_tab = np.zeros((n_lines, ne, k_max, 2))
+        self._ls_n = np.zeros((n_lines, ne), dtype=np.int64)
+        for i, row in enumerate(tables):
+            for k, tab in enumerate(row):
+                if tab is not None:
+                    m = len(tab[0])
+                    self._ls_tab[i, k, :m, 0] = tab[0]
+                    self._ls_tab[i, k, :m, 1] = tab[1]
+                    self._ls_n[i, k] = m
         self.rho_water = float(rho_water)
         self.g = float(g)
         # Submerged weight from the same diameter that carries buoyancy and added mass (the
@@ -138,7 +218,7 @@ class LumpedMassLines:
             # RK2 amplifies every undamped oscillation: the axial modes need internal damping
             # and the seabed spring needs its damper, or no step is stable
             raise ValueError(
-                f"no stable sub-step: internal damping ba={self.ba.tolist()!r} N s and "
+                f"no stable sub-step: internal damping ba={np.unique(self.ba).tolist()!r} N s and "
                 f"seabed_damping={self.cb!r} Pa s/m must both be > 0 for the explicit RK2 "
                 "scheme, or give dt explicitly"
             )
@@ -153,14 +233,32 @@ class LumpedMassLines:
         self._t_fair = np.zeros(n_lines)
         self._t_anchor = np.zeros(n_lines)
         # Packed for the compiled kernels (one structref, see posmoor.mooring.lumped.packed):
-        # it shares these arrays; the scalars are fixed from here on.
-        self._data = LineData(
+        # it shares these arrays; the scalars are fixed from here on. Lines that are uniform
+        # along their length (no composition, no point load) run on the homogeneous kernels
+        # with per-line arrays, the others on the per-element ones (lumped.composed, which
+        # explains why there are two).
+        per_line = (
             self.seg_length, self.ea, self.ba, self.mass_per_length, self.wet_weight,
             self.diameter, self.cd_normal, self.cd_axial, self.ca_normal, self.ca_axial,
+        )  # fmt: skip
+        self.composed = bool(
+            np.any(self._ls_n > 0)
+            or np.any(self._pnt != 0.0)
+            or any(np.any(a != a[:, :1]) for a in per_line)
+        )
+        work = (
             self.rho_water, self.water_depth, self.kb, self.cb, self.mu, self.v_fric,
             self.stick, self.current, self.free_end, self._r_mid, self._v_mid, self._fnet,
             self._acc, self._damp, self._segf, self._rig, self._t_fair, self._t_anchor,
         )  # fmt: skip
+        if self.composed:
+            self._kernels = composed
+            self._data = ComposedData(*per_line, self._pnt, self._ls_tab, self._ls_n, *work)
+        else:
+            self._kernels = packed
+            #: the per-line property arrays the homogeneous kernels take
+            self._line_arrays = tuple(np.ascontiguousarray(a[:, 0]) for a in per_line)
+            self._data = LineData(*self._line_arrays, *work)
         self._update_forces()
 
     # ---- construction ----------------------------------------------------------------------
@@ -286,6 +384,116 @@ class LumpedMassLines:
             dt=dt,
         )
 
+    @classmethod
+    def from_compositions(
+        cls,
+        anchors: ArrayLike,
+        fairleads: ArrayLike,
+        compositions: Sequence[LineComposition],
+        n_segments: int,
+        water_depth: float,
+        current: ArrayLike = (0.0, 0.0),
+        *,
+        damping_ratio: float = 0.5,
+        seabed_stiffness: float = 3.0e6,
+        seabed_damping: float = 3.0e5,
+        seabed_friction: float | ArrayLike | None = None,
+        friction_velocity: float = 0.005,
+        rho_water: float = RHO_SEA,
+        g: float = GRAVITY,
+        dt: float | None = None,
+    ) -> LumpedMassLines:
+        """Multi-segment lines (chain, wire, polyester; clump weights and buoys at the joints)
+        whose nodes start on the static multi-segment catenary, at rest.
+
+        Each composition segment gets elements in proportion to its length
+        (:func:`element_counts`), at least one, ``n_segments`` per line in all, so that every
+        joint is a node. An element carries its segment's EA (or load-strain table), mass,
+        diameter and Morison coefficients (MoorDyn's definitions, as ``from_catenary``); the
+        internal damping is ``damping_ratio`` of critical for the element, BA = zeta l0
+        sqrt(EA m), per segment. A point load is a lumped mass and net weight at its joint's
+        node (a MoorDyn point with Ca = CdA = 0). The nodes start on the quasi-static
+        composition (:func:`posmoor.mooring.composition.solve_composition`), each element's
+        end on the suspended catenary of its segment (an element with a table with its secant
+        EA), so ``settle`` has only the discretisation to remove.
+
+        Parameters
+        ----------
+        anchors, fairleads : array_like, shape (L, 3)
+            NED. [m]
+        compositions : sequence of LineComposition
+            One per line, segments from the anchor.
+        n_segments : int
+            Elements per line (at least the number of composition segments, and >= 2).
+        water_depth : float
+            [m]
+        current : array_like, shape (2,) or (3,)
+            [m/s]
+        damping_ratio, seabed_stiffness, seabed_damping, friction_velocity, rho_water, g, dt
+            As for ``from_catenary``.
+        seabed_friction : float or array_like, optional
+            Per line; default the anchor segment's ``seabed_friction``. [-]
+
+        Returns
+        -------
+        LumpedMassLines
+        """
+        anc = np.atleast_2d(np.asarray(anchors, dtype=float))
+        fai = np.atleast_2d(np.asarray(fairleads, dtype=float))
+        comps = list(compositions)
+        if anc.shape != fai.shape or anc.shape[1] != 3 or len(comps) != anc.shape[0]:
+            raise ValueError(
+                f"anchors {anc.shape}, fairleads {fai.shape} and {len(comps)} compositions: "
+                "need (L, 3), (L, 3) and L"
+            )
+        n = int(n_segments)
+        if n < 2:
+            raise ValueError(f"n_segments={n_segments!r} must be >= 2")
+        n_lines = len(comps)
+        keys = ("seg", "ea", "ba", "m", "d", "cdn", "cdt", "can", "cat")
+        el = {k: np.empty((n_lines, n)) for k in keys}
+        pm = np.zeros((n_lines, n + 1))
+        pw = np.zeros((n_lines, n + 1))
+        tables: list[list[tuple | None]] = []
+        r = np.empty((n_lines, n + 1, 3))
+        for i, comp in enumerate(comps):
+            counts = element_counts([sg.length for sg in comp.segments], n)
+            row: list[tuple | None] = []
+            j = 0
+            joint_node = [0]
+            for sg, c in zip(comp.segments, counts, strict=True):
+                lt = sg.line_type
+                l0 = sg.length / c
+                sl = slice(j, j + c)
+                el["seg"][i, sl] = l0
+                el["ea"][i, sl] = lt.ea
+                el["ba"][i, sl] = damping_ratio * l0 * math.sqrt(lt.ea * lt.mass_per_length)
+                el["m"][i, sl] = lt.mass_per_length
+                el["d"][i, sl] = lt.d_volume
+                el["cdn"][i, sl] = lt.cd_normal
+                el["cdt"][i, sl] = lt.cd_axial
+                el["can"][i, sl] = lt.ca_normal
+                el["cat"][i, sl] = lt.ca_axial
+                row += [lt.load_strain] * c
+                j += c
+                joint_node.append(j)
+            for p in comp.point_loads:
+                pm[i, joint_node[p.joint]] += p.mass
+                pw[i, joint_node[p.joint]] += p.net_weight(rho_water, g)
+            tables.append(row)
+            r[i] = _composition_nodes(comp, counts, anc[i], fai[i], water_depth, rho_water, g)
+        if seabed_friction is None:
+            mu = np.array([c.segments[0].line_type.seabed_friction for c in comps])
+        else:
+            mu = _per_line(seabed_friction, n_lines, "seabed_friction")
+        return cls(
+            r, el["seg"], el["ea"], el["ba"], el["m"], el["d"], el["cdn"], el["cdt"],
+            el["can"], el["cat"], water_depth, current=current,
+            seabed_stiffness=seabed_stiffness, seabed_damping=seabed_damping,
+            seabed_friction=mu, friction_velocity=friction_velocity, rho_water=rho_water, g=g,
+            dt=dt, point_mass=pm, point_weight=pw, load_strain=tables,
+        )  # fmt: skip
+
     # ---- properties ------------------------------------------------------------------------
 
     @property
@@ -298,18 +506,29 @@ class LumpedMassLines:
 
     def stable_dt(self) -> float:
         """Largest stable RK2 sub-step over all lines (``rk2_stable_dt``). [s]"""
-        steps = []
+        # Per element (the materials of a composition differ); an element with a load-strain
+        # table at its stiffest tangent (the table's steepest slope, which also holds beyond
+        # it). Point masses only slow the joints' modes down, so they are left out (safe side).
+        seen: dict[tuple, float] = {}
         for i in range(self.n_lines):
-            h = rk2_stable_dt(
-                self.seg_length[i], self.ea[i], self.ba[i], self.mass_per_length[i],
-                self.diameter[i], self.ca_normal[i], self.ca_axial[i], self.kb, self.cb,
-                self.rho_water, self.n_segments,
-            )  # fmt: skip
-            steps.append(h)
-        return min(steps)
+            for k in range(self.n_segments):
+                ea = self.ea[i, k]
+                m = self._ls_n[i, k]
+                if m > 0:
+                    tab = self._ls_tab[i, k, :m]
+                    ea = max(ea, float(np.max(np.diff(tab[:, 1]) / np.diff(tab[:, 0]))))
+                key = (
+                    self.seg_length[i, k], ea, self.ba[i, k], self.mass_per_length[i, k],
+                    self.diameter[i, k], self.ca_normal[i, k], self.ca_axial[i, k],
+                )  # fmt: skip
+                if key not in seen:
+                    seen[key] = rk2_stable_dt(
+                        *key, self.kb, self.cb, self.rho_water, self.n_segments
+                    )
+        return min(seen.values())
 
     def _update_forces(self) -> None:
-        packed.forces(self.r, self.v, self._data, 0.0)
+        self._kernels.forces(self.r, self.v, self._data, 0.0)
         self._end_forces(np.zeros((self.n_lines, 3)))
 
     # ---- time stepping ---------------------------------------------------------------------
@@ -351,12 +570,14 @@ class LumpedMassLines:
         fv0 = np.ascontiguousarray(fairlead_vel0, dtype=float).reshape(self.n_lines, 3)
         fv1 = np.ascontiguousarray(fairlead_vel1, dtype=float).reshape(self.n_lines, 3)
         n_sub = max(1, math.ceil(dt_vessel / self.dt - 1e-9))
-        packed.advance(self.r, self.v, self._data, float(dt_vessel), n_sub, fp0, fp1, fv0, fv1, 0.0)
+        self._kernels.advance(
+            self.r, self.v, self._data, float(dt_vessel), n_sub, fp0, fp1, fv0, fv1, 0.0
+        )
         self.t = t + dt_vessel
         return self._end_forces((fv1 - fv0) / dt_vessel)
 
     def _end_forces(self, fair_acc: NDArray[np.float64]) -> NDArray[np.float64]:
-        packed.end_forces(self.r, self._data, fair_acc)
+        self._kernels.end_forces(self.r, self._data, fair_acc)
         return self._rig.copy()
 
     def settle(
@@ -415,7 +636,7 @@ class LumpedMassLines:
         change = math.inf
         elapsed = 0.0
         while elapsed < duration:
-            packed.advance(
+            self._kernels.advance(
                 self.r, self.v, self._data, float(check), n_sub, fp, fp, zero, zero, float(relax)
             )
             elapsed += check
@@ -447,9 +668,17 @@ class LumpedMassLines:
 
     def energy(self) -> NDArray[np.float64]:
         """Kinetic, elastic, gravitational-buoyant and seabed-spring energy per line. [J]"""
+        if self.composed:
+            return composed_energy(
+                self.r, self.v, self.seg_length, self.ea, self.mass_per_length,
+                self.wet_weight, self.diameter, self.ca_normal, self.ca_axial, self._pnt,
+                self._ls_tab, self._ls_n, self.rho_water, self.water_depth, self.kb,
+            )  # fmt: skip
+        c = np.ascontiguousarray
         return lumped_energy(
-            self.r, self.v, self.seg_length, self.ea, self.mass_per_length, self.wet_weight,
-            self.diameter, self.ca_normal, self.ca_axial, self.rho_water, self.water_depth,
+            self.r, self.v, c(self.seg_length[:, 0]), c(self.ea[:, 0]),
+            c(self.mass_per_length[:, 0]), c(self.wet_weight[:, 0]), c(self.diameter[:, 0]),
+            c(self.ca_normal[:, 0]), c(self.ca_axial[:, 0]), self.rho_water, self.water_depth,
             self.kb,
         )  # fmt: skip
 
@@ -481,6 +710,56 @@ def _catenary_nodes(anchor, fairlead, length, ea, w, cb, depth, n_segments):
     nodes[:, 1] = anchor[1] + prof.x * u[1]
     nodes[:, 2] = anchor[2] - prof.z
     # The profile ends on the fairlead up to the solver tolerance; pin the ends exactly.
+    nodes[0] = anchor
+    nodes[-1] = fairlead
+    return nodes
+
+
+def _composition_nodes(comp, counts, anchor, fairlead, depth, rho_water, g):
+    """NED node positions on the quasi-static multi-segment line (anchor first): joints from
+    ``solve_composition``, nodes inside a segment on its elastic catenary (laid part flat)."""
+    d = fairlead[:2] - anchor[:2]
+    x_f = float(np.hypot(d[0], d[1]))
+    z_f = float(anchor[2] - fairlead[2])
+    on_seabed = abs(anchor[2] - depth) < 1e-6 * max(1.0, depth)
+    res = solve_composition(comp, x_f, z_f, seabed=on_seabed, rho_water=rho_water, g=g)
+    h = res.h_f
+    # Vertical tension at the lower end of each segment, walking down from the fairlead.
+    n_seg = comp.n_segments
+    pw = np.zeros(n_seg + 1)
+    for p in comp.point_loads:
+        pw[p.joint] += p.net_weight(rho_water, g)
+    v_bot = np.empty(n_seg)
+    vt = res.v_f
+    for k in range(n_seg - 1, -1, -1):
+        lt = comp.segments[k].line_type
+        v_bot[k] = vt - lt.w * comp.segments[k].length
+        vt = v_bot[k] - pw[k]
+    xs, zs = [0.0], [0.0]
+    for k, (sg, c) in enumerate(zip(comp.segments, counts, strict=True)):
+        lt = sg.line_type
+        x0, z0 = res.joints_x[k], res.joints_z[k]
+        laid = float(res.laid[k])
+        vb = 0.0 if laid > 0.0 else float(v_bot[k])
+        # end of the laid part (stretched): the touchdown point, or the joint above
+        x_td = res.touchdown_x if k == res.touchdown_segment else res.joints_x[k + 1]
+        for e in range(1, c + 1):
+            s_arc = sg.length * e / c
+            if s_arc <= laid:
+                # linear in arc length on the seabed (exact without friction)
+                xs.append(x0 + (x_td - x0) * s_arc / laid)
+                zs.append(z0)
+                continue
+            s_up = s_arc - laid
+            dx, dz = _eval_suspended(h, vb + lt.w * s_up, s_up, lt.ea, lt.w)[:2]
+            xs.append((x_td if laid > 0.0 else x0) + dx)
+            zs.append(z0 + dz)
+    u = d / x_f if x_f > 0.0 else np.zeros(2)
+    x, z = np.asarray(xs), np.asarray(zs)
+    nodes = np.empty((x.size, 3))
+    nodes[:, 0] = anchor[0] + x * u[0]
+    nodes[:, 1] = anchor[1] + x * u[1]
+    nodes[:, 2] = anchor[2] - z
     nodes[0] = anchor
     nodes[-1] = fairlead
     return nodes
