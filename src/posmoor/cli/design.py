@@ -49,7 +49,8 @@ def export_layout(layout: str, output: Path | None, fairlead_z: float | None = N
 
 
 CHECK_HELP = (
-    "Code checks of a spread mooring (DNV-OS-E301): per line ULS (T_d = gamma_mean T_mean + "
+    "Code checks of a spread mooring (DNV-OS-E301; ISO 19901-7 or API RP 2SK with --standard): "
+    "per line ULS (T_d = gamma_mean T_mean + "
     "gamma_dyn T_dyn, T_dyn from the most probable maximum over the seeds, against S_C = 0.95 "
     "MBL after corrosion), ALS (a line broken), anchor loads and uplift, offsets, thruster "
     "assistance (thrust needed against the thrust the notation credits) and FLS (rainflow, T-N "
@@ -64,6 +65,11 @@ CHECK_HELP = (
 def check(
     plan_or_results: list[str] = typer.Argument(..., help="Plan YAML, or results of seeds"),  # noqa: B008
     consequence_class: int = typer.Option(2, "--cc", help="DNV consequence class (1 or 2)"),
+    standard: str | None = typer.Option(
+        None,
+        help="Factor set: dnv (DNV-OS-E301, partial factors; default), iso (ISO 19901-7) or "
+        "api (API RP 2SK), working stress; overrides the plan's 'standard'",
+    ),
     life: float = typer.Option(20.0, help="Design life [years]"),
     offset_limit: float | None = typer.Option(None, help="Allowed horizontal offset [m]"),
     fls: bool = typer.Option(
@@ -84,9 +90,10 @@ def check(
         plot_utilisation,
         run_checks,
     )
-    from posmoor.design.standards import partial_factors
+    from posmoor.design.standards import get_standard, partial_factors
 
     try:
+        std = get_standard(standard) if standard is not None else None
         first = Path(plan_or_results[0])
         if first.suffix in (".yaml", ".yml"):
             if len(plan_or_results) > 1:
@@ -99,6 +106,8 @@ def check(
                 uls=rs, consequence_class=consequence_class, design_life=life,
                 offset_limit=offset_limit, fls=[(rs, 1.0)] if fls else [],
             )  # fmt: skip
+        if std is not None:
+            plan.standard = std.key
         res = run_checks(plan)
     except (ValueError, FileNotFoundError, OSError) as e:
         _fail(str(e))
@@ -186,6 +195,16 @@ def format_checks(res: dict) -> str:
             )  # fmt: skip
     if "fls" in res:
         lines.append(f"FLS (DFF {res['design_fatigue_factor']}):")
+        sc = res.get("fls_scatter")
+        if sc:
+            lines.append(f"  over the scatter diagram of {sc['source']}:")
+            for b in sc["blocks"]:
+                lines.append(
+                    f"    block Hs {b['hs']:g} m Tp {b['tp']:g} s: {b['bins']} bins, "
+                    f"P {b['probability']:.4f}"
+                )
+        for c in res.get("tn_curves", []):
+            lines.append(f"  T-N {c}")
         for r in res["fls"]:
             lines.append(
                 f"  line {r['line']} segment {r['segment']} {r['kind']:20s} D/yr "

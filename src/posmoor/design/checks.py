@@ -20,13 +20,17 @@ import numpy as np
 import xarray as xr
 
 from posmoor.analysis.extremes import MIN_SEEDS, fit_gumbel, most_probable_maximum
-from posmoor.design.fatigue import SECONDS_PER_YEAR, miner_damage
+from posmoor.design.fatigue import SECONDS_PER_YEAR, miner_damage, tn_curve_label
 from posmoor.design.standards import (
     CORROSION_MM_PER_YEAR,
+    STANDARDS,
     STRENGTH_FACTOR,
     TA_CREDIT,
     Factor,
+    Standard,
     design_fatigue_factor,
+    get_standard,
+    limit_state_factors,
     partial_factors,
 )
 from posmoor.mooring.line_types import LineType
@@ -34,6 +38,7 @@ from posmoor.mooring.system import MooringSystem
 
 __all__ = [
     "CheckPlan",
+    "assign_scatter",
     "ResultSet",
     "characteristic_strength",
     "characteristic_tension",
@@ -319,9 +324,14 @@ def _line_strength(system: MooringSystem, i: int, life: float) -> dict[str, Any]
 
 
 def _limit_state(
-    rs: ResultSet, limit_state: str, cc: int, life: float, duration: float
+    rs: ResultSet,
+    limit_state: str,
+    cc: int,
+    life: float,
+    duration: float,
+    standard: Standard = STANDARDS["dnv"],
 ) -> list[dict[str, Any]]:
-    g_mean, g_dyn = partial_factors(limit_state, cc)
+    g_mean, g_dyn, strength = limit_state_factors(standard, limit_state, cc)
     rows = []
     t0 = rs.break_time if rs.broken else 0.0
     i0 = int(round(t0 / rs.dt)) if rs.broken else 0
@@ -331,7 +341,10 @@ def _limit_state(
         ser = [s[i0:, i] for s in rs.tension]
         ct = characteristic_tension(ser, rs.dt, duration)
         st = _line_strength(rs.system, i, life)
-        t_d = design_tension(ct["t_mean"], ct["t_mpm"], limit_state, cc)
+        # S_C = 0.95 MBL (DNV) or the MBL (working stress), after corrosion
+        st["s_c"] = strength.value * st["mbl_corroded"]
+        st["strength_source"] = strength.label()
+        t_d = g_mean.value * ct["t_mean"] + g_dyn.value * (ct["t_mpm"] - ct["t_mean"])
         u = t_d / st["s_c"]
         rows.append({
             "line": i + 1, "t_mean": ct["t_mean"], "t_mpm": ct["t_mpm"], "t_dyn": ct["t_dyn"],
@@ -408,7 +421,6 @@ def _thrust_needed(rs: ResultSet, rows: list[dict], cc: int, limit_state: str) -
     mag = float(math.hypot(load[0], load[1]))
     u_dir = load[:2] / mag if mag > 0.0 else np.zeros(2)
     f_used = max(-float(thr[:2] @ u_dir), 0.0)  # mean thrust against the load in the runs
-    g_mean, g_dyn = partial_factors(limit_state, cc)
     by_line = {r["line"] - 1: r for r in rows}
     # Static model at the runs' own mean thrust: its tensions shift the simulated means.
     ld0 = load.copy()
@@ -424,7 +436,7 @@ def _thrust_needed(rs: ResultSet, rows: list[dict], cc: int, limit_state: str) -
         u = []
         for i, r in by_line.items():
             t_mean = r["t_mean"] + (t[i] - t0[i])
-            u.append((g_mean.value * t_mean + g_dyn.value * r["t_dyn"]) / r["s_c"])
+            u.append((r["gamma_mean"] * t_mean + r["gamma_dyn"] * r["t_dyn"]) / r["s_c"])
         return max(u) - 1.0
 
     if worst(0.0) <= 0.0:
@@ -466,6 +478,13 @@ class CheckPlan:
     available_thrust : float, optional
         Thrust left after the worst single failure of the thruster system, in the direction of
         the mean load (e.g. from ``posmoor thrusters``). [N]
+    standard : str
+        Factor set: ``dnv`` (DNV-OS-E301, partial factors), ``iso`` (ISO 19901-7) or ``api``
+        (API RP 2SK), working stress (:data:`posmoor.design.standards.STANDARDS`).
+    fls_scatter : dict, optional
+        How ``fls`` was built from a site's scatter diagram: ``source``, ``blocks`` (per
+        block its sea state, the bins it stands for and their probability) and
+        ``above_highest_block`` (probability of the bins above the highest block).
     """
 
     uls: ResultSet | None = None
@@ -477,9 +496,62 @@ class CheckPlan:
     thruster_notation: str | None = None
     available_thrust: float | None = None
     storm_duration: float = STORM_DURATION
+    standard: str = "dnv"
+    fls_scatter: dict[str, Any] | None = None
 
 
-def _fls(plan: CheckPlan) -> tuple[list[dict], Factor, list[str]]:
+def assign_scatter(
+    scatter: Any, blocks: list[tuple[float, float]]
+) -> tuple[list[dict[str, Any]], float]:
+    """Lump the bins of a scatter diagram into the sea states that were simulated (blocks).
+
+    Each bin goes to the block of the lowest Hs at or above the bin's centre Hs (no block
+    stands for a sea state more severe than itself), and among the blocks at that Hs to the
+    one of the nearest Tp; a bin above the highest block goes to the highest block (nearest
+    Tp), and its probability is returned apart, as the part of the year the blocks
+    under-represent. This is the blocking of the scatter diagram into a few representative
+    sea states of DNV-OS-E301 Ch.2 Sec.2 [4.4] (check) and DNV-RP-C205 (a bin's damage
+    taken at a sea state no milder than it).
+
+    Parameters
+    ----------
+    scatter : posmoor.metocean.Scatter
+        Bins and probabilities (summing to 1).
+    blocks : list of (hs, tp)
+        The simulated sea states. [m], [s]
+
+    Returns
+    -------
+    (list of dict, float)
+        Per block ``hs``, ``tp``, ``probability`` (sum of its bins'), ``bins`` (how many);
+        and the probability of the bins above the highest block. [-]
+    """
+    if not blocks:
+        raise ValueError("fls.blocks must list at least one simulated sea state")
+    hs_b = np.array([b[0] for b in blocks], dtype=float)
+    tp_b = np.array([b[1] for b in blocks], dtype=float)
+    prob = np.zeros(len(blocks))
+    count = np.zeros(len(blocks), dtype=int)
+    above = 0.0
+    for h, t, p in scatter.states(0.0):
+        cand = np.flatnonzero(hs_b >= h - 1e-9)
+        if cand.size == 0:
+            cand = np.flatnonzero(hs_b == hs_b.max())
+            above += p
+        else:
+            cand = cand[hs_b[cand] == hs_b[cand].min()]
+        j = int(cand[np.argmin(np.abs(tp_b[cand] - t))])
+        prob[j] += p
+        count[j] += 1
+    rows = [
+        {"hs": float(hs_b[j]), "tp": float(tp_b[j]), "probability": float(prob[j]),
+         "bins": int(count[j])}
+        for j in range(len(blocks))
+    ]  # fmt: skip
+    return rows, float(above)
+
+
+def _fls(plan: CheckPlan, std: Standard = STANDARDS["dnv"]) -> tuple[list[dict], Factor, list[str]]:
     notes = []
     total = sum(p for _, p in plan.fls)
     if not 0.0 < total <= 1.0 + 1e-9:
@@ -491,17 +563,19 @@ def _fls(plan: CheckPlan) -> tuple[list[dict], Factor, list[str]]:
         notes.append(f"FLS: the sea states given cover {100 * total:.1f} % of the year")
     sysm = plan.fls[0][0].system
     damage = {}  # (line, segment) -> annual damage
+    by_state: dict[tuple[int, int], list[float]] = {}  # its contribution per sea state
     for rs, prob in plan.fls:
         for i in range(sysm.n_lines):
             for k, sg in enumerate(sysm.lines[i].segments):
                 rate = np.mean([
-                    miner_damage(s[:, i], sg.line_type) / rs.duration for s in rs.tension
+                    miner_damage(s[:, i], sg.line_type, std) / rs.duration for s in rs.tension
                 ])  # fmt: skip
                 damage[(i, k)] = damage.get((i, k), 0.0) + prob * rate * SECONDS_PER_YEAR
+                by_state.setdefault((i, k), []).append(float(prob * rate * SECONDS_PER_YEAR))
     per_line = sorted((max(damage[(i, k)] for k in range(sysm.lines[i].n_segments)), i)
                       for i in range(sysm.n_lines))  # fmt: skip
     ratio = per_line[-2][0] / per_line[-1][0] if len(per_line) > 1 and per_line[-1][0] else 0.0
-    dff = design_fatigue_factor(ratio)
+    dff = design_fatigue_factor(ratio) if std.fatigue_factor is None else std.fatigue_factor
     rows = []
     for (i, k), d in sorted(damage.items()):
         lt = sysm.lines[i].segments[k].line_type
@@ -510,6 +584,8 @@ def _fls(plan: CheckPlan) -> tuple[list[dict], Factor, list[str]]:
             "line": i + 1, "segment": k + 1, "kind": lt.kind, "damage_per_year": d,
             "fatigue_life_years": 1.0 / d if d > 0 else math.inf,
             "design_fatigue_factor": dff.value, "utilisation": u, "pass": bool(u <= 1.0),
+            "tn_curve": tn_curve_label(lt, std),
+            "damage_per_year_by_sea_state": by_state[(i, k)],
         })  # fmt: skip
     notes.append(
         "FLS: every segment sees the fairlead tension ranges (conservative below the "
@@ -527,7 +603,8 @@ def run_checks(plan: CheckPlan) -> dict[str, Any]:
         For an unknown consequence class, thruster notation, or inconsistent input.
     """
     cc = plan.consequence_class
-    partial_factors("ULS", cc)  # validates the class before any work
+    std = get_standard(plan.standard)  # validates the standard before any work
+    partial_factors("ULS", cc)  # and the class (DNV's, recorded for every standard)
     if plan.thruster_notation is not None and plan.thruster_notation not in TA_CREDIT:
         raise ValueError(
             f"thruster_notation={plan.thruster_notation!r} must be one of {', '.join(TA_CREDIT)}"
@@ -535,8 +612,11 @@ def run_checks(plan: CheckPlan) -> dict[str, Any]:
     if not (math.isfinite(plan.design_life) and plan.design_life > 0):
         raise ValueError(f"design_life={plan.design_life!r} years must be > 0")
     out: dict[str, Any] = {
-        "standard": "DNV-OS-E301 (2010/2013 edition numbering; ISO 19901-7 / API RP 2SK "
-        "alternatives in posmoor.design.standards)",
+        "standard": std.title,
+        "standard_key": std.key,
+        "design_method": "partial safety factors"
+        if std.method == "partial"
+        else "working stress (safety factors on MBL)",
         "consequence_class": cc,
         "design_life_years": plan.design_life,
         "notes": [],
@@ -549,7 +629,7 @@ def run_checks(plan: CheckPlan) -> dict[str, Any]:
                 f"ULS: records of {rs.duration:.0f} s are shorter than the {dur / 3600:g} h "
                 "design storm: the MPM is extrapolated (check)"
             )
-        uls = _limit_state(rs, "ULS", cc, plan.design_life, dur)
+        uls = _limit_state(rs, "ULS", cc, plan.design_life, dur, std)
         out["uls"] = uls
         out["most_loaded_line"] = max(uls, key=lambda r: r["utilisation"])["line"]
         out["anchors"] = _anchor_rows(rs)
@@ -561,7 +641,7 @@ def run_checks(plan: CheckPlan) -> dict[str, Any]:
     for rs in plan.als:
         if not rs.broken:
             raise ValueError(f"als results {rs.label!r}: the runs break no line")
-        rows = _limit_state(rs, "ALS", cc, plan.design_life, dur)
+        rows = _limit_state(rs, "ALS", cc, plan.design_life, dur, std)
         case = {"label": rs.label, "broken": [b + 1 for b in rs.broken], "lines": rows}
         if plan.thruster_notation is not None:
             case["thruster_assistance"] = _thrust_needed(rs, rows, cc, "ALS")
@@ -584,10 +664,24 @@ def run_checks(plan: CheckPlan) -> dict[str, Any]:
                 used_ok = c.get("thrust_used_mean", 0.0) <= credited
                 c["used_within_credit"] = bool(used_ok)
                 c["pass"] = bool(credited >= c["thrust_needed"] and used_ok)
+    if std.method != "partial":
+        out["notes"].append(
+            f"{std.title}: working-stress design, utilisation = SF T_MPM / MBL; the "
+            "consequence class is DNV-OS-E301's and does not enter"
+        )
     if plan.fls:
-        rows, dff, notes = _fls(plan)
+        rows, dff, notes = _fls(plan, std)
         out["fls"] = rows
         out["design_fatigue_factor"] = dff.label()
+        out["tn_curves"] = sorted({r["tn_curve"] for r in rows})
+        if plan.fls_scatter:
+            out["fls_scatter"] = plan.fls_scatter
+            above = plan.fls_scatter.get("above_highest_block", 0.0)
+            if above > 0.0:
+                notes.append(
+                    f"FLS: {100 * above:.2g} % of the sea states lie above the highest block "
+                    "and are counted at it (unconservative: add a block)"
+                )
         out["notes"] += notes
     verdicts = [r["pass"] for r in out.get("uls", [])]
     verdicts += [r["pass"] for a in out["als"] for r in a["lines"]]
@@ -625,7 +719,23 @@ def plot_utilisation(result: dict[str, Any], path: str | Path) -> Path:
         for r in result["fls"]:
             fl[r["line"]] = max(fl.get(r["line"], 0.0), r["utilisation"])
         groups.append(("FLS", fl))
-    fig, ax = plt.subplots(figsize=(9, 4.5))
+    sc = result.get("fls_scatter")
+    if sc and "fls" in result:
+        fig, (ax, ax2) = plt.subplots(1, 2, figsize=(13, 4.5), width_ratios=(3, 2))
+        # FLS over the scatter diagram: where the most damaged segment's damage comes from
+        worst = max(result["fls"], key=lambda r: r["damage_per_year"])
+        used = [b for b in sc["blocks"] if b["probability"] > 0.0]
+        labels = [f"Hs {b['hs']:g}\nTp {b['tp']:g}" for b in used]
+        ax2.bar(range(len(used)), worst["damage_per_year_by_sea_state"], color="C2")
+        ax2.set_xticks(range(len(used)), labels, fontsize=7)
+        ax2.set_ylabel("damage per year [-]")
+        ax2.set_title(
+            f"FLS by sea-state block, line {worst['line']} segment {worst['segment']}",
+            fontsize=9,
+        )
+        ax2.grid(True, alpha=0.3)
+    else:
+        fig, ax = plt.subplots(figsize=(9, 4.5))
     w = 0.8 / max(len(groups), 1)
     for j, (name, d) in enumerate(groups):
         x = np.array(sorted(d)) + (j - (len(groups) - 1) / 2) * w
@@ -633,7 +743,9 @@ def plot_utilisation(result: dict[str, Any], path: str | Path) -> Path:
     ax.axhline(1.0, color="r", ls="--", label="limit")
     ax.set_xlabel("line")
     ax.set_ylabel("utilisation [-]")
-    ax.set_title(f"Code checks, consequence class {result['consequence_class']} (DNV-OS-E301)")
+    cc = f", consequence class {result['consequence_class']}" if result.get(
+        "standard_key", "dnv") == "dnv" else ""  # fmt: skip
+    ax.set_title(f"Code checks{cc} ({result['standard']})", fontsize=9)
     ax.legend(fontsize=8)
     ax.grid(True, alpha=0.3)
     fig.tight_layout()
@@ -648,8 +760,13 @@ def load_plan(path: str | Path) -> CheckPlan:
 
     Keys: ``consequence_class`` (1, 2), ``design_life_years``, ``uls`` (list of results),
     ``als`` (list of lists of results: one list per broken-line case), ``fls`` (list of
-    ``{results: [...], probability: p}``), ``offset_limit`` [m], ``thruster_assistance``
-    (``notation`` TA/ATA, ``available_thrust`` [N]), ``skip`` [s] start-up dropped.
+    ``{results: [...], probability: p}``, or a mapping over a site's scatter diagram:
+    ``site`` (a built-in site model, ``posmoor.metocean.get_site``) or ``scatter`` (a CSV of
+    ``posmoor.metocean.read_scatter_csv``), ``hs_step`` [m], ``tp_step`` [s] (the site's
+    bins, default 1), ``blocks`` (list of ``{hs, tp, results: [...]}``, the simulated sea
+    states the bins are lumped into, :func:`assign_scatter`)), ``offset_limit`` [m],
+    ``thruster_assistance`` (``notation`` TA/ATA, ``available_thrust`` [N]), ``skip`` [s]
+    start-up dropped, ``standard`` (``dnv``, ``iso``, ``api``).
     """
     import yaml
 
@@ -663,7 +780,7 @@ def load_plan(path: str | Path) -> CheckPlan:
 def plan_from_dict(data: dict[str, Any], base: Path) -> CheckPlan:
     """A check plan from a mapping (the keys of :func:`load_plan`), paths relative to base."""
     known = {"consequence_class", "design_life_years", "uls", "als", "fls", "offset_limit",
-             "thruster_assistance", "skip", "name", "description",
+             "thruster_assistance", "skip", "name", "description", "standard",
              # keys of a report plan (posmoor report), not used by the checks
              "site", "layout", "storm", "model_test", "vessel"}  # fmt: skip
     for k in data:
@@ -671,6 +788,7 @@ def plan_from_dict(data: dict[str, Any], base: Path) -> CheckPlan:
             raise ValueError(f"plan key {k!r} is unknown; use {', '.join(sorted(known))}")
     cc = data.get("consequence_class", 2)
     partial_factors("ULS", cc)  # an unknown class is refused before any results are read
+    std = get_standard(data.get("standard", "dnv"))  # and an unknown standard
     base = Path(base)
     skip = float(data.get("skip", 0.0))
 
@@ -692,13 +810,21 @@ def plan_from_dict(data: dict[str, Any], base: Path) -> CheckPlan:
             raise ValueError(f"plan {where}={val!r} must be a finite number >= 0")
         return x
 
+    fls_spec = data.get("fls") or []
+    scatter_rows: dict[str, Any] | None = None
+    if isinstance(fls_spec, dict):
+        fls, scatter_rows = _fls_from_scatter(fls_spec, base, rs)
+    else:
+        fls = [
+            (rs(b.get("results"), f"fls[{j + 1}]"), float(b.get("probability", 0)))
+            for j, b in enumerate(fls_spec)
+        ]
     plan = CheckPlan(
         uls=rs(data["uls"], "uls") if "uls" in data else None,
         als=[rs(x, f"als[{j + 1}]") for j, x in enumerate(data.get("als") or [])],
-        fls=[
-            (rs(b.get("results"), f"fls[{j + 1}]"), float(b.get("probability", 0)))
-            for j, b in enumerate(data.get("fls") or [])
-        ],  # fmt: skip
+        fls=fls,
+        fls_scatter=scatter_rows,
+        standard=std.key,
         consequence_class=cc,
         design_life=num(data.get("design_life_years", 20.0), "design_life_years"),
         offset_limit=num(data.get("offset_limit"), "offset_limit"),
@@ -706,3 +832,47 @@ def plan_from_dict(data: dict[str, Any], base: Path) -> CheckPlan:
         available_thrust=num(ta.get("available_thrust"), "thruster_assistance.available_thrust"),
     )
     return plan
+
+
+def _fls_from_scatter(spec: dict[str, Any], base: Path, rs) -> tuple[list, dict[str, Any]]:
+    """FLS sea states and probabilities from a site's scatter diagram (plan ``fls`` mapping).
+
+    The scatter is validated and the bins assigned before any results file is read."""
+    from posmoor.metocean import get_site, read_scatter_csv, scatter_from_site
+
+    known = {"site", "scatter", "hs_step", "tp_step", "blocks"}
+    for k in spec:
+        if k not in known:
+            raise ValueError(f"plan fls key {k!r} is unknown; use {', '.join(sorted(known))}")
+    if ("site" in spec) == ("scatter" in spec):
+        raise ValueError("plan fls: give one of 'site' (a site model) or 'scatter' (a CSV)")
+    if "site" in spec:
+        steps = {}
+        for key in ("hs_step", "tp_step"):
+            val = spec.get(key, 1.0)
+            if not (isinstance(val, (int, float)) and math.isfinite(val) and val > 0):
+                raise ValueError(f"plan fls.{key}={val!r} must be a number > 0")
+            steps[key] = float(val)
+        sc = scatter_from_site(get_site(str(spec["site"])), steps["hs_step"], steps["tp_step"])
+        source = f"site {spec['site']!r} ({steps['hs_step']:g} m x {steps['tp_step']:g} s bins)"
+    else:
+        sc = read_scatter_csv(base / str(spec["scatter"]))
+        source = f"scatter {spec['scatter']!r}"
+    blocks = spec.get("blocks")
+    if not isinstance(blocks, list) or not blocks:
+        raise ValueError("plan fls.blocks must be a non-empty list of {hs, tp, results}")
+    states = []
+    for j, b in enumerate(blocks):
+        if not isinstance(b, dict):
+            raise ValueError(f"plan fls.blocks[{j + 1}] must be a mapping {{hs, tp, results}}")
+        for key in ("hs", "tp"):
+            val = b.get(key)
+            if not (isinstance(val, (int, float)) and math.isfinite(val) and val > 0):
+                raise ValueError(f"plan fls.blocks[{j + 1}].{key}={val!r} must be a number > 0")
+        states.append((float(b["hs"]), float(b["tp"])))
+    rows, above = assign_scatter(sc, states)
+    fls = []
+    for j, (b, row) in enumerate(zip(blocks, rows, strict=True)):
+        if row["probability"] > 0.0:
+            fls.append((rs(b.get("results"), f"fls.blocks[{j + 1}]"), row["probability"]))
+    return fls, {"source": source, "blocks": rows, "above_highest_block": above}

@@ -9,7 +9,7 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike
 
-from posmoor.design.standards import SN_CURVES, TN_POLYESTER
+from posmoor.design.standards import SN_CURVES, TN_POLYESTER, Standard
 from posmoor.mooring.line_types import LineType
 
 __all__ = [
@@ -18,6 +18,7 @@ __all__ = [
     "miner_damage",
     "narrow_band_damage",
     "rainflow_ranges",
+    "tn_curve_label",
 ]
 
 SECONDS_PER_YEAR = 365.25 * 86400.0
@@ -68,18 +69,58 @@ def _turning_points(y: np.ndarray) -> np.ndarray:
     return np.concatenate((z[:1], z[turn], z[-1:]))
 
 
-def cycles_to_failure(tension_range: ArrayLike, line_type: LineType) -> np.ndarray:
+def _curve(line_type: LineType, standard: Standard | None) -> tuple[float, float, float, str]:
+    """``(a, m, scale, label)`` of the T-N curve N = a (scale range)^-m of a line type.
+
+    DNV-OS-E301 (``standard`` None or DNV): steel in nominal stress range [MPa]
+    (``standards.SN_CURVES``), polyester in range / MBL (``standards.TN_POLYESTER``);
+    ISO 19901-7 and API RP 2SK: every kind in range / MBL (``Standard.tn``).
+    """
+    if standard is not None and standard.tn:
+        c = standard.tn.get(line_type.kind)
+        if c is None:
+            raise ValueError(
+                f"line type kind={line_type.kind!r} has no T-N curve in {standard.title}; "
+                f"known: {', '.join(standard.tn)}"
+            )
+        return c.k, c.m, 1.0 / line_type.mbl, c.source + ("; check" if c.check else "")
+    if line_type.kind == "polyester":
+        t = TN_POLYESTER
+        return t.k, t.m, 1.0 / line_type.mbl, t.source + ("; check" if t.check else "")
+    try:
+        c = SN_CURVES[line_type.kind]
+    except KeyError:
+        raise ValueError(
+            f"line type kind={line_type.kind!r} has no T-N curve; known: "
+            f"{', '.join([*SN_CURVES, 'polyester'])}"
+        ) from None
+    area = c.area_factor * math.pi * line_type.d**2 / 4.0
+    return c.a_d, c.m, 1.0 / area / 1e6, c.source + ("; check" if c.check else "")
+
+
+def tn_curve_label(line_type: LineType, standard: Standard | None = None) -> str:
+    """The T-N curve a line type is checked with: its parameters and source."""
+    a, m, _, src = _curve(line_type, standard)
+    return f"{line_type.kind}: N = {a:g} S^-{m:g} ({src})"
+
+
+def cycles_to_failure(
+    tension_range: ArrayLike, line_type: LineType, standard: Standard | None = None
+) -> np.ndarray:
     """Cycles to failure of a line type at a tension range (T-N curve of its construction).
 
     Steel: ``N = a_D s^-m`` with s = range / A_nominal in MPa (DNV-OS-E301 Ch.2 Sec.2 [4.2.2];
     ``standards.SN_CURVES``); polyester: ``N = K R^-M``, R = range / MBL (API RP 2SK,
-    ``standards.TN_POLYESTER``).
+    ``standards.TN_POLYESTER``); with an ISO 19901-7 or API RP 2SK ``standard`` every kind
+    ``N = K R^-M`` (its ``tn`` curves).
 
     Parameters
     ----------
     tension_range : array_like
         [N]
     line_type : LineType
+    standard : Standard, optional
+        Factor set (default DNV-OS-E301).
 
     Returns
     -------
@@ -87,22 +128,12 @@ def cycles_to_failure(tension_range: ArrayLike, line_type: LineType) -> np.ndarr
         Cycles to failure [-] (inf for a zero range).
     """
     r = np.asarray(tension_range, dtype=float)
+    a, m, scale, _ = _curve(line_type, standard)
     with np.errstate(divide="ignore"):
-        if line_type.kind == "polyester":
-            return TN_POLYESTER.k * (r / line_type.mbl) ** (-TN_POLYESTER.m)
-        try:
-            c = SN_CURVES[line_type.kind]
-        except KeyError:
-            raise ValueError(
-                f"line type kind={line_type.kind!r} has no T-N curve; known: "
-                f"{', '.join([*SN_CURVES, 'polyester'])}"
-            ) from None
-        area = c.area_factor * math.pi * line_type.d**2 / 4.0
-        s_mpa = r / area / 1e6
-        return c.a_d * s_mpa ** (-c.m)
+        return a * (r * scale) ** (-m)
 
 
-def miner_damage(series: ArrayLike, line_type: LineType) -> float:
+def miner_damage(series: ArrayLike, line_type: LineType, standard: Standard | None = None) -> float:
     """Miner's sum of one tension record: sum n_i / N(range_i) (DNV-OS-E301 Ch.2 Sec.2 [4.1]).
 
     Parameters
@@ -110,6 +141,8 @@ def miner_damage(series: ArrayLike, line_type: LineType) -> float:
     series : (n,) array_like
         Tension record. [N]
     line_type : LineType
+    standard : Standard, optional
+        Factor set whose T-N curves apply (default DNV-OS-E301).
 
     Returns
     -------
@@ -119,10 +152,16 @@ def miner_damage(series: ArrayLike, line_type: LineType) -> float:
     r, c = rainflow_ranges(series)
     if r.size == 0:
         return 0.0
-    return float(np.sum(c / cycles_to_failure(r, line_type)))
+    return float(np.sum(c / cycles_to_failure(r, line_type, standard)))
 
 
-def narrow_band_damage(sigma: float, tz: float, duration: float, line_type: LineType) -> float:
+def narrow_band_damage(
+    sigma: float,
+    tz: float,
+    duration: float,
+    line_type: LineType,
+    standard: Standard | None = None,
+) -> float:
     """Closed-form Miner damage of a narrow-band Gaussian tension process (Rayleigh ranges).
 
     For a T-N curve ``N = a S^-m`` (S the range in the curve's measure) and Rayleigh-distributed
@@ -140,17 +179,14 @@ def narrow_band_damage(sigma: float, tz: float, duration: float, line_type: Line
     duration : float
         [s]
     line_type : LineType
+    standard : Standard, optional
+        Factor set whose T-N curves apply (default DNV-OS-E301).
 
     Returns
     -------
     float
         Damage. [-]
     """
-    if line_type.kind == "polyester":
-        a, m, scale = TN_POLYESTER.k, TN_POLYESTER.m, 1.0 / line_type.mbl
-    else:
-        c = SN_CURVES[line_type.kind]
-        a, m = c.a_d, c.m
-        scale = 1.0 / (c.area_factor * math.pi * line_type.d**2 / 4.0) / 1e6
+    a, m, scale, _ = _curve(line_type, standard)
     es = (2.0 * math.sqrt(2.0) * sigma * scale) ** m * math.gamma(1.0 + m / 2.0)
     return duration / tz * es / a

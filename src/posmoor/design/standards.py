@@ -20,6 +20,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 __all__ = [
+    "STANDARDS",
+    "Standard",
+    "get_standard",
+    "limit_state_factors",
     "ALS_FACTORS",
     "API_SAFETY_FACTORS",
     "CORROSION_MM_PER_YEAR",
@@ -171,3 +175,153 @@ def partial_factors(limit_state: str, consequence_class: int) -> tuple[Factor, F
             f"use one of {sorted(table)}"
         )
     return table[consequence_class]
+
+
+# --------------------------------------------------------------------------------------------
+# Alternative factor sets: ISO 19901-7 and API RP 2SK (working-stress design)
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class RangeCurve:
+    """T-N curve in the tension-range ratio form ``N R^M = K``, R = range / RBS (the
+    reference breaking strength: the MBL of the component here). [-]"""
+
+    k: float
+    m: float
+    source: str
+    check: bool = True
+
+
+@dataclass(frozen=True)
+class Standard:
+    """A mooring code's factor set, every value a :class:`Factor` with its source.
+
+    Attributes
+    ----------
+    key, title : str
+        ``dnv``, ``iso``, ``api``; the standard and edition.
+    method : {"partial", "wsd"}
+        Partial-safety-factor design (DNV-OS-E301: T_d = gamma_mean T_mean + gamma_dyn T_dyn
+        against S_C = 0.95 MBL) or working-stress design (ISO 19901-7, API RP 2SK: the
+        extreme tension times a safety factor against the MBL).
+    wsd : dict of Factor
+        Working-stress safety factors on the MBL (``intact``, ``damaged`` (new equilibrium
+        after a line failure), ``transient``), dynamic analysis.
+    fatigue_factor : Factor or None
+        Safety factor on the fatigue life (None: DNV's design fatigue factor rule,
+        :func:`design_fatigue_factor`).
+    tn : dict of RangeCurve
+        T-N curves per line-type kind in the range-ratio form (empty: DNV's
+        :data:`SN_CURVES`).
+    """
+
+    key: str
+    title: str
+    method: str
+    wsd: dict[str, Factor]
+    fatigue_factor: Factor | None
+    tn: dict[str, RangeCurve]
+
+
+# ISO 19901-7 (2nd ed. 2013), table of line tension safety factors (the clause and table
+# numbers could not be read here: check): dynamic analysis, intact 1.67, redundancy check (one
+# line failed, new equilibrium) 1.25, transient 1.05 (the values API RP 2SK gives). Fatigue:
+# a fatigue safety factor of 3 on the design life for inspectable components (check; higher
+# where inspection is not possible).
+_ISO_SRC = "ISO 19901-7 (2013)"
+# API RP 2SK (3rd ed. 2005) section 5, line tension limits and safety factors (table number
+# check): safety factors on MBL, dynamic analysis: intact 1.67, damaged (one line broken, new
+# equilibrium) 1.25, transient 1.05; section 7 (fatigue): safety factor 3 on the fatigue life
+# (check) and T-N curves N R^M = K (check): common
+# studlink chain M 3.0 K 1000, studless chain M 3.0 K 316, six/multi-strand rope M 4.09 K 231,
+# spiral strand M 5.05 K 166; polyester (API RP 2SM (2001) / 2SK 3rd ed. App.: M 13.46, K
+# 0.259 as in TN_POLYESTER).
+_API_SRC = "API RP 2SK (3rd ed. 2005)"
+
+
+def _tn(src: str) -> dict[str, RangeCurve]:
+    return {
+        "studlink_chain": RangeCurve(1000.0, 3.0, f"{src} T-N, common studlink chain"),
+        "studless_chain": RangeCurve(316.0, 3.0, f"{src} T-N, studless chain"),
+        "six_strand_wire": RangeCurve(231.0, 4.09, f"{src} T-N, six/multi-strand rope"),
+        "spiral_strand_wire": RangeCurve(166.0, 5.05, f"{src} T-N, spiral strand"),
+        "polyester": RangeCurve(TN_POLYESTER.k, TN_POLYESTER.m, f"{src} T-N, polyester"),
+    }
+
+
+STANDARDS: dict[str, Standard] = {
+    "dnv": Standard(
+        "dnv",
+        "DNV-OS-E301 (2010/2013 edition numbering)",
+        "partial",
+        {},
+        None,
+        {},
+    ),
+    "iso": Standard(
+        "iso",
+        "ISO 19901-7 (2nd ed. 2013)",
+        "wsd",
+        {
+            "intact": Factor(1.67, f"{_ISO_SRC} line tension SF table, intact, dynamic", True),
+            "damaged": Factor(1.25, f"{_ISO_SRC} line tension SF table, redundancy check", True),
+            "transient": Factor(1.05, f"{_ISO_SRC} line tension SF table, transient", True),
+        },
+        Factor(3.0, f"{_ISO_SRC} fatigue safety factor (inspectable)", True),
+        _tn(_ISO_SRC),
+    ),
+    "api": Standard(
+        "api",
+        "API RP 2SK (3rd ed. 2005)",
+        "wsd",
+        {
+            "intact": Factor(1.67, f"{_API_SRC} sec. 5 SF table, intact, dynamic", True),
+            "damaged": Factor(1.25, f"{_API_SRC} sec. 5 SF table, damaged, dynamic", True),
+            "transient": Factor(1.05, f"{_API_SRC} sec. 5 SF table, transient", True),
+        },
+        Factor(3.0, f"{_API_SRC} sec. 7, fatigue safety factor", True),
+        _tn(_API_SRC),
+    ),
+}
+
+
+def get_standard(name: str) -> Standard:
+    """The factor set of ``name`` (``dnv``, ``iso``, ``api``; case-insensitive).
+
+    Raises
+    ------
+    ValueError
+        Naming the value and the standards known.
+    """
+    key = str(name).strip().lower()
+    aliases = {"dnv-os-e301": "dnv", "iso19901-7": "iso", "iso-19901-7": "iso",
+               "api-rp-2sk": "api", "api2sk": "api"}  # fmt: skip
+    key = aliases.get(key, key)
+    if key not in STANDARDS:
+        raise ValueError(
+            f"standard={name!r} is not known; use one of {', '.join(STANDARDS)} (DNV-OS-E301, "
+            "ISO 19901-7, API RP 2SK)"
+        )
+    return STANDARDS[key]
+
+
+def limit_state_factors(
+    standard: Standard, limit_state: str, consequence_class: int
+) -> tuple[Factor, Factor, Factor]:
+    """``(gamma_mean, gamma_dyn, strength_factor)`` of a limit state under a standard.
+
+    DNV-OS-E301: the partial factors of :func:`partial_factors` and S_C = 0.95 MBL. ISO
+    19901-7 and API RP 2SK (working stress): T_max SF <= MBL is the same inequality with
+    gamma_mean = gamma_dyn = SF (intact for "ULS", damaged for "ALS", whose records after the
+    break hold the transient too, so the larger damaged factor covers the transient one) and
+    the MBL itself as strength; the consequence class is DNV's and does not enter.
+    """
+    if standard.method == "partial":
+        g_mean, g_dyn = partial_factors(limit_state, consequence_class)
+        return g_mean, g_dyn, STRENGTH_FACTOR
+    if limit_state.upper() not in ("ULS", "ALS"):
+        raise ValueError(f"limit_state={limit_state!r} must be 'ULS' or 'ALS'")
+    sf = standard.wsd["intact" if limit_state.upper() == "ULS" else "damaged"]
+    mbl = Factor(1.0, f"{standard.title}: MBL of the corroded component", True)
+    return sf, sf, mbl
