@@ -180,3 +180,15 @@ def test_scenario_with_a_composed_layout_runs_on_dynamic_lines():
     qs = np.array([s.t_fair for s in load_layout("north-sea-cpc").line_states(np.zeros(6))])
     np.testing.assert_allclose(t0, qs, rtol=0.015)
     assert np.all(np.isfinite(res.dataset["line_tension_fairlead"].values))
+
+
+def test_too_few_elements_in_a_scenario_is_refused_naming_the_field():
+    from posmoor.errors import ScenarioError
+    from posmoor.scenario.loader import load_scenario
+    from posmoor.simulation.plant import build_plant
+
+    sc = load_scenario(
+        "default", ["mooring.layout=north-sea-cwc", "mooring.type=dynamic", "mooring.segments=2"]
+    )
+    with pytest.raises(ScenarioError, match=r"mooring.segments = 2: .* up to 3 composition"):
+        build_plant(sc, 50)

@@ -294,6 +294,15 @@ def build_plant(sc: Scenario, n_steps: int) -> Plant:
         ml = K.mooring_lines(line_arrays, brk, ballast)
     else:
         ml = K.mooring_lines(None)
+    if sc.mooring.type == "dynamic" and system is not None:
+        # lumped-mass compositions need an element per composition segment (issue 15)
+        most = max(c.n_segments for c in system.lines)
+        if sc.mooring.segments < most:
+            raise _scenario_error(
+                [f"mooring.segments = {sc.mooring.segments!r}: the layout's lines have up to "
+                 f"{most} composition segments; give at least one element each (>= {most})"],
+                sc.name,
+            )  # fmt: skip
     c = np.ascontiguousarray
     # Bounds beyond which the run is declared diverged: far outside any moored or DP state.
     L = 1.0 / sc.scale
