@@ -141,7 +141,9 @@ def _plain(x):
 
 def format_checks(res: dict) -> str:
     """Plain-text table of a ``run_checks`` result."""
-    lines = [f"Code checks ({res['standard']}), consequence class {res['consequence_class']}, "
+    cc = (f", consequence class {res['consequence_class']}"
+          if res.get("standard_key", "dnv") == "dnv" else ", working stress")  # fmt: skip
+    lines = [f"Code checks ({res['standard']}){cc}, "
              f"design life {res['design_life_years']:g} years"]  # fmt: skip
 
     def ok(b):
