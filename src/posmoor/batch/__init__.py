@@ -19,6 +19,7 @@ from posmoor.batch.plan import (
 )
 from posmoor.batch.results import open_store
 from posmoor.batch.runner import BatchReport, run
+from posmoor.batch.screen import screen_plan, screen_scenario
 
 open = open_store  # noqa: A001 - posmoor.batch.open(store), as the issue names it
 
@@ -33,4 +34,6 @@ __all__ = [
     "open",
     "open_store",
     "run",
+    "screen_plan",
+    "screen_scenario",
 ]

@@ -34,6 +34,40 @@ class BatchError(ValueError):
         super().__init__(f"{source}: {len(self.problems)} problem(s)\n{text}")
 
 
+class ScreenConfig(BaseModel):
+    """``screen:`` of a plan (:mod:`posmoor.batch.screen`).
+
+    A case runs in time domain only when a screened extreme is within ``margin`` of a limit,
+    ``|extreme / limit - 1| <= margin``, or when the screen cannot judge it (closed loop).
+    ``limits`` default to the plan's ``operability.criteria`` (offset [m], line_utilisation
+    [-], roll_pitch_deg [deg]).
+    """
+
+    model_config = ConfigDict(extra="forbid")
+
+    margin: float = Field(0.2, gt=0.0, le=1.0, description="Relative band around a limit [-]")
+    limits: dict[str, float] | None = Field(
+        None, description="offset [m], line_utilisation [-], roll_pitch_deg [deg]"
+    )
+
+    @field_validator("limits")
+    @classmethod
+    def _known(cls, v: dict[str, float] | None) -> dict[str, float] | None:
+        if v is None:
+            return v
+        allowed = ("offset", "line_utilisation", "roll_pitch_deg")
+        bad = [k for k in v if k not in allowed]
+        if bad:
+            raise ValueError(
+                f"screen.limits: {', '.join(repr(k) for k in bad)} not screened; allowed: "
+                f"{', '.join(allowed)}"
+            )
+        nonpos = {k: x for k, x in v.items() if not x > 0}
+        if nonpos:
+            raise ValueError(f"screen.limits: {nonpos} must be > 0")
+        return v
+
+
 class Plan(BaseModel):
     """A batch plan (YAML): ``base`` scenario, common ``set`` overrides, ``product`` axes.
 
@@ -68,6 +102,9 @@ class Plan(BaseModel):
     )
     operability: dict[str, Any] | None = Field(
         None, description="Operability settings (posmoor.analysis.operability.OperabilityConfig)"
+    )
+    screen: ScreenConfig | None = Field(
+        None, description="Frequency-domain screen: run time domain only near a limit"
     )
 
     @field_validator("product")

@@ -62,6 +62,7 @@ class BatchReport:
     wall_s: float = 0.0
     case_wall_s: float = 0.0
     workers: int = 1
+    screened: dict[str, str] = field(default_factory=dict)
 
     @property
     def done(self) -> int:
@@ -191,12 +192,24 @@ def run(
     st.register(ex, replace=replace_plan)
     rep = BatchReport(ex.plan.name, st.path, total=len(ex.cases))
     todo: dict[str, Any] = {}
+    clear: set[str] = set()
+    if ex.plan.screen is not None:  # frequency-domain screen: time domain only near a limit
+        from posmoor.batch.screen import screen_plan, write_table
+
+        rows = screen_plan(ex)
+        write_table(rows, st.path / "screen" / f"{ex.plan.name}.csv")
+        rep.screened = {r["hash"]: r["decision"] for r in rows if r["decision"] != "run"}
+        clear = set(rep.screened)
+    n_clear = 0
     for c in ex.cases:
+        if c.hash in clear and not st.done(c.hash):
+            n_clear += 1
+            continue
         if st.done(c.hash):
             rep.skipped += 1
         elif c.hash not in todo:  # a case listed twice in a plan runs once
             todo[c.hash] = c
-    dup = len(ex.cases) - rep.skipped - len(todo)
+    dup = len(ex.cases) - rep.skipped - len(todo) - n_clear
     ts = bool(ex.plan.store_timeseries)
     tr = float(ex.plan.transient)
 

@@ -88,6 +88,12 @@ def _run(plan, store, scheduler, workers, serial, replace_plan, quiet=False):
         f"{len(rep.computed)} computed, {len(rep.failed)} failed, {rep.wall_s:.1f} s",
         highlight=False,
     )
+    if rep.screened:
+        out.print(
+            f"  {len(rep.screened)} cases clear of the limits by the frequency-domain screen, "
+            f"not run in time domain (table: {rep.store / 'screen'})",
+            highlight=False,
+        )
     for h, msg in rep.failed.items():
         err.print(f"  failed {h}: {escape(msg)}", highlight=False)
     return rep
@@ -101,11 +107,68 @@ def run_cmd(
     workers: _WORKERS = None,
     serial: _SERIAL = False,
     replace_plan: _REPLACE = False,
+    screen_only: Annotated[
+        bool,
+        typer.Option(
+            "--screen-only",
+            help="Only the frequency-domain screen of every case: print the table and save "
+            "it as CSV (--screen-output); no time domain",
+        ),
+    ] = False,
+    screen_output: Annotated[
+        Path | None,
+        typer.Option("--screen-output", help="CSV of --screen-only (default NAME-screen.csv)"),
+    ] = None,
 ) -> None:
     """Run the unfinished cases of a plan (a killed batch resumes where it stopped)."""
+    if screen_only:
+        _screen(plan, screen_output)
+        return
     rep = _run(plan, store, scheduler, workers, serial, replace_plan)
     if rep.failed:
         raise typer.Exit(1)
+
+
+def _screen(plan: str, output: Path | None) -> None:
+    from posmoor.batch import BatchError
+    from posmoor.batch.plan import expand, load_plan
+    from posmoor.batch.screen import screen_plan, write_table
+    from posmoor.scenario.loader import ScenarioError
+
+    try:
+        ex = expand(*load_plan(plan))
+        rows = screen_plan(ex)
+    except (BatchError, ScenarioError) as e:
+        _fail(str(e))
+    path = output or Path(f"{ex.plan.name}-screen.csv")
+    write_table(rows, path)
+    tab = Table(title=f"frequency-domain screen: {ex.plan.name} ({len(rows)} cases)")
+    cols = [
+        ("case", "label", "{}"),
+        ("surge mean [m]", "surge_mean_m", "{:.2f}"),
+        ("surge std [m]", "surge_std_m", "{:.2f}"),
+        ("sway std [m]", "sway_std_m", "{:.2f}"),
+        ("offset max [m]", "offset_max_m", "{:.1f}"),
+        ("line", "line", "{}"),
+        ("T mean [kN]", "tension_mean_kN", "{:.0f}"),
+        ("T std [kN]", "tension_std_kN", "{:.0f}"),
+        ("util max", "line_utilisation_max", "{:.3f}"),
+        ("decision", "decision", "{}"),
+    ]
+    for name, _, _ in cols:
+        tab.add_column(name)
+    for r in rows:
+        if "error" in r:
+            tab.add_row(escape(r["label"]), *(["-"] * (len(cols) - 3)), escape(r["error"]), "run")
+            continue
+        tab.add_row(*(escape(f.format(r[k])) for _, k, f in cols))
+    out.print(tab)
+    n = {d: sum(r["decision"] == d for r in rows) for d in ("run", "pass", "fail")}
+    out.print(
+        f"time domain needed for {n['run']} of {len(rows)} cases ({n['pass']} clear pass, "
+        f"{n['fail']} clear fail); table written to {path}",
+        highlight=False,
+    )
 
 
 @batch_app.command("list")
