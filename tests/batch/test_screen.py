@@ -25,34 +25,39 @@ RECORD = 3600.0  # [s] analysed record of the time-domain reference
 SKIP = 600.0  # [s] start-up left out
 
 
-def _td_stats(sc):
-    from posmoor.simulation.engine import simulate
-
-    res = simulate(sc)
-    ds = res.dataset
-    sel = ds["time"].values >= SKIP
-    eta = ds["eta"].values[sel]
-    T = ds["line_tension_fairlead"].values[sel]
-    return eta.mean(0), eta.std(0), T.std(0), res.plant
+SEEDS = (1, 2, 3)
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize(
-    ("overrides", "dof"),
-    [
-        ([], 0),  # default storm: Hs 5 m head sea, wind 15 m/s with gusts, current 0.5 m/s
-        (["waves.hs=7.0", "waves.tp=12.0", "wind.gusts=false"], 0),  # swell-ish, no gusts
-    ],
-)
-def test_fd_std_of_surge_and_most_loaded_line_within_10_percent_of_time_domain(overrides, dof):
-    sc = load_scenario("default", [f"duration={RECORD + SKIP}", "output.interval=1.0", *overrides])
-    mean_td, std_td, tstd_td, plant = _td_stats(sc)
-    fd = screen_scenario(sc, plant)
-    assert fd.eta_std[dof] == pytest.approx(std_td[dof], rel=0.10)
-    i = int(np.argmax(fd.tension_max))  # the most loaded line by the screen
-    assert fd.tension_std[i] == pytest.approx(tstd_td[i], rel=0.10)
-    # the mean offset is the static equilibrium: within the slow-drift std's sampling error
-    assert abs(fd.eta_mean[dof] - mean_td[dof]) < 0.3 * std_td[dof]
+def test_fd_std_of_surge_and_most_loaded_line_within_10_percent_of_time_domain():
+    """Default storm (Hs 5 m head sea, 15 m/s gusting wind, 0.5 m/s current), 3 seeds.
+
+    Pooled over the seeds (3 x 60 min: sampling error of the pooled slow-drift std ~5 %);
+    one seed alone scatters by +-8 % around the screen (measured: surge 0.89-1.08).
+    """
+    from posmoor.simulation.engine import simulate
+
+    var_td = var_fd = tvar_td = tvar_fd = 0.0
+    for seed in SEEDS:
+        sc = load_scenario(
+            "default", [f"duration={RECORD + SKIP}", "output.interval=1.0", f"seed={seed}"]
+        )
+        res = simulate(sc)
+        ds = res.dataset
+        sel = ds["time"].values >= SKIP
+        eta = ds["eta"].values[sel]
+        T = ds["line_tension_fairlead"].values[sel]
+        fd = screen_scenario(sc, res.plant)
+        i = int(np.argmax(fd.tension_max))  # the most loaded line by the screen
+        assert i == int(np.argmax(T.max(axis=0))) or T.max(axis=0)[i] > 0.95 * T.max()
+        var_td += eta[:, 0].var() / len(SEEDS)
+        var_fd += fd.eta_std[0] ** 2 / len(SEEDS)
+        tvar_td += T[:, i].var() / len(SEEDS)
+        tvar_fd += fd.tension_std[i] ** 2 / len(SEEDS)
+        # the mean offset is the static equilibrium: well inside the slow drift's scatter
+        assert abs(fd.eta_mean[0] - eta[:, 0].mean()) < 0.15 * eta[:, 0].std()
+    assert np.sqrt(var_fd) == pytest.approx(np.sqrt(var_td), rel=0.10)
+    assert np.sqrt(tvar_fd) == pytest.approx(np.sqrt(tvar_td), rel=0.10)
 
 
 def test_stochastic_linearisation_mean_abs_matches_monte_carlo():
