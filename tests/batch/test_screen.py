@@ -97,6 +97,20 @@ def test_screen_is_fast_and_consistent_with_the_equilibrium():
     assert fd.wall_s < 30.0  # includes the plant's wave set-up; not a timing assertion of speed
 
 
+def test_linearised_controller_holds_the_setpoint_and_cuts_the_slow_drift():
+    sc = load_scenario("thesis-study", ["duration=3600"])
+    passive = screen_scenario(sc)
+    pm = screen_scenario(sc, controller=True)
+    assert "controller is not in the screen" in passive.notes[0]
+    # integral action: the mean position is the setpoint (0, 0, heading 0)
+    np.testing.assert_allclose(pm.eta_mean[[0, 1, 5]], 0.0, atol=1e-9)
+    # PID stiffness and damping at low frequency only: slow drift down, wave frequency kept
+    assert pm.eta_std_lf[0] < 0.5 * passive.eta_std_lf[0]
+    np.testing.assert_allclose(pm.eta_std_wf[2], passive.eta_std_wf[2], rtol=1e-6)
+    with pytest.raises(ValueError, match="control mode"):
+        screen_scenario(load_scenario("default", ["duration=600"]), controller=True)
+
+
 def test_decide_runs_time_domain_only_near_a_limit():
     lim = {"offset": 20.0, "line_utilisation": 0.5}
     row = {"offset_max_m": 10.0, "line_utilisation_max": 0.3}

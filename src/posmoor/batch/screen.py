@@ -30,7 +30,8 @@ slow-drift parts reported apart); line tensions through the fairlead-tension Jac
 Extremes: mean + sigma sqrt(2 ln(T / T_z)), the most probable maximum of a narrow-band
 Gaussian process over the record (Rayleigh peaks; T_z = 2 pi sqrt(m0 / m2)).
 
-Where it is not to be trusted: closed loop (the controller is not in this screen), strong
+Where it is not to be trusted: closed loop (the controller is in the screen only as an
+opt-in linearised PID, 35-50 % low against the time domain), strong
 nonlinearity of the lines (offsets near the catenary's stiffening, slack lines), drag
 dominated responses far from Gaussian, and the Munk moment / current rotation in yaw, which
 are left out.
@@ -156,9 +157,14 @@ def _solve(Hmat: NDArray[np.complex128], F: NDArray[np.complex128]) -> NDArray[n
     return np.linalg.solve(Hmat, F[..., None])[..., 0]
 
 
-def _impedance(w: Array, M: Array, B: Array, C: Array) -> NDArray[np.complex128]:
+def _impedance(w: Array, M: Array, B: Array, C: Array, model=None) -> NDArray[np.complex128]:
     w3 = np.asarray(w, float)[:, None, None]
-    return -(w3**2) * M + 1j * w3 * B + C
+    H = -(w3**2) * M + 1j * w3 * B + C
+    if model is not None and w3.size:
+        from posmoor.analysis.rao import controller_impedance
+
+        H = H + controller_impedance(model, np.asarray(w, float))
+    return H
 
 
 def _mpm(mean: Array, var: Array, m2: Array, duration: float) -> Array:
@@ -219,7 +225,9 @@ def tension_jacobian(system, eta: Array) -> tuple[Array, Array]:
     return t0, J
 
 
-def screen_scenario(scenario, plant=None, *, iterations: int = 6) -> ScreenResult:
+def screen_scenario(
+    scenario, plant=None, *, iterations: int = 6, controller: bool = False
+) -> ScreenResult:
     """Frequency-domain screen of one scenario (see the module notes for the model).
 
     Parameters
@@ -230,6 +238,15 @@ def screen_scenario(scenario, plant=None, *, iterations: int = 6) -> ScreenResul
         Its plant (:func:`posmoor.simulation.engine.build_plant`; built when omitted).
     iterations : int
         Fixed-point iterations of the drag linearisation on the slow-drift velocity. [-]
+    controller : bool
+        Include the scenario's PID (+ roll-pitch damping) linearised, on true states
+        (:func:`posmoor.analysis.rao.controller_impedance`), in the low-frequency response
+        only: an ideal wave filter keeps it out of the wave-frequency response. Observer
+        lag, sensor noise, allocation and thruster dynamics are left out, and against the
+        time domain (thesis-study, Hs 5 m) this underestimates surge std by ~35 % and line
+        tension std by ~50 % (docs/operability-study.md): opt-in, for orientation only.
+        Default off (the passive response, with a note, when the scenario has a
+        controller).
 
     Returns
     -------
@@ -247,9 +264,28 @@ def screen_scenario(scenario, plant=None, *, iterations: int = 6) -> ScreenResul
         from posmoor.simulation.engine import build_plant
 
         plant = build_plant(scenario, 2)
+    from posmoor.simulation.initial import HOLDING_MODES
+
     notes: list[str] = []
-    if getattr(scenario, "control", None) is not None:
-        notes.append("closed loop: the controller is not in the screen (passive response)")
+    ctrl = getattr(scenario, "control", None)
+    holding = ctrl is not None and ctrl.mode in HOLDING_MODES
+    if controller and not holding:
+        raise ValueError(
+            f"controller = True: the scenario's control mode is "
+            f"{getattr(ctrl, 'mode', None)!r}; the linearised controller needs one of "
+            f"{', '.join(HOLDING_MODES)}"
+        )
+    if ctrl is not None and not controller:
+        notes.append(
+            "closed loop: the controller is not in the screen (passive response about the "
+            "controlled mean position)"
+        )
+    model = None
+    if controller:
+        from posmoor.analysis.stability import analyse_scenario
+
+        model = analyse_scenario(scenario)[1]
+        notes.append("controller: linearised PID+RPD on true states, low frequency only")
     eq = solve_static_equilibrium(scenario, plant)
     eta0 = eq.eta
     psi = float(eta0[5])
@@ -330,10 +366,10 @@ def screen_scenario(scenario, plant=None, *, iterations: int = 6) -> ScreenResul
     for _ in range(max(1, iterations)):
         sig_v = np.sqrt(sig_wf_v**2 + sig_lf_v**2)
         B = B0 + Bw + DQ @ np.diag(2.0 * _expected_abs(-vc, sig_v))
-        Hi2 = np.linalg.inv(_impedance(w2, M, B, C)) if w2.size else np.zeros((0, 6, 6))
+        Hi2 = np.linalg.inv(_impedance(w2, M, B, C, model)) if w2.size else np.zeros((0, 6, 6))
         cov2 = np.real(Hi2 @ S2 @ np.conj(np.swapaxes(Hi2, 1, 2)))  # (bins, 6, 6)
         xg = (
-            _solve(_impedance(wg, M, B, C), np.outer(amp_g, g).astype(complex))
+            _solve(_impedance(wg, M, B, C, model), np.outer(amp_g, g).astype(complex))
             if wg.size
             else np.zeros((0, 6))
         )
