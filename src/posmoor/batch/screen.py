@@ -113,7 +113,7 @@ class ScreenResult:
 
 def _expected_abs(m: Array, s: Array) -> Array:
     """E|Y| of Y ~ N(m, s^2), elementwise (s = 0 gives |m|)."""
-    from scipy.stats import norm
+    from scipy.special import ndtr  # the standard normal distribution, a plain ufunc
 
     m = np.asarray(m, float)
     s = np.asarray(s, float)
@@ -121,7 +121,7 @@ def _expected_abs(m: Array, s: Array) -> Array:
     on = s > 0
     z = m[on] / s[on]
     out[on] = s[on] * math.sqrt(2.0 / math.pi) * np.exp(-0.5 * z**2) + m[on] * (
-        1.0 - 2.0 * norm.cdf(-z)
+        1.0 - 2.0 * ndtr(-z)
     )
     return out
 
@@ -202,7 +202,9 @@ def _bin_pairs(dw: Array, F: Array) -> tuple[Array, Array]:
     )
     nb = int(idx.max()) + 1 if idx.size else 0
     S = np.zeros((nb, 6, 6))
-    np.add.at(S, idx, 0.5 * F[:, :, None] * F[:, None, :])
+    for i in range(6):  # bincount per entry: ~30x faster than np.add.at on (pairs, 6, 6)
+        for j in range(i, 6):
+            S[:, i, j] = S[:, j, i] = np.bincount(idx, 0.5 * F[:, i] * F[:, j], nb)
     wgt = np.einsum("pi,pi->p", F, F) + 1e-300
     wsum = np.bincount(idx, wgt, nb)
     wm = np.bincount(idx, wgt * dw, nb)
@@ -226,7 +228,7 @@ def tension_jacobian(system, eta: Array) -> tuple[Array, Array]:
 
 
 def screen_scenario(
-    scenario, plant=None, *, iterations: int = 6, controller: bool = False
+    scenario, plant=None, *, iterations: int = 10, controller: bool = False
 ) -> ScreenResult:
     """Frequency-domain screen of one scenario (see the module notes for the model).
 
@@ -237,7 +239,8 @@ def screen_scenario(
     plant : Plant, optional
         Its plant (:func:`posmoor.simulation.engine.build_plant`; built when omitted).
     iterations : int
-        Fixed-point iterations of the drag linearisation on the slow-drift velocity. [-]
+        Most fixed-point iterations of the drag linearisation on the slow-drift velocity
+        (stops when its std changes by less than 0.1 %). [-]
     controller : bool
         Include the scenario's PID (+ roll-pitch damping) linearised, on true states
         (:func:`posmoor.analysis.rao.controller_impedance`), in the low-frequency response
@@ -374,7 +377,11 @@ def screen_scenario(
             else np.zeros((0, 6))
         )
         var_v = np.diag(_variance((1j * wg)[:, None] * xg)) + np.einsum("b,bii->i", w2**2, cov2)
-        sig_lf_v = np.sqrt(var_v)
+        new = np.sqrt(var_v)
+        done = np.allclose(new, sig_lf_v, rtol=1e-3, atol=1e-9)
+        sig_lf_v = new
+        if done:
+            break
     x1 = _solve(_impedance(w, M, B, C), F1) if n else np.zeros((0, 6), complex)
 
     # Covariances (m0) and those of the velocity (m2), body axes at the mean heading -> NED.
