@@ -164,6 +164,10 @@ def _screen(plan: str, output: Path | None) -> None:
         tab.add_row(*(escape(f.format(r[k])) for _, k, f in cols))
     out.print(tab)
     n = {d: sum(r["decision"] == d for r in rows) for d in ("run", "pass", "fail")}
+    from posmoor.batch.screen import screen_limits
+
+    if not screen_limits(ex.plan):
+        out.print("no limits (screen.limits or operability.criteria): every case runs")
     out.print(
         f"time domain needed for {n['run']} of {len(rows)} cases ({n['pass']} clear pass, "
         f"{n['fail']} clear fail); table written to {path}",
