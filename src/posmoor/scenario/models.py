@@ -15,6 +15,7 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 from posmoor.control.backstepping import BacksteppingConfig
 from posmoor.control.config import ControlConfig
 from posmoor.environment import spectra
+from posmoor.environment.history import WeatherHistory
 from posmoor.guidance.setpoint_chasing import SetpointChasingConfig
 from posmoor.navigation.config import ObserverConfig
 from posmoor.sensors.config import SensorsConfig
@@ -322,6 +323,12 @@ class Scenario(_Model):
     waves: Waves = Field(default_factory=Waves, description="Irregular waves")
     wind: Wind = Field(default_factory=Wind, description="Wind")
     current: Current = Field(default_factory=Current, description="Current")
+    weather: WeatherHistory | None = Field(
+        None,
+        description="Weather as a time history (Hs, Tp, gamma, wind and current at given "
+        "times, interpolated linearly; slowly varying amplitudes of the waves' components); "
+        "null: stationary weather",
+    )
     mooring: Mooring = Field(
         default_factory=lambda: Mooring(
             natural_periods=HorizontalPeriods(surge=166.4, sway=157.6, yaw=139.2)
@@ -385,6 +392,25 @@ class Scenario(_Model):
                         f"control.sample_time = {self.control.sample_time} s must "
                         f"be a whole multiple of dt = {self.dt} s"
                     )
+        if self.weather is not None:
+            k = self.weather.update_interval / self.dt
+            if abs(k - round(k)) > 1e-9 or round(k) < 1:
+                raise ValueError(
+                    f"weather.update_interval = {self.weather.update_interval} s must be a "
+                    f"whole multiple of dt = {self.dt} s"
+                )
+            wave_keys = [k for k in ("hs", "tp", "gamma") if getattr(self.weather, k)]
+            if wave_keys and (self.waves.spectrum == "none" or self.waves.hs <= 0):
+                raise ValueError(
+                    f"weather.{wave_keys[0]}: a wave history needs waves in the plant "
+                    "(waves.spectrum other than none and waves.hs > 0: they fix the "
+                    "components whose amplitudes follow the history)"
+                )
+            if self.weather.gamma is not None and self.waves.spectrum != "jonswap":
+                raise ValueError(
+                    f"weather.gamma: spectrum {self.waves.spectrum} takes no peak enhancement "
+                    "factor; allowed: waves.spectrum jonswap or no weather.gamma"
+                )
         if self.output.checkpoint_interval < MIN_CHECKPOINT_STEPS * self.dt and (
             self.output.checkpoint_interval < self.duration
         ):

@@ -20,6 +20,7 @@ from posmoor.mooring import dynamic_block
 from posmoor.navigation import blocks as navigation_blocks
 from posmoor.scenario.loader import load_scenario
 from posmoor.signals import Wiring, WiringError, signal_table, wire
+from posmoor.simulation import weather
 from posmoor.simulation.plant import PLANT_INPUTS, Plant, build_plant, plant_signals
 from posmoor.thrusters import blocks as thruster_blocks
 
@@ -36,12 +37,15 @@ BUILDERS: tuple = (
     control_blocks,
     thruster_blocks,
 )
+#: Builders of the environment's drivers (a weather history), run before every other block
+#: and kept when a caller's blocks replace the control system.
+ENVIRONMENT: tuple = (weather,)
 
 
 def providers() -> dict[str, str]:
     """Signal name -> what in a scenario produces it (merged from every builder package)."""
     out: dict[str, str] = {}
-    for pkg in BUILDERS:
+    for pkg in ENVIRONMENT + BUILDERS:
         out.update(getattr(pkg, "PROVIDES", {}))
     return out
 
@@ -55,12 +59,13 @@ def scenario_blocks(
     exist, ...) become a :class:`ScenarioError`."""
     builders = BUILDERS if control_system else BUILDERS[:1]
     try:
+        env = [b for pkg in ENVIRONMENT for b in pkg.scenario_blocks(scenario, plant)]
         built = [pkg.scenario_blocks(scenario, plant) for pkg in builders]
     except ValueError as err:
         if isinstance(err, ScenarioError):
             raise
         raise ScenarioError([str(err)], scenario.name) from None
-    return built[0] + list(extra) + [b for group in built[1:] for b in group]
+    return env + built[0] + list(extra) + [b for group in built[1:] for b in group]
 
 
 def assemble(
