@@ -560,6 +560,10 @@ def scenario_blocks(scenario, plant) -> list:
     else:
         cb = build_blocks(ctl, scenario, plant)
         design = cb[-1].design
+        if getattr(scenario, "supervisor", None) is not None:  # issue 13: modes switched
+            from posmoor.control.hybrid import HybridController
+
+            cb[-1] = HybridController(cb[-1], scenario.supervisor)
     th = scenario.thrusters
     if th is None or not th.enabled:
         cb.append(IdealActuator(design.sample_time, design.l_z))

@@ -19,6 +19,7 @@ from posmoor.environment.history import WeatherHistory
 from posmoor.guidance.setpoint_chasing import SetpointChasingConfig
 from posmoor.navigation.config import ObserverConfig
 from posmoor.sensors.config import SensorsConfig
+from posmoor.supervision.config import DetectionConfig, SupervisorConfig
 from posmoor.thrusters.config import ThrustersConfig
 
 MIN_CHECKPOINT_STEPS = 500
@@ -361,6 +362,18 @@ class Scenario(_Model):
         description="Thruster assistance: allocation and thruster dynamics in the loop; "
         "null: no thrusters",
     )
+    detection: DetectionConfig | None = Field(
+        None,
+        description="Estimators and fault detectors as blocks (offset, mean load, tension "
+        "margins, line break from load cells); null: none (a supervisor alone gets the "
+        "defaults)",
+    )
+    supervisor: SupervisorConfig | None = Field(
+        None,
+        description="Mode supervisor of hybrid position mooring: rules on estimated "
+        "signals choose passive, damping, positioning, reliability or dp-assist; null: the "
+        "fixed control.mode",
+    )
 
     @model_validator(mode="after")
     def _check(self) -> Scenario:
@@ -392,6 +405,15 @@ class Scenario(_Model):
                         f"control.sample_time = {self.control.sample_time} s must "
                         f"be a whole multiple of dt = {self.dt} s"
                     )
+        if self.supervisor is not None:
+            if self.control is None or self.control.mode not in ("pid", "pid+rpd"):
+                mode = None if self.control is None else self.control.mode
+                raise ValueError(
+                    f"supervisor: needs the positioning law it switches in: control.mode = "
+                    f"{mode!r}; allowed: 'pid' or 'pid+rpd'"
+                )
+            ts = self.control.sample_time if self.control.sample_time is not None else self.dt
+            self.supervisor.check_sample_time(ts)
         if self.weather is not None:
             k = self.weather.update_interval / self.dt
             if abs(k - round(k)) > 1e-9 or round(k) < 1:

@@ -22,6 +22,7 @@ from posmoor.scenario.loader import load_scenario
 from posmoor.signals import Wiring, WiringError, signal_table, wire
 from posmoor.simulation import weather
 from posmoor.simulation.plant import PLANT_INPUTS, Plant, build_plant, plant_signals
+from posmoor.supervision import blocks as supervision_blocks
 from posmoor.thrusters import blocks as thruster_blocks
 
 if TYPE_CHECKING:
@@ -33,6 +34,7 @@ if TYPE_CHECKING:
 BUILDERS: tuple = (
     dynamic_block,
     navigation_blocks,
+    supervision_blocks,
     guidance_blocks,
     control_blocks,
     thruster_blocks,

@@ -98,6 +98,15 @@ def make_dataset(
         "dof": ("dof", dof, {"long_name": "degree of freedom"}),
     }
     for name, (dims, arr, attrs) in (extra or {}).items():
+        if name == "mode":  # the supervisor's mode: a CF flag variable (issue 13)
+            from posmoor.supervision.config import MODE_FLAG_ATTRS
+
+            arr = np.where(np.isfinite(arr), arr, -1).astype(np.int8)
+            attrs = {k: v for k, v in attrs.items() if k != "units"}
+            attrs |= {
+                "flag_values": np.array(MODE_FLAG_ATTRS["flag_values"], dtype=np.int8),
+                "flag_meanings": MODE_FLAG_ATTRS["flag_meanings"],
+            }
         data[name] = (dims, arr, attrs)
         for d, size in zip(dims, np.shape(arr), strict=True):
             if d in ("thruster", "line") and d not in coords:

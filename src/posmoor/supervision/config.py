@@ -102,7 +102,7 @@ class SupervisorConfig(_Model):
         for i, r in enumerate(self.rules):
             if r.signal not in SIGNALS:
                 problems.append(
-                    f"rules[{i}].signal = '{r.signal}' is not a known signal"
+                    f"supervisor.rules[{i}].signal = '{r.signal}' is not a known signal"
                     f"{_did_you_mean(r.signal, SIGNALS)} (known: {', '.join(SIGNALS)})"
                 )
         for i, a in enumerate(self.rules):
@@ -115,21 +115,25 @@ class SupervisorConfig(_Model):
                 if a.upward == b.upward:
                     if a.threshold == b.threshold:
                         problems.append(
-                            f"rules[{i}] and rules[{j}] watch '{a.signal}' {a.comparison} "
-                            f"{a.threshold} for different modes ('{a.mode}', '{b.mode}') "
+                            f"supervisor.rules[{i}] and rules[{j}] watch '{a.signal}' "
+                            f"{a.comparison} {a.threshold} for different modes ('{a.mode}', "
+                            f"'{b.mode}') "
                             "without hysteresis: give one a hysteresis > 0 or another threshold"
                         )
                     continue
                 up, down = (a, b) if a.upward else (b, a)
                 if up.threshold <= down.threshold:
                     problems.append(
-                        f"rules[{i}] and rules[{j}]: thresholds overlap without hysteresis "
+                        f"supervisor.rules[{i}] and rules[{j}]: thresholds overlap without "
+                        "hysteresis "
                         f"('{a.signal}' {a.comparison} {a.threshold} -> '{a.mode}' and "
                         f"{b.comparison} {b.threshold} -> '{b.mode}' are both true or meet at "
                         "one value): give hysteresis > 0 or separate the thresholds"
                     )
         if any(not x > 0.0 for x in self.transfer_rate):
-            problems.append(f"transfer_rate = {self.transfer_rate}: each entry must be > 0")
+            problems.append(
+                f"supervisor.transfer_rate = {self.transfer_rate}: each entry must be > 0"
+            )
         if problems:
             raise ValueError("; ".join(problems))
         return self
@@ -410,3 +414,46 @@ class SeaStateConfig(_Model):
         if len(set(self.dofs)) != len(self.dofs):
             raise ValueError(f"dofs = {self.dofs}: each DOF once")
         return self
+
+
+# -- wired into a scenario ----------------------------------------------------------------------
+
+
+class DetectionConfig(_Model):
+    """The scenario's ``detection:`` section: which estimators and detectors run as blocks.
+
+    Each block only runs when its measurement is in the diagram (the wiring refuses a
+    detector whose input nobody produces, naming the sensor that would).
+    """
+
+    sample_time: float = Field(
+        1.0, gt=0.0, le=60.0, description="Sample time of the estimators and detectors [s]"
+    )
+    line_break_tension: TensionLineBreakConfig | None = Field(
+        None,
+        description="Broken line from the load cells (needs sensors.tension); null: off",
+    )
+    tension_margins: bool = Field(
+        True,
+        description="Tension margins (MBL - T)/MBL and the largest tension from the load "
+        "cells (signals tension_max, tension_margin_min; needs sensors.tension)",
+    )
+    mean_load_time_constant: float | None = Field(
+        600.0,
+        gt=0.0,
+        le=1e5,
+        description="Mean environmental load from the observer bias through a low-pass of "
+        "this time constant [s] (signal mean_env_load); null: off",
+    )
+    offset: bool = Field(
+        True,
+        description="Horizontal offset of the estimated position from the setpoint "
+        "(signal offset; needs an observer)",
+    )
+
+
+#: CF flag attributes of the recorded ``mode`` variable (conventions: CF-1.10 flags).
+MODE_FLAG_ATTRS: dict = {
+    "flag_values": list(range(len(MODES))),
+    "flag_meanings": " ".join(m.replace("-", "_") for m in MODES),
+}

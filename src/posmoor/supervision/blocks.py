@@ -1,0 +1,284 @@
+"""The supervisory layer as declared-signal blocks (issue 13): estimators, detectors and the
+mode supervisor, built from a scenario's ``detection:`` and ``supervisor:`` sections.
+
+Each block wraps one of this package's components (which stay usable on their own) and
+talks only through the bus: it declares what it reads and writes, gets its dependencies
+(mooring system, setpoint) when it is built, and logs every alarm and switch as a bus event
+``(t, "<kind> <source>: <message> {values}")``. Mutable state lives in NumPy attributes
+named in ``STATE`` (saved and restored by ``posmoor run --resume``).
+
+| block | reads | writes |
+|---|---|---|
+| ``offset_estimator`` | ``eta_hat`` | ``offset`` [m] |
+| ``mean_load_estimator`` | ``bias_hat`` | ``mean_env_load`` [N] |
+| ``tension_margins`` | ``y_tension`` | ``tension_max`` [N], ``tension_margin_min`` [-] |
+| ``line_break_detector`` | ``y_tension`` | ``lines_broken_mask`` (n), ``lines_broken`` [-] |
+| ``supervisor`` | the signals its rules name | ``mode`` (CF flag 0..4) |
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from posmoor.signals import U_LOAD6, U_POS6, Bus, Port, Signal
+from posmoor.supervision.config import (
+    MODES,
+    SIGNALS,
+    DetectionConfig,
+    SupervisorConfig,
+    TensionLineBreakConfig,
+)
+from posmoor.supervision.detectors import TensionLineBreakDetector
+from posmoor.supervision.estimates import tension_margins
+from posmoor.supervision.events import Event
+from posmoor.supervision.supervisor import MODE_FLAGS, Supervisor
+
+
+def log_event(bus: Bus, ev: Event) -> None:
+    """Append a supervisory :class:`Event` to the run's event log (one readable line)."""
+    vals = ", ".join(f"{k} = {v:.4g}" for k, v in ev.values.items() if isinstance(v, float))
+    text = f"{ev.kind} {ev.source}: {ev.message}" + (f" [{vals}]" if vals else "")
+    bus.events.append((float(ev.time), text))
+
+
+def _scalar(unit: str, long_name: str) -> Signal:
+    return Signal((), (), unit, long_name)
+
+
+class OffsetEstimator:
+    """Horizontal distance of the estimated position from the setpoint [m] (``offset``).
+
+    Parameters
+    ----------
+    setpoint : (2,) array
+        North, east of the setpoint. [m]
+    sample_time : float
+        [s]
+    """
+
+    name = "offset_estimator"
+    STATE = ()
+
+    def __init__(self, setpoint, sample_time: float):
+        self.setpoint = np.asarray(setpoint, dtype=float)[:2]
+        self.sample_time = float(sample_time)
+        self.inputs = {"eta_hat": Port((6,), U_POS6)}
+        self.outputs = {
+            "offset": _scalar("m", "horizontal offset of the estimated position from the setpoint")
+        }
+
+    def reset(self, t0: float, bus: Bus) -> None:
+        bus["offset"] = np.nan
+
+    def update(self, t: float, bus: Bus) -> None:
+        e = bus["eta_hat"]
+        bus["offset"] = math.hypot(e[0] - self.setpoint[0], e[1] - self.setpoint[1])
+
+
+class MeanLoadEstimator:
+    """Mean environmental load from the observer's bias (``mean_env_load`` [N]).
+
+    The horizontal magnitude of the bias [X, Y] through a first-order low-pass (the
+    component :class:`~posmoor.supervision.estimates.MeanEnvironmentEstimator`, here with its
+    state in NumPy arrays for ``--resume``): the load the mooring and thrusters must hold.
+    """
+
+    name = "mean_load_estimator"
+    STATE = ("mean", "count")
+
+    def __init__(self, time_constant: float, sample_time: float):
+        self.time_constant = float(time_constant)
+        self.sample_time = float(sample_time)
+        self.mean = np.zeros(3)
+        self.count = np.zeros(1)
+        self.inputs = {"bias_hat": Port((6,), U_LOAD6)}
+        self.outputs = {
+            "mean_env_load": _scalar(
+                "N", "mean environmental load: low-passed horizontal magnitude of the bias"
+            )
+        }
+
+    def reset(self, t0: float, bus: Bus) -> None:
+        self.mean[:] = 0.0
+        self.count[:] = 0.0
+        bus["mean_env_load"] = np.nan
+
+    def update(self, t: float, bus: Bus) -> None:
+        b = bus["bias_hat"][[0, 1, 5]]
+        if not np.all(np.isfinite(b)):
+            return
+        self.count += 1.0
+        # growing-memory mean until one time constant has passed, then exponential
+        a = max(1.0 / self.count[0], 1.0 - math.exp(-self.sample_time / self.time_constant))
+        self.mean += a * (b - self.mean)
+        bus["mean_env_load"] = math.hypot(self.mean[0], self.mean[1])
+
+
+class TensionMargins:
+    """Largest measured tension and smallest margin ``(MBL - T)/MBL`` over the lines."""
+
+    name = "tension_margins"
+    STATE = ()
+
+    def __init__(self, mbl, sample_time: float):
+        self.mbl = np.asarray(mbl, dtype=float)
+        self.sample_time = float(sample_time)
+        n = self.mbl.size
+        self.inputs = {"y_tension": Port((n,), "N")}
+        self.outputs = {
+            "tension_max": _scalar("N", "largest measured fairlead tension"),
+            "tension_margin_min": _scalar("-", "smallest tension margin (MBL - T)/MBL"),
+        }
+
+    def reset(self, t0: float, bus: Bus) -> None:
+        bus["tension_max"] = np.nan
+        bus["tension_margin_min"] = np.nan
+
+    def update(self, t: float, bus: Bus) -> None:
+        y = bus["y_tension"]
+        ok = np.isfinite(y)
+        if not ok.any():
+            return
+        bus["tension_max"] = float(np.max(y[ok]))
+        bus["tension_margin_min"] = float(np.min(tension_margins(y[ok], self.mbl[ok])))
+
+
+class LineBreakDetector:
+    """Broken line from the load cells (:class:`TensionLineBreakDetector`): the tension
+    collapses below ``collapse_ratio`` times its slow mean for ``confirm_time``.
+
+    Writes ``lines_broken_mask`` (n; 1 broken) and ``lines_broken`` (count); each new break
+    is an ``alarm`` event naming the line (user numbering) and the tensions.
+    """
+
+    name = "line_break_detector"
+    STATE = ("_reference", "_low_since", "_broken", "_t_last")
+
+    def __init__(self, config: TensionLineBreakConfig, n_lines: int, sample_time: float):
+        self.config = config
+        self.n = int(n_lines)
+        self.sample_time = float(sample_time)
+        self.inputs = {"y_tension": Port((self.n,), "N")}
+        self.outputs = {
+            "lines_broken_mask": Signal(
+                (self.n,), ("line",), "1", "lines detected broken (1 broken)"
+            ),
+            "lines_broken": _scalar("-", "number of lines detected broken"),
+        }
+
+    def reset(self, t0: float, bus: Bus) -> None:
+        self.det = TensionLineBreakDetector(self.config, self.n)
+        # the component's state arrays, named for --resume
+        self._reference = self.det.reference
+        self._low_since = self.det.low_since
+        self._broken = self.det.broken
+        self._t_last = np.full(1, np.nan)
+        bus["lines_broken_mask"] = np.zeros(self.n)
+        bus["lines_broken"] = 0.0
+
+    def update(self, t: float, bus: Bus) -> None:
+        if np.isfinite(self._t_last[0]):
+            self.det._t = float(self._t_last[0])
+        n_ev = len(self.det.events)
+        broken = self.det.step(t, bus["y_tension"])
+        self._t_last[0] = t
+        for ev in self.det.events[n_ev:]:
+            log_event(bus, ev)
+        bus["lines_broken_mask"] = broken.astype(float)
+        bus["lines_broken"] = float(broken.sum())
+
+
+class SupervisorBlock:
+    """The mode supervisor (:class:`~posmoor.supervision.supervisor.Supervisor`) as a block.
+
+    Reads every signal its rules name (units from
+    :data:`~posmoor.supervision.config.SIGNALS`; the wiring refuses a rule on a signal no
+    block produces, naming what would) and writes ``mode``, the flag of
+    :data:`~posmoor.supervision.config.MODES` (recorded as a CF flag variable). Every switch
+    is a ``mode-switch`` event with the rule, the threshold and the values. The stability
+    argument across switches (minimum dwell time) is in :mod:`posmoor.supervision.supervisor`.
+    """
+
+    name = "supervisor"
+    STATE = ("_mode", "_t_switch", "_engaged")
+
+    def __init__(self, config: SupervisorConfig, sample_time: float):
+        self.config = config
+        self.sample_time = float(sample_time)
+        self.sup = Supervisor(config)
+        self.inputs = {s: Port((), SIGNALS[s][0]) for s in self.sup.signals}
+        self.outputs = {
+            "mode": Signal(
+                (),
+                (),
+                "1",
+                "control mode chosen by the supervisor: "
+                + ", ".join(f"{i} {m}" for i, m in enumerate(MODES)),
+            )
+        }
+
+    def reset(self, t0: float, bus: Bus) -> None:
+        self.sup = Supervisor(self.config, t0)
+        self._mode = np.array([float(MODE_FLAGS[self.config.initial_mode])])
+        self._t_switch = np.array([float(t0)])
+        self._engaged = np.zeros(len(self.config.rules))
+        bus["mode"] = self._mode[0]
+
+    def update(self, t: float, bus: Bus) -> None:
+        s = self.sup
+        # state from the arrays (a resumed run restores them)
+        s.mode = MODES[int(self._mode[0])]
+        s.t_switch = float(self._t_switch[0])
+        for rs, e in zip(s._rules, self._engaged, strict=True):
+            rs.engaged = bool(e)
+        n_ev = len(s.events)
+        values = np.array([float(bus[name]) for name in s.signals])
+        flag = s.step(t, values)
+        for ev in s.events[n_ev:]:
+            log_event(bus, ev)
+        self._mode[0] = flag
+        self._t_switch[0] = s.t_switch
+        self._engaged[:] = [rs.engaged for rs in s._rules]
+        bus["mode"] = float(flag)
+
+
+PROVIDES = {
+    "offset": "the offset estimator (detection.offset: true, with an observer)",
+    "mean_env_load": "the mean-load estimator (detection.mean_load_time_constant, with an "
+    "observer)",
+    "tension_max": "the tension margins (detection.tension_margins: true, sensors.tension)",
+    "tension_margin_min": "the tension margins (detection.tension_margins: true, sensors.tension)",
+    "lines_broken": "the load-cell line-break detector (detection.line_break_tension, "
+    "sensors.tension)",
+    "mode": "the supervisor (supervisor: with rules)",
+}
+
+
+def scenario_blocks(scenario, plant) -> list:
+    """The estimator, detector and supervisor blocks of a scenario's ``detection:`` and
+    ``supervisor:`` sections (none without them)."""
+    det: DetectionConfig | None = getattr(scenario, "detection", None)
+    sup: SupervisorConfig | None = getattr(scenario, "supervisor", None)
+    if det is None and sup is None:
+        return []
+    det = det or DetectionConfig()
+    h = det.sample_time
+    blocks: list = []
+    has_observer = scenario.observer is not None and scenario.observer.kind != "none"
+    tension = scenario.sensors is not None and scenario.sensors.tension.enabled
+    system = plant.mooring_system
+    if det.offset and has_observer:
+        sp = scenario.control.reference.setpoint if scenario.control is not None else (0, 0)
+        blocks.append(OffsetEstimator(sp, h))
+    if det.mean_load_time_constant is not None and has_observer:
+        blocks.append(MeanLoadEstimator(det.mean_load_time_constant, h))
+    if tension and system is not None:
+        if det.tension_margins:
+            blocks.append(TensionMargins(system.mbl, h))
+        if det.line_break_tension is not None:
+            blocks.append(LineBreakDetector(det.line_break_tension, system.n_lines, h))
+    if sup is not None:
+        blocks.append(SupervisorBlock(sup, h))
+    return blocks
