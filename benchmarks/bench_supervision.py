@@ -7,8 +7,10 @@ detectors (eight lines), the thruster monitor (eight thrusters), the position-re
 fit it runs every ``update_interval``). Baseline: one ``NonlinearPID`` force + integrate step;
 peer: the ``thesis-study`` closed loop (every block on), as wall time per simulated second.
 Prints a table, asserts nothing (target: all of it together under 10 % of the closed loop).
-Run: ``python benchmarks/bench_supervision.py [--closed-loop-duration S]``; pin it to one
-core with ``taskset -c 0``.
+First it times the wired blocks (:func:`wired`: each block's updates in a ``fault-line-break``
+run, as a share of that run's wall time).
+Run: ``python benchmarks/bench_supervision.py [--closed-loop-duration S] [--wired-duration S]``;
+pin it to one core with ``taskset -c 0``.
 """
 
 from __future__ import annotations
@@ -177,10 +179,54 @@ def closed_loop(duration: float) -> float:
     return 1.0 / float(res.dataset.attrs["real_time_factor"])
 
 
+#: The blocks of the wired supervisory layer (posmoor.supervision.blocks).
+SUPERVISION_BLOCKS = (
+    "offset_estimator",
+    "mean_load_estimator",
+    "tension_margins",
+    "line_break_detector",
+    "supervisor",
+)
+
+
+def wired(duration: float) -> tuple[dict[str, float], float]:
+    """Wall time of each block's updates in a ``fault-line-break`` run without the break
+    (load cells, estimators, detector and supervisor wired), and the run's wall time. [s]"""
+    from posmoor.scenario.loader import load_scenario
+    from posmoor.simulation.engine import Simulation
+
+    sc = load_scenario("fault-line-break", [f"duration={duration}", "mooring.failures=[]"])
+    Simulation(load_scenario("fault-line-break", ["duration=10"])).run()  # compile
+    sim = Simulation(sc)
+    spent: dict[str, float] = {}
+    for b in sim.blocks:
+        spent[b.name] = 0.0
+
+        def timed(t, bus, _f=b.update, _n=b.name):
+            t0 = time.perf_counter()
+            _f(t, bus)
+            spent[_n] += time.perf_counter() - t0
+
+        b.update = timed
+    res = sim.run()
+    return spent, float(res.dataset.attrs["wall_time_s"])
+
+
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--closed-loop-duration", type=float, default=600.0, help="[s]")
+    ap.add_argument("--wired-duration", type=float, default=600.0, help="[s]")
     a = ap.parse_args(argv)
+    spent, wall = wired(a.wired_duration)
+    print(f"wired fault-line-break (no break), {a.wired_duration:g} s: wall {wall:.2f} s")
+    print("| block | wall [ms] | share of the run [%] |\n|---|---|---|")
+    for name, sec in spent.items():
+        print(f"| {name} | {sec * 1e3:.1f} | {100 * sec / wall:.2f} |")
+    sup = sum(spent.get(n, 0.0) for n in SUPERVISION_BLOCKS)
+    print(
+        f"supervision blocks together: {100 * sup / wall:.2f} % of the closed loop "
+        "(target < 10 %)\n"
+    )
     parts = components(np.random.default_rng(1))
     loop = closed_loop(a.closed_loop_duration)
     pid = parts["PID step (baseline)"][0]

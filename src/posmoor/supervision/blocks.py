@@ -93,6 +93,7 @@ class MeanLoadEstimator:
         self.sample_time = float(sample_time)
         self.mean = np.zeros(3)
         self.count = np.zeros(1)
+        self._a = 1.0 - math.exp(-self.sample_time / self.time_constant)
         self.inputs = {"bias_hat": Port((6,), U_LOAD6)}
         self.outputs = {
             "mean_env_load": _scalar(
@@ -106,14 +107,18 @@ class MeanLoadEstimator:
         bus["mean_env_load"] = np.nan
 
     def update(self, t: float, bus: Bus) -> None:
-        b = bus["bias_hat"][[0, 1, 5]]
-        if not np.all(np.isfinite(b)):
+        b = bus["bias_hat"]
+        x, y, n = float(b[0]), float(b[1]), float(b[5])
+        if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(n)):
             return
-        self.count += 1.0
+        m = self.mean
+        self.count[0] += 1.0
         # growing-memory mean until one time constant has passed, then exponential
-        a = max(1.0 / self.count[0], 1.0 - math.exp(-self.sample_time / self.time_constant))
-        self.mean += a * (b - self.mean)
-        bus["mean_env_load"] = math.hypot(self.mean[0], self.mean[1])
+        a = max(1.0 / self.count[0], self._a)
+        m[0] += a * (x - m[0])
+        m[1] += a * (y - m[1])
+        m[2] += a * (n - m[2])
+        bus["mean_env_load"] = math.hypot(m[0], m[1])
 
 
 class TensionMargins:
@@ -124,6 +129,7 @@ class TensionMargins:
 
     def __init__(self, mbl, sample_time: float):
         self.mbl = np.asarray(mbl, dtype=float)
+        self._inv_mbl = 1.0 / self.mbl
         self.sample_time = float(sample_time)
         n = self.mbl.size
         self.inputs = {"y_tension": Port((n,), "N")}
@@ -138,11 +144,15 @@ class TensionMargins:
 
     def update(self, t: float, bus: Bus) -> None:
         y = bus["y_tension"]
-        ok = np.isfinite(y)
-        if not ok.any():
+        t_max = float(np.max(y))
+        if math.isfinite(t_max):  # every reading present (the usual case): no masking
+            bus["tension_max"] = t_max
+            bus["tension_margin_min"] = 1.0 - float(np.max(y * self._inv_mbl))
             return
-        bus["tension_max"] = float(np.max(y[ok]))
-        bus["tension_margin_min"] = float(np.min(tension_margins(y[ok], self.mbl[ok])))
+        ok = np.isfinite(y)
+        if ok.any():
+            bus["tension_max"] = float(np.max(y[ok]))
+            bus["tension_margin_min"] = float(np.min(tension_margins(y[ok], self.mbl[ok])))
 
 
 class LineBreakDetector:
@@ -175,19 +185,24 @@ class LineBreakDetector:
         self._low_since = self.det.low_since
         self._broken = self.det.broken
         self._t_last = np.full(1, np.nan)
+        self._dirty = True  # write the outputs at the first update (also after a restore)
         bus["lines_broken_mask"] = np.zeros(self.n)
         bus["lines_broken"] = 0.0
 
     def update(self, t: float, bus: Bus) -> None:
+        d = self.det  # its state is the block's arrays (whether restored in place or not)
+        d.reference, d.low_since, d.broken = self._reference, self._low_since, self._broken
         if np.isfinite(self._t_last[0]):
-            self.det._t = float(self._t_last[0])
+            d._t = float(self._t_last[0])
         n_ev = len(self.det.events)
         broken = self.det.step(t, bus["y_tension"])
         self._t_last[0] = t
-        for ev in self.det.events[n_ev:]:
-            log_event(bus, ev)
-        bus["lines_broken_mask"] = broken.astype(float)
-        bus["lines_broken"] = float(broken.sum())
+        if self._dirty or len(self.det.events) > n_ev:  # outputs change only with an alarm
+            self._dirty = False
+            for ev in self.det.events[n_ev:]:
+                log_event(bus, ev)
+            bus["lines_broken_mask"] = broken
+            bus["lines_broken"] = float(broken.sum())
 
 
 class SupervisorBlock:
@@ -264,19 +279,19 @@ def scenario_blocks(scenario, plant) -> list:
     if det is None and sup is None:
         return []
     det = det or DetectionConfig()
-    h = det.sample_time
+    h, h_est = det.sample_time, det.estimator_sample_time
     blocks: list = []
     has_observer = scenario.observer is not None and scenario.observer.kind != "none"
     tension = scenario.sensors is not None and scenario.sensors.tension.enabled
     system = plant.mooring_system
     if det.offset and has_observer:
         sp = scenario.control.reference.setpoint if scenario.control is not None else (0, 0)
-        blocks.append(OffsetEstimator(sp, h))
+        blocks.append(OffsetEstimator(sp, h_est))
     if det.mean_load_time_constant is not None and has_observer:
-        blocks.append(MeanLoadEstimator(det.mean_load_time_constant, h))
+        blocks.append(MeanLoadEstimator(det.mean_load_time_constant, h_est))
     if tension and system is not None:
         if det.tension_margins:
-            blocks.append(TensionMargins(system.mbl, h))
+            blocks.append(TensionMargins(system.mbl, h_est))
         if det.line_break_tension is not None:
             blocks.append(LineBreakDetector(det.line_break_tension, system.n_lines, h))
     if sup is not None:

@@ -427,7 +427,16 @@ class DetectionConfig(_Model):
     """
 
     sample_time: float = Field(
-        1.0, gt=0.0, le=60.0, description="Sample time of the estimators and detectors [s]"
+        1.0,
+        gt=0.0,
+        le=60.0,
+        description="Sample time of the line-break detector and the supervisor [s]",
+    )
+    estimator_sample_time: float = Field(
+        2.0,
+        gt=0.0,
+        le=600.0,
+        description="Sample time of the slow estimators (offset, mean load, tension margins) [s]",
     )
     line_break_tension: TensionLineBreakConfig | None = Field(
         None,
