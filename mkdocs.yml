@@ -19,7 +19,7 @@ nav:
       - Closed-loop study (thesis Table 4.4 redone): closed-loop-study.md
       - Reliability study (storm and line break): reliability-study.md
       - Wave-frequency fidelity (fluid memory, QTFs, RAOs, tank): hydro-fidelity.md
-      - Supervision and fault detection (groundwork): supervision.md
+      - Supervision, fault detection and changing weather: supervision.md
       - Operability over North Sea weather: operability-study.md
       - Design check of the north-sea spread (DNV-OS-E301): design-check-north-sea.md
   - Design verification: design.md

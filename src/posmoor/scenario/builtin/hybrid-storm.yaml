@@ -88,9 +88,10 @@ supervisor:
   default_mode: passive
   dwell_time: 600.0        # [s] >= 10 slow-drift periods' worth of settling
   transfer_rate: [2.0e5, 2.0e5, 2.0e7]   # [N/s, N/s, N m/s] bumpless transfer
-  rules:
-    - {signal: mean_env_load, comparison: ">", threshold: 1.5e6, hysteresis: 2.0e5, mode: damping}
-    - {signal: mean_env_load, comparison: ">", threshold: 3.0e6, hysteresis: 3.0e5, mode: positioning}
+  rules:                   # mean-load thresholds: the lines alone hold about 1.3 MN within
+                           # the 15 m offset limit (measured in this storm)
+    - {signal: mean_env_load, comparison: ">", threshold: 0.8e6, hysteresis: 1.0e5, mode: damping}
+    - {signal: mean_env_load, comparison: ">", threshold: 1.3e6, hysteresis: 1.5e5, mode: positioning}
     - {signal: offset, comparison: ">", threshold: 15.0, hysteresis: 3.0, mode: positioning}
     - {signal: tension_margin_min, comparison: "<", threshold: 0.45, hysteresis: 0.05, mode: reliability}
     - {signal: lines_broken, comparison: ">=", threshold: 1, mode: reliability, immediate: true}
