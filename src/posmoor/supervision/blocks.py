@@ -295,5 +295,5 @@ def scenario_blocks(scenario, plant) -> list:
         if det.line_break_tension is not None:
             blocks.append(LineBreakDetector(det.line_break_tension, system.n_lines, h))
     if sup is not None:
-        blocks.append(SupervisorBlock(sup, h))
+        blocks.append(SupervisorBlock(sup, sup.sample_time))
     return blocks

@@ -88,6 +88,13 @@ class SupervisorConfig(_Model):
         "controller sample time",
     )
     rules: list[SwitchRule] = Field(default_factory=list, description="Switching rules")
+    sample_time: float = Field(
+        1.0,
+        gt=0.0,
+        le=60.0,
+        description="How often the supervisor evaluates its rules [s] (as a block in a "
+        "scenario); a whole multiple of dt",
+    )
     transfer_rate: list[float] = Field(
         [2.0e5, 2.0e5, 2.0e7],
         min_length=3,

@@ -73,7 +73,7 @@ control:
   wind_feedforward:
     gain: 1.0              # [-] share of the estimated mean wind load countered
 detection:
-  sample_time: 0.4         # [s] estimators and detectors
+  sample_time: 0.4         # [s] line-break detector (the estimators run at 2 s)
   line_break_tension:      # load cells: tension below 0.3 x its slow mean for 0.4 s
     collapse_ratio: 0.3
     confirm_time: 0.4
