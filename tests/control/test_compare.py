@@ -61,9 +61,12 @@ def test_variants_share_the_seed_and_fill_the_table(tmp_path):
         blocks_factory=_factory,
     )
     a, b = (r.dataset for r in res.values())
-    # same seed: the same waves at the origin at t = 0, different motions afterwards
+    # same seed: the same wave components (the rigs start at their own equilibria, so the
+    # elevation at the rig differs), different motions afterwards
     assert a.attrs["seed"] == b.attrs["seed"]
-    assert a.wave_elevation.values[0] == pytest.approx(b.wave_elevation.values[0])
+    pa, pb = (r.plant for r in res.values())
+    np.testing.assert_array_equal(pa.amp, pb.amp)
+    np.testing.assert_array_equal(pa.phase, pb.phase)
     rows = comparison_table(res)
     assert [r["variant"] for r in rows] == ["passive", "pid"]
     assert np.isnan(rows[0]["power_mean"]) and rows[1]["power_mean"] > 0.0

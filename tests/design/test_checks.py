@@ -215,4 +215,6 @@ def test_results_written_by_posmoor_run_are_read(tmp_path):
     res = posmoor.simulate("default", duration=300.0, seed=3)
     res.save(tmp_path, plots=False)
     rs = load_results([tmp_path])
-    np.testing.assert_allclose(rs.tension[0], res.dataset["line_tension_fairlead"].values)
+    # (the start-up is not part of the record the checks read)
+    keep = res.dataset["time"].values >= res.startup
+    np.testing.assert_allclose(rs.tension[0], res.dataset["line_tension_fairlead"].values[keep])

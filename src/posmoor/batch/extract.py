@@ -50,6 +50,8 @@ def case_record(results, transient: float = 0.0) -> xr.Dataset:
     transient : float
         Start of the record [s]: the first seconds, while the rig settles from its initial
         state onto its mean offset (and the controller's integrators fill), are left out.
+        The run's own start-up (``startup_s``, the scenario's ``startup`` rule) is always
+        left out: the record starts at the later of the two.
 
     Returns
     -------
@@ -63,11 +65,19 @@ def case_record(results, transient: float = 0.0) -> xr.Dataset:
         ``fuel_tonnes_per_day`` [t/day] when the run has thrusters (NaN otherwise);
         ``completed`` (1 when the run reached its duration).
     """
+    from posmoor.analysis.summary import startup_mask
+
     ds = results.dataset
+    keep = ~startup_mask(ds)
     if transient > 0.0:
-        ds = ds.sel(time=ds["time"] >= transient)
+        keep &= np.asarray(ds["time"].values) >= transient
+    if not keep.all():
+        ds = ds.isel(time=np.flatnonzero(keep))
         if ds.sizes["time"] < 2:
-            raise ValueError(f"transient = {transient} s leaves no record of this run")
+            raise ValueError(
+                f"transient = {transient} s with the run's start-up "
+                f"{float(results.dataset.attrs.get('startup_s', 0.0))} s leaves no record"
+            )
     sc = results.scenario
     plant = results.plant
     eta = np.asarray(ds["eta"].values)

@@ -61,7 +61,10 @@ class Plan(BaseModel):
         None, description="Explicit list of override mappings, crossed with the product"
     )
     transient: float = Field(
-        0.0, ge=0.0, description="Seconds at the start left out of each case's record [s]"
+        0.0,
+        ge=0.0,
+        description="Seconds at the start left out of each case's record, on top of the "
+        "run's own start-up (scenario startup, always left out) [s]",
     )
     store_timeseries: bool = Field(
         False, description="Also store each case's full time series (large)"

@@ -155,9 +155,14 @@ def variant_metrics(
     Fuel integrates ``fuel_rate`` [kg/s] when the run recorded it, else the fuel the
     diesel-electric plant burns for the recorded thruster ``power``
     (:func:`posmoor.thrusters.power.fuel_rate`: ``n_generators`` sets of ``rating`` W, shaft
-    power through ``efficiency``); NaN without either.
+    power through ``efficiency``); NaN without either. Every quantity, the fuel included, is
+    taken over the statistics window: the start-up (``startup_s``,
+    :func:`posmoor.analysis.summary.startup_mask`) is left out.
     """
+    from posmoor.analysis.summary import startup_mask
+
     ds = results.dataset
+    ds = ds.isel(time=np.flatnonzero(~startup_mask(ds)))
     t = np.asarray(ds.time.values, dtype=float)
     row: dict = {}
     for dof in ("surge", "sway", "roll", "pitch", "yaw"):

@@ -113,7 +113,8 @@ def load_results(paths: list[str | Path], label: str = "", skip: float = 0.0) ->
         Results (``results.nc`` or the folder holding it), same scenario apart from the seed.
     label : str
     skip : float
-        Start-up time dropped from every record. [s]
+        Time dropped from the head of every record, on top of the run's own start-up
+        (``startup_s``, always dropped). [s]
 
     Raises
     ------
@@ -144,7 +145,10 @@ def load_results(paths: list[str | Path], label: str = "", skip: float = 0.0) ->
         if dt is not None and abs(d - dt) > 1e-9 * dt:
             raise ValueError(f"results={str(p)!r}: time step {d} s differs from {dt} s")
         dt = d
-        keep = t >= t[0] + skip
+        # the run's own start-up (startup_s) is never part of the record (issue 11)
+        from posmoor.analysis.summary import startup_mask
+
+        keep = (t >= t[0] + skip) & ~startup_mask(ds)
         ts.append(ds["line_tension_fairlead"].values[keep])
         ta.append(ds["line_tension_anchor"].values[keep])
         et.append(ds["eta"].values[keep])
