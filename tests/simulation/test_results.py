@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import datetime as dt
 import json
+from pathlib import Path
 
 import cf_xarray  # noqa: F401  (registers the .cf accessor)
 import numpy as np
@@ -50,10 +51,11 @@ def test_results_file_is_cf_1_10(run):
     assert ureg.Quantity(1.0, ds["eta_pitch"].attrs["units"]).to(
         "degree"
     ).magnitude == pytest.approx(180.0 / np.pi)
-    # Standard names where CF has one; cf-xarray finds them and the time axis.
+    # Standard names where CF has one; cf-xarray finds them. The simulated time has no
+    # calendar date, so it is a plain coordinate in seconds (not a CF time axis).
     assert ds.cf.standard_names["platform_roll"] == ["eta_roll"]
     assert set(STANDARD_NAMES.values()) <= set(ds.cf.standard_names)
-    assert ds.cf["T"].name == "time"
+    assert ds["time"].attrs["units"] == "s" and "standard_name" not in ds["time"].attrs
     # Booleans and events are data.
     assert int(ds["run_completed"]) == 1
     assert list(ds["run_completed"].attrs["flag_meanings"].split()) == ["interrupted", "completed"]
@@ -90,3 +92,40 @@ def test_results_file_reads_back_with_eta_and_nu(run, tmp_path):
     legacy = open_results(tmp_path / "old.nc")
     np.testing.assert_array_equal(legacy.eta.values, res.eta.values)
     assert from_cf(to_cf(res.dataset))["eta"].attrs["units"].startswith("m (surge")
+
+
+def test_results_file_passes_the_cf_checker(run, tmp_path):
+    # The CF checker (cfchecker 4.1, udunits2) on the file posmoor run writes. It knows CF up
+    # to 1.8: a copy says CF-1.8 (the file uses nothing of 1.9-1.10) and is checked against
+    # those rules; the CF tables are local subsets, as the test runs offline (data/cf-tables.md).
+    from cfchecker import cfchecks  # the test extra; needs libudunits2 (.ci/run installs it)
+
+    _, out = run
+    with xr.open_dataset(out / "results.nc", engine="h5netcdf", decode_times=False) as f:
+        ds = f.load()
+    assert ds.attrs["Conventions"] == "CF-1.10"
+    ds.attrs["Conventions"] = "CF-1.8"
+    path = tmp_path / "results-cf18.nc"
+    ds.to_netcdf(path, engine="h5netcdf")
+    data = Path(__file__).parent / "data"
+    checker = cfchecks.CFChecker(
+        cfStandardNamesXML=str(data / "cf-standard-names.xml"),
+        cfAreaTypesXML=str(data / "cf-area-types.xml"),
+        cfRegionNamesXML=str(data / "cf-regions.xml"),
+        version=cfchecks.CFVersion((1, 8)),
+        silent=True,
+    )
+    checker.checker(str(path))
+    counts = checker.get_total_counts()
+    messages = {
+        name: {k: v for k, v in r.items() if v and k in ("FATAL", "ERROR", "WARN")}
+        for name, r in checker.results["variables"].items()
+    }
+    messages["global"] = {
+        k: v for k, v in checker.results["global"].items() if v and k in ("FATAL", "ERROR", "WARN")
+    }
+    assert counts["FATAL"] + counts["ERROR"] + counts["WARN"] == 0, {
+        k: v for k, v in messages.items() if v
+    }
+    # it did check the variables (units through udunits2, standard names against the table)
+    assert "eta_roll" in checker.results["variables"]

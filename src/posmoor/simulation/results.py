@@ -183,7 +183,6 @@ def _source_files(scenario) -> dict[str, str]:
 
 #: CF standard names of posmoor quantities (CF standard name table, v84); others have none.
 STANDARD_NAMES = {
-    "time": "time",
     "eta_roll": "platform_roll",
     "eta_pitch": "platform_pitch",
     "eta_yaw": "platform_yaw",
@@ -260,9 +259,10 @@ def to_cf(ds: xr.Dataset) -> xr.Dataset:
             data[key] = comp.assign_attrs(a)
     out = xr.Dataset(data)
     out = out.drop_vars([c for c in ("dof", "dof_h") if c in out.coords])
-    out["time"].attrs.update(
-        {"standard_name": "time", "units": "s", "axis": "T", "long_name": "simulated time"}
-    )
+    # Simulated time since the start of the run: no calendar date, so not a CF time
+    # coordinate (those need "units since reference-date", CF 4.4; the CF checker refuses
+    # standard_name time or axis T with plain seconds): a coordinate in seconds.
+    out["time"].attrs.update({"units": "s", "long_name": "simulated time since the run's start"})
     for d in ("line", "thruster"):
         if d in out.coords:
             out[d].attrs.update({"long_name": f"{d} number (1-based)", "units": "1"})
@@ -277,6 +277,8 @@ def to_cf(ds: xr.Dataset) -> xr.Dataset:
         np.array([str(e[1]) for e in ev], dtype=object),
         {"long_name": "what happened at event_time"},
     )
+    # as a character array (UTF-8): CF (checker 4.1) has no netCDF-4 variable-length strings
+    out["event_description"].encoding["dtype"] = "S1"
     done = ds.attrs.get("completed", "true") == "true"
     out["run_completed"] = (
         (),
