@@ -278,6 +278,72 @@ def test_forced_surge_damping_with_a_moordyn_line_type_matches_moordyn():
     assert per_cycle[0] == pytest.approx(per_cycle[1], rel=0.01)
 
 
+def _surge_work_per_cycle(lines, peer, period=30.0, amp=5.0, n_cyc=3, dt_v=0.1):
+    """Energy [J] per cycle each model's line takes from the fairlead in a 5 m, 30 s surge."""
+    w = 2.0 * math.pi / period
+
+    def fairlead(t):
+        s = min(t / period, 1.0)
+        g, dg = s * s * (3.0 - 2.0 * s), (6.0 * s * (1.0 - s) / period if t < period else 0.0)
+        x, xd = amp * math.sin(w * t), amp * w * math.cos(w * t)
+        return FAIRLEAD + [[g * x, 0.0, 0.0]], np.array([[g * xd + dg * x, 0.0, 0.0]])
+
+    work = np.zeros(2)
+    peer.init()
+    try:
+        for k in range(int(round((n_cyc + 2) * period / dt_v))):
+            t = k * dt_v
+            p0, v0 = fairlead(t)
+            p1, v1 = fairlead(t + dt_v)
+            ours = lines.step(t, dt_v, p0, p1, v0, v1)[0] if lines is not None else None
+            theirs = peer.step(t, dt_v, p0, p1)[0]
+            if t >= 2.0 * period - 1e-9:
+                dx = (p1 - p0)[0]
+                work -= (0.0 if ours is None else ours @ dx, theirs @ dx)
+    finally:
+        peer.close()
+    return work / n_cyc
+
+
+@pytest.mark.slow
+def test_forced_surge_damping_with_seabed_friction_against_moordyn():
+    """Friction on (chain, mu = 1): why MoorDyn-C and posmoor differed by 17 %, and how close
+    they are with the same friction law.
+
+    MoorDyn-C 2.7 applies ``min(FricDamp mu |v|, mu |B_z|)``: its ``FricDamp`` (200 by default)
+    is a damping per node [N s/m], not per unit normal force, so on an 82 kN chain node it
+    saturates only above 400 m/s and is a weak viscous term: friction changes MoorDyn's figure
+    by 0.1 % and posmoor's Coulomb friction (regularised below v_c = 5 mm/s) takes 17 % more.
+    With ``FricDamp = |B_z| / v_c`` on the laid nodes MoorDyn's law is posmoor's
+    Coulomb law: 2.7 % apart at v_c = 5 mm/s (2.4 % at 1 mm/s, 4.0 % at 20 mm/s; MoorDyn
+    converged in dtM). The rest is not explained yet (posmoor's stick springs hold a reversing
+    node where MoorDyn's viscous regularisation lets it creep); docs/references.md.
+    """
+    peer_mod = _peer_module()
+    v_c = 0.005
+    lines = north_sea_line(20, seabed_friction=1.0, friction_velocity=v_c)
+    lines.settle()
+    # the laid node's normal force: its submerged weight
+    normal = float(lines.wet_weight[0] * lines.seg_length[0])
+    plain = north_sea_line(20)
+    plain.settle()
+    md_plain = peer_mod.MoorDynPeer.from_lumped(plain, dt=0.005, ic_threshold=1e-9)
+    md_default = peer_mod.MoorDynPeer.from_lumped(plain, dt=0.005, ic_threshold=1e-9, friction=1.0)
+    w_plain = _surge_work_per_cycle(None, md_plain)[1]
+    ours_default, w_default = _surge_work_per_cycle(
+        north_sea_line(20, seabed_friction=1.0, friction_velocity=v_c), md_default
+    )
+    # MoorDyn's default FricDamp barely changes its damping; posmoor's Coulomb friction does
+    assert abs(w_default / w_plain - 1.0) < 0.005
+    assert ours_default / w_default - 1.0 > 0.1
+    coulomb = peer_mod.MoorDynPeer.from_lumped(
+        lines, dt=0.0005, ic_threshold=1e-9, friction=1.0, fric_damp=normal / v_c
+    )
+    ours, theirs = _surge_work_per_cycle(lines, coulomb)
+    assert theirs > 1.1 * w_plain  # MoorDyn's friction now dissipates
+    assert ours == pytest.approx(theirs, rel=0.03)
+
+
 def test_dynamic_lines_at_rest_agree_with_the_catenary_with_its_friction():
     """Same layout, same line type (friction 1.0 for chain): the settled lumped-mass lines
     give the catenary's fairlead tension to 0.1 % at 80 segments (0.07 % measured; 0.63 % at

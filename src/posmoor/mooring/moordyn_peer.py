@@ -76,6 +76,16 @@ class MoorDynPeer:
         (references.md).
     rho_water, g : float
         [kg/m^3], [m/s^2]
+    friction, fric_damp, stat_dyn_scale : float
+        MoorDyn v2 options ``FrictionCoefficient`` [-], ``FricDamp`` and ``StatDynFricScale``
+        [-] (0, 200, 1: MoorDyn's defaults, no friction). MoorDyn-C 2.7 applies to a node on
+        the seabed the horizontal force ``min(FricDamp mu |v|, StatDynFricScale mu |B_z|)``
+        against its velocity, with ``B_z`` the seabed's normal force: ``FricDamp`` is a
+        damping per node [N s/m], not scaled by the normal force, so at its default the
+        friction saturates only above ``|B_z| / 200`` m/s (hundreds of m/s for a chain
+        node) and is in effect a weak linear damper. posmoor's ``friction_velocity`` v_c is
+        its Coulomb law's regularisation, ``mu |B_z| min(|v| / v_c, 1)``: the two coincide
+        with ``FricDamp = |B_z| / v_c`` on the laid nodes.
     """
 
     anchors: NDArray[np.float64]
@@ -99,6 +109,9 @@ class MoorDynPeer:
     ic_tmax: float = 300.0
     rho_water: float = 1025.0
     g: float = 9.81
+    friction: float = 0.0
+    fric_damp: float = 200.0
+    stat_dyn_scale: float = 1.0
     _system: object = field(default=None, init=False, repr=False)
     _tmpdir: object = field(default=None, init=False, repr=False)
 
@@ -177,6 +190,9 @@ class MoorDynPeer:
             f"{_f(self.water_depth)} WtrDpth",
             f"{_f(self.kb)} kBot",
             f"{_f(self.cb)} cBot",
+            f"{_f(self.friction)} FrictionCoefficient",
+            f"{_f(self.fric_damp)} FricDamp",
+            f"{_f(self.stat_dyn_scale)} StatDynFricScale",
             "1.0 dtIC",
             f"{_f(self.ic_tmax)} TmaxIC",
             f"{_f(self.ic_threshold)} threshIC",
