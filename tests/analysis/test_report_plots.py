@@ -58,6 +58,9 @@ def test_time_plots_mark_the_startup_and_the_line_break(res):
             assert _has_startup_span(ax), ax.get_ylabel()
             xs = [ln.get_xdata()[0] for ln in ax.get_lines() if ln.get_linestyle() == "--"]
             assert 400.0 in xs, ax.get_ylabel()
+            # the end of the load ramp (equilibrium start), inside the start-up
+            ramp = [ln.get_xdata()[0] for ln in ax.get_lines() if ln.get_linestyle() == ":"]
+            assert ramp == [pytest.approx(ds.attrs["ramp_s"])] and 0 < ramp[0] <= ts
         assert visible[-1].get_xlabel() == "time [s]"
 
 

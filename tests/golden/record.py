@@ -20,6 +20,8 @@ DATA = HERE / "data"
 # every block update many times; line-break's failure is moved inside the window.
 CASES: dict[str, tuple[str, list[str]]] = {
     "default": ("default", ["duration=300", "output.interval=1.0"]),
+    # the start before issue 11 (released at the origin under the full loads), kept in view
+    "default-given": ("default", ["duration=300", "output.interval=1.0", "initial.mode=given"]),
     "default-dynamic": ("default", ["duration=60", "output.interval=1.0", "mooring.type=dynamic"]),
     "default-linear": ("default", ["duration=300", "output.interval=1.0", "mooring.type=linear"]),
     "line-break": (

@@ -111,7 +111,7 @@ def test_current_alone_gives_the_analytic_static_offset():
 
 
 def test_recorded_wave_loads_equal_the_reference_kernel():
-    res = _run([], 300.0)
+    res = _run(["ramp=0"], 300.0)  # the full loads from t = 0 (no start-up ramp)
     ds, p = res.dataset, res.plant
     out1, out2 = np.zeros(6), np.zeros(6)
     for i in (0, 100, 400, 700):

@@ -1,7 +1,10 @@
 """Golden results: every built-in scenario (and block variants) reproduces the pre-refactor run.
 
 The golden files were recorded by ``tests/golden/record.py`` before the wiring refactor of
-issue 10; the refactor must not change a single number beyond 1e-12 relative.
+issue 10; the refactor must not change a single number beyond 1e-12 relative. Re-recorded once
+on purpose for issue 11 (runs start at the static equilibrium and ramp the dynamic loads in);
+``default-given`` keeps the earlier start (released at the origin), which reproduced the
+earlier files to 1e-12.
 """
 
 from __future__ import annotations

@@ -12,6 +12,8 @@ from posmoor.simulation.engine import build_plant
 from posmoor.simulation.initial import (
     STARTUP_PERIODS,
     mean_square_wind,
+    ramp_duration,
+    ramp_factor,
     solve_static_equilibrium,
     startup_duration,
     static_equilibrium,
@@ -119,15 +121,124 @@ def test_startup_rule_and_field():
 
 
 @pytest.mark.slow
-def test_equilibrium_is_the_mean_offset_of_a_3_hour_storm(default):
-    # The long run (released from the origin today) settles about the static equilibrium:
-    # its mean surge after the start-up lies within 2 % of it (issue 11, "must be shown").
+def test_the_default_storm_starts_at_its_3_hour_mean_offset(default):
+    # The run starts at rest at the static equilibrium, and that is the mean offset of the
+    # 3-hour storm after the start-up: surge within 2 % (issue 11, "must be shown").
     sc, _ = default
     res = posmoor.simulate(sc)
-    eq = solve_static_equilibrium(sc, res.plant)
     ds = res.dataset
+    eq = solve_static_equilibrium(sc, res.plant)
+    first = ds["eta"].values[0]
+    np.testing.assert_allclose(first, eq.eta, rtol=0, atol=1e-9)
+    np.testing.assert_array_equal(ds["nu"].values[0], 0.0)
     keep = ds.time.values >= float(ds.attrs["startup_s"])
     mean = ds["eta"].values[keep].mean(axis=0)
-    assert mean[0] == pytest.approx(eq.eta[0], rel=0.02)
-    offset = np.hypot(*eq.eta[:2])
-    assert np.hypot(*(mean[:2] - eq.eta[:2])) < 0.02 * offset
+    assert first[0] == pytest.approx(mean[0], rel=0.02)
+    offset = np.hypot(*mean[:2])
+    assert np.hypot(*(mean[:2] - first[:2])) < 0.02 * offset
+
+
+def test_a_run_starts_at_rest_at_the_equilibrium_and_ramps_the_waves_in():
+    sc = posmoor.load_scenario("default", ["duration=200", "output.interval=1.0"])
+    res = posmoor.simulate(sc)
+    ds = res.dataset
+    eq = solve_static_equilibrium(sc, res.plant)
+    np.testing.assert_allclose(ds["eta"].values[0], eq.eta, rtol=0, atol=1e-9)
+    np.testing.assert_array_equal(ds["nu"].values[0], 0.0)
+    assert ds.attrs["initial_mode"] == "equilibrium"
+    # default ramp: one period of the slowest moored mode, capped by the start-up
+    ramp = ds.attrs["ramp_s"]
+    T = max(res.plant.natural_periods[d] for d in ("surge", "sway", "yaw"))
+    assert ramp == pytest.approx(min(T, res.startup))
+    assert ramp <= res.startup
+    # no first-order wave load at t = 0, the full one after the ramp
+    w1 = np.abs(ds["tau_wave1"].values[:, 0])
+    assert w1[0] == 0.0 and w1[ds.time.values > ramp].max() > 1e5
+    # the slow drift starts at its mean, the equilibrium's wave drift (that one at heading 0,
+    # the rig's equilibrium yaw is 1e-4 rad)
+    drift = eq.parts_body["wave_drift"][:2]
+    np.testing.assert_allclose(
+        ds["tau_wave2"].values[0, :2], drift, rtol=0, atol=5e-4 * np.linalg.norm(drift)
+    )
+
+
+def test_ramp_in_the_kernel_scales_the_dynamic_loads_about_their_means(default):
+    # The kernel's loads at one state with the ramp on, against the same call with it off:
+    # first order times r, slow drift and gusts about their means (computed here apart).
+    from posmoor.simulation import kernel as K
+
+    sc, plant = default
+    ramp, t = 200.0, 50.0
+    r = ramp_factor(t, ramp)
+    assert r == pytest.approx(0.5 * (1.0 - np.cos(np.pi * t / ramp)))
+    x = np.zeros(12)
+    x[:6] = [-7.0, -1.0, 0.0, 0.0, 0.0, 0.02]
+    u = 17.0  # a gust of 2 m/s on the 15 m/s mean
+
+    def loads(s, wind_u):
+        out = np.zeros((K.N_LOADS, 6))
+        K.record_state(t, x, wind_u, plant.pack(sc=s), out)
+        return out
+
+    off = plant.sc.copy()
+    off[K.S_RAMP] = 0.0
+    base = loads(off, u)
+    on = off.copy()
+    on[K.S_RAMP], on[K.S_WIND_MEAN], on[K.S_WIND_VAR] = ramp, 15.0, 3.0
+    ramped = loads(on, u)
+    np.testing.assert_allclose(ramped[K.L_WAVE1], r * base[K.L_WAVE1], rtol=1e-12, atol=1e-6)
+    wt = np.zeros((plant.omega.size, K.N_W, 6))
+    K.prepare_waves(x[5], plant.headings, plant.Xre, plant.Xim, plant.Dr, plant.direction, wt)
+    mean = (plant.amp**2) @ wt[:, K.W_D, :]
+    np.testing.assert_allclose(
+        ramped[K.L_WAVE2], mean + r * (base[K.L_WAVE2] - mean), rtol=1e-10, atol=1e-6
+    )
+    u_r = np.sqrt(15.0**2 + (1.0 - r * r) * 3.0) + r * (u - 15.0)
+    np.testing.assert_allclose(ramped[K.L_WIND], loads(off, u_r)[K.L_WIND], rtol=1e-12)
+    assert abs(ramped[K.L_WIND][0] - base[K.L_WIND][0]) > 1e-3 * abs(base[K.L_WIND][0])
+    # after the ramp, nothing changes
+    assert ramp_factor(ramp, ramp) == 1.0 and ramp_factor(0.0, ramp) == 0.0
+    assert ramp_factor(1.0, 0.0) == 1.0
+
+
+def test_initial_mode_equilibrium_or_given():
+    from posmoor.scenario.loader import ScenarioError
+
+    assert posmoor.load_scenario("default").initial.resolved_mode == "equilibrium"
+    given = posmoor.load_scenario("default", ["initial.position=[3,0,0]"])
+    assert given.initial.resolved_mode == "given"
+    assert ramp_duration(given, {"surge": 150.0}) == 0.0  # released as given, no ramp
+    with pytest.raises(ScenarioError, match=r"initial.position = \[3.0, 0.0, 0.0\] is not used"):
+        posmoor.load_scenario("default", ["initial.mode=equilibrium", "initial.position=[3,0,0]"])
+    # the start survives a dump (scaling, a re-load, the scenario stored in results.nc)
+    for sc in (posmoor.load_scenario("default"), given):
+        again = posmoor.scenario.models.Scenario.model_validate(sc.model_dump())
+        assert again.initial.resolved_mode == sc.initial.resolved_mode
+    assert posmoor.load_scenario(given, ["duration=5"]).initial.resolved_mode == "given"
+    assert posmoor.load_scenario("default", []).initial.resolved_mode == "equilibrium"
+    # zeros written out are the default: the origin release needs initial.mode given
+    zeros = posmoor.load_scenario("default", ["initial.position=[0,0,0]"])
+    assert zeros.initial.resolved_mode == "equilibrium"
+    with pytest.raises(ScenarioError, match="ramp = 400.0 s is longer than startup = 300.0 s"):
+        posmoor.load_scenario("default", ["startup=300", "ramp=400"])
+    with pytest.raises(ScenarioError, match="ramp = 500 s is longer than the start-up 300 s"):
+        posmoor.simulate(posmoor.load_scenario("default", ["duration=600", "ramp=500"]))
+    # a given state is kept: the run starts there
+    res = posmoor.simulate(
+        posmoor.load_scenario("default", ["duration=2", "initial.position=[3,0,0]"])
+    )
+    np.testing.assert_array_equal(res.dataset["eta"].values[0], [3, 0, 0, 0, 0, 0])
+
+
+def test_observer_and_pid_start_converged():
+    # thesis-study holds the setpoint: the demand at t = 0 is the equilibrium's mean thrust
+    # (integrator filled), the observer's bias the load its model lacks there.
+    sc = posmoor.load_scenario("thesis-study", ["duration=10", "output.interval=1.0"])
+    res = posmoor.simulate(sc)
+    ds = res.dataset
+    eq = solve_static_equilibrium(sc, res.plant)
+    H = [0, 1, 5]
+    np.testing.assert_allclose(ds["tau_demand"].values[0, H], eq.thrust[H], rtol=1e-6, atol=1.0)
+    np.testing.assert_allclose(ds["eta_hat"].values[0], eq.eta, atol=1e-12)
+    # the bias stands for the environment the thrust balances (earth-fixed, heading 0)
+    np.testing.assert_allclose(ds["bias_hat"].values[0, :2], -eq.thrust[:2], rtol=1e-3)

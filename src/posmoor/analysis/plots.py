@@ -79,7 +79,8 @@ def mark_time_axes(ax: Axes, ds: xr.Dataset, label: bool = False) -> None:
     ax : Axes
         Axes with time [s] on x.
     ds : xarray.Dataset
-        Results with attributes ``startup_s`` [s] and ``events``.
+        Results with attributes ``startup_s`` [s], ``ramp_s`` [s] (a dotted line at the end
+        of the load ramp) and ``events``.
     label : bool
         Give the artists legend labels (one axes per figure does).
     """
@@ -92,6 +93,11 @@ def mark_time_axes(ax: Axes, ds: xr.Dataset, label: bool = False) -> None:
             color="0.85",
             zorder=0,
             label="start-up (excluded from statistics)" if label else None,
+        )
+    ramp = float(ds.attrs.get("ramp_s", 0.0))
+    if ramp > 0.0:  # the dynamic loads are fully on from here (inside the start-up)
+        ax.axvline(
+            t0 + ramp, color="0.45", ls=":", lw=1.0, label="end of the load ramp" if label else None
         )
     for k, (te, text) in enumerate(_events(ds)):
         ax.axvline(te, color="tab:red", ls="--", lw=1.0, label=text if label else None)

@@ -94,7 +94,13 @@ class DynamicMooringBlock:
         F = self.lines.step(t0, self.sample_time, pos, pos, np.zeros_like(pos), np.zeros_like(pos))
         self.lines.t = t0
         self.ballast = np.zeros(6)
-        self.ballast[2:5] = -self._body_load(F, eta)[2:5]
+        if np.any(np.asarray(eta) != 0.0):
+            # started away from the origin (the equilibrium start): the trim is that of the
+            # catenaries at eta = 0, as the equilibrium solve has it (they agree with these
+            # lines at rest to 0.1 %, tests/mooring)
+            self.ballast[2:5] = -sysm.rest_load()[2:5]
+        else:
+            self.ballast[2:5] = -self._body_load(F, eta)[2:5]
         self.breaks = sorted(
             (f.time, f.line - 1) for f in sc.mooring.failures if f.time is not None
         )

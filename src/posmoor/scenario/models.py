@@ -257,8 +257,22 @@ def _stiffness_diagonal(s) -> list[float]:
 
 
 class Initial(_Model):
-    """Initial state (NED position, Euler angles in degrees, body velocities)."""
+    """Initial state: the static equilibrium under the mean loads, or a given state.
 
+    ``mode`` null (the default) is ``equilibrium`` unless the scenario gives a non-zero
+    ``position``, ``angles_deg`` or ``velocity``, which it then keeps (``given``); a release at
+    rest from the origin needs ``mode: given``.
+    """
+
+    mode: Literal["equilibrium", "given"] | None = Field(
+        None,
+        description="equilibrium: start at rest at the static equilibrium under the mean "
+        "wind, current and wave drift (earth-fixed) with the mooring and, with a holding "
+        "controller, the mean thrust at the setpoint; position, angles_deg and velocity are "
+        "then not used. given: start from position, angles_deg and velocity (zeros: released "
+        "at the origin with the loads on). null: given when any of the three is non-zero, "
+        "else equilibrium",
+    )
     position: list[float] = Field(
         [0.0, 0.0, 0.0], min_length=3, max_length=3, description="[x, y, z] NED [m]"
     )
@@ -268,6 +282,28 @@ class Initial(_Model):
     velocity: list[float] = Field(
         [0.0] * 6, min_length=6, max_length=6, description="nu = [u, v, w, p, q, r] [m/s, rad/s]"
     )
+
+    @property
+    def resolved_mode(self) -> str:
+        """``equilibrium`` or ``given`` (see ``mode``)."""
+        if self.mode is not None:
+            return self.mode
+        # by value, not by which keys were written: a dumped and re-read scenario (scaled,
+        # overridden, stored in results.nc) starts the same way
+        moved = any(v != 0.0 for v in (*self.position, *self.angles_deg, *self.velocity))
+        return "given" if moved else "equilibrium"
+
+    @model_validator(mode="after")
+    def _check_mode(self) -> Initial:
+        if self.mode == "equilibrium":
+            for name in ("position", "angles_deg", "velocity"):
+                if any(v != 0.0 for v in getattr(self, name)):
+                    raise ValueError(
+                        f"initial.{name} = {getattr(self, name)} is not used with "
+                        "initial.mode = 'equilibrium' (the start is solved); allowed: drop it, "
+                        "or set initial.mode: given"
+                    )
+        return self
 
 
 class Output(_Model):
@@ -316,6 +352,15 @@ class Scenario(_Model):
         "statistic, summary and extreme [s]; null: 3 periods of the slowest moored mode "
         "(surge, sway or yaw), at most half the duration",
     )
+    ramp: float | None = Field(
+        None,
+        ge=0.0,
+        description="Ramp time of the dynamic loads (first-order waves, slow-drift "
+        "fluctuation about the mean drift, gusts about the mean wind), a half-cosine from 0 "
+        "to 1; the mean loads are on from t = 0 [s]; null: with an equilibrium start, one "
+        "period of the slowest moored mode (surge, sway or yaw), at most the start-up; with "
+        "a given initial state 0 (no ramp). It must not exceed the start-up",
+    )
     seed: int = Field(
         1, ge=0, le=SEED_MAX, description="Seed of every random source (conventions.md) [-]"
     )
@@ -363,6 +408,16 @@ class Scenario(_Model):
             raise ValueError(
                 f"startup = {self.startup} s leaves no record to analyse: it must be shorter "
                 f"than duration = {self.duration} s"
+            )
+        if self.ramp is not None and self.ramp >= self.duration:
+            raise ValueError(
+                f"ramp = {self.ramp} s: the dynamic loads must be on before the end; allowed: "
+                f"shorter than duration = {self.duration} s"
+            )
+        if self.ramp is not None and self.startup is not None and self.ramp > self.startup:
+            raise ValueError(
+                f"ramp = {self.ramp} s is longer than startup = {self.startup} s: the "
+                "statistics would include the ramp; allowed: ramp <= startup"
             )
         if self.setpoint_chasing is not None or (
             self.control is not None and self.control.mode == "backstepping"

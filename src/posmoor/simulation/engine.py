@@ -28,6 +28,7 @@ from posmoor.seeding import rng_for  # noqa: F401  (re-exported)
 from posmoor.signals import PLANT, Block, Signal  # noqa: F401  (re-exported)
 from posmoor.simulation import kernel as K
 from posmoor.simulation.assembly import assemble, scenario_blocks  # noqa: F401  (re-exported)
+from posmoor.simulation.initial import initial_state, set_ramp, start_blocks
 from posmoor.simulation.plant import (  # noqa: F401  (re-exported)
     Plant,
     build_plant,
@@ -119,6 +120,8 @@ class Simulation:
         self.n_steps = int(round(scenario.duration / scenario.dt))
         self.stride = int(round((scenario.output.interval or scenario.dt) / scenario.dt))
         self.plant = build_plant(scenario, self.n_steps) if plant is None else plant
+        # the dynamic loads' ramp from the equilibrium start (kernel parameters)
+        self.ramp = set_ramp(scenario, self.plant)
         self.wiring = assemble(
             scenario, self.plant, list(blocks or []), self._check_rates, control_system
         )
@@ -162,10 +165,8 @@ class Simulation:
             for f in sc.mooring.failures
             if f.time is not None and n_lines
         )
-        x = np.zeros(12)
-        x[:3] = sc.initial.position
-        x[3:6] = np.deg2rad(sc.initial.angles_deg)
-        x[6:] = sc.initial.velocity
+        # the static equilibrium under the mean loads, or the scenario's given state
+        x, self.equilibrium = initial_state(sc, p)
         tau_ext = np.zeros(6)
         # the plant's side of the bus: what it writes before every update, what it holds
         tau_thr, tau_dyn = bus["tau_thrusters"], bus["tau_mooring_dynamic"]
@@ -186,6 +187,8 @@ class Simulation:
         plant_to_bus(0)
         for b in self.blocks:
             b.reset(0.0, bus)
+        if self.equilibrium is not None:  # observer and integrators start converged
+            start_blocks(self.blocks, self.equilibrium, bus)
         tau_ext[:] = tau_thr + tau_dyn
         blocks = self.blocks
         block_steps = [int(round(b.sample_time / dt)) for b in blocks]
@@ -279,6 +282,8 @@ class Simulation:
         wall = _time.perf_counter() - wall0
         ds.attrs["wall_time_s"] = wall
         ds.attrs["real_time_factor"] = (k_done * sc.dt / wall) if wall > 0 else float("inf")
+        ds.attrs["initial_mode"] = sc.initial.resolved_mode
+        ds.attrs["ramp_s"] = self.ramp
         return Results(ds, scenario=sc, plant=self.plant)
 
 

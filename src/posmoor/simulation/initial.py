@@ -16,7 +16,7 @@ from numpy.typing import NDArray
 from scipy import optimize
 
 from posmoor.simulation import kernel as K
-from posmoor.vessel.kinematics import Rzyx
+from posmoor.vessel.kinematics import Rpsi, Rzyx
 
 if TYPE_CHECKING:
     from posmoor.scenario.models import Scenario
@@ -317,3 +317,163 @@ def static_equilibrium(scenario: Scenario, plant: Plant | None = None) -> Array:
     See :func:`solve_static_equilibrium`, which also returns the loads and the mean thrust.
     """
     return solve_static_equilibrium(scenario, plant).eta
+
+
+def ramp_duration(scenario: Scenario, natural_periods: dict[str, float] | None = None) -> float:
+    """Ramp time of the dynamic loads. [s]
+
+    ``scenario.ramp`` when given. Otherwise, with an equilibrium start, one period of the
+    slowest moored horizontal mode (a half-cosine over one natural period excites that mode
+    about a tenth as much as a step; the build-up stage of OrcaFlex and SIMA serves the same
+    purpose), at most the start-up (:func:`startup_duration`) so the statistics never see it;
+    without a finite horizontal period, the slowest finite period of any DOF. With a given
+    initial state (``initial.mode: given``) no ramp: the state is released under the full
+    loads, as before issue 11.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    natural_periods : dict, optional
+        Periods by DOF name (``Plant.natural_periods``). [s]
+    """
+    if scenario.ramp is not None:
+        return float(scenario.ramp)
+    if scenario.initial.resolved_mode != "equilibrium":
+        return 0.0
+    periods = natural_periods or {}
+    finite = [float(periods.get(d, np.inf)) for d in ("surge", "sway", "yaw")]
+    finite = [T for T in finite if np.isfinite(T)]
+    if not finite:
+        finite = [float(T) for T in periods.values() if np.isfinite(T)]
+    if not finite:
+        return 0.0
+    return float(min(max(finite), startup_duration(scenario, natural_periods)))
+
+
+def ramp_factor(t: float | Array, ramp: float) -> float | Array:
+    """Half-cosine ramp ``(1 - cos(pi t / T)) / 2`` for ``t < T``, 1 after (and for T = 0). [-]
+
+    Continuous with a continuous first derivative at both ends (no impulse on the rig).
+    """
+    if ramp <= 0.0:
+        return np.ones_like(t) if np.ndim(t) else 1.0
+    tt = np.clip(np.asarray(t, dtype=float) / ramp, 0.0, 1.0)
+    r = 0.5 * (1.0 - np.cos(np.pi * tt))
+    return r if np.ndim(t) else float(r)
+
+
+def initial_state(scenario: Scenario, plant: Plant) -> tuple[Array, StaticEquilibrium | None]:
+    """The plant state [eta, nu] (12,) at t = 0, and the equilibrium it was solved from.
+
+    ``initial.mode`` equilibrium: eta the static equilibrium (:func:`solve_static_equilibrium`),
+    nu zero. given: the scenario's ``initial`` position, angles and velocity, no equilibrium.
+
+    Raises
+    ------
+    ScenarioError
+        When the equilibrium cannot be solved (names ``initial.mode``).
+    """
+    x = np.zeros(12)
+    if scenario.initial.resolved_mode == "given":
+        ini = scenario.initial
+        x[:3] = ini.position
+        x[3:6] = np.deg2rad(ini.angles_deg)
+        x[6:] = ini.velocity
+        return x, None
+    try:
+        eq = solve_static_equilibrium(scenario, plant)
+    except RuntimeError as exc:
+        from posmoor.errors import ScenarioError
+
+        raise ScenarioError(
+            [
+                f"initial.mode = 'equilibrium': {exc}; allowed: a scenario with restoring in "
+                "the loaded DOFs, or initial.mode: given with a start state"
+            ],
+            scenario.name,
+        ) from exc
+    x[:6] = eq.eta
+    return x, eq
+
+
+def start_blocks(blocks: list, eq: StaticEquilibrium, bus) -> None:
+    """Start the observer and the PID controller in the equilibrium (after their reset).
+
+    The observer's low-frequency position is the equilibrium, its velocity and wave-frequency
+    states zero and its bias the load its control plant model lacks there, ``b = J_psi(psi)
+    (G_hs eta + J_psi^T G_mo eta - tau_thrust)`` (eq. 2.36b at rest), so it starts converged.
+    The PID integrator is set so that the demand at t = 0 is the mean thrust of the
+    equilibrium (wind feed-forward included): the thrust is continuous from the start (the
+    thruster shafts still spin up from rest, seconds inside the start-up). Other blocks keep
+    their own reset; the reference model starts at the observer's estimate.
+    """
+    from posmoor.navigation.model import S_B, S_ETA, S_NU, S_XI
+    from posmoor.navigation.observers import _ObserverBase
+    from posmoor.vessel.kinematics import Jpsi
+
+    eta = eq.eta
+    for b in blocks:
+        if isinstance(b, _ObserverBase) and b.x0 is None:
+            m = b.model
+            J = Jpsi(float(eta[5]))
+            b.x[S_XI] = 0.0
+            b.x[S_NU] = 0.0
+            b.x[S_ETA] = eta
+            b.x[S_B] = J @ (m.G_hs @ eta + J.T @ (m.G_mo @ eta) - eq.thrust)
+            b._started = True
+            b._write(bus)
+    if not eq.held:
+        return
+    H = [0, 1, 5]
+    for b in blocks:
+        pid = getattr(b, "pid", None)
+        if pid is None or not hasattr(pid, "z") or not hasattr(b, "_wind"):
+            continue
+        ki = np.diag(pid.gains.Ki)
+        if np.any(ki <= 0.0):
+            continue  # no integral action in some axis: it starts empty
+        eta_h = eta[H]
+        pid.z[:] = 0.0
+        setpoint = np.asarray(b.setpoint, dtype=float)
+        rest = pid.force(eta_h, np.zeros(3), setpoint, np.zeros(3))
+        rest = rest + b._wind(bus, float(eta_h[2]), np.zeros(3))
+        # tau_I = -R^T(psi) K_i z must supply what the rest of the demand lacks
+        R = Rpsi(float(eta_h[2]))
+        pid.z[:] = -(R @ (eq.thrust[H] - rest)) / ki
+        bus["pid_integral"] = pid.z
+
+
+def set_ramp(scenario: Scenario, plant: Plant) -> float:
+    """Put the scenario's ramp into the plant's kernel parameters; returns the ramp time. [s]
+
+    ``sc[S_RAMP]`` the ramp time (:func:`ramp_duration`), ``sc[S_WIND_MEAN]`` the mean wind
+    speed and ``sc[S_WIND_VAR]`` the gust variance (:func:`mean_square_wind` minus U^2) the
+    kernel ramps the gusts about. Idempotent (a plant shared by two simulations).
+
+    Raises
+    ------
+    ScenarioError
+        When the ramp is longer than the start-up (names ``ramp``).
+    """
+    ramp = ramp_duration(scenario, plant.natural_periods)
+    startup = startup_duration(scenario, plant.natural_periods)
+    if ramp > startup + 1e-9:
+        from posmoor.errors import ScenarioError
+
+        raise ScenarioError(
+            [
+                f"ramp = {ramp:g} s is longer than the start-up {startup:g} s (the startup "
+                "rule: 3 periods of the slowest moored mode, at most half the duration): the "
+                "statistics would include the ramp; allowed: ramp <= startup (set startup)"
+            ],
+            scenario.name,
+        )
+    s = plant.sc
+    s[K.S_RAMP] = ramp
+    s[K.S_WIND_MEAN] = float(scenario.wind.speed)
+    s[K.S_WIND_VAR] = (
+        mean_square_wind(scenario) - float(scenario.wind.speed) ** 2
+        if s[K.S_WIND_ON] > 0.5
+        else 0.0
+    )
+    return ramp

@@ -42,8 +42,11 @@ N_MATS = 8
     S_SECOND,
     S_WIND_ON,
     S_QS,
-) = range(13)
-N_SC = 13
+    S_RAMP,
+    S_WIND_MEAN,
+    S_WIND_VAR,
+) = range(16)
+N_SC = 16
 # Indices of the load records.
 L_WAVE1, L_WAVE2, L_WIND, L_CURRENT, L_MOORING, L_EXT = range(6)
 N_LOADS = 6
@@ -221,6 +224,30 @@ def eval_waves(t, x, y, psi, omega, amp, phase, cosb, sinb, kappa, wt, out1, out
         out2[i] *= 2.0 * uu[i]
 
 
+@njit(cache=True, inline="always")
+def _ramp(t, ramp):
+    """Half-cosine ramp (1 - cos(pi t / T)) / 2 on [0, T] (:func:`posmoor.simulation.initial.
+    ramp_factor`)."""
+    return 0.5 * (1.0 - np.cos(np.pi * min(max(t / ramp, 0.0), 1.0)))
+
+
+@njit(cache=True)
+def _ramp_waves(t, ramp, psi, amp, wt, cs, tw1, tw2):
+    """The start-up ramp of the wave loads (issue 11): first order times r, slow drift
+    about its mean, ``tau2_mean + r (tau2 - tau2_mean)``, the mean ``sum_k a_k^2 D_k`` (the
+    Newman sum's expectation) at the step's relative heading, so the mean drift is on from
+    t = 0 like the equilibrium the run starts in. Only called while t < ramp."""
+    r = _ramp(t, ramp)
+    n = amp.size
+    dp = psi - cs[n, 2]
+    for i in range(6):
+        m = 0.0
+        for k in range(n):
+            m += amp[k] * amp[k] * (wt[k, W_D, i] + dp * wt[k, W_SD, i])
+        tw1[i] *= r
+        tw2[i] = m + r * (tw2[i] - m)
+
+
 @njit(cache=True)
 def rhs(t, x, wind_u, d, xdot, record, stage):
     """State derivative of [eta, nu] (12,) at time t; fills ``d.loads`` when ``record``.
@@ -297,9 +324,16 @@ def rhs(t, x, wind_u, d, xdot, record, stage):
             tw1[:] = 0.0
         if sc[S_SECOND] < 0.5:
             tw2[:] = 0.0
+        if t < sc[S_RAMP]:
+            _ramp_waves(t, sc[S_RAMP], psi, d.amp, d.wt, d.cs, tw1, tw2)
     else:
         tw1[:] = 0.0
         tw2[:] = 0.0
+    if t < sc[S_RAMP] and sc[S_WIND_VAR] > 0.0:
+        # gusts ramped in about the mean, the mean square speed U^2 + sigma^2 kept
+        r = _ramp(t, sc[S_RAMP])
+        u_m = sc[S_WIND_MEAN]
+        wind_u = np.sqrt(u_m * u_m + (1.0 - r * r) * sc[S_WIND_VAR]) + r * (wind_u - u_m)
 
     # Wind: velocity of the rig relative to the air, body axes (u_rw = u - u_w).
     if sc[S_WIND_ON] > 0.5:

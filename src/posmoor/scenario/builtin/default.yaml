@@ -36,10 +36,9 @@ mooring:
   layout: north-sea        # 8 x 84 mm R4 chain, 1365 m, 200 m water (posmoor mooring north-sea)
   # the thesis's linear slot instead:
   #   {type: linear, natural_periods: {surge: 166.4, sway: 157.6, yaw: 139.2}}
-initial:
-  position: [0.0, 0.0, 0.0]
-  angles_deg: [0.0, 0.0, 0.0]
-  velocity: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+# initial: none given, so the run starts at rest at the static equilibrium under the mean
+# loads (initial.mode, scenario reference); ramp: the dynamic loads come in over one period
+# of the slowest moored mode
 output:
   interval: 0.4          # [s]
   checkpoint_interval: 1800.0

@@ -72,10 +72,9 @@ backstepping:              # used by control.mode backstepping only
                            #     since the fix of finding 3 (adaptation only with the law fully
                            #     on, estimate bounded) the default 0.1 stays bounded too
                            #     (docs/reliability-study.md, "After the fix")
-initial:
-  position: [0.0, 0.0, 0.0]    # [m] at the mooring centre
-  angles_deg: [0.0, 0.0, 0.0]  # [deg]
-  velocity: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]  # [m/s, rad/s]
+# initial: none given, so the run starts at rest at the static equilibrium under the mean
+# loads (initial.mode, scenario reference); ramp: the dynamic loads come in over one period
+# of the slowest moored mode
 output:
   interval: 0.2            # [s] every step: 5 samples per 1 s sample of the guidance blocks
   checkpoint_interval: 1800.0  # [s]

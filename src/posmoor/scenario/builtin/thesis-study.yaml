@@ -75,10 +75,9 @@ thrusters:
   dofs: 3                  # [-] surge, sway, yaw
   allocation_sample_time: 1.0  # [s]
   thruster_sample_time: 1.0    # [s]
-initial:
-  position: [0.0, 0.0, 0.0]    # [m]
-  angles_deg: [0.0, 0.0, 0.0]  # [deg]
-  velocity: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]  # [m/s, rad/s]
+# initial: none given, so the run starts at rest at the static equilibrium under the mean
+# loads (initial.mode, scenario reference); ramp: the dynamic loads come in over one period
+# of the slowest moored mode
 output:
   interval: 0.4            # [s] results sample interval
   checkpoint_interval: 1800.0  # [s]
