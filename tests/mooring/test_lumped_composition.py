@@ -165,8 +165,9 @@ def test_forced_surge_tension_extremes_match_moordyn(name):
 
 def test_scenario_with_a_composed_layout_runs_on_dynamic_lines():
     """``mooring.type: dynamic`` with the chain-polyester layout: the run starts from the
-    lumped-mass lines at rest, whose fairlead tensions are the quasi-static composition's
-    (within the discretisation error at 20 elements and friction, 1.5 %)."""
+    lumped-mass lines at rest at the static equilibrium, whose fairlead tensions are the
+    quasi-static composition's at the same rig position (within the discretisation error at
+    20 elements and friction, 1.5 %)."""
     import posmoor
     from posmoor.mooring.layouts import load_layout
 
@@ -177,7 +178,8 @@ def test_scenario_with_a_composed_layout_runs_on_dynamic_lines():
     )  # fmt: skip
     res = posmoor.simulate(sc, duration=20.0, seed=1)
     t0 = res.dataset["line_tension_fairlead"].isel(time=0).values
-    qs = np.array([s.t_fair for s in load_layout("north-sea-cpc").line_states(np.zeros(6))])
+    eta0 = np.asarray(res.eta)[0]
+    qs = np.array([s.t_fair for s in load_layout("north-sea-cpc").line_states(eta0)])
     np.testing.assert_allclose(t0, qs, rtol=0.015)
     assert np.all(np.isfinite(res.dataset["line_tension_fairlead"].values))
 
