@@ -74,3 +74,45 @@ def test_heading_turns_the_short_way_and_setpoint_chasing_overrides():
     m.reset(0.0, bus)
     y2 = _run(m, bus, 2000.0)
     assert y2[-1, 0] == pytest.approx(5.0, abs=0.01)
+
+
+def test_compiled_sample_matches_the_reference_step_and_the_exact_step():
+    # ReferenceModel.update is compiled; reference_step (limits) and the matrix exponential
+    # of the linear model (no limit reached) are its readable reference: same numbers
+    from posmoor.guidance.reference_model import reference_step
+    from posmoor.vessel.kinematics import wrap_angle
+
+    m = _model([60.0, -30.0, 3.0], period=100.0, tf=5.0, vmax=0.3, amax=0.004)
+    bus = open_bus([m], eta=np.zeros(6))
+    m.reset(0.0, bus)
+    st = m.state.copy()
+    phi = m._exact_step_matrix()
+    limited = exact = 0
+    for k in range(1500):
+        if k == 700:
+            m.setpoint[:] = [0.0, 0.0, -3.0]  # back, and the heading across the wrap
+        eta_r = m.setpoint.copy()
+        eta_r[2] = st[2] + float(wrap_angle(eta_r[2] - st[2]))
+        new = phi @ np.concatenate([st, eta_r])
+
+        def acc(x):
+            return m.omega**2 * (x[0:3] - x[3:6]) - 2.0 * m.zeta * m.omega * x[6:9]
+
+        a = acc(new)
+        if (
+            np.all(np.abs(new[6:9]) <= m.v_max)
+            and np.all(np.abs(a) <= m.a_max)
+            and np.all(np.abs(acc(st)) <= m.a_max)
+        ):
+            st[:], a_d, exact = new, a, exact + 1
+        else:
+            limited += 1
+            for _ in range(m.n_sub):
+                a_d = reference_step(
+                    st, eta_r, m.sample_time / m.n_sub, m.omega, m.zeta, m.t_f, m.v_max, m.a_max
+                )
+        st[[2, 5]] -= st[5] - float(wrap_angle(st[5]))
+        m.update(k * m.sample_time, bus)
+        np.testing.assert_allclose(m.state, st, rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(bus["a_d"], a_d, rtol=1e-12, atol=1e-15)
+    assert limited > 100 and exact > 100  # both paths were taken

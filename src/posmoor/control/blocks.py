@@ -8,6 +8,7 @@ at the thrusters' depth, so a 5-DOF allocator meets it exactly and a 3-DOF one i
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -16,10 +17,9 @@ from numpy.typing import NDArray
 from posmoor.control.backstepping import BacksteppingBlock, BacksteppingConfig
 from posmoor.control.backstepping import validate as validate_backstepping
 from posmoor.control.config import ControlConfig
-from posmoor.control.feedforward import wind_feedforward
-from posmoor.control.pid import H, NonlinearPID, PIDGains, pid_gains_from_periods
+from posmoor.control.kernels import controller_step, pack_controller
+from posmoor.control.pid import H, PIDGains, pid_gains_from_periods
 from posmoor.control.rpd import (
-    RollPitchDamping,
     damping_signs,
     deep_thruster_map,
     rpd_gains_from_damping,
@@ -41,6 +41,7 @@ _U_GYRO = "rad/s (p, q, r; u, v, w are NaN)"
 _RATE_INPUTS = {"observer": ("nu_hat", U_VEL6), "gyro": ("y_gyro", _U_GYRO), "true": ("nu", U_VEL6)}
 #: control.feedback -> the (position, velocity) signals the laws feed back
 FEEDBACK_INPUTS = {"observer": ("eta_hat", "nu_hat"), "true-state": ("eta", "nu")}
+_TWO_PI = 2.0 * np.pi
 
 
 #: Deprecated, used by no law (issue 10): the depth of the CyberRig I azimuths, 23 m full
@@ -300,6 +301,10 @@ class PositionMooringController:
     """
 
     name = "controller"
+    #: numpy-array attributes holding the block's state between samples: PID integrator z
+    #: (3,) [m s, m s, rad s], acceleration filter [p_f, q_f, started] (3,) [rad/s], last
+    #: demand (6,) [N, N m]
+    STATE = ("pid_integral", "rate_filter", "last_demand")
 
     def __init__(
         self,
@@ -312,12 +317,7 @@ class PositionMooringController:
         self.design = design
         cfg = design.config
         self.sample_time = design.sample_time
-        self.pid = NonlinearPID(design.pid, cfg.pid.anti_windup)
-        self.rpd = (
-            RollPitchDamping(design.D_rpd, design.K_acc, cfg.rpd.derivative_filter_time)
-            if cfg.rpd_on
-            else None
-        )
+        self.rpd_on = bool(cfg.rpd_on)
         self.B = deep_thruster_map(design.l_z)
         self.setpoint = np.zeros(3) if setpoint is None else np.asarray(setpoint, dtype=float)
         self.wff_gain = cfg.wind_feedforward.gain
@@ -327,6 +327,28 @@ class PositionMooringController:
         self._coeffs = None
         if wind is not None and self.wff_gain > 0.0:
             self._coeffs = load_wind_coefficients(wind.coefficients)
+        # the compiled step's constants (control/kernels.py), resolved once here
+        self._const = pack_controller(
+            design.pid,
+            cfg.pid.anti_windup,
+            self.sample_time,
+            self.B,
+            design.D_rpd if self.rpd_on else None,
+            design.K_acc if self.rpd_on else None,
+            cfg.rpd.derivative_filter_time,
+            self._coeffs,
+            wind,
+            self.wff_gain,
+            self.air_density,
+            self.mean_wind,
+        )
+        # the block's state (snapshotted by name for run --resume, see STATE)
+        self.pid_integral = np.zeros(3)
+        self.rate_filter = np.zeros(3)
+        self.last_demand = np.zeros(6)
+        self._out = np.zeros((4, 6))
+        self._wind_in = np.zeros(4)
+        self._wff_on = self._coeffs is not None
         self.eta_input, self.nu_input = FEEDBACK_INPUTS[cfg.feedback]
         self.inputs = {
             self.eta_input: Port((6,), U_POS6),
@@ -338,7 +360,7 @@ class PositionMooringController:
             "allocation_saturated": Port((), "1", delayed=True, optional=True, default=0.0),
         }
         self.rate_input = None
-        if self.rpd is not None:
+        if self.rpd_on:
             self.rate_input, units = _RATE_INPUTS[cfg.rpd.rate_source]
             self.inputs[self.rate_input] = Port((6,), units)
         sig = lambda ln: Signal((6,), ("dof",), _UNITS6, ln)  # noqa: E731
@@ -356,69 +378,80 @@ class PositionMooringController:
         }
 
     def reset(self, t0: float, bus: Bus) -> None:
-        self.pid.reset()
-        if self.rpd is not None:
-            self.rpd.reset()
-        # which optional inputs the diagram connects (fixed for the run)
-        self._guided = "eta_d" in bus
-        self._anti_windup = "allocation_residual" in bus
-        self._has_sat = "allocation_saturated" in bus
-        self._wind_sensor = "y_wind" in bus
-        self._demand = np.zeros(6)
-        z6 = np.zeros(6)
-        for k in ("tau_pid", "tau_rpd", "tau_wff", "tau_demand"):
-            bus[k] = z6
-        bus["pid_integral"] = np.zeros(3)
+        self.pid_integral[:] = 0.0
+        self.rate_filter[:] = 0.0
+        self.last_demand[:] = 0.0
+        # which optional inputs the diagram connects (fixed for the run), and the bus
+        # arrays read and written every sample (the bus's arrays never move during a run)
+        guided = "eta_d" in bus
+        flags = ("y_wind" in bus, "allocation_residual" in bus, "allocation_saturated" in bus)
+        self._flags = np.array(flags, dtype=np.int64)
+        nan6 = np.full(6, np.nan)
+        self._in = (
+            bus[self.eta_input],
+            bus[self.nu_input],
+            bus["eta_d"] if guided else self.setpoint,
+            bus["nu_d"] if guided else np.zeros(3),
+            bus[self.rate_input] if self.rate_input is not None else nan6,
+            bus["y_wind"] if flags[0] else np.full(2, np.nan),
+            bus["allocation_residual"] if flags[1] else np.zeros(6),
+        )
+        self._sat = bus["allocation_saturated"] if flags[2] else np.zeros(())
+        self._dst = tuple(bus[k] for k in ("tau_pid", "tau_rpd", "tau_wff", "tau_demand"))
+        self._dst_z = bus["pid_integral"]
+        for d in self._dst:
+            d[...] = 0.0
+        self._dst_z[...] = 0.0
 
-    def _rates(self, bus: Bus) -> Array:
-        pq = bus[self.rate_input][3:5]
-        # a gyro without a sample yet (NaN) gives no damping rather than a NaN thrust
-        return np.where(np.isfinite(pq), pq, 0.0)
+    def _relative_wind(self, nu: Array, psi: float) -> None:
+        """[on, u_rw, v_rw, gamma_rw] of this sample into ``self._wind_in`` (eq. 2.11).
 
-    def _wind(self, bus: Bus, psi: float, nu_h: Array) -> Array:
-        if self._coeffs is None:
-            return np.zeros(3)
-        y = bus["y_wind"] if self._wind_sensor else None
-        if y is not None and np.all(np.isfinite(y)):
+        The sensor's wind when it has a finite sample, else the scenario's mean; the angle
+        with NumPy's arctan2, as :func:`~posmoor.environment.wind.relative_wind_angle`.
+        """
+        wi = self._wind_in
+        y = self._in[5]
+        if self._flags[0] and math.isfinite(y[0]) and math.isfinite(y[1]):
             speed, direction = float(y[0]), float(y[1])
         else:
             speed, direction = self.mean_wind
-        return wind_feedforward(
-            speed,
-            direction,
-            psi,
-            nu_h,
-            self._coeffs,
-            self.wind,
-            self.air_density,
-            self.wff_gain,
-        )
+        if speed <= 0.0:
+            wi[0] = 0.0
+            return
+        u = nu[0] - speed * np.cos(direction - psi)
+        v = nu[1] - speed * np.sin(direction - psi)
+        gam = float(np.arctan2(v, u)) % _TWO_PI
+        wi[0], wi[1], wi[2], wi[3] = 1.0, u, v, 0.0 if gam >= _TWO_PI else gam
 
     def update(self, t: float, bus: Bus) -> None:
-        eta = bus[self.eta_input]
-        nu = bus[self.nu_input]
-        eta_h, nu_h = eta[_H], nu[_H]
-        if self._guided:
-            eta_d, nu_d = bus["eta_d"], bus["nu_d"]
-        else:
-            eta_d, nu_d = self.setpoint, np.zeros(3)
-        tau_pid = self.pid.force(eta_h, nu_h, eta_d, nu_d)
-        tau_rpd = self.rpd.force(self._rates(bus), self.sample_time) if self.rpd else np.zeros(3)
-        tau_wff = self._wind(bus, float(eta_h[2]), nu_h)
-        # anti-windup information from the last allocation (one sample old)
-        res_h = bus["allocation_residual"][_H] if self._anti_windup else None
-        sat = bool(self._has_sat and bus["allocation_saturated"] != 0.0)
-        if res_h is not None and not sat:
-            demand = self._demand[_H]
-            sat = bool(np.linalg.norm(res_h) > 1e-6 * max(1.0, np.linalg.norm(demand)))
-        self.pid.integrate(self.sample_time, eta_h, eta_d, res_h, sat)
-        B = self.B
-        self._demand = B @ (tau_pid + tau_rpd + tau_wff)
-        bus["tau_pid"] = B @ tau_pid
-        bus["tau_rpd"] = B @ tau_rpd
-        bus["tau_wff"] = B @ tau_wff
-        bus["tau_demand"] = self._demand
-        bus["pid_integral"] = self.pid.z
+        # PID (eq. 3.17-3.19) + RPD (eq. 3.22) + wind FF (eq. 3.20) in one compiled call;
+        # NonlinearPID, RollPitchDamping and wind_feedforward are its readable reference
+        eta, nu, eta_d, nu_d, rates, _, residual = self._in
+        if self._wff_on:
+            self._relative_wind(nu, float(eta[5]))
+        out = self._out
+        controller_step(
+            eta,
+            nu,
+            eta_d,
+            nu_d,
+            rates,
+            self._wind_in,
+            residual,
+            float(self._sat),
+            self._flags,
+            *self._const,
+            self.pid_integral,
+            self.rate_filter,
+            self.last_demand,
+            out,
+        )
+        d_pid, d_rpd, d_wff, d_dem = self._dst
+        d_pid[:] = out[0]
+        d_rpd[:] = out[1]
+        d_wff[:] = out[2]
+        d_dem[:] = out[3]
+        self._dst_z[:] = self.pid_integral
 
 
 class IdealActuator:

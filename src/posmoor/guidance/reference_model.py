@@ -8,6 +8,7 @@ consistent (the limits shape the trajectory instead of clipping it afterwards).
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 from numpy.typing import NDArray
 
 from posmoor.signals import U_ACC3, U_POS3, U_POS6, U_VEL3, Bus, Port, Signal
@@ -66,6 +67,80 @@ def reference_step(
     return a
 
 
+@njit(cache=True)
+def _wrap(a):
+    """[-pi, pi) like :func:`posmoor.vessel.kinematics.wrap_angle`. [rad]"""
+    return (a + np.pi) % (2.0 * np.pi) - np.pi
+
+
+@njit(cache=True)
+def reference_update(eta_r_in, state, a_d, phi, par, n_sub, h, work):
+    """One sample of :class:`ReferenceModel`, compiled, in place on ``state`` and ``a_d``.
+
+    The exact step ``phi @ [state, eta_r]`` when it stays inside the limits, else ``n_sub``
+    steps of :func:`reference_step` (same arithmetic, its constants precomputed), then the
+    heading states folded into [-pi, pi) together.
+
+    Parameters
+    ----------
+    eta_r_in : (3,) array
+        Setpoint [x, y, psi]. [m, m, rad]
+    state : (9,) array
+        [x_ref, eta_d, v_d]. [m, rad, m/s, rad/s]
+    a_d : (3,) array
+        Written: desired acceleration. [m/s^2, rad/s^2]
+    phi : (9, 12) array
+        Exact step matrix of the unlimited model.
+    par : (6, 3) array
+        Rows omega^2 [1/s^2], 2 zeta omega [1/s], v_max, a_max, -expm1(-h / t_f) [-] of the
+        sub-step, (unused). Per axis.
+    n_sub : int
+    h : float
+        Sub-step. [s]
+    work : (12,) array
+        Scratch.
+    """
+    w2, c2, v_max, a_max, kf = par[0], par[1], par[2], par[3], par[4]
+    for i in range(9):
+        work[i] = state[i]
+    work[9] = eta_r_in[0]
+    work[10] = eta_r_in[1]
+    # the linear model is shift-invariant: unwrap the heading setpoint next to x_ref
+    work[11] = state[2] + _wrap(eta_r_in[2] - state[2])
+    new = np.dot(phi, work)
+    ok = True
+    for i in range(3):
+        a_new = w2[i] * (new[i] - new[3 + i]) - c2[i] * new[6 + i]
+        a_old = w2[i] * (state[i] - state[3 + i]) - c2[i] * state[6 + i]
+        if not (abs(new[6 + i]) <= v_max[i] and abs(a_new) <= a_max[i] and abs(a_old) <= a_max[i]):
+            ok = False
+    if ok:
+        for i in range(3):
+            a_d[i] = w2[i] * (new[i] - new[3 + i]) - c2[i] * new[6 + i]
+        for i in range(9):
+            state[i] = new[i]
+    else:  # reference_step, n_sub times
+        for _ in range(n_sub):
+            for i in range(3):
+                dr = work[9 + i] - state[i]
+                if i == 2:
+                    dr = _wrap(dr)
+                state[i] = state[i] + dr * kf[i]
+            for i in range(3):
+                de = state[i] - state[3 + i]
+                if i == 2:
+                    de = _wrap(de)
+                a = min(max(w2[i] * de - c2[i] * state[6 + i], -a_max[i]), a_max[i])
+                v_new = min(max(state[6 + i] + h * a, -v_max[i]), v_max[i])
+                a_d[i] = (v_new - state[6 + i]) / h
+                state[6 + i] = v_new
+                state[3 + i] = state[3 + i] + h * state[6 + i]
+    # keep the heading states in [-pi, pi) together (a whole turn changes nothing)
+    turn = state[5] - _wrap(state[5])
+    state[2] = state[2] - turn
+    state[5] = state[5] - turn
+
+
 class ReferenceModel:
     """Discrete block writing ``eta_d``, ``nu_d``, ``a_d`` (3,).
 
@@ -94,6 +169,9 @@ class ReferenceModel:
     """
 
     name = "reference_model"
+    #: numpy-array attributes holding the block's state between samples: [x_ref, eta_d,
+    #: v_d] (9,) [m, rad, m/s, rad/s] and a_d (3,) [m/s^2, rad/s^2]
+    STATE = ("state", "a_d")
 
     def __init__(
         self,
@@ -120,7 +198,16 @@ class ReferenceModel:
         self.n_sub = max(1, int(np.ceil(self.sample_time / (fastest / 300.0))))
         self.state = np.zeros(9)
         self.a_d = np.zeros(3)
-        self._phi = self._exact_step_matrix()
+        self._phi = np.ascontiguousarray(self._exact_step_matrix())
+        # constants of the compiled step (reference_update), in NumPy's arithmetic
+        self._h = self.sample_time / self.n_sub
+        self._par = np.zeros((6, 3))
+        self._par[0] = self.omega**2
+        self._par[1] = 2.0 * self.zeta * self.omega
+        self._par[2] = self.v_max
+        self._par[3] = self.a_max
+        self._par[4] = -np.expm1(-self._h / self.t_f)
+        self._work = np.zeros(12)
         self.inputs = {
             position_input: Port((6,), U_POS6),
             # the setpoint of a setpoint-chasing block, when there is one
@@ -146,43 +233,26 @@ class ReferenceModel:
         A[6:9, 6:9] = -np.diag(2.0 * z * w)
         return scipy.linalg.expm(A * self.sample_time)[:9]
 
-    def _accel(self, st: Array) -> Array:
-        de = st[0:3] - st[3:6]
-        return self.omega**2 * de - 2.0 * self.zeta * self.omega * st[6:9]
-
     def reset(self, t0: float, bus: Bus) -> None:
         start = bus[self.position_input][[0, 1, 5]]
         self._chased = "eta_r" in bus
         self.state[:] = 0.0
         self.state[0:3] = start
         self.state[3:6] = start
-        self.a_d = np.zeros(3)
+        self.a_d[:] = 0.0
+        # the bus arrays read and written every sample (they never move during a run)
+        self._eta_r = bus["eta_r"] if self._chased else self.setpoint
+        self._dst = (bus["eta_d"], bus["nu_d"], bus["a_d"])
         self._write(bus)
 
     def update(self, t: float, bus: Bus) -> None:
-        eta_r = (bus["eta_r"] if self._chased else self.setpoint).copy()
-        st = self.state
-        # the linear model is shift-invariant: unwrap the heading setpoint next to x_ref
-        eta_r[2] = st[2] + float(wrap_angle(eta_r[2] - st[2]))
-        new = self._phi @ np.concatenate([st, eta_r])
-        a = self._accel(new)
-        if (
-            np.all(np.abs(new[6:9]) <= self.v_max)
-            and np.all(np.abs(a) <= self.a_max)
-            and np.all(np.abs(self._accel(st)) <= self.a_max)
-        ):
-            st[:] = new
-            self.a_d = a
-        else:
-            h = self.sample_time / self.n_sub
-            for _ in range(self.n_sub):
-                self.a_d = reference_step(
-                    st, eta_r, h, self.omega, self.zeta, self.t_f, self.v_max, self.a_max
-                )
-        # keep the heading states in [-pi, pi) together (a whole turn changes nothing)
-        turn = st[5] - float(wrap_angle(st[5]))
-        st[[2, 5]] -= turn
-        self._write(bus)
+        reference_update(
+            self._eta_r, self.state, self.a_d, self._phi, self._par, self.n_sub, self._h, self._work
+        )
+        eta_d, nu_d, a_d = self._dst
+        eta_d[:] = self.state[3:6]
+        nu_d[:] = self.state[6:9]
+        a_d[:] = self.a_d
 
     def _write(self, bus: Bus) -> None:
         bus["eta_d"] = self.state[3:6]
