@@ -21,6 +21,7 @@ from posmoor.navigation.model import (
     npo_rhs,
 )
 from posmoor.sensors import PositionReference, PositionSensorConfig, SensorsConfig
+from posmoor.signals import open_bus
 from posmoor.simulation.engine import Simulation, build_plant
 from posmoor.vessel.kinematics import Jpsi
 from tests.navigation.helpers import calm, linear_default
@@ -124,7 +125,7 @@ def test_wave_filter_removes_20_db_at_the_tuned_frequency(full):
     h, wo = 0.2, g.omega_o[0]
     amp = np.r_[2.0, 2.0, 1.0, 0.02, 0.02, 0.01]
     obs = PassiveObserver(model, g, h, init_from_first_fix=False)
-    bus = {"tau_thrusters": np.zeros(6)}
+    bus = open_bus([obs], tau_thrusters=np.zeros(6))
     obs.reset(0.0, bus)
     n = int(1200 / h)
     eta_hat = np.empty((n, 6))

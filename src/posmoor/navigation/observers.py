@@ -92,6 +92,18 @@ class _ObserverBase:
         self.inputs = _inputs()
         self.outputs = _outputs(self.gyro_aided)
 
+    #: numpy-array attributes holding the block's state between samples (run --resume):
+    #: the observer state x (30,) and ``started`` (0-d bool: the first fix has been taken)
+    STATE: tuple[str, ...] = ("x", "started")
+
+    @property
+    def _started(self) -> bool:
+        return bool(self.started)
+
+    @_started.setter
+    def _started(self, value: bool) -> None:
+        self.started = np.array(bool(value))
+
     def reset(self, t0: float, bus: Bus) -> None:
         self.x = np.zeros(N_STATE) if self.x0 is None else self.x0.copy()
         self._started = not self.init_from_first_fix or self.x0 is not None
@@ -160,33 +172,36 @@ class PassiveObserver(_ObserverBase):
         self._K1 = np.ascontiguousarray(self.gains.K1, dtype=np.float64)
         self._mats, self._vecs = npo_arrays(self.gains, self.model, self.Minv)
         self._work = np.empty((6, N_STATE))
+        self._out = np.empty(N_STATE)
+        # the bus arrays read and written every sample (they never move during a run)
+        self._y, self._tau = bus["y_position"], bus["tau_thrusters"]
+        names = ("eta_hat", "nu_hat", "nu_hat_model", "bias_hat", "eta_wf_hat")
+        self._dst = tuple(
+            (bus[n], self._out[6 * j : 6 * j + 6])
+            for j, n in enumerate(names)
+            if not (n == "nu_hat" and self.gyro_aided)
+        )
 
     def update(self, t: float, bus: Bus) -> None:
-        y = bus["y_position"]
-        if not self._started:
+        y = self._y
+        if not self.started:
             self._first_fix(y)
-        tau = bus["tau_thrusters"]
         # The state now is the estimate for time t (propagated from t - h); write it, then
         # integrate to t + h with this sample's fix held (RK4, innovation at every stage).
-        out = np.empty(N_STATE)
         npo_step(
             self.x,
             y,
-            tau,
+            self._tau,
             self.sample_time,
             self._Aw,
             self._K1,
             self._mats,
             self._vecs,
             self._work,
-            out,
+            self._out,
         )
-        bus["eta_hat"] = out[0:6]
-        if not self.gyro_aided:
-            bus["nu_hat"] = out[6:12]
-        bus["nu_hat_model"] = out[12:18]
-        bus["bias_hat"] = out[18:24]
-        bus["eta_wf_hat"] = out[24:30]
+        for dst, src in self._dst:
+            dst[:] = src
 
 
 class ExtendedKalmanFilter(_ObserverBase):
@@ -212,6 +227,7 @@ class ExtendedKalmanFilter(_ObserverBase):
     """
 
     name = "ekf"
+    STATE = ("x", "P", "started")
 
     def __init__(
         self,

@@ -12,6 +12,7 @@ sample times and the plant holds their thrust between updates (zero-order hold).
 
 from __future__ import annotations
 
+import math
 import time as _time
 from collections.abc import Callable
 
@@ -87,6 +88,54 @@ def _diagnose(sc: Scenario, plant: Plant, x_good: Array, x_try_t: float) -> str:
         f"simulation diverged at t = {x_try_t:.2f} s: state {STATE_NAMES[i]} = "
         f"{x_good[i]:.4g} (bound {plant.bound[i]:.3g}); likely cause: " + "; ".join(causes)
     )
+
+
+class Schedule:
+    """The block updates of a run, worked out once before t = 0 (the scheduler's table).
+
+    Block i runs at the steps ``k`` with ``k % m_i == 0`` (``m_i = sample_time_i / dt``).
+    The pattern repeats every ``L = lcm(m_i)`` steps, so for each phase ``k % L`` the tuple
+    of due ``update`` methods (in wiring order) and the number of steps to the next update
+    are tabulated; the loop then does one look-up per chunk instead of building lists.
+    With no blocks, or an ``L`` too long to tabulate, they are worked out per chunk.
+
+    Parameters
+    ----------
+    blocks : list of Block
+        In execution order.
+    steps : list of int
+        ``m_i`` per block. [-]
+    max_period : int
+        Longest table kept. [steps]
+    """
+
+    def __init__(self, blocks: list, steps: list[int], max_period: int = 100_000):
+        self.blocks = list(blocks)
+        self.steps = [int(m) for m in steps]
+        period = math.lcm(*self.steps) if self.steps else 1
+        self.period = period if period <= max_period else 0
+        self._due: list[tuple] = []
+        self._gap: list[int] = []
+        if self.period:
+            for r in range(self.period):
+                self._due.append(self._due_at(r))
+                self._gap.append(self._gap_at(r))
+
+    def _due_at(self, k: int) -> tuple:
+        # the bound update methods, read when the schedule is built (after every reset)
+        return tuple(b.update for b, m in zip(self.blocks, self.steps, strict=True) if k % m == 0)
+
+    def _gap_at(self, k: int) -> int:
+        if not self.steps:
+            return 1 << 62
+        return min((k // m + 1) * m for m in self.steps) - k
+
+    def at(self, k: int) -> tuple[tuple, int]:
+        """(due update methods, steps to the next block update) at step ``k``."""
+        if self.period:
+            r = k % self.period
+            return self._due[r], self._gap[r]
+        return self._due_at(k), self._gap_at(k)
 
 
 class Simulation:
@@ -203,14 +252,22 @@ class Simulation:
         # kernel's next one: skipping it when nobody reads them moves results by ~1e-11)
         has_lines = self.wiring.producers.get("line_tension") == PLANT
 
+        # the bus arrays the plant writes (bound once: the bus's arrays never move)
+        b_t, b_eta, b_nu = bus["t"], bus["eta"], bus["nu"]
+        b_tens = bus["line_tension"] if has_lines else None
+        b_act = bus["line_active"] if has_lines else None
+        x_eta, x_nu = x[:6], x[6:]
+        ml_args, ml_t, ml_ta, ml_active = p.ml[:8], p.ml[8], p.ml[9], p.ml[6]
+        tau_lines = np.zeros(6)  # the kernel's load output, not used here
+
         def plant_to_bus(k: int) -> None:
-            bus["t"] = k * dt
-            bus["eta"] = x[:6]
-            bus["nu"] = x[6:]
+            b_t[...] = k * dt
+            b_eta[:] = x_eta
+            b_nu[:] = x_nu
             if has_lines:  # true line tensions at this state, for sensors
-                spread_force_kernel(x[:6], *p.ml[:8], np.zeros(6), p.ml[8], p.ml[9])
-                bus["line_tension"] = p.ml[8]
-                bus["line_active"] = p.ml[6]
+                spread_force_kernel(x_eta, *ml_args, tau_lines, ml_t, ml_ta)
+                b_tens[:] = ml_t
+                b_act[:] = ml_active
 
         bus.events.clear()
         plant_to_bus(0)
@@ -219,6 +276,7 @@ class Simulation:
         tau_ext[:] = tau_thr + tau_dyn
         blocks = self.blocks
         block_steps = [int(round(b.sample_time / dt)) for b in blocks]
+        schedule = Schedule(blocks, block_steps)
         chunk_default = max(1, int(round(min(600.0, sc.duration / 50) / dt)))
         ck_steps = max(1, int(round(sc.output.checkpoint_interval / dt)))
         next_ck = ck_steps
@@ -233,22 +291,21 @@ class Simulation:
         wall0 = _time.perf_counter()
         try:
             while k < n:
-                due = [b for b, m in zip(blocks, block_steps, strict=True) if k % m == 0]
+                due, gap = schedule.at(k)
                 if due:
                     plant_to_bus(k)
-                    for b in due:
-                        b.update(k * dt, bus)
-                    tau_ext[:] = tau_thr + tau_dyn
+                    t_k = k * dt
+                    for update in due:
+                        update(t_k, bus)
+                    np.add(tau_thr, tau_dyn, out=tau_ext)
                 while timed and timed[0][0] <= k:
                     _, li = timed.pop(0)
                     if p.ml[6][li] > 0.5:
                         p.ml[6][li] = 0.0
                         bus.events.append((k * dt, f"line {li + 1} broke (scheduled)"))
-                nxt = min(
-                    [n, k + chunk_default, next_ck]
-                    + [(k // m + 1) * m for m in block_steps]
-                    + [ks for ks, _ in timed[:1]]
-                )
+                nxt = min(n, k + chunk_default, next_ck, k + gap)
+                if timed and timed[0][0] < nxt:
+                    nxt = timed[0][0]
                 # bus signals are constant over the chunk (zero-order hold)
                 rec.hold(k, nxt)
                 status = K.integrate(x, k * dt, k, nxt - k, dt, self.stride, *args)

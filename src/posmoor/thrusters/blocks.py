@@ -179,6 +179,14 @@ class AllocationBlock:
         bus["alpha_cmd"] = np.array([t.alpha0 for t in self.thrusters])
         bus["allocation_residual"] = np.zeros(6)
         bus["allocation_shortfall"] = 0.0
+        # the bus arrays read and written every sample (they never move during a run)
+        self._b_demand = bus["tau_demand"]
+        self._b_azimuth = bus["azimuth"] if self._azimuth else None
+        self._b_out = tuple(bus[n] for n in ("thrust_cmd", "alpha_cmd", "allocation_residual"))
+        self._b_shortfall = bus["allocation_shortfall"]
+        self._demand = np.zeros(6)
+        self._residual = np.zeros(6)
+        self._qp = isinstance(self.allocator, QPAllocator)
 
     def _notice_failures(self, t: float, bus: Bus) -> list[str]:
         """Hand the allocator the failures that are due and known; returns their names."""
@@ -205,26 +213,28 @@ class AllocationBlock:
 
     def update(self, t: float, bus: Bus) -> None:
         """Allocate the demand in effect at ``t`` over the next ``sample_time``."""
+        demand = self._demand
         if self.open_loop:
-            demand = self.open_loop_demand(t)
-            bus["tau_demand"] = demand
+            demand[:] = self.open_loop_demand(t)
+            self._b_demand[:] = demand
         else:
-            demand = bus["tau_demand"].copy()
+            demand[:] = self._b_demand
         noticed = self._notice_failures(t, bus) if self._pending else []
-        if isinstance(self.allocator, QPAllocator):
-            az = bus["azimuth"].copy() if self._azimuth else None
+        if self._qp:
+            az = self._b_azimuth.copy() if self._azimuth else None
             res = self.allocator.allocate(demand, dt=self.sample_time, alpha_present=az)
         else:
             res = self.allocator.allocate(demand)
-        residual = np.zeros(6)
+        residual = self._residual
         residual[self._dof_idx] = res.residual
         # The allocator plans delivered thrust; a propeller known to have lost a share of its
         # thrust must be asked for more to deliver it (its planned thrust is already capped
         # at the remaining share of its capacity, so the command stays within the capacity).
-        bus["thrust_cmd"] = res.thrust / self._cmd_factor if self._lossy else res.thrust
-        bus["alpha_cmd"] = res.alpha
-        bus["allocation_residual"] = residual
-        bus["allocation_shortfall"] = res.shortfall
+        thrust_cmd, alpha_cmd, b_res = self._b_out
+        thrust_cmd[:] = res.thrust / self._cmd_factor if self._lossy else res.thrust
+        alpha_cmd[:] = res.alpha
+        b_res[:] = residual
+        self._b_shortfall[...] = res.shortfall
         for what in noticed:
             bus.events.append(
                 (
