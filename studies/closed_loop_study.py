@@ -346,16 +346,14 @@ def part_stability(out: Path, model_rows: dict | None) -> dict:
     import subprocess
     import sys
 
-    from posmoor.analysis.stability import (
-        StabilityModel,
-        analyse_scenario,
-    )
     from posmoor.control.blocks import design_control
+    from posmoor.control.stability import StabilityModel
     from posmoor.navigation import ControlPlantModel
     from posmoor.navigation.blocks import resolve_passive_gains
     from posmoor.navigation.model import rate_response
     from posmoor.scenario.loader import load_scenario
     from posmoor.simulation.engine import build_plant
+    from posmoor.simulation.stability import analyse_scenario
 
     png = out / "stability-default.png"
     # the command line itself, in this interpreter (whatever its bin folder holds)

@@ -63,8 +63,8 @@ def default_rao():
 
 
 def test_default_scenario_rao_limits_and_moored_period(default_rao):
-    from posmoor.analysis.stability import analyse_scenario
     from posmoor.simulation.engine import resolve_vessel_and_database
+    from posmoor.simulation.stability import analyse_scenario
 
     sc, ds = default_rao
     vessel, db = resolve_vessel_and_database(sc)
@@ -90,7 +90,7 @@ def test_controller_impedance_is_the_closed_loop_pid_and_rpd(default_rao):
     import dataclasses
 
     from posmoor.analysis.rao import controller_impedance
-    from posmoor.analysis.stability import analyse_scenario
+    from posmoor.simulation.stability import analyse_scenario
 
     sc, ds0 = default_rao
     _, model = analyse_scenario(sc)

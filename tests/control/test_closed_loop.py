@@ -4,11 +4,6 @@ import numpy as np
 import pytest
 
 from posmoor.analysis.decay import decay_analysis
-from posmoor.analysis.stability import (
-    StabilityModel,
-    settling_time,
-    tracking_step_response,
-)
 from posmoor.control.blocks import (
     IdealActuator,
     PositionMooringController,
@@ -22,6 +17,11 @@ from posmoor.control.config import (
     ReferenceConfig,
     RPDConfig,
     WindFFConfig,
+)
+from posmoor.control.stability import (
+    StabilityModel,
+    settling_time,
+    tracking_step_response,
 )
 from posmoor.scenario.loader import load_scenario
 from posmoor.simulation.engine import Simulation
@@ -178,7 +178,7 @@ def test_rpd_sign_damps_or_destabilises_roll_exactly_as_the_analysis_predicts():
     z0 = model0.build().mode("roll").damping_ratio
     assert zetas["damping sign"][0] > z0 + 0.03 > zetas["flipped"][0] + 0.06
     # beyond the critical gain of the wrong sign the roll mode grows, as predicted
-    from posmoor.analysis.stability import critical_scale
+    from posmoor.control.stability import critical_scale
 
     unit = np.zeros((3, 2))
     unit[1, 0] = -1.0

@@ -11,10 +11,11 @@ rates stay within 45 deg and damp; the linear analysis with the same lag as a de
 import numpy as np
 import pytest
 
+from posmoor.analysis.linear import LinearSystem
 from posmoor.analysis.spectra import response_spectrum
-from posmoor.analysis.stability import LinearSystem, StabilityModel
 from posmoor.control.blocks import design_control
 from posmoor.control.compare import run_variants
+from posmoor.control.stability import StabilityModel
 from posmoor.scenario.loader import load_scenario
 from posmoor.simulation.engine import build_plant
 from posmoor.vessel.scaling import scale_scenario

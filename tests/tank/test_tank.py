@@ -140,7 +140,7 @@ def test_thesis_decay_tests_table_4_2(rig):
 
 
 def test_thesis_moored_periods_table_4_3(rig):
-    from posmoor.analysis.stability import analyse_scenario
+    from posmoor.simulation.stability import analyse_scenario
 
     sc, vessel, db = rig
     _, model = analyse_scenario(sc)

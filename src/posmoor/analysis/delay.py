@@ -1,5 +1,5 @@
 """A pure time delay as a linear state-space model, for the closed-loop stability analysis
-(:mod:`posmoor.analysis.stability`) of a measurement delay (e.g. the tank's camera).
+(:mod:`posmoor.control.stability`) of a measurement delay (e.g. the tank's camera).
 
 Moved from the closed-loop study (``studies/closed_loop_study.py``).
 """
@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from posmoor.analysis.stability import LinearSystem
+from posmoor.analysis.linear import LinearSystem
 
 Array = NDArray[np.float64]
 
@@ -51,7 +51,7 @@ def delay_ss(tau: float, sections: int = 8) -> tuple[Array, Array, Array, Array]
 
 
 def delayed_rates(tau: float, sections: int = 8, gain: float = 1.0) -> LinearSystem:
-    """Observer hook of the linear closed-loop model (:mod:`posmoor.analysis.stability`): the
+    """Observer hook of the linear closed-loop model (:mod:`posmoor.control.stability`): the
     roll and pitch rate estimates are ``gain`` times the true rates delayed by ``tau``.
 
     Everything else passes exactly (eta_hat = eta, the other rates true). Inputs are the

@@ -138,13 +138,13 @@ def h1_estimate(
 def controller_impedance(model, omega: ArrayLike) -> CArray:
     """Z(omega) of the linearised PID + roll-pitch damping: tau_6 = -Z eta (per e^{i omega t}).
 
-    From the controller of :func:`posmoor.analysis.stability.closed_loop` (true states):
+    From the controller of :func:`posmoor.control.stability.closed_loop` (true states):
     tau_h = -(K_p + i omega K_d + K_i / (i omega)) eta_h + (i omega D_rpd + (i omega)^2 K_acc
     / (1 + i omega T_f)) [phi, theta], applied through the deep-thruster map.
 
     Parameters
     ----------
-    model : posmoor.analysis.stability.StabilityModel
+    model : posmoor.control.stability.StabilityModel
     omega : array_like
         [rad/s], > 0.
 
@@ -200,9 +200,9 @@ def scenario_rao(
     """
     import xarray as xr
 
-    from posmoor.analysis.stability import analyse_scenario
     from posmoor.environment.spectra import make_spectrum
     from posmoor.simulation.engine import resolve_vessel_and_database
+    from posmoor.simulation.stability import analyse_scenario
 
     if added_mass not in ("database", "vessel"):
         raise ValueError(f"added_mass = {added_mass!r}; allowed: 'database' or 'vessel'")

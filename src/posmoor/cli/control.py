@@ -67,8 +67,9 @@ def stability(
     """Closed-loop eigenvalues, D_total/G_total definiteness and the RPD sign verdict."""
     import numpy as np
 
-    from posmoor.analysis.stability import analyse_scenario, plot_root_locus
+    from posmoor.control.stability import plot_root_locus
     from posmoor.scenario.loader import ScenarioError, load_scenario
+    from posmoor.simulation.stability import analyse_scenario
 
     try:
         sc = load_scenario(scenario, set_)

@@ -245,7 +245,7 @@ def design_control(config: ControlConfig, scenario, plant) -> ControlDesign:
 
 def _rpd_from_sensitivity(M, v, G_mo, D_mo, l_z, gains, roll, pitch, add_roll, add_pitch, fallback):
     """(d_xq, d_yp) = added damping ratio / (d zeta / d gain) of the closed loop at zero RPD."""
-    from posmoor.analysis.stability import StabilityModel, damping_sensitivity
+    from posmoor.control.stability import StabilityModel, damping_sensitivity
 
     model = StabilityModel(
         M,

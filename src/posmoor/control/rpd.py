@@ -27,7 +27,7 @@ with m the modal inertias (:func:`rpd_gains_from_damping` inverts this). This en
 estimate keeps only the direct moment; in the closed loop the roll and pitch modes carry some
 sway and surge, and for CyberRig I under the default PID the true slope is about 0.65 of it
 (7.3e-11 per N s/rad), which is why the physical-form gains are set from the closed loop's
-eigenvalue sensitivity (:func:`posmoor.analysis.stability.damping_sensitivity`). The wrong
+eigenvalue sensitivity (:func:`posmoor.control.stability.damping_sensitivity`). The wrong
 signs take damping away at the same rate, and the mode goes unstable once they cancel the
 hydrodynamic damping: about -7.8e8 N s/rad for d_yp and +8.6e8 N s/rad for d_xq at full scale.
 In the thesis's sign, damping needs d_xq > 0 and d_yp < 0: eq. 4.3 has that (with gains so
@@ -36,7 +36,7 @@ small, 1e7 N s/rad, that they add about 0.0007 to the damping ratio), section 3.
 The thesis's definiteness argument (eq. 3.27, eigenvalues of the non-symmetric D_rpd^5) is not
 sufficient: the symmetric part of D_rpd^5 is indefinite whatever the signs (the force terms
 -d_yp, -d_xq sit off the diagonal), so only the closed-loop eigenvalues decide;
-:mod:`posmoor.analysis.stability` computes them and checks this sign numerically.
+:mod:`posmoor.control.stability` computes them and checks this sign numerically.
 """
 
 from __future__ import annotations

@@ -6,18 +6,18 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from posmoor.analysis.stability import (
-    LinearSystem,
-    StabilityModel,
-    analyse_scenario,
-    critical_scale,
-    definiteness,
-)
+from posmoor.analysis.linear import LinearSystem
 from posmoor.control.blocks import design_control
 from posmoor.control.config import ControlConfig, RPDConfig
 from posmoor.control.rpd import deep_thruster_map, rpd_matrix
+from posmoor.control.stability import (
+    StabilityModel,
+    critical_scale,
+    definiteness,
+)
 from posmoor.scenario.loader import load_scenario
 from posmoor.simulation.engine import build_plant
+from posmoor.simulation.stability import analyse_scenario
 
 LINEAR = [
     "mooring.type=linear",
@@ -205,3 +205,14 @@ def test_stability_cli_prints_json_and_writes_the_root_locus(tmp_path):
     assert critical_scale(_model()[0], unit, s_max=1e13) == pytest.approx(
         -rep["rpd"]["d_yp"]["destabilising_gain"], rel=1e-4
     )
+
+
+def test_old_module_name_still_works_with_a_deprecation_warning():
+    import importlib
+    import sys
+
+    sys.modules.pop("posmoor.analysis.stability", None)
+    with pytest.warns(DeprecationWarning, match="posmoor.control.stability"):
+        old = importlib.import_module("posmoor.analysis.stability")
+    assert old.StabilityModel is StabilityModel and old.analyse_scenario is analyse_scenario
+    assert old.LinearSystem is LinearSystem
