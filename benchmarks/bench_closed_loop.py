@@ -25,6 +25,8 @@ os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
+import numpy as np  # noqa: E402
+
 from posmoor.scenario.loader import load_scenario  # noqa: E402
 from posmoor.simulation import engine as E  # noqa: E402
 from posmoor.simulation import kernel as K  # noqa: E402
@@ -79,6 +81,9 @@ def run(
     # the true line tensions the plant puts on the bus before each update (a catenary solve)
     lines = _Clock(E.spread_force_kernel)
     E.spread_force_kernel = lines
+    # building the results dataset at the end (results.py) is not the scheduler's work
+    dataset = _Clock(E.make_dataset)
+    E.make_dataset = dataset
     try:
         c0 = _now()
         res = sim.run()
@@ -86,6 +91,7 @@ def run(
     finally:
         K.integrate = kernel.fn
         E.spread_force_kernel = lines.fn
+        E.make_dataset = dataset.fn
     ds = res.dataset
     # the engine calls the kernel once before its loop starts (compilation / cache load)
     kernel_in_run = kernel.seconds - sim.compile_time
@@ -94,6 +100,7 @@ def run(
     parts["plant kernel (RK4, waves, wind, lines)"] = (kernel_in_run, kernel.calls - 1, sc.dt)
     if lines.calls:
         parts["plant: line tensions for the bus"] = (lines.seconds, lines.calls, float("nan"))
+    parts["results dataset (once, at the end)"] = (dataset.seconds, dataset.calls, float("nan"))
     engine = wall - sum(p[0] for p in parts.values())
     parts["engine loop (bus, recording)"] = (engine, 0, float("nan"))
     return {
@@ -128,6 +135,40 @@ def table(r: dict) -> str:
     return "\n".join(lines)
 
 
+def controller_baseline(n: int = 2000) -> tuple[float, float]:
+    """CPU time per sample [us] of the controller's readable Python laws (NonlinearPID,
+    RollPitchDamping, wind_feedforward: what the loop ran before issue 10's kernels) and of
+    the compiled block doing the same sample, in this process on the same inputs."""
+    from posmoor.control.feedforward import wind_feedforward
+    from posmoor.control.pid import NonlinearPID
+    from posmoor.control.rpd import RollPitchDamping
+
+    sim = Simulation(load_scenario("thesis-study", ["duration=20"]))
+    sim.run()
+    ctl = next(b for b in sim.blocks if b.name == "controller")
+    d, cfg, bus, H = ctl.design, ctl.design.config, sim.bus, [0, 1, 5]
+    pid = NonlinearPID(d.pid, cfg.pid.anti_windup)
+    rpd = RollPitchDamping(d.D_rpd, d.K_acc, cfg.rpd.derivative_filter_time)
+    t0 = _now()
+    for _ in range(n):
+        eta, nu = bus["eta_hat"], bus["nu_hat"]
+        eta_h, nu_h = eta[H], nu[H]
+        tp = pid.force(eta_h, nu_h, bus["eta_d"], bus["nu_d"])
+        tr = rpd.force(np.where(np.isfinite(nu[3:5]), nu[3:5], 0.0), ctl.sample_time)
+        tw = wind_feedforward(
+            *ctl.mean_wind, float(eta_h[2]), nu_h, ctl._coeffs, ctl.wind, ctl.air_density, 1.0
+        )
+        pid.integrate(ctl.sample_time, eta_h, bus["eta_d"], bus["allocation_residual"][H])
+        for name, v in (("tau_pid", tp), ("tau_rpd", tr), ("tau_wff", tw)):
+            bus[name] = ctl.B @ v
+        bus["tau_demand"] = ctl.B @ (tp + tr + tw)
+    python = (_now() - t0) / n
+    t0 = _now()
+    for _ in range(n):
+        ctl.update(0.0, bus)
+    return 1e6 * python, 1e6 * (_now() - t0) / n
+
+
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--scenario", default="thesis-study")
@@ -138,6 +179,12 @@ def main(argv=None) -> None:
     print(table(on))
     print()
     print(table(off).replace("closed loop", "blocks off:", 1))
+    py, jit = controller_baseline()
+    print()
+    print(
+        f"controller sample, same process, hot: Python laws {py:.0f} us, compiled block "
+        f"{jit:.1f} us ({py / jit:.0f}x)"
+    )
     ratio = on["rtf"] / off["rtf"]
     engine = on["parts"]["engine loop (bus, recording)"][0] / on["wall"]
     print()

@@ -321,14 +321,20 @@ class ThrusterBlock:
         self._pending = sorted(enumerate(self.config.failures), key=lambda kf: kf[1].time)
         self._fault_angle = np.full(len(self.config.failures), np.nan)
         bus["thruster_fault_angle"] = self._fault_angle
+        # the bus arrays read and written every update (they never move during a run)
+        self._b_cmd = (bus["thrust_cmd"], bus["alpha_cmd"])
+        self._b_out = tuple(
+            bus[n] for n in ("tau_thrusters", "thrust", "azimuth", "shaft_speed", "power")
+        )
         self._write(bus, self.bank.output())
 
     def _write(self, bus: Bus, out: Any) -> None:
-        bus["tau_thrusters"] = thruster_load(out.alpha, out.thrust, self.positions)
-        bus["thrust"] = out.thrust
-        bus["azimuth"] = out.alpha
-        bus["shaft_speed"] = out.n
-        bus["power"] = out.motor_power
+        tau, thrust, azimuth, n, power = self._b_out
+        tau[:] = thruster_load(out.alpha, out.thrust, self.positions)
+        thrust[:] = out.thrust
+        azimuth[:] = out.alpha
+        n[:] = out.n
+        power[:] = out.motor_power
 
     def _inject(self, t: float, bus: Bus) -> bool:
         keep, any_new = [], False
@@ -361,8 +367,8 @@ class ThrusterBlock:
         if out is None:
             out = self.bank.output()
         # copies: the commands are held until the next update whatever the bus does
-        self._cmd = np.array(bus["thrust_cmd"], dtype=np.float64)
-        self._alpha_cmd = np.array(bus["alpha_cmd"], dtype=np.float64)
+        self._cmd[:] = self._b_cmd[0]
+        self._alpha_cmd[:] = self._b_cmd[1]
         self._write(bus, out)
 
 
