@@ -61,6 +61,16 @@ class _Clock:
             self.calls += 1
 
 
+def _clock_leak(n: int = 20000) -> float:
+    """CPU time per wrapped call that a :class:`_Clock` adds outside its own window (the
+    wrapper's call and bookkeeping), which would otherwise be booked to the engine. [s]"""
+    c = _Clock(lambda *a: None)
+    t0 = _now()
+    for _ in range(n):
+        c(0.0, None)
+    return max(0.0, (_now() - t0 - c.seconds) / n)
+
+
 def run(
     scenario: str = "thesis-study", duration: float | None = None, overrides: list | None = None
 ) -> dict:
@@ -81,9 +91,10 @@ def run(
     # the true line tensions the plant puts on the bus before each update (a catenary solve)
     lines = _Clock(E.spread_force_kernel)
     E.spread_force_kernel = lines
-    # building the results dataset at the end (results.py) is not the scheduler's work
-    dataset = _Clock(E.make_dataset)
-    E.make_dataset = dataset
+    # building the results at the end (dataset, line annotations, provenance: results.py)
+    # is not the scheduler's work
+    dataset = _Clock(sim._results)
+    sim._results = dataset
     try:
         c0 = _now()
         res = sim.run()
@@ -91,7 +102,6 @@ def run(
     finally:
         K.integrate = kernel.fn
         E.spread_force_kernel = lines.fn
-        E.make_dataset = dataset.fn
     ds = res.dataset
     # the engine calls the kernel once before its loop starts (compilation / cache load)
     kernel_in_run = kernel.seconds - sim.compile_time
@@ -100,7 +110,10 @@ def run(
     parts["plant kernel (RK4, waves, wind, lines)"] = (kernel_in_run, kernel.calls - 1, sc.dt)
     if lines.calls:
         parts["plant: line tensions for the bus"] = (lines.seconds, lines.calls, float("nan"))
-    parts["results dataset (once, at the end)"] = (dataset.seconds, dataset.calls, float("nan"))
+    parts["results (dataset, annotations; once)"] = (dataset.seconds, dataset.calls, float("nan"))
+    n_wrapped = sum(p[1] for p in parts.values()) + 1  # + the kernel's warm-up call
+    leak = _clock_leak() * n_wrapped
+    parts["benchmark's own clocks"] = (leak, n_wrapped, float("nan"))
     engine = wall - sum(p[0] for p in parts.values())
     parts["engine loop (bus, recording)"] = (engine, 0, float("nan"))
     return {

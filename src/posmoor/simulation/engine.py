@@ -114,12 +114,13 @@ class Schedule:
         self.steps = [int(m) for m in steps]
         period = math.lcm(*self.steps) if self.steps else 1
         self.period = period if period <= max_period else 0
-        self._due: list[tuple] = []
-        self._gap: list[int] = []
+        #: per phase ``k % period``: the due update methods and the steps to the next update
+        self.due: list[tuple] = []
+        self.gap: list[int] = []
         if self.period:
             for r in range(self.period):
-                self._due.append(self._due_at(r))
-                self._gap.append(self._gap_at(r))
+                self.due.append(self._due_at(r))
+                self.gap.append(self._gap_at(r))
 
     def _due_at(self, k: int) -> tuple:
         # the bound update methods, read when the schedule is built (after every reset)
@@ -134,7 +135,7 @@ class Schedule:
         """(due update methods, steps to the next block update) at step ``k``."""
         if self.period:
             r = k % self.period
-            return self._due[r], self._gap[r]
+            return self.due[r], self.gap[r]
         return self._due_at(k), self._gap_at(k)
 
 
@@ -277,6 +278,7 @@ class Simulation:
         blocks = self.blocks
         block_steps = [int(round(b.sample_time / dt)) for b in blocks]
         schedule = Schedule(blocks, block_steps)
+        period, due_tab, gap_tab = schedule.period, schedule.due, schedule.gap
         chunk_default = max(1, int(round(min(600.0, sc.duration / 50) / dt)))
         ck_steps = max(1, int(round(sc.output.checkpoint_interval / dt)))
         next_ck = ck_steps
@@ -291,7 +293,11 @@ class Simulation:
         wall0 = _time.perf_counter()
         try:
             while k < n:
-                due, gap = schedule.at(k)
+                if period:  # the precomputed table (Schedule)
+                    r = k % period
+                    due, gap = due_tab[r], gap_tab[r]
+                else:
+                    due, gap = schedule.at(k)
                 if due:
                     plant_to_bus(k)
                     t_k = k * dt
