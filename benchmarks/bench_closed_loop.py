@@ -25,6 +25,8 @@ os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
+import numpy as np  # noqa: E402
+
 from posmoor.scenario.loader import load_scenario  # noqa: E402
 from posmoor.simulation import engine as E  # noqa: E402
 from posmoor.simulation import kernel as K  # noqa: E402
@@ -37,8 +39,13 @@ ENGINE_TARGET = 0.05  # [-] the engine's own share of the wall time
 BLOCKS_OFF = ["control.mode=passive", "thrusters.enabled=false", "sensors=null", "observer=null"]
 
 
+#: the clock of every figure: this process's CPU time, not the wall clock, because on a
+#: shared machine the wall clock also counts the time slices other jobs take
+_now = time.process_time
+
+
 class _Clock:
-    """Adds up the wall time spent inside one callable. [s]"""
+    """Adds up the CPU time spent inside one callable. [s]"""
 
     def __init__(self, fn):
         self.fn = fn
@@ -46,12 +53,22 @@ class _Clock:
         self.calls = 0
 
     def __call__(self, *args, **kwargs):
-        t0 = time.perf_counter()
+        t0 = _now()
         try:
             return self.fn(*args, **kwargs)
         finally:
-            self.seconds += time.perf_counter() - t0
+            self.seconds += _now() - t0
             self.calls += 1
+
+
+def _clock_leak(n: int = 20000) -> float:
+    """CPU time per wrapped call that a :class:`_Clock` adds outside its own window (the
+    wrapper's call and bookkeeping), which would otherwise be booked to the engine. [s]"""
+    c = _Clock(lambda *a: None)
+    t0 = _now()
+    for _ in range(n):
+        c(0.0, None)
+    return max(0.0, (_now() - t0 - c.seconds) / n)
 
 
 def run(
@@ -59,6 +76,9 @@ def run(
 ) -> dict:
     """One timed run; returns the wall time, real-time factor and the time per part."""
     ov = ([] if duration is None else [f"duration={duration}"]) + list(overrides or [])
+    # warm-up: a short run of the same diagram loads every compiled kernel from numba's
+    # cache (or compiles it), so that no block's first call carries a compilation
+    Simulation(load_scenario(scenario, list(overrides or []) + ["duration=20"])).run()
     sc = load_scenario(scenario, ov)
     sim = Simulation(sc)
     clocks = {}
@@ -71,19 +91,29 @@ def run(
     # the true line tensions the plant puts on the bus before each update (a catenary solve)
     lines = _Clock(E.spread_force_kernel)
     E.spread_force_kernel = lines
+    # building the results at the end (dataset, line annotations, provenance: results.py)
+    # is not the scheduler's work
+    dataset = _Clock(sim._results)
+    sim._results = dataset
     try:
+        c0 = _now()
         res = sim.run()
+        cpu = _now() - c0
     finally:
         K.integrate = kernel.fn
         E.spread_force_kernel = lines.fn
     ds = res.dataset
-    wall = float(ds.attrs["wall_time_s"])
-    # the engine calls the kernel once before its clock starts (compilation / cache load)
+    # the engine calls the kernel once before its loop starts (compilation / cache load)
     kernel_in_run = kernel.seconds - sim.compile_time
+    wall = cpu - sim.compile_time  # CPU time of the loop (the engine's own clock is wall)
     parts = {name: (c.seconds, c.calls, h) for name, (c, h) in clocks.items()}
     parts["plant kernel (RK4, waves, wind, lines)"] = (kernel_in_run, kernel.calls - 1, sc.dt)
     if lines.calls:
         parts["plant: line tensions for the bus"] = (lines.seconds, lines.calls, float("nan"))
+    parts["results (dataset, annotations; once)"] = (dataset.seconds, dataset.calls, float("nan"))
+    n_wrapped = sum(p[1] for p in parts.values()) + 1  # + the kernel's warm-up call
+    leak = _clock_leak() * n_wrapped
+    parts["benchmark's own clocks"] = (leak, n_wrapped, float("nan"))
     engine = wall - sum(p[0] for p in parts.values())
     parts["engine loop (bus, recording)"] = (engine, 0, float("nan"))
     return {
@@ -91,7 +121,8 @@ def run(
         "duration": sc.duration,
         "dt": sc.dt,
         "wall": wall,
-        "rtf": float(ds.attrs["real_time_factor"]),
+        "rtf": sc.duration / wall,
+        "rtf_wall": float(ds.attrs["real_time_factor"]),
         "parts": parts,
         "compile": sim.compile_time,
     }
@@ -100,7 +131,8 @@ def run(
 def table(r: dict) -> str:
     lines = [
         f"closed loop '{r['scenario']}': {r['duration']:.0f} s simulated with dt "
-        f"{r['dt']} s in {r['wall']:.1f} s wall -> {r['rtf']:.0f}x real time "
+        f"{r['dt']} s in {r['wall']:.1f} s CPU -> {r['rtf']:.0f}x real time "
+        f"(wall clock: {r['rtf_wall']:.0f}x) "
         f"(target {TARGET:.0f}x: {'met' if r['rtf'] >= TARGET else 'NOT met'}); "
         f"kernel compile/cache load {r['compile']:.1f} s not counted",
         "",
@@ -116,6 +148,40 @@ def table(r: dict) -> str:
     return "\n".join(lines)
 
 
+def controller_baseline(n: int = 2000) -> tuple[float, float]:
+    """CPU time per sample [us] of the controller's readable Python laws (NonlinearPID,
+    RollPitchDamping, wind_feedforward: what the loop ran before issue 10's kernels) and of
+    the compiled block doing the same sample, in this process on the same inputs."""
+    from posmoor.control.feedforward import wind_feedforward
+    from posmoor.control.pid import NonlinearPID
+    from posmoor.control.rpd import RollPitchDamping
+
+    sim = Simulation(load_scenario("thesis-study", ["duration=20"]))
+    sim.run()
+    ctl = next(b for b in sim.blocks if b.name == "controller")
+    d, cfg, bus, H = ctl.design, ctl.design.config, sim.bus, [0, 1, 5]
+    pid = NonlinearPID(d.pid, cfg.pid.anti_windup)
+    rpd = RollPitchDamping(d.D_rpd, d.K_acc, cfg.rpd.derivative_filter_time)
+    t0 = _now()
+    for _ in range(n):
+        eta, nu = bus["eta_hat"], bus["nu_hat"]
+        eta_h, nu_h = eta[H], nu[H]
+        tp = pid.force(eta_h, nu_h, bus["eta_d"], bus["nu_d"])
+        tr = rpd.force(np.where(np.isfinite(nu[3:5]), nu[3:5], 0.0), ctl.sample_time)
+        tw = wind_feedforward(
+            *ctl.mean_wind, float(eta_h[2]), nu_h, ctl._coeffs, ctl.wind, ctl.air_density, 1.0
+        )
+        pid.integrate(ctl.sample_time, eta_h, bus["eta_d"], bus["allocation_residual"][H])
+        for name, v in (("tau_pid", tp), ("tau_rpd", tr), ("tau_wff", tw)):
+            bus[name] = ctl.B @ v
+        bus["tau_demand"] = ctl.B @ (tp + tr + tw)
+    python = (_now() - t0) / n
+    t0 = _now()
+    for _ in range(n):
+        ctl.update(0.0, bus)
+    return 1e6 * python, 1e6 * (_now() - t0) / n
+
+
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--scenario", default="thesis-study")
@@ -126,6 +192,12 @@ def main(argv=None) -> None:
     print(table(on))
     print()
     print(table(off).replace("closed loop", "blocks off:", 1))
+    py, jit = controller_baseline()
+    print()
+    print(
+        f"controller sample, same process, hot: Python laws {py:.0f} us, compiled block "
+        f"{jit:.1f} us ({py / jit:.0f}x)"
+    )
     ratio = on["rtf"] / off["rtf"]
     engine = on["parts"]["engine loop (bus, recording)"][0] / on["wall"]
     print()
