@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import signal
 import subprocess
 import sys
@@ -30,11 +31,11 @@ def test_sigterm_writes_the_partial_results_like_ctrl_c(tmp_path, signals, code,
     try:
         # the first checkpoint (3600 s simulated) proves the time loop is running
         deadline = time.monotonic() + 300.0
-        while not (out / "results.nc").exists():
+        while not (out / "checkpoint" / "manifest.json").exists():
             assert p.poll() is None, p.communicate()
             assert time.monotonic() < deadline, "no checkpoint within 300 s"
             time.sleep(0.1)
-        time.sleep(1.0)  # between two checkpoints (each ~9 s of wall time apart)
+        time.sleep(1.0)  # between two checkpoints (each a few s of wall time apart)
         for sig in signals:
             p.send_signal(sig)
             time.sleep(0.05)
@@ -49,3 +50,7 @@ def test_sigterm_writes_the_partial_results_like_ctrl_c(tmp_path, signals, code,
     t_end = float(res.dataset.time.values[-1])
     # everything up to the signal is kept: at least the first checkpoint, not the whole run
     assert 3600.0 <= t_end < duration
+    # and a checkpoint where it stopped, to continue from (issue 12)
+    assert "posmoor run --resume" in " ".join(stderr.split())
+    man = json.loads((out / "checkpoint" / "manifest.json").read_text())
+    assert t_end <= man["time_s"] < duration

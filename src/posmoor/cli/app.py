@@ -98,8 +98,8 @@ def _load(scenario: str, overrides: list[str] | None):
 @app.command(epilog=CONVENTIONS_HELP)
 def run(
     scenario: Annotated[
-        str, typer.Argument(help="Built-in scenario name or YAML file")
-    ] = "default",
+        str | None, typer.Argument(help="Built-in scenario name or YAML file (default: default)")
+    ] = None,
     output: Annotated[
         Path | None, typer.Option("-o", "--output", help="Output folder (default posmoor-out-NAME)")
     ] = None,
@@ -115,11 +115,34 @@ def run(
     allow_long: Annotated[
         bool, typer.Option(help="Accept runs of more plant steps than POSMOOR_MAX_STEPS")
     ] = False,
+    resume: Annotated[
+        Path | None,
+        typer.Option(
+            "--resume",
+            help="Continue the interrupted or killed run in this output folder from its last "
+            "checkpoint (same results as an uninterrupted run); its scenario is the "
+            "checkpoint's, and a SCENARIO, --set, --seed or --duration given must agree",
+        ),
+    ] = None,
 ) -> None:
-    """Run a scenario; write results.nc, summary.json and plots into a folder."""
+    """Run a scenario; write results.nc, summary.json and plots into a folder.
+
+    Checkpoints (every output.checkpoint_interval of simulated time and every
+    output.checkpoint_wall_interval of wall time, default 60 s) go to OUTPUT/checkpoint;
+    after a Ctrl-C, SIGTERM, SIGKILL or crash, posmoor run --resume OUTPUT continues.
+    """
     from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
+    from posmoor import __version__
+    from posmoor.scenario.loader import scenario_from_dict
     from posmoor.scenario.validate import check_output_dir, default_output_dir, prepare
+    from posmoor.simulation.checkpoint import (
+        CheckpointError,
+        CheckpointWriter,
+        check_resumable,
+        checkpoint_dir,
+        read_manifest,
+    )
     from posmoor.simulation.engine import SimulationDiverged
 
     ov = list(set_ or [])
@@ -127,17 +150,39 @@ def run(
         ov.append(f"duration={duration}")
     if seed is not None:
         ov.append(f"seed={seed}")
-    sc = _load(scenario, ov)
-    outdir = output or default_output_dir(sc)
-    check_output_dir(outdir, overwrite)  # before any work: found at the first checkpoint is late
+    manifest = None
+    if resume is not None:
+        if output is not None and output.resolve() != resume.resolve():
+            raise CheckpointError(
+                f"--output {output} and --resume {resume} differ; allowed: the same folder "
+                "(or --resume alone)"
+            )
+        manifest = read_manifest(resume)
+        if scenario is None and not ov:
+            sc = scenario_from_dict(manifest["scenario"], f"checkpoint in {resume}")
+        else:
+            sc = _load(scenario or "default", ov)
+        check_resumable(manifest, sc, __version__, resume)
+        outdir = resume
+    else:
+        sc = _load(scenario or "default", ov)
+        outdir = output or default_output_dir(sc)
+        if checkpoint_dir(outdir).exists():
+            if not overwrite:
+                raise CheckpointError(
+                    f"{outdir} holds the checkpoint of an interrupted run; allowed: "
+                    f"posmoor run --resume {outdir}, a new folder, or --overwrite"
+                )
+            import shutil
+
+            shutil.rmtree(checkpoint_dir(outdir))
+        # before any work: found at the first checkpoint is late
+        check_output_dir(outdir, overwrite)
     prep = prepare(sc, allow_long=allow_long)  # the same path as scenario check
     for w in prep.warnings:
         print_warning(w)
     sim = prep.simulation
-    ckpt_path = outdir / "results.nc"
-
-    def checkpoint(partial) -> None:
-        partial.to_netcdf(ckpt_path)
+    writer = CheckpointWriter(outdir, sc, __version__, manifest)
 
     with Progress(
         TextColumn("[bold]{task.description}"),
@@ -153,11 +198,9 @@ def run(
 
         def _on_signal(signum: int, frame: object) -> None:
             # issue 12: SIGTERM (a batch system ending the job, `kill`) is handled like Ctrl-C:
-            # the first one stops the engine at its next chunk; later ones (a second quick
-            # Ctrl-C) are ignored so that the partial results are still written
+            # the engine stops at the end of its chunk, writes a checkpoint (a consistent state
+            # to resume from) and the partial results; later signals are only counted
             signals_seen.append(signum)
-            if len(signals_seen) == 1:
-                raise KeyboardInterrupt
 
         main_thread = threading.current_thread() is threading.main_thread()
         handled = (signal.SIGINT, signal.SIGTERM) if main_thread else ()  # handlers: main only
@@ -166,11 +209,18 @@ def run(
             try:
                 res = sim.run(
                     progress=lambda t, T: bar.update(task, completed=t, t=t),
-                    checkpoint=checkpoint,
+                    checkpoint=writer,
+                    resume_from=resume,
+                    stop=lambda: bool(signals_seen),
                 )
             except SimulationDiverged as e:
+                if e.results is not None:  # everything up to the divergence, recorded in it
+                    e.results.save(outdir, plots=False)
+                    _fail(f"{e}\n(results up to the divergence written to {outdir})", 3)
                 _fail(str(e), 3)
             files = res.save(outdir, plots=plots and res.completed)
+            if res.completed:
+                writer.remove()  # the final results are in place: the checkpoint is spent
         finally:
             for sig, handler in previous.items():
                 signal.signal(sig, handler)
@@ -190,7 +240,10 @@ def run(
             out.print(f"  {escape(str(key))}: {escape(str(v))}")
     if not res.completed:
         why = "terminated (SIGTERM)" if terminated else "interrupted"
-        err.print(f"[yellow]{why}: partial results written (completed = false)[/]")
+        err.print(
+            f"[yellow]{why}: partial results written (completed = false); continue with "
+            f"posmoor run --resume {escape(str(outdir))}[/]"
+        )
         raise typer.Exit(143 if terminated else 130)
 
 

@@ -300,6 +300,7 @@ class PositionMooringController:
     """
 
     name = "controller"
+    STATE = ("pid", "rpd", "_demand")  # mutable state, for checkpoints
 
     def __init__(
         self,
@@ -445,6 +446,7 @@ class IdealActuator:
     """
 
     name = "ideal_actuator"
+    STATE = ("_h",)  # mutable state, for checkpoints
 
     def __init__(
         self,

@@ -145,6 +145,8 @@ class NonlinearPID:
     anti_windup : {"conditional", "back-calculation", "none"}
     """
 
+    STATE = ("z",)  # mutable state, for checkpoints
+
     def __init__(self, gains: PIDGains, anti_windup: str = "conditional"):
         self.gains = gains
         self.anti_windup = anti_windup

@@ -137,6 +137,8 @@ class RollPitchDamping:
         T_f. [s]
     """
 
+    STATE = ("pq_f",)  # mutable state, for checkpoints
+
     def __init__(self, D_rpd: Array, K_acc: Array | None = None, filter_time: float = 2.0):
         self.D_rpd = np.asarray(D_rpd, dtype=float)
         self.K_acc = None if K_acc is None else np.asarray(K_acc, dtype=float)

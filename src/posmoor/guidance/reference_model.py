@@ -94,6 +94,7 @@ class ReferenceModel:
     """
 
     name = "reference_model"
+    STATE = ("state", "a_d")  # mutable state, for checkpoints
 
     def __init__(
         self,

@@ -38,6 +38,7 @@ class DynamicMooringBlock:
     """
 
     name = "mooring.dynamic"
+    STATE = ("lines", "p0", "v0", "breaks", "limits")  # mutable state, for checkpoints
 
     def __init__(self, system, scenario):
         self.system = system

@@ -139,6 +139,7 @@ class PassiveObserver(_ObserverBase):
     """
 
     name = "passive_observer"
+    STATE = ("x", "_started")  # mutable state, for checkpoints
 
     def __init__(
         self,
@@ -212,6 +213,7 @@ class ExtendedKalmanFilter(_ObserverBase):
     """
 
     name = "ekf"
+    STATE = ("x", "_started", "P")  # mutable state, for checkpoints
 
     def __init__(
         self,
@@ -336,6 +338,7 @@ class GyroRates:
     """
 
     name = "gyro_rates"
+    STATE = ("y",)  # mutable state, for checkpoints
 
     def __init__(self, cutoff: float, sample_time: float):
         self.cutoff = float(cutoff)

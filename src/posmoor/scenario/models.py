@@ -21,7 +21,9 @@ from posmoor.sensors.config import SensorsConfig
 from posmoor.thrusters.config import ThrustersConfig
 
 MIN_CHECKPOINT_STEPS = 500
-"""Fewest plant steps between two checkpoints: a flush rewrites results.nc (issue 12)."""
+"""Fewest plant steps between two checkpoints (each writes a part and the state; issue 12)."""
+MIN_CHECKPOINT_WALL = 5.0
+"""Shortest wall-clock time between two checkpoints [s]."""
 HYDRO_TOLERANCE = 0.02
 """Largest relative difference of displacement and heave restoring, database vs vessel [-]."""
 SEED_MAX = 2**63 - 1
@@ -277,8 +279,16 @@ class Output(_Model):
     checkpoint_interval: float = Field(
         1800.0,
         gt=0.0,
-        description="Simulated time between partial results flushes [s]; at least "
-        f"{MIN_CHECKPOINT_STEPS} steps of dt (each flush writes the file)",
+        description="Simulated time between checkpoints [s]; at least "
+        f"{MIN_CHECKPOINT_STEPS} steps of dt (each checkpoint appends the new rows and the "
+        "run's state to OUTPUT/checkpoint, from which posmoor run --resume continues)",
+    )
+    checkpoint_wall_interval: float = Field(
+        60.0,
+        ge=MIN_CHECKPOINT_WALL,
+        le=86400.0,
+        description="Wall-clock time between checkpoints [s] (besides checkpoint_interval): "
+        "a killed run loses at most this much work",
     )
 
 
@@ -390,7 +400,7 @@ class Scenario(_Model):
         ):
             raise ValueError(
                 f"output.checkpoint_interval = {self.output.checkpoint_interval} s: each "
-                f"checkpoint rewrites results.nc; allowed: >= {MIN_CHECKPOINT_STEPS} steps "
+                f"checkpoint writes the run's state; allowed: >= {MIN_CHECKPOINT_STEPS} steps "
                 f"({MIN_CHECKPOINT_STEPS * self.dt:.6g} s with dt = {self.dt} s) or >= duration"
             )
         if self.output.interval is not None:

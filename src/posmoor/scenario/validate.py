@@ -31,7 +31,9 @@ __all__ = [
     "Prepared",
     "check_output_dir",
     "default_output_dir",
+    "max_memory_mb",
     "max_steps",
+    "recording_bytes",
     "prepare",
     "safe_name",
 ]
@@ -42,6 +44,9 @@ DEFAULT_MAX_STEPS = 5_000_000
 STEPS_PER_SECOND = 2.0e3
 """Rough throughput for the estimate in the refusal: the default storm (quasi-static lines,
 dt 0.2 s) ran at 370x real time, 1 850 steps/s, on the 2-core development machine [1/s]."""
+
+DEFAULT_MAX_MEMORY_MB = 4096
+"""Largest memory a run's preallocated records may take (``POSMOOR_MAX_MEMORY_MB``) [MB]."""
 
 MAX_PATH_BYTES = 4096
 MAX_NAME_BYTES = 255
@@ -71,6 +76,53 @@ def max_steps() -> int:
     if v <= 0:
         raise InputError(f"environment variable POSMOOR_MAX_STEPS = {raw}: allowed: > 0")
     return v
+
+
+def max_memory_mb() -> float:
+    """The memory limit: :data:`DEFAULT_MAX_MEMORY_MB` or ``POSMOOR_MAX_MEMORY_MB``. [MB]"""
+    raw = os.environ.get("POSMOOR_MAX_MEMORY_MB")
+    if raw is None:
+        return float(DEFAULT_MAX_MEMORY_MB)
+    try:
+        v = float(raw)
+    except ValueError:
+        raise InputError(
+            f"environment variable POSMOOR_MAX_MEMORY_MB = {excerpt(raw)}: allowed: a number > 0"
+        ) from None
+    if not (np.isfinite(v) and v > 0):
+        raise InputError(f"environment variable POSMOOR_MAX_MEMORY_MB = {raw}: allowed: > 0")
+    return v
+
+
+def recording_bytes(sc: Scenario, sim=None) -> int:
+    """Estimated memory of a run's records [bytes]: the recorder's preallocated rows (state,
+    loads, wave elevation, line tensions, recorded bus signals; without ``sim``: state, loads
+    and elevation only, a lower bound), counted twice because writing the results copies
+    them, plus the plant's per-step arrays (wind at every half step)."""
+    from posmoor.simulation.kernel import N_LOADS
+
+    n = int(round(sc.duration / sc.dt))
+    stride = int(round((sc.output.interval or sc.dt) / sc.dt))
+    n_out = n // stride + 1
+    per_row = 12 + N_LOADS * 6 + 1
+    if sim is not None:
+        n_lines = int(sim.plant.ml[2].size) if sim.plant.ml else 0
+        per_row += sim.bus.n_recorded + 2 * n_lines
+    return int(8 * (2 * n_out * per_row + 2 * n + 3))
+
+
+def _check_memory(sc: Scenario, sim=None) -> None:
+    need = recording_bytes(sc, sim) / 1e6
+    limit = max_memory_mb()
+    if need > limit:
+        raise ResourceLimitError(
+            f"duration = {sc.duration} s with dt = {sc.dt} s and output.interval = "
+            f"{sc.output.interval} s records {need:.4g} MB (estimate: the preallocated "
+            f"results, twice for writing them, and the plant's per-step wind), more than the "
+            f"limit of {limit:.4g} MB; allowed: a coarser output.interval or a shorter run, "
+            "or raise POSMOOR_MAX_MEMORY_MB (--allow-long does not lift it)",
+            sc.name,
+        )
 
 
 def _check_steps(sc: Scenario, allow_long: bool) -> None:
@@ -356,6 +408,7 @@ def prepare(sc: Scenario, *, allow_long: bool = False) -> Prepared:
     from posmoor.simulation.engine import Simulation
 
     _check_steps(sc, allow_long)
+    _check_memory(sc)  # a lower bound, before the plant allocates its per-step arrays
     notes = []
     if sc.mooring.type == "none" and sc.mooring.layout is not None:
         # no lines: the (full-scale) layout is not needed at any scale, and not loaded
@@ -384,6 +437,7 @@ def prepare(sc: Scenario, *, allow_long: bool = False) -> Prepared:
         raise ScenarioError(
             [f"the run cannot be built: {type(err).__name__}: {excerpt(str(err), 300)}"], sc.name
         ) from None
+    _check_memory(sc, sim)  # with every recorded signal, before the recorder allocates them
     problems, warnings = _built_checks(sc, sim)
     if problems:
         raise ScenarioError(problems, sc.name)

@@ -28,6 +28,8 @@ class GaussMarkov:
     rng : numpy.random.Generator
     """
 
+    STATE = ("value", "rng")  # mutable state, for checkpoints
+
     def __init__(self, sigma: Array, T: float, h: float, rng: np.random.Generator):
         self.sigma = np.asarray(sigma, dtype=float)
         self.a = float(np.exp(-h / T))
@@ -43,6 +45,8 @@ class GaussMarkov:
 
 class DelayLine:
     """A pure delay of ``n`` samples (sensor latency); repeats the first value until full."""
+
+    STATE = ("buf",)  # mutable state, for checkpoints
 
     def __init__(self, n: int):
         self.n = int(n)
@@ -72,15 +76,28 @@ class FaultState:
         Length of the sensor's output vector.
     """
 
+    STATE = ("last", "kind")  # mutable state, for checkpoints
+
     def __init__(self, faults, size: int):
         self.faults = faults
         self.last = np.full(size, np.nan)
+        self.kind: str | None = None  # the fault in effect at the last sample
 
-    def apply(self, t: float, y: Array) -> Array:
-        """The output at ``t``: ``y`` itself (remembered), NaN, or the frozen last output."""
+    def apply(self, t: float, y: Array, bus=None, sensor: str = "") -> Array:
+        """The output at ``t``: ``y`` itself (remembered), NaN, or the frozen last output.
+
+        With ``bus``, the start and the end of every fault window are logged as events
+        (``bus.events``), like line breaks and thruster failures (issue 12).
+        """
         if not self.faults:  # nothing to freeze or drop: no need to remember
             return y
         kind = fault_at(t, self.faults)
+        if kind != self.kind and bus is not None:
+            if self.kind is not None:
+                bus.events.append((t, f"sensor {sensor}: {self.kind} ends"))
+            if kind is not None:
+                bus.events.append((t, f"sensor {sensor}: {kind} begins"))
+        self.kind = kind
         if kind == "dropout":
             return np.full(y.shape, np.nan)
         if kind == "freeze":

@@ -19,6 +19,7 @@ class Gyro:
     """
 
     name = "gyro"
+    STATE = ("_noise_rng", "_bias", "_delay", "_faults")  # mutable state, for checkpoints
 
     def __init__(self, cfg: GyroConfig, sample_time: float, seed: int):
         self.cfg = cfg
@@ -53,5 +54,5 @@ class Gyro:
         w = self._delay.push(bus["nu"][3:] + self._bias.step() + v)
         y = np.full(6, np.nan)
         y[3:] = w
-        y = self._faults.apply(t, y)
+        y = self._faults.apply(t, y, bus, self.name)
         bus["y_gyro"] = y

@@ -32,6 +32,7 @@ class PositionReference:
     """
 
     name = "position_reference"
+    STATE = ("_noise_rng", "_bias", "_delay", "_faults")  # mutable state, for checkpoints
 
     def __init__(self, cfg: PositionSensorConfig, sample_time: float, seed: int):
         self.cfg = cfg
@@ -70,5 +71,5 @@ class PositionReference:
         b = self._bias.step()
         y = self._delay.push(bus["eta"] + b + v)
         y[~self.mask] = np.nan
-        y = self._faults.apply(t, y)
+        y = self._faults.apply(t, y, bus, self.name)
         bus["y_position"] = y

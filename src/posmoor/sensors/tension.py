@@ -32,6 +32,7 @@ class TensionSensor:
     """
 
     name = "tension_sensor"
+    STATE = ("_rng", "_drift", "_faults")  # mutable state, for checkpoints
 
     def __init__(self, cfg: TensionSensorConfig, sample_time: float, seed: int, n_lines: int):
         if n_lines < 1:
@@ -67,5 +68,5 @@ class TensionSensor:
             + self.cfg.noise_std * v[1]
             + self._drift.step()
         )
-        y = self._faults.apply(t, y)
+        y = self._faults.apply(t, y, bus, self.name)
         bus["y_tension"] = y

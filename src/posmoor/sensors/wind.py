@@ -34,6 +34,7 @@ class WindSensor:
     """
 
     name = "wind_sensor"
+    STATE = ("_rng", "_faults")  # mutable state, for checkpoints
 
     def __init__(
         self,
@@ -75,5 +76,5 @@ class WindSensor:
                 np.deg2rad(self.direction_deg + self.cfg.direction_noise_std_deg * n[1]),
             ]
         )
-        y = self._faults.apply(t, y)
+        y = self._faults.apply(t, y, bus, self.name)
         bus["y_wind"] = y

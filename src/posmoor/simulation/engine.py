@@ -20,7 +20,7 @@ from numpy.typing import NDArray
 
 from posmoor import __version__
 from posmoor.constants import DOF_NAMES
-from posmoor.errors import ScenarioError
+from posmoor.errors import PosmoorError, ScenarioError
 from posmoor.mooring.system import spread_force_kernel
 from posmoor.scenario.loader import load_scenario
 from posmoor.scenario.models import Scenario
@@ -43,7 +43,28 @@ STATE_NAMES = tuple(f"eta.{d}" for d in DOF_NAMES) + tuple(f"nu.{d}" for d in DO
 
 
 class SimulationDiverged(RuntimeError):
-    """The plant state left its physical bounds or became non-finite."""
+    """The plant state left its physical bounds or became non-finite.
+
+    ``results`` holds everything computed up to the divergence (``completed = False``, the
+    divergence in the ``divergence`` attribute and as the last event), when the engine got
+    that far; ``None`` otherwise.
+    """
+
+    def __init__(self, message: str, results=None):
+        super().__init__(message)
+        self.results = results
+
+
+def _nonfinite_inputs(wiring, bus) -> list[str]:
+    """Produced bus signals that hold non-finite values, with their producers."""
+    out = []
+    for name, prod in wiring.producers.items():
+        if prod == PLANT or name not in bus:
+            continue
+        a = bus[name]
+        if a.size and not np.all(np.isfinite(a)):
+            out.append(f"{name} (from {prod})")
+    return out
 
 
 def _diagnose(sc: Scenario, plant: Plant, x_good: Array, x_try_t: float) -> str:
@@ -171,13 +192,32 @@ class Simulation:
     def run(
         self,
         progress: Callable[[float, float], None] | None = None,
-        checkpoint: Callable[[object], None] | None = None,
+        checkpoint=None,
+        resume_from=None,
+        stop: Callable[[], bool] | None = None,
     ):
         """Integrate the whole duration and return :class:`~posmoor.simulation.results.Results`.
 
-        ``progress(t, duration)`` is called after every chunk; ``checkpoint(results)`` gets the
-        partial results every ``output.checkpoint_interval`` of simulated time. On
-        KeyboardInterrupt the partial results are returned with ``completed = False``.
+        Parameters
+        ----------
+        progress : callable, optional
+            ``progress(t, duration)`` after every chunk.
+        checkpoint : CheckpointWriter or callable, optional
+            A :class:`~posmoor.simulation.checkpoint.CheckpointWriter` appends the new rows and
+            the engine's whole state every ``output.checkpoint_interval`` of simulated time
+            and every ``output.checkpoint_wall_interval`` of wall time, and when ``stop``
+            asks to stop; a plain callable gets the partial results every
+            ``output.checkpoint_interval`` of simulated time.
+        resume_from : path, optional
+            Output folder of an interrupted run: continue from its last checkpoint (the
+            recorder rows, plant, bus, block, RNG and event states), giving the results of
+            the uninterrupted run.
+        stop : callable, optional
+            Polled after every chunk; True stops the run there (a checkpoint is written).
+
+        On KeyboardInterrupt (or ``stop``) the partial results are returned with
+        ``completed = False``. A divergence raises :class:`SimulationDiverged` holding the
+        results up to it.
         """
         sc, p, bus = self.scenario, self.plant, self.bus
         dt, n = sc.dt, self.n_steps
@@ -222,23 +262,66 @@ class Simulation:
         chunk_default = max(1, int(round(min(600.0, sc.duration / 50) / dt)))
         ck_steps = max(1, int(round(sc.output.checkpoint_interval / dt)))
         next_ck = ck_steps
+        writer = checkpoint if hasattr(checkpoint, "write") else None
+        wall_ck = float(getattr(sc.output, "checkpoint_wall_interval", 60.0))
+        k = 0
+        wall_before = 0.0
+        if resume_from is not None:
+            k, next_ck, timed, wall_before = self._restore(resume_from, x, event, tau_ext)
         args = self._kernel_args(rec.x, rec.loads, rec.zeta, rec.kernel_tensions, tau_ext, event)
         # Compile the kernel (or load it from numba's cache) before the clock starts, so the
         # real-time factor measures the simulation, not the compiler.
         t_c = _time.perf_counter()
         K.integrate(x.copy(), 0.0, 0, 0, dt, self.stride, *args)
         self.compile_time = _time.perf_counter() - t_c
-        k = 0
         completed = True
         wall0 = _time.perf_counter()
+        self._wall_before = wall_before
+        last_ck = wall0
+
+        def write_checkpoint(k: int) -> None:
+            engine = {
+                "k": k,
+                "next_ck": next_ck,
+                "timed": [list(t) for t in timed],
+                "x": x,
+                "event": event,
+                "tau_ext": tau_ext,
+                "ml": [a for a in p.ml if isinstance(a, np.ndarray)],
+                "bus": bus.buffer,
+                "events": [[float(te), str(txt)] for te, txt in bus.events],
+                "wall_s": wall_before + _time.perf_counter() - wall0,
+            }
+            writer.write(self, k, engine, min(rec.x.shape[0], -(-k // self.stride)))
+
         try:
             while k < n:
                 due = [b for b, m in zip(blocks, block_steps, strict=True) if k % m == 0]
                 if due:
                     plant_to_bus(k)
                     for b in due:
-                        b.update(k * dt, bus)
+                        try:
+                            b.update(k * dt, bus)
+                        except (ArithmeticError, ValueError, np.linalg.LinAlgError) as e:
+                            if isinstance(e, PosmoorError):
+                                raise  # an input error found late keeps its own class
+                            raise SimulationDiverged(
+                                f"block {b.name} failed at t = {k * dt:.2f} s "
+                                f"({type(e).__name__}: {e}); non-finite signals: "
+                                + (", ".join(_nonfinite_inputs(self.wiring, bus)) or "none"),
+                                self._diverged(k, wall0, f"block {b.name} failed: {e}"),
+                            ) from e
                     tau_ext[:] = tau_thr + tau_dyn
+                    if not np.all(np.isfinite(tau_ext)):
+                        bad = _nonfinite_inputs(self.wiring, bus)
+                        msg = (
+                            f"simulation diverged at t = {k * dt:.2f} s: the load the blocks "
+                            f"hand the plant is not finite; non-finite signals: "
+                            + (", ".join(bad) or "none")
+                            + " (an observer or controller that does not converge: check "
+                            "its gains and sample time)"
+                        )
+                        raise SimulationDiverged(msg, self._diverged(k, wall0, msg))
                 while timed and timed[0][0] <= k:
                     _, li = timed.pop(0)
                     if p.ml[6][li] > 0.5:
@@ -253,7 +336,8 @@ class Simulation:
                 rec.hold(k, nxt)
                 status = K.integrate(x, k * dt, k, nxt - k, dt, self.stride, *args)
                 if status >= 0:
-                    raise SimulationDiverged(_diagnose(sc, p, x, (k + status + 1) * dt))
+                    msg = _diagnose(sc, p, x, (k + status + 1) * dt)
+                    raise SimulationDiverged(msg, self._diverged(k + status, wall0, msg))
                 if status <= -2:  # a line broke on tension: log it, go on from that step
                     k += -status - 2
                     msg = (
@@ -265,10 +349,20 @@ class Simulation:
                 k = nxt
                 if progress is not None:
                     progress(k * dt, sc.duration)
-                if checkpoint is not None and k >= next_ck and k < n:
+                due_ck = k >= next_ck
+                if writer is None and checkpoint is not None and due_ck and k < n:
                     checkpoint(self._results(k, False, wall0))
-                if k >= next_ck:
+                if due_ck:
                     next_ck += ck_steps
+                halt = stop is not None and stop()
+                if writer is not None and k < n:
+                    now = _time.perf_counter()
+                    if due_ck or halt or now - last_ck >= wall_ck:
+                        write_checkpoint(k)
+                        last_ck = _time.perf_counter()
+                if halt and k < n:
+                    completed = False
+                    break
         except KeyboardInterrupt:
             completed = False
         # The final state (step n) is recorded if it falls on the output grid.
@@ -283,6 +377,47 @@ class Simulation:
                 rec.tensions[row, :, 0] = p.ml[8]
                 rec.tensions[row, :, 1] = p.ml[9]
         return self._results(k, completed, wall0)
+
+    def _restore(self, outdir, x, event, tau_ext):
+        """Put the last checkpoint of ``outdir`` into this (reset) run; see :meth:`run`."""
+        from posmoor.simulation.checkpoint import (
+            CheckpointError,
+            decode_engine,
+            load_checkpoint,
+            restore_state,
+        )
+
+        ck = load_checkpoint(outdir, self)
+        arrays, state = ck["arrays"], ck["state"]
+        eng = decode_engine(state["engine"], arrays)
+        names = [b.name for b in self.blocks]
+        specs = state.get("blocks")
+        if specs is None or len(specs) != len(names):
+            raise CheckpointError(f"{outdir}: the checkpoint's blocks are not this run's {names}")
+        x[:] = eng["x"]
+        event[:] = eng["event"]
+        tau_ext[:] = eng["tau_ext"]
+        mls = [a for a in self.plant.ml if isinstance(a, np.ndarray)]
+        if len(mls) != len(eng["ml"]):
+            raise CheckpointError(f"{outdir}: the checkpoint's mooring lines are not this run's")
+        for a, saved in zip(mls, eng["ml"], strict=True):
+            a[...] = saved
+        self.bus.buffer[:] = eng["bus"]
+        self.bus.events[:] = [(float(te), str(txt)) for te, txt in eng["events"]]
+        for b, spec in zip(self.blocks, specs, strict=True):
+            restore_state(b, spec, arrays, f"block {b.name}")
+        timed = [(int(a), int(b)) for a, b in eng["timed"]]
+        return int(eng["k"]), int(eng["next_ck"]), timed, float(eng["wall_s"])
+
+    def _diverged(self, k_done: int, wall0: float, message: str) -> Results | None:
+        """The results up to a divergence, with the divergence recorded in them."""
+        try:
+            self.bus.events.append((k_done * self.scenario.dt, f"simulation diverged: {message}"))
+            res = self._results(max(0, k_done), False, wall0)
+        except Exception:  # noqa: BLE001 - the diagnosis must reach the user regardless
+            return None
+        res.dataset.attrs["divergence"] = message
+        return res
 
     def _results(self, k_done: int, completed: bool, wall0: float) -> Results:
         sc, rec = self.scenario, self.recorder
@@ -299,7 +434,7 @@ class Simulation:
             extra=rec.variables(rows),
             events=list(self.bus.events),
         )
-        wall = _time.perf_counter() - wall0
+        wall = _time.perf_counter() - wall0 + getattr(self, "_wall_before", 0.0)
         ds.attrs["wall_time_s"] = wall
         ds.attrs["real_time_factor"] = (k_done * sc.dt / wall) if wall > 0 else float("inf")
         return Results(ds, scenario=sc, plant=self.plant)

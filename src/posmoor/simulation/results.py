@@ -526,15 +526,30 @@ class Results:
 
     def plot(self, outdir: str | os.PathLike) -> list[Path]:
         """Write the standard PNG plots (:func:`posmoor.analysis.plots.plot_all`)."""
+        import shutil
+
         from posmoor.analysis.plots import plot_all
 
         ws = self.plant.wave_spectrum if self.plant is not None else None
-        return plot_all(
+        outdir = Path(outdir)
+        # atomic: drawn into a temporary folder beside them, then each moved into place, so a
+        # run killed while plotting never leaves a truncated PNG under its final name
+        tmp = outdir / ".plots.part"
+        shutil.rmtree(tmp, ignore_errors=True)
+        drawn = plot_all(
             self.dataset,
-            Path(outdir),
+            tmp,
             wave_omega=None if ws is None else ws[0],
             wave_S=None if ws is None else ws[1],
         )
+        paths = []
+        for p in drawn:
+            dst = outdir / Path(p).relative_to(tmp)
+            dst.parent.mkdir(parents=True, exist_ok=True)
+            os.replace(p, dst)
+            paths.append(dst)
+        shutil.rmtree(tmp, ignore_errors=True)
+        return paths
 
     def save(self, outdir: str | os.PathLike, plots: bool = True) -> dict:
         """Write ``results.nc``, ``summary.json`` and the plots into ``outdir``."""

@@ -108,6 +108,7 @@ class AllocationBlock:
     """
 
     name = "allocation"
+    STATE = ("allocator", "_pending", "_cmd_factor", "_lossy")  # mutable state, for checkpoints
 
     def __init__(
         self,
@@ -259,6 +260,7 @@ class ThrusterBlock:
     """
 
     name = "thrusters"
+    STATE = ("bank", "_t_last", "_cmd", "_alpha_cmd", "_pending", "_fault_angle")  # checkpoints
 
     def __init__(
         self, config: ThrustersConfig, thrusters: list[ThrusterData], scale: float = 1.0

@@ -75,6 +75,14 @@ class LumpedMassLines:
         Time of the state. [s]
     """
 
+    # mutable state, for checkpoints: nodes, seabed stick state, released lines, clock and
+    # the work arrays the next step reads (all shared with the packed kernel data, restored
+    # in place)
+    STATE = (
+        "r", "v", "stick", "free_end", "t", "_r_mid", "_v_mid", "_fnet", "_acc", "_damp",
+        "_segf", "_rig", "_t_fair", "_t_anchor",
+    )  # fmt: skip
+
     def __init__(
         self,
         r: NDArray[np.float64],

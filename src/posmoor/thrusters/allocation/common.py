@@ -121,6 +121,8 @@ def _check_index(i: int, r: int) -> int:
 class _FailureBook:
     """Failure state shared by the allocators: stopped, frozen angle, capacity factor."""
 
+    STATE = ("stopped", "frozen", "frozen_angle", "factor")  # mutable state, for checkpoints
+
     def __init__(self, r: int) -> None:
         self.stopped = np.zeros(r, dtype=bool)
         self.frozen = np.zeros(r, dtype=bool)

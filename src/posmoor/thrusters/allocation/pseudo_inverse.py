@@ -56,6 +56,9 @@ class PseudoInverseAllocator:
     moments can only be had through the sway and surge forces that make them.
     """
 
+    STATE = ("alpha", "_fail")  # mutable state, for checkpoints
+    STATE_REBUILD = "_build"  # derived data rebuilt from STATE
+
     def __init__(
         self,
         positions: ArrayLike,

@@ -93,6 +93,9 @@ class QPAllocator:
         l and q of the nondimensional problem.
     """
 
+    STATE = ("alpha", "_fail")  # mutable state, for checkpoints
+    STATE_REBUILD = "_build"  # derived data rebuilt from STATE
+
     def __init__(
         self,
         thrusters: Sequence[ThrusterData],

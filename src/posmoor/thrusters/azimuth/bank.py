@@ -113,6 +113,8 @@ class ThrusterBank:
     kept between steps.
     """
 
+    # for checkpoints (the descriptors fill the shared arrays in place)
+    STATE = ("Q_m", "n", "xi", "n_d", "alpha", "Q_c", "tripped", "frozen", "thrust_factor")
     Q_m = _State()
     n = _State()
     xi = _State()
