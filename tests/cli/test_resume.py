@@ -18,20 +18,17 @@ import time
 
 import numpy as np
 import pytest
+from typer.testing import CliRunner
 
+from posmoor.cli.app import app
 from posmoor.scenario.loader import load_scenario
 from posmoor.simulation.engine import Simulation
 from posmoor.simulation.results import open_results
 
 
-def _cli(*args: str, **kw) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [sys.executable, "-m", "posmoor", *args],
-        capture_output=True,
-        text=True,
-        timeout=600,
-        **kw,
-    )
+def _cli(*args: str):
+    """``posmoor ARGS`` in this process (the killed run is the subprocess)."""
+    return CliRunner().invoke(app, list(args))
 
 
 def _kill_and_resume(tmp_path, name: str, sets: list[str], refusals: bool = False):
@@ -71,15 +68,15 @@ def _kill_and_resume(tmp_path, name: str, sets: list[str], refusals: bool = Fals
     if refusals:
         # a new run into the folder is refused: it holds a run to resume
         r = _cli("run", name, "-o", str(out), *set_args)
-        assert r.returncode == 2 and "--resume" in r.stderr, r.stderr
+        assert r.exit_code == 2 and "--resume" in r.output, r.output
         # another seed than the checkpoint's is refused, naming the field
         r = _cli("run", "--resume", str(out), "--seed", "12345")
-        assert r.returncode == 2 and "scenario differs" in r.stderr and "seed" in r.stderr
+        assert r.exit_code == 2 and "scenario differs" in r.output and "seed" in r.output
         r = _cli("run", "--resume", str(tmp_path))
-        assert r.returncode == 2 and "no checkpoint to resume" in r.stderr
-        assert "Traceback" not in r.stderr
+        assert r.exit_code == 2 and "no checkpoint to resume" in r.output
+        assert "Traceback" not in r.output
     r = _cli("run", "--resume", str(out), "--no-plots")
-    assert r.returncode == 0, r.stderr
+    assert r.exit_code == 0, r.output
     assert not (out / "checkpoint").exists()  # spent once the results are written
     return open_results(out / "results.nc"), seed
 
