@@ -111,3 +111,32 @@ def test_cli_writes_the_results_up_to_the_divergence(tmp_path):
     assert not res.completed
     assert "unstable in a mode dominated by surge" in res.dataset.attrs["divergence"]
     assert json.loads(res.dataset.attrs["events"])[-1][1].startswith("simulation diverged")
+
+
+def test_catenary_non_convergence_inside_the_run_is_an_event(monkeypatch):
+    from posmoor.simulation import engine as E
+
+    real = E.spread_force_kernel
+
+    def flaky(eta, *args):
+        # line 3's Newton iteration fails once the rig is past 2 m of surge (the kernel's
+        # signal for it: warm start set to zero, a count returned)
+        nf = real(eta, *args)
+        if eta[0] > 2.0 or eta[0] < -2.0:
+            args[7][2] = 0.0
+            return nf + 1
+        return nf
+
+    monkeypatch.setattr(E, "spread_force_kernel", flaky)
+    sc = posmoor.load_scenario(
+        "default", ["duration=1000", "output.checkpoint_interval=100", "waves.n_components=16"]
+    )
+    res = Simulation(sc).run()
+    assert res.completed
+    events = json.loads(res.dataset.attrs["events"])
+    hits = [e for e in events if "catenary of line 3 did not converge" in e[1]]
+    assert len(hits) == 1  # logged once per line
+    t_hit = hits[0][0]
+    surge = res.dataset.eta.sel(dof="surge")
+    assert abs(float(surge.sel(time=t_hit, method="nearest"))) > 2.0
+    assert not [e for e in events if "line 1 " in e[1] or "line 2 " in e[1]]

@@ -243,12 +243,42 @@ class Simulation:
         # kernel's next one: skipping it when nobody reads them moves results by ~1e-11)
         has_lines = self.wiring.producers.get("line_tension") == PLANT
 
+        cat_reported: list[int] = []  # lines whose catenary non-convergence is logged
+
+        def report_catenary(nfail: int, hv, k: int) -> None:
+            # the kernel keeps the last Newton iterate of a line that did not converge (and
+            # starts it cold next time); the run goes on, the event says where and which line
+            if nfail <= 0:
+                return
+            for i in range(n_lines):
+                if p.ml[6][i] > 0.5 and hv[i, 0] == 0.0 and hv[i, 1] == 0.0:
+                    if i not in cat_reported:
+                        cat_reported.append(i)
+                        bus.events.append(
+                            (
+                                k * dt,
+                                f"catenary of line {i + 1} did not converge at this state "
+                                "(its load is the last Newton iterate; later ones are not "
+                                "logged)",
+                            )
+                        )
+
+        def check_catenary(k: int) -> None:
+            # on a copy of the warm start: the check must not move the run's results
+            if n_lines:
+                hv = p.ml[7].copy()
+                nf = spread_force_kernel(
+                    x[:6], *p.ml[:7], hv, np.zeros(6), np.zeros(n_lines), np.zeros(n_lines)
+                )
+                report_catenary(int(nf), hv, k)
+
         def plant_to_bus(k: int) -> None:
             bus["t"] = k * dt
             bus["eta"] = x[:6]
             bus["nu"] = x[6:]
             if has_lines:  # true line tensions at this state, for sensors
-                spread_force_kernel(x[:6], *p.ml[:8], np.zeros(6), p.ml[8], p.ml[9])
+                nf = spread_force_kernel(x[:6], *p.ml[:8], np.zeros(6), p.ml[8], p.ml[9])
+                report_catenary(int(nf), p.ml[7], k)
                 bus["line_tension"] = p.ml[8]
                 bus["line_active"] = p.ml[6]
 
@@ -268,6 +298,7 @@ class Simulation:
         wall_before = 0.0
         if resume_from is not None:
             k, next_ck, timed, wall_before = self._restore(resume_from, x, event, tau_ext)
+            cat_reported[:] = self._restored_catenary
         args = self._kernel_args(rec.x, rec.loads, rec.zeta, rec.kernel_tensions, tau_ext, event)
         # Compile the kernel (or load it from numba's cache) before the clock starts, so the
         # real-time factor measures the simulation, not the compiler.
@@ -291,6 +322,7 @@ class Simulation:
                 "bus": bus.buffer,
                 "events": [[float(te), str(txt)] for te, txt in bus.events],
                 "wall_s": wall_before + _time.perf_counter() - wall0,
+                "catenary_reported": list(cat_reported),
             }
             writer.write(self, k, engine, min(rec.x.shape[0], -(-k // self.stride)))
 
@@ -350,6 +382,8 @@ class Simulation:
                 if progress is not None:
                     progress(k * dt, sc.duration)
                 due_ck = k >= next_ck
+                if due_ck or k >= n:
+                    check_catenary(k)
                 if writer is None and checkpoint is not None and due_ck and k < n:
                     checkpoint(self._results(k, False, wall0))
                 if due_ck:
@@ -407,6 +441,7 @@ class Simulation:
         for b, spec in zip(self.blocks, specs, strict=True):
             restore_state(b, spec, arrays, f"block {b.name}")
         timed = [(int(a), int(b)) for a, b in eng["timed"]]
+        self._restored_catenary = [int(i) for i in eng.get("catenary_reported", [])]
         return int(eng["k"]), int(eng["next_ck"]), timed, float(eng["wall_s"])
 
     def _diverged(self, k_done: int, wall0: float, message: str) -> Results | None:
