@@ -5,7 +5,8 @@ A run writes into ``OUTDIR/checkpoint/``:
 - ``rows-NNNNN.nc``: the recorder rows completed since the previous checkpoint (NetCDF4,
   one file per checkpoint: a checkpoint appends, it never rewrites what is written);
 - ``state.npz`` + ``state.json``: the engine's whole state at the checkpoint's step: the
-  plant state and its line arrays (active lines, catenary warm starts), the bus, every
+  plant state and its line arrays (active lines, catenary warm starts), any further plant
+  arrays the plant names in a ``STATE`` attribute (none yet), the bus, every
   block's declared ``STATE`` (random generators, filters, lumped-mass line nodes and their
   seabed stick state, pending failures), the event list and the scheduler's position;
 - ``manifest.json``, written last: what the checkpoint holds (step, rows, parts) and the

@@ -323,6 +323,9 @@ class Simulation:
                 "events": [[float(te), str(txt)] for te, txt in bus.events],
                 "wall_s": wall_before + _time.perf_counter() - wall0,
                 "catenary_reported": list(cat_reported),
+                # further plant arrays that change during a run (e.g. fluid-memory states),
+                # named by the plant in STATE
+                "plant": {a: getattr(p, a) for a in getattr(p, "STATE", ())},
             }
             writer.write(self, k, engine, min(rec.x.shape[0], -(-k // self.stride)))
 
@@ -436,6 +439,12 @@ class Simulation:
             raise CheckpointError(f"{outdir}: the checkpoint's mooring lines are not this run's")
         for a, saved in zip(mls, eng["ml"], strict=True):
             a[...] = saved
+        for a, saved in eng.get("plant", {}).items():
+            cur = getattr(self.plant, a)
+            if isinstance(cur, np.ndarray) and isinstance(saved, np.ndarray):
+                cur[...] = saved
+            else:
+                setattr(self.plant, a, saved)
         self.bus.buffer[:] = eng["bus"]
         self.bus.events[:] = [(float(te), str(txt)) for te, txt in eng["events"]]
         for b, spec in zip(self.blocks, specs, strict=True):
