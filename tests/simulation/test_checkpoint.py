@@ -123,7 +123,7 @@ def test_checkpoints_append_and_never_rewrite(tmp_path):
     class Spy(CheckpointWriter):
         def write(self, sim, k, engine, rows):
             super().write(sim, k, engine, rows)
-            for f in sorted(self.dir.glob("rows-*.nc")):
+            for f in sorted(self.dir.glob("rows-*.npz")):
                 data = f.read_bytes()
                 assert seen.setdefault(f.name, data) == data, f"{f.name} rewritten"
 

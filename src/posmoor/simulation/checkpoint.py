@@ -2,8 +2,11 @@
 
 A run writes into ``OUTDIR/checkpoint/``:
 
-- ``rows-NNNNN.nc``: the recorder rows completed since the previous checkpoint (NetCDF4,
-  one file per checkpoint: a checkpoint appends, it never rewrites what is written);
+- ``rows-NNNNN.npz``: the recorder rows completed since the previous checkpoint, one file
+  per checkpoint: a checkpoint appends, it never rewrites what is written. (NumPy ``.npz``
+  rather than NetCDF: a NetCDF part cost 0.25-0.5 s to create through h5py, as long as
+  the simulation of 1 000 s; ``benchmarks/bench_checkpoint.py``. The results a user reads
+  are the ``results.nc`` written at the end or at an interrupt.)
 - ``state.npz`` + ``state.json``: the engine's whole state at the checkpoint's step: the
   plant state and its line arrays (active lines, catenary warm starts), any further plant
   arrays the plant names in a ``STATE`` attribute (none yet), the bus, every
@@ -36,7 +39,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import xarray as xr
 
 from posmoor.errors import InputError
 
@@ -262,21 +264,18 @@ class CheckpointWriter:
         r0 = int(self.manifest["rows"])
         parts = list(self.manifest["parts"])
         if rows > r0:
-            name = f"rows-{len(parts) + 1:05d}.nc"
-            ds = xr.Dataset(
+            name = f"rows-{len(parts) + 1:05d}.npz"
+            self._save_npz(
+                name,
                 {
-                    "x": (("row", "state"), rec.x[r0:rows]),
-                    "loads": (("row", "load", "dof"), rec.loads[r0:rows]),
-                    "zeta": (("row",), rec.zeta[r0:rows]),
-                    "kernel_tensions": (("row", "line", "end"), rec.kernel_tensions[r0:rows]),
-                    "bus_table": (("row", "signal"), rec._table[r0:rows]),
+                    "row0": np.array(r0),
+                    "x": rec.x[r0:rows],
+                    "loads": rec.loads[r0:rows],
+                    "zeta": rec.zeta[r0:rows],
+                    "kernel_tensions": rec.kernel_tensions[r0:rows],
+                    "bus_table": rec._table[r0:rows],
                 },
-                coords={"row": np.arange(r0, rows)},
-                attrs={"scenario_hash": self.hash},
             )
-            tmp = self.dir / (name + ".part")
-            ds.to_netcdf(tmp, engine="h5netcdf")
-            os.replace(tmp, self.dir / name)
             parts.append(name)
         store = _Arrays()
         state = {"engine": _encode(engine, "engine", store)}
@@ -286,12 +285,7 @@ class CheckpointWriter:
         # the .npz first, then the JSON naming it, then the manifest: each one atomic
         n = len(parts)
         npz = f"state-{n:05d}.npz"
-        tmp = self.dir / (npz + ".part")
-        with open(tmp, "wb") as fh:
-            np.savez(fh, **store.arrays)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, self.dir / npz)
+        self._save_npz(npz, store.arrays)
         js = f"state-{n:05d}.json"
         _atomic_json(self.dir / js, state)
         old = self.manifest.get("state")
@@ -309,6 +303,14 @@ class CheckpointWriter:
         if old and old != [npz, js]:
             for f in old:
                 (self.dir / f).unlink(missing_ok=True)
+
+    def _save_npz(self, name: str, arrays: dict) -> None:
+        tmp = self.dir / (name + ".part")
+        with open(tmp, "wb") as fh:
+            np.savez(fh, **arrays)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, self.dir / name)
 
     def remove(self) -> None:
         """Delete the checkpoint folder (the final results are written)."""
@@ -365,19 +367,16 @@ def load_checkpoint(outdir, sim) -> dict:
     rec = sim.recorder
     r = 0
     for name in man["parts"]:
-        with xr.open_dataset(d / name, engine="h5netcdf") as ds:
-            ds = ds.load()
-        rows = ds["row"].values
-        if rows.size == 0:
-            continue
-        if rows[0] != r:
-            raise CheckpointError(f"{d / name}: rows from {rows[0]}, expected {r}")
-        r1 = int(rows[-1]) + 1
-        rec.x[r:r1] = ds["x"].values
-        rec.loads[r:r1] = ds["loads"].values
-        rec.zeta[r:r1] = ds["zeta"].values
-        rec.kernel_tensions[r:r1] = ds["kernel_tensions"].values
-        rec._table[r:r1] = ds["bus_table"].values
+        with np.load(d / name, allow_pickle=False) as z:
+            part = {k: z[k] for k in z.files}
+        r0, r1 = int(part["row0"]), int(part["row0"]) + part["x"].shape[0]
+        if r0 != r:
+            raise CheckpointError(f"{d / name}: rows from {r0}, expected {r}")
+        rec.x[r0:r1] = part["x"]
+        rec.loads[r0:r1] = part["loads"]
+        rec.zeta[r0:r1] = part["zeta"]
+        rec.kernel_tensions[r0:r1] = part["kernel_tensions"]
+        rec._table[r0:r1] = part["bus_table"]
         r = r1
     if r != man["rows"]:
         raise CheckpointError(f"{d}: the parts hold {r} rows, the manifest {man['rows']}")
