@@ -100,6 +100,7 @@ def test_closed_loop_resumed_after_faults_equals_the_uninterrupted_run(tmp_path)
     assert [e[0] for e in events if e[1] == "sensor position_reference: dropout begins"] == [150.0]
 
 
+@pytest.mark.slow
 def test_dynamic_lines_resume_with_their_nodes_and_seabed_state(tmp_path):
     sc = load_scenario(
         "default",
@@ -263,3 +264,27 @@ def test_state_codec_refuses_what_it_cannot_restore_faithfully():
     spec = {"__obj__": {"value": {"__model__": "os:system", "data": {}}}}
     with pytest.raises(CheckpointError, match="allowed: posmoor classes"):
         restore_state(_Outer(), spec, {})
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    "variant",
+    [["control.mode=backstepping"], ["setpoint_chasing={}"]],
+    ids=["backstepping", "setpoint-chasing"],
+)
+def test_reliability_guidance_and_backstepping_resume(tmp_path, variant):
+    # moving windows of tensions and positions, the setpoint history, the bias estimate and
+    # the blended line statistics cross the checkpoint
+    sc = load_scenario(
+        "storm-reliability",
+        [
+            "duration=900",
+            "output.checkpoint_interval=100",
+            "waves.n_components=64",
+            "mooring.failures=[{line: 1, time: 300}]",
+            *variant,
+        ],
+    )
+    ref, res, t_stop = _interrupt_and_resume(sc, tmp_path, 700)
+    assert t_stop > 400.0  # after the break and several updates of the chasing block
+    _assert_identical(ref.dataset, res.dataset)

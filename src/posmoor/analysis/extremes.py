@@ -742,6 +742,9 @@ class MovingWindowExtremes:
         Weibull options, see ``fit_weibull_series``.
     """
 
+    # mutable state, for checkpoints
+    STATE = ("_buf", "_head", "_count", "_ref", "_s1", "_s2", "_since_resum")
+
     def __init__(
         self,
         window: float,

@@ -463,6 +463,7 @@ class BacksteppingBlock:
     """
 
     name = "backstepping"
+    STATE = ("b_hat", "f", "_gradB_prev", "_stats", "_stats_from", "_stats_to", "_blend")
 
     def __init__(
         self,

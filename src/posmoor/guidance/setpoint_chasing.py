@@ -880,6 +880,10 @@ class SetpointChasingBlock:
     """
 
     name = "setpoint_chasing"
+    STATE = (  # mutable state, for checkpoints
+        "_tw", "_pw", "_fw", "_sw", "following", "_k", "setpoint", "allowance",
+        "extreme_std", "delta", "f_env", "history",
+    )  # fmt: skip
 
     def __init__(
         self,

@@ -178,10 +178,16 @@ def _decode(spec: Any, current: Any, path: str, arrays: dict) -> Any:
         return deque(
             (_decode(e, None, path, arrays) for e in spec["__deque__"]), maxlen=spec["maxlen"]
         )
-    if "__tuple__" in spec:
-        return tuple(_decode(e, None, path, arrays) for e in spec["__tuple__"])
-    if "__list__" in spec:
-        return [_decode(e, None, path, arrays) for e in spec["__list__"]]
+    if "__tuple__" in spec or "__list__" in spec:
+        items = spec.get("__tuple__", spec.get("__list__"))
+        # elements restored into the present ones where the shapes agree (lists of objects
+        # with STATE, e.g. moving windows, are filled in place)
+        same = isinstance(current, list | tuple) and len(current) == len(items)
+        out = [
+            _decode(e, current[i] if same else None, f"{path}[{i}]", arrays)
+            for i, e in enumerate(items)
+        ]
+        return tuple(out) if "__tuple__" in spec else out
     if "__dict__" in spec:
         return {
             _decode(k, None, path, arrays): _decode(e, None, path, arrays)
