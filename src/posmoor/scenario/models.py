@@ -16,6 +16,7 @@ from posmoor.control.backstepping import BacksteppingConfig
 from posmoor.control.config import ControlConfig
 from posmoor.environment import spectra
 from posmoor.guidance.setpoint_chasing import SetpointChasingConfig
+from posmoor.hil.config import HilConfig
 from posmoor.navigation.config import ObserverConfig
 from posmoor.sensors.config import SensorsConfig
 from posmoor.thrusters.config import ThrustersConfig
@@ -307,6 +308,15 @@ class Scenario(_Model):
         f"differs from the vessel's by more than {100 * HYDRO_TOLERANCE:g} %: error (refuse) "
         "or warn; in a file also written hydro: {database: NAME, consistency: warn}",
     )
+    hydro_radiation: Literal["memory", "constant"] | None = Field(
+        None,
+        description="Radiation loads of the plant: memory (Cummins' equation: infinite-"
+        "frequency added mass plus the database's fitted state-space fluid memory, from "
+        "posmoor hydro fit-radiation; slow motions keep the database's low-frequency added "
+        "mass) or constant (the vessel's constant added mass M_A, no memory); null: memory "
+        "when the database has a radiation fit, constant otherwise (the built-in cyberrig1 "
+        "database has none); in a file also written hydro: {database: NAME, radiation: memory}",
+    )
     scale: float = Field(
         1.0,
         ge=1.0,
@@ -363,6 +373,11 @@ class Scenario(_Model):
         None,
         description="Thruster assistance: allocation and thruster dynamics in the loop; "
         "null: no thrusters",
+    )
+    hil: HilConfig | None = Field(
+        None,
+        description="Hardware in the loop: NMEA 0183 output, external thruster commands with "
+        "a watchdog, pacing (docs/hil-and-fmu.md); null: none",
     )
 
     @model_validator(mode="after")

@@ -39,6 +39,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from numba import njit
 
 from posmoor.errors import InputError
 
@@ -49,6 +50,13 @@ FORMAT = 1
 
 class CheckpointError(InputError):
     """A checkpoint that cannot be written in full or cannot be resumed."""
+
+
+@njit(cache=True)
+def plant_radiation_states(data):  # pragma: no cover - compiled
+    """The fluid-memory states ``xr`` of a packed plant (the kernel's own array, not a copy:
+    the structref proxy has no Python attribute for it)."""
+    return data.xr
 
 
 def scenario_hash(scenario) -> str:

@@ -159,36 +159,6 @@ class Simulation:
                     sc.name,
                 )
 
-    def _kernel_args(self, out_x, out_loads, out_zeta, out_tens, tau_ext, event):
-        p = self.plant
-        return (
-            p.wind_half,
-            p.mats,
-            p.MA_sym,
-            p.sc,
-            p.omega,
-            p.amp,
-            p.phase,
-            p.direction,
-            p.cosb,
-            p.sinb,
-            p.kappa,
-            p.headings,
-            p.Xre,
-            p.Xim,
-            p.Dr,
-            p.wind_angles,
-            p.wind_C,
-            tau_ext,
-            out_x,
-            out_loads,
-            out_zeta,
-            p.bound,
-            p.ml,
-            out_tens,
-            event,
-        )
-
     def run(
         self,
         progress: Callable[[float, float], None] | None = None,
@@ -292,6 +262,17 @@ class Simulation:
         chunk_default = max(1, int(round(min(600.0, sc.duration / 50) / dt)))
         ck_steps = max(1, int(round(sc.output.checkpoint_interval / dt)))
         next_ck = ck_steps
+        data = p.pack(
+            tau_ext=tau_ext,
+            out_x=rec.x,
+            out_loads=rec.loads,
+            out_zeta=rec.zeta,
+            out_tens=rec.kernel_tensions,
+            event=event,
+        )
+        from posmoor.simulation.checkpoint import plant_radiation_states
+
+        plant_xr = plant_radiation_states(data)  # shares the kernel's array
         writer = checkpoint if hasattr(checkpoint, "write") else None
         wall_ck = float(getattr(sc.output, "checkpoint_wall_interval", 60.0))
         k = 0
@@ -299,11 +280,18 @@ class Simulation:
         if resume_from is not None:
             k, next_ck, timed, wall_before = self._restore(resume_from, x, event, tau_ext)
             cat_reported[:] = self._restored_catenary
-        args = self._kernel_args(rec.x, rec.loads, rec.zeta, rec.kernel_tensions, tau_ext, event)
+            xr_saved = self._restored_xr
+            if xr_saved is not None:
+                if xr_saved.shape != plant_xr.shape:
+                    raise ScenarioError(
+                        [f"{resume_from}: the checkpoint's fluid-memory states do not fit"],
+                        sc.name,
+                    )
+                plant_xr[:] = xr_saved  # Cummins radiation states (in the packed plant data)
         # Compile the kernel (or load it from numba's cache) before the clock starts, so the
         # real-time factor measures the simulation, not the compiler.
         t_c = _time.perf_counter()
-        K.integrate(x.copy(), 0.0, 0, 0, dt, self.stride, *args)
+        K.integrate(x.copy(), 0.0, 0, 0, dt, self.stride, data)
         self.compile_time = _time.perf_counter() - t_c
         completed = True
         wall0 = _time.perf_counter()
@@ -323,6 +311,7 @@ class Simulation:
                 "events": [[float(te), str(txt)] for te, txt in bus.events],
                 "wall_s": wall_before + _time.perf_counter() - wall0,
                 "catenary_reported": list(cat_reported),
+                "xr": np.array(plant_xr),  # fluid-memory (Cummins) states of the plant
                 # further plant arrays that change during a run (e.g. fluid-memory states),
                 # named by the plant in STATE
                 "plant": {a: getattr(p, a) for a in getattr(p, "STATE", ())},
@@ -369,7 +358,7 @@ class Simulation:
                 )
                 # bus signals are constant over the chunk (zero-order hold)
                 rec.hold(k, nxt)
-                status = K.integrate(x, k * dt, k, nxt - k, dt, self.stride, *args)
+                status = K.integrate(x, k * dt, k, nxt - k, dt, self.stride, data)
                 if status >= 0:
                     msg = _diagnose(sc, p, x, (k + status + 1) * dt)
                     raise SimulationDiverged(msg, self._diverged(k + status, wall0, msg))
@@ -408,7 +397,7 @@ class Simulation:
             rec.x[row] = x
             rec.hold_row(row)
             loads = np.zeros((K.N_LOADS, 6))
-            rec.zeta[row] = K.record_state(n * dt, x, p.wind_half[2 * n], *args[1:18], loads, p.ml)
+            rec.zeta[row] = K.record_state(n * dt, x, p.wind_half[2 * n], data, loads)
             rec.loads[row] = loads
             if n_lines:
                 rec.tensions[row, :, 0] = p.ml[8]
@@ -451,6 +440,7 @@ class Simulation:
             restore_state(b, spec, arrays, f"block {b.name}")
         timed = [(int(a), int(b)) for a, b in eng["timed"]]
         self._restored_catenary = [int(i) for i in eng.get("catenary_reported", [])]
+        self._restored_xr = eng.get("xr")
         return int(eng["k"]), int(eng["next_ck"]), timed, float(eng["wall_s"])
 
     def _diverged(self, k_done: int, wall0: float, message: str) -> Results | None:
