@@ -288,3 +288,21 @@ def test_reliability_guidance_and_backstepping_resume(tmp_path, variant):
     ref, res, t_stop = _interrupt_and_resume(sc, tmp_path, 700)
     assert t_stop > 400.0  # after the break and several updates of the chasing block
     _assert_identical(ref.dataset, res.dataset)
+
+
+@pytest.mark.slow
+def test_fluid_memory_states_resume(tmp_path):
+    # the Cummins plant's radiation states live in the packed plant data, not in x
+    from posmoor.hydro import load_database, save
+    from posmoor.hydro.radiation import fit_radiation
+
+    db = load_database("cyberrig1")
+    db.radiation = fit_radiation(db)
+    if db.added_mass_inf is None:
+        db.added_mass_inf = db.radiation.added_mass_inf
+    path = tmp_path / "cyberrig1-fit.nc"
+    save(db, path)
+    sc = load_scenario("default", [*PASSIVE, f"hydro={path}", "hydro_radiation=memory"])
+    ref, res, t_stop = _interrupt_and_resume(sc, tmp_path / "run", 15)
+    assert t_stop > 200.0
+    _assert_identical(ref.dataset, res.dataset)
