@@ -478,6 +478,7 @@ class IdealActuator:
     """
 
     name = "ideal_actuator"
+    STATE = ("_h",)  # mutable state, for checkpoints
 
     def __init__(
         self,

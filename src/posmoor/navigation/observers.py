@@ -352,6 +352,7 @@ class GyroRates:
     """
 
     name = "gyro_rates"
+    STATE = ("y",)  # mutable state, for checkpoints
 
     def __init__(self, cutoff: float, sample_time: float):
         self.cutoff = float(cutoff)
