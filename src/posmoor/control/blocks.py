@@ -17,8 +17,9 @@ from numpy.typing import NDArray
 from posmoor.control.backstepping import BacksteppingBlock, BacksteppingConfig
 from posmoor.control.backstepping import validate as validate_backstepping
 from posmoor.control.config import ControlConfig
+from posmoor.control.feedforward import wind_feedforward
 from posmoor.control.kernels import controller_step, pack_controller
-from posmoor.control.pid import H, PIDGains, pid_gains_from_periods
+from posmoor.control.pid import H, NonlinearPID, PIDGains, pid_gains_from_periods
 from posmoor.control.rpd import (
     damping_signs,
     deep_thruster_map,
@@ -31,6 +32,7 @@ from posmoor.guidance.reference_model import ReferenceModel
 from posmoor.signals import U_LOAD6, U_POS3, U_POS6, U_VEL3, U_VEL6, Bus, Port, Signal
 from posmoor.thrusters.rig import thruster_depth, vessel_thrusters
 from posmoor.vessel.calibrate import natural_modes
+from posmoor.vessel.kinematics import Rpsi
 
 Array = NDArray[np.float64]
 
@@ -422,6 +424,44 @@ class PositionMooringController:
         v = nu[1] - speed * np.sin(direction - psi)
         gam = float(np.arctan2(v, u)) % _TWO_PI
         wi[0], wi[1], wi[2], wi[3] = 1.0, u, v, 0.0 if gam >= _TWO_PI else gam
+
+    def start_integral(self, eta: Array, thrust: Array) -> bool:
+        """Start the PID integrator so that the demand at rest at ``eta`` is ``thrust``.
+
+        At rest (nu = 0, rates 0) at the equilibrium ``eta`` (6,) [m, rad] the demand is
+        ``tau_P + tau_I + tau_wff`` (eq. 3.17, 3.20); ``tau_I = -R^T(psi) K_i z`` (eq. 3.18c)
+        must supply what the rest lacks of the equilibrium's mean thrust [X, Y, N] (the
+        horizontal part of ``thrust`` (6,) [N, N m]), so the thrust is continuous from t = 0.
+        Call after :meth:`reset`. Returns False (integrator left empty) when some axis has no
+        integral action.
+        """
+        gains = self.design.pid
+        ki = np.diag(gains.Ki)
+        if np.any(ki <= 0.0):
+            return False
+        eta_h = np.asarray(eta, dtype=float)[_H]
+        zero = np.zeros(3)
+        rest = NonlinearPID(gains).force(eta_h, zero, self.setpoint, zero)  # z = 0
+        if self._coeffs is not None:
+            y = self._in[5]
+            if self._flags[0] and math.isfinite(y[0]) and math.isfinite(y[1]):
+                speed, direction = float(y[0]), float(y[1])
+            else:
+                speed, direction = self.mean_wind
+            rest = rest + wind_feedforward(
+                speed,
+                direction,
+                float(eta_h[2]),
+                zero,
+                self._coeffs,
+                self.wind,
+                self.air_density,
+                self.wff_gain,
+            )
+        R = Rpsi(float(eta_h[2]))
+        self.pid_integral[:] = -(R @ (np.asarray(thrust, dtype=float)[_H] - rest)) / ki
+        self._dst_z[:] = self.pid_integral
+        return True
 
     def update(self, t: float, bus: Bus) -> None:
         # PID (eq. 3.17-3.19) + RPD (eq. 3.22) + wind FF (eq. 3.20) in one compiled call;

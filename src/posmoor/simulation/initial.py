@@ -16,7 +16,7 @@ from numpy.typing import NDArray
 from scipy import optimize
 
 from posmoor.simulation import kernel as K
-from posmoor.vessel.kinematics import Rpsi, Rzyx
+from posmoor.vessel.kinematics import Rzyx
 
 if TYPE_CHECKING:
     from posmoor.scenario.models import Scenario
@@ -424,23 +424,10 @@ def start_blocks(blocks: list, eq: StaticEquilibrium, bus) -> None:
             b._write(bus)
     if not eq.held:
         return
-    H = [0, 1, 5]
     for b in blocks:
-        pid = getattr(b, "pid", None)
-        if pid is None or not hasattr(pid, "z") or not hasattr(b, "_wind"):
-            continue
-        ki = np.diag(pid.gains.Ki)
-        if np.any(ki <= 0.0):
-            continue  # no integral action in some axis: it starts empty
-        eta_h = eta[H]
-        pid.z[:] = 0.0
-        setpoint = np.asarray(b.setpoint, dtype=float)
-        rest = pid.force(eta_h, np.zeros(3), setpoint, np.zeros(3))
-        rest = rest + b._wind(bus, float(eta_h[2]), np.zeros(3))
-        # tau_I = -R^T(psi) K_i z must supply what the rest of the demand lacks
-        R = Rpsi(float(eta_h[2]))
-        pid.z[:] = -(R @ (eq.thrust[H] - rest)) / ki
-        bus["pid_integral"] = pid.z
+        start = getattr(b, "start_integral", None)  # the PID controller's (control/blocks.py)
+        if start is not None:
+            start(eta, eq.thrust)
 
 
 def set_ramp(scenario: Scenario, plant: Plant) -> float:
