@@ -65,6 +65,9 @@ def _register_blocks() -> None:
     from posmoor.cli import design as cli_design  # posmoor check, posmoor report (issue 15)
 
     app.registered_commands += cli_design.app.registered_commands
+    from posmoor.cli import console as cli_console  # posmoor console (issue 16)
+
+    app.registered_commands += cli_console.app.registered_commands
 
 
 _register_blocks()

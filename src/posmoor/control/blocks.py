@@ -41,6 +41,11 @@ _U_GYRO = "rad/s (p, q, r; u, v, w are NaN)"
 _RATE_INPUTS = {"observer": ("nu_hat", U_VEL6), "gyro": ("y_gyro", _U_GYRO), "true": ("nu", U_VEL6)}
 #: control.feedback -> the (position, velocity) signals the laws feed back
 FEEDBACK_INPUTS = {"observer": ("eta_hat", "nu_hat"), "true-state": ("eta", "nu")}
+#: Flags of the controller's optional ``mode`` input (an operator's or a supervisor's mode:
+#: the index in posmoor.supervision.config.MODES, a test checks they agree). Passive: no
+#: thrust demand, the integrator held; damping: roll-pitch damping only; any higher mode
+#: (positioning, ...) or no ``mode`` producer: the whole law.
+MODE_PASSIVE, MODE_DAMPING = 0.0, 1.0
 
 
 #: Deprecated, used by no law (issue 10): the depth of the CyberRig I azimuths, 23 m full
@@ -336,6 +341,7 @@ class PositionMooringController:
             "y_wind": Port((2,), "m/s (speed), rad (going-to direction)", optional=True),
             "allocation_residual": Port((6,), U_LOAD6, delayed=True, optional=True),
             "allocation_saturated": Port((), "1", delayed=True, optional=True, default=0.0),
+            "mode": Port((), "1", optional=True),
         }
         self.rate_input = None
         if self.rpd is not None:
@@ -364,6 +370,7 @@ class PositionMooringController:
         self._anti_windup = "allocation_residual" in bus
         self._has_sat = "allocation_saturated" in bus
         self._wind_sensor = "y_wind" in bus
+        self._moded = "mode" in bus
         self._demand = np.zeros(6)
         z6 = np.zeros(6)
         for k in ("tau_pid", "tau_rpd", "tau_wff", "tau_demand"):
@@ -402,6 +409,20 @@ class PositionMooringController:
             eta_d, nu_d = bus["eta_d"], bus["nu_d"]
         else:
             eta_d, nu_d = self.setpoint, np.zeros(3)
+        mode = float(bus["mode"]) if self._moded else np.nan
+        if mode == MODE_PASSIVE or mode == MODE_DAMPING:
+            z3 = np.zeros(3)
+            tau_rpd = z3
+            if mode == MODE_DAMPING and self.rpd is not None:
+                tau_rpd = self.rpd.force(self._rates(bus), self.sample_time)
+            B = self.B
+            self._demand = B @ tau_rpd
+            bus["tau_pid"] = B @ z3
+            bus["tau_rpd"] = self._demand
+            bus["tau_wff"] = B @ z3
+            bus["tau_demand"] = self._demand
+            bus["pid_integral"] = self.pid.z
+            return
         tau_pid = self.pid.force(eta_h, nu_h, eta_d, nu_d)
         tau_rpd = self.rpd.force(self._rates(bus), self.sample_time) if self.rpd else np.zeros(3)
         tau_wff = self._wind(bus, float(eta_h[2]), nu_h)

@@ -124,6 +124,30 @@ class Simulation:
         )
         self.blocks = self.wiring.order
         self.bus = self.wiring.bus
+        self._line_breaks: list[tuple[int, str]] = []
+
+    def request_line_break(self, line: int, reason: str = "operator command") -> None:
+        """Break quasi-static line ``line`` (1-based) at the current step of :meth:`run`.
+
+        The hook a block (e.g. the live console's operator block) calls from its ``update``
+        to inject a line failure during a run: the engine applies it right after the due
+        blocks' updates, like a scheduled ``mooring.failures`` entry, and logs the event
+        ``"line N broke (reason)"``. A line already broken is left as it is.
+
+        Raises
+        ------
+        ValueError
+            The scenario has no quasi-static lines, or ``line`` is not one of them.
+        """
+        n_lines = self.plant.ml[2].size if self.plant.ml else 0
+        if n_lines == 0:
+            raise ValueError(
+                "line breaks during a run need quasi-static lines "
+                f"(mooring.type = {self.scenario.mooring.type!r})"
+            )
+        if not 1 <= int(line) <= n_lines:
+            raise ValueError(f"line = {line}; allowed: 1..{n_lines}")
+        self._line_breaks.append((int(line) - 1, str(reason)))
 
     def _check_rates(self, blocks: list) -> None:
         sc = self.scenario
@@ -244,6 +268,11 @@ class Simulation:
                     if p.ml[6][li] > 0.5:
                         p.ml[6][li] = 0.0
                         bus.events.append((k * dt, f"line {li + 1} broke (scheduled)"))
+                while self._line_breaks:  # requested by a block (request_line_break)
+                    li, why = self._line_breaks.pop(0)
+                    if p.ml[6][li] > 0.5:
+                        p.ml[6][li] = 0.0
+                        bus.events.append((k * dt, f"line {li + 1} broke ({why})"))
                 nxt = min(
                     [n, k + chunk_default, next_ck]
                     + [(k // m + 1) * m for m in block_steps]

@@ -1,0 +1,96 @@
+"""A console session: operator actions reach the loop through declared signals and events,
+the results carry them, and the 1x pacing keeps the simulated clock on the wall clock."""
+
+from __future__ import annotations
+
+import threading
+
+import numpy as np
+import pytest
+
+from posmoor.console.commands import SetSpeed
+from posmoor.console.session import ConsoleSession
+from posmoor.scenario.loader import load_scenario
+
+
+@pytest.fixture(scope="module")
+def run_with_actions():
+    sc = load_scenario("thesis-study", ["duration=120"])
+    s = ConsoleSession(sc, speed=0.0)
+    op = s.operator
+    # queued before t = 0 would act at t = 0; act mid-run instead, from the engine's hook
+    acted = threading.Event()
+    orig = op.update
+
+    def update(t, bus):
+        if t >= 40.0 and not acted.is_set():
+            acted.set()
+            s.submit('{"type": "break_line", "line": 3}')
+            s.submit('{"type": "mode", "mode": "passive"}')
+        orig(t, bus)
+
+    op.update = update
+    res = s.run()
+    return s, res
+
+
+def test_operator_actions_are_events_in_the_results(run_with_actions):
+    _, res = run_with_actions
+    ev = res.events if hasattr(res, "events") else None
+    import json
+
+    ev = json.loads(res.dataset.attrs["events"])
+    texts = [e[1] for e in ev]
+    assert "operator: break line 3" in texts
+    assert "operator: mode -> passive" in texts
+    t_break = [e[0] for e in ev if e[1].startswith("line 3 broke")]
+    assert t_break and t_break[0] == pytest.approx(40.0, abs=0.25)
+
+
+def test_mode_signal_recorded_and_passive_mode_gives_zero_demand(run_with_actions):
+    _, res = run_with_actions
+    ds = res.dataset
+    t = ds["time"].values
+    mode = ds["mode"].values
+    assert np.all(mode[t < 39.0] == 2.0)  # positioning
+    assert np.all(mode[t > 41.0] == 0.0)  # passive
+    dem = ds["tau_demand"].values
+    before = np.abs(dem[(t > 20) & (t < 39)]).max()
+    after = np.abs(dem[t > 42]).max()
+    assert before > 1e4 and after == 0.0  # the controller obeys the mode signal
+
+
+def test_broken_line_carries_no_tension_after_the_break(run_with_actions):
+    _, res = run_with_actions
+    ds = res.dataset
+    t = ds["time"].values
+    name = "line_tension_fairlead" if "line_tension_fairlead" in ds else "line_tension"
+    T = ds[name].values
+    line_axis = [i for i, d in enumerate(ds[name].dims) if d != "time"][0]
+    T3 = np.take(T, 2, axis=line_axis)
+    assert T3[t < 39].min() > 1e5
+    assert np.all(T3[t > 41] == 0.0)
+
+
+def test_alarm_raised_for_the_broken_line(run_with_actions):
+    s, _ = run_with_actions
+    kinds = {(a.kind, a.text.split(" (")[0]) for a in s.alarms.values()}
+    assert ("fault", "line 3 broke") in kinds
+
+
+def test_pacing_at_1x_keeps_the_simulated_clock_within_50_ms():
+    sc = load_scenario("thesis-study", ["duration=8"])
+    s = ConsoleSession(sc, speed=0.0)
+    # warm every kernel at full speed for 2 s of simulated time, then pace at 1x
+    orig = s._progress
+
+    def progress(t, T):
+        if t >= 2.0 and s.speed == 0.0:
+            s.apply(SetSpeed(type="speed", speed=1.0))
+        orig(t, T)
+
+    s._progress = progress
+    s.run()
+    p = s.pacing
+    assert p.n > 20  # one check per chunk over ~6 s
+    assert p.max_lag < 0.050, f"max lag {p.max_lag * 1e3:.1f} ms"
