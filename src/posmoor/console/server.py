@@ -9,7 +9,8 @@ licence and size) would add nothing, and nothing is fetched from the internet at
 
 Safety (issue 16 item 2): the server binds to the loopback address unless told otherwise;
 any other address needs a token, which is then checked (in constant time) on every HTTP
-request and WebSocket handshake (``?token=`` or ``Authorization: Bearer``); a WebSocket
+request and WebSocket handshake (``?token=``, ``Authorization: Bearer``, or the
+HttpOnly same-site cookie the page gets with ``GET /?token=``); a WebSocket
 from a page of another origin is refused; messages are bounded in size (the server's
 ``ws_max_size`` and :data:`~posmoor.console.commands.MAX_MESSAGE_BYTES`) and rate
 (:class:`RateLimit`); a malformed or refused command gets an error reply and the run goes on.
@@ -38,6 +39,8 @@ if TYPE_CHECKING:
 
 #: Largest WebSocket frame the server reads; a larger one closes the connection (1009).
 WS_MAX_SIZE = 4 * MAX_MESSAGE_BYTES
+#: Cookie through which the page's own requests (style sheet, script) carry the token
+COOKIE = "posmoor_token"
 #: Snapshot rate sent to a page. [1/s]
 SEND_RATE = 10.0
 
@@ -132,6 +135,12 @@ def _token_of(scope) -> str | None:
             val = v.decode("latin-1")
             if val.lower().startswith("bearer "):
                 return val[7:].strip()
+    for k, v in scope.get("headers", []):  # the page's own requests (set by GET /)
+        if k == b"cookie":
+            for part in v.decode("latin-1").split(";"):
+                name, _, val = part.strip().partition("=")
+                if name == COOKIE:
+                    return val
     return None
 
 
@@ -176,7 +185,10 @@ def create_app(session: ConsoleSession, token: str | None = None):
 
     @app.get("/")
     def index() -> Response:
-        return Response(files["index.html"], media_type="text/html; charset=utf-8")
+        r = Response(files["index.html"], media_type="text/html; charset=utf-8")
+        if token is not None:  # the guard has checked it: the page's assets carry it back
+            r.set_cookie(COOKIE, token, httponly=True, samesite="strict")
+        return r
 
     @app.get("/static/{name}")
     def static(name: str) -> Response:

@@ -368,9 +368,9 @@ class ConsoleSession:
                     for a in self.alarms.values():
                         if cmd.id is None or a.id == cmd.id:
                             a.acked = True
+            self._pending_events.put(text)  # logged before the stop takes effect
             if isinstance(cmd, Stop):
                 self._stop.set()
-            self._pending_events.put(text)
         else:  # physics: through the operator block, in the engine's thread
             self.operator.commands.put((cmd, text))
         return {"type": "reply", "ok": True, "command": cmd.type, "text": text}
@@ -400,13 +400,7 @@ class ConsoleSession:
         t0 = time.perf_counter()
         self._t = t
         bus = self.simulation.bus
-        # the operator's pacing actions go to the event log from the engine's thread
-        while True:
-            try:
-                text = self._pending_events.get_nowait()
-            except queue.Empty:
-                break
-            bus.events.append((t, f"operator: {text}"))
+        self._log_pending(t, bus)
         self._watch(t, bus)
         if t >= self._next_hist:
             self._record_history(t, bus)
@@ -417,7 +411,17 @@ class ConsoleSession:
         self.pacing.busy += time.perf_counter() - t0
         self._pace(t)
         if self._stop.is_set():
+            self._log_pending(t, bus)
             raise ConsoleStop
+
+    def _log_pending(self, t: float, bus: Bus) -> None:
+        """The operator's pacing actions go to the event log from the engine's thread."""
+        while True:
+            try:
+                text = self._pending_events.get_nowait()
+            except queue.Empty:
+                return
+            bus.events.append((t, f"operator: {text}"))
 
     def _pace(self, t: float) -> None:
         while self._paused and not self._stop.is_set():

@@ -5,7 +5,7 @@
   const token = new URLSearchParams(location.search).get("token");
   const wsUrl = (location.protocol === "https:" ? "wss://" : "ws://") + location.host + "/ws" +
     (token ? "?token=" + encodeURIComponent(token) : "");
-  let info = null, state = null, ws = null;
+  let info = null, state = null, ws = null, lastLists = "";
   const trail = [], hist = [];
   const MODES = ["passive", "damping", "positioning", "reliability", "dp-assist"];
 
@@ -131,6 +131,13 @@
     $("speed").textContent = state.paused ? "paused" : state.speed > 0 ? state.speed + "x" : "full";
     $("pause").textContent = state.paused ? "resume" : "pause";
     if (state.behind) $("status").textContent = state.behind;
+    const key = JSON.stringify([state.alarms, state.events]);
+    if (key !== lastLists) { lastLists = key; renderLists(); }
+    drawPlan(); drawCharts();
+  }
+
+  // the lists are rebuilt only when they change (a button must survive a click)
+  function renderLists() {
     const al = $("alarms"); al.innerHTML = "";
     state.alarms.forEach((a) => {
       const li = document.createElement("li");
@@ -143,7 +150,6 @@
     state.events.slice().reverse().forEach(([t, txt]) => {
       const li = document.createElement("li"); li.textContent = t.toFixed(1) + " s  " + txt; ev.appendChild(li);
     });
-    drawPlan(); drawCharts();
   }
 
   function connect() {

@@ -1,0 +1,119 @@
+"""The operator page in headless Chromium (Selenium): plan view and charts update, "break
+line 3" raises the alarm and the event within 2 s of simulated time, a mode switch shows in
+the results. Screenshots go to artefacts/console/ (ignored by git) for CI to keep."""
+
+from __future__ import annotations
+
+import json
+import shutil
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from .conftest import start_live
+
+ARTEFACTS = Path(__file__).resolve().parents[2] / "artefacts" / "console"
+
+
+def _chromium():
+    for name in ("chromium", "chromium-browser", "google-chrome"):
+        if shutil.which(name):
+            return shutil.which(name)
+    return None
+
+
+def _wait(cond, timeout=15.0, what="condition"):
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        v = cond()
+        if v:
+            return v
+        time.sleep(0.05)
+    raise AssertionError(f"timed out waiting for {what}")
+
+
+@pytest.mark.skipif(_chromium() is None, reason="no Chromium (.ci/run installs it: apt chromium)")
+def test_console_page_break_line_and_mode_switch(tmp_path):
+    from selenium import webdriver
+    from selenium.webdriver.chrome.options import Options
+    from selenium.webdriver.chrome.service import Service
+    from selenium.webdriver.common.by import By
+
+    ARTEFACTS.mkdir(parents=True, exist_ok=True)
+    live = start_live()
+    opts = Options()
+    opts.binary_location = _chromium()
+    for a in (
+        "--headless=new",
+        "--no-sandbox",
+        "--disable-dev-shm-usage",
+        "--disable-gpu",
+        "--window-size=1500,900",
+    ):
+        opts.add_argument(a)
+    drv = shutil.which("chromedriver")
+    driver = webdriver.Chrome(options=opts, service=Service(drv) if drv else Service())
+    try:
+        driver.get(f"{live.url}/?token={live.token}")
+        frames = lambda cid: int(  # noqa: E731
+            driver.find_element(By.ID, cid).get_attribute("data-frames") or 0
+        )
+        sim_t = lambda: float(driver.find_element(By.ID, "time").text)  # noqa: E731
+        _wait(lambda: frames("plan") > 2 and frames("c-offset") > 0, 90, "first frames")
+        f0, c0, t0 = frames("plan"), frames("c-tension"), sim_t()
+        _wait(lambda: sim_t() > t0 + 1.0, what="the clock")
+        assert frames("plan") > f0 and frames("c-tension") > c0  # plan view and charts update
+        driver.save_screenshot(str(ARTEFACTS / "01-running.png"))
+
+        driver.find_element(By.ID, "break-line-3").click()
+        t_click = live.session.snapshot()["t"]
+        texts = lambda sel: driver.execute_script(  # noqa: E731
+            "return [...document.querySelectorAll(arguments[0])].map(e => e.textContent)", sel
+        )
+        _wait(
+            lambda: any("line 3 broke" in a for a in texts("#alarms li")),
+            what="the line-3 alarm",
+        )
+        _wait(lambda: any("line 3 broke" in e for e in texts("#events li")), what="the event")
+        t_event = [t for t, txt in live.session.events if txt.startswith("line 3 broke")][0]
+        t_seen = sim_t()
+        assert t_event - t_click <= 2.0 and t_seen - t_click <= 2.0
+        driver.save_screenshot(str(ARTEFACTS / "02-line-3-broken.png"))
+        # the broken line is drawn dashed grey on the plan view: and acknowledged on click
+        driver.find_element(By.CSS_SELECTOR, "#alarms li.fault button").click()
+        _wait(
+            lambda: driver.execute_script(
+                "const a = [...document.querySelectorAll('#alarms li.fault')];"
+                "return a.length > 0 && a.every(e => e.classList.contains('acked'))"
+            ),
+            what="the acknowledgement",
+        )
+
+        driver.find_element(By.ID, "mode-damping").click()
+        _wait(lambda: driver.find_element(By.ID, "mode").text == "damping", what="mode shown")
+        t_mode = live.session.snapshot()["t"]
+        live.wait_t(t_mode + 1.0)
+        driver.save_screenshot(str(ARTEFACTS / "03-mode-damping.png"))
+        driver.find_element(By.ID, "stop").click()
+        _wait(lambda: live.session.done.is_set(), what="the stop")
+    finally:
+        driver.quit()
+        live.server.stop()
+    live.thread.join(timeout=30)
+    res = live.session.results
+    assert res is not None and not res.completed  # stopped by the operator
+    ds = res.dataset
+    t, mode = ds["time"].values, ds["mode"].values
+    assert mode[0] == 2.0 and mode[-1] == 1.0  # positioning -> damping, in the results
+    t_switch = t[np.argmax(mode == 1.0)]
+    assert abs(t_switch - t_mode) <= 1.0
+    ev = [e[1] for e in json.loads(ds.attrs["events"])]
+    for text in ("operator: break line 3", "operator: mode -> damping", "operator: stop"):
+        assert text in ev
+    assert sorted(p.name for p in ARTEFACTS.glob("0*.png"))[:3] == [
+        "01-running.png",
+        "02-line-3-broken.png",
+        "03-mode-damping.png",
+    ]
