@@ -1,0 +1,116 @@
+"""The live console's cost and pacing (issue 16): full speed against the engine alone, and
+the jitter of the 1x pacing.
+
+1. Full speed: the ``thesis-study`` scenario run by the engine alone (``Simulation.run``),
+   then the same scenario through a :class:`~posmoor.console.session.ConsoleSession` at
+   ``speed 0`` (as fast as it goes) with its web server up and one WebSocket client reading
+   every snapshot, in the same process. Prints both wall times and the console's cost
+   ``(console - engine) / engine`` (target < 20 %).
+2. Pacing at 1x for ``--paced`` seconds (600 for the issue's ten minutes): after every
+   engine chunk the lag of the simulated clock behind the wall clock; prints its maximum,
+   RMS and 99th percentile (target: maximum < 50 ms).
+
+Prints, asserts nothing. Run:
+``.venv/bin/python benchmarks/bench_console.py [--duration S] [--paced S] [--scenario NAME]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import threading
+import time
+
+import numpy as np
+
+from posmoor.console.commands import SetSpeed
+from posmoor.console.server import ServerThread, bind_socket, create_app
+from posmoor.console.session import ConsoleSession
+from posmoor.scenario.loader import load_scenario
+from posmoor.simulation.engine import Simulation
+
+COST_TARGET = 0.20  # [-] console overhead at full speed (issue 16)
+LAG_TARGET = 0.050  # [s] largest lag of the simulated clock at 1x (issue 16)
+
+
+def _client(port: int, stop: threading.Event, counter: list) -> None:
+    from websockets.sync.client import connect
+
+    with connect(f"ws://127.0.0.1:{port}/ws", max_size=None) as ws:
+        while not stop.is_set():
+            try:
+                json.loads(ws.recv(timeout=0.5))
+                counter[0] += 1
+            except TimeoutError:
+                continue
+
+
+def _served(session: ConsoleSession):
+    sock = bind_socket("127.0.0.1", 0)
+    server = ServerThread(create_app(session, None), sock)
+    server.start()
+    stop, counter = threading.Event(), [0]
+    th = threading.Thread(target=_client, args=(server.port, stop, counter), daemon=True)
+    th.start()
+    return server, stop, th, counter
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--scenario", default="thesis-study")
+    ap.add_argument("--duration", type=float, default=1800.0, help="full-speed run [s]")
+    ap.add_argument("--paced", type=float, default=60.0, help="1x pacing run, wall [s]")
+    a = ap.parse_args()
+    sc = load_scenario(a.scenario, [f"duration={a.duration}"])
+    Simulation(load_scenario(a.scenario, ["duration=20"])).run()  # compile / load caches
+    ConsoleSession(load_scenario(a.scenario, ["duration=20"]), speed=0).run()
+
+    t0 = time.perf_counter()
+    Simulation(sc).run()
+    t_engine = time.perf_counter() - t0
+
+    session = ConsoleSession(sc, speed=0.0)
+    server, stop, th, counter = _served(session)
+    t0 = time.perf_counter()
+    session.run()
+    t_console = time.perf_counter() - t0
+    stop.set()
+    th.join(timeout=5)
+    server.stop()
+    cost = (t_console - t_engine) / t_engine
+    print(f"full speed, {a.scenario}, {a.duration:g} s simulated (same process):")
+    print(f"  engine alone  {t_engine:8.2f} s wall  ({a.duration / t_engine:7.0f}x real time)")
+    print(f"  console       {t_console:8.2f} s wall  ({a.duration / t_console:7.0f}x real time)")
+    print(f"  console cost  {100 * cost:+7.1f} %  (target < {100 * COST_TARGET:.0f} %)")
+    print(f"  snapshots sent to the client: {counter[0]}")
+
+    pc = load_scenario(a.scenario, [f"duration={a.paced + 30.0}"])
+    session = ConsoleSession(pc, speed=0.0)
+    orig = session._progress
+    # warm at full speed for the first 5 s of simulated time, then pace at 1x
+    switched = []
+
+    def progress(t, T):
+        if not switched and t >= 5.0:
+            switched.append(t)
+            session.apply(SetSpeed(type="speed", speed=1.0))
+        orig(t, T)
+        if switched and t >= switched[0] + a.paced:
+            session.stop()
+
+    session._progress = progress
+    server, stop, th, counter = _served(session)
+    session.run()
+    stop.set()
+    th.join(timeout=5)
+    server.stop()
+    lags = np.asarray(session.pacing.lags)
+    print(f"pacing at 1x over {a.paced:g} s ({lags.size} chunks, one WebSocket client):")
+    print(
+        f"  lag max {1e3 * lags.max():6.2f} ms, rms {1e3 * np.sqrt(np.mean(lags**2)):6.2f} ms, "
+        f"p99 {1e3 * np.percentile(lags, 99):6.2f} ms  (target: max < {1e3 * LAG_TARGET:.0f} ms)"
+    )
+
+
+if __name__ == "__main__":
+    main()
