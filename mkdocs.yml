@@ -23,6 +23,7 @@ nav:
       - Operability over North Sea weather: operability-study.md
       - Design check of the north-sea spread (DNV-OS-E301): design-check-north-sea.md
   - Design verification: design.md
+  - Live operator console: console.md
   - Reference:
       - Architecture (blocks, signals, data path): architecture.md
       - Conventions: conventions.md
