@@ -94,3 +94,42 @@ def test_pacing_at_1x_keeps_the_simulated_clock_within_50_ms():
     p = s.pacing
     assert p.n > 20  # one check per chunk over ~6 s
     assert p.max_lag < 0.050, f"max lag {p.max_lag * 1e3:.1f} ms"
+
+
+def test_position_reference_drift_and_freeze_reach_the_measurement():
+    """Injected through the declared ``position_fault`` input: a drift of 0.05 m/s north
+    adds 0.05 m/s x elapsed time to y_position (noise-free here); a freeze repeats it."""
+    sc = load_scenario(
+        "thesis-study",
+        [
+            "duration=60",
+            "sensors.position.noise_std=[0,0,0,0,0,0]",
+            "sensors.position.bias_std=[0,0,0,0,0,0]",
+        ],
+    )
+    s = ConsoleSession(sc, speed=0.0)
+    orig = s.operator.update
+    done = set()
+
+    def update(t, bus):
+        if t >= 20.0 and "drift" not in done:
+            done.add("drift")
+            s.submit('{"type": "position_reference", "action": "drift", "north_rate": 0.05}')
+        if t >= 40.0 and "freeze" not in done:
+            done.add("freeze")
+            s.submit('{"type": "position_reference", "action": "freeze"}')
+        orig(t, bus)
+
+    s.operator.update = update
+    ds = s.run().dataset
+    t = ds["time"].values
+    err = ds["y_position"].values[:, 0] - ds["eta"].values[:, 0]
+    ts = 0.4  # the position reference's sample time
+    # zero-order hold on the output grid: compare at the sensor's own samples
+    on = (t > 21.0) & (t < 39.0) & (np.abs(t / ts - np.round(t / ts)) < 1e-6)
+    expected = 0.05 * (t[on] - 20.0 + ts)  # one increment per sample from t = 20 s
+    assert np.allclose(err[on], expected, atol=0.05 * ts + 1e-9)
+    y = ds["y_position"].values[:, 0]
+    frozen = y[(t > 41.0)]
+    assert np.all(frozen == frozen[0])  # frozen: the same value repeated
+    assert np.ptp(ds["eta"].values[t > 41.0, 0]) > 0.0  # while the rig moves

@@ -27,7 +27,8 @@ def _drive(block, n, h, eta_fn=lambda t: np.zeros(6), nu_fn=lambda t: np.zeros(6
     for k in range(n):
         t = k * h
         for name in block.inputs:
-            bus[name] = inputs[name](t)
+            if name in inputs:  # optional inputs (an injected fault) keep their default
+                bus[name] = inputs[name](t)
         block.update(t, bus)
         out.append(np.array(bus[key]))
     return np.array(out)

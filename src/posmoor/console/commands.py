@@ -54,6 +54,15 @@ class BreakLine(_Cmd):
     line: int = Field(ge=1, le=1000, description="Line number, 1-based [-]")
 
 
+class PositionFault(_Cmd):
+    """Fault of the position reference (training): freeze it, drift it, or back to normal."""
+
+    type: Literal["position_reference"]
+    action: Literal["normal", "freeze", "drift"]
+    north_rate: float = Field(0.0, ge=-1.0, le=1.0, description="Drift rate north [m/s]")
+    east_rate: float = Field(0.0, ge=-1.0, le=1.0, description="Drift rate east [m/s]")
+
+
 class SetSpeed(_Cmd):
     """Pace the simulation at ``speed`` times real time (0: as fast as it can go)."""
 
@@ -82,11 +91,20 @@ class Stop(_Cmd):
 
 
 Command = Annotated[
-    SetMode | SetSetpoint | BreakLine | SetSpeed | Pause | Acknowledge | Stop,
+    SetMode | SetSetpoint | BreakLine | PositionFault | SetSpeed | Pause | Acknowledge | Stop,
     Field(discriminator="type"),
 ]
 _ADAPTER: TypeAdapter = TypeAdapter(Command)
-COMMAND_TYPES = ("mode", "setpoint", "break_line", "speed", "pause", "ack", "stop")
+COMMAND_TYPES = (
+    "mode",
+    "setpoint",
+    "break_line",
+    "position_reference",
+    "speed",
+    "pause",
+    "ack",
+    "stop",
+)
 
 
 @dataclass(frozen=True)
@@ -105,6 +123,8 @@ class ConsoleLimits:
         Largest horizontal distance of a setpoint from the scenario's own setpoint. [m]
     origin : (float, float)
         The scenario's setpoint (north, east). [m]
+    position_reference : bool
+        The scenario has a position reference whose faults can be injected.
     """
 
     n_lines: int = 0
@@ -112,6 +132,7 @@ class ConsoleLimits:
     setpoint: bool = False
     setpoint_radius: float = 0.0
     origin: tuple[float, float] = (0.0, 0.0)
+    position_reference: bool = False
 
 
 def parse_command(raw: str | bytes, limits: ConsoleLimits) -> BaseModel:
@@ -159,6 +180,9 @@ def _check_limits(cmd: BaseModel, lim: ConsoleLimits) -> None:
             raise CommandError("break_line: this scenario has no quasi-static lines to break")
         if cmd.line > lim.n_lines:
             raise CommandError(f"break_line.line = {cmd.line}; allowed: 1..{lim.n_lines}")
+    elif isinstance(cmd, PositionFault):
+        if not lim.position_reference:
+            raise CommandError("position_reference: this scenario has no position reference")
     elif isinstance(cmd, SetMode):
         if not lim.modes:
             raise CommandError("mode: this scenario's controller has no operator modes")

@@ -34,6 +34,7 @@ from posmoor.console.commands import (
     CommandError,
     ConsoleLimits,
     Pause,
+    PositionFault,
     SetMode,
     SetSetpoint,
     SetSpeed,
@@ -41,6 +42,7 @@ from posmoor.console.commands import (
     parse_command,
 )
 from posmoor.scenario.models import Scenario
+from posmoor.sensors.position import FAULT_DRIFT, FAULT_FREEZE, FAULT_NONE, U_POSITION_FAULT
 from posmoor.signals import U_POS3, Bus, Signal
 from posmoor.simulation.engine import Simulation
 from posmoor.supervision.config import MODES
@@ -71,11 +73,19 @@ class OperatorBlock:
         Initial [north, east, heading] [m, m, rad]; None: the block does not produce ``eta_r``.
     mode : str or None
         Initial mode (a name of posmoor.supervision.config.MODES); None: no ``mode`` signal.
+    position_fault : bool
+        Produce ``position_fault`` (the position reference's injected fault).
     """
 
     name = "operator"
 
-    def __init__(self, sample_time: float, setpoint=None, mode: str | None = None):
+    def __init__(
+        self,
+        sample_time: float,
+        setpoint=None,
+        mode: str | None = None,
+        position_fault: bool = False,
+    ):
         self.sample_time = float(sample_time)
         self.inputs: dict = {}
         self.outputs: dict[str, Signal] = {}
@@ -92,6 +102,10 @@ class OperatorBlock:
                 "1",
                 "control mode flag: index in " + ", ".join(f"{i} {m}" for i, m in enumerate(MODES)),
             )
+        if position_fault:
+            self.outputs["position_fault"] = Signal(
+                (3,), ("fault_field",), U_POSITION_FAULT, "injected position-reference fault"
+            )
         self.commands: queue.SimpleQueue = queue.SimpleQueue()
         self.break_line = None  # set by the session: Simulation.request_line_break
 
@@ -100,6 +114,8 @@ class OperatorBlock:
             bus["eta_r"] = self._setpoint0
         if self._mode0 is not None:
             bus["mode"] = MODE_FLAG[self._mode0]
+        if "position_fault" in self.outputs:
+            bus["position_fault"] = np.array([FAULT_NONE, 0.0, 0.0])
 
     def update(self, t: float, bus: Bus) -> None:
         while True:
@@ -112,6 +128,9 @@ class OperatorBlock:
                 bus["eta_r"] = np.array([cmd.north, cmd.east, math.radians(cmd.heading_deg)])
             elif isinstance(cmd, SetMode):
                 bus["mode"] = MODE_FLAG[cmd.mode]
+            elif isinstance(cmd, PositionFault):
+                kind = {"normal": FAULT_NONE, "freeze": FAULT_FREEZE, "drift": FAULT_DRIFT}
+                bus["position_fault"] = np.array([kind[cmd.action], cmd.north_rate, cmd.east_rate])
             bus.events.append((t, f"operator: {text}"))
             if isinstance(cmd, BreakLine) and self.break_line is not None:
                 self.break_line(cmd.line, "operator fault injection")
@@ -232,7 +251,10 @@ class ConsoleSession:
                 )
             )
         tick = sc.dt * max(1, round(0.2 / sc.dt))
-        self.operator = OperatorBlock(tick, setpoint, "positioning" if modes else None)
+        posref = sc.sensors is not None
+        self.operator = OperatorBlock(
+            tick, setpoint, "positioning" if modes else None, position_fault=posref
+        )
         self.simulation = Simulation(sc, blocks=[self.operator])
         sim = self.simulation
         self.operator.break_line = sim.request_line_break
@@ -244,6 +266,7 @@ class ConsoleSession:
             setpoint=setpoint is not None,
             setpoint_radius=float(setpoint_radius or self.watch_circles[1]),
             origin=origin,
+            position_reference=posref and "y_position" in sim.bus,
         )
         self.origin = origin
         self.geometry = self._geometry()
@@ -319,6 +342,7 @@ class ConsoleSession:
             "setpoint": lim.setpoint,
             "setpoint_radius": lim.setpoint_radius,
             "origin": list(lim.origin),
+            "position_reference": lim.position_reference,
         }
         with self._lock:
             g["history"] = list(self.history)
@@ -594,6 +618,13 @@ def _describe(cmd) -> str:
         )
     if isinstance(cmd, BreakLine):
         return f"break line {cmd.line}"
+    if isinstance(cmd, PositionFault):
+        if cmd.action == "drift":
+            return (
+                f"position reference drift (north {cmd.north_rate:g} m/s, "
+                f"east {cmd.east_rate:g} m/s)"
+            )
+        return f"position reference {cmd.action}"
     if isinstance(cmd, SetSpeed):
         return f"speed -> {cmd.speed:g}x" if cmd.speed > 0 else "speed -> full"
     if isinstance(cmd, Pause):

@@ -16,6 +16,10 @@ from posmoor.signals import U_POS6, Bus, Port, Signal
 
 # DOFs a 3-DOF reference (DGNSS + gyrocompass) delivers: x, y, psi.
 HORIZONTAL = (0, 1, 5)
+#: Units of the optional ``position_fault`` input (an operator's fault injection, e.g. the
+#: live console): [kind, north drift rate, east drift rate]; kind 0 none, 1 freeze, 2 drift.
+U_POSITION_FAULT = "1 (kind: 0 none, 1 freeze, 2 drift), m/s (north, east drift rate)"
+FAULT_NONE, FAULT_FREEZE, FAULT_DRIFT = 0.0, 1.0, 2.0
 
 
 class PositionReference:
@@ -37,7 +41,10 @@ class PositionReference:
         self.cfg = cfg
         self.sample_time = float(sample_time)
         self.seed = int(seed)
-        self.inputs = {"eta": Port((6,), U_POS6)}
+        self.inputs = {
+            "eta": Port((6,), U_POS6),
+            "position_fault": Port((3,), U_POSITION_FAULT, optional=True),
+        }
         self.outputs = {
             "y_position": Signal(
                 (6,), ("dof",), U_POS6, "position reference measurement (NaN: no fix)"
@@ -61,6 +68,9 @@ class PositionReference:
         self._delay = DelayLine(c.latency_samples)
         self._faults = FaultState(self.cfg.faults, 6)
         self._noise_std = np.asarray(c.noise_std)
+        self._injected = "position_fault" in bus  # fixed for the run
+        self._last = np.full(6, np.nan)
+        self._drift = np.zeros(6)
         bus["y_position"] = np.full(6, np.nan)
 
     def update(self, t: float, bus: Bus) -> None:
@@ -71,4 +81,20 @@ class PositionReference:
         y = self._delay.push(bus["eta"] + b + v)
         y[~self.mask] = np.nan
         y = self._faults.apply(t, y)
+        if self._injected:
+            y = self._inject(bus["position_fault"], y)
         bus["y_position"] = y
+
+    def _inject(self, f, y):
+        """An injected fault: freeze (the last output repeated) or drift (a ramp in north and
+        east growing at the given rates [m/s] while it lasts); none: the drift is cleared."""
+        kind = f[0]
+        if kind == FAULT_FREEZE:
+            return self._last.copy()
+        if kind == FAULT_DRIFT:
+            self._drift[:2] += f[1:3] * self.sample_time
+            y = y + self._drift
+        else:
+            self._drift[:] = 0.0
+        self._last = y.copy()
+        return y

@@ -28,6 +28,13 @@
     $("faults").innerHTML = "";
     for (let i = 1; i <= lim.n_lines; i++)
       button($("faults"), "break-line-" + i, "break line " + i, { type: "break_line", line: i });
+    if (lim.position_reference) {
+      const d = document.createElement("div"); d.textContent = "position reference: ";
+      button(d, "posref-freeze", "freeze", { type: "position_reference", action: "freeze" });
+      button(d, "posref-drift", "drift 5 cm/s north", { type: "position_reference", action: "drift", north_rate: 0.05, east_rate: 0 });
+      button(d, "posref-normal", "normal", { type: "position_reference", action: "normal" });
+      $("faults").appendChild(d);
+    }
     $("sp-n").value = lim.origin[0]; $("sp-e").value = lim.origin[1];
     (info.history || []).forEach(addHist);
   }
