@@ -133,3 +133,34 @@ def test_position_reference_drift_and_freeze_reach_the_measurement():
     frozen = y[(t > 41.0)]
     assert np.all(frozen == frozen[0])  # frozen: the same value repeated
     assert np.ptp(ds["eta"].values[t > 41.0, 0]) > 0.0  # while the rig moves
+
+
+def test_failed_thruster_stops_and_the_allocation_redistributes():
+    """Trip thruster 2 at 20 s through the declared ``thruster_trip`` input: its shaft runs
+    down (thrust and power to zero), the allocation stops commanding it, both log events."""
+    import json
+
+    sc = load_scenario("thesis-study", ["duration=60"])
+    s = ConsoleSession(sc, speed=0.0)
+    assert s.limits.n_thrusters == 8
+    orig = s.operator.update
+    done = []
+
+    def update(t, bus):
+        if t >= 20.0 and not done:
+            done.append(t)
+            s.submit('{"type": "fail_thruster", "thruster": 2}')
+        orig(t, bus)
+
+    s.operator.update = update
+    ds = s.run().dataset
+    t = ds["time"].values
+    thrust = ds["thrust"].values[:, 1]
+    cmd = ds["thrust_cmd"].values[:, 1]
+    assert np.abs(thrust[(t > 5) & (t < 19.5)]).max() > 1e3
+    assert np.all(cmd[t > 21.0] == 0.0)  # the allocation no longer uses it
+    assert np.abs(thrust[t > 50.0]).max() < 0.01 * np.abs(thrust[(t > 5) & (t < 19.5)]).max()
+    ev = [e[1] for e in json.loads(ds.attrs["events"])]
+    assert "operator: fail thruster 2" in ev
+    assert any(e.startswith("thruster 2 failed (stopped)") for e in ev)
+    assert any("failure of thruster 2 (stopped) taken into account" in e for e in ev)

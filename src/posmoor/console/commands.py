@@ -54,6 +54,13 @@ class BreakLine(_Cmd):
     line: int = Field(ge=1, le=1000, description="Line number, 1-based [-]")
 
 
+class FailThruster(_Cmd):
+    """Trip a thruster's drive (training fault injection): its shaft runs down."""
+
+    type: Literal["fail_thruster"]
+    thruster: int = Field(ge=1, le=64, description="Thruster number, 1-based [-]")
+
+
 class PositionFault(_Cmd):
     """Fault of the position reference (training): freeze it, drift it, or back to normal."""
 
@@ -91,7 +98,15 @@ class Stop(_Cmd):
 
 
 Command = Annotated[
-    SetMode | SetSetpoint | BreakLine | PositionFault | SetSpeed | Pause | Acknowledge | Stop,
+    SetMode
+    | SetSetpoint
+    | BreakLine
+    | FailThruster
+    | PositionFault
+    | SetSpeed
+    | Pause
+    | Acknowledge
+    | Stop,
     Field(discriminator="type"),
 ]
 _ADAPTER: TypeAdapter = TypeAdapter(Command)
@@ -99,6 +114,7 @@ COMMAND_TYPES = (
     "mode",
     "setpoint",
     "break_line",
+    "fail_thruster",
     "position_reference",
     "speed",
     "pause",
@@ -125,6 +141,8 @@ class ConsoleLimits:
         The scenario's setpoint (north, east). [m]
     position_reference : bool
         The scenario has a position reference whose faults can be injected.
+    n_thrusters : int
+        Thrusters in the loop that can be tripped (0: none).
     """
 
     n_lines: int = 0
@@ -133,6 +151,7 @@ class ConsoleLimits:
     setpoint_radius: float = 0.0
     origin: tuple[float, float] = (0.0, 0.0)
     position_reference: bool = False
+    n_thrusters: int = 0
 
 
 def parse_command(raw: str | bytes, limits: ConsoleLimits) -> BaseModel:
@@ -180,6 +199,13 @@ def _check_limits(cmd: BaseModel, lim: ConsoleLimits) -> None:
             raise CommandError("break_line: this scenario has no quasi-static lines to break")
         if cmd.line > lim.n_lines:
             raise CommandError(f"break_line.line = {cmd.line}; allowed: 1..{lim.n_lines}")
+    elif isinstance(cmd, FailThruster):
+        if lim.n_thrusters == 0:
+            raise CommandError("fail_thruster: this scenario has no thrusters in the loop")
+        if cmd.thruster > lim.n_thrusters:
+            raise CommandError(
+                f"fail_thruster.thruster = {cmd.thruster}; allowed: 1..{lim.n_thrusters}"
+            )
     elif isinstance(cmd, PositionFault):
         if not lim.position_reference:
             raise CommandError("position_reference: this scenario has no position reference")

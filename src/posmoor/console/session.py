@@ -31,6 +31,7 @@ import numpy as np
 from posmoor.console.commands import (
     Acknowledge,
     BreakLine,
+    FailThruster,
     CommandError,
     ConsoleLimits,
     Pause,
@@ -45,6 +46,7 @@ from posmoor.scenario.models import Scenario
 from posmoor.sensors.position import FAULT_DRIFT, FAULT_FREEZE, FAULT_NONE, U_POSITION_FAULT
 from posmoor.signals import U_POS3, Bus, Signal
 from posmoor.simulation.engine import Simulation
+from posmoor.simulation.plant import build_plant
 from posmoor.supervision.config import MODES
 
 #: Operator modes the console offers, as flags of the ``mode`` signal (index in MODES).
@@ -75,6 +77,8 @@ class OperatorBlock:
         Initial mode (a name of posmoor.supervision.config.MODES); None: no ``mode`` signal.
     position_fault : bool
         Produce ``position_fault`` (the position reference's injected fault).
+    n_thrusters : int
+        Produce ``thruster_trip`` (n,) for the allocation and thruster blocks (0: not).
     """
 
     name = "operator"
@@ -85,6 +89,7 @@ class OperatorBlock:
         setpoint=None,
         mode: str | None = None,
         position_fault: bool = False,
+        n_thrusters: int = 0,
     ):
         self.sample_time = float(sample_time)
         self.inputs: dict = {}
@@ -106,6 +111,11 @@ class OperatorBlock:
             self.outputs["position_fault"] = Signal(
                 (3,), ("fault_field",), U_POSITION_FAULT, "injected position-reference fault"
             )
+        self.n_thrusters = int(n_thrusters)
+        if n_thrusters:
+            self.outputs["thruster_trip"] = Signal(
+                (n_thrusters,), ("thruster",), "1", "thruster tripped by the operator (1)"
+            )
         self.commands: queue.SimpleQueue = queue.SimpleQueue()
         self.break_line = None  # set by the session: Simulation.request_line_break
 
@@ -116,6 +126,8 @@ class OperatorBlock:
             bus["mode"] = MODE_FLAG[self._mode0]
         if "position_fault" in self.outputs:
             bus["position_fault"] = np.array([FAULT_NONE, 0.0, 0.0])
+        if self.n_thrusters:
+            bus["thruster_trip"] = np.zeros(self.n_thrusters)
 
     def update(self, t: float, bus: Bus) -> None:
         while True:
@@ -128,6 +140,8 @@ class OperatorBlock:
                 bus["eta_r"] = np.array([cmd.north, cmd.east, math.radians(cmd.heading_deg)])
             elif isinstance(cmd, SetMode):
                 bus["mode"] = MODE_FLAG[cmd.mode]
+            elif isinstance(cmd, FailThruster):
+                bus["thruster_trip"][cmd.thruster - 1] = 1.0
             elif isinstance(cmd, PositionFault):
                 kind = {"normal": FAULT_NONE, "freeze": FAULT_FREEZE, "drift": FAULT_DRIFT}
                 bus["position_fault"] = np.array([kind[cmd.action], cmd.north_rate, cmd.east_rate])
@@ -252,10 +266,20 @@ class ConsoleSession:
             )
         tick = sc.dt * max(1, round(0.2 / sc.dt))
         posref = sc.sensors is not None
+        plant = build_plant(sc, int(round(sc.duration / sc.dt)))
+        n_thr = 0
+        if sc.thrusters is not None and sc.thrusters.enabled:
+            from posmoor.thrusters.rig import vessel_thrusters
+
+            n_thr = len(vessel_thrusters(plant.vessel))
         self.operator = OperatorBlock(
-            tick, setpoint, "positioning" if modes else None, position_fault=posref
+            tick,
+            setpoint,
+            "positioning" if modes else None,
+            position_fault=posref,
+            n_thrusters=n_thr,
         )
-        self.simulation = Simulation(sc, blocks=[self.operator])
+        self.simulation = Simulation(sc, blocks=[self.operator], plant=plant)
         sim = self.simulation
         self.operator.break_line = sim.request_line_break
         p = sim.plant
@@ -267,6 +291,7 @@ class ConsoleSession:
             setpoint_radius=float(setpoint_radius or self.watch_circles[1]),
             origin=origin,
             position_reference=posref and "y_position" in sim.bus,
+            n_thrusters=n_thr if "thrust" in sim.bus else 0,
         )
         self.origin = origin
         self.geometry = self._geometry()
@@ -343,6 +368,7 @@ class ConsoleSession:
             "setpoint_radius": lim.setpoint_radius,
             "origin": list(lim.origin),
             "position_reference": lim.position_reference,
+            "n_thrusters": lim.n_thrusters,
         }
         with self._lock:
             g["history"] = list(self.history)
@@ -618,6 +644,8 @@ def _describe(cmd) -> str:
         )
     if isinstance(cmd, BreakLine):
         return f"break line {cmd.line}"
+    if isinstance(cmd, FailThruster):
+        return f"fail thruster {cmd.thruster}"
     if isinstance(cmd, PositionFault):
         if cmd.action == "drift":
             return (

@@ -130,6 +130,8 @@ class AllocationBlock:
             nf = len(config.failures)
             self.inputs["azimuth"] = Port((r,), "rad", delayed=True)
             self.inputs["thruster_fault_angle"] = Port((nf,), "rad", delayed=True)
+        # a trip injected during the run (e.g. the live console's operator): 1 = tripped
+        self.inputs["thruster_trip"] = Port((r,), "1", optional=True, default=0.0)
         self.outputs = {
             "thrust_cmd": _thruster_signal("N", "commanded thrust, negative astern", r),
             "alpha_cmd": _thruster_signal("rad", "commanded azimuth angle from body x to y", r),
@@ -173,6 +175,8 @@ class AllocationBlock:
         self._lossy = False
         self._injected = "thruster_fault_angle" in bus
         self._azimuth = "azimuth" in bus
+        self._trip_in = "thruster_trip" in bus
+        self._tripped = np.zeros(r, dtype=bool)
         if self.open_loop:
             bus["tau_demand"] = self.open_loop_demand(t0)
         bus["thrust_cmd"] = np.zeros(r)
@@ -211,6 +215,11 @@ class AllocationBlock:
         else:
             demand = bus["tau_demand"].copy()
         noticed = self._notice_failures(t, bus) if self._pending else []
+        if self._trip_in:
+            for i in np.flatnonzero((bus["thruster_trip"] > 0.5) & ~self._tripped):
+                self._tripped[i] = True
+                self.allocator.mark_failed(int(i), "stopped")
+                noticed.append(f"thruster {i + 1} (stopped)")
         if isinstance(self.allocator, QPAllocator):
             az = bus["azimuth"].copy() if self._azimuth else None
             res = self.allocator.allocate(demand, dt=self.sample_time, alpha_present=az)
@@ -272,6 +281,8 @@ class ThrusterBlock:
         self.inputs = {
             "thrust_cmd": Port((r,), "N"),
             "alpha_cmd": Port((r,), "rad"),
+            # a trip injected during the run (e.g. the live console's operator): 1 = tripped
+            "thruster_trip": Port((r,), "1", optional=True, default=0.0),
         }
         self.outputs = {
             "thruster_fault_angle": Signal(
@@ -311,6 +322,8 @@ class ThrusterBlock:
         self._pending = sorted(enumerate(self.config.failures), key=lambda kf: kf[1].time)
         self._fault_angle = np.full(len(self.config.failures), np.nan)
         bus["thruster_fault_angle"] = self._fault_angle
+        self._trip_in = "thruster_trip" in bus
+        self._tripped = np.zeros(r, dtype=bool)
         self._write(bus, self.bank.output())
 
     def _write(self, bus: Bus, out: Any) -> None:
@@ -348,6 +361,13 @@ class ThrusterBlock:
         self._t_last = t
         if self._pending and self._inject(t, bus):
             out = None  # a thrust loss takes effect at once
+        if self._trip_in:
+            for i in np.flatnonzero((bus["thruster_trip"] > 0.5) & ~self._tripped):
+                self._tripped[i] = True
+                self.bank.mark_failed(int(i), "stopped")
+                msg = f"thruster {i + 1} failed (stopped): drive tripped, shaft running down"
+                bus.events.append((t, msg))
+                out = None
         if out is None:
             out = self.bank.output()
         # copies: the commands are held until the next update whatever the bus does

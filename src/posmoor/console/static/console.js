@@ -28,6 +28,8 @@
     $("faults").innerHTML = "";
     for (let i = 1; i <= lim.n_lines; i++)
       button($("faults"), "break-line-" + i, "break line " + i, { type: "break_line", line: i });
+    for (let i = 1; i <= (lim.n_thrusters || 0); i++)
+      button($("faults"), "fail-thruster-" + i, "fail thruster " + i, { type: "fail_thruster", thruster: i });
     if (lim.position_reference) {
       const d = document.createElement("div"); d.textContent = "position reference: ";
       button(d, "posref-freeze", "freeze", { type: "position_reference", action: "freeze" });
