@@ -31,9 +31,9 @@ import numpy as np
 from posmoor.console.commands import (
     Acknowledge,
     BreakLine,
-    FailThruster,
     CommandError,
     ConsoleLimits,
+    FailThruster,
     Pause,
     PositionFault,
     SetMode,
