@@ -72,6 +72,7 @@ def test_console_run_to_the_end_writes_results_like_run(tmp_path):
             "--port",
             "0",
             "--no-probe",
+            "--no-plots",
             "-o",
             str(out),
         ],

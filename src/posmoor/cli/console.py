@@ -73,6 +73,7 @@ def console(
     overwrite: Annotated[
         bool, typer.Option(help="Replace the results of an earlier run in the output folder")
     ] = False,
+    plots: Annotated[bool, typer.Option(help="Write PNG plots")] = True,
     probe: Annotated[
         bool, typer.Option(help="Measure the speed the machine holds before starting")
     ] = True,
@@ -141,7 +142,7 @@ def console(
         sock.close()
     if session.behind:
         print_warning(session.behind)
-    files = res.save(outdir, plots=res.completed)
+    files = res.save(outdir, plots=plots and res.completed)
     p = session.pacing
     out.print(
         f"[bold]{escape(sc.name)}[/]: {res.dataset.attrs.get('wall_time_s', 0):.0f} s wall, "
