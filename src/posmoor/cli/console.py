@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import signal
+import threading
 from pathlib import Path
 from typing import Annotated
 
@@ -132,11 +134,24 @@ def console(
         if tok and token == "auto":
             out.print(f"access token (generated): {escape(tok)}")
         out.print("stop with the page's stop button or Ctrl-C; the results are written then")
+        # Ctrl-C and SIGTERM stop the run at the next chunk; the results are written then
+        # (later signals are ignored while that happens). Handlers only in the main thread.
+        signals_seen: list[int] = []
+
+        def _on_signal(signum: int, frame: object) -> None:
+            signals_seen.append(signum)
+            session.stop()
+
+        main = threading.current_thread() is threading.main_thread()
+        handled = (signal.SIGINT, signal.SIGTERM) if main else ()
+        previous = {sig: signal.signal(sig, _on_signal) for sig in handled}
         try:
             res = session.run()
         except SimulationDiverged as e:
             fail(str(e), 3)
         finally:
+            for sig, handler in previous.items():
+                signal.signal(sig, handler)
             server.stop()
     finally:
         sock.close()
@@ -152,3 +167,5 @@ def console(
     for key, val in files.items():
         for v in val if isinstance(val, list) else [val]:
             out.print(f"  {escape(str(key))}: {escape(str(v))}")
+    if not res.completed:
+        err.print("[yellow]stopped: results written up to the stop (completed = false)[/]")
