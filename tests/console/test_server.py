@@ -101,6 +101,8 @@ def test_bad_commands_rejected_and_the_simulation_goes_on(live):
         assert not r["ok"] and "unknown command" in r["error"]
         ws.send("not json at all")
         assert "not JSON" in _reply(ws)["error"]
+        ws.send(b"\xff\xfe\x00 binary garbage")
+        assert "not JSON" in _reply(ws)["error"]
         ws.send(json.dumps({"type": "setpoint", "north": 2, "east": 1, "heading_deg": 3}))
         assert _reply(ws)["ok"]
     live.wait_t(t0 + 1.0)  # the run goes on

@@ -227,7 +227,13 @@ def create_app(session: ConsoleSession, token: str | None = None):
         task = asyncio.create_task(sender())
         try:
             while True:
-                msg = await websocket.receive_text()
+                frame = await websocket.receive()
+                if frame["type"] == "websocket.disconnect":
+                    break
+                # text or binary: both are validated as a command (bytes must be UTF-8 JSON)
+                msg = frame.get("text")
+                if msg is None:
+                    msg = frame.get("bytes") or b""
                 if not limit.allow():
                     reply = {"type": "reply", "ok": False, "error": "rate limit: slow down"}
                 else:
