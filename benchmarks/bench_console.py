@@ -4,8 +4,8 @@ the jitter of the 1x pacing.
 1. Full speed: the ``thesis-study`` scenario run by the engine alone (``Simulation.run``),
    then the same scenario through a :class:`~posmoor.console.session.ConsoleSession` at
    ``speed 0`` (as fast as it goes) with its web server up and one WebSocket client reading
-   every snapshot, in the same process. Prints both wall times and the console's cost
-   ``(console - engine) / engine`` (target < 20 %).
+   every snapshot (in a process of its own, as a browser is). Prints both wall times and the
+   console's cost ``(console - engine) / engine`` (target < 20 %).
 2. Pacing at 1x for ``--paced`` seconds (600 for the issue's ten minutes): after every
    engine chunk the lag of the simulated clock behind the wall clock; prints its maximum,
    RMS and 99th percentile (target: maximum < 50 ms).
@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import argparse
 import json
-import threading
+import multiprocessing as mp
 import time
 
 import numpy as np
@@ -33,14 +33,16 @@ COST_TARGET = 0.20  # [-] console overhead at full speed (issue 16)
 LAG_TARGET = 0.050  # [s] largest lag of the simulated clock at 1x (issue 16)
 
 
-def _client(port: int, stop: threading.Event, counter: list) -> None:
+def _client(port: int, stop, counter) -> None:
+    """A page stand-in in its own process (a browser is one): reads every snapshot."""
     from websockets.sync.client import connect
 
     with connect(f"ws://127.0.0.1:{port}/ws", max_size=None) as ws:
         while not stop.is_set():
             try:
                 json.loads(ws.recv(timeout=0.5))
-                counter[0] += 1
+                with counter.get_lock():
+                    counter.value += 1
             except TimeoutError:
                 continue
 
@@ -49,10 +51,14 @@ def _served(session: ConsoleSession):
     sock = bind_socket("127.0.0.1", 0)
     server = ServerThread(create_app(session, None), sock)
     server.start()
-    stop, counter = threading.Event(), [0]
-    th = threading.Thread(target=_client, args=(server.port, stop, counter), daemon=True)
-    th.start()
-    return server, stop, th, counter
+    ctx = mp.get_context("spawn")
+    stop, counter = ctx.Event(), ctx.Value("i", 0)
+    proc = ctx.Process(target=_client, args=(server.port, stop, counter), daemon=True)
+    proc.start()
+    end = time.monotonic() + 30
+    while counter.value == 0 and time.monotonic() < end:  # connected and reading
+        time.sleep(0.05)
+    return server, stop, proc, counter
 
 
 def main() -> None:
@@ -60,29 +66,37 @@ def main() -> None:
     ap.add_argument("--scenario", default="thesis-study")
     ap.add_argument("--duration", type=float, default=1800.0, help="full-speed run [s]")
     ap.add_argument("--paced", type=float, default=60.0, help="1x pacing run, wall [s]")
+    ap.add_argument("--repeat", type=int, default=3, help="interleaved full-speed repeats")
     a = ap.parse_args()
     sc = load_scenario(a.scenario, [f"duration={a.duration}"])
     Simulation(load_scenario(a.scenario, ["duration=20"])).run()  # compile / load caches
     ConsoleSession(load_scenario(a.scenario, ["duration=20"]), speed=0).run()
 
-    t0 = time.perf_counter()
-    Simulation(sc).run()
-    t_engine = time.perf_counter() - t0
-
-    session = ConsoleSession(sc, speed=0.0)
-    server, stop, th, counter = _served(session)
-    t0 = time.perf_counter()
-    session.run()
-    t_console = time.perf_counter() - t0
-    stop.set()
-    th.join(timeout=5)
-    server.stop()
+    # interleaved repeats, the minimum of each: the machine is shared, its load varies
+    t_eng, t_con, reads = [], [], 0
+    for _ in range(a.repeat):
+        t0 = time.perf_counter()
+        Simulation(sc).run()
+        t_eng.append(time.perf_counter() - t0)
+        session = ConsoleSession(sc, speed=0.0)
+        server, stop, th, counter = _served(session)
+        t0 = time.perf_counter()
+        session.run()
+        t_con.append(time.perf_counter() - t0)
+        stop.set()
+        th.join(timeout=5)
+        server.stop()
+        reads += counter.value
+    t_engine, t_console = min(t_eng), min(t_con)
     cost = (t_console - t_engine) / t_engine
-    print(f"full speed, {a.scenario}, {a.duration:g} s simulated (same process):")
+    print(f"full speed, {a.scenario}, {a.duration:g} s simulated, best of {a.repeat}:")
     print(f"  engine alone  {t_engine:8.2f} s wall  ({a.duration / t_engine:7.0f}x real time)")
     print(f"  console       {t_console:8.2f} s wall  ({a.duration / t_console:7.0f}x real time)")
     print(f"  console cost  {100 * cost:+7.1f} %  (target < {100 * COST_TARGET:.0f} %)")
-    print(f"  snapshots sent to the client: {counter[0]}")
+    print(f"  snapshots read by the client (another process): {reads}")
+    print(
+        f"  all runs: engine {[round(x, 2) for x in t_eng]}, console {[round(x, 2) for x in t_con]}"
+    )
 
     pc = load_scenario(a.scenario, [f"duration={a.paced + 30.0}"])
     session = ConsoleSession(pc, speed=0.0)

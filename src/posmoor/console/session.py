@@ -147,7 +147,10 @@ class OperatorBlock:
                 bus["position_fault"] = np.array([kind[cmd.action], cmd.north_rate, cmd.east_rate])
             bus.events.append((t, f"operator: {text}"))
             if isinstance(cmd, BreakLine) and self.break_line is not None:
-                self.break_line(cmd.line, "operator fault injection")
+                try:  # validated against the limits already; never stop the run over it
+                    self.break_line(cmd.line, "operator fault injection")
+                except ValueError as err:
+                    bus.events.append((t, f"operator: break line {cmd.line} refused: {err}"))
 
 
 @dataclass
@@ -319,6 +322,9 @@ class ConsoleSession:
         self.results = None
         self.done = threading.Event()
         self._mbl = np.asarray(self.geometry["mbl"], dtype=float)
+        self._tensions = "line_tension" in sim.bus and self._mbl.size > 0
+        self._t_alarm = self.tension_alarm * self._mbl  # [N]
+        self._tension_on = False
         self._t = 0.0
 
     # --- what the page gets --------------------------------------------------------------
@@ -531,7 +537,8 @@ class ConsoleSession:
                 w in low for w in ("broke", "fault", "fail", "detected", "lost")
             ):
                 self._raise_alarm(float(te), "fault", text, f"{text} (t = {te:.1f} s)")
-        if "line_tension" in bus and self._mbl.size:
+        # the tension check costs one comparison per chunk until an alarm is on
+        if self._tensions and (self._tension_on or (bus["line_tension"] > self._t_alarm).any()):
             ratio = bus["line_tension"] / self._mbl
             for i in np.flatnonzero(ratio > self.tension_alarm):
                 self._raise_alarm(
@@ -541,13 +548,12 @@ class ConsoleSession:
                     f"line {i + 1} tension {ratio[i]:.0%} of MBL "
                     f"(alarm at {self.tension_alarm:.0%})",
                 )
+            on = False
             for key, a in self.alarms.items():
-                if (
-                    key[0] == "tension"
-                    and a.active
-                    and ratio[int(key[1]) - 1] <= self.tension_alarm
-                ):
-                    a.active = False
+                if key[0] == "tension" and a.active:
+                    a.active = bool(ratio[int(key[1]) - 1] > self.tension_alarm)
+                    on = on or a.active
+            self._tension_on = on
         off = self._offset(bus)
         if off > self.watch_circles[1]:
             self._raise_alarm(
@@ -559,6 +565,8 @@ class ConsoleSession:
         else:
             self._clear_alarm("offset", "position")
         # acknowledged and cleared alarms leave the list
+        if not self.alarms:
+            return
         with self._lock:
             for key in [k for k, a in self.alarms.items() if a.acked and not a.active]:
                 del self.alarms[key]
