@@ -164,3 +164,50 @@ def test_failed_thruster_stops_and_the_allocation_redistributes():
     assert "operator: fail thruster 2" in ev
     assert any(e.startswith("thruster 2 failed (stopped)") for e in ev)
     assert any("failure of thruster 2 (stopped) taken into account" in e for e in ev)
+
+
+def test_a_speed_it_cannot_hold_raises_the_pacing_alarm_with_the_speed_it_holds():
+    sc = load_scenario("thesis-study", ["duration=20000"])
+    s = ConsoleSession(sc, speed=1000.0)  # some hundred times real time is all it holds
+    orig = s._progress
+
+    def progress(t, T):
+        orig(t, T)
+        if s.behind:
+            s.stop()
+
+    s._progress = progress
+    res = s.run()
+    assert not res.completed
+    assert s.behind.startswith("cannot keep 1000x real time: the machine holds about")
+    held = float(s.behind.rsplit("about ", 1)[1].rstrip("x"))
+    rtf = res.dataset.attrs["real_time_factor"]
+    assert 0.3 * rtf < held < 3.0 * rtf  # the engine's own rate, not the asked one
+    assert any(a.kind == "pacing" for a in s.alarms.values())
+
+
+def test_pause_holds_the_simulated_clock_and_resume_goes_on():
+    import time
+
+    from posmoor.console.commands import Pause
+
+    sc = load_scenario("thesis-study", ["duration=600"])
+    s = ConsoleSession(sc, speed=20.0, paused=False)
+    th = threading.Thread(target=s.run, daemon=True)
+    th.start()
+    end = time.monotonic() + 60
+    while s.snapshot()["t"] < 2.0 and time.monotonic() < end:
+        time.sleep(0.02)
+    s.apply(Pause(type="pause", paused=True))
+    time.sleep(0.3)
+    t1 = s.snapshot()["t"]
+    time.sleep(1.0)
+    assert s.snapshot()["t"] == t1 and s.snapshot()["paused"]
+    s.apply(Pause(type="pause", paused=False))
+    time.sleep(1.0)
+    t2 = s.snapshot()["t"]
+    assert t2 > t1 + 5.0  # 20x for about a second
+    s.stop()
+    th.join(timeout=30)
+    texts = [e[1] for e in s.events]
+    assert "operator: pause" in texts and "operator: resume" in texts

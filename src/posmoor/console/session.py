@@ -305,6 +305,7 @@ class ConsoleSession:
         self._wall_ref = None
         self._sim_ref = 0.0
         self._slept = 0.0
+        self._t_paced: float | None = None
         self._pending_events: queue.SimpleQueue = queue.SimpleQueue()
         self.pacing = PacingStats()
         self.behind: str | None = None
@@ -489,6 +490,8 @@ class ConsoleSession:
         now = time.perf_counter()
         if self._wall_ref is None:
             self._wall_ref, self._sim_ref, self._slept = now, t, 0.0
+            if self._t_paced is None:
+                self._t_paced = now
             return
         due = self._wall_ref + (t - self._sim_ref) / speed
         if due > now:
@@ -499,8 +502,8 @@ class ConsoleSession:
         lag = now - due if now > due else 0.0
         self.pacing.add(lag)
         if lag > 1.0:  # more than a second behind: say so, with the speed it holds
-            # (the first stall after an anchor within 5 s is start-up: compiles, caches)
-            if now - self._wall_ref > 5.0:
+            # (a stall in the first 5 s of pacing is start-up: compiles, caches)
+            if now - self._t_paced > 5.0:
                 work = max(now - self._wall_ref - self._slept, 1e-9)
                 held = (t - self._sim_ref) / work
                 self.behind = (
