@@ -24,6 +24,7 @@ nav:
       - Design check of the north-sea spread (DNV-OS-E301): design-check-north-sea.md
   - Design verification: design.md
   - Live operator console: console.md
+  - Hardware in the loop and FMU co-simulation: hil-and-fmu.md
   - Reference:
       - Architecture (blocks, signals, data path): architecture.md
       - Conventions: conventions.md

@@ -67,19 +67,21 @@ def test_console_page_break_line_and_mode_switch(tmp_path):
         assert frames("plan") > f0 and frames("c-tension") > c0  # plan view and charts update
         driver.save_screenshot(str(ARTEFACTS / "01-running.png"))
 
+        t_click = sim_t()  # the page's simulated clock when the operator clicks
         driver.find_element(By.ID, "break-line-3").click()
-        t_click = live.session.snapshot()["t"]
-        texts = lambda sel: driver.execute_script(  # noqa: E731
-            "return [...document.querySelectorAll(arguments[0])].map(e => e.textContent)", sel
+        # the page's clock at the moment it first shows both the alarm and the event
+        seen = _wait(
+            lambda: driver.execute_script(
+                "const has = (sel) => [...document.querySelectorAll(sel)]"
+                "  .some(e => e.textContent.includes('line 3 broke'));"
+                "return has('#alarms li') && has('#events li')"
+                "  ? Number(document.getElementById('time').textContent) : null"
+            ),
+            what="the line-3 alarm and event",
         )
-        _wait(
-            lambda: any("line 3 broke" in a for a in texts("#alarms li")),
-            what="the line-3 alarm",
-        )
-        _wait(lambda: any("line 3 broke" in e for e in texts("#events li")), what="the event")
         t_event = [t for t, txt in live.session.events if txt.startswith("line 3 broke")][0]
-        t_seen = sim_t()
-        assert t_event - t_click <= 2.0 and t_seen - t_click <= 2.0
+        assert seen - t_click <= 2.0, (t_click, seen)
+        assert t_event - t_click <= 2.0, (t_click, t_event)
         driver.save_screenshot(str(ARTEFACTS / "02-line-3-broken.png"))
         # the broken line is drawn dashed grey on the plan view: and acknowledged on click
         driver.find_element(By.CSS_SELECTOR, "#alarms li.fault button").click()

@@ -68,6 +68,9 @@ def _register_blocks() -> None:
     from posmoor.cli import console as cli_console  # posmoor console (issue 16)
 
     app.registered_commands += cli_console.app.registered_commands
+    from posmoor.cli import hil as cli_hil  # posmoor fmu build (issue 16)
+
+    app.add_typer(cli_hil.app, name="fmu")
 
 
 _register_blocks()
