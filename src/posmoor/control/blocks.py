@@ -44,6 +44,11 @@ _RATE_INPUTS = {"observer": ("nu_hat", U_VEL6), "gyro": ("y_gyro", _U_GYRO), "tr
 #: control.feedback -> the (position, velocity) signals the laws feed back
 FEEDBACK_INPUTS = {"observer": ("eta_hat", "nu_hat"), "true-state": ("eta", "nu")}
 _TWO_PI = 2.0 * np.pi
+#: Flags of the controller's optional ``mode`` input (an operator's or a supervisor's mode:
+#: the index in posmoor.supervision.config.MODES, a test checks they agree). Passive: no
+#: thrust demand, the integrator held; damping: roll-pitch damping only; any higher mode
+#: (positioning, ...) or no ``mode`` producer: the whole law.
+MODE_PASSIVE, MODE_DAMPING = 0.0, 1.0
 
 
 #: Deprecated, used by no law (issue 10): the depth of the CyberRig I azimuths, 23 m full
@@ -360,6 +365,7 @@ class PositionMooringController:
             "y_wind": Port((2,), "m/s (speed), rad (going-to direction)", optional=True),
             "allocation_residual": Port((6,), U_LOAD6, delayed=True, optional=True),
             "allocation_saturated": Port((), "1", delayed=True, optional=True, default=0.0),
+            "mode": Port((), "1", optional=True),
         }
         self.rate_input = None
         if self.rpd_on:
@@ -404,6 +410,9 @@ class PositionMooringController:
         for d in self._dst:
             d[...] = 0.0
         self._dst_z[...] = 0.0
+        # an operator's or supervisor's mode (optional input): passive or damping only
+        self._moded = "mode" in bus
+        self._mode = bus["mode"] if self._moded else np.full((), np.nan)
 
     def _relative_wind(self, nu: Array, psi: float) -> None:
         """[on, u_rw, v_rw, gamma_rw] of this sample into ``self._wind_in`` (eq. 2.11).
@@ -466,10 +475,18 @@ class PositionMooringController:
     def update(self, t: float, bus: Bus) -> None:
         # PID (eq. 3.17-3.19) + RPD (eq. 3.22) + wind FF (eq. 3.20) in one compiled call;
         # NonlinearPID, RollPitchDamping and wind_feedforward are its readable reference
+        d_pid, d_rpd, d_wff, d_dem = self._dst
+        mode = float(self._mode)
+        if mode == MODE_PASSIVE:  # no demand, the integrator held
+            for d in self._dst:
+                d[:] = 0.0
+            self.last_demand[:] = 0.0
+            return
         eta, nu, eta_d, nu_d, rates, _, residual = self._in
         if self._wff_on:
             self._relative_wind(nu, float(eta[5]))
         out = self._out
+        held = self.pid_integral.copy() if mode == MODE_DAMPING else None
         controller_step(
             eta,
             nu,
@@ -486,7 +503,14 @@ class PositionMooringController:
             self.last_demand,
             out,
         )
-        d_pid, d_rpd, d_wff, d_dem = self._dst
+        if held is not None:  # damping: roll-pitch damping only, the integrator held
+            self.pid_integral[:] = held
+            d_pid[:] = 0.0
+            d_rpd[:] = out[1]
+            d_wff[:] = 0.0
+            d_dem[:] = out[1]
+            self.last_demand[:] = out[1]
+            return
         d_pid[:] = out[0]
         d_rpd[:] = out[1]
         d_wff[:] = out[2]

@@ -81,7 +81,7 @@ class HybridController:
         if mode != last:
             bt.switch()
             if mode in PID_MODES and last not in PID_MODES:
-                self.inner.pid.reset()
+                self.inner.pid_integral[:] = 0.0
         if mode in PID_MODES:
             self.inner.update(t, bus)
             demand = self._B_pinv @ bus["tau_demand"]
