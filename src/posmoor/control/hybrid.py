@@ -51,7 +51,20 @@ class HybridController:
     """
 
     name = "controller"
-    STATE = ("_last_mode", "_out", "_active")
+    #: its own state and the inner controller's (restored in place by run --resume)
+    STATE = ("_last_mode", "_out", "_active", "pid_integral", "rate_filter", "last_demand")
+
+    @property
+    def pid_integral(self) -> np.ndarray:
+        return self.inner.pid_integral
+
+    @property
+    def rate_filter(self) -> np.ndarray:
+        return self.inner.rate_filter
+
+    @property
+    def last_demand(self) -> np.ndarray:
+        return self.inner.last_demand
 
     def __init__(self, inner, config: SupervisorConfig):
         self.inner = inner
