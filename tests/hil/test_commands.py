@@ -71,13 +71,17 @@ def test_external_controller_holds_the_watch_circle_and_its_death_trips_the_watc
     assert ds["thrust"].values[alive].max() > 1e5
     assert r[alive].max() < WATCH_CIRCLE
     assert np.all(ds["hil_watchdog"].values[alive] == 0.0)
-    # the same sea without thrusters leaves the circle: the controller is doing the work
+    # the same sea without thrusters holds the rig at its passive equilibrium offset (runs
+    # start there); the external controller pulls it towards the setpoint: it does the work
     d = yaml.safe_load(builtin_text("thesis-study"))
     d.update(duration=100.0)
     d["control"]["mode"] = "passive"
     d["thrusters"]["enabled"] = False
     passive = Simulation(scenario_from_dict(d)).run().dataset
-    assert np.hypot(*passive["eta"].values[:, :2].T).max() > WATCH_CIRCLE
+    r_passive = np.hypot(*passive["eta"].values[:, :2].T).mean()
+    # (measured: 7.5 m passive, 6.1 m after 150 s of control: the moored surge period is
+    # ~150 s, so the example PID has pulled the rig a fifth of the way in by then)
+    assert r[alive][-25:].mean() < 0.9 * r_passive
     # killing the process trips the watchdog within one command period + the timeout
     alarms = [(float(te), str(m)) for te, m in json.loads(ds.attrs["events"])]
     trips = [te for te, m in alarms if "ALARM hil watchdog tripped" in m]

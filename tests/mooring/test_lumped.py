@@ -325,7 +325,7 @@ def test_forced_surge_damping_with_seabed_friction_against_moordyn():
     lines = north_sea_line(20, seabed_friction=1.0, friction_velocity=v_c)
     lines.settle()
     # the laid node's normal force: its submerged weight
-    normal = float(lines.wet_weight[0] * lines.seg_length[0])
+    normal = float(lines.wet_weight[0, 0] * lines.seg_length[0, 0])  # per element (L, n)
     plain = north_sea_line(20)
     plain.settle()
     md_plain = peer_mod.MoorDynPeer.from_lumped(plain, dt=0.005, ic_threshold=1e-9)

@@ -285,7 +285,7 @@ def screen_scenario(
         )
     model = None
     if controller:
-        from posmoor.analysis.stability import analyse_scenario
+        from posmoor.simulation.stability import analyse_scenario
 
         model = analyse_scenario(scenario)[1]
         notes.append("controller: linearised PID+RPD on true states, low frequency only")
