@@ -128,24 +128,8 @@ def _expected_abs(m: Array, s: Array) -> Array:
 
 def _wind_body(plant, u: float, psi: float, nu: Array) -> Array:
     """Wind load (body axes) at wind speed u with the rig moving at nu (as the kernel)."""
-    from posmoor.environment.wind import wind_load_kernel
-
-    s = plant.sc
-    a = s[K.S_WIND_DIR] - psi
-    return np.asarray(
-        wind_load_kernel(
-            nu[0] - u * math.cos(a),
-            nu[1] - u * math.sin(a),
-            plant.wind_angles,
-            plant.wind_C,
-            s[K.S_AF],
-            s[K.S_AL],
-            s[K.S_HF],
-            s[K.S_HL],
-            s[K.S_LOA],
-            s[K.S_RHO_AIR],
-        )
-    )
+    a = plant.sc[K.S_WIND_DIR] - psi
+    return plant.wind_load(nu[0] - u * math.cos(a), nu[1] - u * math.sin(a))
 
 
 def _variance(x: NDArray[np.complex128]) -> Array:

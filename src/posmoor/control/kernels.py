@@ -30,6 +30,8 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
+from posmoor.vessel.kinematics import Rpsi
+
 Array = NDArray[np.float64]
 
 # par indices
@@ -53,19 +55,6 @@ ANTI_WINDUP = {"none": 0.0, "conditional": 1.0, "back-calculation": 2.0}
 def _wrap(a):
     """[-pi, pi) like :func:`posmoor.vessel.kinematics.wrap_angle`. [rad]"""
     return (a + np.pi) % (2.0 * np.pi) - np.pi
-
-
-@njit(cache=True)
-def _rot(psi):
-    """R(psi), as :func:`posmoor.vessel.kinematics.Rpsi` (thesis eq. 2.5)."""
-    c, s = math.cos(psi), math.sin(psi)
-    R = np.zeros((3, 3))
-    R[0, 0] = c
-    R[0, 1] = -s
-    R[1, 0] = s
-    R[1, 1] = c
-    R[2, 2] = 1.0
-    return R
 
 
 @njit(cache=True)
@@ -134,8 +123,8 @@ def controller_step(
     dn[0] = eta[0] - eta_d[0]
     dn[1] = eta[1] - eta_d[1]
     dn[2] = _wrap(psi - eta_d[2])
-    Rd = _rot(eta_d[2])
-    R = _rot(psi)
+    Rd = Rpsi(eta_d[2])
+    R = Rpsi(psi)
     e = np.dot(Rd.T, dn)
     ReT = np.dot(R.T, Rd)
     eh = np.empty(3)

@@ -131,27 +131,12 @@ def mean_environmental_load(plant: Plant, wind_speed: float, psi: float = 0.0) -
     dict
         ``wind``, ``current``, ``wave_drift``: (6,) arrays in body axes about CO.
     """
-    from posmoor.environment.wind import wind_load_kernel
-
     s = plant.sc
     out = {k: np.zeros(6) for k in ("wind", "current", "wave_drift")}
     if s[K.S_WIND_ON] > 0.5:
         u = float(wind_speed)
         a = s[K.S_WIND_DIR] - psi
-        out["wind"] = np.asarray(
-            wind_load_kernel(
-                -u * np.cos(a),
-                -u * np.sin(a),
-                plant.wind_angles,
-                plant.wind_C,
-                s[K.S_AF],
-                s[K.S_AL],
-                s[K.S_HF],
-                s[K.S_HL],
-                s[K.S_LOA],
-                s[K.S_RHO_AIR],
-            )
-        )
+        out["wind"] = plant.wind_load(-u * np.cos(a), -u * np.sin(a))
     if s[K.S_CUR_SPEED] > 0.0:
         b = s[K.S_CUR_DIR] - psi
         nu_r = np.zeros(6)

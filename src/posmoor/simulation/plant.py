@@ -74,6 +74,27 @@ class Plant:
     #: (rad (5, nx), j_in (nx,), i_out (nx,)) of the fluid-memory model, or None
     radiation: tuple | None = None
 
+    def wind_load(self, u_rw: float, v_rw: float) -> Array:
+        """Wind load (6,) in body axes about CO at the relative wind velocity ``(u_rw, v_rw)``
+        (body axes, thesis eq. 2.11-2.12) [m/s], with this plant's coefficients, areas and
+        air density, as the kernel computes it. [N, N m]
+        """
+        s = self.sc
+        return np.asarray(
+            wd.wind_load_kernel(
+                u_rw,
+                v_rw,
+                self.wind_angles,
+                self.wind_C,
+                s[K.S_AF],
+                s[K.S_AL],
+                s[K.S_HF],
+                s[K.S_HL],
+                s[K.S_LOA],
+                s[K.S_RHO_AIR],
+            )
+        )
+
     def pack(self, sc: Array | None = None, **outputs) -> K.PlantData:
         """The plant packed for the compiled kernel (:func:`posmoor.simulation.kernel.pack`).
 
