@@ -8,8 +8,8 @@ lines' kernels are compiled with ``fastmath``, and any change to their expressio
 their rounding; the settled start of a dynamic run then stops one relaxation check earlier or
 later and the golden results (1e-12) move by 1e-8. Homogeneous lines therefore keep their
 kernels untouched; a line set with any multi-segment line runs on these. The seabed contact
-and friction is the one shared ``kernels._seabed_node`` (MoorDyn v2, Housner et al. 2022),
-inlined in both, evaluated here with the node's contact diameter.
+and friction code is the same model as there (MoorDyn v2, Housner et al. 2022) evaluated with
+the node's contact diameter; a change to one belongs in both.
 """
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ from numba import njit
 from numba.core import types
 from numba.experimental import structref
 
-from posmoor.mooring.lumped.kernels import _seabed_node, _set_fairleads
+from posmoor.mooring.lumped.kernels import _set_fairleads
 
 __all__ = [
     "ComposedData",
@@ -278,14 +278,43 @@ def composed_forces(
                 fx -= relax * m_node * v[i, k, 0]
                 fy -= relax * m_node * v[i, k, 1]
                 fz -= relax * m_node * v[i, k, 2]
-            # Seabed: spring-damper, friction and stick spring (_seabed_node)
-            bs, bd, bx, by, gz, gh, d_max, fsx, fsy = _seabed_node(
-                r[i, k, 2] - depth, v[i, k, 0], v[i, k, 1], v[i, k, 2],
-                cb_d * lh, kb_d * lh, beta, qz, inv_a,
-                mu[i], v_fric, stick[i, k, 0], stick[i, k, 1],
-            )  # fmt: skip
-            fx -= fsx
-            fy -= fsy
+            # Seabed: vertical spring-damper on penetration (Hall & Goupee 2015), optional
+            # regularised Coulomb friction opposing the horizontal sliding velocity. The spring
+            # enters the acceleration; the damper and friction are returned as rates.
+            bs = 0.0
+            bd = 0.0
+            bx = 0.0
+            by = 0.0
+            gz = 0.0
+            gh = 0.0
+            d_max = 0.0
+            pen = r[i, k, 2] - depth
+            if pen > 0.0:
+                cz = cb_d * lh
+                ks = kb_d * lh
+                bs = -pen * ks
+                bd = -cz * v[i, k, 2]
+                gz = cz * (1.0 - beta * qz * qz) * inv_a
+                if mu[i] > 0.0:
+                    # Friction (MoorDyn v2, Housner et al. 2022): mu N against the sliding
+                    # velocity, linear below v_fric (taken implicitly, as a damping rate) ...
+                    vh = math.sqrt(v[i, k, 0] * v[i, k, 0] + v[i, k, 1] * v[i, k, 1])
+                    f_cap = mu[i] * abs(bs + bd)
+                    ch = f_cap / max(vh, v_fric)
+                    bx = -ch * v[i, k, 0]
+                    by = -ch * v[i, k, 1]
+                    gh = ch * inv_a
+                    # ... plus the stick spring with what capacity is left (none when sliding
+                    # at v_fric or faster), explicit like the normal spring of the same k.
+                    d_max = max(f_cap - ch * vh, 0.0) / ks
+                    sx = stick[i, k, 0]
+                    sy = stick[i, k, 1]
+                    sd = math.sqrt(sx * sx + sy * sy)
+                    if sd > d_max:
+                        sx *= d_max / sd
+                        sy *= d_max / sd
+                    fx -= ks * sx
+                    fy -= ks * sy
             fnet[i, k, 0] = fx + bx
             fnet[i, k, 1] = fy + by
             fnet[i, k, 2] = fz + bs + bd

@@ -13,52 +13,6 @@ from numba import njit
 # --------------------------------------------------------------------------------------------
 
 
-@njit(inline="always")
-def _seabed_node(pen, vx, vy, vz, cz, ks, beta, qz, inv_a, mu, v_fric, sx, sy):
-    """Seabed load on one node (shared by the homogeneous and composed line kernels).
-
-    Vertical spring-damper on the penetration ``pen`` [m] (Hall & Goupee 2015) and optional
-    regularised Coulomb friction opposing the horizontal sliding velocity (MoorDyn v2,
-    Housner et al. 2022): ``mu N`` against the velocity, linear below ``v_fric`` (taken
-    implicitly, as a damping rate), plus the stick spring (stick offset ``sx, sy`` [m]) with
-    what capacity is left (none when sliding at ``v_fric`` or faster), explicit like the
-    normal spring of the same stiffness ``ks``. Inlined at the Numba IR level, so each kernel
-    compiles it with its own flags exactly as if written in place.
-
-    Returns ``(bs, bd, bx, by, gz, gh, d_max, fsx, fsy)``: normal spring and damper forces,
-    friction forces, the implicit damping rates (vertical, horizontal), the stick capacity
-    and the stick-spring force to subtract from the node's horizontal force. [N, N/(kg m/s)]
-    """
-    bs = 0.0
-    bd = 0.0
-    bx = 0.0
-    by = 0.0
-    gz = 0.0
-    gh = 0.0
-    d_max = 0.0
-    fsx = 0.0
-    fsy = 0.0
-    if pen > 0.0:
-        bs = -pen * ks
-        bd = -cz * vz
-        gz = cz * (1.0 - beta * qz * qz) * inv_a
-        if mu > 0.0:
-            vh = math.sqrt(vx * vx + vy * vy)
-            f_cap = mu * abs(bs + bd)
-            ch = f_cap / max(vh, v_fric)
-            bx = -ch * vx
-            by = -ch * vy
-            gh = ch * inv_a
-            d_max = max(f_cap - ch * vh, 0.0) / ks
-            sd = math.sqrt(sx * sx + sy * sy)
-            if sd > d_max:
-                sx *= d_max / sd
-                sy *= d_max / sd
-            fsx = ks * sx
-            fsy = ks * sy
-    return bs, bd, bx, by, gz, gh, d_max, fsx, fsy
-
-
 @njit(cache=True, fastmath=True)
 def lumped_forces(
     r, v, seg_length, ea, ba, mass, wet, diam, cdn, cdt, can, cat,
@@ -223,15 +177,44 @@ def lumped_forces(
                 fx -= relax * m_node * v[i, k, 0]
                 fy -= relax * m_node * v[i, k, 1]
                 fz -= relax * m_node * v[i, k, 2]
-            # Seabed: spring-damper, friction and stick spring (_seabed_node)
+            # Seabed: vertical spring-damper on penetration (Hall & Goupee 2015), optional
+            # regularised Coulomb friction opposing the horizontal sliding velocity. The spring
+            # enters the acceleration; the damper and friction are returned as rates.
+            bs = 0.0
+            bd = 0.0
+            bx = 0.0
+            by = 0.0
+            gz = 0.0
+            gh = 0.0
+            d_max = 0.0
+            pen = r[i, k, 2] - depth
             inv_a = inv_a_int if k < n else inv_a_end
-            bs, bd, bx, by, gz, gh, d_max, fsx, fsy = _seabed_node(
-                r[i, k, 2] - depth, v[i, k, 0], v[i, k, 1], v[i, k, 2],
-                cb * diam[i] * lh, kb * diam[i] * lh, beta, qz, inv_a,
-                mu[i], v_fric, stick[i, k, 0], stick[i, k, 1],
-            )  # fmt: skip
-            fx -= fsx
-            fy -= fsy
+            if pen > 0.0:
+                cz = cb * diam[i] * lh
+                ks = kb * diam[i] * lh
+                bs = -pen * ks
+                bd = -cz * v[i, k, 2]
+                gz = cz * (1.0 - beta * qz * qz) * inv_a
+                if mu[i] > 0.0:
+                    # Friction (MoorDyn v2, Housner et al. 2022): mu N against the sliding
+                    # velocity, linear below v_fric (taken implicitly, as a damping rate) ...
+                    vh = math.sqrt(v[i, k, 0] * v[i, k, 0] + v[i, k, 1] * v[i, k, 1])
+                    f_cap = mu[i] * abs(bs + bd)
+                    ch = f_cap / max(vh, v_fric)
+                    bx = -ch * v[i, k, 0]
+                    by = -ch * v[i, k, 1]
+                    gh = ch * inv_a
+                    # ... plus the stick spring with what capacity is left (none when sliding
+                    # at v_fric or faster), explicit like the normal spring of the same k.
+                    d_max = max(f_cap - ch * vh, 0.0) / ks
+                    sx = stick[i, k, 0]
+                    sy = stick[i, k, 1]
+                    sd = math.sqrt(sx * sx + sy * sy)
+                    if sd > d_max:
+                        sx *= d_max / sd
+                        sy *= d_max / sd
+                    fx -= ks * sx
+                    fy -= ks * sy
             fnet[i, k, 0] = fx + bx
             fnet[i, k, 1] = fy + by
             fnet[i, k, 2] = fz + bs + bd
