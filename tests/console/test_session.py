@@ -168,7 +168,9 @@ def test_failed_thruster_stops_and_the_allocation_redistributes():
 
 def test_a_speed_it_cannot_hold_raises_the_pacing_alarm_with_the_speed_it_holds():
     sc = load_scenario("thesis-study", ["duration=20000"])
-    s = ConsoleSession(sc, speed=1000.0)  # some hundred times real time is all it holds
+    # far beyond what it holds (some hundred to a thousand times real time on this machine:
+    # asking 1000x was within reach of an idle core, so the alarm did not always come)
+    s = ConsoleSession(sc, speed=20000.0)
     orig = s._progress
 
     def progress(t, T):
@@ -179,7 +181,7 @@ def test_a_speed_it_cannot_hold_raises_the_pacing_alarm_with_the_speed_it_holds(
     s._progress = progress
     res = s.run()
     assert not res.completed
-    assert s.behind.startswith("cannot keep 1000x real time: the machine holds about")
+    assert s.behind.startswith("cannot keep 20000x real time: the machine holds about")
     held = float(s.behind.rsplit("about ", 1)[1].rstrip("x"))
     rtf = res.dataset.attrs["real_time_factor"]
     assert 0.3 * rtf < held < 3.0 * rtf  # the engine's own rate, not the asked one
