@@ -204,8 +204,10 @@ def plot_footprint(ds: xr.Dataset, n_arrows: int = 12) -> Figure:
     axes = list(np.atleast_1d(fig.subplots(1, n_ax))) if n_ax > 1 else [fig.subplots()]
     ax = axes[0]
     ax.plot(east, north, lw=0.8, label="trace")
-    ax.plot(east[0], north[0], "o", color="tab:green", label="start")
-    ax.plot(east[-1], north[-1], "s", color="tab:red", label="end")
+    # Start and end above the equilibrium diamond: a run that starts at the equilibrium would
+    # otherwise hide its start marker under it.
+    ax.plot(east[0], north[0], "o", color="tab:green", label="start", zorder=4)
+    ax.plot(east[-1], north[-1], "s", color="tab:red", label="end", zorder=4)
 
     extent = max(float(np.ptp(east)), float(np.ptp(north)))
     length = 0.1 * extent if extent > 0.0 else 1.0
@@ -230,7 +232,10 @@ def plot_footprint(ds: xr.Dataset, n_arrows: int = 12) -> Figure:
             ds.attrs["equilibrium_north_m"],
             "D",
             color="k",
-            ms=7,
+            mfc="none",
+            ms=11,
+            mew=1.5,
+            zorder=3,
             label="static equilibrium (mean loads)",
         )
     sp = _setpoint(ds)
