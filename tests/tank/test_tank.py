@@ -1,6 +1,7 @@
 """Model-test workflow: import with a channel mapping, Froude-scaled plan against the MCLab,
 and simulation-versus-tank comparison on a synthetic test with a hidden damping change and on
-the thesis's own decay tests (Tables 4.2 and 4.3)."""
+the thesis's own decay tests (Tables 4.2 and 4.3), replayed through the full engine
+(``waves.given``: the deterministic sea reconstructed from the measured elevation)."""
 
 import dataclasses
 
@@ -9,7 +10,14 @@ import pytest
 import yaml
 
 from posmoor.environment.waves import WaveComponents, wavenumber
-from posmoor.tank.compare import compare_decay, compare_rao, reconstruct_waves, replay
+from posmoor.tank.compare import (
+    compare_decay,
+    compare_record,
+    reconstruct_waves,
+    record_scenario,
+    replay,
+    simulate_record,
+)
 from posmoor.tank.io import TankError, check_mapping, import_tank
 from posmoor.tank.plan import make_plan
 
@@ -125,49 +133,103 @@ def test_plan_is_froude_scaled_and_checked_against_the_mclab():
         make_plan({"scale": 0.5, "water_depth": 100, "sea_states": []})
 
 
+def _engine_decay(sc, t, i, x0, vessel=None):
+    eta0 = np.zeros(6)
+    eta0[i] = x0
+    return simulate_record(record_scenario(sc, t, eta0=eta0, vessel=vessel), t)[0]
+
+
 def test_thesis_decay_tests_table_4_2(rig):
-    # free decays of the calibrated model-scale rig against thesis Table 4.2 (T0, zeta)
-    _, vessel, db = rig
+    # free decays of the calibrated model-scale rig through the engine against thesis
+    # Table 4.2 (T0 [s], zeta [-] at model scale); the linear replay gives the same
+    sc, vessel, db = rig
     t = np.arange(0, 60, 0.01)
     table = {2: (2.1994, 0.0152, 0.01), 3: (3.8488, 0.0597, 1 * DEG), 4: (3.8217, 0.0659, 1 * DEG)}
     for i, (t0, zeta, x0) in table.items():
-        eta0 = np.zeros(6)
-        eta0[i] = x0
-        x = replay(db, vessel, _still(), t, np.pi, eta0=eta0)[:, i]
+        x = _engine_decay(sc, t, i, x0)[:, i]
         r = compare_decay(t, x, x)
         assert r["measured"]["T0"] == pytest.approx(t0, rel=0.01), i
         assert r["measured"]["zeta"] == pytest.approx(zeta, rel=0.05), i
+        eta0 = np.zeros(6)
+        eta0[i] = x0
+        xl = replay(db, vessel, _still(), t, np.pi, eta0=eta0)[:, i]
+        assert np.max(np.abs(xl - x)) < 0.01 * x0, i
 
 
 def test_thesis_moored_periods_table_4_3(rig):
-    from posmoor.simulation.stability import analyse_scenario
+    # moored decays through the engine (the linear mooring slot tuned to the Table 4.3
+    # periods, the vessel's quadratic damping) against Table 4.3: T0 and the linear and
+    # quadratic damping of the Steen (2012) fit xi_eq = xi_1 + xi_2 x_a (errata 13 rows)
+    sc, _, _ = rig
+    t = np.arange(0, 200, 0.02)
+    table = {
+        0: (16.6436, 0.0649, 0.3347, 0.05),
+        1: (15.7633, 0.0649, 0.3347, 0.05),
+        5: (13.9242, 0.0123, 1.0471, 4 * DEG),
+    }
+    for i, (t0, xi1, xi2, x0) in table.items():
+        x = _engine_decay(sc, t, i, x0)[:, i]
+        r = compare_decay(t, x, x, threshold=0.05 * x0)["measured"]
+        assert r["T0"] == pytest.approx(t0, rel=0.01), i
+        assert r["xi_1"] == pytest.approx(xi1, rel=0.02), i
+        assert r["xi_2"] == pytest.approx(xi2, rel=0.03), i
 
-    sc, vessel, db = rig
-    _, model = analyse_scenario(sc)
-    t = np.arange(0, 150, 0.02)
-    for i, t0 in {0: 16.6436, 1: 15.7633, 5: 13.9242}.items():
-        eta0 = np.zeros(6)
-        eta0[i] = 0.05 if i < 3 else 2 * DEG
-        x = replay(db, vessel, _still(), t, np.pi, eta0=eta0, restoring_extra=model.G_mo)[:, i]
-        r = compare_decay(t, x, x)
-        assert r["measured"]["T0"] == pytest.approx(t0, rel=0.03), i
+
+def test_given_sea_is_the_engine_sea(rig):
+    # waves.given: the engine's recorded elevation at CO is the components' sum (after the
+    # ramp), and the scaling of a scenario scales the given sea with it
+    from posmoor.scenario.models import Scenario
+    from posmoor.simulation.engine import simulate
+    from posmoor.vessel.scaling import scale_scenario
+
+    sc, _, _ = rig
+    rng = np.random.default_rng(3)
+    w = np.sort(rng.uniform(3.0, 7.0, 40))
+    waves = WaveComponents(
+        w, np.full(40, 0.004), rng.uniform(0, 2 * np.pi, 40), w * 0 + np.pi, wavenumber(w, 1.5), w
+    )  # going south (direction_deg 180 of record_scenario), in the 1.5 m deep tank
+    t = np.arange(0, 40, 0.04)
+    r = simulate(record_scenario(sc, t, waves=waves))
+    ramp = r.dataset.attrs["ramp_s"]
+    tt = r.dataset.time.values
+    # the plant's sea is given at the NED origin and recorded at the rig (its drift offset)
+    x, y = r.dataset["eta"].values[:, 0], r.dataset["eta"].values[:, 1]
+    at_rig = np.array([waves.elevation(ti, xi, yi)[0] for ti, xi, yi in zip(tt, x, y, strict=True)])
+    k = tt > ramp
+    np.testing.assert_allclose(r.dataset["wave_elevation"].values[k], at_rig[k], atol=1e-9)
+    full = scale_scenario(record_scenario(sc, t, waves=waves), 100.0)
+    g = full.waves.given
+    assert g.omega[0] == pytest.approx(w[0] / 10) and g.amplitude[0] == pytest.approx(0.4)
+    d = record_scenario(sc, t, waves=waves).model_dump()
+    d["waves"]["given"]["phase"] = d["waves"]["given"]["phase"][:-1]
+    with pytest.raises(ValueError, match="waves.given.phase has 39 values, waves.given.omega 40"):
+        Scenario.model_validate(d)
+    d = record_scenario(sc, t, waves=waves).model_dump()
+    d["waves"]["given"]["omega"][0] = -1.0
+    with pytest.raises(ValueError, match=r"waves.given.omega = -1.0 rad/s: allowed: > 0"):
+        Scenario.model_validate(d)
 
 
 @pytest.mark.slow
 def test_synthetic_tank_test_finds_hidden_damping_change(rig, tmp_path):
-    _, vessel, db = rig
-    hidden = 0.30  # heave and pitch linear damping of the "tank" rig are 30 % higher
-    DL = vessel.D_L.copy()
+    # the "tank" is a model-scale posmoor run of a rig whose heave and pitch linear damping
+    # is 30 % higher than the model's, measured with sensor noise; tank compare (engine path)
+    # must find the damping difference within 10 % from the decay and from the H1 RAO
+    from posmoor.vessel.io import load_vessel, save_vessel
+
+    sc, vessel, _ = rig
+    hidden = 0.30
+    full = load_vessel(sc.vessel)
+    DL = full.D_L.copy()
     DL[2, 2] *= 1 + hidden
     DL[4, 4] *= 1 + hidden
-    truth = dataclasses.replace(vessel, D_L=DL)
+    truth = save_vessel(dataclasses.replace(full, D_L=DL), tmp_path / "truth.yaml")
     rng = np.random.default_rng(11)
-    fs = 50.0
+    M = vessel.M_RB + vessel.M_A
     # 1) pitch decay, written as a z-up record in degrees with 0.005 deg noise
+    fs = 50.0
     t = np.arange(0, 40, 1 / fs)
-    eta0 = np.zeros(6)
-    eta0[4] = 3 * DEG
-    x = replay(db, truth, _still(), t, np.pi, eta0=eta0)[:, 4]
+    x = _engine_decay(sc, t, 4, 3 * DEG, vessel=truth)[:, 4]
     _write_csv(
         tmp_path / "decay.csv",
         {"Time": t, "Theta": -x / DEG + 0.005 * rng.standard_normal(t.size)},
@@ -177,19 +239,17 @@ def test_synthetic_tank_test_finds_hidden_damping_change(rig, tmp_path):
     )
     (tmp_path / "decay.yaml").write_text(yaml.safe_dump(mp))
     meas = import_tank(tmp_path / "decay.csv", tmp_path / "decay.yaml")
-    xm = meas["eta"].sel(dof="pitch").values
-    e0 = np.zeros(6)
-    e0[4] = xm[0]
-    xs = replay(db, vessel, _still(), meas.time.values, np.pi, eta0=e0)[:, 4]
-    r = compare_decay(meas.time.values, xm, xs)
-    M = vessel.M_RB + vessel.M_A
+    rep, _ = compare_record(meas, sc)
+    assert rep["path"] == "engine"
+    r = rep["decay"]["pitch"]
     w0 = np.sqrt(vessel.G[4, 4] / M[4, 4])
     dzeta_true = hidden * vessel.D_L[4, 4] / (2 * w0 * M[4, 4])
     assert r["zeta_difference"] == pytest.approx(dzeta_true, rel=0.10)
     assert r["T0_ratio"] == pytest.approx(1.0, abs=0.01)
+    # 2) broadband irregular waves (1-6 rad/s model) as a given sea of the "tank" run,
+    # elevation and motions with sensor noise; the heave resonance (2.2 s) stands out of
+    # the wave-frequency RAO, pitch's does not
     fs = 20.0  # 12 samples in the shortest (0.6 s) wave period
-    # 2) broadband irregular waves (1-6 rad/s model), elevation and motions with sensor
-    # noise; the heave resonance (2.2 s) stands out of the wave-frequency RAO, pitch's does not
     t = np.arange(0, 1200, 1 / fs)
     n = 1500  # dense enough that the narrow heave resonance (zeta 1.5 %) sees many
     w = np.sort(rng.uniform(1.0, 6.0, n))
@@ -197,8 +257,8 @@ def test_synthetic_tank_test_finds_hidden_damping_change(rig, tmp_path):
     waves = WaveComponents(
         w, a, rng.uniform(0, 2 * np.pi, n), np.zeros(n), wavenumber(w), np.full(n, 5 / n)
     )
+    y, _ = simulate_record(record_scenario(sc, t, waves=waves, vessel=truth), t)
     zeta = waves.elevation(t)
-    y = replay(db, truth, waves, t, np.pi)
     _write_csv(
         tmp_path / "waves.csv",
         {
@@ -216,19 +276,23 @@ def test_synthetic_tank_test_finds_hidden_damping_change(rig, tmp_path):
     # the band-limited reconstruction reproduces the record but for the probe noise (and the
     # periodic-extension mismatch at the two ends)
     assert np.sqrt(np.mean((rec.elevation(tm) - (zm - zm.mean())) ** 2)) < 0.05 * np.std(zm)
-    sim = replay(db, vessel, rec, tm, np.pi)
-    from posmoor.tank.compare import compare_spectra
-
-    sp = compare_spectra(tm, meas["eta"].sel(dof="heave").values, sim[:, 2])
+    rep, series = compare_record(meas, sc, nperseg=NPERSEG)
+    assert rep["reconstruction"]["hm0"] == pytest.approx(4 * np.std(zeta), rel=0.03)
+    sp = rep["spectra"]["heave"]
     # more damping in the tank: less heave variance than the model predicts, same peak
     assert sp["m0_measured"] < sp["m0_simulated"]
     assert sp["omega_peak_measured"] == pytest.approx(sp["omega_peak_simulated"], rel=0.05)
-    c = compare_rao(tm, zm, meas["eta"].sel(dof="heave").values, sim[:, 2], nperseg=NPERSEG)
+    c = rep["rao"]["heave"]
     assert c["n_band"] >= 4
     w3 = np.sqrt(vessel.G[2, 2] / M[2, 2])
     assert c["omega_n"]["measured"] == pytest.approx(w3, rel=0.02)
     dzeta3 = hidden * vessel.D_L[2, 2] / (2 * w3 * M[2, 2])
     assert c["zeta_difference"] == pytest.approx(dzeta3, rel=0.10)
+    # the replayed pitch follows the measurement where the waves are (same D_L but for 30 %
+    # of a small damping away from resonance): the spectra's variance within 10 %
+    pp = rep["spectra"]["pitch"]
+    assert pp["m0_simulated"] == pytest.approx(pp["m0_measured"], rel=0.10)
+    assert series["eta_simulated"].shape == (tm.size, 6)
 
 
 def test_cli_tank_import_compare_and_plan(rig, tmp_path):
@@ -237,15 +301,15 @@ def test_cli_tank_import_compare_and_plan(rig, tmp_path):
     from typer.testing import CliRunner
 
     from posmoor.cli.app import app
+    from posmoor.vessel.io import load_vessel, save_vessel
 
-    _, vessel, db = rig
-    DL = vessel.D_L.copy()
+    sc, vessel, _ = rig
+    full = load_vessel(sc.vessel)
+    DL = full.D_L.copy()
     DL[3, 3] *= 1.25  # hidden: roll damping 25 % higher
-    truth = dataclasses.replace(vessel, D_L=DL)
+    truth = save_vessel(dataclasses.replace(full, D_L=DL), tmp_path / "truth.yaml")
     t = np.arange(0, 40, 0.02)
-    eta0 = np.zeros(6)
-    eta0[3] = 4 * DEG
-    x = replay(db, truth, _still(), t, np.pi / 2, eta0=eta0)[:, 3]
+    x = _engine_decay(sc, t, 3, 4 * DEG, vessel=truth)[:, 3]
     _write_csv(tmp_path / "d.csv", {"Time": t, "Phi": x / DEG})
     mp = {
         "scale": 100,
@@ -279,15 +343,27 @@ def test_cli_tank_import_compare_and_plan(rig, tmp_path):
             str(tmp_path / "c.json"),
             "--heading-deg",
             "90",
+            "--plot",
+            str(tmp_path / "c.png"),
         ],
     )
     assert r.exit_code == 0, r.output
-    rep = json.loads((tmp_path / "c.json").read_text())["decay"]["roll"]
+    assert (tmp_path / "c.png").read_bytes()[:4] == b"\x89PNG"
+    rep = json.loads((tmp_path / "c.json").read_text())
+    assert rep["path"] == "engine"
     M = vessel.M_RB + vessel.M_A
     w0 = np.sqrt(vessel.G[3, 3] / M[3, 3])
-    assert rep["zeta_difference"] == pytest.approx(
-        0.25 * vessel.D_L[3, 3] / (2 * w0 * M[3, 3]), rel=0.10
+    dzeta = 0.25 * vessel.D_L[3, 3] / (2 * w0 * M[3, 3])
+    assert rep["decay"]["roll"]["zeta_difference"] == pytest.approx(dzeta, rel=0.10)
+    # the fast linear replay finds the same (roll has no quadratic damping to miss)
+    r = run(
+        app,
+        ["tank", "compare", str(tmp_path / "d.nc"), "--linear", "-o", str(tmp_path / "l.json")],
     )
+    assert r.exit_code == 0, r.output
+    lin = json.loads((tmp_path / "l.json").read_text())
+    assert lin["path"] == "linear"
+    assert lin["decay"]["roll"]["zeta_difference"] == pytest.approx(dzeta, rel=0.10)
     # a mapping naming a channel the file lacks
     mp["channels"]["pitch"] = {"channel": "Theta", "unit": "deg"}
     (tmp_path / "bad.yaml").write_text(yaml.safe_dump(mp))

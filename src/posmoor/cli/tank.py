@@ -92,24 +92,34 @@ def tank_compare(
         Path, typer.Argument(help="Record from 'posmoor tank import' (model scale)")
     ],
     scenario: Annotated[
-        str, typer.Option(help="Model-scale scenario whose vessel and database are replayed")
+        str, typer.Option(help="Model-scale scenario of the rig (vessel, database, mooring)")
     ] = "model-tank",
     heading_deg: Annotated[
         float, typer.Option(help="Relative wave heading (0 following, 180 head sea) [deg]")
     ] = 180.0,
+    vessel: Annotated[str | None, typer.Option(help="Vessel file replacing the scenario's")] = None,
+    linear: Annotated[
+        bool,
+        typer.Option(
+            "--linear",
+            help="Fast linear replay (the vessel's linear matrices and the mooring's "
+            "linearisation) instead of the full engine",
+        ),
+    ] = False,
     output: Annotated[Path, typer.Option("-o", "--output", help="JSON report")] = Path(
         "tank-compare.json"
     ),
+    plot: Annotated[
+        Path | None, typer.Option(help="PNG: time series, spectra and H1 RAOs of both")
+    ] = None,
 ) -> None:
-    """Replay the measured wave elevation (or the measured initial offset of a decay test)
-    into the model-scale linear plant and compare: statistics, spectra, decay periods and
-    damping, H1 RAOs with coherence and their resonance damping."""
-    import numpy as np
+    """Replay the measured wave elevation (deterministic reconstruction at the rig) or the
+    measured initial offset of a decay test into a model-scale posmoor run of the scenario
+    and compare: statistics, spectra, decay periods and damping, H1 RAOs with coherence and
+    their resonance damping."""
     import xarray as xr
 
-    from posmoor.environment.waves import WaveComponents
     from posmoor.scenario.loader import ScenarioError, load_scenario
-    from posmoor.simulation.engine import resolve_vessel_and_database
     from posmoor.simulation.results import from_cf
     from posmoor.tank import compare as tc
 
@@ -122,44 +132,17 @@ def tank_compare(
         _fail(f"{measured}: imported at full scale; compare works at model scale")
     try:
         sc = load_scenario(scenario, None)
-        vessel, db = resolve_vessel_and_database(sc)
-    except ScenarioError as e:
-        _fail(str(e))
-    if db is None:
-        _fail(f"scenario {scenario!r}: no hydrodynamic database (hydro, waves)")
-    t = ds.time.values
-    eta = ds["eta"].values
-    have = [k for k in range(6) if not np.all(np.isnan(eta[:, k]))]
-    beta = np.deg2rad(heading_deg)
-    report: dict = {"measured": str(measured), "scenario": scenario, "test": ds.attrs.get("test")}
-    if ds.attrs.get("test") == "decay":
-        report["decay"] = {}
-        for k in have:
-            e0 = np.zeros(6)
-            e0[k] = eta[0, k]
-            z = np.zeros(0)
-            sim = tc.replay(db, vessel, WaveComponents(z, z, z, z, z, z), t, beta, eta0=e0)
-            try:
-                report["decay"][tc.DOF[k]] = tc.compare_decay(t, eta[:, k], sim[:, k])
-            except ValueError as e:
-                report["decay"][tc.DOF[k]] = {"error": str(e)}
-    else:
-        if "wave_elevation" not in ds:
-            _fail(f"{measured}: no wave_elevation channel to replay (mapping channels)")
-        zeta = ds["wave_elevation"].values
-        waves = tc.reconstruct_waves(t, zeta, 0.0, omega_band=(0.5 * db.omega[0], db.omega[-1]))
-        sim = tc.replay(db, vessel, waves, t, beta)
-        report["statistics"] = {
-            "measured": tc.statistics(eta),
-            "simulated": tc.statistics(np.where(np.isnan(eta), np.nan, sim)),
-        }
-        report["spectra"] = {tc.DOF[k]: tc.compare_spectra(t, eta[:, k], sim[:, k]) for k in have}
-        report["rao"] = {}
-        for k in have:
-            c = tc.compare_rao(t, zeta, eta[:, k], sim[:, k])
-            report["rao"][tc.DOF[k]] = {
-                key: v for key, v in c.items() if not isinstance(v, np.ndarray)
-            }
+        report, series = tc.compare_record(
+            ds, sc, heading_deg=heading_deg, linear=linear, vessel=vessel
+        )
+    except (ScenarioError, ValueError) as e:
+        _fail(f"{measured} with scenario {scenario!r}: {e}")
+    report = {"measured": str(measured), "scenario": scenario, **report}
     output.write_text(json.dumps(report, indent=2, default=float))
     out.print_json(json.dumps(report, default=float))
     out.print(f"wrote {output}")
+    if plot is not None:
+        from posmoor.tank.plots import plot_compare
+
+        plot_compare(series, plot)
+        out.print(f"wrote {plot}")

@@ -44,6 +44,38 @@ class _Model(BaseModel):
     model_config = _CFG
 
 
+class GivenSea(_Model):
+    """A deterministic sea given component by component (long-crested, waves.direction_deg).
+
+    zeta(t) = sum_k amplitude_k cos(omega_k t + phase_k) at CO, e.g. the components fitted to
+    a measured elevation by :func:`posmoor.tank.compare.reconstruct_waves` (deterministic
+    reconstruction, DNV-RP-C205 sec. 3.3) for ``posmoor tank compare``.
+    """
+
+    omega: list[float] = Field(..., min_length=1, max_length=20000, description="[rad/s]")
+    amplitude: list[float] = Field(..., min_length=1, max_length=20000, description="[m]")
+    phase: list[float] = Field(
+        ..., min_length=1, max_length=20000, description="Phase at t = 0 and CO [rad]"
+    )
+
+    @model_validator(mode="after")
+    def _check(self) -> GivenSea:
+        n = len(self.omega)
+        for name in ("amplitude", "phase"):
+            if len(getattr(self, name)) != n:
+                raise ValueError(
+                    f"waves.given.{name} has {len(getattr(self, name))} values, "
+                    f"waves.given.omega {n}; allowed: one per component"
+                )
+        if min(self.omega) <= 0.0:
+            raise ValueError(
+                f"waves.given.omega = {min(self.omega)} rad/s: allowed: > 0 (no mean level)"
+            )
+        if min(self.amplitude) < 0.0:
+            raise ValueError(f"waves.given.amplitude = {min(self.amplitude)} m: allowed: >= 0")
+        return self
+
+
 class Waves(_Model):
     """Irregular waves (thesis section 2.2.1, errata 1-6)."""
 
@@ -75,6 +107,13 @@ class Waves(_Model):
     )
     first_order: bool = Field(True, description="Apply first-order wave loads")
     second_order: bool = Field(True, description="Apply slow-drift loads (Newman)")
+    given: GivenSea | None = Field(
+        None,
+        description="A deterministic sea given by its components (omega [rad/s], amplitude "
+        "[m], phase [rad]) instead of a random realisation of the spectrum, going to "
+        "direction_deg; spectrum, hs and tp then only describe it (hs: its Hm0); null: a "
+        "realisation of the spectrum",
+    )
 
     @model_validator(mode="after")
     def _check(self) -> Waves:
@@ -102,6 +141,16 @@ class Waves(_Model):
                     f"limit (Hs/lambda_p = {self.hs / wavelength:.3f} > 1/15); "
                     f"tp must be at least {(self.hs * 15 * 2 * 3.14159265 / 9.81) ** 0.5:.2f} s"
                 )
+        if self.given is not None and (self.spectrum == "none" or self.hs <= 0):
+            raise ValueError(
+                f"waves.given with spectrum = {self.spectrum!r}, hs = {self.hs}: a given sea "
+                "needs its description; allowed: a spectrum and hs > 0 (its Hm0)"
+            )
+        if self.given is not None and self.spreading_s is not None:
+            raise ValueError(
+                f"waves.spreading_s = {self.spreading_s} with waves.given: a given sea is "
+                "long-crested; allowed: null"
+            )
         if (
             self.omega_min is not None
             and self.omega_max is not None

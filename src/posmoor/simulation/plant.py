@@ -155,6 +155,22 @@ def wave_band(sc: Scenario, db) -> tuple[float, float]:
     return (sc.waves.omega_min or wmin, sc.waves.omega_max or wmax)
 
 
+def _given_sea(sc: Scenario) -> wv.WaveComponents:
+    """The scenario's ``waves.given`` components, long-crested going to direction_deg."""
+    g = sc.waves.given
+    w = np.asarray(g.omega, float)
+    n = w.size
+    dw = np.gradient(w) if n > 1 else np.ones(1)
+    return wv.WaveComponents(
+        w,
+        np.asarray(g.amplitude, float),
+        np.asarray(g.phase, float),
+        np.full(n, np.deg2rad(sc.waves.direction_deg)),
+        wv.wavenumber(w, sc.water_depth),
+        np.abs(dw),
+    )
+
+
 def resolve_vessel_and_database(sc: Scenario):
     """The scenario's vessel and hydrodynamic database, at the scenario's scale and density.
 
@@ -261,17 +277,26 @@ def build_plant(sc: Scenario, n_steps: int) -> Plant:
     rng_w = rng_for(sc.seed, "waves")
     if sc.waves.spectrum != "none" and sc.waves.hs > 0 and db is not None:
         Sfun = spectra.make_spectrum(sc.waves.spectrum, sc.waves.hs, sc.waves.tp, sc.waves.gamma)
-        wmin, wmax = wave_band(sc, db)
-        comps = wv.realise_waves(
-            Sfun,
-            sc.waves.n_components,
-            wmin,
-            wmax,
-            np.deg2rad(sc.waves.direction_deg),
-            rng_w,
-            spreading_s=sc.waves.spreading_s,
-            water_depth=sc.water_depth,
-        )
+        if sc.waves.given is None:
+            wmin, wmax = wave_band(sc, db)
+            comps = wv.realise_waves(
+                Sfun,
+                sc.waves.n_components,
+                wmin,
+                wmax,
+                np.deg2rad(sc.waves.direction_deg),
+                rng_w,
+                spreading_s=sc.waves.spreading_s,
+                water_depth=sc.water_depth,
+            )
+        else:  # a deterministic sea, e.g. reconstructed from a tank record (tank compare)
+            comps = _given_sea(sc)
+            wmin, wmax = float(comps.omega.min()), float(comps.omega.max())
+            if sc.weather is not None:
+                problems.append(
+                    "weather with waves.given: a given sea has fixed amplitudes; allowed: "
+                    "weather null (or a realised spectrum)"
+                )
         if 2 * np.pi / wmax < 6 * sc.dt:
             problems.append(
                 f"dt = {sc.dt} s: the shortest wave component ({2 * np.pi / wmax:.2f} s) gets "

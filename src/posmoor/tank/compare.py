@@ -2,9 +2,13 @@
 
 The measured elevation at the rig is decomposed by FFT into the components that reproduce it
 exactly on the record (a periodic extension, Fourier 1822; deterministic reconstruction as in
-DNV-RP-C205 sec. 3.3 for a point measurement), and these drive the model-scale linear plant
-(Cummins, :mod:`posmoor.hydro.cummins`). Simulation and measurement are then compared by
-statistics, spectra, H1 RAOs with coherence, and decay periods and damping.
+DNV-RP-C205 sec. 3.3 for a point measurement), and these drive a model-scale posmoor run
+(:func:`simulate_record`: the scenario's rig, mooring and, when the database has a fit, the
+fluid memory, through the full engine with the components as ``waves.given``). A decay test
+is replayed as a run released from the measured initial offset in still water. Simulation
+and measurement are then compared by statistics, spectra, H1 RAOs with coherence, and decay
+periods and damping. :func:`replay` is the fast linear option (the vessel's linear matrices
+only, no mooring lines, quadratic damping or slow drift).
 """
 
 from __future__ import annotations
@@ -258,3 +262,229 @@ def replay(
         eta0=eta0,
     )
     return r.eta[::sub][: t.size]
+
+
+def energy_band(waves: WaveComponents, left_out: float = 1e-3) -> tuple[float, float]:
+    """Band [rad/s] of the components holding all but ``left_out`` of the variance (half at
+    each end): outside it a reconstructed record is probe noise, not waves."""
+    e = np.cumsum(waves.amplitude**2)
+    e = e / e[-1]
+    lo = int(np.searchsorted(e, 0.5 * left_out))
+    hi = int(np.searchsorted(e, 1.0 - 0.5 * left_out))
+    return float(waves.omega[lo]), float(waves.omega[min(hi, waves.n - 1)])
+
+
+def record_scenario(
+    base,
+    t: Array,
+    *,
+    waves: WaveComponents | None = None,
+    eta0: Array | None = None,
+    direction_deg: float = 180.0,
+    vessel: str | None = None,
+):
+    """The model-scale scenario that replays a tank record through the engine.
+
+    The run lasts the record, samples it at the record's rate (dt divides the record's step,
+    no longer than the base scenario's dt). With ``waves``: the deterministic sea
+    ``waves.given`` going to ``direction_deg`` (spectrum and hs describe it: hs its Hm0, tp
+    from its mean period T1 by the ITTC ratio, at least the breaking-steepness limit).
+    Without: still water, released at rest from ``eta0`` (a decay test).
+
+    Parameters
+    ----------
+    base : Scenario
+        Model-scale scenario (rig, database, mooring, time step).
+    t : (n,) array
+        Record time, uniform. [s]
+    waves : WaveComponents, optional
+        Components with phases referred to t[0] (:func:`reconstruct_waves`).
+    eta0 : (6,) array, optional
+        Initial offset of a decay test [m, rad].
+    direction_deg : float
+        Going-to direction of the waves, the rig heading north (head sea: 180). [deg]
+    vessel : str, optional
+        Vessel file replacing the base scenario's.
+
+    Returns
+    -------
+    Scenario
+    """
+    from posmoor.environment.spectra import t1_to_tp
+    from posmoor.scenario.models import Scenario
+
+    t = np.asarray(t, float)
+    dt_rec = float((t[-1] - t[0]) / (t.size - 1))
+    sub = max(1, int(np.ceil(dt_rec / base.dt - 1e-9)))
+    d = base.model_dump()
+    d.update(duration=float(t[-1] - t[0]), dt=dt_rec / sub, startup=None, ramp=None)
+    d["output"]["interval"] = dt_rec
+    d["output"]["checkpoint_interval"] = max(d["duration"], 500 * d["dt"])
+    if vessel is not None:
+        d["vessel"] = str(vessel)
+    if waves is None:
+        e = np.zeros(6) if eta0 is None else np.asarray(eta0, float)
+        d["waves"] = {"spectrum": "none"}
+        d["initial"] = {
+            "mode": "given",
+            "position": [float(v) for v in e[:3]],
+            "angles_deg": [float(v) for v in np.rad2deg(e[3:])],
+        }
+    else:
+        a, w = waves.amplitude, waves.omega
+        hs = 4.0 * float(np.sqrt(0.5 * np.sum(a**2)))
+        t1 = 2 * np.pi * float(np.sum(a**2) / np.sum(a**2 * w))
+        tp_min = float(np.sqrt(hs * 15 * 2 * np.pi / 9.81))  # Hs / lambda_p <= 1/15
+        d["waves"] = {
+            "spectrum": "jonswap",
+            "hs": hs,
+            "tp": max(t1_to_tp(t1), 1.001 * tp_min),
+            "gamma": 3.3,
+            "direction_deg": float(direction_deg),
+            "given": {
+                "omega": [float(x) for x in w],
+                "amplitude": [float(x) for x in a],
+                "phase": [float(x) for x in waves.phase],
+            },
+        }
+    return Scenario.model_validate(d)
+
+
+def simulate_record(sc, t: Array) -> tuple[Array, float]:
+    """Run ``sc`` (from :func:`record_scenario`) and sample eta at the record's times.
+
+    Returns
+    -------
+    eta : (n, 6) array
+        [m, rad]
+    startup : float
+        The run's start-up (its transient from rest, to leave out of the comparison). [s]
+    """
+    from posmoor.simulation.engine import simulate
+
+    r = simulate(sc)
+    ts = r.dataset.time.values
+    e = r.dataset["eta"].values
+    tr = np.asarray(t, float) - t[0]
+    out = np.column_stack([np.interp(tr, ts, e[:, k]) for k in range(6)])
+    return out, r.startup
+
+
+def compare_record(
+    ds,
+    base,
+    *,
+    heading_deg: float = 180.0,
+    linear: bool = False,
+    vessel: str | None = None,
+    nperseg: int | None = None,
+    energy_left_out: float = 1e-3,
+) -> tuple[dict, dict]:
+    """Replay a tank record (``posmoor tank import``, model scale) and compare.
+
+    A decay test (``ds.attrs['test'] == 'decay'``) is released from the measured first sample
+    (the record starts at the release) in still water; a wave test is driven by the measured
+    elevation at the rig, reconstructed (:func:`reconstruct_waves`) over the database's
+    frequencies and trimmed to the band holding all but ``energy_left_out`` of its variance
+    (:func:`energy_band`). The start-up of a wave run (its transient from rest) is left out
+    of the comparison.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        ``eta`` (time, dof) [m, rad] (NaN where not measured), ``wave_elevation`` [m].
+    base : Scenario
+        Model-scale scenario of the rig (vessel, database, mooring, fluid memory).
+    heading_deg : float
+        Relative wave heading (0 following, 180 head sea); the rig heads north, so it is the
+        waves' going-to direction. [deg]
+    linear : bool
+        The fast linear replay (:func:`replay`: the vessel's linear matrices, the mooring's
+        linearisation, no quadratic damping or slow drift) instead of the engine.
+    vessel : str, optional
+        Vessel file replacing the scenario's.
+    nperseg : int, optional
+        Welch segment length of the spectra and RAOs [samples].
+    energy_left_out : float
+        Variance fraction of the reconstructed sea left out at the band's two ends [-].
+
+    Returns
+    -------
+    report : dict
+        JSON-ready: ``decay`` per DOF, or ``statistics``, ``spectra`` and ``rao`` per DOF.
+    series : dict
+        ``t`` [s], ``eta_measured``, ``eta_simulated`` (n, 6), ``wave_elevation`` (or None),
+        ``rao`` per DOF (the :func:`compare_rao` output), for plots.
+    """
+    from posmoor.simulation.engine import resolve_vessel_and_database
+
+    t = np.asarray(ds.time.values, float)
+    t = t - t[0]
+    eta = np.asarray(ds["eta"].values, float)
+    have = [k for k in range(6) if not np.all(np.isnan(eta[:, k]))]
+    sc_v = base if vessel is None else base.model_copy(update={"vessel": str(vessel)})
+    ves, db = resolve_vessel_and_database(sc_v)
+    G_mo = None
+    if linear:
+        from posmoor.simulation.stability import analyse_scenario
+
+        G_mo = analyse_scenario(sc_v)[1].G_mo
+    beta = np.deg2rad(heading_deg)
+    report: dict = {"test": ds.attrs.get("test"), "path": "linear" if linear else "engine"}
+    series: dict = {"t": t, "eta_measured": eta, "wave_elevation": None, "rao": {}}
+    if ds.attrs.get("test") == "decay":
+        e0 = np.where(np.isnan(eta[0]), 0.0, eta[0])
+        if linear:
+            if db is None:
+                raise ValueError(f"scenario {base.name!r}: no hydrodynamic database to replay")
+            still = WaveComponents(*(np.zeros(0),) * 6)
+            sim = replay(db, ves, still, t, beta, eta0=e0, restoring_extra=G_mo)
+        else:
+            sim, _ = simulate_record(record_scenario(sc_v, t, eta0=e0), t)
+        series["eta_simulated"] = sim
+        report["decay"] = {}
+        for k in have:
+            try:
+                report["decay"][DOF[k]] = compare_decay(t, eta[:, k], sim[:, k])
+            except ValueError as e:
+                report["decay"][DOF[k]] = {"error": str(e)}
+        return report, series
+    if "wave_elevation" not in ds:
+        raise ValueError("no wave_elevation channel to replay (mapping channels)")
+    zeta = np.asarray(ds["wave_elevation"].values, float)
+    series["wave_elevation"] = zeta
+    if db is None:
+        raise ValueError(f"scenario {base.name!r}: no hydrodynamic database to replay waves")
+    dt = t[1] - t[0]
+    w_hi = min(float(db.omega.max()), 0.8 * np.pi / dt)
+    rec = reconstruct_waves(t, zeta, beta, omega_band=(float(db.omega.min()), w_hi))
+    lo, hi = energy_band(rec, energy_left_out)
+    keep = (rec.omega >= lo) & (rec.omega <= hi)
+    rec = WaveComponents(*(getattr(rec, f)[keep] for f in WaveComponents.__dataclass_fields__))
+    if linear:
+        sim = replay(db, ves, rec, t, beta, restoring_extra=G_mo)
+        skip = 0.0
+    else:
+        sim, skip = simulate_record(
+            record_scenario(sc_v, t, waves=rec, direction_deg=heading_deg), t
+        )
+    series["eta_simulated"] = sim
+    k0 = t >= skip
+    tk, zk = t[k0], zeta[k0]
+    report["reconstruction"] = {
+        "n_components": rec.n,
+        "omega_band": [lo, hi],
+        "hm0": 4.0 * float(np.sqrt(0.5 * np.sum(rec.amplitude**2))),
+        "startup_left_out_s": float(skip),
+    }
+    report["statistics"] = {
+        "measured": statistics(eta[k0]),
+        "simulated": statistics(np.where(np.isnan(eta), np.nan, sim)[k0]),
+    }
+    report["spectra"] = {DOF[k]: compare_spectra(tk, eta[k0, k], sim[k0, k]) for k in have}
+    report["rao"] = {}
+    for k in have:
+        c = compare_rao(tk, zk, eta[k0, k], sim[k0, k], nperseg)
+        series["rao"][DOF[k]] = c
+        report["rao"][DOF[k]] = {key: v for key, v in c.items() if not isinstance(v, np.ndarray)}
+    return report, series

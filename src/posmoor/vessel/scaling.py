@@ -348,6 +348,10 @@ def scale_scenario(scenario, lam: float, rho_to: float | None = None):
         d["waves"]["omega_min"] /= rt
         d["waves"]["omega_max"] /= rt
     d["waves"]["hs"] *= lam
+    if d["waves"].get("given") is not None:  # a given sea: frequencies and heights scale
+        g = d["waves"]["given"]
+        g["omega"] = [w / rt for w in g["omega"]]
+        g["amplitude"] = [a * lam for a in g["amplitude"]]
     d["waves"]["tp"] *= rt
     d["wind"]["speed"] *= rt
     d["current"]["speed"] *= rt
