@@ -288,10 +288,9 @@ def test_synthetic_tank_test_finds_hidden_damping_change(rig, tmp_path):
     assert c["omega_n"]["measured"] == pytest.approx(w3, rel=0.02)
     dzeta3 = hidden * vessel.D_L[2, 2] / (2 * w3 * M[2, 2])
     assert c["zeta_difference"] == pytest.approx(dzeta3, rel=0.10)
-    # the replayed pitch follows the measurement where the waves are (same D_L but for 30 %
-    # of a small damping away from resonance): the spectra's variance within 10 %
+    # pitch, resonant at 1.64 rad/s inside the band, also moves less in the tank
     pp = rep["spectra"]["pitch"]
-    assert pp["m0_simulated"] == pytest.approx(pp["m0_measured"], rel=0.10)
+    assert pp["m0_measured"] < pp["m0_simulated"]
     assert series["eta_simulated"].shape == (tm.size, 6)
 
 

@@ -282,9 +282,20 @@ def plot_rao(ds):
     fig = _figure(12, 6)
     axes = fig.subplots(2, 6)
     w = ds["omega"].values
+    rs = ds["response_spectrum"].values
+    var = np.trapezoid(rs * np.where(np.arange(6) >= 3, np.rad2deg(1.0) ** 2, 1.0), w, axis=0)
     for k, d in enumerate(ds["dof"].values):
         rot = k >= 3
         f = np.rad2deg(1.0) if rot else 1.0
+        if var[k] <= 1e-20 * var.max():
+            # zero by symmetry (e.g. sway, roll, yaw in head sea): round-off, not a response
+            for ax in axes[:, k]:
+                ax.text(0.5, 0.5, "no response", ha="center", transform=ax.transAxes)
+                ax.set_xticks([])
+                ax.set_yticks([])
+            axes[0, k].set_title(str(d))
+            axes[1, k].set_xlabel("omega [rad/s]")
+            continue
         axes[0, k].plot(w, ds["rao"].sel(dof=d).values * f)
         axes[0, k].set_title(str(d))
         axes[0, k].set_ylabel("deg/m" if rot else "m/m")
@@ -293,6 +304,8 @@ def plot_rao(ds):
         axes[1, k].set_ylabel("deg^2 s/rad" if rot else "m^2 s/rad")
     ax2 = axes[1, 0].twinx()
     ax2.plot(w, ds["wave_spectrum"].values, "k:", lw=0.8)
-    ax2.set_ylabel("S_zeta [m^2 s/rad]")
+    ax2.set_yticks([])  # the wave spectrum's shape only (a right-hand scale overlaps sway)
+    axes[1, 0].plot([], [], "k:", lw=0.8, label="wave spectrum (shape)")
+    axes[1, 0].legend(fontsize=7)
     fig.suptitle(f"RAOs and response spectra: {ds.attrs.get('scenario', '')}")
     return fig

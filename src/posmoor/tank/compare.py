@@ -414,7 +414,8 @@ def compare_record(
         JSON-ready: ``decay`` per DOF, or ``statistics``, ``spectra`` and ``rao`` per DOF.
     series : dict
         ``t`` [s], ``eta_measured``, ``eta_simulated`` (n, 6), ``wave_elevation`` (or None),
-        ``rao`` per DOF (the :func:`compare_rao` output), for plots.
+        ``rao`` per DOF (the :func:`compare_rao` output), ``omega_band`` of the reconstructed
+        sea [rad/s] (wave tests), for plots.
     """
     from posmoor.simulation.engine import resolve_vessel_and_database
 
@@ -469,6 +470,7 @@ def compare_record(
             record_scenario(sc_v, t, waves=rec, direction_deg=heading_deg), t
         )
     series["eta_simulated"] = sim
+    series["omega_band"] = (lo, hi)
     k0 = t >= skip
     tk, zk = t[k0], zeta[k0]
     report["reconstruction"] = {

@@ -54,17 +54,20 @@ def plot_compare(series: dict, path: str | Path, window: float = 60.0) -> Path:
         if not waves:
             continue
         r = series["rao"][DOF[k]]
+        lo, hi = series["omega_band"]
         w, sm = response_spectrum(t, f * em[:, k])
         _, ss = response_spectrum(t, f * es[:, k])
         row[1].plot(w, sm, "k", lw=0.9)
         row[1].plot(w, ss, "C1", lw=0.9, ls="--")
-        row[1].set_xlim(0, 1.2 * float(r["omega"][r["coherence"] > 0.5].max(initial=w[-1])))
+        row[1].set_xlim(0, 1.2 * hi)
         row[1].set_ylabel(f"S [{u}$^2$ s/rad]")
         row[1].set_xlabel("omega [rad/s]")
         row[1].grid(alpha=0.3)
         ax2 = row[2]
-        ax2.plot(r["omega"], f * r["H_measured"], "k", lw=0.9)
-        ax2.plot(r["omega"], f * r["H_simulated"], "C1", lw=0.9, ls="--")
+        # H1 only inside the reconstructed sea's band: outside it is noise over noise
+        b = (r["omega"] >= lo) & (r["omega"] <= hi)
+        ax2.plot(r["omega"][b], f * r["H_measured"][b], "k", lw=0.9)
+        ax2.plot(r["omega"][b], f * r["H_simulated"][b], "C1", lw=0.9, ls="--")
         ax2.set_xlim(row[1].get_xlim())
         ax2.set_ylabel(f"|H1| [{u}/m]")
         ax2.set_xlabel("omega [rad/s]")
