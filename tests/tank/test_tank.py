@@ -78,6 +78,19 @@ def test_import_converts_units_and_frame(tmp_path):
     assert full["eta"].sel(dof="pitch").values[0] == pytest.approx(-2 * DEG)
 
 
+def test_import_reads_mat_like_csv(tmp_path):
+    from scipy.io import savemat
+
+    t = np.arange(0, 20, 0.02)
+    cols = {"Time": t, "WaveProbe": 10 * np.cos(t), "Z": 5 * np.sin(t), "Theta": 2 * np.cos(t)}
+    _write_csv(tmp_path / "r.csv", cols)
+    savemat(tmp_path / "r.mat", cols)
+    a = import_tank(tmp_path / "r.csv", check_mapping(MAPPING))
+    b = import_tank(tmp_path / "r.mat", check_mapping(MAPPING))
+    np.testing.assert_allclose(b["eta"].values, a["eta"].values, rtol=1e-12, equal_nan=True)
+    np.testing.assert_allclose(b["wave_elevation"].values, a["wave_elevation"].values)
+
+
 def test_import_refuses_bad_input(tmp_path):
     t = np.arange(0, 20, 0.02)
     _write_csv(tmp_path / "r.csv", {"Time": t, "WaveProbe": t, "Z": t})  # no Theta
@@ -112,6 +125,16 @@ def test_plan_is_froude_scaled_and_checked_against_the_mclab():
     s = plan["sea_states"][0]
     assert s["height"] == pytest.approx(0.06) and s["period"] == pytest.approx(1.25)
     assert s["duration"] == pytest.approx(1080.0)
+    # statistics of the slow drift ask for 200 surge cycles of 166 s: 9.2 h full, 55.5 min model
+    slow = make_plan(
+        {
+            "scale": 100,
+            "water_depth": 150,
+            "slowest_period": 166.4,
+            "sea_states": [{"name": "t", "hs": 6.0, "tp": 12.5, "slow_cycles": 200}],
+        }
+    )
+    assert slow["sea_states"][0]["duration"] == pytest.approx(200 * 166.4 / 10)
     assert plan["lines"][0]["mass_per_length"] == pytest.approx(150 / 1e4 * 1000 / 1025)
     assert plan["lines"][0]["axial_stiffness"] == pytest.approx(8e8 / 1e6 * 1000 / 1025)
     assert plan["thruster_max_thrust"] == pytest.approx(0.2 * 1000 / 1025)
@@ -208,6 +231,39 @@ def test_given_sea_is_the_engine_sea(rig):
     d["waves"]["given"]["omega"][0] = -1.0
     with pytest.raises(ValueError, match=r"waves.given.omega = -1.0 rad/s: allowed: > 0"):
         Scenario.model_validate(d)
+
+
+def test_engine_replay_of_an_engine_record_closes_the_loop(rig):
+    # a model-tank run is the "tank record"; replayed from its own elevation (reconstructed
+    # at 25 Hz) the engine gives back its wave-frequency motions, and the linear replay its
+    # heave but not the surge slow drift it leaves out
+    import xarray as xr
+
+    from posmoor.simulation.engine import simulate
+
+    sc, _, _ = rig
+    r = simulate(sc.model_copy(update={"duration": 240.0}))
+    d = r.dataset
+    eta = d["eta"].values.copy()
+    eta[:, [1, 3, 5]] = np.nan  # head sea: measure surge, heave, pitch
+    probe = r.plant.waves.elevation(d.time.values)  # a fixed probe at the NED origin
+    ds = xr.Dataset(
+        {"eta": (("time", "dof"), eta), "wave_elevation": (("time",), probe)},
+        coords={"time": d.time.values, "dof": d.dof.values},
+        attrs={"test": "waves"},
+    )
+    rep, series = compare_record(ds, sc)
+    sp = rep["spectra"]
+    for dof in ("heave", "pitch"):
+        assert sp[dof]["m0_simulated"] == pytest.approx(sp[dof]["m0_measured"], rel=0.03), dof
+    k = series["t"] >= rep["reconstruction"]["startup_left_out_s"]
+    err = series["eta_simulated"][k, 2] - eta[k, 2]
+    assert np.sqrt(np.mean(err**2)) < 0.1 * np.std(eta[k, 2])
+    lin, _ = compare_record(ds, sc, linear=True)
+    assert lin["spectra"]["heave"]["m0_simulated"] == pytest.approx(
+        sp["heave"]["m0_measured"], rel=0.05
+    )
+    assert lin["spectra"]["surge"]["m0_simulated"] < 0.2 * sp["surge"]["m0_measured"]
 
 
 @pytest.mark.slow

@@ -463,8 +463,16 @@ def compare_record(
     keep = (rec.omega >= lo) & (rec.omega <= hi)
     rec = WaveComponents(*(getattr(rec, f)[keep] for f in WaveComponents.__dataclass_fields__))
     if linear:
+        from posmoor.simulation.initial import startup_duration
+
         sim = replay(db, ves, rec, t, beta, restoring_extra=G_mo)
-        skip = 0.0
+        # the engine's start-up rule (slowest moored periods) with the linear model's periods
+        M, K = np.diag(ves.M_RB + ves.M_A), np.diag(ves.G + G_mo)
+        periods = {
+            DOF[i]: float(2 * np.pi * np.sqrt(M[i] / K[i])) if K[i] > 0 else np.inf
+            for i in range(6)
+        }
+        skip = startup_duration(record_scenario(sc_v, t, waves=rec), periods)
     else:
         sim, skip = simulate_record(
             record_scenario(sc_v, t, waves=rec, direction_deg=heading_deg), t
