@@ -201,6 +201,7 @@ def test_thesis_moored_periods_table_4_3(rig):
 def test_given_sea_is_the_engine_sea(rig):
     # waves.given: the engine's recorded elevation at CO is the components' sum (after the
     # ramp), and the scaling of a scenario scales the given sea with it
+    from posmoor.errors import ScenarioError
     from posmoor.scenario.models import Scenario
     from posmoor.simulation.engine import simulate
     from posmoor.vessel.scaling import scale_scenario
@@ -226,6 +227,14 @@ def test_given_sea_is_the_engine_sea(rig):
     d = record_scenario(sc, t, waves=waves).model_dump()
     d["waves"]["given"]["phase"] = d["waves"]["given"]["phase"][:-1]
     with pytest.raises(ValueError, match="waves.given.phase has 39 values, waves.given.omega 40"):
+        Scenario.model_validate(d)
+    d = record_scenario(sc, t, waves=waves).model_dump()
+    d["weather"] = {"time": [0.0, 20.0], "hs": [0.05, 0.06]}
+    with pytest.raises(ScenarioError, match="weather.hs/tp/gamma with waves.given"):
+        simulate(Scenario.model_validate(d))
+    d = record_scenario(sc, t, waves=waves).model_dump()
+    d["waves"]["spreading_s"] = 4.0
+    with pytest.raises(ValueError, match="waves.spreading_s = 4.0 with waves.given"):
         Scenario.model_validate(d)
     d = record_scenario(sc, t, waves=waves).model_dump()
     d["waves"]["given"]["omega"][0] = -1.0

@@ -292,10 +292,13 @@ def build_plant(sc: Scenario, n_steps: int) -> Plant:
         else:  # a deterministic sea, e.g. reconstructed from a tank record (tank compare)
             comps = _given_sea(sc)
             wmin, wmax = float(comps.omega.min()), float(comps.omega.max())
-            if sc.weather is not None:
+            w_hist = sc.weather
+            if w_hist is not None and any(
+                getattr(w_hist, k) is not None for k in ("hs", "tp", "gamma")
+            ):
                 problems.append(
-                    "weather with waves.given: a given sea has fixed amplitudes; allowed: "
-                    "weather null (or a realised spectrum)"
+                    "weather.hs/tp/gamma with waves.given: a given sea has fixed amplitudes; "
+                    "allowed: a history of wind and current only (or a realised spectrum)"
                 )
         if 2 * np.pi / wmax < 6 * sc.dt:
             problems.append(
