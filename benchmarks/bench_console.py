@@ -11,7 +11,8 @@ the jitter of the 1x pacing.
    RMS and 99th percentile (target: maximum < 50 ms).
 
 Prints, asserts nothing. Run:
-``.venv/bin/python benchmarks/bench_console.py [--duration S] [--paced S] [--scenario NAME]``.
+``.venv/bin/python benchmarks/bench_console.py [--duration S] [--paced S] [--scenario NAME]``
+(``--no-cost --paced 600``: only the ten minutes of 1x pacing).
 """
 
 from __future__ import annotations
@@ -67,7 +68,10 @@ def main() -> None:
     ap.add_argument("--duration", type=float, default=1800.0, help="full-speed run [s]")
     ap.add_argument("--paced", type=float, default=60.0, help="1x pacing run, wall [s]")
     ap.add_argument("--repeat", type=int, default=3, help="interleaved full-speed repeats")
+    ap.add_argument("--no-cost", action="store_true", help="only the 1x pacing run")
     a = ap.parse_args()
+    if a.no_cost:
+        a.repeat = 0
     sc = load_scenario(a.scenario, [f"duration={a.duration}"])
     Simulation(load_scenario(a.scenario, ["duration=20"])).run()  # compile / load caches
     ConsoleSession(load_scenario(a.scenario, ["duration=20"]), speed=0).run()
@@ -87,6 +91,12 @@ def main() -> None:
         th.join(timeout=5)
         server.stop()
         reads += counter.value
+    if a.repeat:
+        _report_cost(a, t_eng, t_con, reads)
+    _pacing(a)
+
+
+def _report_cost(a, t_eng: list, t_con: list, reads: int) -> None:
     t_engine, t_console = min(t_eng), min(t_con)
     cost = (t_console - t_engine) / t_engine
     print(f"full speed, {a.scenario}, {a.duration:g} s simulated, best of {a.repeat}:")
@@ -98,6 +108,8 @@ def main() -> None:
         f"  all runs: engine {[round(x, 2) for x in t_eng]}, console {[round(x, 2) for x in t_con]}"
     )
 
+
+def _pacing(a) -> None:
     pc = load_scenario(a.scenario, [f"duration={a.paced + 30.0}"])
     session = ConsoleSession(pc, speed=0.0)
     orig = session._progress
@@ -123,6 +135,13 @@ def main() -> None:
     print(
         f"  lag max {1e3 * lags.max():6.2f} ms, rms {1e3 * np.sqrt(np.mean(lags**2)):6.2f} ms, "
         f"p99 {1e3 * np.percentile(lags, 99):6.2f} ms  (target: max < {1e3 * LAG_TARGET:.0f} ms)"
+    )
+    # the session sleeps when it is early, so |sim clock - wall clock| is the lag itself
+    print(
+        f"  |sim - wall| jitter: p50 {1e3 * np.percentile(lags, 50):6.2f} ms, "
+        f"p99 {1e3 * np.percentile(lags, 99):6.2f} ms, max {1e3 * lags.max():6.2f} ms; "
+        f"over 50 ms: {int((lags > LAG_TARGET).sum())} of {lags.size} chunks; "
+        f"alarm: {session.behind}"
     )
 
 

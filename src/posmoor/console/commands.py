@@ -70,6 +70,34 @@ class PositionFault(_Cmd):
     east_rate: float = Field(0.0, ge=-1.0, le=1.0, description="Drift rate east [m/s]")
 
 
+class SetWeather(_Cmd):
+    """Change the weather: each value given is reached from the present one by a linear ramp
+    over ``ramp_time`` (slowly varying amplitudes of the run's wave components, as a
+    ``weather`` history; :mod:`posmoor.console.weather`). Values left out hold."""
+
+    type: Literal["weather"]
+    hs: float | None = Field(None, ge=0.0, le=30.0, description="Significant wave height [m]")
+    tp: float | None = Field(None, ge=1.0, le=40.0, description="Spectral peak period [s]")
+    wind_speed: float | None = Field(None, ge=0.0, le=80.0, description="Mean wind [m/s]")
+    wind_direction_deg: float | None = Field(
+        None, ge=-360.0, le=360.0, description="Wind going-to direction [deg]"
+    )
+    current_speed: float | None = Field(None, ge=0.0, le=5.0, description="Current [m/s]")
+    current_direction_deg: float | None = Field(
+        None, ge=-360.0, le=360.0, description="Current going-to direction [deg]"
+    )
+    ramp_time: float = Field(
+        60.0, ge=10.0, le=3600.0, description="Time over which the change is made [s]"
+    )
+
+
+class SetSupervisor(_Cmd):
+    """Switch the mode supervisor on (its rules choose the mode) or off (the operator does)."""
+
+    type: Literal["supervisor"]
+    on: bool
+
+
 class SetSpeed(_Cmd):
     """Pace the simulation at ``speed`` times real time (0: as fast as it can go)."""
 
@@ -103,6 +131,8 @@ Command = Annotated[
     | BreakLine
     | FailThruster
     | PositionFault
+    | SetWeather
+    | SetSupervisor
     | SetSpeed
     | Pause
     | Acknowledge
@@ -116,6 +146,8 @@ COMMAND_TYPES = (
     "break_line",
     "fail_thruster",
     "position_reference",
+    "weather",
+    "supervisor",
     "speed",
     "pause",
     "ack",
@@ -143,6 +175,12 @@ class ConsoleLimits:
         The scenario has a position reference whose faults can be injected.
     n_thrusters : int
         Thrusters in the loop that can be tripped (0: none).
+    weather : tuple of str
+        Weather fields the operator may change (names of :class:`SetWeather`; empty: none).
+    weather_refused : str
+        Why the other weather fields cannot be changed (empty when all can).
+    supervisor : bool
+        The scenario has a mode supervisor the operator can switch on and off.
     """
 
     n_lines: int = 0
@@ -152,6 +190,20 @@ class ConsoleLimits:
     origin: tuple[float, float] = (0.0, 0.0)
     position_reference: bool = False
     n_thrusters: int = 0
+    weather: tuple[str, ...] = ()
+    weather_refused: str = ""
+    supervisor: bool = False
+
+
+#: Fields of :class:`SetWeather` that are weather values (not the ramp).
+WEATHER_FIELDS = (
+    "hs",
+    "tp",
+    "wind_speed",
+    "wind_direction_deg",
+    "current_speed",
+    "current_direction_deg",
+)
 
 
 def parse_command(raw: str | bytes, limits: ConsoleLimits) -> BaseModel:
@@ -209,6 +261,20 @@ def _check_limits(cmd: BaseModel, lim: ConsoleLimits) -> None:
     elif isinstance(cmd, PositionFault):
         if not lim.position_reference:
             raise CommandError("position_reference: this scenario has no position reference")
+    elif isinstance(cmd, SetWeather):
+        given = [k for k in WEATHER_FIELDS if getattr(cmd, k) is not None]
+        if not given:
+            raise CommandError(f"weather: give at least one of {WEATHER_FIELDS}")
+        bad = [k for k in given if k not in lim.weather]
+        if bad:
+            why = lim.weather_refused or "not offered by this scenario"
+            raise CommandError(
+                f"weather.{bad[0]} = {getattr(cmd, bad[0])!r} cannot be changed: {why}; "
+                f"allowed fields: {lim.weather or 'none'}"
+            )
+    elif isinstance(cmd, SetSupervisor):
+        if not lim.supervisor:
+            raise CommandError("supervisor: this scenario has no mode supervisor (supervisor:)")
     elif isinstance(cmd, SetMode):
         if not lim.modes:
             raise CommandError("mode: this scenario's controller has no operator modes")

@@ -39,9 +39,13 @@ from posmoor.console.commands import (
     SetMode,
     SetSetpoint,
     SetSpeed,
+    SetSupervisor,
+    SetWeather,
     Stop,
     parse_command,
 )
+from posmoor.console.weather import OperatorWeather
+from posmoor.console.weather import describe as describe_weather
 from posmoor.scenario.models import Scenario
 from posmoor.sensors.position import FAULT_DRIFT, FAULT_FREEZE, FAULT_NONE, U_POSITION_FAULT
 from posmoor.signals import U_POS3, Bus, Signal
@@ -79,9 +83,13 @@ class OperatorBlock:
         Produce ``position_fault`` (the position reference's injected fault).
     n_thrusters : int
         Produce ``thruster_trip`` (n,) for the allocation and thruster blocks (0: not).
+    supervisor : bool
+        The scenario has a mode supervisor: produce ``supervisor_on`` and ``operator_mode``
+        (read by the supervisor block) instead of ``mode``.
     """
 
     name = "operator"
+    STATE = ()  # what it holds is on the bus (its outputs); the console does not resume
 
     def __init__(
         self,
@@ -90,6 +98,7 @@ class OperatorBlock:
         mode: str | None = None,
         position_fault: bool = False,
         n_thrusters: int = 0,
+        supervisor: bool = False,
     ):
         self.sample_time = float(sample_time)
         self.inputs: dict = {}
@@ -100,7 +109,15 @@ class OperatorBlock:
             self.outputs["eta_r"] = Signal(
                 (3,), ("dof_h",), U_POS3, "operator setpoint (north, east, heading)"
             )
-        if mode is not None:
+        self.supervised = bool(supervisor)
+        if supervisor:
+            self.outputs["supervisor_on"] = Signal(
+                (), (), "1", "mode supervisor switched on by the operator (1) or off (0)"
+            )
+            self.outputs["operator_mode"] = Signal(
+                (), (), "1", "operator's mode flag while the supervisor is off (NaN: hold)"
+            )
+        elif mode is not None:
             self.outputs["mode"] = Signal(
                 (),
                 (),
@@ -122,7 +139,10 @@ class OperatorBlock:
     def reset(self, t0: float, bus: Bus) -> None:
         if self._setpoint0 is not None:
             bus["eta_r"] = self._setpoint0
-        if self._mode0 is not None:
+        if self.supervised:
+            bus["supervisor_on"] = 1.0
+            bus["operator_mode"] = np.nan
+        elif self._mode0 is not None:
             bus["mode"] = MODE_FLAG[self._mode0]
         if "position_fault" in self.outputs:
             bus["position_fault"] = np.array([FAULT_NONE, 0.0, 0.0])
@@ -139,7 +159,10 @@ class OperatorBlock:
             if isinstance(cmd, SetSetpoint):
                 bus["eta_r"] = np.array([cmd.north, cmd.east, math.radians(cmd.heading_deg)])
             elif isinstance(cmd, SetMode):
-                bus["mode"] = MODE_FLAG[cmd.mode]
+                bus["operator_mode" if self.supervised else "mode"] = MODE_FLAG[cmd.mode]
+            elif isinstance(cmd, SetSupervisor):
+                bus["supervisor_on"] = 1.0 if cmd.on else 0.0
+                bus["operator_mode"] = np.nan  # off: the present mode holds until chosen
             elif isinstance(cmd, FailThruster):
                 bus["thruster_trip"][cmd.thruster - 1] = 1.0
             elif isinstance(cmd, PositionFault):
@@ -254,6 +277,7 @@ class ConsoleSession:
         setpoint = None
         modes: tuple[str, ...] = ()
         origin = (0.0, 0.0)
+        supervised = getattr(sc, "supervisor", None) is not None
         if controlled:
             ref = ctrl.reference
             origin = (float(ref.setpoint[0]), float(ref.setpoint[1]))
@@ -267,6 +291,8 @@ class ConsoleSession:
                     "positioning",
                 )
             )
+            if supervised:  # the hybrid controller has every mode of the supervisor
+                modes = tuple(MODES)
         tick = sc.dt * max(1, round(0.2 / sc.dt))
         posref = sc.sensors is not None
         plant = build_plant(sc, int(round(sc.duration / sc.dt)))
@@ -281,8 +307,13 @@ class ConsoleSession:
             "positioning" if modes else None,
             position_fault=posref,
             n_thrusters=n_thr,
+            supervisor=supervised and bool(modes),
         )
-        self.simulation = Simulation(sc, blocks=[self.operator], plant=plant)
+        blocks: list = [self.operator]
+        self.weather = OperatorWeather(sc, plant, sc.dt * max(1, round(1.0 / sc.dt)))
+        if self.weather.fields:
+            blocks.append(self.weather)
+        self.simulation = Simulation(sc, blocks=blocks, plant=plant)
         sim = self.simulation
         self.operator.break_line = sim.request_line_break
         p = sim.plant
@@ -295,7 +326,11 @@ class ConsoleSession:
             origin=origin,
             position_reference=posref and "y_position" in sim.bus,
             n_thrusters=n_thr if "thrust" in sim.bus else 0,
+            weather=self.weather.fields,
+            weather_refused=self.weather.refused,
+            supervisor=self.operator.supervised,
         )
+        self._supervisor_on = self.operator.supervised
         self.origin = origin
         self.geometry = self._geometry()
         self._lock = threading.Lock()
@@ -376,6 +411,9 @@ class ConsoleSession:
             "origin": list(lim.origin),
             "position_reference": lim.position_reference,
             "n_thrusters": lim.n_thrusters,
+            "weather": list(lim.weather),
+            "weather_refused": lim.weather_refused,
+            "supervisor": lim.supervisor,
         }
         with self._lock:
             g["history"] = list(self.history)
@@ -407,6 +445,13 @@ class ConsoleSession:
         if self.done.is_set():
             raise CommandError("the run has ended: no more commands")
         cmd = parse_command(raw, self.limits)
+        if isinstance(cmd, SetWeather):
+            self.weather.check(cmd)
+        elif isinstance(cmd, SetMode) and self._supervisor_on:
+            raise CommandError(
+                f"mode.mode = {cmd.mode!r}: the supervisor chooses the mode; allowed: switch "
+                "the supervisor off first (supervisor.on = false)"
+            )
         return self.apply(cmd)
 
     def apply(self, cmd) -> dict:
@@ -428,7 +473,11 @@ class ConsoleSession:
             self._pending_events.put(text)  # logged before the stop takes effect
             if isinstance(cmd, Stop):
                 self._stop.set()
+        elif isinstance(cmd, SetWeather):  # through the weather block, in the engine's thread
+            self.weather.submit(cmd, text)
         else:  # physics: through the operator block, in the engine's thread
+            if isinstance(cmd, SetSupervisor):
+                self._supervisor_on = bool(cmd.on)
             self.operator.commands.put((cmd, text))
         return {"type": "reply", "ok": True, "command": cmd.type, "text": text}
 
@@ -604,6 +653,8 @@ class ConsoleSession:
             "thrust": float(np.nansum(np.abs(bus["thrust"]))) if "thrust" in bus else 0.0,
             "power": float(np.nansum(bus["power"])) if "power" in bus else 0.0,
             "mode": self._mode_name(bus),
+            "hs": float(bus["weather_hs"]) if "weather_hs" in bus else None,
+            "wind": float(bus["weather_wind_speed"]) if "weather_wind_speed" in bus else None,
         }
         with self._lock:
             self.history.append(row)
@@ -625,6 +676,12 @@ class ConsoleSession:
             "setpoint": _list(sp),
             "offset": self._offset(bus),
             "mode": self._mode_name(bus),
+            "supervisor": self._supervisor_on if self.limits.supervisor else None,
+            "weather": {
+                k: float(bus[f"weather_{k}"])
+                for k in ("hs", "tp", "wind_speed", "current_speed")
+                if f"weather_{k}" in bus
+            },
             "line_tension": _list(bus["line_tension"]) if "line_tension" in bus else [],
             "line_active": _list(bus["line_active"]) if "line_active" in bus else [],
             "thrust": _list(bus["thrust"]) if "thrust" in bus else [],
@@ -664,6 +721,10 @@ def _describe(cmd) -> str:
                 f"east {cmd.east_rate:g} m/s)"
             )
         return f"position reference {cmd.action}"
+    if isinstance(cmd, SetWeather):
+        return describe_weather(cmd)
+    if isinstance(cmd, SetSupervisor):
+        return "supervisor on (its rules choose the mode)" if cmd.on else "supervisor off"
     if isinstance(cmd, SetSpeed):
         return f"speed -> {cmd.speed:g}x" if cmd.speed > 0 else "speed -> full"
     if isinstance(cmd, Pause):

@@ -214,16 +214,25 @@ class SupervisorBlock:
     :data:`~posmoor.supervision.config.MODES` (recorded as a CF flag variable). Every switch
     is a ``mode-switch`` event with the rule, the threshold and the values. The stability
     argument across switches (minimum dwell time) is in :mod:`posmoor.supervision.supervisor`.
+
+    Two optional inputs let an operator (the live console) switch it off: ``supervisor_on``
+    (default 1) and ``operator_mode`` (a mode flag, default NaN). While ``supervisor_on`` is
+    0 the mode is the operator's (an override; NaN: the mode it had holds) and the rules are
+    still evaluated; back at 1 the override is released and the rules choose again (after
+    the dwell time, or at once by an immediate escalation). Without a producer nothing
+    changes.
     """
 
     name = "supervisor"
-    STATE = ("_mode", "_t_switch", "_engaged")
+    STATE = ("_mode", "_t_switch", "_engaged", "_override")
 
     def __init__(self, config: SupervisorConfig, sample_time: float):
         self.config = config
         self.sample_time = float(sample_time)
         self.sup = Supervisor(config)
         self.inputs = {s: Port((), SIGNALS[s][0]) for s in self.sup.signals}
+        self.inputs["supervisor_on"] = Port((), "1", optional=True, default=1.0)
+        self.inputs["operator_mode"] = Port((), "1", optional=True, default=np.nan)
         self.outputs = {
             "mode": Signal(
                 (),
@@ -239,6 +248,7 @@ class SupervisorBlock:
         self._mode = np.array([float(MODE_FLAGS[self.config.initial_mode])])
         self._t_switch = np.array([float(t0)])
         self._engaged = np.zeros(len(self.config.rules))
+        self._override = np.array([np.nan])  # the operator's mode flag while switched off
         bus["mode"] = self._mode[0]
 
     def update(self, t: float, bus: Bus) -> None:
@@ -248,7 +258,16 @@ class SupervisorBlock:
         s.t_switch = float(self._t_switch[0])
         for rs, e in zip(s._rules, self._engaged, strict=True):
             rs.engaged = bool(e)
+        ov = self._override[0]
+        s.override_mode = MODES[int(ov)] if math.isfinite(ov) else None
         n_ev = len(s.events)
+        if float(bus["supervisor_on"]) < 0.5:  # the operator has the mode
+            op = float(bus["operator_mode"])
+            want = MODES[int(op)] if math.isfinite(op) else s.mode
+            if s.override_mode != want:
+                s.set_override(t, want, "supervisor off, the operator's mode")
+        elif s.override_mode is not None:
+            s.set_override(t, None, "supervisor on, the rules choose")
         values = np.array([float(bus[name]) for name in s.signals])
         flag = s.step(t, values)
         for ev in s.events[n_ev:]:
@@ -256,6 +275,7 @@ class SupervisorBlock:
         self._mode[0] = flag
         self._t_switch[0] = s.t_switch
         self._engaged[:] = [rs.engaged for rs in s._rules]
+        self._override[0] = np.nan if s.override_mode is None else MODE_FLAGS[s.override_mode]
         bus["mode"] = float(flag)
 
 

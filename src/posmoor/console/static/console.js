@@ -38,6 +38,12 @@
       $("faults").appendChild(d);
     }
     $("sp-n").value = lim.origin[0]; $("sp-e").value = lim.origin[1];
+    $("supervisor-row").hidden = !lim.supervisor;
+    const wf = lim.weather || [];
+    $("weather-row").hidden = !wf.length;
+    [["w-hs", "hs"], ["w-tp", "tp"], ["w-wind", "wind_speed"], ["w-cur", "current_speed"]].forEach(([id, k]) => {
+      $(id).disabled = !wf.includes(k); $(id).title = wf.includes(k) ? "" : lim.weather_refused;
+    });
     (info.history || []).forEach(addHist);
   }
 
@@ -132,6 +138,7 @@
     chart("c-thrust", [(h) => h.thrust / 1e3], ["#f8f"], 0, null);
     chart("c-power", [(h) => h.power / 1e3], ["#fc6"], 0, null);
     chart("c-mode", [(h) => MODES.indexOf(h.mode)], ["#9cf"], 0, 4.5);
+    chart("c-weather", [(h) => h.hs, (h) => h.wind], ["#6af", "#aaa"], 0, null);
   }
 
   function render() {
@@ -139,6 +146,16 @@
     $("mode").textContent = state.mode;
     $("speed").textContent = state.paused ? "paused" : state.speed > 0 ? state.speed + "x" : "full";
     $("pause").textContent = state.paused ? "resume" : "pause";
+    if (state.supervisor !== null && state.supervisor !== undefined) {
+      // the supervisor chooses the mode while it is on: the mode selector is greyed
+      $("supervisor-state").textContent = state.supervisor ? "on" : "off";
+      $("supervisor-go").textContent = state.supervisor ? "switch off" : "switch on";
+      info.limits.modes.forEach((m) => { $("mode-" + m).disabled = state.supervisor; });
+    }
+    const w = state.weather || {};
+    [["w-hs", "hs"], ["w-tp", "tp"], ["w-wind", "wind_speed"], ["w-cur", "current_speed"]].forEach(([id, k]) => {
+      if (document.activeElement !== $(id) && $(id).value === "" && w[k] !== undefined) $(id).value = w[k].toFixed(2);
+    });
     if (state.behind) $("status").textContent = state.behind;
     const key = JSON.stringify([state.alarms, state.events]);
     if (key !== lastLists) { lastLists = key; renderLists(); }
@@ -172,7 +189,8 @@
         const last = hist.length ? hist[hist.length - 1].t : -1;
         if (msg.t > last) addHist({ t: msg.t, x: msg.eta[0], y: msg.eta[1], offset: msg.offset,
           tension: msg.line_tension.map((v, i) => (v || 0) / info.mbl[i]),
-          thrust: msg.thrust.reduce((a, v) => a + Math.abs(v || 0), 0), power: msg.power, mode: msg.mode });
+          thrust: msg.thrust.reduce((a, v) => a + Math.abs(v || 0), 0), power: msg.power, mode: msg.mode,
+          hs: (msg.weather || {}).hs, wind: (msg.weather || {}).wind_speed });
         state = msg; render();
       } else if (msg.type === "reply") {
         $("reply").textContent = msg.ok ? "ok: " + msg.text : "refused: " + msg.error;
@@ -185,5 +203,15 @@
   $("speed-go").onclick = () => send({ type: "speed", speed: Number($("speed-in").value) });
   $("pause").onclick = () => send({ type: "pause", paused: !(state && state.paused) });
   $("stop").onclick = () => send({ type: "stop" });
+  $("supervisor-go").onclick = () => send({ type: "supervisor", on: !(state && state.supervisor) });
+  $("weather-go").onclick = () => {
+    // only the fields the operator changed from the present weather are sent
+    const w = (state && state.weather) || {}, cmd = { type: "weather", ramp_time: Number($("w-ramp").value) };
+    [["w-hs", "hs", "hs"], ["w-tp", "tp", "tp"], ["w-wind", "wind_speed", "wind_speed"], ["w-cur", "current_speed", "current_speed"]].forEach(([id, k, s]) => {
+      const el = $(id); if (el.disabled || el.value === "") return;
+      const v = Number(el.value); if (w[s] === undefined || Math.abs(v - w[s]) > 1e-6) cmd[k] = v;
+    });
+    send(cmd);
+  };
   connect();
 })();
