@@ -98,6 +98,23 @@ def test_console_page_break_line_and_mode_switch(tmp_path):
         t_mode = live.session.snapshot()["t"]
         live.wait_t(t_mode + 1.0)
         driver.save_screenshot(str(ARTEFACTS / "03-mode-damping.png"))
+
+        # the weather from the page: Hs 5 -> 6 m over 10 s (shown on the weather chart)
+        hs_in = driver.find_element(By.ID, "w-hs")
+        assert float(hs_in.get_attribute("value")) == 5.0  # the present sea, filled in
+        hs_in.clear()
+        hs_in.send_keys("6")
+        ramp = driver.find_element(By.ID, "w-ramp")
+        ramp.clear()
+        ramp.send_keys("10")
+        driver.find_element(By.ID, "weather-go").click()
+        _wait(
+            lambda: "weather -> hs 6 m over 10 s" in driver.find_element(By.ID, "reply").text,
+            what="the weather reply",
+        )
+        t_weather = live.session.snapshot()["t"]
+        live.wait_t(t_weather + 11.0)
+        driver.save_screenshot(str(ARTEFACTS / "04-weather-hs-6.png"))
         driver.find_element(By.ID, "stop").click()
         _wait(lambda: live.session.done.is_set(), what="the stop")
     finally:
@@ -112,10 +129,18 @@ def test_console_page_break_line_and_mode_switch(tmp_path):
     t_switch = t[np.argmax(mode == 1.0)]
     assert abs(t_switch - t_mode) <= 1.0
     ev = [e[1] for e in json.loads(ds.attrs["events"])]
-    for text in ("operator: break line 3", "operator: mode -> damping", "operator: stop"):
+    for text in (
+        "operator: break line 3",
+        "operator: mode -> damping",
+        "operator: weather -> hs 6 m over 10 s",
+        "operator: stop",
+    ):
         assert text in ev
-    assert sorted(p.name for p in ARTEFACTS.glob("0*.png"))[:3] == [
+    hs = ds["weather_hs"].values
+    assert np.all(hs[t < t_weather] == 5.0) and hs[-1] == pytest.approx(6.0)
+    assert sorted(p.name for p in ARTEFACTS.glob("0*.png"))[:4] == [
         "01-running.png",
         "02-line-3-broken.png",
         "03-mode-damping.png",
+        "04-weather-hs-6.png",
     ]

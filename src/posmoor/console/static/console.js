@@ -5,7 +5,7 @@
   const token = new URLSearchParams(location.search).get("token");
   const wsUrl = (location.protocol === "https:" ? "wss://" : "ws://") + location.host + "/ws" +
     (token ? "?token=" + encodeURIComponent(token) : "");
-  let info = null, state = null, ws = null, lastLists = "";
+  let info = null, state = null, ws = null, lastLists = "", weatherFilled = false;
   const trail = [], hist = [];
   const MODES = ["passive", "damping", "positioning", "reliability", "dp-assist"];
 
@@ -153,9 +153,12 @@
       info.limits.modes.forEach((m) => { $("mode-" + m).disabled = state.supervisor; });
     }
     const w = state.weather || {};
-    [["w-hs", "hs"], ["w-tp", "tp"], ["w-wind", "wind_speed"], ["w-cur", "current_speed"]].forEach(([id, k]) => {
-      if (document.activeElement !== $(id) && $(id).value === "" && w[k] !== undefined) $(id).value = w[k].toFixed(2);
-    });
+    if (!weatherFilled && w.hs !== undefined) {  // the present weather, once: then the operator's
+      weatherFilled = true;
+      [["w-hs", "hs"], ["w-tp", "tp"], ["w-wind", "wind_speed"], ["w-cur", "current_speed"]].forEach(([id, k]) => {
+        if (w[k] !== undefined) $(id).value = String(Math.round(w[k] * 100) / 100);
+      });
+    }
     if (state.behind) $("status").textContent = state.behind;
     const key = JSON.stringify([state.alarms, state.events]);
     if (key !== lastLists) { lastLists = key; renderLists(); }
@@ -209,7 +212,8 @@
     const w = (state && state.weather) || {}, cmd = { type: "weather", ramp_time: Number($("w-ramp").value) };
     [["w-hs", "hs", "hs"], ["w-tp", "tp", "tp"], ["w-wind", "wind_speed", "wind_speed"], ["w-cur", "current_speed", "current_speed"]].forEach(([id, k, s]) => {
       const el = $(id); if (el.disabled || el.value === "") return;
-      const v = Number(el.value); if (w[s] === undefined || Math.abs(v - w[s]) > 1e-6) cmd[k] = v;
+      // (compared with the value as filled in, rounded to 0.01)
+      const v = Number(el.value); if (w[s] === undefined || Math.abs(v - Math.round(w[s] * 100) / 100) > 1e-9) cmd[k] = v;
     });
     send(cmd);
   };
