@@ -31,12 +31,12 @@ class Live:
         return self.session.results
 
 
-def start_live(overrides=(), speed=1.0, token=TOKEN) -> Live:
+def start_live(overrides=(), speed=1.0, token=TOKEN, name="thesis-study") -> Live:
     from posmoor.console.server import ServerThread, bind_socket, create_app
     from posmoor.console.session import ConsoleSession
     from posmoor.scenario.loader import load_scenario
 
-    sc = load_scenario("thesis-study", ["duration=1800", *overrides])
+    sc = load_scenario(name, ["duration=1800", *overrides])
     session = ConsoleSession(sc, speed=speed)
     sock = bind_socket("127.0.0.1", 0)
     server = ServerThread(create_app(session, token), sock)

@@ -144,3 +144,56 @@ def test_console_page_break_line_and_mode_switch(tmp_path):
         "03-mode-damping.png",
         "04-weather-hs-6.png",
     ]
+
+
+@pytest.mark.skipif(_chromium() is None, reason="no Chromium (.ci/run installs it: apt chromium)")
+def test_supervisor_switch_greys_and_frees_the_mode_selector():
+    """hybrid-storm (Hs 2 m at the start: the rules ask for passive), dwell time 5 s."""
+    from selenium import webdriver
+    from selenium.webdriver.chrome.options import Options
+    from selenium.webdriver.chrome.service import Service
+    from selenium.webdriver.common.by import By
+
+    ARTEFACTS.mkdir(parents=True, exist_ok=True)
+    live = start_live(["supervisor.dwell_time=5", "output.interval=0.4"], name="hybrid-storm")
+    opts = Options()
+    opts.binary_location = _chromium()
+    for a in ("--headless=new", "--no-sandbox", "--disable-dev-shm-usage", "--disable-gpu",
+              "--window-size=1500,900"):  # fmt: skip
+        opts.add_argument(a)
+    drv = shutil.which("chromedriver")
+    driver = webdriver.Chrome(options=opts, service=Service(drv) if drv else Service())
+    modes = ("passive", "damping", "positioning", "reliability", "dp-assist")
+    enabled = lambda: [driver.find_element(By.ID, f"mode-{m}").is_enabled() for m in modes]  # noqa: E731
+    text = lambda i: driver.find_element(By.ID, i).text  # noqa: E731
+    try:
+        driver.get(f"{live.url}/?token={live.token}")
+        _wait(lambda: text("supervisor-state") == "on", 90, "the supervisor shown on")
+        assert not any(enabled())  # the supervisor chooses: the selector is greyed
+        assert text("mode") == "passive"
+        driver.find_element(By.ID, "supervisor-go").click()
+        _wait(lambda: text("supervisor-state") == "off" and all(enabled()), what="selector free")
+        driver.find_element(By.ID, "mode-positioning").click()
+        _wait(lambda: text("mode") == "positioning", what="positioning shown")
+        t_pos = live.session.snapshot()["t"]
+        live.wait_t(t_pos + 8.0)  # longer than the dwell time: the operator's mode holds
+        assert text("mode") == "positioning"
+        driver.save_screenshot(str(ARTEFACTS / "05-supervisor-off-positioning.png"))
+        driver.find_element(By.ID, "supervisor-go").click()
+        _wait(lambda: text("supervisor-state") == "on" and not any(enabled()), what="greyed")
+        _wait(lambda: text("mode") == "passive", what="the rules' passive again")
+        driver.save_screenshot(str(ARTEFACTS / "06-supervisor-on-passive.png"))
+        driver.find_element(By.ID, "stop").click()
+        _wait(lambda: live.session.done.is_set(), what="the stop")
+    finally:
+        driver.quit()
+        live.server.stop()
+    live.thread.join(timeout=30)
+    ds = live.session.results.dataset
+    t, mode = ds["time"].values, ds["mode"].values
+    held = (t > t_pos + 1.0) & (t < t_pos + 8.0)
+    assert np.all(mode[held] == modes.index("positioning")) and mode[-1] == 0.0
+    ev = [e[1] for e in json.loads(ds.attrs["events"])]
+    for txt in ("operator: supervisor off", "operator: mode -> positioning",
+                "operator: supervisor on (its rules choose the mode)"):  # fmt: skip
+        assert txt in ev

@@ -213,3 +213,13 @@ def test_pause_holds_the_simulated_clock_and_resume_goes_on():
     th.join(timeout=30)
     texts = [e[1] for e in s.events]
     assert "operator: pause" in texts and "operator: resume" in texts
+
+
+def test_fault_words_are_whole_words_and_mode_switches_are_not_alarms():
+    from posmoor.console.session import _FAULT_WORDS
+
+    assert _FAULT_WORDS.search("line 3 broke (operator fault injection)")
+    assert _FAULT_WORDS.search("thruster 5 failed (trip): shaft runs down")
+    assert _FAULT_WORDS.search("alarm line-break detector: line 2 broken")
+    assert _FAULT_WORDS.search("detector: line 2 broken")
+    assert not _FAULT_WORDS.search("mean_env_load = 4e5, lines_broken = 0")

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import math
 import queue
+import re
 import threading
 import time
 from collections import deque
@@ -585,9 +586,8 @@ class ConsoleSession:
             self._n_events_seen += 1
             self.events.append((float(te), str(text)))
             low = text.lower()
-            if not low.startswith("operator:") and any(
-                w in low for w in ("broke", "fault", "fail", "detected", "lost")
-            ):
+            own = low.startswith(("operator:", "mode-switch", "override"))
+            if not own and _FAULT_WORDS.search(low):
                 self._raise_alarm(float(te), "fault", text, f"{text} (t = {te:.1f} s)")
         # the tension check costs one comparison per chunk until an alarm is on
         if self._tensions and (self._tension_on or (bus["line_tension"] > self._t_alarm).any()):
@@ -694,6 +694,10 @@ class ConsoleSession:
         }
         with self._lock:
             self._snapshot = snap
+
+
+#: Words of a fault event (whole words: a mode switch's ``lines_broken = 0`` is not a fault).
+_FAULT_WORDS = re.compile(r"\b(broke|broken|fault\w*|fail\w*|detected|lost|alarm)\b")
 
 
 def _list(a) -> list:
