@@ -3,6 +3,7 @@ the results carry them, and the 1x pacing keeps the simulated clock on the wall 
 
 from __future__ import annotations
 
+import json
 import threading
 
 import numpy as np
@@ -223,3 +224,21 @@ def test_fault_words_are_whole_words_and_mode_switches_are_not_alarms():
     assert _FAULT_WORDS.search("alarm line-break detector: line 2 broken")
     assert _FAULT_WORDS.search("detector: line 2 broken")
     assert not _FAULT_WORDS.search("mean_env_load = 4e5, lines_broken = 0")
+
+
+def test_commands_accepted_but_not_reached_before_a_stop_are_still_events():
+    s = ConsoleSession(load_scenario("thesis-study", ["duration=20"]), speed=0.0)
+    orig = s._progress
+
+    def progress(t, duration):  # between two engine chunks, as a browser's clicks come
+        if t >= 2.0 and not s._stop.is_set():
+            s.submit('{"type": "weather", "current_speed": 1.0}')
+            s.submit('{"type": "break_line", "line": 2}')
+            s.submit('{"type": "stop"}')
+        orig(t, duration)
+
+    s._progress = progress
+    ev = [txt for _, txt in json.loads(s.run().dataset.attrs["events"])]
+    assert "operator: weather -> current speed 1 m/s over 60 s (not applied: the run stopped)" in ev
+    assert "operator: break line 2 (not applied: the run stopped)" in ev
+    assert "operator: stop" in ev

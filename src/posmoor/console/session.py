@@ -519,6 +519,14 @@ class ConsoleSession:
         self._pace(t)
         if self._stop.is_set():
             self._log_pending(t, bus)
+            # accepted commands the loop has not reached yet are still the operator's actions
+            for q in (self.operator.commands, self.weather.commands):
+                while True:
+                    try:
+                        _, text = q.get_nowait()
+                    except queue.Empty:
+                        break
+                    bus.events.append((t, f"operator: {text} (not applied: the run stopped)"))
             raise ConsoleStop
 
     def _log_pending(self, t: float, bus: Bus) -> None:
