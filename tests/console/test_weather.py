@@ -113,3 +113,23 @@ def test_a_scenario_with_its_own_weather_history_refuses_console_weather():
     s = ConsoleSession(load_scenario("hybrid-storm", ["duration=10"]), speed=0.0)
     with pytest.raises(CommandError, match="own weather history"):
         s.submit('{"type": "weather", "hs": 3}')
+
+
+def test_the_new_sea_shows_in_the_results_plots(runs, tmp_path):
+    from posmoor.analysis.plots import plot_all, plot_weather
+
+    ds, plain, _, _ = runs
+    names = [p.name for p in plot_all(ds, tmp_path, dpi=30)]
+    assert "weather.png" in names and (tmp_path / "weather.png").read_bytes()[:4] == b"\x89PNG"
+    assert "weather.png" not in [p.name for p in plot_all(plain, tmp_path / "plain", dpi=30)]
+    fig = plot_weather(ds, window_periods=2.0)
+    top = fig.axes[0]
+    hs_line = [ln for ln in top.lines if ln.get_label() == "Hs (intended)"][0]
+    np.testing.assert_array_equal(hs_line.get_ydata(), ds["weather_hs"].values)
+    # the realised 4 std of the elevation over two peak periods, from the recorded elevation
+    real = [ln for ln in top.lines if ln.get_label().startswith("4 std")][0]
+    y = real.get_ydata()
+    z = ds["wave_elevation"].values
+    n = int(round(2.0 * 7.854 / 0.4))
+    assert y.size == z.size - n + 1
+    assert y[0] == pytest.approx(4.0 * np.std(z[:n]), rel=1e-9)

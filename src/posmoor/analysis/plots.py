@@ -523,6 +523,69 @@ def plot_thrusters(ds: xr.Dataset) -> Figure:
     return fig
 
 
+def plot_weather(ds: xr.Dataset, window_periods: float = 20.0) -> Figure:
+    """The weather the run followed (a ``weather`` history or the console's operator).
+
+    Top: the intended Hs [m] (``weather_hs``) and, where ``wave_elevation`` is recorded, the
+    realised ``4 sqrt(var(zeta))`` over a moving window of ``window_periods`` peak periods
+    (Hs = 4 sigma of a narrow-band sea, DNV-RP-C205 3.5.1), with Tp [s] on the right axis.
+    Bottom: the mean wind and the current speed [m/s]. Start-up and events marked.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        Results with ``weather_hs`` (and optionally ``weather_tp``, ``weather_wind_speed``,
+        ``weather_current_speed``, ``wave_elevation``) against ``time`` [s].
+    window_periods : float
+        Length of the moving window of the realised Hs, in peak periods. [-]
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        2 axes, shared time axis.
+    """
+    fig = _figure(11.0, 5.5)
+    ax, ax2 = fig.subplots(2, 1, sharex=True)
+    t = np.asarray(ds["time"].values, dtype=float)
+    hs = np.asarray(ds["weather_hs"].values, dtype=float)
+    ax.plot(t, hs, color="tab:blue", lw=1.2, label="Hs (intended)")
+    if "wave_elevation" in ds and t.size > 2:
+        z = np.asarray(ds["wave_elevation"].values, dtype=float)
+        tp = float(np.nanmedian(ds["weather_tp"].values)) if "weather_tp" in ds else 10.0
+        n = int(round(window_periods * tp / float(np.median(np.diff(t)))))
+        if 2 < n < z.size:
+            k = np.ones(n) / n
+            var = np.convolve(z * z, k, "valid") - np.convolve(z, k, "valid") ** 2
+            tc = t[n // 2 : n // 2 + var.size]
+            ax.plot(tc, 4.0 * np.sqrt(np.maximum(var, 0.0)), color="tab:cyan", lw=0.8,
+                    label=f"4 std(wave elevation), {window_periods:g} Tp window")  # fmt: skip
+    ax.set_ylabel("Hs [m]")
+    ax.set_ylim(0.0, 1.6 * max(float(np.nanmax(hs)), 1e-3))  # room for the legend below
+    if "weather_tp" in ds:
+        axr = ax.twinx()
+        tp_v = np.asarray(ds["weather_tp"].values, dtype=float)
+        axr.plot(t, tp_v, color="tab:orange", lw=1.0, ls="--")
+        axr.set_ylim(0.0, 1.6 * float(np.nanmax(tp_v)))
+        axr.set_ylabel("Tp [s] (dashed)", color="tab:orange")
+    mark_time_axes(ax, ds, label=True)
+    ax.legend(loc="lower right", fontsize=7)
+    ax.grid(True, alpha=0.3)
+    for name, label, col in (
+        ("weather_wind_speed", "mean wind", "0.3"),
+        ("weather_current_speed", "current", "tab:green"),
+    ):
+        if name in ds:
+            ax2.plot(t, ds[name].values, color=col, lw=1.0, label=label)
+    mark_time_axes(ax2, ds)
+    ax2.set_ylabel("speed [m/s]")
+    ax2.set_ylim(bottom=0.0)
+    ax2.set_xlabel("time [s]")
+    ax2.legend(loc="best", fontsize=7)
+    ax2.grid(True, alpha=0.3)
+    fig.suptitle(f"{run_title(ds)}\nweather followed by the run")
+    return fig
+
+
 def plot_all(
     ds: xr.Dataset,
     outdir: str | Path,
@@ -547,7 +610,8 @@ def plot_all(
     -------
     list of Path
         ``timeseries.png``, ``footprint.png``, ``response_spectra.png`` in ``outdir``, and
-        ``line_tensions.png`` with mooring lines, ``thrusters.png`` with thrusters.
+        ``line_tensions.png`` with mooring lines, ``thrusters.png`` with thrusters,
+        ``weather.png`` when the weather changed during the run (``weather_hs``).
     """
     out = Path(outdir)
     out.mkdir(parents=True, exist_ok=True)
@@ -560,6 +624,8 @@ def plot_all(
         figures.append(("line_tensions.png", lambda: plot_line_tensions(ds)))
     if "thrust" in ds:
         figures.append(("thrusters.png", lambda: plot_thrusters(ds)))
+    if "weather_hs" in ds:
+        figures.append(("weather.png", lambda: plot_weather(ds)))
     paths = []
     for name, make in figures:
         path = out / name
