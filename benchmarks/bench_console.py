@@ -77,22 +77,27 @@ def main() -> None:
     ConsoleSession(load_scenario(a.scenario, ["duration=20"]), speed=0).run()
 
     # interleaved repeats, the minimum of each: the machine is shared, its load varies
-    t_eng, t_con, reads = [], [], 0
+    t_eng, t_con, reads, busy = [], [], 0, []
     for _ in range(a.repeat):
+        sim = Simulation(sc)  # built outside the timing, as the console's session is
         t0 = time.perf_counter()
-        Simulation(sc).run()
+        sim.run()
         t_eng.append(time.perf_counter() - t0)
         session = ConsoleSession(sc, speed=0.0)
         server, stop, th, counter = _served(session)
         t0 = time.perf_counter()
         session.run()
         t_con.append(time.perf_counter() - t0)
+        busy.append(session.pacing.busy)  # wall time inside the console's progress hook
         stop.set()
         th.join(timeout=5)
         server.stop()
         reads += counter.value
     if a.repeat:
         _report_cost(a, t_eng, t_con, reads)
+        # the hook's own work, timed inside the run (less exposed to the machine's load)
+        b = min(busy)
+        print(f"  console hook in the engine thread: {b:.3f} s = {100 * b / min(t_eng):.1f} %")
     _pacing(a)
 
 

@@ -354,8 +354,10 @@ class ConsoleSession:
         self.alarms: dict[tuple[str, str], Alarm] = {}
         self._alarm_id = 0
         self.history: deque = deque(maxlen=3000)
-        self._hist_dt = 0.5
+        self._hist_dt = 0.5  # [s] of simulated time between the page's history rows
+        self._hist_wall = 0.02  # [s] of wall time at least (at full speed: 50 rows a second)
         self._next_hist = 0.0
+        self._last_hist = -math.inf
         self.results = None
         self.done = threading.Event()
         self._mbl = np.asarray(self.geometry["mbl"], dtype=float)
@@ -509,7 +511,8 @@ class ConsoleSession:
         bus = self.simulation.bus
         self._log_pending(t, bus)
         self._watch(t, bus)
-        if t >= self._next_hist:
+        if t >= self._next_hist and t0 - self._last_hist >= self._hist_wall:
+            self._last_hist = t0
             self._record_history(t, bus)
             self._next_hist = t + self._hist_dt
         if t0 - self._last_pub >= self._publish_dt:
