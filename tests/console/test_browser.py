@@ -146,6 +146,7 @@ def test_console_page_break_line_and_mode_switch(tmp_path):
     ]
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(_chromium() is None, reason="no Chromium (.ci/run installs it: apt chromium)")
 def test_supervisor_switch_greys_and_frees_the_mode_selector():
     """hybrid-storm (Hs 2 m at the start: the rules ask for passive), dwell time 5 s."""

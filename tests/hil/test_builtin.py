@@ -9,6 +9,7 @@ import subprocess
 import sys
 
 import numpy as np
+import pytest
 import yaml
 
 from posmoor.hil.config import COMMAND_PORT, NMEA_PORT
@@ -36,6 +37,7 @@ def test_hil_thesis_is_the_thesis_sea_wired_for_the_example_controller():
     assert yaml.safe_load(text)["name"] == "hil-thesis"
 
 
+@pytest.mark.slow
 def test_example_controller_closes_the_loop_through_hil_thesis():
     nmea, cmd = free_port(), free_port()
     sc = load_scenario(
