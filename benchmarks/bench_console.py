@@ -11,7 +11,8 @@ the jitter of the 1x pacing.
    RMS and 99th percentile (target: maximum < 50 ms).
 
 Prints, asserts nothing. Run:
-``.venv/bin/python benchmarks/bench_console.py [--duration S] [--paced S] [--scenario NAME]``.
+``.venv/bin/python benchmarks/bench_console.py [--duration S] [--paced S] [--scenario NAME]``
+(``--no-cost --paced 600``: only the ten minutes of 1x pacing).
 """
 
 from __future__ import annotations
@@ -67,26 +68,40 @@ def main() -> None:
     ap.add_argument("--duration", type=float, default=1800.0, help="full-speed run [s]")
     ap.add_argument("--paced", type=float, default=60.0, help="1x pacing run, wall [s]")
     ap.add_argument("--repeat", type=int, default=3, help="interleaved full-speed repeats")
+    ap.add_argument("--no-cost", action="store_true", help="only the 1x pacing run")
     a = ap.parse_args()
+    if a.no_cost:
+        a.repeat = 0
     sc = load_scenario(a.scenario, [f"duration={a.duration}"])
     Simulation(load_scenario(a.scenario, ["duration=20"])).run()  # compile / load caches
     ConsoleSession(load_scenario(a.scenario, ["duration=20"]), speed=0).run()
 
     # interleaved repeats, the minimum of each: the machine is shared, its load varies
-    t_eng, t_con, reads = [], [], 0
+    t_eng, t_con, reads, busy = [], [], 0, []
     for _ in range(a.repeat):
+        sim = Simulation(sc)  # built outside the timing, as the console's session is
         t0 = time.perf_counter()
-        Simulation(sc).run()
+        sim.run()
         t_eng.append(time.perf_counter() - t0)
         session = ConsoleSession(sc, speed=0.0)
         server, stop, th, counter = _served(session)
         t0 = time.perf_counter()
         session.run()
         t_con.append(time.perf_counter() - t0)
+        busy.append(session.pacing.busy)  # wall time inside the console's progress hook
         stop.set()
         th.join(timeout=5)
         server.stop()
         reads += counter.value
+    if a.repeat:
+        _report_cost(a, t_eng, t_con, reads)
+        # the hook's own work, timed inside the run (less exposed to the machine's load)
+        b = min(busy)
+        print(f"  console hook in the engine thread: {b:.3f} s = {100 * b / min(t_eng):.1f} %")
+    _pacing(a)
+
+
+def _report_cost(a, t_eng: list, t_con: list, reads: int) -> None:
     t_engine, t_console = min(t_eng), min(t_con)
     cost = (t_console - t_engine) / t_engine
     print(f"full speed, {a.scenario}, {a.duration:g} s simulated, best of {a.repeat}:")
@@ -98,6 +113,8 @@ def main() -> None:
         f"  all runs: engine {[round(x, 2) for x in t_eng]}, console {[round(x, 2) for x in t_con]}"
     )
 
+
+def _pacing(a) -> None:
     pc = load_scenario(a.scenario, [f"duration={a.paced + 30.0}"])
     session = ConsoleSession(pc, speed=0.0)
     orig = session._progress
@@ -123,6 +140,13 @@ def main() -> None:
     print(
         f"  lag max {1e3 * lags.max():6.2f} ms, rms {1e3 * np.sqrt(np.mean(lags**2)):6.2f} ms, "
         f"p99 {1e3 * np.percentile(lags, 99):6.2f} ms  (target: max < {1e3 * LAG_TARGET:.0f} ms)"
+    )
+    # the session sleeps when it is early, so |sim clock - wall clock| is the lag itself
+    print(
+        f"  |sim - wall| jitter: p50 {1e3 * np.percentile(lags, 50):6.2f} ms, "
+        f"p99 {1e3 * np.percentile(lags, 99):6.2f} ms, max {1e3 * lags.max():6.2f} ms; "
+        f"over 50 ms: {int((lags > LAG_TARGET).sum())} of {lags.size} chunks; "
+        f"alarm: {session.behind}"
     )
 
 
