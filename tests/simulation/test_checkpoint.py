@@ -53,6 +53,17 @@ def _stop_after(n_calls: int):
     return stop
 
 
+def _stop_past(t_stop: float):
+    """``(progress, stop)``: stop at the first chunk end past ``t_stop`` [s] of simulated time
+    (chunks are not steps: blocks run on in-chunk samples do not cut them)."""
+    now = [0.0]
+
+    def progress(t: float, duration: float) -> None:
+        now[0] = t
+
+    return progress, lambda: now[0] > t_stop
+
+
 def _assert_identical(a, b) -> None:
     assert list(a.data_vars) == list(b.data_vars)
     for v in a.data_vars:
@@ -60,11 +71,15 @@ def _assert_identical(a, b) -> None:
     assert a.attrs["events"] == b.attrs["events"]
 
 
-def _interrupt_and_resume(sc, tmp_path, n_calls):
+def _interrupt_and_resume(sc, tmp_path, n_calls, t_stop=None):
     ref = Simulation(sc).run()
     sim = Simulation(sc)
     writer = CheckpointWriter(tmp_path, sc, __version__)
-    part = sim.run(checkpoint=writer, stop=_stop_after(n_calls))
+    if t_stop is None:
+        part = sim.run(checkpoint=writer, stop=_stop_after(n_calls))
+    else:
+        progress, stop = _stop_past(t_stop)
+        part = sim.run(checkpoint=writer, stop=stop, progress=progress)
     assert not part.completed
     man = read_manifest(tmp_path)
     t_stop = man["time_s"]
@@ -88,7 +103,7 @@ def test_closed_loop_resumed_after_faults_equals_the_uninterrupted_run(tmp_path)
     sc = load_scenario("thesis-study", CLOSED)
     # stop inside the freeze window, after the break and the first thruster failure, before
     # the second: pending failures, a frozen sensor output and RNG streams all cross over
-    ref, res, t_stop = _interrupt_and_resume(sc, tmp_path, 2150)
+    ref, res, t_stop = _interrupt_and_resume(sc, tmp_path, 0, t_stop=430.0)
     assert 420.0 < t_stop < 460.0
     _assert_identical(ref.dataset, res.dataset)
     events = json.loads(res.dataset.attrs["events"])

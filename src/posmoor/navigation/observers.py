@@ -151,6 +151,7 @@ class PassiveObserver(_ObserverBase):
     """
 
     name = "passive_observer"
+    IN_CHUNK = True  # on in-chunk samples: posmoor.simulation.engine.in_chunk_blocks
 
     def __init__(
         self,
@@ -227,6 +228,7 @@ class ExtendedKalmanFilter(_ObserverBase):
     """
 
     name = "ekf"
+    IN_CHUNK = True  # on in-chunk samples: posmoor.simulation.engine.in_chunk_blocks
     STATE = ("x", "P", "started")
 
     def __init__(
@@ -352,6 +354,7 @@ class GyroRates:
     """
 
     name = "gyro_rates"
+    IN_CHUNK = True  # on in-chunk samples: posmoor.simulation.engine.in_chunk_blocks
     STATE = ("y",)  # mutable state, for checkpoints
 
     def __init__(self, cutoff: float, sample_time: float):

@@ -19,6 +19,9 @@ class Gyro:
     """
 
     name = "gyro"
+    #: depends only on its inputs and state: the engine may run it on the kernel's in-chunk
+    #: samples (posmoor.simulation.engine.in_chunk_blocks), not cutting the chunk every dt
+    IN_CHUNK = True
     STATE = ("_noise_rng", "_bias", "_delay", "_faults")  # mutable state, for checkpoints
 
     def __init__(self, cfg: GyroConfig, sample_time: float, seed: int):

@@ -36,6 +36,7 @@ class PositionReference:
     """
 
     name = "position_reference"
+    IN_CHUNK = True  # on in-chunk samples: posmoor.simulation.engine.in_chunk_blocks
     STATE = ("_noise_rng", "_bias", "_delay", "_faults")  # mutable state, for checkpoints
 
     def __init__(self, cfg: PositionSensorConfig, sample_time: float, seed: int):

@@ -112,6 +112,53 @@ def _diagnose(sc: Scenario, plant: Plant, x_good: Array, x_try_t: float) -> str:
     )
 
 
+#: plant signals an in-chunk block may read: the kernel's samples hold the state at the step
+_SAMPLED_SIGNALS = frozenset({"t", "eta", "nu"})
+#: what the plant reads from the blocks: a block writing it always cuts the chunk
+_PLANT_INPUTS = frozenset({"tau_thrusters", "tau_mooring_dynamic"})
+
+
+def in_chunk_blocks(blocks: list, wiring, dt: float) -> list[bool]:
+    """Per block: whether it runs on the plant kernel's in-chunk samples.
+
+    A block opts in with the class attribute ``IN_CHUNK = True``: its update depends on
+    nothing but its declared inputs, its own state and ``t`` (no engine hooks, no wall
+    clock). Such a block is run after each compiled chunk on the states the kernel stored at
+    its sample steps, in step and wiring order, instead of cutting the chunk at each of its
+    samples: bit-identical results (the same inputs, the same order of its own random draws,
+    the same recorder rows and events), one kernel restart and one pass of the engine's loop
+    fewer per sample (issue 10). It holds when
+
+    * of the plant's signals it reads only ``t``, ``eta``, ``nu`` (what a sample holds);
+    * it writes nothing the plant reads (the thrust, the dynamic lines' load);
+    * its other inputs come from blocks that cut the chunk (they are constant over it, as
+      they were at its samples), from other in-chunk blocks (run before it at the same
+      sample) or from nobody (a constant default);
+    * its sample step is a multiple of ``m``, the shortest sample step among such blocks,
+      so that one of them is due at each of the kernel's samples (taken every ``m`` steps,
+      where the chunk would have been cut).
+
+    A block that does not meet them runs as every other block.
+    """
+    out = []
+    for b in blocks:
+        ok = bool(getattr(b, "IN_CHUNK", False))
+        ok = ok and all(n in _SAMPLED_SIGNALS for n in b.inputs if wiring.producers.get(n) == PLANT)
+        ok = ok and not set(b.outputs) & _PLANT_INPUTS
+        out.append(ok)
+    steps = steps_of(blocks, dt)
+    chosen = [m for m, f in zip(steps, out, strict=True) if f]
+    if not chosen:
+        return out
+    m0 = min(chosen)
+    return [f and m % m0 == 0 for m, f in zip(steps, out, strict=True)]
+
+
+def steps_of(blocks: list, dt: float) -> list[int]:
+    """Sample step of each block, in plant steps. [-]"""
+    return [int(round(b.sample_time / dt)) for b in blocks]
+
+
 class Schedule:
     """The block updates of a run, worked out once before t = 0 (the scheduler's table).
 
@@ -129,11 +176,24 @@ class Schedule:
         ``m_i`` per block. [-]
     max_period : int
         Longest table kept. [steps]
+    in_chunk : list of bool, optional
+        Per block: it also runs on the plant kernel's in-chunk samples
+        (:func:`in_chunk_blocks`), so its updates are due at the chunk's ends as usual but
+        do not cut a chunk (the gap ignores them).
     """
 
-    def __init__(self, blocks: list, steps: list[int], max_period: int = 100_000):
+    def __init__(
+        self,
+        blocks: list,
+        steps: list[int],
+        max_period: int = 100_000,
+        in_chunk: list[bool] | None = None,
+    ):
         self.blocks = list(blocks)
         self.steps = [int(m) for m in steps]
+        flags = [False] * len(self.steps) if in_chunk is None else [bool(f) for f in in_chunk]
+        #: the sample steps that cut a chunk (blocks run on in-chunk samples do not)
+        self._cut = [m for m, f in zip(self.steps, flags, strict=True) if not f]
         period = math.lcm(*self.steps) if self.steps else 1
         self.period = period if period <= max_period else 0
         #: per phase ``k % period``: the due update methods and the steps to the next update
@@ -149,9 +209,9 @@ class Schedule:
         return tuple(b.update for b, m in zip(self.blocks, self.steps, strict=True) if k % m == 0)
 
     def _gap_at(self, k: int) -> int:
-        if not self.steps:
+        if not self._cut:
             return 1 << 62
-        return min((k // m + 1) * m for m in self.steps) - k
+        return min((k // m + 1) * m for m in self._cut) - k
 
     def at(self, k: int) -> tuple[tuple, int]:
         """(due update methods, steps to the next block update) at step ``k``."""
@@ -298,13 +358,18 @@ class Simulation:
 
         cat_reported: list[int] = []  # lines whose catenary non-convergence is logged
 
-        def report_catenary(nfail: int, hv, k: int) -> None:
+        def report_catenary(nfail: int, hv, k: int, failed=None) -> None:
             # the kernel keeps the last Newton iterate of a line that did not converge (and
             # starts it cold next time); the run goes on, the event says where and which line
+            # (``failed``: per line, whether it did, when hv has moved on since: samples)
             if nfail <= 0:
                 return
             for i in range(n_lines):
-                if p.ml[6][i] > 0.5 and hv[i, 0] == 0.0 and hv[i, 1] == 0.0:
+                if failed is not None:
+                    bad = failed[i] > 0.5
+                else:
+                    bad = p.ml[6][i] > 0.5 and hv[i, 0] == 0.0 and hv[i, 1] == 0.0
+                if bad:
                     if i not in cat_reported:
                         cat_reported.append(i)
                         bus.events.append(
@@ -343,9 +408,16 @@ class Simulation:
             start_blocks(self.blocks, self.equilibrium, bus)
         tau_ext[:] = tau_thr + tau_dyn
         blocks = self.blocks
-        block_steps = [int(round(b.sample_time / dt)) for b in blocks]
-        schedule = Schedule(blocks, block_steps)
+        block_steps = steps_of(blocks, dt)
+        # blocks that read only the plant's state run on the kernel's in-chunk samples
+        # (in_chunk_blocks): they do not cut the chunk at each of their samples
+        in_chunk = in_chunk_blocks(blocks, self.wiring, dt)
+        schedule = Schedule(blocks, block_steps, in_chunk=in_chunk)
         period, due_tab, gap_tab = schedule.period, schedule.due, schedule.gap
+        sampled = [
+            (b.update, m) for b, m, f in zip(blocks, block_steps, in_chunk, strict=True) if f
+        ]
+        m_s = min(m for _, m in sampled) if sampled else 0  # each a multiple of it
         chunk_default = max(1, int(round(min(600.0, sc.duration / 50) / dt)))
         ck_steps = max(1, int(round(sc.output.checkpoint_interval / dt)))
         next_ck = ck_steps
@@ -356,7 +428,11 @@ class Simulation:
             out_zeta=rec.zeta,
             out_tens=rec.kernel_tensions,
             event=event,
+            sample_every=m_s,
+            sample_rows=chunk_default // m_s + 2 if m_s else 0,
+            sample_lines=has_lines,
         )
+        samp, samples = K.chunk_samples(data)  # the kernel's in-chunk samples (shared)
         from posmoor.simulation.checkpoint import plant_radiation_states
 
         plant_xr = plant_radiation_states(data)  # shares the kernel's array
@@ -405,6 +481,38 @@ class Simulation:
             }
             writer.write(self, k, engine, min(rec.x.shape[0], -(-k // self.stride)))
 
+        def run_update(update, t_k: float, k: int) -> None:
+            try:
+                update(t_k, bus)
+            except (ArithmeticError, ValueError, np.linalg.LinAlgError) as e:
+                if isinstance(e, PosmoorError):
+                    raise  # an input error found late keeps its own class
+                name = getattr(getattr(update, "__self__", None), "name", "?")
+                raise SimulationDiverged(
+                    f"block {name} failed at t = {t_k:.2f} s "
+                    f"({type(e).__name__}: {e}); non-finite signals: "
+                    + (", ".join(_nonfinite_inputs(self.wiring, bus)) or "none"),
+                    self._diverged(k, wall0, f"block {name} failed: {e}"),
+                ) from e
+
+        def run_samples(rows: int, end: int) -> None:
+            # the in-chunk blocks on the kernel's samples, in step order, as if each sample
+            # had been a chunk end: the plant's signals on the bus, the catenary report, the
+            # due updates, the recorder rows up to the next sample (zero-order hold)
+            for i in range(rows):
+                row = samples[i]
+                j = int(row[K.C_STEP])
+                b_t[...] = j * dt
+                b_eta[:] = row[K.C_X : K.C_X + 6]
+                b_nu[:] = row[K.C_X + 6 : K.C_X + 12]
+                if has_lines:
+                    report_catenary(int(row[K.C_NFAIL]), None, j, row[K.S_COLS :])
+                t_j = j * dt
+                for update, m in sampled:
+                    if j % m == 0:
+                        run_update(update, t_j, j)
+                rec.hold(j, int(samples[i + 1, K.C_STEP]) if i + 1 < rows else end)
+
         try:
             while k < n:
                 if period:  # the precomputed table (Schedule)
@@ -416,18 +524,7 @@ class Simulation:
                     plant_to_bus(k)
                     t_k = k * dt
                     for update in due:
-                        try:
-                            update(t_k, bus)
-                        except (ArithmeticError, ValueError, np.linalg.LinAlgError) as e:
-                            if isinstance(e, PosmoorError):
-                                raise  # an input error found late keeps its own class
-                            name = getattr(getattr(update, "__self__", None), "name", "?")
-                            raise SimulationDiverged(
-                                f"block {name} failed at t = {t_k:.2f} s "
-                                f"({type(e).__name__}: {e}); non-finite signals: "
-                                + (", ".join(_nonfinite_inputs(self.wiring, bus)) or "none"),
-                                self._diverged(k, wall0, f"block {name} failed: {e}"),
-                            ) from e
+                        run_update(update, t_k, k)
                     np.add(tau_thr, tau_dyn, out=tau_ext)
                     if not np.all(np.isfinite(tau_ext)):
                         bad = _nonfinite_inputs(self.wiring, bus)
@@ -454,7 +551,12 @@ class Simulation:
                     nxt = timed[0][0]
                 # bus signals are constant over the chunk (zero-order hold)
                 rec.hold(k, nxt)
+                if m_s:
+                    samp[1] = 0
                 status = K.integrate(x, k * dt, k, nxt - k, dt, self.stride, data)
+                if m_s and samp[1]:  # up to the step the kernel stopped at
+                    stop_k = nxt if status == -1 else k + (status if status >= 0 else -status - 2)
+                    run_samples(int(samp[1]), min(nxt, stop_k + 1) if status != -1 else nxt)
                 if status >= 0:
                     msg = _diagnose(sc, p, x, (k + status + 1) * dt)
                     raise SimulationDiverged(msg, self._diverged(k + status, wall0, msg))

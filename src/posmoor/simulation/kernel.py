@@ -55,6 +55,10 @@ N_SC = 16
 # Indices of the load records.
 L_WAVE1, L_WAVE2, L_WIND, L_CURRENT, L_MOORING, L_EXT = range(6)
 N_LOADS = 6
+# Columns of a row of ``samples``: the global step, the state (12,), the catenary solve's
+# non-converged line count, then one flag per line (1: its Newton solve did not converge).
+C_STEP, C_X, C_NFAIL = 0, 1, 13
+S_COLS = 14
 # Rows of the per-component scratch ``wt`` (N, 6, 6): interpolated Re X, Im X and D at the
 # step's relative heading, then their derivatives with respect to the rig's yaw psi.
 W_XRE, W_XIM, W_D, W_SXRE, W_SXIM, W_SD = range(6)
@@ -64,7 +68,10 @@ N_W = 6
 #: :func:`mooring_lines`, shared), the held external load and the outputs (shared with the
 #: caller's arrays), the kernel's own scratch arrays, then the fluid-memory model (rows diag,
 #: up, lo, b, c of :meth:`~posmoor.hydro.radiation.RadiationModel.sparse_state_space`, its
-#: input and output DOFs), its states ``xr`` and their stage input, derivative and RK4 slopes.
+#: input and output DOFs), its states ``xr`` and their stage input, derivative and RK4 slopes,
+#: then the in-chunk samples of the state (see :func:`integrate`): ``samp`` (3,) int64 holds the
+#: sample step ``m`` (0: none), the rows written in this chunk and whether the true line
+#: tensions are solved at each sample; ``samples`` (rows, S_COLS + lines) the rows.
 FIELDS = (
     "mats", "MA_sym", "sc", "wind_half", "bound",
     "omega", "amp", "phase", "direction", "cosb", "sinb", "kappa", "headings", "Xre", "Xim",
@@ -74,6 +81,7 @@ FIELDS = (
     "tau_ext", "out_x", "out_loads", "out_zeta", "out_tens", "event",
     "wt", "cs", "cs_dt", "work", "rk", "loads",
     "rad", "rad_in", "rad_out", "xr", "xr_in", "xr_dot", "rk_r",
+    "samp", "samples",
 )  # fmt: skip
 
 
@@ -477,6 +485,48 @@ def wave_elevation_at(t, x, y, omega, amp, phase, cosb, sinb, kappa):
 
 
 @njit(cache=True)
+def _sample(k, x, d, samp, samples, qs):
+    """One in-chunk sample of the state at global step ``k`` (before the step), and, when
+    ``samp[2]``, the true line tensions' catenary solve the engine does before a block
+    update (it warm-starts the step's own solve, so it is done here exactly as there)."""
+    j = samp[1]
+    if j >= samples.shape[0]:
+        return
+    samples[j, C_STEP] = k
+    for i in range(12):
+        samples[j, C_X + i] = x[i]
+    samples[j, C_NFAIL] = 0.0
+    if qs and samp[2] > 0:
+        # rk[4] is the stage state, written before it is read in every step: free here
+        nf = spread_force_kernel(
+            x[:6],
+            d.anchors,
+            d.fairleads_body,
+            d.length,
+            d.ea,
+            d.w,
+            d.cb,
+            d.active,
+            d.hv,
+            d.rk[4, :6],
+            d.t_fair,
+            d.t_anchor,
+        )
+        samples[j, C_NFAIL] = nf
+        for i in range(d.active.size):
+            bad = d.active[i] > 0.5 and d.hv[i, 0] == 0.0 and d.hv[i, 1] == 0.0
+            samples[j, S_COLS + i] = 1.0 if bad else 0.0
+    samp[1] = j + 1
+
+
+@njit(cache=True)
+def chunk_samples(d):
+    """``(samp, samples)`` of a packed plant: the kernel's own arrays, not copies (a
+    structref proxy has no Python attributes)."""
+    return d.samp, d.samples
+
+
+@njit(cache=True)
 def integrate(x, t0, k0, n_steps, dt, stride, d):
     """Advance the state ``x`` (12,) in place by ``n_steps`` RK4 steps from global step ``k0``.
 
@@ -489,6 +539,12 @@ def integrate(x, t0, k0, n_steps, dt, stride, d):
     index and tension; the caller resumes from that step). Line tensions are recorded in
     ``d.out_tens`` (rows, lines, [fairlead, anchor]). Nothing is allocated: the scratch arrays
     live in ``d``, and the phasor rotations of a time step are kept for the next call.
+
+    In-chunk samples: with ``d.samp[0] = m > 0``, the state at every step ``k`` inside the
+    chunk (not its first) with ``k % m == 0`` is appended to ``d.samples`` (``d.samp[1]``
+    counts the rows; the caller resets it), so that a block that reads only the plant's state
+    (a rate gyro at the plant step) runs on it after the chunk instead of cutting the chunk
+    at every one of its samples (issue 10).
     """
     sc = d.sc
     omega = d.omega
@@ -515,9 +571,21 @@ def integrate(x, t0, k0, n_steps, dt, stride, d):
     xr_dot = d.xr_dot
     rk_r = d.rk_r
     nx = xr.size
+    samp = d.samp
+    m_s = samp[0]
+    samples = d.samples
+    # the time of a step counts from the last chunk start, or from the last in-chunk sample
+    # (where the chunk would have been cut without samples): t is then the same to the last
+    # bit as with a restart there, so samples do not move results
+    tb = t0
+    kb = k0
     for s in range(n_steps):
         k = k0 + s
-        t = t0 + s * dt
+        if m_s > 0 and s > 0 and k % m_s == 0:
+            _sample(k, x, d, samp, samples, qs)
+            tb = k * dt
+            kb = k
+        t = tb + (k - kb) * dt
         if waves_on:
             prepare_waves(x[5], d.headings, d.Xre, d.Xim, d.Dr, d.direction, d.wt)
         rec = (k % stride) == 0
@@ -656,6 +724,9 @@ def pack(
     out_tens=None,
     event=None,
     radiation=None,
+    sample_every: int = 0,
+    sample_rows: int = 0,
+    sample_lines: bool = False,
 ) -> PlantData:
     """The :class:`PlantData` of a plant, its outputs and fresh scratch arrays.
 
@@ -688,6 +759,12 @@ def pack(
         lo, b, c and ``j_in``, ``i_out`` (nx,) the 0-based input and output DOFs of
         :meth:`~posmoor.hydro.radiation.RadiationModel.sparse_state_space`; none by default.
         Its states start at zero (the rig at rest before t = 0).
+    sample_every : int
+        ``m`` of the in-chunk samples (:func:`integrate`); 0: none. [steps]
+    sample_rows : int
+        Rows of ``samples``: at least the samples one chunk can hold.
+    sample_lines : bool
+        Solve the true line tensions at each sample as the engine does before an update.
     """
     c = np.ascontiguousarray
     if waves is None:
@@ -748,4 +825,6 @@ def pack(
         np.zeros(nx),
         np.zeros(nx),
         np.zeros((5, nx)),
+        np.array([int(sample_every), 0, int(bool(sample_lines))], dtype=np.int64),
+        np.zeros((int(sample_rows) if sample_every else 0, S_COLS + n_lines)),
     )
