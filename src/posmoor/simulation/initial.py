@@ -20,7 +20,7 @@ from posmoor.vessel.kinematics import Rzyx
 
 if TYPE_CHECKING:
     from posmoor.scenario.models import Scenario
-    from posmoor.simulation.engine import Plant
+    from posmoor.simulation.plant import Plant
 
 Array = NDArray[np.float64]
 
@@ -248,7 +248,7 @@ def solve_static_equilibrium(scenario: Scenario, plant: Plant | None = None) -> 
         When no equilibrium is found (e.g. no restoring in a DOF the environment pushes).
     """
     if plant is None:
-        from posmoor.simulation.engine import build_plant
+        from posmoor.simulation.plant import build_plant
 
         plant = build_plant(scenario, 2)
     psi0 = float(np.deg2rad(scenario.initial.angles_deg[2]))
