@@ -495,23 +495,35 @@ class Simulation:
                     self._diverged(k, wall0, f"block {name} failed: {e}"),
                 ) from e
 
+        # views of the kernel's sample rows, and the in-chunk updates due per phase of their
+        # steps (tabulated once, like the Schedule)
+        s_eta, s_nu = samples[:, K.C_X : K.C_X + 6], samples[:, K.C_X + 6 : K.C_X + 12]
+        s_nfail, s_failed = samples[:, K.C_NFAIL], samples[:, K.S_COLS :]
+        s_period = math.lcm(*(m for _, m in sampled)) if sampled else 1
+        if s_period > 100_000:  # too long to tabulate (as in Schedule): per sample
+            s_period = 0
+        s_due = [tuple(u for u, m in sampled if r % m == 0) for r in range(s_period)]
+
         def run_samples(rows: int, end: int) -> None:
             # the in-chunk blocks on the kernel's samples, in step order, as if each sample
             # had been a chunk end: the plant's signals on the bus, the catenary report, the
             # due updates, the recorder rows up to the next sample (zero-order hold)
+            steps = samples[:rows, K.C_STEP].astype(np.int64).tolist()
+            steps.append(end)
             for i in range(rows):
-                row = samples[i]
-                j = int(row[K.C_STEP])
-                b_t[...] = j * dt
-                b_eta[:] = row[K.C_X : K.C_X + 6]
-                b_nu[:] = row[K.C_X + 6 : K.C_X + 12]
-                if has_lines:
-                    report_catenary(int(row[K.C_NFAIL]), None, j, row[K.S_COLS :])
+                j = steps[i]
                 t_j = j * dt
-                for update, m in sampled:
-                    if j % m == 0:
-                        run_update(update, t_j, j)
-                rec.hold(j, int(samples[i + 1, K.C_STEP]) if i + 1 < rows else end)
+                b_t[...] = t_j
+                b_eta[:] = s_eta[i]
+                b_nu[:] = s_nu[i]
+                if has_lines and s_nfail[i] > 0.0:
+                    report_catenary(int(s_nfail[i]), None, j, s_failed[i])
+                due_j = (
+                    s_due[j % s_period] if s_period else tuple(u for u, m in sampled if j % m == 0)
+                )
+                for update in due_j:
+                    run_update(update, t_j, j)
+                rec.hold(j, steps[i + 1])
 
         try:
             while k < n:
