@@ -24,6 +24,7 @@ from posmoor.signals import Wiring, WiringError, signal_table, wire
 from posmoor.simulation import weather
 from posmoor.simulation.plant import PLANT_INPUTS, Plant, build_plant, plant_signals
 from posmoor.supervision import blocks as supervision_blocks
+from posmoor.supervision import fdi as fdi_blocks
 from posmoor.thrusters import blocks as thruster_blocks
 
 if TYPE_CHECKING:
@@ -37,6 +38,7 @@ BUILDERS: tuple = (
     navigation_blocks,
     hil_blocks,  # NMEA out after the sensors; external thrust commands (issue 16)
     supervision_blocks,
+    fdi_blocks,  # thruster monitor, reference voting, gyro monitor (issue 13)
     guidance_blocks,
     control_blocks,
     thruster_blocks,

@@ -466,6 +466,23 @@ class DetectionConfig(_Model):
         description="Horizontal offset of the estimated position from the setpoint "
         "(signal offset; needs an observer)",
     )
+    thruster_monitor: ThrusterMonitorConfig | None = Field(
+        None,
+        description="Failed thruster from commanded against measured shaft speed and azimuth "
+        "(needs thrusters.enabled); a thruster found failed is removed from the allocation; "
+        "null: off",
+    )
+    voting: VotingConfig | None = Field(
+        None,
+        description="Vote among two or more position references (sensors.position and "
+        "sensors.hydroacoustic, matched by each reference's kind); the observer reads the "
+        "voted fix; null: off",
+    )
+    gyro_monitor: GyroMonitorConfig | None = Field(
+        None,
+        description="Yaw-rate gyro faults against the differentiated heading (needs "
+        "sensors.gyro); null: off",
+    )
 
 
 #: CF flag attributes of the recorded ``mode`` variable (conventions: CF-1.10 flags).

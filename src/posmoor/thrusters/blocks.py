@@ -108,7 +108,7 @@ class AllocationBlock:
     """
 
     name = "allocation"
-    STATE = ("allocator", "_pending", "_cmd_factor", "_lossy")  # mutable state, for checkpoints
+    STATE = ("allocator", "_pending", "_cmd_factor", "_lossy", "_removed")  # for checkpoints
 
     def __init__(
         self,
@@ -133,6 +133,10 @@ class AllocationBlock:
             self.inputs["thruster_fault_angle"] = Port((nf,), "rad", delayed=True)
         # a trip injected during the run (e.g. the live console's operator): 1 = tripped
         self.inputs["thruster_trip"] = Port((r,), "1", optional=True, default=0.0)
+        # thrusters the thruster monitor has found failed (posmoor.supervision.fdi): removed
+        self.inputs["thrusters_failed_mask"] = Port(
+            (r,), "1", delayed=True, optional=True, default=0.0
+        )
         self.outputs = {
             "thrust_cmd": _thruster_signal("N", "commanded thrust, negative astern", r),
             "alpha_cmd": _thruster_signal("rad", "commanded azimuth angle from body x to y", r),
@@ -170,8 +174,13 @@ class AllocationBlock:
     def reset(self, t0: float, bus: Bus) -> None:
         """Fresh allocator (no failures), zero commands at the installed angles."""
         self.allocator = self._make_allocator()
-        self._pending = sorted(enumerate(self.config.failures), key=lambda kf: kf[1].time)
+        self._pending = sorted(
+            ((k, f) for k, f in enumerate(self.config.failures) if f.detected_by == "schedule"),
+            key=lambda kf: kf[1].time,
+        )
         r = len(self.thrusters)
+        self._removed = np.zeros(r, dtype=bool)
+        self._mask_in = "thrusters_failed_mask" in bus
         self._cmd_factor = np.ones(r)
         self._lossy = False
         self._injected = "thruster_fault_angle" in bus
@@ -230,6 +239,11 @@ class AllocationBlock:
                 self._tripped[i] = True
                 self.allocator.mark_failed(int(i), "stopped")
                 noticed.append(f"thruster {i + 1} (stopped)")
+        if self._mask_in:
+            for i in np.flatnonzero((bus["thrusters_failed_mask"] > 0.5) & ~self._removed):
+                self._removed[i] = True
+                self.allocator.mark_failed(int(i), "stopped")
+                noticed.append(f"thruster {i + 1} (detected failed by the monitor: removed)")
         if self._qp:
             az = self._b_azimuth.copy() if self._azimuth else None
             res = self.allocator.allocate(demand, dt=self.sample_time, alpha_present=az)

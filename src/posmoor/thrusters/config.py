@@ -55,6 +55,12 @@ class ThrusterFailure(_Model):
         description="Time from the failure until the allocation takes it into account [s], "
         "in [0, 600]; the allocation notices at its first update after time + delay",
     )
+    detected_by: Literal["schedule", "monitor"] = Field(
+        "schedule",
+        description="schedule: the allocation learns of the failure at time + "
+        "detection_delay; monitor: only when the thruster monitor (detection."
+        "thruster_monitor) detects it (issue 13)",
+    )
 
     @model_validator(mode="after")
     def _check(self) -> ThrusterFailure:
