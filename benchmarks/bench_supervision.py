@@ -212,11 +212,60 @@ def wired(duration: float) -> tuple[dict[str, float], float]:
     return spent, float(res.dataset.attrs["wall_time_s"])
 
 
+#: The wired fault-detection blocks of posmoor.supervision.fdi (and the sensors they add).
+FDI_BLOCKS = ("thruster_monitor", "position_voter", "gyro_monitor")
+FDI_SENSORS = ("hydroacoustic_reference", "reference_position_2")
+
+
+def wired_fdi(duration: float) -> tuple[dict[str, float], float]:
+    """Wall time of each block's updates in a ``fault-reference`` run without the drift-off,
+    with the thruster monitor and the gyro monitor added (three references voted), and the
+    run's wall time. [s]"""
+    from posmoor.scenario.loader import load_scenario
+    from posmoor.simulation.engine import Simulation
+
+    ov = [
+        f"duration={duration}",
+        "sensors.position.faults=[]",
+        "detection.thruster_monitor={}",
+        "detection.gyro_monitor={noise_std: [1.0e-4], sample_time: 2.0}",
+    ]
+    Simulation(load_scenario("fault-reference", ov[1:] + ["duration=10"])).run()  # compile
+    sim = Simulation(load_scenario("fault-reference", ov))
+    spent: dict[str, float] = {}
+    for b in sim.blocks:
+        spent[b.name] = 0.0
+
+        def timed(t, bus, _f=b.update, _n=b.name):
+            t0 = time.perf_counter()
+            _f(t, bus)
+            spent[_n] += time.perf_counter() - t0
+
+        b.update = timed
+    res = sim.run()
+    return spent, float(res.dataset.attrs["wall_time_s"])
+
+
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--closed-loop-duration", type=float, default=600.0, help="[s]")
     ap.add_argument("--wired-duration", type=float, default=600.0, help="[s]")
+    ap.add_argument("--fdi-duration", type=float, default=600.0, help="[s]")
     a = ap.parse_args(argv)
+    spent, wall = wired_fdi(a.fdi_duration)
+    print(
+        f"wired fault-reference + thruster and gyro monitors, {a.fdi_duration:g} s: "
+        f"wall {wall:.2f} s"
+    )
+    print("| block | wall [ms] | share of the run [%] |\n|---|---|---|")
+    for name, sec in spent.items():
+        print(f"| {name} | {sec * 1e3:.1f} | {100 * sec / wall:.2f} |")
+    fdi = sum(spent.get(n, 0.0) for n in FDI_BLOCKS)
+    sen = sum(spent.get(n, 0.0) for n in FDI_SENSORS)
+    print(
+        f"fault-detection blocks together: {100 * fdi / wall:.2f} % of the closed loop "
+        f"(the two extra reference sensors: {100 * sen / wall:.2f} %)\n"
+    )
     spent, wall = wired(a.wired_duration)
     print(f"wired fault-line-break (no break), {a.wired_duration:g} s: wall {wall:.2f} s")
     print("| block | wall [ms] | share of the run [%] |\n|---|---|---|")

@@ -118,7 +118,10 @@ def build_blocks(sensors_cfg: SensorsConfig, observer_cfg: ObserverConfig, scena
     ps = sensors_cfg.position
     h_pos = resolve_sample_time(ps.sample_time, dt, "sensors.position.sample_time")
     if ps.enabled:
-        blocks.append(PositionReference(ps, h_pos, scenario.seed))
+        # with reference voting (detection.voting) the voter writes y_position for the observer
+        voted = getattr(getattr(scenario, "detection", None), "voting", None) is not None
+        out = "y_position_dgnss" if voted else "y_position"
+        blocks.append(PositionReference(ps, h_pos, scenario.seed, output=out))
     if sensors_cfg.gyro.enabled:
         h = resolve_sample_time(sensors_cfg.gyro.sample_time, dt, "sensors.gyro.sample_time")
         blocks.append(Gyro(sensors_cfg.gyro, h, scenario.seed))

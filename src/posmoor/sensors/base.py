@@ -80,6 +80,12 @@ class FaultState:
 
     def __init__(self, faults, size: int):
         self.faults = faults
+        for f in faults:
+            if f.kind in ("drift", "jump") and size != 6:
+                raise ValueError(
+                    f"fault kind = {f.kind!r} is only allowed on a DOF-vector sensor "
+                    f"(position reference, gyro), not on one with {size} outputs"
+                )
         self.last = np.full(size, np.nan)
         self.kind: str | None = None  # the fault in effect at the last sample
 
@@ -102,5 +108,9 @@ class FaultState:
             return np.full(y.shape, np.nan)
         if kind == "freeze":
             return self.last.copy()
+        if kind in ("drift", "jump"):
+            f = next(f for f in self.faults if f.start <= t < f.end)
+            err = np.asarray(f.offset) if kind == "jump" else np.asarray(f.rate) * (t - f.start)
+            y = y + err
         self.last = y.copy()
         return y

@@ -23,18 +23,41 @@ NonNeg = Annotated[float, Field(ge=0.0)]
 
 
 class FaultWindow(_Model):
-    """A time window in which a sensor fails: no output (``dropout``) or a held value."""
+    """A time window in which a sensor fails: no output (``dropout``), a held value
+    (``freeze``), an error growing at ``rate`` (``drift``, e.g. a DGNSS drift-off) or a
+    constant ``offset`` (``jump``); the last two only on DOF-vector sensors (position
+    references, gyros)."""
 
-    kind: Literal["dropout", "freeze"] = Field(
-        "dropout", description="dropout: output NaN (no fix); freeze: last value repeated"
+    kind: Literal["dropout", "freeze", "drift", "jump"] = Field(
+        "dropout",
+        description="dropout: output NaN (no fix); freeze: last value repeated; drift: "
+        "rate x (t - start) added; jump: offset added",
     )
     start: float = Field(ge=0.0, le=1e9, description="Start of the window [s], >= 0")
     end: float = Field(gt=0.0, le=1e9, description="End of the window [s], > start")
+    rate: list[float] | None = Field(
+        None,
+        min_length=6,
+        max_length=6,
+        description="drift only: growth of the error per DOF [m/s, rad/s; for a gyro rad/s^2]",
+    )
+    offset: list[float] | None = Field(
+        None,
+        min_length=6,
+        max_length=6,
+        description="jump only: error added per DOF [m, rad; for a gyro rad/s]",
+    )
 
     @model_validator(mode="after")
     def _check(self) -> FaultWindow:
         if self.end <= self.start:
             raise ValueError(f"fault end = {self.end} s must exceed start = {self.start} s")
+        for kind, name in (("drift", "rate"), ("jump", "offset")):
+            given = getattr(self, name) is not None
+            if self.kind == kind and not given:
+                raise ValueError(f"fault kind = {kind!r} needs {name} (6 values, DOF order)")
+            if self.kind != kind and given:
+                raise ValueError(f"fault {name} is only allowed with kind = {kind!r}")
         return self
 
 
@@ -136,6 +159,41 @@ class TensionSensorConfig(_Model):
     faults: list[FaultWindow] = Field(default_factory=list, description="Fault windows")
 
 
+class HydroacousticConfig(_Model):
+    """Hydroacoustic position reference (HPR/USBL to a seabed transponder): horizontal fix
+    ``y = [x, y] + b_s + v`` once per ping, latency, random lost pings (aeration, thruster
+    noise) and fault windows; the other DOFs are NaN."""
+
+    enabled: bool = Field(False, description="Include the hydroacoustic reference")
+    sample_time: float = Field(
+        1.0,
+        gt=0.0,
+        le=60.0,
+        description="Ping interval [s], a whole multiple of dt (two-way travel 2 x depth / "
+        "1500 m/s plus processing)",
+    )
+    noise_std: float = Field(
+        0.5,
+        gt=0.0,
+        le=100.0,
+        description="Horizontal white-noise std per axis [m], > 0 (about 0.25 % of the slant "
+        "range for a USBL)",
+    )
+    bias_std: float = Field(
+        0.0, ge=0.0, le=100.0, description="Stationary std of the slow error [m] (sound speed)"
+    )
+    bias_time_constant: float = Field(
+        1800.0, gt=0.0, le=1e7, description="Correlation time of the slow error [s], > 0"
+    )
+    latency_samples: int = Field(1, ge=0, le=100, description="Delay of a fix in pings [-], 0-100")
+    dropout_probability: float = Field(
+        0.02, ge=0.0, lt=1.0, description="Chance that a ping brings no fix [-], in [0, 1)"
+    )
+    faults: list[FaultWindow] = Field(
+        default_factory=list, description="Dropout / freeze / drift / jump windows"
+    )
+
+
 class SensorsConfig(_Model):
     """All sensors of a run."""
 
@@ -146,6 +204,15 @@ class SensorsConfig(_Model):
     wind: WindSensorConfig = Field(default_factory=WindSensorConfig, description="Wind sensor")
     tension: TensionSensorConfig = Field(
         default_factory=TensionSensorConfig, description="Line-tension load cells"
+    )
+    hydroacoustic: HydroacousticConfig = Field(
+        default_factory=HydroacousticConfig,
+        description="Second position reference of another kind (issue 13 voting)",
+    )
+    position_2: PositionSensorConfig | None = Field(
+        None,
+        description="A second DGNSS receiver (its own correction link, noise and drift) for "
+        "three-reference median voting; only its north and east are used; null: none",
     )
 
 

@@ -33,13 +33,30 @@ class PositionReference:
     seed : int
         Scenario seed; the noise and the drift draw from their own streams
         (``sensors.position.noise``, ``sensors.position.bias``).
+    output : str
+        Name of the output signal: ``y_position`` (read by the observer), or another name
+        when a reference voter (posmoor.supervision.fdi) writes ``y_position`` instead.
+    stream : str
+        Prefix of the random streams and of the block name (``sensors.position_2`` for a
+        second receiver: its own noise and drift).
     """
 
     name = "position_reference"
     STATE = ("_noise_rng", "_bias", "_delay", "_faults")  # mutable state, for checkpoints
 
-    def __init__(self, cfg: PositionSensorConfig, sample_time: float, seed: int):
+    def __init__(
+        self,
+        cfg: PositionSensorConfig,
+        sample_time: float,
+        seed: int,
+        output: str = "y_position",
+        stream: str = "sensors.position",
+    ):
         self.cfg = cfg
+        self.output = output
+        self.stream = stream
+        if stream != "sensors.position":
+            self.name = "reference_" + stream.split(".")[-1]
         self.sample_time = float(sample_time)
         self.seed = int(seed)
         self.inputs = {
@@ -47,9 +64,7 @@ class PositionReference:
             "position_fault": Port((3,), U_POSITION_FAULT, optional=True),
         }
         self.outputs = {
-            "y_position": Signal(
-                (6,), ("dof",), U_POS6, "position reference measurement (NaN: no fix)"
-            ),
+            output: Signal((6,), ("dof",), U_POS6, "position reference measurement (NaN: no fix)"),
         }
         mask = np.ones(6, dtype=bool)
         if cfg.dofs == "3dof":
@@ -59,12 +74,12 @@ class PositionReference:
 
     def reset(self, t0: float, bus: Bus) -> None:
         c = self.cfg
-        self._noise_rng = rng_for(self.seed, "sensors.position.noise")
+        self._noise_rng = rng_for(self.seed, f"{self.stream}.noise")
         self._bias = GaussMarkov(
             np.asarray(c.bias_std),
             c.bias_time_constant,
             self.sample_time,
-            rng_for(self.seed, "sensors.position.bias"),
+            rng_for(self.seed, f"{self.stream}.bias"),
         )
         self._delay = DelayLine(c.latency_samples)
         self._faults = FaultState(self.cfg.faults, 6)
@@ -72,7 +87,7 @@ class PositionReference:
         self._injected = "position_fault" in bus  # fixed for the run
         self._last = np.full(6, np.nan)
         self._drift = np.zeros(6)
-        bus["y_position"] = np.full(6, np.nan)
+        bus[self.output] = np.full(6, np.nan)
 
     def update(self, t: float, bus: Bus) -> None:
         # Noise and drift are drawn every sample, faults or not, so that a fault window does
@@ -84,7 +99,7 @@ class PositionReference:
         y = self._faults.apply(t, y, bus, self.name)
         if self._injected:
             y = self._inject(bus["position_fault"], y)
-        bus["y_position"] = y
+        bus[self.output] = y
 
     def _inject(self, f, y):
         """An injected fault: freeze (the last output repeated) or drift (a ramp in north and

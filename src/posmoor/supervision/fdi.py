@@ -19,10 +19,12 @@ from typing import Any
 
 import numpy as np
 
-from posmoor.signals import Bus, Port, Signal
+from posmoor.signals import U_POS6, Bus, Port, Signal
 from posmoor.supervision.blocks import log_event
-from posmoor.supervision.config import ThrusterMonitorConfig
+from posmoor.supervision.config import GyroMonitorConfig, ThrusterMonitorConfig, VotingConfig
 from posmoor.supervision.detectors import ThrusterMonitor
+from posmoor.supervision.events import Event
+from posmoor.supervision.voting import gyro_monitor, position_voter
 from posmoor.thrusters.blocks import _RAMP_BW
 
 
@@ -168,7 +170,215 @@ class ThrusterMonitorBlock:
             bus["thrusters_failed"] = float(self._failed.sum())
 
 
+class PositionVoterBlock:
+    """Votes among the position references and writes the fix the observer reads.
+
+    Reads each reference's fix (``y_position_dgnss`` from ``sensors.position``,
+    ``y_hydroacoustic`` with its time of validity ``t_hydroacoustic`` from
+    ``sensors.hydroacoustic``) and, one sample late, the observer's prediction of the
+    measurement ``p = eta_hat + eta_wf_hat`` (north, east). A fix with latency is moved to the
+    present with the observer's own motion over the latency, ``y + p(t) - p(t_valid)``
+    (interpolated in the recent history of p). The horizontal fixes go to a
+    :class:`~posmoor.supervision.voting.SignalVoter` (jump, freeze, range and CUSUM drift
+    tests, inverse-variance weighting, readmission); ``y_position`` is the primary sensor's
+    output with north and east replaced by the voted fix (NaN, so that the observer
+    dead-reckons, while no reference is accepted). Heave, roll, pitch and yaw (MRU and
+    gyrocompass) pass through.
+
+    **Three or more references** (``method: median``): each is tested against the median of
+    the others, so a drifting one is isolated and excluded (the fused fix then comes from the
+    others); while none is accepted the observer's prediction arbitrates readmission.
+
+    **Two references** (pairwise consistency): the CUSUM on their difference detects that
+    they disagree, but not which one is wrong. The observer's prediction cannot arbitrate a
+    slow drift: the observer follows the fused fix, so its prediction carries most of the
+    drift of the more precise reference, and after a suspension its dead-reckoning carries the
+    velocity it learnt from it (measured: in a DGNSS + HPR drift-off the voter readmitted the
+    drifting DGNSS). Both are therefore kept, ``references_disagree`` is set and an
+    ``alarm`` event asks for the operator. A jump, freeze or range fault is isolated by its
+    own test in either case.
+
+    Parameters
+    ----------
+    config : VotingConfig
+    sources : list of (signal, time-of-validity signal or None, latency [s])
+        One per reference of ``config.references``, in that order.
+    sample_time : float
+        The primary reference's sample time (one vote per fix). [s]
+    """
+
+    name = "position_voter"
+    STATE = (
+        "_g_plus", "_g_minus", "_accepted", "_weights", "_last", "_changed_at",
+        "_consistent_since", "_hist", "_t_seen", "_disagree",
+    )  # fmt: skip
+
+    #: Length of the prediction history kept for latency compensation [s].
+    HISTORY = 30.0
+
+    def __init__(self, config: VotingConfig, sources: list, sample_time: float):
+        self.config = config
+        self.sources = list(sources)
+        self.n = len(self.sources)
+        self.sample_time = float(sample_time)
+        self.inputs = {
+            "eta_hat": Port((6,), U_POS6, delayed=True),
+            "eta_wf_hat": Port((6,), U_POS6, delayed=True),
+        }
+        for sig, tsig, _ in self.sources:
+            self.inputs[sig] = Port((6,), U_POS6)
+            if tsig is not None:
+                self.inputs[tsig] = Port((), "s")
+        self.outputs = {
+            "y_position": Signal(
+                (6,),
+                ("dof",),
+                U_POS6,
+                "position fix for the observer: voted north and east (NaN: no reference "
+                "accepted), the other DOFs from the primary reference",
+            ),
+            "references_valid": _scalar("-", "number of position references accepted"),
+            "reference_weights": Signal(
+                (self.n,), ("reference",), "1", "weight of each reference in the voted fix"
+            ),
+            "references_disagree": _scalar(
+                "1", "two references disagree and cannot be told apart (1: yes)"
+            ),
+        }
+        self._primary = self.sources[0][0]
+        self._nh = int(round(self.HISTORY / self.sample_time)) + 2
+
+    def reset(self, t0: float, bus: Bus) -> None:
+        v = position_voter(self.config)
+        self.voter = v
+        # the component's state arrays, named for --resume
+        self._g_plus, self._g_minus = v.g_plus, v.g_minus
+        self._accepted, self._weights, self._last = v.accepted, v.weights, v.last
+        self._changed_at, self._consistent_since = v.changed_at, v.consistent_since
+        self._hist = np.full((self._nh, 3), np.nan)  # rows [t, p_north, p_east], oldest first
+        self._t_seen = np.full(self.n, np.nan)
+        self._disagree = np.array([0.0, np.nan])  # [flag, consistent since [s]]
+        self._vals = np.full((self.n, 2), np.nan)
+        bus["y_position"] = np.full(6, np.nan)
+        bus["references_valid"] = float(self.n)
+        bus["reference_weights"] = np.full(self.n, 1.0 / self.n)
+        bus["references_disagree"] = 0.0
+
+    def _bind(self) -> None:
+        v = self.voter  # its state is the block's arrays (restored in place or not)
+        v.g_plus, v.g_minus = self._g_plus, self._g_minus
+        v.accepted, v.weights, v.last = self._accepted, self._weights, self._last
+        v.changed_at, v.consistent_since = self._changed_at, self._consistent_since
+
+    def _prediction(self, t: float, bus: Bus) -> np.ndarray | None:
+        e, w = bus["eta_hat"], bus["eta_wf_hat"]
+        p = np.array([e[0] + w[0], e[1] + w[1]])
+        if not np.all(np.isfinite(p)):
+            return None
+        self._hist[:-1] = self._hist[1:]
+        self._hist[-1] = (t, p[0], p[1])
+        return p
+
+    def _compensate(self, y: np.ndarray, t_valid: float, t: float, p) -> np.ndarray:
+        """``y + p(t) - p(t_valid)``: the fix moved to the present with the observer's
+        predicted motion (unchanged without a prediction covering ``t_valid``)."""
+        if p is None or t - t_valid <= 1e-9:
+            return y
+        h = self._hist[np.isfinite(self._hist[:, 0])]
+        if h.shape[0] < 2 or t_valid < h[0, 0]:
+            return y
+        then = np.array(
+            [np.interp(t_valid, h[:, 0], h[:, 1]), np.interp(t_valid, h[:, 0], h[:, 2])]
+        )
+        return y + p - then
+
+    def _pairwise(self, t: float, vals: np.ndarray, fused: np.ndarray, new: list, pair):
+        """Two references: a drift alarm says that they disagree, not which one drifts (the
+        observer follows the fused fix, so its prediction sides with the more precise one).
+        Both stay in use; ``references_disagree`` is set and one ``alarm`` event is logged,
+        until their difference has stayed within 3 sigma for ``readmit_time``."""
+        v = self.voter
+        drift = [e for e in new if e.kind == "exclude" and "drift" in e.message]
+        if drift:
+            self._accepted[pair] = True  # undo the exclusion the component made by index order
+            self._consistent_since[pair] = np.nan
+            self._g_plus[pair] = 0.0
+            self._g_minus[pair] = 0.0
+            ok = np.all(np.isfinite(vals), axis=1) & pair
+            w = np.where(ok, 1.0 / v.sigma**2, 0.0)
+            self._weights[:] = w / w.sum()
+            fused = self._weights @ np.where(ok[:, None], vals, 0.0)
+            new = [e for e in new if e not in drift]
+            if self._disagree[0] == 0.0:
+                ev = drift[0]
+                labels = " and ".join(v._label(j) for j in np.flatnonzero(pair))
+                new.append(
+                    Event(
+                        t,
+                        "alarm",
+                        v.source,
+                        f"{labels} disagree (CUSUM {ev.values['statistic']:.3g} >= "
+                        f"{ev.values['threshold']:.3g}, difference "
+                        f"{ev.values['innovation']:.3g} m); two references cannot tell which "
+                        "one drifts: both kept, operator action needed",
+                        labels,
+                        ev.values,
+                    )
+                )
+            self._disagree[:] = (1.0, np.nan)
+        elif self._disagree[0] == 1.0 and np.all(np.isfinite(vals[pair])):
+            i, j = np.flatnonzero(pair)
+            d = math.hypot(*(vals[i] - vals[j])) / math.hypot(v.sigma[i], v.sigma[j])
+            if d > 3.0:
+                self._disagree[1] = np.nan
+            elif math.isnan(self._disagree[1]):
+                self._disagree[1] = t
+            elif t - self._disagree[1] >= self.config.readmit_time - 1e-9:
+                self._disagree[:] = (0.0, np.nan)
+                new.append(Event(t, "readmit", v.source, "position references agree again", "", {}))
+        return fused, new
+
+    def update(self, t: float, bus: Bus) -> None:
+        self._bind()
+        v = self.voter
+        p = self._prediction(t, bus)
+        vals = self._vals
+        for i, (sig, tsig, lat) in enumerate(self.sources):
+            y = bus[sig]
+            vals[i] = np.nan
+            if tsig is None:
+                if np.isfinite(y[0]) and np.isfinite(y[1]):
+                    vals[i] = self._compensate(y[:2], t - lat, t, p)
+                continue
+            tv = float(bus[tsig])
+            if math.isfinite(tv) and tv != self._t_seen[i]:  # a new fix
+                self._t_seen[i] = tv
+                vals[i] = self._compensate(y[:2], tv, t, p)
+        n_ev = len(v.events)
+        # with three or more references the median of the others arbitrates; the observer's
+        # prediction only while none is accepted (it follows the fused fix otherwise)
+        before = self._accepted.copy()
+        pred = p if self.n > 2 and not before.any() else None
+        fused = v.step(t, vals, pred)
+        new = v.events[n_ev:]
+        if before.sum() == 2:  # two left in use: a drift alarm cannot be isolated
+            fused, new = self._pairwise(t, vals, fused, new, before)
+            v.events[n_ev:] = new
+        for ev in new:
+            log_event(bus, ev)
+        out = bus[self._primary].copy()
+        out[0], out[1] = fused[0], fused[1]
+        bus["y_position"] = out
+        bus["references_valid"] = float(self._accepted.sum())
+        bus["reference_weights"] = self._weights
+        bus["references_disagree"] = self._disagree[0]
+
+
 PROVIDES = {
+    "gyros_valid": "the gyro monitor (detection.gyro_monitor, sensors.gyro)",
+    "references_valid": "the position-reference voter (detection.voting)",
+    "y_hydroacoustic": "the hydroacoustic reference (sensors.hydroacoustic.enabled, with "
+    "detection.voting)",
     "thrusters_failed": "the thruster monitor (detection.thruster_monitor, thrusters.enabled)",
     "thrusters_failed_mask": "the thruster monitor (detection.thruster_monitor, thrusters.enabled)",
 }
@@ -202,9 +412,184 @@ def _thruster_monitor(scenario: Any, plant: Any, det) -> list:
     return []
 
 
+class GyroMonitorBlock:
+    """Yaw-rate gyro faults (:func:`~posmoor.supervision.voting.gyro_monitor`) as a block.
+
+    Every ``sample_time`` the gyro's yaw rate (``y_gyro`` entry r) is compared with the rate
+    from the differentiated heading of the position reference, ``(psi(t) - psi(t - T)) / T``
+    (gyrocompass, ``y_position`` entry yaw; for small roll and pitch ``psi_dot = r``): range,
+    freeze, jump and a two-sided CUSUM on the difference in units of
+    ``sqrt(noise_std^2 + reference_std^2)`` (designed for ``drift.mean_time_between_false_alarms``).
+    A fault is an ``exclude`` event naming the gyro with the statistic; ``gyros_valid`` drops
+    and ``yaw_rate_voted`` (the gyro's rate while accepted) becomes NaN. Choose
+    ``reference_std`` at least the std of the differentiated heading (heading noise x sqrt(2)
+    / T) plus the yaw-rate change within T.
+
+    Parameters
+    ----------
+    config : GyroMonitorConfig
+        One gyro (``noise_std`` of one entry) is wired.
+    """
+
+    name = "gyro_monitor"
+    STATE = ("_g_plus", "_g_minus", "_accepted", "_last", "_changed_at", "_consistent_since",
+             "_psi_last")  # fmt: skip
+
+    def __init__(self, config: GyroMonitorConfig):
+        self.config = config
+        self.sample_time = float(config.sample_time)
+        self.inputs = {
+            "y_gyro": Port((6,), "rad/s (p, q, r; u, v, w are NaN)"),
+            "y_position": Port((6,), U_POS6),
+        }
+        self.outputs = {
+            "yaw_rate_voted": _scalar("rad/s", "yaw rate of the accepted gyros (NaN: none)"),
+            "gyros_valid": _scalar("-", "number of gyros accepted by the gyro monitor"),
+        }
+
+    def reset(self, t0: float, bus: Bus) -> None:
+        v = gyro_monitor(self.config)
+        self.voter = v
+        self._g_plus, self._g_minus = v.g_plus, v.g_minus
+        self._accepted, self._last = v.accepted, v.last
+        self._changed_at, self._consistent_since = v.changed_at, v.consistent_since
+        self._psi_last = np.full(2, np.nan)  # [t, psi]
+        bus["yaw_rate_voted"] = np.nan
+        bus["gyros_valid"] = float(v.n)
+
+    def update(self, t: float, bus: Bus) -> None:
+        v = self.voter
+        v.g_plus, v.g_minus = self._g_plus, self._g_minus
+        v.accepted, v.last = self._accepted, self._last
+        v.changed_at, v.consistent_since = self._changed_at, self._consistent_since
+        psi = float(bus["y_position"][5])
+        t0, psi0 = self._psi_last
+        rate = np.nan
+        if math.isfinite(psi) and math.isfinite(psi0) and t > t0:
+            rate = math.remainder(psi - psi0, 2.0 * math.pi) / (t - t0)
+        if math.isfinite(psi):
+            self._psi_last[:] = (t, psi)
+        n_ev = len(v.events)
+        fused = v.step(t, np.array([[float(bus["y_gyro"][5])]]), np.array([rate]))
+        for ev in v.events[n_ev:]:
+            log_event(bus, ev)
+        bus["yaw_rate_voted"] = fused[0]
+        bus["gyros_valid"] = float(self._accepted.sum())
+
+
+def _gyro(scenario: Any, det) -> list:
+    from posmoor.sensors.config import SensorsConfig, resolve_sample_time
+
+    if det is None or det.gyro_monitor is None:
+        return []
+    gc = det.gyro_monitor
+    sensors = scenario.sensors or SensorsConfig()
+    if not sensors.gyro.enabled:
+        raise ValueError(
+            "detection.gyro_monitor needs the rate gyros (sensors.gyro.enabled: true); "
+            "allowed without them: null"
+        )
+    if len(gc.noise_std) != 1:
+        raise ValueError(
+            f"detection.gyro_monitor.noise_std has {len(gc.noise_std)} entries; the scenario "
+            "has one yaw-rate gyro (sensors.gyro): give one"
+        )
+    if not sensors.position.enabled:
+        raise ValueError(
+            "detection.gyro_monitor needs a heading (sensors.position.enabled: true) to "
+            "differentiate"
+        )
+    dt = scenario.dt
+    for field, value in (
+        ("sensors.gyro.sample_time", sensors.gyro.sample_time),
+        ("sensors.position.sample_time", sensors.position.sample_time),
+    ):
+        h = resolve_sample_time(value, dt, field)
+        k = gc.sample_time / h
+        if abs(k - round(k)) > 1e-6:
+            raise ValueError(
+                f"detection.gyro_monitor.sample_time = {gc.sample_time} s is not a whole "
+                f"multiple of {field} = {h} s; allowed: multiples of it"
+            )
+    return [GyroMonitorBlock(gc)]
+
+
+#: The reference kinds simulated, and the sensor section that provides each.
+REFERENCE_SENSORS = {"dgnss": "position", "hydroacoustic": "hydroacoustic"}
+
+
+def _voting(scenario: Any, det) -> list:
+    from posmoor.sensors.config import SensorsConfig, resolve_sample_time
+    from posmoor.sensors.hydroacoustic import HydroacousticReference
+    from posmoor.sensors.position import PositionReference
+
+    if det is None or det.voting is None:
+        return []
+    vc = det.voting
+    sensors = scenario.sensors or SensorsConfig()
+    dt = scenario.dt
+    blocks: list = []
+    sources: list = []
+    kinds = [r.kind for r in vc.references]
+    for k, r in enumerate(vc.references):
+        field = f"detection.voting.references[{k}].kind"
+        if r.kind not in REFERENCE_SENSORS:
+            raise ValueError(
+                f"{field} = {r.kind!r} is not simulated; allowed: "
+                + ", ".join(repr(x) for x in REFERENCE_SENSORS)
+            )
+        second = r.kind == "dgnss" and kinds[:k].count("dgnss") == 1
+        if kinds[:k].count(r.kind) > (1 if r.kind == "dgnss" else 0):
+            allowed = (
+                "twice (sensors.position, sensors.position_2)" if r.kind == "dgnss" else "once"
+            )
+            raise ValueError(f"{field} = {r.kind!r} is given too often; allowed {allowed}")
+        section = "position_2" if second else REFERENCE_SENSORS[r.kind]
+        cfg = getattr(sensors, section)
+        if cfg is None or not cfg.enabled:
+            raise ValueError(
+                f"{field} = {r.kind!r} needs sensors.{section}.enabled: true (voting asked "
+                "for a reference the rig does not have; a single reference cannot be voted on)"
+            )
+        h = resolve_sample_time(cfg.sample_time, dt, f"sensors.{section}.sample_time")
+        if second:
+            blocks.append(
+                PositionReference(
+                    cfg, h, scenario.seed, output="y_position_dgnss_2", stream="sensors.position_2"
+                )
+            )
+            sources.append(("y_position_dgnss_2", None, cfg.latency_samples * h))
+        elif r.kind == "dgnss":
+            sources.append(("y_position_dgnss", None, cfg.latency_samples * h))
+        else:
+            blocks.append(HydroacousticReference(cfg, h, scenario.seed))
+            sources.append(("y_hydroacoustic", "t_hydroacoustic", 0.0))
+    if "dgnss" not in kinds:
+        raise ValueError(
+            "detection.voting.references: one reference must be the dgnss (sensors.position, "
+            "which also gives heave, roll, pitch and yaw)"
+        )
+    # the primary (sensors.position) first: its other DOFs pass through
+    i0 = kinds.index("dgnss")
+    order = [i0] + [i for i in range(len(kinds)) if i != i0]
+    vc = vc.model_copy(update={"references": [vc.references[i] for i in order]})
+    sources = [sources[i] for i in order]
+    h_pos = resolve_sample_time(sensors.position.sample_time, dt, "sensors.position.sample_time")
+    obs = getattr(scenario, "observer", None)
+    if obs is None or obs.kind == "none":
+        raise ValueError(
+            "detection.voting needs an observer (observer.kind: passive or ekf): it feeds the "
+            "observer and uses its prediction"
+        )
+    blocks.append(PositionVoterBlock(vc, sources, h_pos))
+    return blocks
+
+
 def scenario_blocks(scenario: Any, plant: Any) -> list:
     """The thruster-monitor, reference-voting and gyro-monitor blocks of a scenario's
     ``detection:`` section (none without them)."""
     det = getattr(scenario, "detection", None)
     blocks = _thruster_monitor(scenario, plant, det)
+    blocks += _voting(scenario, det)
+    blocks += _gyro(scenario, det)
     return blocks
