@@ -19,8 +19,8 @@ DRIFT = (
     "rate: [0.04, 0.03, 0, 0, 0, 0]}]"
 )
 TWO = (
-    "detection.voting.references=[{name: dgnss, kind: dgnss, noise_std: 0.15}, "
-    "{name: hpr, kind: hydroacoustic, noise_std: 0.3}]"
+    "detection.voting.references=[{name: dgnss, kind: dgnss, noise_std: 0.2}, "
+    "{name: hpr, kind: hydroacoustic, noise_std: 0.4}]"
 )
 
 
@@ -64,7 +64,7 @@ def test_voted_fix_weights_are_inverse_variance(three):
     ds = three
     t = ds.time.values
     w = ds.reference_weights.values[(t > 1.0) & (t < T0)]
-    s = np.array([0.15, 0.15, 0.3])
+    s = np.array([0.2, 0.2, 0.4])
     full = (1 / s**2) / (1 / s**2).sum()  # at a ping: all three
     no_hpr = np.array([0.5, 0.5, 0.0])  # between pings: the DGNSS receivers
     near = [np.allclose(r, full, atol=1e-12) or np.allclose(r, no_hpr, atol=1e-12) for r in w]
@@ -102,3 +102,43 @@ def test_voting_on_a_reference_the_rig_does_not_have_is_refused():
         r"sensors\.hydroacoustic\.enabled: true",
     ):
         Simulation(sc)
+
+
+def test_resume_across_the_exclusion_and_a_monitored_trip(tmp_path):
+    """The fault-detection blocks' STATE crosses a checkpoint: a run stopped after the
+    DGNSS exclusion and the thruster alarm and resumed equals the uninterrupted run."""
+    from posmoor import __version__
+    from posmoor.simulation.checkpoint import CheckpointWriter, read_manifest
+
+    sc = load_scenario(
+        "fault-reference",
+        [
+            "duration=400",
+            "output.checkpoint_interval=100",
+            DRIFT,
+            "detection.thruster_monitor={}",
+            "detection.gyro_monitor={noise_std: [1.0e-4], sample_time: 2.0}",
+            "thrusters.failures=[{thruster: 2, time: 320, mode: stopped, detected_by: monitor}]",
+        ],
+    )
+    ref = Simulation(sc).run()
+    calls = [0]
+
+    def stop() -> bool:
+        calls[0] += 1
+        return calls[0] == 1700
+
+    part = Simulation(sc).run(checkpoint=CheckpointWriter(tmp_path, sc, __version__), stop=stop)
+    assert not part.completed
+    man = read_manifest(tmp_path)
+    assert 330.0 < man["time_s"] < 400.0
+    res = Simulation(sc).run(
+        checkpoint=CheckpointWriter(tmp_path, sc, __version__, man), resume_from=tmp_path
+    )
+    a, b = ref.dataset, res.dataset
+    for v in a.data_vars:
+        assert np.array_equal(a[v].values, b[v].values, equal_nan=True), v
+    assert a.attrs["events"] == b.attrs["events"]
+    texts = json.loads(a.attrs["events"])
+    assert any("thruster 2 failed: shaft speed" in m for _, m in texts)
+    assert any("dgnss-1) excluded: drift" in m for _, m in texts)

@@ -337,3 +337,16 @@ def seastate_misfit(tp, gamma, beta, wf, K, Cf, Wm, Pw, norm):
                 d = Pw[f, i, j] - a * G[f, i, j]
                 r += d.real * d.real + d.imag * d.imag
     return a, r / norm
+
+
+@njit(cache=True)
+def shaft_speed_cmd(thrust, ct_f, ct_r, t_f, t_r, n_max, out):
+    """Commanded shaft speed of each thruster (eq. 2.29a inverted, see
+    posmoor.supervision.fdi.commanded_shaft_speed) into ``out``. [rev/s]"""
+    for i in range(thrust.size):
+        T = min(max(thrust[i], -t_r[i]), t_f[i])
+        ct = ct_f[i] if T >= 0.0 else ct_r[i]
+        n = 0.0
+        if ct > 0.0 and T != 0.0:
+            n = math.copysign(math.sqrt(abs(T) / ct), T)
+        out[i] = min(max(n, -n_max[i]), n_max[i])

@@ -4,6 +4,12 @@
 - ``thruster_monitor`` (``detection.thruster_monitor``): reads ``thrust_cmd``,
   ``alpha_cmd``, ``shaft_speed``, ``azimuth``; writes ``thrusters_failed_mask`` (r),
   ``thrusters_failed``, ``thruster_speed_error`` (r), ``thruster_azimuth_error`` (r).
+- ``position_voter`` (``detection.voting``, with ``sensors.hydroacoustic`` and/or
+  ``sensors.position_2``): reads each reference's fix and, one sample late, ``eta_hat`` and
+  ``eta_wf_hat``; writes ``y_position`` (what the observer reads), ``references_valid``,
+  ``reference_weights`` (n), ``references_disagree``.
+- ``gyro_monitor`` (``detection.gyro_monitor``): reads ``y_gyro``, ``y_position``; writes
+  ``yaw_rate_voted``, ``gyros_valid``.
 
 Recovery: the allocation reads ``thrusters_failed_mask`` one sample late and removes a failed
 thruster (it gets no thrust from then on); the observer reads the voted ``y_position``, so a
@@ -20,6 +26,7 @@ from typing import Any
 import numpy as np
 
 from posmoor.signals import U_POS6, Bus, Port, Signal
+from posmoor.supervision import _kernels as K
 from posmoor.supervision.blocks import log_event
 from posmoor.supervision.config import GyroMonitorConfig, ThrusterMonitorConfig, VotingConfig
 from posmoor.supervision.detectors import ThrusterMonitor
@@ -43,14 +50,34 @@ def commanded_shaft_speed(thrust_cmd: np.ndarray, thrusters: list) -> np.ndarray
         [N]
     thrusters : list of ThrusterData
     """
-    out = np.zeros(len(thrusters))
-    for i, t in enumerate(thrusters):
-        T = min(max(float(thrust_cmd[i]), -t.bollard_thrust_reverse), t.bollard_thrust_forward)
-        kt = t.kt_forward if T >= 0.0 else t.kt_reverse
-        if kt > 0.0 and T != 0.0:
-            n = math.copysign(math.sqrt(abs(T) / (kt * t.rho * t.diameter**4)), T)
-            out[i] = min(max(n, -t.max_shaft_speed), t.max_shaft_speed)
-    return out
+    return _SpeedMap(thrusters)(thrust_cmd)
+
+
+class _SpeedMap:
+    """:func:`commanded_shaft_speed` with the thrusters' constants formed once (vectorised)."""
+
+    def __init__(self, thrusters: list):
+        c = np.array(
+            [
+                (
+                    t.kt_forward * t.rho * t.diameter**4,
+                    t.kt_reverse * t.rho * t.diameter**4,
+                    t.bollard_thrust_forward,
+                    t.bollard_thrust_reverse,
+                    t.max_shaft_speed,
+                )
+                for t in thrusters
+            ]
+        )
+        self.ct_f, self.ct_r, self.t_f, self.t_r, self.n_max = (
+            np.ascontiguousarray(x) for x in c.T
+        )
+
+    def __call__(self, thrust_cmd: np.ndarray) -> np.ndarray:
+        out = np.empty(self.n_max.size)
+        T = np.ascontiguousarray(thrust_cmd, dtype=float)
+        K.shaft_speed_cmd(T, self.ct_f, self.ct_r, self.t_f, self.t_r, self.n_max, out)
+        return out
 
 
 class ThrusterMonitorBlock:
@@ -106,6 +133,7 @@ class ThrusterMonitorBlock:
         self.r = r
         self.sample_time = float(sample_time)
         self.n_max = np.array([t.max_shaft_speed for t in self.thrusters])
+        self._speed = _SpeedMap(self.thrusters)
         self.inputs = {
             "thrust_cmd": Port((r,), "N"),
             "alpha_cmd": Port((r,), "rad"),
@@ -160,7 +188,7 @@ class ThrusterMonitorBlock:
             self._n_exp[:] = n_meas
             self._a_exp[:] = a_meas
         self._t_last[0] = t
-        self._prev[0] = commanded_shaft_speed(bus["thrust_cmd"], self.thrusters)
+        self._prev[0] = self._speed(bus["thrust_cmd"])
         self._prev[1] = bus["alpha_cmd"]
         if self._dirty or len(m.events) > n_ev:
             self._dirty = False
@@ -210,7 +238,7 @@ class PositionVoterBlock:
     name = "position_voter"
     STATE = (
         "_g_plus", "_g_minus", "_accepted", "_weights", "_last", "_changed_at",
-        "_consistent_since", "_hist", "_t_seen", "_disagree",
+        "_consistent_since", "_hist", "_head", "_t_seen", "_disagree",
     )  # fmt: skip
 
     #: Length of the prediction history kept for latency compensation [s].
@@ -255,7 +283,8 @@ class PositionVoterBlock:
         self._g_plus, self._g_minus = v.g_plus, v.g_minus
         self._accepted, self._weights, self._last = v.accepted, v.weights, v.last
         self._changed_at, self._consistent_since = v.changed_at, v.consistent_since
-        self._hist = np.full((self._nh, 3), np.nan)  # rows [t, p_north, p_east], oldest first
+        self._hist = np.full((self._nh, 3), np.nan)  # ring of rows [t, p_north, p_east]
+        self._head = np.zeros(1)  # index of the newest row
         self._t_seen = np.full(self.n, np.nan)
         self._disagree = np.array([0.0, np.nan])  # [flag, consistent since [s]]
         self._vals = np.full((self.n, 2), np.nan)
@@ -272,19 +301,23 @@ class PositionVoterBlock:
 
     def _prediction(self, t: float, bus: Bus) -> np.ndarray | None:
         e, w = bus["eta_hat"], bus["eta_wf_hat"]
-        p = np.array([e[0] + w[0], e[1] + w[1]])
-        if not np.all(np.isfinite(p)):
+        pn, pe = float(e[0] + w[0]), float(e[1] + w[1])
+        if not (math.isfinite(pn) and math.isfinite(pe)):
             return None
-        self._hist[:-1] = self._hist[1:]
-        self._hist[-1] = (t, p[0], p[1])
-        return p
+        k = (int(self._head[0]) + 1) % self._nh  # ring buffer: row k is the newest
+        self._head[0] = k
+        h = self._hist[k]
+        h[0], h[1], h[2] = t, pn, pe
+        return np.array([pn, pe])
 
     def _compensate(self, y: np.ndarray, t_valid: float, t: float, p) -> np.ndarray:
         """``y + p(t) - p(t_valid)``: the fix moved to the present with the observer's
         predicted motion (unchanged without a prediction covering ``t_valid``)."""
         if p is None or t - t_valid <= 1e-9:
             return y
-        h = self._hist[np.isfinite(self._hist[:, 0])]
+        k = int(self._head[0])
+        h = np.roll(self._hist, -(k + 1), axis=0)  # oldest first
+        h = h[np.isfinite(h[:, 0])]
         if h.shape[0] < 2 or t_valid < h[0, 0]:
             return y
         then = np.array(
@@ -347,7 +380,7 @@ class PositionVoterBlock:
             y = bus[sig]
             vals[i] = np.nan
             if tsig is None:
-                if np.isfinite(y[0]) and np.isfinite(y[1]):
+                if math.isfinite(float(y[0])) and math.isfinite(float(y[1])):
                     vals[i] = self._compensate(y[:2], t - lat, t, p)
                 continue
             tv = float(bus[tsig])

@@ -42,7 +42,7 @@ sensors:
     sample_time: 0.4       # [s] 2.5 Hz fix
     dofs: 6dof
     noise_std: [0.1, 0.1, 0.05, 0.00035, 0.00035, 0.00035]  # [m, m, m, rad, rad, rad] ~0.02 deg MRU
-    bias_std: [0.1, 0.1, 0.0, 0.0, 0.0, 0.0]                # [m, rad] slow DGNSS error
+    bias_std: [0.05, 0.05, 0.0, 0.0, 0.0, 0.0]              # [m, rad] slow DGNSS error
     bias_time_constant: 600.0                               # [s] error correlation time
     latency_samples: 0     # [samples] no delay
     faults:                # the DGNSS drift-off: 5 cm/s towards the north-east
@@ -51,7 +51,7 @@ sensors:
     sample_time: 0.4       # [s]
     dofs: 3dof
     noise_std: [0.1, 0.1, 0.0, 0.0, 0.0, 0.00035]  # [m, m, m, rad, rad, rad]
-    bias_std: [0.1, 0.1, 0.0, 0.0, 0.0, 0.0]        # [m, rad] slow error
+    bias_std: [0.05, 0.05, 0.0, 0.0, 0.0, 0.0]      # [m, rad] slow error
     bias_time_constant: 600.0                       # [s]
   hydroacoustic:           # USBL to a seabed transponder, 200 m water
     enabled: true
@@ -87,16 +87,19 @@ detection:
   voting:                  # DGNSS and hydroacoustic voted before the observer
     method: median         # three references: each tested against the median of the others
     references:
-      - {name: dgnss-1, kind: dgnss, noise_std: 0.15}        # [m] noise and slow error
-      - {name: dgnss-2, kind: dgnss, noise_std: 0.15}        # [m] sensors.position_2
-      - {name: hpr, kind: hydroacoustic, noise_std: 0.3}     # [m]
+      # noise_std [m]: white noise plus room for the slow errors, so that two healthy
+      # references' slow disagreement stays below the CUSUM's reference value (1 sigma of
+      # the pair at the 2-sigma design): 0.15 here false-alarmed on a 0.4 m slow difference
+      - {name: dgnss-1, kind: dgnss, noise_std: 0.2}
+      - {name: dgnss-2, kind: dgnss, noise_std: 0.2}         # sensors.position_2
+      - {name: hpr, kind: hydroacoustic, noise_std: 0.4}
     prediction_std: 0.5    # [m] observer prediction while dead-reckoning (wave motion in it)
     jump_limit: 3.0        # [m] largest true motion between two fixes
     freeze_time: 5.0       # [s]
     drift:
       shift: 2.0           # [sigma] CUSUM design change
       mean_time_between_false_alarms: 3.15e8   # [s] 10 years
-    sample_time: 1.0       # [s] CUSUM design interval: the ping interval
+    sample_time: 0.4       # [s] CUSUM design interval: the voter's (every DGNSS fix)
     readmit_time: 15.0     # [s] agreement needed to come back
 thrusters:
   enabled: true
