@@ -54,7 +54,9 @@ def test_drift_off_rejected_before_the_position_error_reaches_1_m(three):
     assert np.all(ds.references_valid.values[(t > 1.0) & (t < T0)] == 3.0)
     # the fix the observer reads is never 1 m off the true position, and neither is the
     # observer's predicted measurement after its start-up
-    assert np.nanmax(fix[t > 1.0]) < 1.0
+    # (a fix at every sample: a reference between its pings does not blank the voted fix)
+    assert np.all(np.isfinite(fix[t > 1.0]))
+    assert fix[t > 1.0].max() < 1.0
     assert obs[t > 100.0].max() < 1.0
     # the other DOFs (MRU, gyrocompass) pass through from the primary reference
     np.testing.assert_array_equal(ds.y_position.values[:, 2:], ds.y_position_dgnss.values[:, 2:])

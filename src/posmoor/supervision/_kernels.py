@@ -285,8 +285,9 @@ def vote_step(
         return
     for i in range(n):
         weights[i] /= wsum
-        for c in range(dim):
-            fused[c] += weights[i] * y[i, c]
+        if weights[i] > 0.0:  # a reference without a fix (NaN row) must not poison the mean
+            for c in range(dim):
+                fused[c] += weights[i] * y[i, c]
 
 
 @njit(cache=True)

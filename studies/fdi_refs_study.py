@@ -1,0 +1,99 @@
+"""Thruster and position-reference faults, detected and recovered (issue 13): runs the built-in
+``fault-thruster`` and ``fault-reference`` scenarios (1 hour each) and draws the figure of
+docs/supervision.md, ``docs/figures/supervision/fdi-refs.png``.
+
+Run from the repository root: ``python studies/fdi_refs_study.py [--out DIR]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from posmoor.scenario.loader import load_scenario  # noqa: E402
+from posmoor.simulation.engine import Simulation  # noqa: E402
+
+
+def _first(events, prefix: str) -> float:
+    return next(t for t, m in events if m.startswith(prefix))
+
+
+def main(argv=None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", default="docs/figures/supervision", help="figure folder")
+    a = ap.parse_args(argv)
+    out = Path(a.out)
+    out.mkdir(parents=True, exist_ok=True)
+
+    sc_t = load_scenario("fault-thruster")
+    th = Simulation(sc_t).run().dataset
+    sc_r = load_scenario("fault-reference")
+    rf = Simulation(sc_r).run().dataset
+
+    fig, ax = plt.subplots(3, 1, figsize=(9, 10))
+    # 1: thruster monitor statistic around the trip
+    t = th.time.values
+    t_fail = sc_t.thrusters.failures[0].time
+    k = (t > t_fail - 60.0) & (t < t_fail + 60.0)
+    e = th.thruster_speed_error.values
+    for i in range(e.shape[1]):
+        ax[0].plot(t[k] - t_fail, e[k, i], lw=1.5 if i == 0 else 0.8, label=f"thruster {i + 1}")
+    tol = sc_t.detection.thruster_monitor.speed_tolerance
+    ax[0].axhline(tol, color="k", ls="--", lw=1, label="tolerance")
+    ev = json.loads(th.attrs["events"])
+    ax[0].axvline(_first(ev, "alarm thruster") - t_fail, color="r", lw=1, label="alarm")
+    ax[0].set(
+        xlabel="time from the trip of thruster 1 [s]",
+        ylabel="|n - n_expected| / n_rated [-]",
+        title="fault-thruster: shaft-speed mismatch (thruster 1 trips, then is removed)",
+    )
+    ax[0].legend(ncol=5, fontsize=7)
+    # 2: reference errors against the truth, and the voted fix
+    t = rf.time.values
+    eta = rf.eta.values
+    t0 = sc_r.sensors.position.faults[0].start
+    k = (t > t0 - 60.0) & (t < t0 + 120.0)
+
+    def err(y):
+        return np.hypot(y[:, 0] - eta[:, 0], y[:, 1] - eta[:, 1])
+
+    ax[1].plot(t[k] - t0, err(rf.y_position_dgnss.values)[k], label="DGNSS 1 (drifts off)")
+    ax[1].plot(t[k] - t0, err(rf.y_position_dgnss_2.values)[k], label="DGNSS 2")
+    hp = rf.y_hydroacoustic.values
+    tv = rf.t_hydroacoustic.values
+    ok = np.isfinite(tv) & k
+    eta_v = np.c_[np.interp(tv[ok], t, eta[:, 0]), np.interp(tv[ok], t, eta[:, 1])]
+    hpr_err = np.hypot(hp[ok, 0] - eta_v[:, 0], hp[ok, 1] - eta_v[:, 1])
+    ax[1].plot(t[ok] - t0, hpr_err, ".", ms=3, label="HPR (at its time of validity)")
+    ax[1].plot(t[k] - t0, err(rf.y_position.values)[k], "k", lw=1.5, label="voted fix")
+    ev = json.loads(rf.attrs["events"])
+    t_ex = _first(ev, "exclude position-reference")
+    ax[1].axvline(t_ex - t0, color="r", lw=1, label="DGNSS 1 excluded")
+    ax[1].axhline(1.0, color="k", ls="--", lw=1)
+    ax[1].set(
+        xlabel="time from the drift-off [s]",
+        ylabel="horizontal error [m]",
+        title="fault-reference: error of each reference and of the fix the observer reads",
+        ylim=(0.0, 2.5),
+    )
+    ax[1].legend(fontsize=7)
+    # 3: weights
+    w = rf.reference_weights.values
+    for i, name in enumerate(r.name for r in sc_r.detection.voting.references):
+        ax[2].step(t[k] - t0, w[k, i], where="post", label=name)
+    ax[2].set(xlabel="time from the drift-off [s]", ylabel="weight in the voted fix [-]")
+    ax[2].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out / "fdi-refs.png", dpi=110)
+    print(f"wrote {out / 'fdi-refs.png'}; thruster alarm, reference exclusion at", t_ex)
+
+
+if __name__ == "__main__":
+    main()
