@@ -2,7 +2,8 @@
 ``fault-thruster`` and ``fault-reference`` scenarios (1 hour each) and draws the figure of
 docs/supervision.md, ``docs/figures/supervision/fdi-refs.png``.
 
-Run from the repository root: ``python studies/fdi_refs_study.py [--out DIR]``.
+Run from the repository root: ``python studies/fdi_refs_study.py [--out DIR]``;
+``--false-alarms`` runs the fault-free check instead (4 x 6 hours, about 5 minutes).
 """
 
 from __future__ import annotations
@@ -25,10 +26,49 @@ def _first(events, prefix: str) -> float:
     return next(t for t, m in events if m.startswith(prefix))
 
 
+#: The fault-free runs of the false-alarm check: (seed, extra overrides), 6 hours each.
+FAULT_FREE = (
+    (3, []),
+    (4, []),
+    (5, []),
+    (6, ["waves.hs=9.5", "waves.tp=13.5", "wind.speed=25", "current.speed=0.8"]),  # storm
+)
+
+
+def false_alarms(hours: float = 6.0) -> None:
+    """``fault-reference`` without the drift-off, with the thruster and gyro monitors added:
+    every alarm, exclusion and readmission over ``len(FAULT_FREE) x hours`` of fault-free
+    weather (printed as a table)."""
+    print("| seed | sea | alarms, exclusions, readmissions | largest thruster speed error |")
+    print("|---|---|---|---|")
+    for seed, extra in FAULT_FREE:
+        ov = [
+            f"duration={hours * 3600.0}",
+            f"seed={seed}",
+            "sensors.position.faults=[]",
+            "detection.thruster_monitor={speed_tolerance: 0.08}",
+            "detection.gyro_monitor={noise_std: [1.0e-4], sample_time: 2.0}",
+            "output.interval=2.0",
+            *extra,
+        ]
+        ds = Simulation(load_scenario("fault-reference", ov)).run().dataset
+        ev = json.loads(ds.attrs["events"])
+        n = sum(m.split()[0] in ("alarm", "exclude", "readmit") for _, m in ev)
+        sea = "storm Hs 9.5 m" if extra else "thesis Hs 5 m"
+        err = float(np.nanmax(ds.thruster_speed_error.values))
+        print(f"| {seed} | {sea} | {n} | {err:.4f} |")
+
+
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default="docs/figures/supervision", help="figure folder")
+    ap.add_argument(
+        "--false-alarms", action="store_true", help="run the 24 fault-free hours instead"
+    )
     a = ap.parse_args(argv)
+    if a.false_alarms:
+        false_alarms()
+        return
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
 
