@@ -100,6 +100,10 @@ def mark_time_axes(ax: Axes, ds: xr.Dataset, label: bool = False) -> None:
             t0 + ramp, color="0.45", ls=":", lw=1.0, label="end of the load ramp" if label else None
         )
     for k, (te, text) in enumerate(_events(ds)):
+        # a figure label, not the log: without the values in brackets, at most 70 characters
+        # (a long alarm text once squeezed the axes to nothing)
+        text = text.split(" [", 1)[0]
+        text = text if len(text) <= 70 else text[:67] + "..."
         ax.axvline(te, color="tab:red", ls="--", lw=1.0, label=text if label else None)
         if label:
             ax.annotate(
