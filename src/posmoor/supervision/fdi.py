@@ -1,0 +1,628 @@
+"""Fault detection, isolation and recovery blocks for thrusters, position references and gyros
+(issue 13), built from a scenario's ``detection:`` section.
+
+- ``thruster_monitor`` (``detection.thruster_monitor``): reads ``thrust_cmd``,
+  ``alpha_cmd``, ``shaft_speed``, ``azimuth``; writes ``thrusters_failed_mask`` (r),
+  ``thrusters_failed``, ``thruster_speed_error`` (r), ``thruster_azimuth_error`` (r).
+- ``position_voter`` (``detection.voting``, with ``sensors.hydroacoustic`` and/or
+  ``sensors.position_2``): reads each reference's fix and, one sample late, ``eta_hat`` and
+  ``eta_wf_hat``; writes ``y_position`` (what the observer reads), ``references_valid``,
+  ``reference_weights`` (n), ``references_disagree``.
+- ``gyro_monitor`` (``detection.gyro_monitor``): reads ``y_gyro``, ``y_position``; writes
+  ``yaw_rate_voted``, ``gyros_valid``.
+
+Recovery: the allocation reads ``thrusters_failed_mask`` one sample late and removes a failed
+thruster (it gets no thrust from then on); the observer reads the voted ``y_position``, so a
+rejected reference no longer reaches it. Each block wraps a component of
+:mod:`posmoor.supervision.detectors` / :mod:`posmoor.supervision.voting` (usable on their own)
+and keeps its mutable state in NumPy arrays named in ``STATE`` (``posmoor run --resume``).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from posmoor.signals import U_POS6, Bus, Port, Signal
+from posmoor.supervision import _kernels as K
+from posmoor.supervision.blocks import log_event
+from posmoor.supervision.config import GyroMonitorConfig, ThrusterMonitorConfig, VotingConfig
+from posmoor.supervision.detectors import ThrusterMonitor
+from posmoor.supervision.events import Event
+from posmoor.supervision.voting import gyro_monitor, position_voter
+from posmoor.thrusters.blocks import _RAMP_BW
+
+
+def _scalar(unit: str, long_name: str) -> Signal:
+    return Signal((), (), unit, long_name)
+
+
+def commanded_shaft_speed(thrust_cmd: np.ndarray, thrusters: list) -> np.ndarray:
+    """Shaft speed a thrust command asks for: eq. 2.29a inverted, ``n = sign(T) sqrt(|T| /
+    (K_T rho D^4))``, the thrust clipped to the bollard limits (what the drive's speed
+    controller sets as its reference). [rev/s]
+
+    Parameters
+    ----------
+    thrust_cmd : (r,) array
+        [N]
+    thrusters : list of ThrusterData
+    """
+    return _SpeedMap(thrusters)(thrust_cmd)
+
+
+class _SpeedMap:
+    """:func:`commanded_shaft_speed` with the thrusters' constants formed once (vectorised)."""
+
+    def __init__(self, thrusters: list):
+        c = np.array(
+            [
+                (
+                    t.kt_forward * t.rho * t.diameter**4,
+                    t.kt_reverse * t.rho * t.diameter**4,
+                    t.bollard_thrust_forward,
+                    t.bollard_thrust_reverse,
+                    t.max_shaft_speed,
+                )
+                for t in thrusters
+            ]
+        )
+        self.ct_f, self.ct_r, self.t_f, self.t_r, self.n_max = (
+            np.ascontiguousarray(x) for x in c.T
+        )
+
+    def __call__(self, thrust_cmd: np.ndarray) -> np.ndarray:
+        out = np.empty(self.n_max.size)
+        T = np.ascontiguousarray(thrust_cmd, dtype=float)
+        K.shaft_speed_cmd(T, self.ct_f, self.ct_r, self.t_f, self.t_r, self.n_max, out)
+        return out
+
+
+class ThrusterMonitorBlock:
+    """Failed thruster (:class:`~posmoor.supervision.detectors.ThrusterMonitor`) as a block.
+
+    At each update (the thruster block's sample time) the shaft speed and azimuth the thruster
+    block reports are compared with what the commands held over the last sample should have
+    given: the commanded speed (:func:`commanded_shaft_speed`) through the lag
+    ``shaft_time_constant``, the commanded azimuth through the slew limit (the thrusters' own
+    ``azimuth_rate`` unless the configuration sets ``azimuth_rate_deg``). An error beyond its
+    tolerance for ``confirm_time`` isolates the thruster: an ``alarm`` event with the time, the
+    thruster (user numbering), the quantity and the errors, and ``thrusters_failed_mask`` [1]
+    set for it (latched), which the allocation reads to remove it.
+
+    False alarms: the tolerances (15 % of the rated shaft speed, 15 deg) sit well above a
+    healthy drive's mismatch against the first-order model (largest seen in one hour of
+    thesis-study: see docs/supervision.md), so the design false-alarm rate is zero in the
+    sense of a deterministic margin, not a statistical one. Not seen: a trip while the command
+    is below the speed tolerance, a frozen azimuth whose command does not move, and a thrust
+    loss (the shaft still turns as commanded; no thrust measurement is assumed).
+
+    Parameters
+    ----------
+    config : ThrusterMonitorConfig
+    thrusters : list of ThrusterData
+        At the scenario's scale.
+    sample_time : float
+        [s]
+    """
+
+    name = "thruster_monitor"
+    STATE = ("_n_exp", "_a_exp", "_bad_since", "_failed", "_prev", "_t_last")
+
+    def __init__(
+        self,
+        config: ThrusterMonitorConfig,
+        thrusters: list,
+        sample_time: float,
+        scale: float = 1.0,
+    ):
+        self.thrusters = list(thrusters)
+        r = len(self.thrusters)
+        rt = math.sqrt(float(scale))  # Froude: model-scale drives are sqrt(scale) faster
+        upd: dict = {}
+        if "azimuth_rate_deg" not in config.model_fields_set:
+            upd["azimuth_rate_deg"] = math.degrees(min(t.azimuth_rate for t in self.thrusters))
+        if "shaft_time_constant" not in config.model_fields_set:
+            # the drive's speed-reference ramp dominates the response (the speed loop is
+            # twice as fast): one hour of thesis-study fits within 2 % of the rated speed
+            upd["shaft_time_constant"] = 1.0 / (_RAMP_BW * rt)
+        config = config.model_copy(update=upd)
+        self.config = config
+        self.r = r
+        self.sample_time = float(sample_time)
+        self.n_max = np.array([t.max_shaft_speed for t in self.thrusters])
+        self._speed = _SpeedMap(self.thrusters)
+        self.inputs = {
+            "thrust_cmd": Port((r,), "N"),
+            "alpha_cmd": Port((r,), "rad"),
+            "shaft_speed": Port((r,), "rev/s"),
+            "azimuth": Port((r,), "rad"),
+        }
+        self.outputs = {
+            "thrusters_failed_mask": Signal(
+                (r,), ("thruster",), "1", "thrusters detected failed (1 failed)"
+            ),
+            "thrusters_failed": _scalar("-", "number of thrusters detected failed"),
+            "thruster_speed_error": Signal(
+                (r,),
+                ("thruster",),
+                "1",
+                "|measured - expected shaft speed| / rated shaft speed (monitor statistic)",
+            ),
+            "thruster_azimuth_error": Signal(
+                (r,), ("thruster",), "rad", "|measured - expected azimuth| (monitor statistic)"
+            ),
+        }
+
+    def reset(self, t0: float, bus: Bus) -> None:
+        self.mon = ThrusterMonitor(self.config, self.n_max)
+        r = self.r
+        self._n_exp = np.full(r, np.nan)
+        self._a_exp = np.full(r, np.nan)
+        self._bad_since = self.mon.bad_since
+        self._failed = self.mon.failed
+        # the commands held since the last update: [n_cmd, alpha_cmd]
+        self._prev = np.full((2, r), np.nan)
+        self._t_last = np.full(1, np.nan)
+        self._dirty = True
+        bus["thrusters_failed_mask"] = np.zeros(r)
+        bus["thrusters_failed"] = 0.0
+        bus["thruster_speed_error"] = np.zeros(r)
+        bus["thruster_azimuth_error"] = np.zeros(r)
+
+    def update(self, t: float, bus: Bus) -> None:
+        m = self.mon
+        m.bad_since, m.failed = self._bad_since, self._failed
+        n_meas, a_meas = bus["shaft_speed"], bus["azimuth"]
+        n_ev = len(m.events)
+        if np.isfinite(self._t_last[0]) and np.all(np.isfinite(self._prev)):
+            # the component's state is the block's arrays (updated in place by its kernel)
+            m._t = float(self._t_last[0])
+            m.n_exp, m.alpha_exp = self._n_exp, self._a_exp
+            m.step(t, self._prev[0], n_meas, self._prev[1], a_meas)
+            bus["thruster_speed_error"] = m._en
+            bus["thruster_azimuth_error"] = m._ea
+        else:  # first sample: the expected state starts at the measured one
+            self._n_exp[:] = n_meas
+            self._a_exp[:] = a_meas
+        self._t_last[0] = t
+        self._prev[0] = self._speed(bus["thrust_cmd"])
+        self._prev[1] = bus["alpha_cmd"]
+        if self._dirty or len(m.events) > n_ev:
+            self._dirty = False
+            for ev in m.events[n_ev:]:
+                log_event(bus, ev)
+            bus["thrusters_failed_mask"] = self._failed.astype(float)
+            bus["thrusters_failed"] = float(self._failed.sum())
+
+
+class PositionVoterBlock:
+    """Votes among the position references and writes the fix the observer reads.
+
+    Reads each reference's fix (``y_position_dgnss`` from ``sensors.position``,
+    ``y_hydroacoustic`` with its time of validity ``t_hydroacoustic`` from
+    ``sensors.hydroacoustic``) and, one sample late, the observer's prediction of the
+    measurement ``p = eta_hat + eta_wf_hat`` (north, east). A fix with latency is moved to the
+    present with the observer's own motion over the latency, ``y + p(t) - p(t_valid)``
+    (interpolated in the recent history of p). The horizontal fixes go to a
+    :class:`~posmoor.supervision.voting.SignalVoter` (jump, freeze, range and CUSUM drift
+    tests, inverse-variance weighting, readmission); ``y_position`` is the primary sensor's
+    output with north and east replaced by the voted fix (NaN, so that the observer
+    dead-reckons, while no reference is accepted). Heave, roll, pitch and yaw (MRU and
+    gyrocompass) pass through.
+
+    **Three or more references** (``method: median``): each is tested against the median of
+    the others, so a drifting one is isolated and excluded (the fused fix then comes from the
+    others); while none is accepted the observer's prediction arbitrates readmission.
+
+    **Two references** (pairwise consistency): the CUSUM on their difference detects that
+    they disagree, but not which one is wrong. The observer's prediction cannot arbitrate a
+    slow drift: the observer follows the fused fix, so its prediction carries most of the
+    drift of the more precise reference, and after a suspension its dead-reckoning carries the
+    velocity it learnt from it (measured: in a DGNSS + HPR drift-off the voter readmitted the
+    drifting DGNSS). Both are therefore kept, ``references_disagree`` is set and an
+    ``alarm`` event asks for the operator. A jump, freeze or range fault is isolated by its
+    own test in either case.
+
+    Parameters
+    ----------
+    config : VotingConfig
+    sources : list of (signal, time-of-validity signal or None, latency [s])
+        One per reference of ``config.references``, in that order.
+    sample_time : float
+        The primary reference's sample time (one vote per fix). [s]
+    """
+
+    name = "position_voter"
+    STATE = (
+        "_g_plus", "_g_minus", "_accepted", "_weights", "_last", "_changed_at",
+        "_consistent_since", "_hist", "_head", "_t_seen", "_disagree",
+    )  # fmt: skip
+
+    #: Length of the prediction history kept for latency compensation [s].
+    HISTORY = 30.0
+
+    def __init__(self, config: VotingConfig, sources: list, sample_time: float):
+        self.config = config
+        self.sources = list(sources)
+        self.n = len(self.sources)
+        self.sample_time = float(sample_time)
+        self.inputs = {
+            "eta_hat": Port((6,), U_POS6, delayed=True),
+            "eta_wf_hat": Port((6,), U_POS6, delayed=True),
+        }
+        for sig, tsig, _ in self.sources:
+            self.inputs[sig] = Port((6,), U_POS6)
+            if tsig is not None:
+                self.inputs[tsig] = Port((), "s")
+        self.outputs = {
+            "y_position": Signal(
+                (6,),
+                ("dof",),
+                U_POS6,
+                "position fix for the observer: voted north and east (NaN: no reference "
+                "accepted), the other DOFs from the primary reference",
+            ),
+            "references_valid": _scalar("-", "number of position references accepted"),
+            "reference_weights": Signal(
+                (self.n,), ("reference",), "1", "weight of each reference in the voted fix"
+            ),
+            "references_disagree": _scalar(
+                "1", "two references disagree and cannot be told apart (1: yes)"
+            ),
+        }
+        self._primary = self.sources[0][0]
+        self._nh = int(round(self.HISTORY / self.sample_time)) + 2
+
+    def reset(self, t0: float, bus: Bus) -> None:
+        v = position_voter(self.config)
+        self.voter = v
+        # the component's state arrays, named for --resume
+        self._g_plus, self._g_minus = v.g_plus, v.g_minus
+        self._accepted, self._weights, self._last = v.accepted, v.weights, v.last
+        self._changed_at, self._consistent_since = v.changed_at, v.consistent_since
+        self._hist = np.full((self._nh, 3), np.nan)  # ring of rows [t, p_north, p_east]
+        self._head = np.zeros(1)  # index of the newest row
+        self._t_seen = np.full(self.n, np.nan)
+        self._disagree = np.array([0.0, np.nan])  # [flag, consistent since [s]]
+        self._vals = np.full((self.n, 2), np.nan)
+        bus["y_position"] = np.full(6, np.nan)
+        bus["references_valid"] = float(self.n)
+        bus["reference_weights"] = np.full(self.n, 1.0 / self.n)
+        bus["references_disagree"] = 0.0
+
+    def _bind(self) -> None:
+        v = self.voter  # its state is the block's arrays (restored in place or not)
+        v.g_plus, v.g_minus = self._g_plus, self._g_minus
+        v.accepted, v.weights, v.last = self._accepted, self._weights, self._last
+        v.changed_at, v.consistent_since = self._changed_at, self._consistent_since
+
+    def _prediction(self, t: float, bus: Bus) -> np.ndarray | None:
+        e, w = bus["eta_hat"], bus["eta_wf_hat"]
+        pn, pe = float(e[0] + w[0]), float(e[1] + w[1])
+        if not (math.isfinite(pn) and math.isfinite(pe)):
+            return None
+        k = (int(self._head[0]) + 1) % self._nh  # ring buffer: row k is the newest
+        self._head[0] = k
+        h = self._hist[k]
+        h[0], h[1], h[2] = t, pn, pe
+        return np.array([pn, pe])
+
+    def _compensate(self, y: np.ndarray, t_valid: float, t: float, p) -> np.ndarray:
+        """``y + p(t) - p(t_valid)``: the fix moved to the present with the observer's
+        predicted motion (unchanged without a prediction covering ``t_valid``)."""
+        if p is None or t - t_valid <= 1e-9:
+            return y
+        k = int(self._head[0])
+        h = np.roll(self._hist, -(k + 1), axis=0)  # oldest first
+        h = h[np.isfinite(h[:, 0])]
+        if h.shape[0] < 2 or t_valid < h[0, 0]:
+            return y
+        then = np.array(
+            [np.interp(t_valid, h[:, 0], h[:, 1]), np.interp(t_valid, h[:, 0], h[:, 2])]
+        )
+        return y + p - then
+
+    def _pairwise(self, t: float, vals: np.ndarray, fused: np.ndarray, new: list, pair):
+        """Two references: a drift alarm says that they disagree, not which one drifts (the
+        observer follows the fused fix, so its prediction sides with the more precise one).
+        Both stay in use; ``references_disagree`` is set and one ``alarm`` event is logged,
+        until their difference has stayed within 3 sigma for ``readmit_time``."""
+        v = self.voter
+        drift = [e for e in new if e.kind == "exclude" and "drift" in e.message]
+        if drift:
+            self._accepted[pair] = True  # undo the exclusion the component made by index order
+            self._consistent_since[pair] = np.nan
+            self._g_plus[pair] = 0.0
+            self._g_minus[pair] = 0.0
+            ok = np.all(np.isfinite(vals), axis=1) & pair
+            w = np.where(ok, 1.0 / v.sigma**2, 0.0)
+            self._weights[:] = w / w.sum()
+            fused = self._weights @ np.where(ok[:, None], vals, 0.0)
+            new = [e for e in new if e not in drift]
+            if self._disagree[0] == 0.0:
+                ev = drift[0]
+                labels = " and ".join(v._label(j) for j in np.flatnonzero(pair))
+                new.append(
+                    Event(
+                        t,
+                        "alarm",
+                        v.source,
+                        f"{labels} disagree (CUSUM {ev.values['statistic']:.3g} >= "
+                        f"{ev.values['threshold']:.3g}, difference "
+                        f"{ev.values['innovation']:.3g} m); two references cannot tell which "
+                        "one drifts: both kept, operator action needed",
+                        labels,
+                        ev.values,
+                    )
+                )
+            self._disagree[:] = (1.0, np.nan)
+        elif self._disagree[0] == 1.0 and np.all(np.isfinite(vals[pair])):
+            i, j = np.flatnonzero(pair)
+            d = math.hypot(*(vals[i] - vals[j])) / math.hypot(v.sigma[i], v.sigma[j])
+            if d > 3.0:
+                self._disagree[1] = np.nan
+            elif math.isnan(self._disagree[1]):
+                self._disagree[1] = t
+            elif t - self._disagree[1] >= self.config.readmit_time - 1e-9:
+                self._disagree[:] = (0.0, np.nan)
+                new.append(Event(t, "readmit", v.source, "position references agree again", "", {}))
+        return fused, new
+
+    def update(self, t: float, bus: Bus) -> None:
+        self._bind()
+        v = self.voter
+        p = self._prediction(t, bus)
+        vals = self._vals
+        for i, (sig, tsig, lat) in enumerate(self.sources):
+            y = bus[sig]
+            vals[i] = np.nan
+            if tsig is None:
+                if math.isfinite(float(y[0])) and math.isfinite(float(y[1])):
+                    vals[i] = self._compensate(y[:2], t - lat, t, p)
+                continue
+            tv = float(bus[tsig])
+            if math.isfinite(tv) and tv != self._t_seen[i]:  # a new fix
+                self._t_seen[i] = tv
+                vals[i] = self._compensate(y[:2], tv, t, p)
+        n_ev = len(v.events)
+        # with three or more references the median of the others arbitrates; the observer's
+        # prediction only while none is accepted (it follows the fused fix otherwise)
+        before = self._accepted.copy()
+        pred = p if self.n > 2 and not before.any() else None
+        fused = v.step(t, vals, pred)
+        new = v.events[n_ev:]
+        if before.sum() == 2:  # two left in use: a drift alarm cannot be isolated
+            fused, new = self._pairwise(t, vals, fused, new, before)
+            v.events[n_ev:] = new
+        for ev in new:
+            log_event(bus, ev)
+        out = bus[self._primary].copy()
+        out[0], out[1] = fused[0], fused[1]
+        bus["y_position"] = out
+        bus["references_valid"] = float(self._accepted.sum())
+        bus["reference_weights"] = self._weights
+        bus["references_disagree"] = self._disagree[0]
+
+
+PROVIDES = {
+    "gyros_valid": "the gyro monitor (detection.gyro_monitor, sensors.gyro)",
+    "references_valid": "the position-reference voter (detection.voting)",
+    "y_hydroacoustic": "the hydroacoustic reference (sensors.hydroacoustic.enabled, with "
+    "detection.voting)",
+    "thrusters_failed": "the thruster monitor (detection.thruster_monitor, thrusters.enabled)",
+    "thrusters_failed_mask": "the thruster monitor (detection.thruster_monitor, thrusters.enabled)",
+}
+
+
+def _thruster_monitor(scenario: Any, plant: Any, det) -> list:
+    th = scenario.thrusters
+    if det is not None and det.thruster_monitor is not None:
+        if th is None or not th.enabled:
+            raise ValueError(
+                "detection.thruster_monitor needs thrusters (thrusters.enabled: true); "
+                "allowed without thrusters: null"
+            )
+        from posmoor.thrusters.blocks import _scenario_vessel
+        from posmoor.thrusters.config import resolve_thrusters
+
+        vessel = plant.vessel if plant is not None else _scenario_vessel(scenario)
+        thrusters = resolve_thrusters(th, vessel)
+        return [
+            ThrusterMonitorBlock(
+                det.thruster_monitor, thrusters, th.thruster_sample_time, float(vessel.scale)
+            )
+        ]
+    if th is not None:
+        for k, f in enumerate(th.failures):
+            if f.detected_by == "monitor":
+                raise ValueError(
+                    f"thrusters.failures[{k}].detected_by = 'monitor' needs a thruster monitor "
+                    "(detection.thruster_monitor); allowed without one: 'schedule'"
+                )
+    return []
+
+
+class GyroMonitorBlock:
+    """Yaw-rate gyro faults (:func:`~posmoor.supervision.voting.gyro_monitor`) as a block.
+
+    Every ``sample_time`` the gyro's yaw rate (``y_gyro`` entry r) is compared with the rate
+    from the differentiated heading of the position reference, ``(psi(t) - psi(t - T)) / T``
+    (gyrocompass, ``y_position`` entry yaw; for small roll and pitch ``psi_dot = r``): range,
+    freeze, jump and a two-sided CUSUM on the difference in units of
+    ``sqrt(noise_std^2 + reference_std^2)`` (designed for ``drift.mean_time_between_false_alarms``).
+    A fault is an ``exclude`` event naming the gyro with the statistic; ``gyros_valid`` drops
+    and ``yaw_rate_voted`` (the gyro's rate while accepted) becomes NaN. Choose
+    ``reference_std`` at least the std of the differentiated heading (heading noise x sqrt(2)
+    / T) plus the yaw-rate change within T.
+
+    Parameters
+    ----------
+    config : GyroMonitorConfig
+        One gyro (``noise_std`` of one entry) is wired.
+    """
+
+    name = "gyro_monitor"
+    STATE = ("_g_plus", "_g_minus", "_accepted", "_last", "_changed_at", "_consistent_since",
+             "_psi_last")  # fmt: skip
+
+    def __init__(self, config: GyroMonitorConfig):
+        self.config = config
+        self.sample_time = float(config.sample_time)
+        self.inputs = {
+            "y_gyro": Port((6,), "rad/s (p, q, r; u, v, w are NaN)"),
+            "y_position": Port((6,), U_POS6),
+        }
+        self.outputs = {
+            "yaw_rate_voted": _scalar("rad/s", "yaw rate of the accepted gyros (NaN: none)"),
+            "gyros_valid": _scalar("-", "number of gyros accepted by the gyro monitor"),
+        }
+
+    def reset(self, t0: float, bus: Bus) -> None:
+        v = gyro_monitor(self.config)
+        self.voter = v
+        self._g_plus, self._g_minus = v.g_plus, v.g_minus
+        self._accepted, self._last = v.accepted, v.last
+        self._changed_at, self._consistent_since = v.changed_at, v.consistent_since
+        self._psi_last = np.full(2, np.nan)  # [t, psi]
+        bus["yaw_rate_voted"] = np.nan
+        bus["gyros_valid"] = float(v.n)
+
+    def update(self, t: float, bus: Bus) -> None:
+        v = self.voter
+        v.g_plus, v.g_minus = self._g_plus, self._g_minus
+        v.accepted, v.last = self._accepted, self._last
+        v.changed_at, v.consistent_since = self._changed_at, self._consistent_since
+        psi = float(bus["y_position"][5])
+        t0, psi0 = self._psi_last
+        rate = np.nan
+        if math.isfinite(psi) and math.isfinite(psi0) and t > t0:
+            rate = math.remainder(psi - psi0, 2.0 * math.pi) / (t - t0)
+        if math.isfinite(psi):
+            self._psi_last[:] = (t, psi)
+        n_ev = len(v.events)
+        fused = v.step(t, np.array([[float(bus["y_gyro"][5])]]), np.array([rate]))
+        for ev in v.events[n_ev:]:
+            log_event(bus, ev)
+        bus["yaw_rate_voted"] = fused[0]
+        bus["gyros_valid"] = float(self._accepted.sum())
+
+
+def _gyro(scenario: Any, det) -> list:
+    from posmoor.sensors.config import SensorsConfig, resolve_sample_time
+
+    if det is None or det.gyro_monitor is None:
+        return []
+    gc = det.gyro_monitor
+    sensors = scenario.sensors or SensorsConfig()
+    if not sensors.gyro.enabled:
+        raise ValueError(
+            "detection.gyro_monitor needs the rate gyros (sensors.gyro.enabled: true); "
+            "allowed without them: null"
+        )
+    if len(gc.noise_std) != 1:
+        raise ValueError(
+            f"detection.gyro_monitor.noise_std has {len(gc.noise_std)} entries; the scenario "
+            "has one yaw-rate gyro (sensors.gyro): give one"
+        )
+    if not sensors.position.enabled:
+        raise ValueError(
+            "detection.gyro_monitor needs a heading (sensors.position.enabled: true) to "
+            "differentiate"
+        )
+    dt = scenario.dt
+    for field, value in (
+        ("sensors.gyro.sample_time", sensors.gyro.sample_time),
+        ("sensors.position.sample_time", sensors.position.sample_time),
+    ):
+        h = resolve_sample_time(value, dt, field)
+        k = gc.sample_time / h
+        if abs(k - round(k)) > 1e-6:
+            raise ValueError(
+                f"detection.gyro_monitor.sample_time = {gc.sample_time} s is not a whole "
+                f"multiple of {field} = {h} s; allowed: multiples of it"
+            )
+    return [GyroMonitorBlock(gc)]
+
+
+#: The reference kinds simulated, and the sensor section that provides each.
+REFERENCE_SENSORS = {"dgnss": "position", "hydroacoustic": "hydroacoustic"}
+
+
+def _voting(scenario: Any, det) -> list:
+    from posmoor.sensors.config import SensorsConfig, resolve_sample_time
+    from posmoor.sensors.hydroacoustic import HydroacousticReference
+    from posmoor.sensors.position import PositionReference
+
+    if det is None or det.voting is None:
+        return []
+    vc = det.voting
+    sensors = scenario.sensors or SensorsConfig()
+    dt = scenario.dt
+    blocks: list = []
+    sources: list = []
+    kinds = [r.kind for r in vc.references]
+    for k, r in enumerate(vc.references):
+        field = f"detection.voting.references[{k}].kind"
+        if r.kind not in REFERENCE_SENSORS:
+            raise ValueError(
+                f"{field} = {r.kind!r} is not simulated; allowed: "
+                + ", ".join(repr(x) for x in REFERENCE_SENSORS)
+            )
+        second = r.kind == "dgnss" and kinds[:k].count("dgnss") == 1
+        if kinds[:k].count(r.kind) > (1 if r.kind == "dgnss" else 0):
+            allowed = (
+                "twice (sensors.position, sensors.position_2)" if r.kind == "dgnss" else "once"
+            )
+            raise ValueError(f"{field} = {r.kind!r} is given too often; allowed {allowed}")
+        section = "position_2" if second else REFERENCE_SENSORS[r.kind]
+        cfg = getattr(sensors, section)
+        if cfg is None or not cfg.enabled:
+            raise ValueError(
+                f"{field} = {r.kind!r} needs sensors.{section}.enabled: true (voting asked "
+                "for a reference the rig does not have; a single reference cannot be voted on)"
+            )
+        h = resolve_sample_time(cfg.sample_time, dt, f"sensors.{section}.sample_time")
+        if second:
+            blocks.append(
+                PositionReference(
+                    cfg, h, scenario.seed, output="y_position_dgnss_2", stream="sensors.position_2"
+                )
+            )
+            sources.append(("y_position_dgnss_2", None, cfg.latency_samples * h))
+        elif r.kind == "dgnss":
+            sources.append(("y_position_dgnss", None, cfg.latency_samples * h))
+        else:
+            blocks.append(HydroacousticReference(cfg, h, scenario.seed))
+            sources.append(("y_hydroacoustic", "t_hydroacoustic", 0.0))
+    if "dgnss" not in kinds:
+        raise ValueError(
+            "detection.voting.references: one reference must be the dgnss (sensors.position, "
+            "which also gives heave, roll, pitch and yaw)"
+        )
+    # the primary (sensors.position) first: its other DOFs pass through
+    i0 = kinds.index("dgnss")
+    order = [i0] + [i for i in range(len(kinds)) if i != i0]
+    vc = vc.model_copy(update={"references": [vc.references[i] for i in order]})
+    sources = [sources[i] for i in order]
+    h_pos = resolve_sample_time(sensors.position.sample_time, dt, "sensors.position.sample_time")
+    obs = getattr(scenario, "observer", None)
+    if obs is None or obs.kind == "none":
+        raise ValueError(
+            "detection.voting needs an observer (observer.kind: passive or ekf): it feeds the "
+            "observer and uses its prediction"
+        )
+    blocks.append(PositionVoterBlock(vc, sources, h_pos))
+    return blocks
+
+
+def scenario_blocks(scenario: Any, plant: Any) -> list:
+    """The thruster-monitor, reference-voting and gyro-monitor blocks of a scenario's
+    ``detection:`` section (none without them)."""
+    det = getattr(scenario, "detection", None)
+    blocks = _thruster_monitor(scenario, plant, det)
+    blocks += _voting(scenario, det)
+    blocks += _gyro(scenario, det)
+    return blocks
