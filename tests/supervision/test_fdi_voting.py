@@ -124,13 +124,16 @@ def test_resume_across_the_exclusion_and_a_monitored_trip(tmp_path):
         ],
     )
     ref = Simulation(sc).run()
-    calls = [0]
+    now = [0.0]  # stop at a simulated time: chunks are not steps (in-chunk samples)
 
-    def stop() -> bool:
-        calls[0] += 1
-        return calls[0] == 1700
+    def progress(t: float, duration: float) -> None:
+        now[0] = t
 
-    part = Simulation(sc).run(checkpoint=CheckpointWriter(tmp_path, sc, __version__), stop=stop)
+    part = Simulation(sc).run(
+        checkpoint=CheckpointWriter(tmp_path, sc, __version__),
+        progress=progress,
+        stop=lambda: now[0] > 340.0,
+    )
     assert not part.completed
     man = read_manifest(tmp_path)
     assert 330.0 < man["time_s"] < 400.0

@@ -43,7 +43,7 @@ class PositionReference:
 
     name = "position_reference"
     IN_CHUNK = True  # on in-chunk samples: posmoor.simulation.engine.in_chunk_blocks
-    STATE = ("_noise_rng", "_bias", "_delay", "_faults")  # mutable state, for checkpoints
+    STATE = ("_noise_rng", "_bias", "_delay", "_faults", "_last", "_drift")  # for checkpoints
 
     def __init__(
         self,
