@@ -139,8 +139,10 @@ def test_residual_detector_detects_every_line_within_60_s_and_isolates_it(spread
             b = _bias_record(rng, spread, line, n, cfg.sample_time, t_break, cfg.noise_std)
             for k in range(n):
                 det.step(k * cfg.sample_time, b[k], spread)
-            assert len(det.events) == 1
-            e = det.events[0]
+            kinds = [e.kind for e in det.events]
+            assert kinds == ["detection", "alarm"]  # detected, then isolated
+            assert det.events[0].time == det.events[1].values["detected_at"]
+            e = det.events[1]
             detect.append(e.values["detected_at"] - t_break)
             assert e.time - e.values["detected_at"] <= cfg.isolation_time
             if e.component == f"line {line + 1}":

@@ -29,7 +29,7 @@ def test_hybrid_storm_follows_its_build_up_under_the_supervisor():
 
 def test_fault_line_break_detected_and_escalated():
     sc = load_scenario(
-        "fault-line-break", ["duration=520", "mooring.failures=[{line: 1, time: 500}]"]
+        "fault-line-break-loadcells", ["duration=520", "mooring.failures=[{line: 1, time: 500}]"]
     )
     ds = Simulation(sc).run().dataset
     events = json.loads(ds.attrs["events"])

@@ -268,6 +268,8 @@ PROVIDES = {
     "lines_broken": "the load-cell line-break detector (detection.line_break_tension, "
     "sensors.tension)",
     "mode": "the supervisor (supervisor: with rules)",
+    "line_break_statistic": "the model-based line-break detector (detection.line_break_residual, "
+    "with an observer)",
 }
 
 
@@ -294,6 +296,10 @@ def scenario_blocks(scenario, plant) -> list:
             blocks.append(TensionMargins(system.mbl, h_est))
         if det.line_break_tension is not None:
             blocks.append(LineBreakDetector(det.line_break_tension, system.n_lines, h))
+    if det.line_break_residual is not None:
+        from posmoor.supervision.line_residual import residual_block
+
+        blocks.append(residual_block(det, scenario, plant, has_observer))
     if sup is not None:
         blocks.append(SupervisorBlock(sup, sup.sample_time))
     return blocks

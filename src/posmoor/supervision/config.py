@@ -248,6 +248,78 @@ class ResidualLineBreakConfig(_Model):
         return self
 
 
+class ModelResidualLineBreakConfig(ResidualLineBreakConfig):
+    """Broken line without load cells, wired as a block (``detection.line_break_residual``).
+
+    The residual is the observer's bias minus the mooring model at ``eta_hat`` (the
+    environmental load the bias should hold), averaged over each ``sample_time`` and fed to
+    the multi-hypothesis CUSUM of :class:`ResidualLineBreakConfig`. The defaults are the
+    calibration of docs/supervision.md (posmoor's passive observer, north-sea spread,
+    Hs 9.5 m harsh weather): block means over 20 s are close to uncorrelated, and their std is
+    ``noise_std``.
+    """
+
+    sample_time: float = Field(
+        20.0,
+        gt=0.0,
+        le=600.0,
+        description="Averaging window and CUSUM sample interval of the residual [s]; at "
+        "least three integral time scales of the averaged fault-free residual",
+    )
+    noise_std: list[float] = Field(
+        [1.2e6, 2.0e5, 1.25e6],
+        min_length=3,
+        max_length=3,
+        description="Fault-free long-run std of the residual averaged over sample_time, "
+        "taken against the baseline [X, Y, N] [N, N, N m], each > 0: sigma sqrt((1 + rho) / "
+        "(1 - rho)) with rho the lag-one correlation of the averaged samples",
+    )
+    mean_time_between_false_alarms: float = Field(
+        3.6e6,
+        gt=0.0,
+        le=1e12,
+        description="Design mean time between false alarms, all lines together [s] "
+        "(default 1000 h)",
+    )
+    warmup: float = Field(
+        600.0,
+        ge=0.0,
+        le=1e5,
+        description="Averaging of the baseline after start_time, before detection starts [s]",
+    )
+    start_time: float = Field(
+        600.0,
+        ge=0.0,
+        le=1e6,
+        description="Simulated time before which the residual is ignored [s]: the observer's "
+        "start-up transient (its bias converges with its slowest corner, a few hundred "
+        "seconds at full scale)",
+    )
+    update_interval: float = Field(
+        1.0,
+        gt=0.0,
+        le=60.0,
+        description="Interval at which the residual is evaluated and summed into the "
+        "sample_time mean [s]; a whole multiple of dt, at most sample_time",
+    )
+
+    baseline_time_constant: float = Field(
+        600.0,
+        gt=0.0,
+        le=1e6,
+        description="Time constant of the slow baseline the residual is taken against [s]",
+    )
+
+    @model_validator(mode="after")
+    def _check_interval(self) -> ModelResidualLineBreakConfig:
+        if self.update_interval > self.sample_time:
+            raise ValueError(
+                f"update_interval = {self.update_interval} s is longer than sample_time = "
+                f"{self.sample_time} s: the mean over a sample needs at least one evaluation"
+            )
+        return self
+
+
 class ThrusterMonitorConfig(_Model):
     """Failed thruster: measured shaft speed, azimuth (and thrust) against the command."""
 
@@ -448,6 +520,11 @@ class DetectionConfig(_Model):
     line_break_tension: TensionLineBreakConfig | None = Field(
         None,
         description="Broken line from the load cells (needs sensors.tension); null: off",
+    )
+    line_break_residual: ModelResidualLineBreakConfig | None = Field(
+        None,
+        description="Broken line without load cells: CUSUM on the observer's bias against "
+        "the mooring model at eta_hat (needs an observer and a mooring layout); null: off",
     )
     tension_margins: bool = Field(
         True,

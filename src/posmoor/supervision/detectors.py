@@ -119,11 +119,12 @@ class ResidualLineBreakDetector:
     - q_i / 2``, ``q_i = d_i^T Sigma^-1 d_i`` (Basseville and Nikiforov 1993, sec. 7.2, known
     change direction). Each ``g_i = max(0, g_i + s_i)``; the first to pass ``h_i`` detects the
     break. Isolation then accumulates the residual sum S and ranks the lines by the GLR over an
-    unknown magnitude, ``Lambda_i = (d_i^T Sigma^-1 S)^2 / (2 m q_i)`` (direction, not size: the
-    observer's bias is still converging, and a partial change of one line must not pass for a
-    weaker neighbour), until the best leads the runner-up by ``isolation_margin`` or
-    ``isolation_time`` has passed (the event then names the line it could not be told from:
-    neighbouring lines of one corner have nearly the same signature).
+    unknown magnitude, ``Lambda_i = (d_i^T Sigma^-1 S)^2 / (2 m q_i)``, S and m over the
+    samples since the statistics last were all zero (the CUSUM's change-time estimate;
+    direction, not size: the observer's bias is still converging, and a partial change of one
+    line must not pass for a weaker neighbour), until the best leads the runner-up by
+    ``isolation_margin`` or ``isolation_time`` has passed (the event then names the line it
+    could not be told from: neighbouring lines of one corner have nearly the same signature).
 
     In standardised units this is the scalar CUSUM with ``k = sqrt(q_i)/2`` on ``h_i /
     sqrt(q_i)``, so :func:`design_threshold` sets ``h_i`` for the target mean time between false
@@ -143,6 +144,8 @@ class ResidualLineBreakDetector:
     """
 
     source = "line-break/residual"
+    #: Smallest standardised threshold (the range where Siegmund's ARL holds). [-]
+    H_MIN = 2.0
 
     def __init__(self, config: ResidualLineBreakConfig, line_forces0: Array):
         self.config = config
@@ -163,8 +166,14 @@ class ResidualLineBreakDetector:
         q = np.einsum("ij,j,ij->i", f0, self.w, f0)
         self.snr = np.sqrt(q)  # design shift per line [sigma]
         t_fa = config.mean_time_between_false_alarms * self.n
+        # Floored at H_MIN: for a line whose signature is many sigmas (a big yaw moment)
+        # Siegmund's formula asks for h ~ 0, i.e. an alarm on any positive statistic, which is
+        # outside the approximation's range (h >= 2) and alarmed on every sample
         self.h_std = np.array(
-            [design_threshold(s, t_fa, config.sample_time, two_sided=False) for s in self.snr]
+            [
+                max(self.H_MIN, design_threshold(s, t_fa, config.sample_time, two_sided=False))
+                for s in self.snr
+            ]
         )
         self.h = self.h_std * self.snr  # threshold on the LLR statistic
         self.expected_delay = np.array(
@@ -180,6 +189,8 @@ class ResidualLineBreakDetector:
         self._t_last = -math.inf
         self._t_detect: float | None = None
         self._k = 0
+        self._run_sum = np.zeros(3)
+        self._run_m = 0
 
     def step(self, t: float, bias: Array, line_forces: Array) -> BoolArray:
         """Update with the observer's bias and the model's per-line loads at t.
@@ -218,11 +229,33 @@ class ResidualLineBreakDetector:
         d = -np.asarray(line_forces, dtype=float)
         s = d @ (self.w * r) - 0.5 * np.einsum("ij,j,ij->i", d, self.w, d)
         self.g = np.where(self.broken, 0.0, np.maximum(0.0, self.g + s))
+        # residual sum since the statistics were last all zero: the CUSUM's maximum-likelihood
+        # estimate of the change time (Page 1954), so isolation starts with every changed
+        # sample the detection used
+        if not np.any(self.g > 0.0):
+            self._run_sum[:] = 0.0
+            self._run_m = 0
+        elif self._t_detect is None:
+            self._run_sum += r
+            self._run_m += 1
         if self._t_detect is None:
             if np.any(self.g >= self.h):
                 self._t_detect = t
-                self._sum = np.zeros(3)
-                self._m = 0
+                # the isolation below adds this sample again
+                self._sum = self._run_sum - r
+                self._m = self._run_m - 1
+                i = int(np.argmax(self.g / self.h))
+                self.events.append(
+                    Event(
+                        t,
+                        "detection",
+                        self.source,
+                        f"a line broke: CUSUM of line {i + 1} {self.g[i]:.4g} passed its "
+                        f"threshold {self.h[i]:.4g}; isolating",
+                        f"line {i + 1}",
+                        {"statistic": float(self.g[i]), "threshold": float(self.h[i])},
+                    )
+                )
             else:
                 # the baseline follows the slow environment only while nothing is found
                 self.baseline += a * r
@@ -263,6 +296,8 @@ class ResidualLineBreakDetector:
                     )
                 )
                 self.g[:] = 0.0
+                self._run_sum[:] = 0.0
+                self._run_m = 0
                 self._t_detect = None
                 # the bias now carries the lost line (and is still converging): learn the
                 # baseline afresh over a new warm-up before watching the other lines

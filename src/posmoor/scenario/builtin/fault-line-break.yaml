@@ -1,13 +1,14 @@
 # posmoor fault scenario (issue 13): windward line 1 breaks at t = 1800 s in the thesis-study
-# sea; the load-cell detector finds it and the supervisor escalates to reliability at once.
-# (The model-based detector without load cells is not wired yet: see docs/supervision.md.)
+# sea, on a rig WITHOUT fairlead load cells: the model-based detector (observer bias against
+# the mooring model at the estimated position, CUSUM) finds and isolates it, and the supervisor
+# escalates to reliability. The load-cell version is `fault-line-break-loadcells`.
 # Conventions: NED earth frame; body x forward, y starboard, z down; SI units, keys ending
 # _deg in degrees; waves, wind and current travel TOWARDS direction_deg, clockwise from North.
 name: fault-line-break
 description: >
-  The thesis-study rig, sea and control system with fairlead load cells, the estimators,
-  the load-cell line-break detector and the mode supervisor; line 1 breaks at t = 1800 s;
-  1 hour.
+  The thesis-study rig, sea and control system without fairlead load cells: the
+  estimators, the model-based line-break detector and the mode supervisor; line 1 breaks at
+  t = 1800 s; 1 hour.
 vessel: cyberrig1
 scale: 1.0                 # [-] full scale
 water_density: 1025.0      # [kg/m^3] sea water
@@ -45,10 +46,8 @@ sensors:
     bias_std: [0.5, 0.5, 0.0, 0.0, 0.0, 0.0]                # [m, rad] slow DGNSS drift
     bias_time_constant: 600.0                               # [s] drift correlation time
     latency_samples: 0     # [samples] no delay
-  tension:                 # fairlead load cells
-    enabled: true
-    sample_time: 0.2       # [s] 5 Hz
-    relative_noise_std: 0.02   # [-] 2 % of the reading
+  tension:                 # no fairlead load cells on this rig
+    enabled: false
   gyro:
     enabled: true          # rate gyros for the gyro rate option
     sample_time: null      # [s] null: dt
@@ -73,11 +72,19 @@ control:
   wind_feedforward:
     gain: 1.0              # [-] share of the estimated mean wind load countered
 detection:
-  sample_time: 0.4         # [s] line-break detector (the estimators run at 2 s)
-  line_break_tension:      # load cells: tension below 0.3 x its slow mean for 0.4 s
-    collapse_ratio: 0.3
-    confirm_time: 0.4
-  tension_margins: true    # tension_max, tension_margin_min from the load cells
+  sample_time: 1.0         # [s] supervisor-facing detectors (the estimators run at 2 s)
+  line_break_tension: null # no load cells
+  line_break_residual:     # bias against the mooring model at eta_hat, multi-hypothesis CUSUM
+    start_time: 600.0      # [s] ignore the observer's start-up transient
+    warmup: 600.0          # [s] then learn the fault-free baseline
+    update_interval: 1.0   # [s] residual evaluated every second ...
+    sample_time: 20.0      # [s] ... and averaged over 20 s windows (the CUSUM samples)
+    noise_std: [1.2e6, 2.0e5, 1.25e6]  # [N, N, N m] long-run std, harsh-weather calibration
+    baseline_time_constant: 600.0      # [s] slow environment followed by the baseline
+    mean_time_between_false_alarms: 3.6e6  # [s] 1000 h design, all lines together
+    isolation_margin: 4.6  # [-] GLR lead (odds 100:1) before naming the line
+    isolation_time: 20.0   # [s] longest wait for that lead (one more sample)
+  tension_margins: false   # no load cells
   mean_load_time_constant: 600.0  # [s] mean environmental load from the observer bias
   offset: true             # offset of the estimated position from the setpoint
 supervisor:
@@ -89,9 +96,8 @@ supervisor:
     - {signal: mean_env_load, comparison: ">", threshold: 1.5e6, hysteresis: 2.0e5, mode: damping}
     - {signal: mean_env_load, comparison: ">", threshold: 3.0e6, hysteresis: 3.0e5, mode: positioning}
     - {signal: offset, comparison: ">", threshold: 15.0, hysteresis: 3.0, mode: positioning}
-    - {signal: tension_margin_min, comparison: "<", threshold: 0.45, hysteresis: 0.05, mode: reliability}
     - {signal: lines_broken, comparison: ">=", threshold: 1, mode: reliability, immediate: true}
-    - {signal: tension_margin_min, comparison: "<", threshold: 0.2, hysteresis: 0.05, mode: dp-assist, immediate: true}
+    - {signal: offset, comparison: ">", threshold: 30.0, hysteresis: 5.0, mode: dp-assist, immediate: true}
 thrusters:
   enabled: true
   method: qp               # rotatable azimuths, limits, rates

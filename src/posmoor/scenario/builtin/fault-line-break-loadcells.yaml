@@ -1,0 +1,107 @@
+# posmoor fault scenario (issue 13): windward line 1 breaks at t = 1800 s in the thesis-study
+# sea; the load-cell detector finds it and the supervisor escalates to reliability at once.
+# The same fault without load cells (the model-based detector) is `fault-line-break`.
+# Conventions: NED earth frame; body x forward, y starboard, z down; SI units, keys ending
+# _deg in degrees; waves, wind and current travel TOWARDS direction_deg, clockwise from North.
+name: fault-line-break-loadcells
+description: >
+  The thesis-study rig, sea and control system with fairlead load cells, the estimators,
+  the load-cell line-break detector and the mode supervisor; line 1 breaks at t = 1800 s;
+  1 hour.
+vessel: cyberrig1
+scale: 1.0                 # [-] full scale
+water_density: 1025.0      # [kg/m^3] sea water
+air_density: 1.226         # [kg/m^3]
+water_depth: 200.0         # [m] north-sea layout depth
+duration: 3600.0           # [s] 1 hour
+dt: 0.2                    # [s] RK4 step of the plant
+seed: 1                    # [-] every random source (waves, gusts, sensor noise)
+waves:
+  spectrum: jonswap
+  hs: 5.0                  # [m] thesis section 2.2.1 text (errata 5)
+  tp: 7.854                # [s] = 2 pi / (omega_0 = 0.8 rad/s)
+  gamma: 3.3               # [-] peak enhancement
+  direction_deg: 180.0     # [deg] going to the south: a head sea from the north
+  n_components: 256        # [-] one harmonic component per equal-width bin
+  first_order: true
+  second_order: true       # Newman slow drift
+wind:
+  speed: 15.0              # [m/s] 1-hour mean at 10 m (the default scenario's)
+  direction_deg: 190.0     # [deg] going-to
+  gusts: true              # NPD (ISO 19901-1) spectrum
+current:
+  speed: 0.5               # [m/s]
+  direction_deg: 200.0     # [deg] going-to
+mooring:
+  type: quasi-static       # elastic catenaries at every RK4 stage
+  layout: north-sea        # 8 x 84 mm R4 chain, 1365 m, 200 m water
+  failures:
+    - {line: 1, time: 1800.0}   # windward line 1 (north-east cluster) breaks
+sensors:
+  position:                # DGNSS (x, y) + MRU / heading (z, roll, pitch, yaw), 6 DOF
+    sample_time: 0.4       # [s] 2.5 Hz fix
+    dofs: 6dof
+    noise_std: [0.3, 0.3, 0.05, 0.00035, 0.00035, 0.00035]  # [m, m, m, rad, rad, rad] ~0.02 deg MRU
+    bias_std: [0.5, 0.5, 0.0, 0.0, 0.0, 0.0]                # [m, rad] slow DGNSS drift
+    bias_time_constant: 600.0                               # [s] drift correlation time
+    latency_samples: 0     # [samples] no delay
+  tension:                 # fairlead load cells
+    enabled: true
+    sample_time: 0.2       # [s] 5 Hz
+    relative_noise_std: 0.02   # [-] 2 % of the reading
+  gyro:
+    enabled: true          # rate gyros for the gyro rate option
+    sample_time: null      # [s] null: dt
+    noise_std: [0.0001, 0.0001, 0.0001]  # [rad/s] white noise of p, q, r
+    bias_std: [0.0, 0.0, 0.0]            # [rad/s] no gyro drift
+observer:
+  kind: passive            # thesis eq. 3.1 (Fossen and Strand 1999)
+  sample_time: null        # [s] null: the position sensor's (0.4 s)
+  rate_source: observer    # p, q of nu_hat from the observer (gyro: low-passed gyros)
+control:
+  mode: pid+rpd            # passive | pid | pid+rpd | dp
+  sample_time: 1.0         # [s] controller and reference model
+  thruster_depth: null     # [m] null: the vessel's own azimuths (CyberRig I: 23 m down)
+  pid:
+    surge: {period: 100.0, damping_ratio: 0.8, integral_factor: 0.1}  # [s, -, -]
+    sway: {period: 100.0, damping_ratio: 0.8, integral_factor: 0.1}   # [s, -, -]
+    yaw: {period: 90.0, damping_ratio: 0.8, integral_factor: 0.1}     # [s, -, -]
+  rpd:
+    roll_added_damping: 0.05   # [-] damping ratio added to the roll mode
+    pitch_added_damping: 0.05  # [-] damping ratio added to the pitch mode
+    rate_source: observer      # observer (nu_hat) | gyro (raw y_gyro) | true (nu)
+  wind_feedforward:
+    gain: 1.0              # [-] share of the estimated mean wind load countered
+detection:
+  sample_time: 0.4         # [s] line-break detector (the estimators run at 2 s)
+  line_break_tension:      # load cells: tension below 0.3 x its slow mean for 0.4 s
+    collapse_ratio: 0.3
+    confirm_time: 0.4
+  tension_margins: true    # tension_max, tension_margin_min from the load cells
+  mean_load_time_constant: 600.0  # [s] mean environmental load from the observer bias
+  offset: true             # offset of the estimated position from the setpoint
+supervisor:
+  initial_mode: passive
+  default_mode: passive
+  dwell_time: 600.0        # [s] >= 10 slow-drift periods' worth of settling
+  transfer_rate: [2.0e5, 2.0e5, 2.0e7]   # [N/s, N/s, N m/s] bumpless transfer
+  rules:
+    - {signal: mean_env_load, comparison: ">", threshold: 1.5e6, hysteresis: 2.0e5, mode: damping}
+    - {signal: mean_env_load, comparison: ">", threshold: 3.0e6, hysteresis: 3.0e5, mode: positioning}
+    - {signal: offset, comparison: ">", threshold: 15.0, hysteresis: 3.0, mode: positioning}
+    - {signal: tension_margin_min, comparison: "<", threshold: 0.45, hysteresis: 0.05, mode: reliability}
+    - {signal: lines_broken, comparison: ">=", threshold: 1, mode: reliability, immediate: true}
+    - {signal: tension_margin_min, comparison: "<", threshold: 0.2, hysteresis: 0.05, mode: dp-assist, immediate: true}
+thrusters:
+  enabled: true
+  method: qp               # rotatable azimuths, limits, rates
+  dofs: 3                  # [-] surge, sway, yaw
+  allocation_sample_time: 1.0  # [s]
+  thruster_sample_time: 1.0    # [s]
+initial:
+  position: [0.0, 0.0, 0.0]    # [m]
+  angles_deg: [0.0, 0.0, 0.0]  # [deg]
+  velocity: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]  # [m/s, rad/s]
+output:
+  interval: 0.4            # [s] results sample interval
+  checkpoint_interval: 1800.0  # [s]

@@ -1,0 +1,326 @@
+"""Broken mooring line without load cells, wired as a block (issue 13): the observer's bias
+against the mooring model at the estimated position, averaged, then a multi-hypothesis CUSUM.
+
+Why the residual is taken against the mooring model. posmoor's observer (thesis eq. 2.36b)
+models the lines as ``-J_psi^T G_mo eta``, so its earth-fixed bias holds everything else the
+rig feels in the horizontal plane: ``b_hat ~ R (tau_moor(eta) + tau_env) + G_mo eta``. With the
+mooring model's load ``F(eta_hat)`` (every intact line's catenary at the estimated position,
+NED axes) the residual
+
+    e = b_hat - G_mo eta_hat - F(eta_hat)        [X, Y, N] (NED, about CO)
+
+is the environmental load alone while the lines are intact, and jumps by ``-F_i(eta_hat)`` when
+line i breaks. Taking ``b_hat`` alone (the previous session's trial) leaves the catenaries'
+nonlinearity in it, which grows with the offset.
+
+Why averaged. The fault-free residual is not white: most of its power (posmoor's passive
+observer, thesis-study sea) sits at 20-200 s periods (the slow-drift wave load and the wind
+gusts the bias partly tracks, and the closed-loop slow motions), with some wave-frequency
+leakage; point samples 10 s apart are still correlated (lag-one 0.5), which is why a CUSUM
+designed for white samples false-alarmed. The block evaluates ``e`` every ``update_interval``
+and hands the detector the mean over each ``sample_time`` window; means over 20 s are close to
+uncorrelated (measured lag-one correlation in docs/supervision.md) and the wave-frequency part
+cancels in them.
+
+Why CUSUM (not GLR) for detection. The change direction of each hypothesis is known (the
+model's load of that line) and its size too (the whole line), so the sequential probability
+ratio test with a known change (Page's CUSUM, one per line) is the optimal detector (Lorden
+1971) and its false-alarm rate has a closed-form design (Siegmund's ARL,
+:mod:`posmoor.supervision.cusum`). A GLR over an unknown magnitude is used only for isolation,
+where the observer's still-converging bias makes the size unreliable but the direction not.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from posmoor.mooring.system import spread_force_kernel
+from posmoor.signals import U_LOAD6, U_POS6, Bus, Port, Signal
+from posmoor.supervision.config import ModelResidualLineBreakConfig
+from posmoor.supervision.detectors import ResidualLineBreakDetector
+from posmoor.vessel.kinematics import Rzyx
+
+Array = np.ndarray
+_H = (0, 1, 5)  # horizontal DOFs: X, Y, N
+
+
+class LineLoadModel:
+    """Each line's quasi-static load on the rig at a position, NED horizontal [X, Y, N].
+
+    Uses the compiled catenary kernel of the plant (:func:`spread_force_kernel`) one line at a
+    time, so the per-line loads sum to the spread's load exactly.
+
+    Parameters
+    ----------
+    system : posmoor.mooring.system.MooringSystem
+        Homogeneous lines (as the quasi-static plant needs).
+    """
+
+    def __init__(self, system):
+        k = system.kernel_arrays()
+        self.n = system.n_lines
+        self._k = k
+        self._hv = np.ascontiguousarray(k["hv"].copy())
+        self._one = np.zeros((self.n, self.n))
+        np.fill_diagonal(self._one, 1.0)
+        self._tau = np.zeros(6)
+        self._tf = np.zeros(self.n)
+        self._ta = np.zeros(self.n)
+
+    def loads(self, eta: Array, active: Array | None = None) -> Array:
+        """(n_lines, 3) load of each line [X, Y, N] in NED axes about CO (0 for a line not in
+        ``active``). [N, N, N m]"""
+        e = np.ascontiguousarray(eta, dtype=float)
+        R = Rzyx(e[3], e[4], e[5])
+        out = np.zeros((self.n, 3))
+        k = self._k
+        for i in range(self.n):
+            if active is not None and not active[i]:
+                continue
+            spread_force_kernel(
+                e, k["anchors"], k["fairleads_body"], k["length"], k["ea"], k["w"], k["cb"],
+                self._one[i], self._hv, self._tau, self._tf, self._ta,
+            )  # fmt: skip
+            f = R @ self._tau[:3]
+            m = R @ self._tau[3:]
+            out[i] = (f[0], f[1], m[2])
+        return out
+
+
+def environmental_residual(
+    bias_hat: Array, eta_hat: Array, G_mo: Array, line_loads: Array
+) -> Array:
+    """``e = b_hat - G_mo eta_hat - sum_i F_i(eta_hat)``, horizontal [X, Y, N] (NED).
+
+    Parameters
+    ----------
+    bias_hat, eta_hat : (6,) arrays
+        The observer's earth-fixed bias [N, N m] and position [m, rad].
+    G_mo : (6, 6) array
+        The observer's linear mooring stiffness (earth-fixed). [N/m, N m/rad]
+    line_loads : (n_lines, 3) array
+        The mooring model's load of each intact line at ``eta_hat``. [N, N, N m]
+
+    Returns
+    -------
+    (3,) array
+        [N, N, N m]
+    """
+    g = np.asarray(G_mo) @ np.asarray(eta_hat)
+    return np.asarray(bias_hat)[list(_H)] - g[list(_H)] - np.sum(line_loads, axis=0)
+
+
+class ResidualLineBreakBlock:
+    """Broken line from the observer's bias against the mooring model (no load cells).
+
+    Reads ``eta_hat`` and ``bias_hat``; writes ``env_load_residual`` (3, the last
+    ``sample_time`` mean of ``e``, NaN before ``start_time``), ``line_break_statistic`` (the
+    largest CUSUM over its threshold, [-]; 1 is an alarm), ``lines_broken_mask`` (set when
+    the isolation names the line) and ``lines_broken`` (counts a break from its detection,
+    so the supervisor escalates before the isolation ends). The detection is a
+    ``detection`` event, the isolation an ``alarm`` event. The CUSUM's thresholds are
+    designed, at the first sample after the warm-up, with the signatures ``-F_i`` at the
+    estimated position then (the mean offset the weather holds the rig at), for
+    ``mean_time_between_false_alarms`` shared among the lines. Each break is an ``alarm``
+    event with its time, the isolated line, the statistic, the
+    threshold and the isolation lead (:class:`ResidualLineBreakDetector`).
+
+    Parameters
+    ----------
+    config : ModelResidualLineBreakConfig
+    system : MooringSystem
+    G_mo : (6, 6) array
+        The observer's linear mooring stiffness (earth-fixed). [N/m, N m/rad]
+    """
+
+    name = "line_break_residual"
+    STATE = (
+        "_acc",
+        "_acc_f",
+        "_count",
+        "_active",
+        "_g",
+        "_baseline",
+        "_broken",
+        "_design",
+        "_scal",
+        "_sum",
+        "_run_sum",
+        "_last",
+    )
+
+    def __init__(self, config: ModelResidualLineBreakConfig, system, G_mo: Array):
+        self.config = config
+        self.model = LineLoadModel(system)
+        self.n = self.model.n
+        self.G_mo = np.array(G_mo, dtype=float)
+        self.sample_time = float(config.update_interval)
+        self.inputs = {"eta_hat": Port((6,), U_POS6), "bias_hat": Port((6,), U_LOAD6)}
+        self.outputs = {
+            "env_load_residual": Signal(
+                (3,),
+                ("dof3",),
+                "N (X, Y), N m (N)",
+                "observer bias minus the mooring model at eta_hat, NED, mean over the "
+                "detector's sample time",
+            ),
+            "line_break_statistic": Signal(
+                (), (), "1", "largest line-break CUSUM over its threshold (1: alarm)"
+            ),
+            "lines_broken_mask": Signal(
+                (self.n,), ("line",), "1", "lines detected broken (1 broken)"
+            ),
+            "lines_broken": Signal((), (), "-", "number of lines detected broken"),
+        }
+
+    # -- state kept in arrays (posmoor run --resume) ---------------------------------------
+    def reset(self, t0: float, bus: Bus) -> None:
+        n = self.n
+        self._acc = np.zeros(3)
+        self._acc_f = np.zeros((n, 3))
+        self._count = np.zeros(1)
+        self._active = np.ones(n)  # lines the model still counts
+        self._g = np.zeros(n)
+        self._baseline = np.full(3, np.nan)
+        self._broken = np.zeros(n, dtype=bool)
+        self._design = np.full((3, n), np.nan)  # h, h_std, snr (NaN: not designed yet)
+        # t_last, k, t_detect, m, run_m
+        self._scal = np.array([-math.inf, 0.0, np.nan, 0.0, 0.0])
+        self._sum = np.zeros(3)
+        self._run_sum = np.zeros(3)
+        self._last = np.full(3, np.nan)
+        self.events = []
+        self.det: ResidualLineBreakDetector | None = None
+        bus["env_load_residual"] = self._last
+        bus["line_break_statistic"] = 0.0
+        bus["lines_broken_mask"] = np.zeros(n)
+        bus["lines_broken"] = 0.0
+
+    def _load(self) -> ResidualLineBreakDetector:
+        """The detector with its state from the block's arrays."""
+        d = self.det
+        if d is None:
+            # bypass the constructor's design: the thresholds are in self._design
+            d = ResidualLineBreakDetector.__new__(ResidualLineBreakDetector)
+            d.config = self.config
+            d.n = self.n
+            d.w = 1.0 / np.asarray(self.config.noise_std, dtype=float) ** 2
+            d.events = []
+            self.det = d
+        d.h, d.h_std, d.snr = self._design
+        d.expected_delay = None
+        d.g, d.broken, d._sum = self._g, self._broken, self._sum
+        d.baseline = None if np.isnan(self._baseline[0]) else self._baseline
+        d._t_last, d._k = float(self._scal[0]), int(self._scal[1])
+        d._t_detect = None if np.isnan(self._scal[2]) else float(self._scal[2])
+        d._m = int(self._scal[3])
+        d._run_sum, d._run_m = self._run_sum, int(self._scal[4])
+        return d
+
+    def _save(self, d: ResidualLineBreakDetector) -> None:
+        self._g[:] = d.g
+        self._broken[:] = d.broken
+        if d.baseline is None:
+            self._baseline[:] = np.nan
+        else:
+            self._baseline[:] = d.baseline
+        if d._t_detect is not None:
+            self._sum[:] = d._sum
+        t_det = np.nan if d._t_detect is None else d._t_detect
+        self._scal[:] = (d._t_last, d._k, t_det, d._m, d._run_m)
+
+    def _design_thresholds(self, forces: Array) -> None:
+        """h per line for the target rate, from the signatures at the present position."""
+        probe = ResidualLineBreakDetector(self.config, forces)
+        self._design[:] = (probe.h, probe.h_std, probe.snr)
+        self.expected_delay = probe.expected_delay
+
+    def update(self, t: float, bus: Bus) -> None:
+        c = self.config
+        if t < c.start_time - 1e-9:
+            return
+        eta, b = bus["eta_hat"], bus["bias_hat"]
+        if not (np.all(np.isfinite(eta)) and np.all(np.isfinite(b))):
+            return
+        f = self.model.loads(eta, self._active > 0.5)
+        self._acc += environmental_residual(b, eta, self.G_mo, f)
+        self._acc_f += f
+        self._count[0] += 1.0
+        # one detector sample per sample_time window (counted from start_time)
+        k = round((t - c.start_time) / c.sample_time, 9)
+        if k < 1.0 or abs(k - round(k)) > 1e-6:
+            return
+        m = self._count[0]
+        e, fm = self._acc / m, self._acc_f / m
+        self._acc[:] = 0.0
+        self._acc_f[:] = 0.0
+        self._count[0] = 0.0
+        self._last[:] = e
+        bus["env_load_residual"] = self._last
+        if np.isnan(self._design[0, 0]):
+            if np.any(~np.any(fm != 0.0, axis=1)):
+                return  # a slack line gives no signature yet: design at the next sample
+            self._design_thresholds(fm)
+        d = self._load()
+        n_ev = len(d.events)
+        d.step(t, e, fm)
+        self._save(d)
+        h = self._design[0]
+        bus["line_break_statistic"] = float(np.max(np.where(self._broken, 0.0, self._g / h)))
+        if len(d.events) > n_ev:
+            from posmoor.supervision.blocks import log_event
+
+            for ev in d.events[n_ev:]:
+                log_event(bus, ev)
+                self.events.append(ev)
+            # the model no longer counts a line found broken: the residual stays the
+            # environmental load (the bias now holds the lost line's load as well)
+            self._active[self._broken] = 0.0
+            bus["lines_broken_mask"] = self._broken.astype(float)
+            # a detected break counts at once (the supervisor escalates on it), before the
+            # isolation has named the line (the mask)
+            bus["lines_broken"] = float(self._broken.sum() + (d._t_detect is not None))
+
+
+def residual_block(det, scenario, plant, has_observer: bool) -> ResidualLineBreakBlock:
+    """The block of ``detection.line_break_residual``, or a ValueError naming what is missing.
+
+    Refused: no observer (the residual is its bias), no mooring layout (no line model), and
+    the load-cell detector in the same run (both would write ``lines_broken_mask``).
+    """
+    cfg = det.line_break_residual
+    if not has_observer:
+        raise ValueError(
+            "detection.line_break_residual needs an observer (observer.kind: passive or ekf, "
+            "with sensors.position.enabled: true): its residual is the observer's bias"
+        )
+    system = plant.mooring_system
+    if system is None or plant.mooring is None:
+        raise ValueError(
+            "detection.line_break_residual needs a mooring layout (mooring.layout): the "
+            "residual is taken against each line's model load"
+        )
+    if det.line_break_tension is not None and scenario.sensors is not None:
+        if scenario.sensors.tension.enabled:
+            raise ValueError(
+                "detection.line_break_residual and detection.line_break_tension are both set: "
+                "choose one line-break detector per run (both write lines_broken_mask); "
+                "allowed: line_break_tension: null for the model-based detector"
+            )
+    dt = scenario.dt
+    for name in ("update_interval", "sample_time", "start_time"):
+        v = getattr(cfg, name)
+        if abs(v / dt - round(v / dt)) > 1e-6:
+            raise ValueError(
+                f"detection.line_break_residual.{name} = {v} s is not a whole multiple of "
+                f"dt = {dt} s"
+            )
+    ratio = cfg.sample_time / cfg.update_interval
+    if abs(ratio - round(ratio)) > 1e-6:
+        raise ValueError(
+            f"detection.line_break_residual.sample_time = {cfg.sample_time} s is not a whole "
+            f"multiple of update_interval = {cfg.update_interval} s"
+        )
+    return ResidualLineBreakBlock(cfg, system, np.asarray(plant.mooring.G_mo))
