@@ -414,6 +414,26 @@ class PositionMooringController:
         self._moded = "mode" in bus
         self._mode = bus["mode"] if self._moded else np.full((), np.nan)
 
+    def retune_mooring(self, G_old: Array, G_new: Array) -> Array:
+        """Keep the designed closed-loop periods when the mooring stiffness changes (line-break
+        recovery, issue 13): ``K_p = M w_n^2 - G_mo`` (eq. 3.17 tuning) becomes
+        ``K_p + G_old - G_new`` on the diagonal of surge, sway and yaw, at least 0.
+
+        Parameters
+        ----------
+        G_old, G_new : (6, 6) arrays
+            Mooring stiffness the gains were designed with, and the new one. [N/m, N m/rad]
+
+        Returns
+        -------
+        (3, 3) array
+            The new K_p. [N/m, N m/rad]
+        """
+        kp = self._const[0][0]  # the compiled step reads the gains from this stack
+        d = np.diag(np.asarray(G_old)[np.ix_(H, H)] - np.asarray(G_new)[np.ix_(H, H)])
+        np.fill_diagonal(kp, np.maximum(np.diag(kp) + d, 0.0))
+        return kp.copy()
+
     def _relative_wind(self, nu: Array, psi: float) -> None:
         """[on, u_rw, v_rw, gamma_rw] of this sample into ``self._wind_in`` (eq. 2.11).
 

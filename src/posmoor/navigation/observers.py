@@ -121,6 +121,17 @@ class _ObserverBase:
             self.x[S_ETA][have] = y[have]
             self._started = True
 
+    def set_mooring_stiffness(self, G_mo: Array) -> None:
+        """Replace the model's linear mooring stiffness during a run (line-break recovery,
+        issue 13): the model and the compiled step's copy. [N/m, N m/rad]"""
+        from dataclasses import replace
+
+        G = np.array(G_mo, dtype=float)
+        self.model = replace(self.model, G_mo=G)
+        mats = getattr(self, "_mats", None)
+        if mats is not None:
+            mats[3][:] = G
+
     def _write(self, bus: Bus) -> None:
         bus["eta_hat"] = self.x[S_ETA]
         if not self.gyro_aided:

@@ -69,7 +69,11 @@ def scenario_blocks(
         if isinstance(err, ScenarioError):
             raise
         raise ScenarioError([str(err)], scenario.name) from None
-    return env + built[0] + list(extra) + [b for group in built[1:] for b in group]
+    blocks = env + built[0] + list(extra) + [b for group in built[1:] for b in group]
+    for b in blocks:  # blocks that act on others (line-break recovery) get the list once
+        if hasattr(b, "attach"):
+            b.attach(blocks)
+    return blocks
 
 
 def assemble(

@@ -300,6 +300,10 @@ def scenario_blocks(scenario, plant) -> list:
         from posmoor.supervision.line_residual import residual_block
 
         blocks.append(residual_block(det, scenario, plant, has_observer))
+    if det.recovery:
+        from posmoor.supervision.recovery import recovery_block
+
+        blocks.append(recovery_block(det, plant, h))
     if sup is not None:
         blocks.append(SupervisorBlock(sup, sup.sample_time))
     return blocks

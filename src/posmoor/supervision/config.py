@@ -526,6 +526,12 @@ class DetectionConfig(_Model):
         description="Broken line without load cells: CUSUM on the observer's bias against "
         "the mooring model at eta_hat (needs an observer and a mooring layout); null: off",
     )
+    recovery: bool = Field(
+        False,
+        description="After a detected line break switch the observer's mooring model, the "
+        "PID's stiffness and the residual detector to the spread without that line "
+        "(posmoor.supervision.recovery); needs a line-break detector",
+    )
     tension_margins: bool = Field(
         True,
         description="Tension margins (MBL - T)/MBL and the largest tension from the load "

@@ -175,6 +175,12 @@ class ResidualLineBreakBlock:
             "lines_broken": Signal((), (), "-", "number of lines detected broken"),
         }
 
+    def set_model_lines(self, active: Array, G_mo: Array) -> None:
+        """The lines the model counts and the observer's new stiffness (recovery)."""
+        self._active[:] = np.asarray(active, dtype=float)
+        self._active[self._broken] = 0.0
+        self.G_mo = np.array(G_mo, dtype=float)
+
     # -- state kept in arrays (posmoor run --resume) ---------------------------------------
     def reset(self, t0: float, bus: Bus) -> None:
         n = self.n

@@ -80,6 +80,7 @@ detection:
   tension_margins: true    # tension_max, tension_margin_min from the load cells
   mean_load_time_constant: 600.0  # [s] mean environmental load from the observer bias
   offset: true             # offset of the estimated position from the setpoint
+  recovery: true           # after a detected break: observer, PID and detector use the reduced mooring
 supervisor:
   initial_mode: passive
   default_mode: passive

@@ -1,0 +1,66 @@
+"""Recovery after a detected line break (issue 13): the observer, the PID and the residual
+detector switch to the reduced mooring; opt-in; bad input refused."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from posmoor.errors import ScenarioError
+from posmoor.scenario.loader import load_scenario
+from posmoor.simulation.engine import Simulation
+from posmoor.simulation.plant import build_plant
+
+BREAK_AT = 1400.0
+
+
+@pytest.fixture(scope="module")
+def recovered():
+    sc = load_scenario(
+        "fault-line-break",
+        [f"duration={BREAK_AT + 100}", f"mooring.failures=[{{line: 1, time: {BREAK_AT}}}]"],
+    )
+    sim = Simulation(sc)
+    return sc, sim, sim.run().dataset
+
+
+def _block(sim, name):
+    return next(b for b in sim.blocks if b.name == name)
+
+
+def test_reduced_model_installed_at_the_isolation(recovered):
+    sc, sim, ds = recovered
+    ev = json.loads(ds.attrs["events"])
+    t_alarm = next(t for t, m in ev if m.startswith("alarm line-break"))
+    rec = [(t, m) for t, m in ev if m.startswith("recovery")]
+    assert len(rec) == 1 and rec[0][0] == t_alarm and "without line 1" in rec[0][1]
+    plant = build_plant(sc, 10)
+    G0 = np.asarray(plant.mooring.G_mo)
+    G1 = np.asarray(plant.mooring_system.with_broken(0).linearised().G_mo)
+    # the reduced spread is softer: one of eight lines gone
+    assert 0.8 * G0[0, 0] < G1[0, 0] < 0.95 * G0[0, 0]
+    obs = _block(sim, "passive_observer")
+    np.testing.assert_array_equal(obs.model.G_mo, G1)
+    np.testing.assert_array_equal(obs._mats[3], G1)  # what the compiled step reads
+    # the PID keeps its designed periods: K_p grew by the stiffness the mooring lost
+    ctl = _block(sim, "controller").inner
+    kp0 = np.diag(ctl.design.pid.Kp)
+    kp1 = np.diag(ctl._const[0][0])
+    H = [0, 1, 5]
+    np.testing.assert_allclose(kp1, kp0 + np.diag(G0 - G1)[H], rtol=1e-12)
+    det = _block(sim, "line_break_residual")
+    np.testing.assert_array_equal(det.G_mo, G1)
+    assert det._active.tolist() == [0.0] + [1.0] * 7
+
+
+def test_recovery_is_opt_in_and_refused_without_a_detector():
+    sc = load_scenario("fault-line-break", ["detection.recovery=false", "duration=10"])
+    assert "recovery" not in [b.name for b in Simulation(sc).blocks]
+    with pytest.raises(ScenarioError, match="needs a line-break detector"):
+        Simulation(
+            load_scenario(
+                "fault-line-break", ["detection.line_break_residual=null", "supervisor=null"]
+            )
+        )
