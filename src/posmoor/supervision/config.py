@@ -267,7 +267,7 @@ class ModelResidualLineBreakConfig(ResidualLineBreakConfig):
         "least three integral time scales of the averaged fault-free residual",
     )
     noise_std: list[float] = Field(
-        [1.2e6, 2.0e5, 1.25e6],
+        [1.2e6, 2.0e5, 2.5e6],
         min_length=3,
         max_length=3,
         description="Fault-free long-run std of the residual averaged over sample_time, "

@@ -79,7 +79,7 @@ detection:
     warmup: 600.0          # [s] then learn the fault-free baseline
     update_interval: 1.0   # [s] residual evaluated every second ...
     sample_time: 20.0      # [s] ... and averaged over 20 s windows (the CUSUM samples)
-    noise_std: [1.2e6, 2.0e5, 1.25e6]  # [N, N, N m] long-run std, harsh-weather calibration
+    noise_std: [1.2e6, 2.0e5, 2.5e6]   # [N, N, N m] long-run std (harsh weather), yaw x 2: heavy tails
     baseline_time_constant: 600.0      # [s] slow environment followed by the baseline
     mean_time_between_false_alarms: 3.6e6  # [s] 1000 h design, all lines together
     isolation_margin: 4.6  # [-] GLR lead (odds 100:1) before naming the line
