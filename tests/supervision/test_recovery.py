@@ -64,3 +64,31 @@ def test_recovery_is_opt_in_and_refused_without_a_detector():
                 "fault-line-break", ["detection.line_break_residual=null", "supervisor=null"]
             )
         )
+
+
+def _after_alarm(ds):
+    ev = json.loads(ds.attrs["events"])
+    t_alarm = next(t for t, m in ev if m.startswith("alarm line-break"))
+    t = ds.time.values
+    after = t >= t_alarm + 120.0  # the first excursion (peak ~50 s after the break) is over
+    eta = ds.eta.values[after]
+    tension = ds.line_tension_fairlead.values[after][:, 1:]  # the remaining lines 2..8
+    return float(np.hypot(eta[:, 0], eta[:, 1]).max()), float(tension.max())
+
+
+@pytest.mark.slow
+def test_recovery_pays_worst_remaining_line_and_offset_lower():
+    """Windward line 1 breaks (thesis-study sea, no load cells; the rig is passive before):
+    reconfigured (the supervisor escalates on lines_broken, the models switch) against the
+    same run in which nothing acts on the same alarm. After the first excursion, both the
+    largest offset and the largest tension of the remaining lines are lower: without
+    reconfiguration the supervisor falls back to passive when its offset rule releases."""
+    ov = ["duration=3000", f"mooring.failures=[{{line: 1, time: {BREAK_AT}}}]"]
+    with_ = Simulation(load_scenario("fault-line-break", ov)).run().dataset
+    sc = load_scenario("fault-line-break", [*ov, "detection.recovery=false"])
+    sc.supervisor.rules = [r for r in sc.supervisor.rules if r.signal != "lines_broken"]
+    without = Simulation(sc).run().dataset
+    off_w, t_w = _after_alarm(with_)
+    off_n, t_n = _after_alarm(without)
+    assert off_w < 0.8 * off_n
+    assert t_w < 0.95 * t_n
