@@ -92,3 +92,42 @@ def test_recovery_pays_worst_remaining_line_and_offset_lower():
     off_n, t_n = _after_alarm(without)
     assert off_w < 0.8 * off_n
     assert t_w < 0.95 * t_n
+
+
+@pytest.mark.slow
+def test_detection_isolation_and_recovery_resume(tmp_path):
+    """Stopped between the detection (1440 s) and the isolation (1460 s) and resumed: the
+    window sums, CUSUM, change-time sums and the recovery's removed lines cross the
+    checkpoint; the results equal the uninterrupted run's bit for bit. (Without the
+    supervisor: the hybrid controller does not resume yet, see docs/supervision.md.)"""
+    from posmoor import __version__
+    from posmoor.simulation.checkpoint import CheckpointWriter, read_manifest
+
+    sc = load_scenario(
+        "fault-line-break",
+        [
+            "duration=1600",
+            "output.checkpoint_interval=100",
+            f"mooring.failures=[{{line: 1, time: {BREAK_AT}}}]",
+            "supervisor=null",
+        ],
+    )
+    ref = Simulation(sc).run()
+    calls = [0]
+
+    def stop() -> bool:
+        calls[0] += 1
+        return calls[0] == 7250  # one call per plant step: t = 1450 s
+
+    part = Simulation(sc).run(checkpoint=CheckpointWriter(tmp_path, sc, __version__), stop=stop)
+    assert not part.completed
+    man = read_manifest(tmp_path)
+    assert 1440.0 < man["time_s"] < 1460.0
+    res = Simulation(sc).run(
+        checkpoint=CheckpointWriter(tmp_path, sc, __version__, man), resume_from=tmp_path
+    )
+    a, b = ref.dataset, res.dataset
+    for v in a.data_vars:
+        assert np.array_equal(a[v].values, b[v].values, equal_nan=True), v
+    assert a.attrs["events"] == b.attrs["events"]
+    assert any(m.startswith("recovery") for _, m in json.loads(b.attrs["events"]))

@@ -149,6 +149,7 @@ class ResidualLineBreakBlock:
         "_sum",
         "_run_sum",
         "_last",
+        "_hv",
     )
 
     def __init__(self, config: ModelResidualLineBreakConfig, system, G_mo: Array):
@@ -184,6 +185,10 @@ class ResidualLineBreakBlock:
     # -- state kept in arrays (posmoor run --resume) ---------------------------------------
     def reset(self, t0: float, bus: Bus) -> None:
         n = self.n
+        # the catenary solver's warm start (H, V) per line: state, so that a resumed run
+        # converges to the same last bits
+        self.model._hv[:] = self.model._k["hv"]
+        self._hv = self.model._hv
         self._acc = np.zeros(3)
         self._acc_f = np.zeros((n, 3))
         self._count = np.zeros(1)
