@@ -185,6 +185,8 @@ SUPERVISION_BLOCKS = (
     "mean_load_estimator",
     "tension_margins",
     "line_break_detector",
+    "line_break_residual",
+    "recovery",
     "supervisor",
 )
 

@@ -303,7 +303,7 @@ def scenario_blocks(scenario, plant) -> list:
     if det.recovery:
         from posmoor.supervision.recovery import recovery_block
 
-        blocks.append(recovery_block(det, plant, h))
+        blocks.append(recovery_block(det, plant, h_est))
     if sup is not None:
         blocks.append(SupervisorBlock(sup, sup.sample_time))
     return blocks

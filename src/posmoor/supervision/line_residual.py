@@ -35,12 +35,13 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit
 
 from posmoor.mooring.system import spread_force_kernel
 from posmoor.signals import U_LOAD6, U_POS6, Bus, Port, Signal
 from posmoor.supervision.config import ModelResidualLineBreakConfig
 from posmoor.supervision.detectors import ResidualLineBreakDetector
-from posmoor.vessel.kinematics import Rzyx
+from posmoor.vessel.kinematics import rzyx_entries
 
 Array = np.ndarray
 _H = (0, 1, 5)  # horizontal DOFs: X, Y, N
@@ -73,20 +74,28 @@ class LineLoadModel:
         """(n_lines, 3) load of each line [X, Y, N] in NED axes about CO (0 for a line not in
         ``active``). [N, N, N m]"""
         e = np.ascontiguousarray(eta, dtype=float)
-        R = Rzyx(e[3], e[4], e[5])
+        act = np.ones(self.n) if active is None else np.asarray(active, dtype=float)
         out = np.zeros((self.n, 3))
         k = self._k
-        for i in range(self.n):
-            if active is not None and not active[i]:
-                continue
-            spread_force_kernel(
-                e, k["anchors"], k["fairleads_body"], k["length"], k["ea"], k["w"], k["cb"],
-                self._one[i], self._hv, self._tau, self._tf, self._ta,
-            )  # fmt: skip
-            f = R @ self._tau[:3]
-            m = R @ self._tau[3:]
-            out[i] = (f[0], f[1], m[2])
+        _line_loads(
+            e, k["anchors"], k["fairleads_body"], k["length"], k["ea"], k["w"], k["cb"],
+            np.ascontiguousarray(act), self._one, self._hv, self._tau, self._tf, self._ta, out,
+        )  # fmt: skip
         return out
+
+
+@njit(cache=True)
+def _line_loads(eta, anchors, fairleads, length, ea, w, cb, act, one, hv, tau, tf, ta, out):
+    """Each line's NED horizontal load [X, Y, N] by :func:`spread_force_kernel` with only that
+    line active (body-axes load rotated to NED); compiled to keep the per-second cost low."""
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rzyx_entries(eta[3], eta[4], eta[5])
+    for i in range(anchors.shape[0]):
+        if act[i] < 0.5:
+            continue
+        spread_force_kernel(eta, anchors, fairleads, length, ea, w, cb, one[i], hv, tau, tf, ta)
+        out[i, 0] = r00 * tau[0] + r01 * tau[1] + r02 * tau[2]
+        out[i, 1] = r10 * tau[0] + r11 * tau[1] + r12 * tau[2]
+        out[i, 2] = r20 * tau[3] + r21 * tau[4] + r22 * tau[5]
 
 
 def environmental_residual(
@@ -108,8 +117,9 @@ def environmental_residual(
     (3,) array
         [N, N, N m]
     """
-    g = np.asarray(G_mo) @ np.asarray(eta_hat)
-    return np.asarray(bias_hat)[list(_H)] - g[list(_H)] - np.sum(line_loads, axis=0)
+    G, e, b = np.asarray(G_mo), np.asarray(eta_hat), np.asarray(bias_hat)
+    f = np.sum(line_loads, axis=0)
+    return np.array([b[i] - G[i] @ e for i in _H]) - f
 
 
 class ResidualLineBreakBlock:

@@ -84,7 +84,10 @@ class RecoveryBlock:
         return np.asarray(self.system.with_broken(*idx).linearised().G_mo, dtype=float)
 
     def update(self, t: float, bus: Bus) -> None:
-        mask = bus["lines_broken_mask"] > 0.5
+        m = bus["lines_broken_mask"]
+        if m.sum() == 0.0 and not self._installed.any() and not self.applied.any():
+            return  # the usual case: nothing broken, nothing to install
+        mask = m > 0.5
         self.applied[mask] = 1.0
         want = self.applied > 0.5
         if np.array_equal(want, self._installed):
