@@ -96,33 +96,38 @@ def test_recovery_pays_worst_remaining_line_and_offset_lower():
 
 @pytest.mark.slow
 def test_detection_isolation_and_recovery_resume(tmp_path):
-    """Stopped between the detection (1440 s) and the isolation (1460 s) and resumed: the
-    window sums, CUSUM, change-time sums and the recovery's removed lines cross the
-    checkpoint; the results equal the uninterrupted run's bit for bit. (Without the
-    supervisor: the hybrid controller does not resume yet, see docs/supervision.md.)"""
+    """Stopped just after the detection and resumed: the window sums, CUSUM, change-time sums,
+    the catenary warm start and the recovery's removed lines cross the checkpoint; the
+    results equal the uninterrupted run's bit for bit. (Short start-up and warm-up; without
+    the supervisor: the hybrid controller does not resume yet, see docs/supervision.md.)"""
     from posmoor import __version__
     from posmoor.simulation.checkpoint import CheckpointWriter, read_manifest
 
     sc = load_scenario(
         "fault-line-break",
         [
-            "duration=1600",
+            "duration=700",
             "output.checkpoint_interval=100",
-            f"mooring.failures=[{{line: 1, time: {BREAK_AT}}}]",
+            "mooring.failures=[{line: 1, time: 500}]",
             "supervisor=null",
+            "detection.line_break_residual.start_time=200",
+            "detection.line_break_residual.warmup=200",
         ],
     )
     ref = Simulation(sc).run()
+    ev = json.loads(ref.dataset.attrs["events"])
+    t_det = next(t for t, m in ev if m.startswith("detection"))
+    t_rec = next(t for t, m in ev if m.startswith("recovery"))
     calls = [0]
 
     def stop() -> bool:
         calls[0] += 1
-        return calls[0] == 7250  # one call per plant step: t = 1450 s
+        return calls[0] == round((t_det + 1.0) / sc.dt)  # one call per plant step
 
     part = Simulation(sc).run(checkpoint=CheckpointWriter(tmp_path, sc, __version__), stop=stop)
     assert not part.completed
     man = read_manifest(tmp_path)
-    assert 1440.0 < man["time_s"] < 1460.0
+    assert t_det < man["time_s"] <= t_rec
     res = Simulation(sc).run(
         checkpoint=CheckpointWriter(tmp_path, sc, __version__, man), resume_from=tmp_path
     )
@@ -130,4 +135,3 @@ def test_detection_isolation_and_recovery_resume(tmp_path):
     for v in a.data_vars:
         assert np.array_equal(a[v].values, b[v].values, equal_nan=True), v
     assert a.attrs["events"] == b.attrs["events"]
-    assert any(m.startswith("recovery") for _, m in json.loads(b.attrs["events"]))
