@@ -1,0 +1,137 @@
+"""Recovery after a detected line break (issue 13): the observer, the PID and the residual
+detector switch to the reduced mooring; opt-in; bad input refused."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from posmoor.errors import ScenarioError
+from posmoor.scenario.loader import load_scenario
+from posmoor.simulation.engine import Simulation
+from posmoor.simulation.plant import build_plant
+
+BREAK_AT = 1400.0
+
+
+@pytest.fixture(scope="module")
+def recovered():
+    sc = load_scenario(
+        "fault-line-break",
+        [f"duration={BREAK_AT + 100}", f"mooring.failures=[{{line: 1, time: {BREAK_AT}}}]"],
+    )
+    sim = Simulation(sc)
+    return sc, sim, sim.run().dataset
+
+
+def _block(sim, name):
+    return next(b for b in sim.blocks if b.name == name)
+
+
+def test_reduced_model_installed_at_the_isolation(recovered):
+    sc, sim, ds = recovered
+    ev = json.loads(ds.attrs["events"])
+    t_alarm = next(t for t, m in ev if m.startswith("alarm line-break"))
+    rec = [(t, m) for t, m in ev if m.startswith("recovery")]
+    assert len(rec) == 1 and rec[0][0] == t_alarm and "without line 1" in rec[0][1]
+    plant = build_plant(sc, 10)
+    G0 = np.asarray(plant.mooring.G_mo)
+    G1 = np.asarray(plant.mooring_system.with_broken(0).linearised().G_mo)
+    # the reduced spread is softer: one of eight lines gone
+    assert 0.8 * G0[0, 0] < G1[0, 0] < 0.95 * G0[0, 0]
+    obs = _block(sim, "passive_observer")
+    np.testing.assert_array_equal(obs.model.G_mo, G1)
+    np.testing.assert_array_equal(obs._mats[3], G1)  # what the compiled step reads
+    # the PID keeps its designed periods: K_p grew by the stiffness the mooring lost
+    ctl = _block(sim, "controller").inner
+    kp0 = np.diag(ctl.design.pid.Kp)
+    kp1 = np.diag(ctl._const[0][0])
+    H = [0, 1, 5]
+    np.testing.assert_allclose(kp1, kp0 + np.diag(G0 - G1)[H], rtol=1e-12)
+    det = _block(sim, "line_break_residual")
+    np.testing.assert_array_equal(det.G_mo, G1)
+    assert det._active.tolist() == [0.0] + [1.0] * 7
+
+
+def test_recovery_is_opt_in_and_refused_without_a_detector():
+    sc = load_scenario("fault-line-break", ["detection.recovery=false", "duration=10"])
+    assert "recovery" not in [b.name for b in Simulation(sc).blocks]
+    with pytest.raises(ScenarioError, match="needs a line-break detector"):
+        Simulation(
+            load_scenario(
+                "fault-line-break", ["detection.line_break_residual=null", "supervisor=null"]
+            )
+        )
+
+
+def _after_alarm(ds):
+    ev = json.loads(ds.attrs["events"])
+    t_alarm = next(t for t, m in ev if m.startswith("alarm line-break"))
+    t = ds.time.values
+    after = t >= t_alarm + 120.0  # the first excursion (peak ~50 s after the break) is over
+    eta = ds.eta.values[after]
+    tension = ds.line_tension_fairlead.values[after][:, 1:]  # the remaining lines 2..8
+    return float(np.hypot(eta[:, 0], eta[:, 1]).max()), float(tension.max())
+
+
+@pytest.mark.slow
+def test_recovery_pays_worst_remaining_line_and_offset_lower():
+    """Windward line 1 breaks (thesis-study sea, no load cells; the rig is passive before):
+    reconfigured (the supervisor escalates on lines_broken, the models switch) against the
+    same run in which nothing acts on the same alarm. After the first excursion, both the
+    largest offset and the largest tension of the remaining lines are lower: without
+    reconfiguration the supervisor falls back to passive when its offset rule releases."""
+    ov = ["duration=3000", f"mooring.failures=[{{line: 1, time: {BREAK_AT}}}]"]
+    with_ = Simulation(load_scenario("fault-line-break", ov)).run().dataset
+    sc = load_scenario("fault-line-break", [*ov, "detection.recovery=false"])
+    sc.supervisor.rules = [r for r in sc.supervisor.rules if r.signal != "lines_broken"]
+    without = Simulation(sc).run().dataset
+    off_w, t_w = _after_alarm(with_)
+    off_n, t_n = _after_alarm(without)
+    assert off_w < 0.8 * off_n
+    assert t_w < 0.95 * t_n
+
+
+@pytest.mark.slow
+def test_detection_isolation_and_recovery_resume(tmp_path):
+    """Stopped just after the detection and resumed: the window sums, CUSUM, change-time sums,
+    the catenary warm start and the recovery's removed lines cross the checkpoint; the
+    results equal the uninterrupted run's bit for bit. (Short start-up and warm-up; without
+    the supervisor: the hybrid controller does not resume yet, see docs/supervision.md.)"""
+    from posmoor import __version__
+    from posmoor.simulation.checkpoint import CheckpointWriter, read_manifest
+
+    sc = load_scenario(
+        "fault-line-break",
+        [
+            "duration=700",
+            "output.checkpoint_interval=100",
+            "mooring.failures=[{line: 1, time: 500}]",
+            "supervisor=null",
+            "detection.line_break_residual.start_time=200",
+            "detection.line_break_residual.warmup=200",
+        ],
+    )
+    ref = Simulation(sc).run()
+    ev = json.loads(ref.dataset.attrs["events"])
+    t_det = next(t for t, m in ev if m.startswith("detection"))
+    t_rec = next(t for t, m in ev if m.startswith("recovery"))
+    calls = [0]
+
+    def stop() -> bool:
+        calls[0] += 1
+        return calls[0] == round((t_det + 1.0) / sc.dt)  # one call per plant step
+
+    part = Simulation(sc).run(checkpoint=CheckpointWriter(tmp_path, sc, __version__), stop=stop)
+    assert not part.completed
+    man = read_manifest(tmp_path)
+    assert t_det < man["time_s"] <= t_rec
+    res = Simulation(sc).run(
+        checkpoint=CheckpointWriter(tmp_path, sc, __version__, man), resume_from=tmp_path
+    )
+    a, b = ref.dataset, res.dataset
+    for v in a.data_vars:
+        assert np.array_equal(a[v].values, b[v].values, equal_nan=True), v
+    assert a.attrs["events"] == b.attrs["events"]
