@@ -135,6 +135,8 @@ class Operability:
                     )
                 },
                 "fuel_tonnes_per_year": float(d["fuel_tonnes_per_year"]),
+                "cells": int(d["passed"].size),
+                "screened_cells": int(d["screened"].sum()) if "screened" in d else 0,
             }
         return out
 
@@ -150,6 +152,39 @@ def _extreme(values: np.ndarray, n_windows: float, confidence: float) -> tuple[f
     g = fit_gumbel(v, method="mle", confidence=confidence)
     shift = math.log(n_windows) / g.alpha if n_windows > 1 else 0.0
     return (g.u + shift, g.u_ci[0] + shift, g.u_ci[1] + shift)
+
+
+def _screened_estimates(
+    ds: xr.Dataset, order: tuple[str, ...], names: list[str], cfg: OperabilityConfig
+) -> np.ndarray:
+    """Screen maxima per criterion, sea state, heading and mode: the largest over the seeds.
+
+    The ``screen_*`` moments of a store (:func:`posmoor.batch.screen.screen_record`) taken
+    to the reference duration as most probable maxima (Rayleigh peaks); NaN where a case has
+    none, and for the thruster utilisation (the screen is of the passive rig).
+    """
+    from posmoor.batch.screen import stats_maxima
+
+    keys = [f"screen_{k}_{q}" for k in ("offset", "roll_pitch", "tension") for q in _MOM_KEYS]
+    missing = [k for k in keys + ["screen_mbl"] if k not in ds]
+    if missing:
+        raise ValueError(f"screened cases without their screen estimates ({', '.join(missing)})")
+    stats = {k.removeprefix("screen_"): ds[k].transpose(*order, ...).values for k in keys}
+    mx = stats_maxima(stats, ds["screen_mbl"].transpose(*order, ...).values, cfg.reference_duration)
+    out = []
+    for n in names:
+        var, factor, _ = CRITERIA[n]
+        if var in mx:
+            v = np.asarray(mx[var], float) * factor
+        else:
+            v = np.full(np.shape(mx["offset_max"]), np.nan)
+        with np.errstate(all="ignore"):
+            fin = np.isfinite(v).any(axis=-1)
+            out.append(np.where(fin, np.nanmax(np.where(np.isfinite(v), v, -np.inf), -1), np.nan))
+    return np.asarray(out)
+
+
+_MOM_KEYS = ("mean", "var", "m2")
 
 
 def evaluate(ds: xr.Dataset, config: OperabilityConfig | dict, case_duration: float) -> Operability:
@@ -185,16 +220,25 @@ def evaluate(ds: xr.Dataset, config: OperabilityConfig | dict, case_duration: fl
     est = np.full((len(names), ns, nh, nm, 3), np.nan)
     for c, name in enumerate(names):
         var, factor, _ = CRITERIA[name]
+        if var not in ds:  # every case screened: no time-domain record in the store
+            continue
         arr = ds[var].transpose(*order).values * factor
         for i in range(ns):
             for j in range(nh):
                 for k in range(nm):
                     est[c, i, j, k] = _extreme(arr[i, j, k], n_win, cfg.confidence)
+    status = ds["status"].transpose(*order).values
+    # cells the plan's frequency-domain screen cleared (every seed screened, none run in time
+    # domain): judged on the screen's most probable maxima over the reference duration
+    # (posmoor.batch.screen.stats_maxima), the largest over the seeds, with no interval
+    screened = (status == 3).all(axis=-1)
+    if screened.any():
+        est[:, screened] = _screened_estimates(ds, order, names, cfg)[:, screened, None]
     limits = np.array([getattr(cfg.criteria, n) for n in names], dtype=float)
     judged = est[..., 2] if cfg.use_upper_bound else est[..., 0]
     ratio = judged / limits[:, None, None, None]
     gov = np.nanmax(np.where(np.isfinite(ratio), ratio, -np.inf), axis=0)
-    done = (ds["status"].transpose(*order).values == 1).all(axis=-1)
+    done = np.isin(status, (1, 3)).all(axis=-1)
     passed = (gov <= 1.0) & done
     # limiting Hs per heading and mode, from the states sorted by Hs
     srt = np.argsort(hs)
@@ -235,7 +279,12 @@ def evaluate(ds: xr.Dataset, config: OperabilityConfig | dict, case_duration: fl
         ser_op[k] = ok.mean()
         winp[k] = window_probability(ok, ser.dt_hours, cfg.windows_hours)
     # annual fuel: mean over seeds, interpolated in Hs, weighted by the Hs marginal and sectors
-    fuel = ds["fuel_tonnes_per_day"].transpose(*order).values
+    if "fuel_tonnes_per_day" in ds:
+        fuel = ds["fuel_tonnes_per_day"].transpose(*order).values.copy()
+    else:
+        fuel = np.full(status.shape, np.nan)
+    # the screen clears passive cases only (closed loop always runs): no propulsion fuel
+    fuel[status == 3] = 0.0
     fuel_mean = np.nanmean(np.where(np.isfinite(fuel), fuel, np.nan), axis=-1)
     hq = np.linspace(0.0, site.hs_return_value(100.0), 400)
     w = np.diff(site.hs.cdf(np.concatenate([[0.0], 0.5 * (hq[1:] + hq[:-1]), [np.inf]])))
@@ -259,6 +308,11 @@ def evaluate(ds: xr.Dataset, config: OperabilityConfig | dict, case_duration: fl
             "ratio": (("criterion", "sea_state", "heading", "mode"), ratio),
             "governing_ratio": (("sea_state", "heading", "mode"), gov),
             "passed": (("sea_state", "heading", "mode"), passed),
+            "screened": (
+                ("sea_state", "heading", "mode"),
+                screened,
+                {"long_name": "judged by the frequency-domain screen, not time domain"},
+            ),
             "hs_limit": (("heading", "mode"), lim, {"units": "m"}),
             "operability_heading": (("heading", "mode"), op_head, {"units": "1"}),
             "operability": (("mode",), op_mode, {"units": "1"}),
@@ -335,20 +389,24 @@ def plot(result: Operability, outdir: str | Path) -> list[Path]:
             sc.tp_edges, sc.hs_edges, pm, cmap="Blues", norm=matplotlib.colors.LogNorm()
         )
         worst = ds["passed"].sel(mode=m).all("heading").values
-        a.scatter(
-            ds.tp.values[worst],
-            ds.hs.values[worst],
-            marker="o",
-            c="tab:green",
-            label="pass (all headings)",
-        )
-        a.scatter(
-            ds.tp.values[~worst],
-            ds.hs.values[~worst],
-            marker="x",
-            c="tab:red",
-            label="fail (a heading)",
-        )
+        if "screened" in ds:  # judged by the frequency-domain screen at every heading
+            scr = ds["screened"].sel(mode=m).all("heading").values
+        else:
+            scr = np.zeros_like(worst)
+        for sel, mk, col, lab in (
+            (worst & ~scr, "o", "tab:green", "pass (all headings)"),
+            (~worst & ~scr, "x", "tab:red", "fail (a heading)"),
+            (worst & scr, "s", "none", "pass, screened (FD)"),
+            (~worst & scr, "D", "none", "fail, screened (FD)"),
+        ):
+            if not sel.any():
+                continue
+            x, y = ds.tp.values[sel], ds.hs.values[sel]
+            if col == "none":  # hollow: the screen's verdict
+                edge = "tab:green" if lab.startswith("pass") else "tab:red"
+                a.scatter(x, y, marker=mk, facecolors="none", edgecolors=edge, label=lab)
+            else:
+                a.scatter(x, y, marker=mk, c=col, label=lab)
         for h in heads:
             a.axhline(float(ds.hs_limit.sel(mode=m, heading=h)), lw=0.8, ls="--", color="k")
         a.set_title(f"{m}: limiting Hs per heading (dashed)", fontsize=9)

@@ -226,6 +226,8 @@ class ExpandedPlan:
             "version": self.plan.version,
             "plan_hash": self.plan_hash(),
             "posmoor_version": __version__,
+            # the screen's settings (not in the plan hash: a new margin keeps the results)
+            "screen": None if self.plan.screen is None else self.plan.screen.model_dump(),
             "axes": {k: [_jsonable(v) for v in vals] for k, vals in self.axes.items()},
             "cases": [
                 {"index": list(c.index), "label": c.label, "hash": c.hash} for c in self.cases

@@ -45,8 +45,11 @@ def open_store(store: str | os.PathLike, plan: str | None = None) -> xr.Dataset:
     -------
     xarray.Dataset
         Every record variable of :func:`posmoor.batch.extract.case_record` with the plan's
-        axes in front (NaN where a case is unfinished or failed), ``status`` (0 unfinished,
-        1 done, 2 failed) and ``case_hash``. Grouped axes (sea states, modes) get a label
+        axes in front (NaN where a case is unfinished, failed or screened), ``status`` (0
+        unfinished, 1 done, 2 failed, 3 screened: cleared by the plan's frequency-domain
+        screen, not run in time domain) and ``case_hash``; the screened cases' estimates as
+        the ``screen_*`` variables of :func:`posmoor.batch.screen.screen_record` (NaN
+        elsewhere). Grouped axes (sea states, modes) get a label
         coordinate and one numeric coordinate per key, e.g. ``sea_state:waves.hs``.
     """
     st = Store(store, create=False)
@@ -64,27 +67,38 @@ def open_store(store: str | os.PathLike, plan: str | None = None) -> xr.Dataset:
     status = np.zeros(shape, dtype=np.int8)
     hashes = np.full(shape, "", dtype=object)
     records: dict[tuple, xr.Dataset] = {}
+    screens: dict[tuple, xr.Dataset] = {}
+    use_screen = man.get("screen") is not None  # only a plan with a screen counts them
     for c in man["cases"]:
         idx = tuple(c["index"])
         hashes[idx] = c["hash"]
         if st.done(c["hash"]):
             status[idx] = 1
             records[idx] = st.read_case(c["hash"])
+        elif use_screen and st.screened(c["hash"]):
+            status[idx] = 3
+            screens[idx] = st.read_screen(c["hash"])
         elif st.error(c["hash"]) is not None:
             status[idx] = 2
     coords: dict = {}
     for n, vals in axes.items():
         coords.update(_axis_coords(n, vals))
     data: dict = {
-        "status": (dims, status, {"long_name": "case status: 0 unfinished, 1 done, 2 failed"}),
+        "status": (
+            dims,
+            status,
+            {"long_name": "case status: 0 unfinished, 1 done, 2 failed, 3 screened"},
+        ),
         "case_hash": (dims, hashes.astype(str), {"long_name": "content hash of the case"}),
     }
-    if records:
-        proto = next(iter(records.values()))
+    for recs in (records, screens):
+        if not recs:
+            continue
+        proto = next(iter(recs.values()))
         for v in proto.data_vars:
             vdims = proto[v].dims
             arr = np.full(shape + proto[v].shape, np.nan)
-            for idx, rec in records.items():
+            for idx, rec in recs.items():
                 if v in rec and rec[v].shape == proto[v].shape:
                     arr[idx] = rec[v].values
             data[v] = (dims + vdims, arr, dict(proto[v].attrs))
@@ -99,6 +113,7 @@ def open_store(store: str | os.PathLike, plan: str | None = None) -> xr.Dataset:
             "n_cases": len(man["cases"]),
             "n_done": int((status == 1).sum()),
             "n_failed": int((status == 2).sum()),
+            "n_screened": int((status == 3).sum()),
         }
     )
     return ds

@@ -194,12 +194,16 @@ def run(
     todo: dict[str, Any] = {}
     clear: set[str] = set()
     if ex.plan.screen is not None:  # frequency-domain screen: time domain only near a limit
-        from posmoor.batch.screen import screen_plan, write_table
+        from posmoor.batch.screen import screen_plan, screen_record, write_table
 
-        rows = screen_plan(ex)
+        results: dict = {}
+        rows = screen_plan(ex, results=results)
         write_table(rows, st.path / "screen" / f"{ex.plan.name}.csv")
         rep.screened = {r["hash"]: r["decision"] for r in rows if r["decision"] != "run"}
         clear = set(rep.screened)
+        for h in clear:  # a cleared case is "screened" in the store, with its estimates
+            if not st.done(h) and not st.screened(h):
+                st.write_screen(h, screen_record(results[h]))
     n_clear = 0
     for c in ex.cases:
         if c.hash in clear and not st.done(c.hash):

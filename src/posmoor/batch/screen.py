@@ -42,8 +42,10 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
+import xarray as xr
 from numpy.typing import NDArray
 
 from posmoor.simulation import kernel as K
@@ -77,6 +79,11 @@ class ScreenResult:
         Most probable largest |roll| or |pitch|. [rad]
     wall_s : float
         Time the screen took. [s]
+    stats : dict
+        Mean, variance and velocity variance (``m0``, ``m2`` spectral moments) of the
+        processes the maxima are taken of: ``offset`` (1,), ``roll_pitch`` (2,) and
+        ``tension`` (n_lines,) [m, rad, N and their squares per s^2]; with ``mbl`` (n_lines,)
+        [N]. :meth:`maxima` takes them to any duration.
     """
 
     eta_mean: Array
@@ -92,23 +99,127 @@ class ScreenResult:
     duration: float
     notes: list[str] = field(default_factory=list)
     wall_s: float = 0.0
+    stats: dict[str, tuple[Array, Array, Array]] = field(default_factory=dict)
+    mbl: Array = field(default_factory=lambda: np.zeros(0))
 
-    def row(self) -> dict[str, float]:
-        """The case's screen as a flat row (for a table)."""
-        i = int(np.argmax(self.tension_max)) if self.tension_max.size else -1
+    def maxima(self, duration: float) -> dict[str, Any]:
+        """Most probable maxima over ``duration`` [s] (Rayleigh peaks, :func:`_mpm`).
+
+        Returns ``offset_max`` [m], ``roll_pitch_max`` [rad], ``tension_max`` (n_lines,) [N]
+        and ``line_utilisation_max`` [-]; the case's own duration gives the stored values.
+        """
+        return stats_maxima(
+            {f"{k}_{q}": v for k, t in self.stats.items() for q, v in zip(_MOM, t, strict=True)},
+            self.mbl,
+            duration,
+        )
+
+    def row(self, duration: float | None = None) -> dict[str, float]:
+        """The case's screen as a flat row (for a table); maxima over ``duration`` [s]
+        (default: the case's own duration)."""
+        mx: dict[str, Any] = {
+            "offset_max": self.offset_max,
+            "roll_pitch_max": self.roll_pitch_max,
+            "tension_max": self.tension_max,
+            "line_utilisation_max": self.line_utilisation_max,
+        }
+        if duration is not None and self.stats:
+            mx = self.maxima(duration)
+        tmax = np.asarray(mx["tension_max"])
+        i = int(np.argmax(tmax)) if tmax.size else -1
         return {
             "surge_mean_m": float(self.eta_mean[0]),
             "surge_std_m": float(self.eta_std[0]),
             "sway_std_m": float(self.eta_std[1]),
             "yaw_std_deg": float(np.rad2deg(self.eta_std[5])),
-            "offset_max_m": float(self.offset_max),
+            "maxima_over_s": float(self.duration if duration is None else duration),
+            "offset_max_m": float(mx["offset_max"]),
             "line": i + 1,  # 1-based in anything a user reads
             "tension_mean_kN": float(self.tension_mean[i] / 1e3) if i >= 0 else math.nan,
             "tension_std_kN": float(self.tension_std[i] / 1e3) if i >= 0 else math.nan,
-            "line_utilisation_max": float(self.line_utilisation_max),
-            "roll_pitch_max_deg": float(np.rad2deg(self.roll_pitch_max)),
+            "line_utilisation_max": float(mx["line_utilisation_max"]),
+            "roll_pitch_max_deg": float(np.rad2deg(mx["roll_pitch_max"])),
             "wall_ms": 1e3 * self.wall_s,
         }
+
+
+#: The moments a screened process is stored with: mean, variance (m0), velocity variance (m2).
+_MOM = ("mean", "var", "m2")
+
+
+def stats_maxima(stats: dict[str, Any], mbl: Any, duration: float) -> dict[str, Any]:
+    """Most probable maxima over ``duration`` [s] from stored moments (arrays broadcast).
+
+    Parameters
+    ----------
+    stats : mapping
+        ``offset_mean``, ``offset_var``, ``offset_m2`` (trailing axis of size 1),
+        ``roll_pitch_*`` (trailing axis 2) and ``tension_*`` (trailing axis n_lines), as
+        :meth:`ScreenResult.maxima` or the ``screen_*`` variables of a store
+        (:func:`screen_record`) hold them. [m, rad, N; squares; squares per s^2]
+    mbl : array
+        Minimum breaking load per line (trailing axis). [N]
+    duration : float
+        Duration the maxima are over. [s]
+
+    Returns
+    -------
+    dict
+        ``offset_max`` [m], ``roll_pitch_max`` [rad], ``tension_max`` per line [N],
+        ``line_utilisation_max`` [-] (NaN without quasi-static lines).
+    """
+
+    def mx(k: str) -> Array:
+        m, v, m2 = (np.asarray(stats[f"{k}_{q}"], float) for q in _MOM)
+        return _mpm(m, v, m2, duration)
+
+    tmax = mx("tension")
+    mbl = np.asarray(mbl, float)
+    util = (
+        np.max(tmax / mbl, axis=-1)
+        if tmax.shape[-1:] and tmax.shape[-1] > 0
+        else np.full(tmax.shape[:-1], np.nan)
+    )
+    return {
+        "offset_max": np.max(mx("offset"), axis=-1),
+        "roll_pitch_max": np.max(mx("roll_pitch"), axis=-1),
+        "tension_max": tmax,
+        "line_utilisation_max": util,
+    }
+
+
+def screen_record(res: ScreenResult) -> xr.Dataset:
+    """A screened case as the store keeps it (no time dimension; ``screen_`` variables).
+
+    The moments of :attr:`ScreenResult.stats` (so that operability takes the maxima to its
+    reference duration, :func:`stats_maxima`), the mean position and the standard
+    deviations per DOF, and the lines' MBL.
+    """
+    from posmoor.constants import DOF_NAMES
+
+    units = {"offset": "m", "roll_pitch": "rad", "tension": "N"}
+    dims = {"offset": ("screen_offset",), "roll_pitch": ("rp",), "tension": ("line",)}
+    data: dict = {
+        "screen_eta_mean": (("dof",), res.eta_mean, {"long_name": "static equilibrium"}),
+        "screen_eta_std": (("dof",), res.eta_std, {"long_name": "std of the motion"}),
+        "screen_eta_std_wf": (("dof",), res.eta_std_wf),
+        "screen_eta_std_lf": (("dof",), res.eta_std_lf),
+        "screen_mbl": (("line",), np.asarray(res.mbl, float), {"units": "N"}),
+    }
+    for k, t in res.stats.items():
+        u = units[k]
+        for q, v in zip(_MOM, t, strict=True):
+            uq = {"mean": u, "var": f"{u}2", "m2": f"{u}2 s-2"}[q]
+            data[f"screen_{k}_{q}"] = (dims[k], np.asarray(v, float), {"units": uq})
+    n = int(np.asarray(res.mbl).size)
+    coords = {
+        "dof": ("dof", list(DOF_NAMES)),
+        "line": ("line", np.arange(1, n + 1)),
+        "rp": ("rp", ["roll", "pitch"]),
+    }
+    ds = xr.Dataset(data, coords=coords)
+    ds.attrs.update({"screen_duration_s": float(res.duration), "screen_wall_s": float(res.wall_s)})
+    return ds
 
 
 def _expected_abs(m: Array, s: Array) -> Array:
@@ -406,8 +517,14 @@ def screen_scenario(
         util = float(np.max(t_max / np.asarray(system.mbl, float)))
     else:
         t_mean = t_std = t_max = np.zeros(0)
+        var_t = m2_t = np.zeros(0)
         util = math.nan
         notes.append("no quasi-static lines: no tension screen")
+    stats = {
+        "offset": (np.array([r0]), var_r, m2_r),
+        "roll_pitch": (np.abs(eta0[3:5]), np.diag(cov)[3:5].copy(), np.diag(m2)[3:5].copy()),
+        "tension": (np.asarray(t_mean, float), np.asarray(var_t, float), np.asarray(m2_t, float)),
+    }
     return ScreenResult(
         eta_mean=eta0,
         eta_std=std,
@@ -422,6 +539,8 @@ def screen_scenario(
         duration=dur,
         notes=notes,
         wall_s=time.perf_counter() - t0,
+        stats=stats,
+        mbl=np.asarray(system.mbl, float) if qs else np.zeros(0),
     )
 
 
@@ -461,14 +580,44 @@ def decide(row: dict, limits: dict[str, float], margin: float, closed_loop: bool
     return "run"
 
 
-def screen_plan(ex, margin: float | None = None) -> list[dict]:
+def judged_duration(plan) -> float | None:
+    """Duration the screen's maxima are judged over [s]: the operability's reference duration
+    (a 3-hour sea state) when the plan has an ``operability`` section, else None (each case's
+    own duration)."""
+    if plan.operability is None:
+        return None
+    from posmoor.analysis.operability import OperabilityConfig
+
+    return float(OperabilityConfig(**plan.operability).reference_duration)
+
+
+def _seed_axis(ex) -> int | None:
+    """Position of the operability's seed axis among the plan's axes (None without one)."""
+    if ex.plan.operability is None:
+        return None
+    from posmoor.analysis.operability import OperabilityConfig
+
+    name = OperabilityConfig(**ex.plan.operability).axes.seed
+    names = list(ex.axes)
+    return names.index(name) if name in names else None
+
+
+def screen_plan(ex, margin: float | None = None, results: dict | None = None) -> list[dict]:
     """Screen every case of an expanded plan (:func:`posmoor.batch.plan.expand`).
+
+    With an ``operability`` section the maxima are judged over its reference duration (the
+    duration operability takes the time-domain extremes to), and the seeds of a sea state,
+    heading and mode are cleared together: a case is cleared only when every seed of its
+    cell is cleared with the same verdict (else all of them run in time domain), so that
+    operability judges each cell from one kind of estimate.
 
     Parameters
     ----------
     ex : ExpandedPlan
     margin : float, optional
         Overrides ``screen.margin`` (default 0.2 without a ``screen`` section). [-]
+    results : dict, optional
+        Filled with ``hash -> ScreenResult`` of every case the screen computed.
 
     Returns
     -------
@@ -479,17 +628,30 @@ def screen_plan(ex, margin: float | None = None) -> list[dict]:
     cfg = ex.plan.screen
     m = float(margin if margin is not None else (cfg.margin if cfg is not None else 0.2))
     limits = screen_limits(ex.plan)
+    dur = judged_duration(ex.plan)
     rows = []
     for c in ex.cases:
         row: dict = {"hash": c.hash, "label": c.label}
         closed = getattr(c.scenario, "control", None) is not None
         try:
-            row.update(screen_scenario(c.scenario).row())
+            res = screen_scenario(c.scenario)
+            row.update(res.row(dur))
+            if results is not None:
+                results[c.hash] = res
         except Exception as e:  # noqa: BLE001 - a case the screen cannot judge runs in full
             row["error"] = f"{type(e).__name__}: {e}"
         row["closed_loop"] = closed
         row["decision"] = decide(row, limits, m, closed)
         rows.append(row)
+    ax = _seed_axis(ex)
+    if ax is not None:  # a cell's seeds are cleared together or not at all
+        cells: dict[tuple, set[str]] = {}
+        for c, r in zip(ex.cases, rows, strict=True):
+            cells.setdefault(c.index[:ax] + c.index[ax + 1 :], set()).add(r["decision"])
+        for c, r in zip(ex.cases, rows, strict=True):
+            got = cells[c.index[:ax] + c.index[ax + 1 :]]
+            if len(got) > 1:
+                r["decision"] = "run"
     return rows
 
 

@@ -14,6 +14,8 @@ Layout::
     STORE/cases/HASH.nc            the record of a finished case (posmoor.batch.extract)
     STORE/cases/HASH.ts.nc         its time series, when the plan stores them
     STORE/cases/HASH.error.json    the error of a failed case (removed when it succeeds)
+    STORE/cases/HASH.screen.nc     the frequency-domain screen of a case a plan's screen
+                                   cleared (posmoor.batch.screen.screen_record): "screened"
 """
 
 from __future__ import annotations
@@ -144,6 +146,21 @@ class Store:
             os.replace(tmp, self.path / "cases" / f"{h}.ts.nc")
         _atomic_write_nc(self.case_path(h), record)
         self.error_path(h).unlink(missing_ok=True)
+
+    def screen_path(self, h: str) -> Path:
+        return self.path / "cases" / f"{h}.screen.nc"
+
+    def screened(self, h: str) -> bool:
+        """The case has a stored frequency-domain screen (it may also have a record)."""
+        return self.screen_path(h).exists()
+
+    def write_screen(self, h: str, record: xr.Dataset) -> None:
+        """Store the screen of a case its plan's screen cleared (no time-domain record)."""
+        _atomic_write_nc(self.screen_path(h), record)
+
+    def read_screen(self, h: str) -> xr.Dataset:
+        with xr.open_dataset(self.screen_path(h), engine="h5netcdf") as ds:
+            return ds.load()
 
     def write_error(self, h: str, label: str, error: str) -> None:
         _atomic_write_text(self.error_path(h), json.dumps({"label": label, "error": error}))

@@ -217,7 +217,8 @@ def status_cmd(
     a = ds.attrs
     out.print(
         f"plan {a['plan']} v{a['plan_version']}: {a['n_cases']} cases, {a['n_done']} done, "
-        f"{a['n_failed']} failed, {a['n_cases'] - a['n_done'] - a['n_failed']} unfinished",
+        f"{a['n_failed']} failed, {a['n_screened']} screened (frequency domain), "
+        f"{a['n_cases'] - a['n_done'] - a['n_failed'] - a['n_screened']} unfinished",
         highlight=False,
     )
 
@@ -270,7 +271,14 @@ def operability(
     if as_json:
         print(json.dumps(summ, indent=2))
         return
-    t = Table("mode", "operability", "hours/year", "limiting Hs per heading [m]", "fuel [t/y]")
+    t = Table(
+        "mode",
+        "operability",
+        "hours/year",
+        "limiting Hs per heading [m]",
+        "fuel [t/y]",
+        "screened cells",
+    )
     for m, d in summ["modes"].items():
         lim = ", ".join(f"{h}: {v:.1f}" for h, v in d["hs_limit_m"].items())
         t.add_row(
@@ -279,8 +287,15 @@ def operability(
             f"{d['hours_per_year']:.0f}",
             lim,
             f"{d['fuel_tonnes_per_year']:.0f}",
+            f"{d['screened_cells']} of {d['cells']}",
         )
     out.print(t)
+    if any(d["screened_cells"] for d in summ["modes"].values()):
+        out.print(
+            "screened cells: sea state x heading judged by the frequency-domain screen "
+            "(clear of every limit by the plan's screen margin), not run in time domain",
+            highlight=False,
+        )
     out.print(f"written: {outdir / 'operability.json'}, " + ", ".join(f.name for f in files))
 
 
