@@ -2,23 +2,35 @@
 
 For passive cases (the ``default`` scenario: eight quasi-static north-sea catenaries) and
 closed-loop cases (``thesis-study``: sensors, observer, PID + RPD, QP allocation, thrusters),
-a reduced count of short cases is timed three ways in the same process:
+a reduced count of short cases is timed, all in the same process:
 
 1. baseline: a plain loop of ``posmoor.simulate`` + the case record, no store, no dask;
-2. ``posmoor.batch.run`` on a 1-worker LocalCluster (workers warmed first: numba's cache is
+2. ``posmoor.batch.run(serial=True)``: the same loop through the store (what the store costs);
+3. ``posmoor.batch.run`` on a 1-worker LocalCluster (workers warmed first: numba's cache is
    loaded once per worker process, a start-up cost, not a per-case one);
-3. the same on a 2-worker LocalCluster.
+4. the same on a 2-worker LocalCluster.
 
-Dask's overhead per case is (2.) minus (1.) per case, as a share of (1.); the speed-up is
-(2.) / (3.). The projection to 1 000 three-hour cases scales the measured per-case time by
-the duration (the engine's cost is linear in simulated time) and divides by the workers and
-the measured parallel efficiency: it is a projection, not a measurement. Prints a table,
-asserts nothing. Run: ``python benchmarks/bench_batch.py [--cases N] [--duration S]``.
+The batch's overhead per case is (3.) minus (1.), as a share of (1.); on a shared machine
+whose load moves the per-case time by 10-20 % from one loop to the next, the robust part of
+it is what the batch adds outside the case itself: the 1-worker wall time minus the time the
+worker spent inside the case (simulation + record, the same work as the plain loop), i.e.
+dask's scheduling and transfer and the store's writes. The speed-up is (3.) / (4.), raw and
+at equal per-case cost (each run's wall time over its cases' time in the workers). Before
+the timing the per-case pieces of the batch are timed apart: the record
+written as classic NetCDF (this version) and as NetCDF-4 through h5netcdf (the earlier
+store), the record read back both ways, and the scenario validated again from its JSON
+(what the worker did before it was handed the validated scenario).
+
+The projection to 1 000 three-hour cases scales the measured per-case time by the duration
+(the engine's cost is linear in simulated time) and divides by the workers and the measured
+parallel efficiency: it is a projection, not a measurement. Prints a table, asserts nothing.
+Run: ``python benchmarks/bench_batch.py [--cases N] [--duration S] [--kinds passive]``.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import tempfile
 import time
@@ -28,9 +40,14 @@ os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
+import xarray as xr  # noqa: E402
+
 import posmoor  # noqa: E402
 import posmoor.batch as batch  # noqa: E402
 from posmoor.batch.extract import case_record  # noqa: E402
+from posmoor.batch.store import _atomic_write_nc, _read_nc  # noqa: E402
+
+KINDS = {"passive": "default", "closed-loop": "thesis-study"}
 
 
 def _warm(base: str) -> None:
@@ -47,32 +64,100 @@ def _plan(base: str, n: int, duration: float) -> dict:
     }
 
 
-def measure(base: str, n: int, duration: float) -> dict:
+def _pieces(ex, rec: xr.Dataset, tmp: Path, reps: int = 5) -> dict:
+    """Per-case costs of the batch's own steps, best of ``reps``. [s]"""
+    from posmoor.scenario.loader import scenario_from_dict
+
+    def best(fn) -> float:
+        ts = []
+        for _ in range(reps):
+            t0 = time.perf_counter()
+            fn()
+            ts.append(time.perf_counter() - t0)
+        return min(ts)
+
+    p3, p4 = tmp / "r3.nc", tmp / "r4.nc"
+
+    def write4() -> None:  # the earlier store's write: NetCDF-4 through h5netcdf + fsync
+        rec.to_netcdf(p4, engine="h5netcdf")
+        with open(p4, "rb") as f:
+            os.fsync(f.fileno())
+
+    js = ex.cases[0].scenario_json()
+    return {
+        "write_nc3": best(lambda: _atomic_write_nc(p3, rec)),
+        "write_nc4": best(write4),
+        "read_nc3": best(lambda: _read_nc(p3)),
+        "read_nc4": best(lambda: _read_nc(p4)),
+        "validate_json": best(lambda: scenario_from_dict(json.loads(js), "case")),
+    }
+
+
+def _plain(ex) -> tuple[float, xr.Dataset]:
+    t0 = time.perf_counter()
+    rec = None
+    for c in ex.cases:
+        rec = case_record(posmoor.simulate(c.scenario))
+    return time.perf_counter() - t0, rec
+
+
+def measure(base: str, n: int, duration: float, rounds: int) -> dict:
+    """Time the plain loop, the serial batch and the 1-worker batch in interleaved rounds.
+
+    The machine's load moves on the scale of minutes: each round runs the three back to back
+    and the overheads are the medians over the rounds of the per-round ratios.
+    """
+    import statistics
+
     from distributed import Client, LocalCluster
 
     plan = _plan(base, n, duration)
     ex = batch.expand(*batch.load_plan(plan))
     _warm(base)
-    t0 = time.perf_counter()
-    for c in ex.cases:
-        case_record(posmoor.simulate(c.scenario))
-    t_base = time.perf_counter() - t0
-    out = {"base": base, "n": n, "duration": duration, "baseline_s": t_base}
-    for workers in (1, 2):
-        with (
-            LocalCluster(
-                n_workers=workers, threads_per_worker=1, dashboard_address=":0", silence_logs=40
-            ) as cluster,
-            Client(cluster) as client,
-        ):
-            client.run(_warm, base)
-            with tempfile.TemporaryDirectory() as tmp:
-                rep = batch.run(
-                    ex, Path(tmp) / "store", scheduler=cluster.scheduler_address, progress=False
-                )
-        assert len(rep.computed) == n, rep.failed
-        out[f"w{workers}_s"] = rep.wall_s
-        out[f"w{workers}_case_s"] = rep.case_wall_s
+    out: dict = {"base": base, "n": n, "duration": duration}
+    keys = ("baseline_s", "serial_s", "w1_s", "w1_case_s")
+    runs: dict[str, list[float]] = {k: [] for k in keys}
+    with (
+        LocalCluster(
+            n_workers=1, threads_per_worker=1, dashboard_address=":0", silence_logs=40
+        ) as cluster,
+        Client(cluster) as client,
+        tempfile.TemporaryDirectory() as tmp,
+    ):
+        client.run(_warm, base)
+        for r in range(rounds):
+            t, rec = _plain(ex)
+            runs["baseline_s"].append(t)
+            rep = batch.run(ex, Path(tmp) / f"serial{r}", serial=True, progress=False)
+            runs["serial_s"].append(rep.wall_s)
+            rep = batch.run(
+                ex, Path(tmp) / f"w1-{r}", scheduler=cluster.scheduler_address, progress=False
+            )
+            assert len(rep.computed) == n, rep.failed
+            runs["w1_s"].append(rep.wall_s)
+            runs["w1_case_s"].append(rep.case_wall_s)
+        out.update(_pieces(ex, rec, Path(tmp)))
+    b = runs["baseline_s"]
+    out.update({k: statistics.median(v) for k, v in runs.items()})
+    out["over_serial"] = statistics.median(
+        (s - x) / x for s, x in zip(runs["serial_s"], b, strict=True)
+    )
+    out["over_w1"] = statistics.median((s - x) / x for s, x in zip(runs["w1_s"], b, strict=True))
+    out["outside_w1"] = statistics.median(
+        (w - c) / x for w, c, x in zip(runs["w1_s"], runs["w1_case_s"], b, strict=True)
+    )
+    with (
+        LocalCluster(
+            n_workers=2, threads_per_worker=1, dashboard_address=":0", silence_logs=40
+        ) as cluster,
+        Client(cluster) as client,
+        tempfile.TemporaryDirectory() as tmp,
+    ):
+        client.run(_warm, base)
+        rep = batch.run(ex, Path(tmp) / "w2", scheduler=cluster.scheduler_address, progress=False)
+    assert len(rep.computed) == n, rep.failed
+    out["w2_s"] = rep.wall_s
+    out["w2_case_s"] = rep.case_wall_s
     return out
 
 
@@ -80,26 +165,47 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--cases", type=int, default=8, help="cases per kind (reduced count)")
     ap.add_argument("--duration", type=float, default=600.0, help="simulated time per case [s]")
+    ap.add_argument("--kinds", nargs="+", default=list(KINDS), choices=list(KINDS))
+    ap.add_argument("--rounds", type=int, default=3, help="interleaved rounds (medians)")
     a = ap.parse_args()
-    rows = [measure(b, a.cases, a.duration) for b in ("default", "thesis-study")]
+    rows = [(k, measure(KINDS[k], a.cases, a.duration, a.rounds)) for k in a.kinds]
+    print("per-case steps of the batch [ms] (best of 5):")
+    for kind, r in rows:
+        print(
+            f"  {kind:<12} record write: classic NetCDF {1e3 * r['write_nc3']:.1f}, NetCDF-4 "
+            f"(earlier) {1e3 * r['write_nc4']:.1f}; read: {1e3 * r['read_nc3']:.1f} / "
+            f"{1e3 * r['read_nc4']:.1f}; scenario re-validated from JSON (earlier) "
+            f"{1e3 * r['validate_json']:.2f}"
+        )
     print(
-        f"{'kind':<14}{'cases':>6}{'sim s':>7}{'base s/case':>12}{'1w s/case':>10}"
-        f"{'overhead':>10}{'2w cases/min':>13}{'speed-up':>9}{'1000 x 3 h, 2 workers':>23}"
+        f"{'kind':<14}{'cases':>6}{'sim s':>7}{'base s/case':>12}{'serial':>8}{'1w s/case':>10}"
+        f"{'overhead':>10}{'outside':>9}{'2w cases/min':>13}{'speed-up raw/equal':>19}"
+        f"{'1000 x 3 h, 2 workers':>23}"
     )
-    for r, kind in zip(rows, ("passive", "closed-loop"), strict=True):
+    for kind, r in rows:
         n = r["n"]
         per = r["baseline_s"] / n
-        over = (r["w1_s"] - r["baseline_s"]) / r["baseline_s"]
-        speed = r["w1_s"] / r["w2_s"]
+        over, over_s, outside = r["over_w1"], r["over_serial"], r["outside_w1"]
+        raw = r["w1_s"] / r["w2_s"]
+        # 2 workers against 1 at equal per-case cost: each run's wall time over the time its
+        # cases took inside the workers (which the machine's load moves between the runs)
+        speed = (r["w1_s"] / r["w1_case_s"]) / (r["w2_s"] / r["w2_case_s"])
         cpm = 60.0 * n / r["w2_s"]
         proj = 1000 * per * (10800.0 / r["duration"]) * (1 + max(over, 0.0)) / speed / 60.0
         print(
-            f"{kind:<14}{n:>6}{r['duration']:>7.0f}{per:>12.3f}{r['w1_s'] / n:>10.3f}"
-            f"{100 * over:>9.1f}%{cpm:>13.1f}{speed:>9.2f}{proj:>18.0f} min"
+            f"{kind:<14}{n:>6}{r['duration']:>7.0f}{per:>12.3f}{100 * over_s:>7.1f}%"
+            f"{r['w1_s'] / n:>10.3f}{100 * over:>9.1f}%{100 * outside:>8.1f}%{cpm:>13.1f}"
+            f"{raw:>11.2f} / {speed:.2f}"
+            f"{proj:>18.0f} min"
         )
     print(
-        "overhead: (1-worker batch - plain loop) / plain loop; speed-up: 1 worker / 2 workers; "
-        "the last column is a projection (per-case time x 10800 / duration), not a run."
+        "medians over interleaved rounds of plain loop, serial batch, 1-worker batch; "
+        "serial / overhead: (batch.run serial | 1-worker batch - plain loop) / plain loop; "
+        "outside: (1-worker wall - time inside the cases) / plain loop's per-case time; "
+        "speed-up: 1-worker wall / 2-worker wall (raw), and at equal per-case cost (wall over "
+        "the cases' time inside the workers, per run); the last column is a projection "
+        "(per-case time x 10800 / duration), not a run. Load average now: "
+        f"{os.getloadavg()[0]:.1f}."
     )
 
 

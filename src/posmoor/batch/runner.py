@@ -19,23 +19,25 @@ from posmoor.batch.plan import BatchError, ExpandedPlan, expand, load_plan
 from posmoor.batch.store import Store
 
 
-def run_case(
-    scenario_json: str, timeseries: bool = False, transient: float = 0.0
-) -> dict[str, Any]:
+def run_case(scenario: Any, timeseries: bool = False, transient: float = 0.0) -> dict[str, Any]:
     """Simulate one case (on a worker) and return its record, or its error as text.
 
-    Never raises for a failing case: the error (type, message, last frames) comes back as data
-    so that one bad case does not stop the batch.
+    ``scenario`` is the case's validated scenario (pickled to the worker as it is: the plan
+    was validated once, up front, by :func:`posmoor.batch.plan.expand`) or its JSON text
+    (validated here). Never raises for a failing case: the error (type, message, last frames)
+    comes back as data so that one bad case does not stop the batch.
     """
     import json
 
     t0 = time.perf_counter()
     try:
-        from posmoor.scenario.loader import scenario_from_dict
         from posmoor.simulation.engine import simulate
 
-        sc = scenario_from_dict(json.loads(scenario_json), "case")
-        res = simulate(sc)
+        if isinstance(scenario, str):
+            from posmoor.scenario.loader import scenario_from_dict
+
+            scenario = scenario_from_dict(json.loads(scenario), "case")
+        res = simulate(scenario)
         rec = case_record(res, transient)
         out: dict[str, Any] = {"record": rec, "wall": time.perf_counter() - t0}
         if timeseries:
@@ -232,7 +234,7 @@ def run(
             for h, c in todo.items():
                 bar.submitted += 1
                 bar.update()
-                out = run_case(c.scenario_json(), ts, tr)
+                out = run_case(c.scenario, ts, tr)
                 _finish(h, out)
                 bar.done, bar.failed = len(rep.computed), len(rep.failed)
                 bar.update()
@@ -248,7 +250,7 @@ def run(
             bar = _Progress(progress, len(todo), nw, ex.plan.name)
             futs = {}
             for h, c in todo.items():
-                f = client.submit(run_case, c.scenario_json(), ts, tr, key=f"case-{h}", pure=False)
+                f = client.submit(run_case, c.scenario, ts, tr, key=f"case-{h}", pure=False)
                 futs[f] = h
             bar.submitted = len(futs)
             bar.update()

@@ -43,11 +43,28 @@ def _atomic_write_text(path: Path, text: str) -> None:
 
 
 def _atomic_write_nc(path: Path, ds: xr.Dataset) -> None:
+    """Write a small record as classic NetCDF (scipy), fsync it once, then rename it.
+
+    A case's record is a few hundred numbers: classic NetCDF written by scipy takes ~3 ms
+    and reads in ~10 ms, where NetCDF-4 through h5netcdf takes ~150 ms to write and ~130 ms
+    to read (HDF5's file set-up dominates; measured in benchmarks/bench_batch.py). Any
+    NetCDF tool reads both; the time series (large, compressed) stay NetCDF-4.
+    """
     tmp = path.with_name(path.name + f".{os.getpid()}.part")
-    ds.to_netcdf(tmp, engine="h5netcdf")
-    with open(tmp, "rb") as f:
+    with open(tmp, "wb") as f:
+        f.write(ds.to_netcdf(engine="scipy"))  # bytes in memory: one write, one fsync
+        f.flush()
         os.fsync(f.fileno())
     os.replace(tmp, path)
+
+
+def _read_nc(path: Path) -> xr.Dataset:
+    """Read a record written as classic NetCDF (this version) or NetCDF-4 (earlier ones)."""
+    with open(path, "rb") as f:
+        magic = f.read(4)
+    engine = "scipy" if magic[:3] == b"CDF" else "h5netcdf"
+    with xr.open_dataset(path, engine=engine) as ds:
+        return ds.load()
 
 
 class Store:
@@ -159,8 +176,7 @@ class Store:
         _atomic_write_nc(self.screen_path(h), record)
 
     def read_screen(self, h: str) -> xr.Dataset:
-        with xr.open_dataset(self.screen_path(h), engine="h5netcdf") as ds:
-            return ds.load()
+        return _read_nc(self.screen_path(h))
 
     def write_error(self, h: str, label: str, error: str) -> None:
         _atomic_write_text(self.error_path(h), json.dumps({"label": label, "error": error}))
@@ -170,5 +186,4 @@ class Store:
         return json.loads(p.read_text()) if p.exists() else None
 
     def read_case(self, h: str) -> xr.Dataset:
-        with xr.open_dataset(self.case_path(h), engine="h5netcdf") as ds:
-            return ds.load()
+        return _read_nc(self.case_path(h))
