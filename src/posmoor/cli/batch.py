@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import textwrap
 from pathlib import Path
 from typing import Annotated
 
@@ -187,7 +188,7 @@ def list_cmd() -> None:
         for v in p.product.values():
             size *= len(v)
         size *= len(p.cases or [None])
-        t.add_row(n, str(size), " ".join(p.description.split())[:90])
+        t.add_row(n, str(size), textwrap.shorten(p.description, 160, placeholder=" ..."))
     out.print(t)
 
 
