@@ -163,7 +163,7 @@ def _screened_estimates(
     to the reference duration as most probable maxima (Rayleigh peaks); NaN where a case has
     none, and for the thruster utilisation (the screen is of the passive rig).
     """
-    from posmoor.batch.screen import stats_maxima
+    from posmoor.analysis.gaussian_maxima import stats_maxima
 
     keys = [f"screen_{k}_{q}" for k in ("offset", "roll_pitch", "tension") for q in _MOM_KEYS]
     missing = [k for k in keys + ["screen_mbl"] if k not in ds]
@@ -230,7 +230,7 @@ def evaluate(ds: xr.Dataset, config: OperabilityConfig | dict, case_duration: fl
     status = ds["status"].transpose(*order).values
     # cells the plan's frequency-domain screen cleared (every seed screened, none run in time
     # domain): judged on the screen's most probable maxima over the reference duration
-    # (posmoor.batch.screen.stats_maxima), the largest over the seeds, with no interval
+    # (posmoor.analysis.gaussian_maxima.stats_maxima), the largest over the seeds, with no interval
     screened = (status == 3).all(axis=-1)
     if screened.any():
         est[:, screened] = _screened_estimates(ds, order, names, cfg)[:, screened, None]

@@ -48,6 +48,9 @@ import numpy as np
 import xarray as xr
 from numpy.typing import NDArray
 
+from posmoor.analysis.gaussian_maxima import MOMENTS as _MOM
+from posmoor.analysis.gaussian_maxima import gaussian_mpm as _mpm
+from posmoor.analysis.gaussian_maxima import stats_maxima
 from posmoor.simulation import kernel as K
 
 Array = NDArray[np.float64]
@@ -144,48 +147,6 @@ class ScreenResult:
 
 
 #: The moments a screened process is stored with: mean, variance (m0), velocity variance (m2).
-_MOM = ("mean", "var", "m2")
-
-
-def stats_maxima(stats: dict[str, Any], mbl: Any, duration: float) -> dict[str, Any]:
-    """Most probable maxima over ``duration`` [s] from stored moments (arrays broadcast).
-
-    Parameters
-    ----------
-    stats : mapping
-        ``offset_mean``, ``offset_var``, ``offset_m2`` (trailing axis of size 1),
-        ``roll_pitch_*`` (trailing axis 2) and ``tension_*`` (trailing axis n_lines), as
-        :meth:`ScreenResult.maxima` or the ``screen_*`` variables of a store
-        (:func:`screen_record`) hold them. [m, rad, N; squares; squares per s^2]
-    mbl : array
-        Minimum breaking load per line (trailing axis). [N]
-    duration : float
-        Duration the maxima are over. [s]
-
-    Returns
-    -------
-    dict
-        ``offset_max`` [m], ``roll_pitch_max`` [rad], ``tension_max`` per line [N],
-        ``line_utilisation_max`` [-] (NaN without quasi-static lines).
-    """
-
-    def mx(k: str) -> Array:
-        m, v, m2 = (np.asarray(stats[f"{k}_{q}"], float) for q in _MOM)
-        return _mpm(m, v, m2, duration)
-
-    tmax = mx("tension")
-    mbl = np.asarray(mbl, float)
-    util = (
-        np.max(tmax / mbl, axis=-1)
-        if tmax.shape[-1:] and tmax.shape[-1] > 0
-        else np.full(tmax.shape[:-1], np.nan)
-    )
-    return {
-        "offset_max": np.max(mx("offset"), axis=-1),
-        "roll_pitch_max": np.max(mx("roll_pitch"), axis=-1),
-        "tension_max": tmax,
-        "line_utilisation_max": util,
-    }
 
 
 def screen_record(res: ScreenResult) -> xr.Dataset:
@@ -260,14 +221,6 @@ def _impedance(w: Array, M: Array, B: Array, C: Array, model=None) -> NDArray[np
 
         H = H + controller_impedance(model, np.asarray(w, float))
     return H
-
-
-def _mpm(mean: Array, var: Array, m2: Array, duration: float) -> Array:
-    """Most probable maximum of a Gaussian process over ``duration`` (Rayleigh peaks)."""
-    var = np.maximum(var, 0.0)
-    tz = 2.0 * np.pi * np.sqrt(var / np.where(m2 > 0, m2, np.inf))
-    n = np.where(tz > 0, duration / np.where(tz > 0, tz, 1.0), 1.0)
-    return mean + np.sqrt(var) * np.sqrt(2.0 * np.log(np.maximum(n, 1.0)))
 
 
 #: Difference-frequency bins of the slow-drift load: fine below _BIN_SPLIT (the moored
