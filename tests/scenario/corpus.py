@@ -229,6 +229,7 @@ MUTATIONS: list[tuple[str, dict, type, str]] = [
     ),
     ("thruster-method-typo", {"thrusters": {"method": "lp"}}, S, "thrusters.method"),
     ("chasing-linear", {"setpoint_chasing": {}}, S, "setpoint_chasing"),
+    ("full-qtf-no-file", {"waves.slow_drift": "full-qtf"}, S, "waves.qtf"),
 ]
 
 # Refused only when the run is built (vessel, database, plant, blocks): what used to pass
@@ -237,6 +238,7 @@ BUILD: list[tuple[str, dict, type, str]] = [
     ("vessel-missing", {"vessel": "no/such/vessel.yaml"}, S, "vessel"),
     ("vessel-unknown", {"vessel": "cyberrig9"}, S, "vessel"),
     ("hydro-missing", {"hydro": "nowhere.nc"}, S, "hydro"),
+    ("qtf-missing", {"waves.slow_drift": "full-qtf", "waves.qtf": "nowhere.12d"}, S, "waves.qtf"),
     (
         "layout-missing",
         {"mooring": {"type": "quasi-static", "layout": "nowhere.yaml"}},

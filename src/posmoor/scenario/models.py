@@ -107,6 +107,20 @@ class Waves(_Model):
     )
     first_order: bool = Field(True, description="Apply first-order wave loads")
     second_order: bool = Field(True, description="Apply slow-drift loads (Newman)")
+    slow_drift: Literal["newman", "full-qtf"] = Field(
+        "newman",
+        description="Slow-drift model when second_order: newman (O(N), from the database's "
+        "mean drift, the fast default) or full-qtf (the O(N^2) difference-frequency sum of "
+        "the full QTF of waves.qtf, long-crested seas at full scale only)",
+    )
+    qtf: str | None = Field(
+        None,
+        description="WAMIT .12d difference-frequency QTF file for slow_drift full-qtf (path "
+        "relative to the working directory); its frequencies must cover the sea's components",
+    )
+    qtf_ulen: float = Field(
+        1.0, gt=0.0, le=1000.0, description="WAMIT length scale ULEN of the waves.qtf file [m]"
+    )
     given: GivenSea | None = Field(
         None,
         description="A deterministic sea given by its components (omega [rad/s], amplitude "
@@ -150,6 +164,22 @@ class Waves(_Model):
             raise ValueError(
                 f"waves.spreading_s = {self.spreading_s} with waves.given: a given sea is "
                 "long-crested; allowed: null"
+            )
+        if self.slow_drift == "full-qtf" and self.qtf is None:
+            raise ValueError(
+                "waves.slow_drift = 'full-qtf' needs waves.qtf: a WAMIT .12d file; allowed: "
+                "a path, or slow_drift: newman"
+            )
+        if self.slow_drift == "full-qtf" and not self.second_order:
+            raise ValueError(
+                "waves.slow_drift = 'full-qtf' with waves.second_order = false: no slow drift "
+                "to compute; allowed: second_order: true, or slow_drift: newman"
+            )
+        if self.slow_drift == "full-qtf" and self.spreading_s is not None:
+            raise ValueError(
+                f"waves.spreading_s = {self.spreading_s} with waves.slow_drift = 'full-qtf': "
+                "a short-crested sea needs the bidirectional QTF, which is not read; allowed: "
+                "null (long-crested), or slow_drift: newman"
             )
         if (
             self.omega_min is not None

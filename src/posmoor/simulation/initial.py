@@ -153,6 +153,11 @@ def mean_environmental_load(plant: Plant, wind_speed: float, psi: float = 0.0) -
         wt = np.zeros((plant.omega.size, K.N_W, 6))
         K.prepare_waves(psi, plant.headings, plant.Xre, plant.Xim, plant.Dr, plant.direction, wt)
         out["wave_drift"] = (plant.amp**2) @ wt[:, K.W_D, :]
+        if getattr(plant, "qtf", None) is not None:  # waves.slow_drift full-qtf: its diagonal
+            from posmoor.simulation.qtf_kernel import qtf_mean
+
+            beta = float(np.arctan2(plant.sinb[0], plant.cosb[0]))
+            out["wave_drift"] = qtf_mean(plant.amp, beta, psi, plant.qtf[0], plant.qtf[1])
     return out
 
 

@@ -27,6 +27,8 @@ from numba.experimental import structref
 from posmoor.environment.wind import wind_load_kernel
 from posmoor.hydro.loads import _heading_bracket
 from posmoor.mooring.system import spread_force_kernel
+from posmoor.simulation.qtf_kernel import empty_arrays as _qtf_empty
+from posmoor.simulation.qtf_kernel import slow_drift_qtf
 from posmoor.vessel.kinematics import rzyx_entries
 
 # Indices into the stacked matrix array ``mats`` (n, 6, 6).
@@ -74,6 +76,7 @@ FIELDS = (
     "tau_ext", "out_x", "out_loads", "out_zeta", "out_tens", "event",
     "wt", "cs", "cs_dt", "work", "rk", "loads",
     "rad", "rad_in", "rad_out", "xr", "xr_in", "xr_dot", "rk_r",
+    "qtf_head", "qtf_re", "qtf_im", "qtf_cs",
 )  # fmt: skip
 
 
@@ -335,7 +338,14 @@ def rhs(t, x, wind_u, d, xdot, record, stage):
             tw1[:] = 0.0
         if sc[S_SECOND] < 0.5:
             tw2[:] = 0.0
-        if t < sc[S_RAMP]:
+        if sc[S_SECOND] > 0.5 and d.qtf_re.shape[0] > 0:
+            # waves.slow_drift full-qtf: the O(N^2) pair sum replaces Newman's, ramp included
+            r = _ramp(t, sc[S_RAMP]) if t < sc[S_RAMP] else 1.0
+            slow_drift_qtf(
+                t, x[0], x[1], psi, omega, d.amp, d.phase, d.cosb, d.sinb, d.kappa,
+                d.qtf_head, d.qtf_re, d.qtf_im, d.qtf_cs, r, tw1, tw2,
+            )  # fmt: skip
+        elif t < sc[S_RAMP]:
             _ramp_waves(t, sc[S_RAMP], psi, d.amp, d.wt, d.cs, tw1, tw2)
     else:
         tw1[:] = 0.0
@@ -656,6 +666,7 @@ def pack(
     out_tens=None,
     event=None,
     radiation=None,
+    qtf=None,
 ) -> PlantData:
     """The :class:`PlantData` of a plant, its outputs and fresh scratch arrays.
 
@@ -688,6 +699,10 @@ def pack(
         lo, b, c and ``j_in``, ``i_out`` (nx,) the 0-based input and output DOFs of
         :meth:`~posmoor.hydro.radiation.RadiationModel.sparse_state_space`; none by default.
         Its states start at zero (the rig at rest before t = 0).
+    qtf : tuple, optional
+        ``(head, tre, tim)`` of :func:`posmoor.simulation.qtf_kernel.qtf_arrays`: the slow
+        drift from the full QTF instead of Newman's (``waves.slow_drift: full-qtf``); none
+        (zero-size arrays) by default.
     """
     c = np.ascontiguousarray
     if waves is None:
@@ -748,4 +763,18 @@ def pack(
         np.zeros(nx),
         np.zeros(nx),
         np.zeros((5, nx)),
+        *_qtf_pack(qtf, n),
+    )
+
+
+def _qtf_pack(qtf, n):
+    """The PlantData fields of the full QTF (zero-size without one) and their scratch."""
+    if qtf is None:
+        return _qtf_empty()
+    c = np.ascontiguousarray
+    return (
+        c(qtf[0], dtype=float),
+        c(qtf[1], dtype=float),
+        c(qtf[2], dtype=float),
+        np.zeros((n + 2, 6)),
     )

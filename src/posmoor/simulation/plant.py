@@ -73,6 +73,9 @@ class Plant:
     radiation_mode: str = "constant"
     #: (rad (5, nx), j_in (nx,), i_out (nx,)) of the fluid-memory model, or None
     radiation: tuple | None = None
+    #: (head, tre, tim) of the full QTF at the components (waves.slow_drift full-qtf,
+    #: :func:`posmoor.simulation.qtf_kernel.qtf_arrays`), or None for Newman's slow drift
+    qtf: tuple | None = None
 
     def wind_load(self, u_rw: float, v_rw: float) -> Array:
         """Wind load (6,) in body axes about CO at the relative wind velocity ``(u_rw, v_rw)``
@@ -124,6 +127,7 @@ class Plant:
             waves=waves,
             wind=(self.wind_angles, self.wind_C),
             radiation=self.radiation,
+            qtf=self.qtf,
             **outputs,
         )
 
@@ -307,6 +311,7 @@ def build_plant(sc: Scenario, n_steps: int) -> Plant:
                 "(or lower waves.omega_max)"
             )
         tables = build_wave_load_tables(db, comps)
+        qtf = _full_qtf(sc, comps, problems) if sc.waves.slow_drift == "full-qtf" else None
         wg = np.linspace(wmin, wmax, 400)
         wave_spectrum = (wg, Sfun(wg))
         arrays = (
@@ -322,6 +327,7 @@ def build_plant(sc: Scenario, n_steps: int) -> Plant:
         )
     else:
         comps = None
+        qtf = None
         z = np.zeros(0)
         arrays = (
             z,
@@ -459,7 +465,67 @@ def build_plant(sc: Scenario, n_steps: int) -> Plant:
         ml=ml,
         radiation_mode="constant" if radiation is None else "memory",
         radiation=None if radiation is None else _radiation_arrays(radiation),
+        qtf=qtf,
     )
+
+
+#: A QTF tabulated at one heading serves relative headings this close to it. [deg]
+QTF_HEADING_TOLERANCE_DEG = 5.0
+
+
+def _full_qtf(sc: Scenario, comps: wv.WaveComponents, problems: list[str]) -> tuple | None:
+    """The kernel's full-QTF tables of ``waves.qtf`` at the components (waves.slow_drift
+    full-qtf), or None with the reasons appended to ``problems`` (each naming the field).
+
+    Refused: a file that cannot be read, a scale other than 1 (WAMIT QTFs are full scale),
+    components outside the QTF's frequency band (they would get no second-order load), and a
+    sea whose relative heading at the start (waves.direction_deg minus the initial yaw) is
+    outside the tabulated headings (more than QTF_HEADING_TOLERANCE_DEG from a single one).
+    """
+    from posmoor.hydro.qtf import read_wamit_12d
+    from posmoor.simulation.qtf_kernel import qtf_arrays
+
+    w = sc.waves
+    if sc.scale != 1.0:
+        problems.append(
+            f"waves.slow_drift = 'full-qtf' with scale = {sc.scale}: the QTF file is full "
+            "scale and is not Froude-scaled; allowed: scale: 1, or slow_drift: newman"
+        )
+        return None
+    try:
+        q = read_wamit_12d(w.qtf, rho=sc.water_density, ulen=w.qtf_ulen)
+    except (ValueError, FileNotFoundError, OSError) as err:
+        problems.append(f"waves.qtf = {w.qtf!r}: {err}")
+        return None
+    lo, hi = float(q.omega[0]), float(q.omega[-1])
+    out = (comps.omega < lo * (1 - 1e-9)) | (comps.omega > hi * (1 + 1e-9))
+    if out.any():
+        problems.append(
+            f"waves.qtf = {w.qtf!r}: {int(out.sum())} of {out.size} wave components "
+            f"({comps.omega[out].min():.4g}..{comps.omega[out].max():.4g} rad/s) lie outside "
+            f"its band [{lo:.4g}, {hi:.4g}] rad/s; allowed: waves.omega_min >= {lo:.7g} and "
+            f"waves.omega_max <= {hi:.7g} (or slow_drift: newman)"
+        )
+    rel = np.deg2rad(w.direction_deg - sc.initial.angles_deg[2])
+    h = q.heading
+    gap = np.abs(np.angle(np.exp(1j * (rel - h))))
+    if h.size == 1:
+        covered = gap[0] <= np.deg2rad(QTF_HEADING_TOLERANCE_DEG)
+    else:
+        b = h[0] + (rel - h[0]) % (2 * np.pi)
+        covered = b <= h[-1] + 1e-9 or gap.min() < 1e-9
+    if not covered:
+        tab = ", ".join(f"{np.rad2deg(x):.4g}" for x in h)
+        problems.append(
+            f"waves.direction_deg = {w.direction_deg}: the relative wave heading "
+            f"{np.rad2deg(np.angle(np.exp(1j * rel))):.4g} deg (minus initial.angles_deg yaw) is "
+            f"not covered by the headings of waves.qtf = {w.qtf!r} ({tab} deg"
+            + (f", +-{QTF_HEADING_TOLERANCE_DEG:g} deg" if h.size == 1 else "")
+            + "); allowed: a direction within them"
+        )
+    if out.any() or not covered:
+        return None
+    return qtf_arrays(q, comps.omega)
 
 
 def _radiation_model(sc: Scenario, vessel, db):
