@@ -117,6 +117,7 @@ def test_engine_record_equals_the_library_sum_along_the_moving_rig(qtf):
         ]
     )
     np.testing.assert_allclose(rec, lib, rtol=0, atol=1e-9 * np.abs(lib).max())
+    assert "full difference-frequency QTF" in ds.tau_wave2.attrs["long_name"]
 
 
 def _newman_plant(sc):

@@ -93,6 +93,10 @@ def make_dataset(
                 "long_name": long,
             },
         )
+    if getattr(getattr(scenario, "waves", None), "slow_drift", "newman") == "full-qtf":
+        data["tau_wave2"][2]["long_name"] = (
+            "slow-drift (second-order, full difference-frequency QTF) wave load, body axes about CO"
+        )
     coords = {
         "time": ("time", t, {"units": "s", "long_name": "simulated time"}),
         "dof": ("dof", dof, {"long_name": "degree of freedom"}),
