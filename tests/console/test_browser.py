@@ -184,6 +184,8 @@ def test_supervisor_switch_greys_and_frees_the_mode_selector():
         _wait(lambda: text("supervisor-state") == "on" and not any(enabled()), what="greyed")
         _wait(lambda: text("mode") == "passive", what="the rules' passive again")
         driver.save_screenshot(str(ARTEFACTS / "06-supervisor-on-passive.png"))
+        # the page shows the bus: let the recorder (every 0.4 s) write a row after it
+        live.wait_t(live.session.snapshot()["t"] + 1.0)
         driver.find_element(By.ID, "stop").click()
         _wait(lambda: live.session.done.is_set(), what="the stop")
     finally:

@@ -118,13 +118,16 @@ def test_detection_isolation_and_recovery_resume(tmp_path):
     ev = json.loads(ref.dataset.attrs["events"])
     t_det = next(t for t, m in ev if m.startswith("detection"))
     t_rec = next(t for t, m in ev if m.startswith("recovery"))
-    calls = [0]
+    now = [0.0]  # stop at a simulated time: chunks are not steps (in-chunk samples)
 
-    def stop() -> bool:
-        calls[0] += 1
-        return calls[0] == round((t_det + 1.0) / sc.dt)  # one call per plant step
+    def progress(t: float, duration: float) -> None:
+        now[0] = t
 
-    part = Simulation(sc).run(checkpoint=CheckpointWriter(tmp_path, sc, __version__), stop=stop)
+    part = Simulation(sc).run(
+        checkpoint=CheckpointWriter(tmp_path, sc, __version__),
+        progress=progress,
+        stop=lambda: now[0] > t_det + 1.0,
+    )
     assert not part.completed
     man = read_manifest(tmp_path)
     assert t_det < man["time_s"] <= t_rec
