@@ -659,9 +659,9 @@ def scenario_blocks(scenario, plant) -> list:
         cb = build_blocks(ctl, scenario, plant)
         design = cb[-1].design
         if getattr(scenario, "supervisor", None) is not None:  # issue 13: modes switched
-            from posmoor.control.hybrid import HybridController
+            from posmoor.control.hybrid import hybrid_controller
 
-            cb[-1] = HybridController(cb[-1], scenario.supervisor)
+            cb[-1] = hybrid_controller(cb[-1], scenario, plant)
     th = scenario.thrusters
     if th is None or not th.enabled:
         cb.append(IdealActuator(design.sample_time, design.l_z))

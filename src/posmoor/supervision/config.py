@@ -75,6 +75,40 @@ class SwitchRule(_Model):
         return self.comparison in (">", ">=")
 
 
+class DpAssistGains(_Model):
+    """Own gains of the *dp-assist* mode (:mod:`posmoor.control.hybrid`): a PID designed like
+    the positioning one (thesis eq. 3.17-3.19, physical form) but shorter periods and a
+    stronger integral, so the thrusters take over the mean load from lines that can no longer
+    hold it and bring the rig back to the setpoint, where the lines sit at their pretension."""
+
+    periods: list[float] = Field(
+        [70.0, 70.0, 60.0],
+        min_length=3,
+        max_length=3,
+        description="Closed-loop natural periods, surge, sway, yaw [s], each in (1, 5000] and "
+        "shorter than the moored period",
+    )
+    damping_ratio: float = Field(
+        0.8, gt=0.0, le=3.0, description="Closed-loop damping ratio [-], in (0, 3]"
+    )
+    integral_factor: float = Field(
+        0.3,
+        ge=0.0,
+        le=1.0,
+        description="K_i = factor K_p w_n [-], in [0, 1]; 0.3 (positioning: 0.1) takes over "
+        "the mean load within about one period",
+    )
+
+    @model_validator(mode="after")
+    def _check(self) -> DpAssistGains:
+        for name, t in zip(("surge", "sway", "yaw"), self.periods, strict=True):
+            if not 1.0 < t <= 5000.0:
+                raise ValueError(
+                    f"supervisor.dp_assist.periods: the {name} period {t} s is outside (1, 5000] s"
+                )
+        return self
+
+
 class SupervisorConfig(_Model):
     """The supervisor: its rules, default mode and minimum dwell time."""
 
@@ -101,6 +135,11 @@ class SupervisorConfig(_Model):
         max_length=3,
         description="Bumpless transfer: bound on the rate of change of the commanded "
         "[X, Y, N] after a switch [N/s, N/s, N m/s], each > 0",
+    )
+    dp_assist: DpAssistGains = Field(
+        default_factory=DpAssistGains,
+        description="Gains of the dp-assist mode's PID (periods [s], damping ratio, integral "
+        "factor)",
     )
 
     @model_validator(mode="after")

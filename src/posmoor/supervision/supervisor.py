@@ -249,6 +249,9 @@ class BumplessTransfer:
         Bound on the rate of change during a transfer [N/s, N/s, N m/s].
     """
 
+    #: mutable state (restored in place by run --resume)
+    STATE = ("output", "active", "_t")
+
     def __init__(self, rate: Array):
         self.rate = np.asarray(rate, dtype=float)
         self.output = np.zeros(3)
