@@ -130,3 +130,41 @@ def test_reliability_without_catenary_lines_is_refused():
     with pytest.raises((ScenarioError, ValueError), match="reliability.*mooring.layout"):
         Simulation(sc)
     assert RELIABILITY == MODES.index("reliability")
+
+
+def test_compare_tabulates_the_supervisor_against_a_fixed_mode(tmp_path):
+    from posmoor.control.compare import (
+        HYBRID_METRICS,
+        comparison_table,
+        run_variants,
+        table_metrics,
+        write_comparison,
+    )
+
+    sup = (
+        "hybrid:supervisor={initial_mode: passive, dwell_time: 60, damping_gain: 0.3, rules: "
+        "[{signal: offset, comparison: '>', threshold: 2.0, hysteresis: 0.5, mode: damping}]}"
+    )
+    res = run_variants(
+        "thesis-study",
+        [sup, "pid:control.mode=pid+rpd"],
+        ["duration=300", "detection={offset: true}"],
+    )
+    rows = comparison_table(res)
+    assert [m for m in table_metrics(rows)[-len(HYBRID_METRICS) :]] == list(HYBRID_METRICS)
+    hyb, pid = rows
+    dur = [sum(r[f"time_{m}"] for m in MODES) for r in rows]
+    # the time in the modes adds up to the statistics window (start-up left out)
+    for r, d in zip(res.values(), dur, strict=True):
+        t = r.dataset.time.values
+        assert d == pytest.approx((t[-1] - t[0] - r.dataset.attrs["startup_s"]) / 3600, abs=1e-3)
+    assert pid["time_positioning"] == pytest.approx(dur[1]) and pid["switches"] == 0
+    events = json.loads(res["hybrid"].dataset.attrs["events"])
+    assert hyb["switches"] == sum(1 for _, e in events if e.startswith("mode-switch")) >= 1
+    assert hyb["time_damping"] > 0.0
+    # the mooring carries the mean load under damping: less fuel than the PID that holds it
+    assert hyb["fuel"] < 0.7 * pid["fuel"]
+    ten = res["pid"].dataset.line_tension_fairlead.values
+    assert pid["tension_max"] <= np.nanmax(ten) / 1e3 + 1e-9
+    paths = write_comparison(rows, tmp_path)
+    assert "Time in damping" in paths["markdown"].read_text()

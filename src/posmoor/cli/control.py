@@ -200,7 +200,7 @@ def compare(
     name = next(iter(results.values())).scenario.name
     outdir = output or Path(f"posmoor-compare-{name}")
     paths = write_comparison(rows, outdir, f"{name}: controller variants (same seed)")
-    from posmoor.control.compare import METRICS
+    from posmoor.control.compare import table_metrics
 
     seed = next(iter(results.values())).scenario.seed
     t = Table(
@@ -209,7 +209,7 @@ def compare(
         "Unit",
         title=f"{escape(name)}: variants on seed {seed}",
     )
-    for key, label, unit in METRICS:
+    for key, label, unit in table_metrics(rows):
         t.add_row(label, *[("-" if r[key] != r[key] else f"{r[key]:.4g}") for r in rows], unit)
     out.print(t)
     for k, p in paths.items():

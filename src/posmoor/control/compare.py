@@ -38,6 +38,23 @@ METRICS = (
     ("fuel", "Fuel", "t"),
 )
 
+#: Hybrid position-mooring rows (issue 13), shown when some variant has them: the largest
+#: fairlead tension, the supervisor's switches and the time in each mode (a variant without
+#: a supervisor counts its whole run in its fixed mode: passive, or positioning for a PID).
+_MODE_NAMES = ("passive", "damping", "positioning", "reliability", "dp-assist")
+HYBRID_METRICS = (
+    ("tension_max", "Max line tension", "kN"),
+    ("switches", "Mode switches", "-"),
+    *((f"time_{m}", f"Time in {m}", "h") for m in _MODE_NAMES),
+)
+
+
+def table_metrics(rows: list[dict]) -> tuple:
+    """:data:`METRICS`, then :data:`HYBRID_METRICS` when some variant ran a supervisor."""
+    if not any(r.get("supervised", 0.0) for r in rows):
+        return METRICS
+    return METRICS + HYBRID_METRICS
+
 
 def parse_variant(text: str) -> tuple[str, list[str]]:
     """``"name:key=value[,key=value]"`` -> (name, overrides); a bare name has none.
@@ -184,6 +201,35 @@ def variant_metrics(
         row["fuel"] = float(np.trapezoid(fr.kg_per_s, t) / 1e3)
     else:
         row["fuel"] = float("nan")
+    row.update(_hybrid_metrics(ds, t, getattr(results, "scenario", None)))
+    return row
+
+
+def _hybrid_metrics(ds, t: np.ndarray, scenario) -> dict:
+    """:data:`HYBRID_METRICS` of one run (NaN where the run has no such quantity)."""
+    import json
+
+    nan = float("nan")
+    row: dict = {k: nan for k, _, _ in HYBRID_METRICS}
+    row["supervised"] = float("mode" in ds)
+    if "line_tension_fairlead" in ds:
+        row["tension_max"] = float(np.nanmax(ds["line_tension_fairlead"].values) / 1e3)
+    dt = np.diff(t, append=t[-1]) if t.size else t
+    if "mode" in ds:
+        mode = np.asarray(ds["mode"].values, dtype=int)
+        for i, m in enumerate(_MODE_NAMES):
+            row[f"time_{m}"] = float(dt[mode == i].sum() / 3600.0)
+        events = json.loads(ds.attrs.get("events", "[]"))
+        row["switches"] = float(sum(1 for _, e in events if e.startswith("mode-switch")))
+    elif scenario is not None:
+        ctl = getattr(scenario, "control", None)
+        fixed = {"passive": "passive", "pid": "positioning", "pid+rpd": "positioning"}.get(
+            "passive" if ctl is None else ctl.mode
+        )
+        if fixed is not None:
+            for m in _MODE_NAMES:
+                row[f"time_{m}"] = float(dt.sum() / 3600.0) if m == fixed else 0.0
+            row["switches"] = 0.0
     return row
 
 
@@ -201,7 +247,7 @@ def markdown_table(rows: list[dict], title: str = "") -> str:
     head = ["Parameter"] + [r["variant"] for r in rows] + ["Unit"]
     lines = [f"**{title}**", ""] if title else []
     lines += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-    for key, label, unit in METRICS:
+    for key, label, unit in table_metrics(rows):
         lines.append("| " + " | ".join([label] + [_fmt(r[key]) for r in rows] + [unit]) + " |")
     return "\n".join(lines) + "\n"
 
@@ -220,9 +266,10 @@ def write_comparison(rows: list[dict], outdir: str | Path, title: str = "") -> d
     }
     with paths["csv"].open("w", newline="") as fh:
         w = csv.writer(fh)
-        w.writerow(["variant"] + [f"{k} [{u}]" for k, _, u in METRICS])
+        shown_metrics = table_metrics(rows)
+        w.writerow(["variant"] + [f"{k} [{u}]" for k, _, u in shown_metrics])
         for r in rows:
-            w.writerow([r["variant"]] + [r[k] for k, _, _ in METRICS])
+            w.writerow([r["variant"]] + [r[k] for k, _, _ in shown_metrics])
     paths["markdown"].write_text(markdown_table(rows, title))
     shown = [m for m in METRICS if m[0].endswith("_std")] + [
         m for m in METRICS if m[0] in ("max_offset", "power_mean", "fuel")

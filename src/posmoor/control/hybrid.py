@@ -6,8 +6,9 @@ scenario has a ``supervisor:`` section. It reads ``mode`` (flag of
 
 - ``passive`` (0): no thrust; the mooring alone holds the rig, thrusters on standby.
 - ``damping`` (1): velocity feedback on the slow motions only,
-  ``tau = -K_d nu_hat`` (the PID's derivative gain on the observer's wave-filtered body
-  velocity): it damps the slow-drift oscillation and leaves the mean load to the mooring.
+  ``tau = -g_d K_d nu_hat`` (``g_d = supervisor.damping_gain`` times the PID's derivative
+  gain, on the observer's wave-filtered body velocity): it damps the slow-drift oscillation
+  and leaves the mean load to the mooring.
 - ``positioning`` (2): the PID (+ roll-pitch damping, + wind feed-forward) of the scenario's
   ``control`` section, thesis eq. 3.17-3.23.
 - ``reliability`` (3): the reliability-based backstepping law
@@ -105,7 +106,7 @@ class HybridController:
                 self.inputs.setdefault(k, p)
             for k, s in self.bs.outputs.items():
                 self.outputs.setdefault(k, s)
-        self.Kd = np.asarray(inner.design.pid.Kd, dtype=float)
+        self.Kd = config.damping_gain * np.asarray(inner.design.pid.Kd, dtype=float)
         self.B = inner.B
         self._B_pinv = np.linalg.pinv(self.B)  # tau_demand = B v -> v (B has full column rank)
         self.bt = BumplessTransfer(np.asarray(self.config.transfer_rate, dtype=float))

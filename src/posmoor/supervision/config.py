@@ -136,6 +136,13 @@ class SupervisorConfig(_Model):
         description="Bumpless transfer: bound on the rate of change of the commanded "
         "[X, Y, N] after a switch [N/s, N/s, N m/s], each > 0",
     )
+    damping_gain: float = Field(
+        1.0,
+        gt=0.0,
+        le=2.0,
+        description="Share of the positioning PID's derivative gain K_d the damping mode "
+        "applies to the slow velocity [-], in (0, 2]",
+    )
     dp_assist: DpAssistGains = Field(
         default_factory=DpAssistGains,
         description="Gains of the dp-assist mode's PID (periods [s], damping ratio, integral "

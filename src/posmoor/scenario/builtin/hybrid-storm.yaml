@@ -96,6 +96,10 @@ supervisor:
     - {signal: tension_margin_min, comparison: "<", threshold: 0.45, hysteresis: 0.05, mode: reliability}
     - {signal: lines_broken, comparison: ">=", threshold: 1, mode: reliability, immediate: true}
     - {signal: tension_margin_min, comparison: "<", threshold: 0.2, hysteresis: 0.05, mode: dp-assist, immediate: true}
+backstepping:              # the reliability mode's law (thesis eq. 3.53-3.54)
+  threshold: 3.0           # [-] every line's reliability index kept above it
+  ramp_full: 20.0          # [-] fully on whenever the supervisor picks it (margins < 20)
+  ramp_off: 25.0           # [-]
 thrusters:
   enabled: true
   method: qp               # rotatable azimuths, limits, rates

@@ -1,0 +1,38 @@
+# posmoor batch plan of the hybrid fuel study (issue 13, docs/supervision.md): the thesis-study
+# sea (Hs 5 m, Tp 7.854 s, wind 15 m/s, current 0.5 m/s) for 3 hours, hybrid position mooring
+# (the supervisor over PID+RPD) against DP without lines, on the same 5 seeds.
+# Operating limit (stated before the runs): a 20 m watch circle, 10 % of the 200 m depth (the
+# operability study's criterion); thruster power peaks below 50 % of the 32 MW installed.
+# Conventions: NED earth frame; SI units, keys ending _deg in degrees.
+name: hybrid-fuel
+version: 1
+base: thesis-study
+set:
+  - output.interval=1.0    # [s] results sample interval
+transient: 0.0             # [s] the run's own start-up is left out
+store_timeseries: true
+product:
+  seed: [1, 2, 3, 4, 5]
+  mode:
+    - label: hybrid
+      sensors.tension.enabled: true
+      sensors.tension.sample_time: 0.2
+      sensors.tension.relative_noise_std: 0.02
+      detection: {sample_time: 0.4, line_break_tension: {collapse_ratio: 0.3, confirm_time: 0.4},
+                  tension_margins: true, mean_load_time_constant: 600.0, offset: true}
+      # The rules for this sea: the mooring carries the mean load (damping once the mean load
+      # is felt), thrust for the mean load only near the limit (positioning beyond 15 m, 5 m
+      # below the 20 m watch circle) or when a line is lost or overloaded.
+      backstepping: {ramp_full: 20.0, ramp_off: 25.0}   # reliability: the law fully on
+      supervisor:
+        initial_mode: passive
+        default_mode: passive
+        dwell_time: 600.0
+        damping_gain: 0.3        # [-] 0.3 K_d: full K_d peaks at 19 MW in this sea (trial)
+        transfer_rate: [2.0e5, 2.0e5, 2.0e7]
+        rules:
+          - {signal: mean_env_load, comparison: ">", threshold: 3.0e5, hysteresis: 1.0e5, mode: damping}
+          - {signal: offset, comparison: ">", threshold: 15.0, hysteresis: 5.0, mode: positioning}
+          - {signal: lines_broken, comparison: ">=", threshold: 1, mode: reliability, immediate: true}
+          - {signal: tension_margin_min, comparison: "<", threshold: 0.2, hysteresis: 0.05, mode: dp-assist, immediate: true}
+    - {label: dp, control.mode: dp, mooring.type: none, mooring.layout: null}

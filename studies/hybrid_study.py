@@ -1,0 +1,225 @@
+"""The hybrid position-mooring studies of issue 13 (docs/supervision.md): fuel and the storm.
+
+    nice python studies/hybrid_study.py fuel  --store runs/hybrid [--workers 1]
+    nice python studies/hybrid_study.py storm --store runs/hybrid [--workers 1]
+    python studies/hybrid_study.py report --store runs/hybrid --out docs
+
+``fuel`` runs the plan ``studies/hybrid-fuel.yaml`` (thesis-study, 3 h, hybrid against DP on
+5 seeds) and ``storm`` the plan ``studies/hybrid-storm.yaml`` (hybrid-storm, 12 h, supervisor,
+PID+RPD, damping, passive and DP on 5 seeds), both through ``posmoor.batch`` (Dask, one
+worker by default): a killed study resumes where it stopped, finished cases are kept.
+``report`` reads every finished case's time series and writes
+``OUT/figures/supervision/<plan>.json`` (per case and mean/spread per mode) and the figures
+beside it. Metrics per case: thruster fuel (the diesel-electric plant's fuel for the recorded
+thruster power, hotel load excluded) [t] and its split by mode; largest offset of CO from the
+mooring centre [m]; smallest line reliability index (thesis eq. 3.47, offline from the
+recorded fairlead tensions, :func:`posmoor.analysis.reliability_post.reliability_index`) [-];
+largest fairlead tension [N]; largest total thruster power as a share of installed [-]; time in
+each mode [h]; number of switches and the shortest time between two [s].
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+HERE = Path(__file__).resolve().parent
+PLANS = {"fuel": HERE / "hybrid-fuel.yaml", "storm": HERE / "hybrid-storm.yaml"}
+MODE_NAMES = ("passive", "damping", "positioning", "reliability", "dp-assist")
+#: fixed-mode variants without a supervisor: the mode their whole run counts as
+FIXED = {"pid+rpd": "positioning", "passive": "passive", "dp": "dp", "damping": "damping"}
+
+
+def run(part: str, store: Path, workers: int) -> None:
+    """Run (or resume) one plan into the store."""
+    import posmoor.batch
+
+    rep = posmoor.batch.run(str(PLANS[part]), store, workers=workers)
+    print(rep)
+
+
+def installed_power(plant) -> float:
+    """Sum of the rig's thrusters' rated motor power [W] (CyberRig I: 8 x 4 MW)."""
+    from posmoor.thrusters.rig import vessel_thrusters
+
+    return float(sum(t.max_power for t in vessel_thrusters(plant.vessel)))
+
+
+def case_metrics(ds: xr.Dataset, sc, mbl: np.ndarray | None, label: str, installed: float) -> dict:
+    """The study's metrics of one run (module docstring)."""
+    from posmoor.analysis.reliability_post import reliability_index
+    from posmoor.analysis.summary import startup_mask
+    from posmoor.thrusters.power import fuel_rate
+
+    keep = ~startup_mask(ds)
+    ds = ds.isel(time=np.flatnonzero(keep))
+    t = np.asarray(ds.time.values, dtype=float)
+    dt = np.gradient(t)
+    eta = ds.eta.values
+    row: dict = {"case": label, "duration_h": float(t[-1] - t[0]) / 3600.0}
+    row["offset_max_m"] = float(np.nanmax(np.hypot(eta[:, 0], eta[:, 1])))
+    if "mode" in ds:
+        mode = np.asarray(ds["mode"].values, dtype=int)
+        names = [MODE_NAMES[m] for m in mode]
+    else:
+        fixed = FIXED[label.split("mode=")[-1]]
+        names = [fixed] * t.size
+    names = np.asarray(names)
+    row["hours_in_mode"] = {
+        m: float(dt[names == m].sum() / 3600.0) for m in dict.fromkeys(names.tolist())
+    }
+    if "power" in ds and sc.thrusters is not None:
+        p = np.clip(np.nan_to_num(ds["power"].values), 0.0, None).sum(axis=1)
+        pp = sc.thrusters.power_plant
+        fr = fuel_rate(p, pp.generators, pp.rating, pp.efficiency).kg_per_s
+        row["fuel_t"] = float(np.sum(fr * dt) / 1e3)
+        row["fuel_t_by_mode"] = {
+            m: float(np.sum((fr * dt)[names == m]) / 1e3) for m in dict.fromkeys(names.tolist())
+        }
+        row["power_max_share"] = float(p.max() / installed)
+        row["power_mean_MW"] = float(p.mean() / 1e6)
+    else:
+        row["fuel_t"] = 0.0
+        row["fuel_t_by_mode"] = {}
+        row["power_max_share"] = 0.0
+        row["power_mean_MW"] = 0.0
+    row["fuel_t_per_day"] = row["fuel_t"] / (row["duration_h"] / 24.0)
+    if "line_tension_fairlead" in ds and mbl is not None:
+        ten = ds["line_tension_fairlead"]
+        row["tension_max_MN"] = float(np.nanmax(ten.values) / 1e6)
+        row["utilisation_max"] = float(np.nanmax(np.nanmax(ten.values, axis=0) / mbl))
+        if t[-1] - t[0] > 1200.0:  # the index's 20-minute window
+            ri = reliability_index(ds, mbl, sample_time=float(t[1] - t[0]))
+            row["reliability_index_min"] = float(np.nanmin(ri.values))
+        else:
+            row["reliability_index_min"] = math.nan
+    else:
+        row["tension_max_MN"] = row["utilisation_max"] = row["reliability_index_min"] = math.nan
+    events = json.loads(ds.attrs.get("events", "[]"))
+    sw = [float(te) for te, m in events if m.startswith("mode-switch")]
+    row["switches"] = len(sw)
+    row["switch_gap_min_s"] = float(np.min(np.diff(sw))) if len(sw) > 1 else math.nan
+    row["switch_events"] = [m for _, m in events if m.startswith("mode-switch")]
+    return row
+
+
+def _summary(rows: list[dict]) -> dict:
+    """Mean and spread (sample std, min, max) per mode over the seeds."""
+    by: dict[str, list[dict]] = {}
+    for r in rows:
+        by.setdefault(r["case"].split("mode=")[-1], []).append(r)
+    out = {}
+    keys = (
+        "fuel_t",
+        "fuel_t_per_day",
+        "offset_max_m",
+        "reliability_index_min",
+        "tension_max_MN",
+        "utilisation_max",
+        "power_max_share",
+        "power_mean_MW",
+        "switches",
+        "switch_gap_min_s",
+    )
+    for mode, rs in by.items():
+        s: dict = {"seeds": len(rs)}
+        for k in keys:
+            x = np.array([r[k] for r in rs], dtype=float)
+            ok = x[np.isfinite(x)]
+            s[k] = {
+                "mean": float(ok.mean()) if ok.size else math.nan,
+                "std": float(ok.std(ddof=1)) if ok.size > 1 else math.nan,
+                "min": float(ok.min()) if ok.size else math.nan,
+                "max": float(ok.max()) if ok.size else math.nan,
+            }
+        modes = sorted({m for r in rs for m in r["hours_in_mode"]})
+        s["hours_in_mode"] = {
+            m: float(np.mean([r["hours_in_mode"].get(m, 0.0) for r in rs])) for m in modes
+        }
+        s["fuel_t_by_mode"] = {
+            m: float(np.mean([r["fuel_t_by_mode"].get(m, 0.0) for r in rs])) for m in modes
+        }
+        out[mode] = s
+    return out
+
+
+def report(part: str, store: Path, out: Path) -> dict:
+    """Metrics of every finished case of a plan, written as JSON (and figures)."""
+    from posmoor.batch.plan import expand
+    from posmoor.batch.runner import _loaded
+    from posmoor.simulation.engine import Simulation
+
+    ex = expand(*_loaded(str(PLANS[part])))
+    rows = []
+    mbl = None
+    installed = installed_power(Simulation(ex.cases[0].scenario, control_system=False).plant)
+    for c in ex.cases:
+        ts = store / "cases" / f"{c.hash}.ts.nc"
+        if not ts.exists():
+            continue
+        if mbl is None and c.scenario.mooring is not None and c.scenario.mooring.layout:
+            plant = Simulation(c.scenario, control_system=False).plant
+            mbl = np.asarray(plant.mooring_system.mbl, dtype=float)
+        with xr.open_dataset(ts, engine="h5netcdf") as ds:
+            ds = ds.load()
+        has_lines = c.scenario.mooring is not None and c.scenario.mooring.type != "none"
+        rows.append(case_metrics(ds, c.scenario, mbl if has_lines else None, c.label, installed))
+        if part == "storm" and "mode=supervisor" in c.label and "seed=1 " in c.label + " ":
+            _storm_figure(ds, out / "figures" / "supervision" / "storm-supervisor-seed1.png")
+    res = {"plan": ex.plan.name, "cases": rows, "summary": _summary(rows)}
+    path = out / "figures" / "supervision" / f"{ex.plan.name}.json"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(res, indent=1))
+    print(json.dumps(res["summary"], indent=1))
+    return res
+
+
+def _storm_figure(ds: xr.Dataset, path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    t = ds.time.values / 3600.0
+    fig, ax = plt.subplots(4, 1, figsize=(8, 9), sharex=True)
+    if "weather_hs" in ds:
+        ax[0].plot(t, ds.weather_hs.values, label="Hs (history)")
+    ax[0].set_ylabel("Hs [m]")
+    ax[1].step(t, ds["mode"].values, where="post")
+    ax[1].set_yticks(range(len(MODE_NAMES)), MODE_NAMES)
+    eta = ds.eta.values
+    ax[2].plot(t, np.hypot(eta[:, 0], eta[:, 1]), lw=0.5)
+    ax[2].set_ylabel("offset [m]")
+    if "power" in ds:
+        ax[3].plot(t, np.clip(ds["power"].values, 0, None).sum(axis=1) / 1e6, lw=0.5)
+    ax[3].set_ylabel("thruster power [MW]")
+    ax[3].set_xlabel("time [h]")
+    fig.suptitle("hybrid-storm, seed 1, under the supervisor")
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("action", choices=["fuel", "storm", "report"])
+    ap.add_argument("--part", choices=["fuel", "storm"], default=None, help="for report")
+    ap.add_argument("--store", type=Path, default=Path("runs/hybrid"))
+    ap.add_argument("--out", type=Path, default=Path("docs"))
+    ap.add_argument("--workers", type=int, default=1)
+    a = ap.parse_args()
+    if a.action == "report":
+        for part in [a.part] if a.part else ["fuel", "storm"]:
+            report(part, a.store, a.out)
+    else:
+        run(a.action, a.store, a.workers)
+
+
+if __name__ == "__main__":
+    main()
