@@ -1,6 +1,6 @@
 # posmoor batch plan of the hybrid fuel study (issue 13, docs/supervision.md): the thesis-study
-# sea (Hs 5 m, Tp 7.854 s, wind 15 m/s, current 0.5 m/s) for 3 hours, hybrid position mooring
-# (the supervisor over PID+RPD) against DP without lines, on the same 5 seeds.
+# sea (Hs 5 m, Tp 7.854 s, wind 15 m/s, current 0.5 m/s) for 1 hour, hybrid position mooring
+# (the supervisor over PID+RPD) against DP without lines, on the same 3 seeds.
 # Operating limit (stated before the runs): a 20 m watch circle, 10 % of the 200 m depth (the
 # operability study's criterion); thruster power peaks below 50 % of the 32 MW installed.
 # Conventions: NED earth frame; SI units, keys ending _deg in degrees.
@@ -8,11 +8,12 @@ name: hybrid-fuel
 version: 1
 base: thesis-study
 set:
+  - duration=3600.0        # [s] 1 hour per case (3 h planned; cut to fit the shared machine)
   - output.interval=1.0    # [s] results sample interval
 transient: 0.0             # [s] the run's own start-up is left out
 store_timeseries: true
 product:
-  seed: [1, 2, 3, 4, 5]
+  seed: [1, 2, 3]
   mode:
     - label: hybrid
       sensors.tension.enabled: true

@@ -39,7 +39,8 @@ def run(part: str, store: Path, workers: int) -> None:
     """Run (or resume) one plan into the store."""
     import posmoor.batch
 
-    rep = posmoor.batch.run(str(PLANS[part]), store, workers=workers)
+    # a changed plan replaces its manifest; the cases both versions share are kept
+    rep = posmoor.batch.run(str(PLANS[part]), store, workers=workers, replace_plan=True)
     print(rep)
 
 

@@ -268,6 +268,9 @@ PROVIDES = {
     "lines_broken": "the load-cell line-break detector (detection.line_break_tension, "
     "sensors.tension)",
     "mode": "the supervisor (supervisor: with rules)",
+    "hs": "the sea-state estimator (detection.sea_state, sensors.position)",
+    "tp": "the sea-state estimator (detection.sea_state, sensors.position)",
+    "wave_direction": "the sea-state estimator (detection.sea_state, sensors.position)",
 }
 
 
@@ -294,6 +297,10 @@ def scenario_blocks(scenario, plant) -> list:
             blocks.append(TensionMargins(system.mbl, h_est))
         if det.line_break_tension is not None:
             blocks.append(LineBreakDetector(det.line_break_tension, system.n_lines, h))
+    if det.sea_state is not None:  # the sea-state estimator (hybrid lane)
+        from posmoor.supervision.seastate import sea_state_block
+
+        blocks.append(sea_state_block(det.sea_state, scenario, plant))
     if sup is not None:
         blocks.append(SupervisorBlock(sup, sup.sample_time))
     return blocks

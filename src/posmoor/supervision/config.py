@@ -24,6 +24,7 @@ ModeName = Literal["passive", "damping", "positioning", "reliability", "dp-assis
 SIGNALS: dict[str, tuple[str, str]] = {
     "hs": ("m", "estimated significant wave height"),
     "tp": ("s", "estimated spectral peak period"),
+    "wave_direction": ("rad", "estimated mean wave direction (going-to, from North)"),
     "wind_speed": ("m/s", "measured mean wind speed"),
     "current_speed": ("m/s", "current speed"),
     "offset": ("m", "horizontal distance of the estimated position from the setpoint"),
@@ -506,6 +507,11 @@ class DetectionConfig(_Model):
         le=1e5,
         description="Mean environmental load from the observer bias through a low-pass of "
         "this time constant [s] (signal mean_env_load); null: off",
+    )
+    sea_state: SeaStateConfig | None = Field(
+        None,
+        description="Sea-state estimator from the measured motions (signals hs, tp, "
+        "wave_direction; needs the position reference); null: off",
     )
     offset: bool = Field(
         True,

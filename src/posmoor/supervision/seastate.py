@@ -192,6 +192,9 @@ class SeaStateEstimator:
         Time of the last estimate. [s]
     """
 
+    #: mutable state (restored in place by run --resume)
+    STATE = ("buf", "psi", "zeta", "count", "estimate", "t_estimate")
+
     def __init__(self, config: SeaStateConfig, rao: RaoTable):
         self.config = c = config
         self.rao = rao
@@ -438,3 +441,96 @@ class SeaStateEstimator:
             )
             self.t_estimate = t
         return self.estimate
+
+
+# -- as a block -------------------------------------------------------------------------------
+
+
+class SeaStateBlock:
+    """The sea-state estimator as a declared-signal block (issue 13).
+
+    Reads the measured ``y_position`` (6,) [m, rad] of the position reference (DGNSS + MRU:
+    heave, roll and pitch, and the heading) every ``config.sample_time`` (the last fix when
+    the present sample has none) and writes ``hs`` [m], ``tp`` [s], ``wave_direction`` [rad,
+    going-to, clockwise from North] and ``seastate_fit_residual`` [-], NaN until the first full
+    window (a supervisor rule on them keeps its state until then). The rig's RAOs come from
+    :func:`motion_rao` with the vessel, its hydrodynamic database and the linearised mooring
+    stiffness, built once with the block. Method and latency: the module docstring. No wave
+    radar: the plant's wave elevation is not a bus signal (a radar sensor block is future
+    work), so the estimate uses the motions only.
+
+    Parameters
+    ----------
+    config : SeaStateConfig
+    rao : RaoTable
+    """
+
+    name = "sea_state_estimator"
+    STATE = ("est", "_last")
+
+    def __init__(self, config: SeaStateConfig, rao: RaoTable):
+        from posmoor.signals import U_POS6, Port, Signal
+
+        self.config = config
+        self.rao = rao
+        self.sample_time = float(config.sample_time)
+        self.est = SeaStateEstimator(config, rao)
+        self._last = np.full(6, np.nan)
+        self.inputs = {"y_position": Port((6,), U_POS6)}
+        sc = lambda u, ln: Signal((), (), u, ln)  # noqa: E731
+        self.outputs = {
+            "hs": sc("m", "estimated significant wave height (from the rig's motions)"),
+            "tp": sc("s", "estimated spectral peak period (from the rig's motions)"),
+            "wave_direction": sc(
+                "rad", "estimated mean wave direction, going-to, clockwise from North"
+            ),
+            "seastate_fit_residual": sc("1", "sea-state fit residual (0 all explained)"),
+        }
+
+    def reset(self, t0: float, bus) -> None:
+        self.est = SeaStateEstimator(self.config, self.rao)
+        self._last = np.full(6, np.nan)
+        for k in self.outputs:
+            bus[k] = np.nan
+
+    def update(self, t: float, bus) -> None:
+        y = bus["y_position"]
+        ok = np.isfinite(y)
+        self._last[ok] = y[ok]
+        if not np.all(np.isfinite(self._last[list(self.est.dofs)])) or not math.isfinite(
+            self._last[5]
+        ):
+            return  # no complete fix yet
+        n = self.est.count
+        e = self.est.step(t, self._last, float(self._last[5]))
+        if n < self.est.count and self.est.t_estimate == t:  # a new estimate
+            bus["hs"], bus["tp"] = e[0], e[1]
+            bus["wave_direction"], bus["seastate_fit_residual"] = e[2], e[3]
+
+
+def sea_state_block(config: SeaStateConfig, scenario, plant) -> SeaStateBlock:
+    """The :class:`SeaStateBlock` of a scenario (``detection.sea_state``).
+
+    Raises
+    ------
+    ValueError
+        Without a hydrodynamic database, or for a model-scale scenario (the RAOs are built at
+        full scale), naming ``detection.sea_state``.
+    """
+    from posmoor.hydro import load_database
+
+    if scenario.scale != 1.0:
+        raise ValueError(
+            f"detection.sea_state: scale = {scenario.scale}; the estimator's RAOs are built at "
+            "full scale (allowed: scale 1.0)"
+        )
+    name = scenario.hydro or plant.vessel.hydro
+    if not name:
+        raise ValueError(
+            "detection.sea_state needs the rig's hydrodynamic database (hydro or the "
+            "vessel's); none is set"
+        )
+    db = load_database(name)
+    K = None if plant.mooring is None else np.asarray(plant.mooring.G_mo, dtype=float)
+    rao = motion_rao(plant.vessel, db, omega=np.linspace(0.03, 2.5, 989), stiffness=K)
+    return SeaStateBlock(config, rao)
