@@ -289,7 +289,9 @@ class PositionMooringController:
     true ``eta``/``nu`` when ``control.feedback: true-state``); ``eta_d``/``nu_d`` (3,) of the
     reference model (without one in the diagram, the fixed ``setpoint``); the roll and pitch
     rates from the configured source; ``y_wind`` = (speed, going-to direction [rad]) of a wind
-    sensor (NaN or absent: the scenario's mean wind); and, one sample late, for the
+    sensor (NaN or absent: the weather history's mean wind, ``weather_wind_speed`` and
+    ``weather_wind_direction``, when the scenario has one, else the scenario's mean wind); and,
+    one sample late, for the
     anti-windup, ``allocation_residual`` (6,) and ``allocation_saturated``.
     Writes ``tau_pid``, ``tau_rpd``, ``tau_wff``, ``tau_demand`` (6,) [N, N m] in body axes
     (roll and pitch from the thruster depth) and ``pid_integral`` (3,).
@@ -366,6 +368,9 @@ class PositionMooringController:
             "allocation_residual": Port((6,), U_LOAD6, delayed=True, optional=True),
             "allocation_saturated": Port((), "1", delayed=True, optional=True, default=0.0),
             "mode": Port((), "1", optional=True),
+            # the weather history's mean wind, for the feed-forward without a wind sensor
+            "weather_wind_speed": Port((), "m/s", optional=True),
+            "weather_wind_direction": Port((), "rad", optional=True),
         }
         self.rate_input = None
         if self.rpd_on:
@@ -413,6 +418,11 @@ class PositionMooringController:
         # an operator's or supervisor's mode (optional input): passive or damping only
         self._moded = "mode" in bus
         self._mode = bus["mode"] if self._moded else np.full((), np.nan)
+        self._weather = (
+            (bus["weather_wind_speed"], bus["weather_wind_direction"])
+            if "weather_wind_speed" in bus and "weather_wind_direction" in bus
+            else None
+        )
 
     def _relative_wind(self, nu: Array, psi: float) -> None:
         """[on, u_rw, v_rw, gamma_rw] of this sample into ``self._wind_in`` (eq. 2.11).
@@ -424,6 +434,8 @@ class PositionMooringController:
         y = self._in[5]
         if self._flags[0] and math.isfinite(y[0]) and math.isfinite(y[1]):
             speed, direction = float(y[0]), float(y[1])
+        elif self._weather is not None and math.isfinite(float(self._weather[0])):
+            speed, direction = float(self._weather[0]), float(self._weather[1])
         else:
             speed, direction = self.mean_wind
         if speed <= 0.0:

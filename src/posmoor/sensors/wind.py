@@ -8,15 +8,17 @@ from numpy.typing import NDArray
 from posmoor.seeding import rng_for
 from posmoor.sensors.base import FaultState
 from posmoor.sensors.config import WindSensorConfig
-from posmoor.signals import Bus, Signal
+from posmoor.signals import Bus, Port, Signal
 
 
 class WindSensor:
     """Discrete block writing ``y_wind`` = [speed (m/s), going-to direction (rad)].
 
     The true speed is ``wind_half[2 k]`` at ``t = k dt`` (the plant's wind record at every
-    half step, given when the block is built); the direction is the scenario's
-    ``wind.direction_deg`` (going to, clockwise from North, conventions.md), in radians.
+    half step, given when the block is built); the direction is the weather history's
+    (``weather_wind_direction`` [rad], when the scenario has a ``weather`` block), else the
+    scenario's ``wind.direction_deg`` (going to, clockwise from North, conventions.md), in
+    radians.
 
     Parameters
     ----------
@@ -51,7 +53,9 @@ class WindSensor:
         self.wind_half = np.asarray(wind_half, dtype=float)
         self.dt = float(dt)
         self.direction_deg = float(direction_deg)
-        self.inputs: dict = {}
+        self.inputs: dict = {
+            "weather_wind_direction": Port((), "rad", optional=True),  # NaN: no history
+        }
         self.outputs = {
             "y_wind": Signal(
                 (2,),
@@ -70,10 +74,12 @@ class WindSensor:
         k = int(round(t / self.dt))
         speed = float(self.wind_half[min(2 * k, self.wind_half.size - 1)])
         n = self._rng.standard_normal(2)
+        d = float(bus["weather_wind_direction"])
+        direction = self.direction_deg if not np.isfinite(d) else float(np.rad2deg(d))
         y = np.array(
             [
                 max(0.0, speed + self.cfg.speed_noise_std * n[0]),
-                np.deg2rad(self.direction_deg + self.cfg.direction_noise_std_deg * n[1]),
+                np.deg2rad(direction + self.cfg.direction_noise_std_deg * n[1]),
             ]
         )
         y = self._faults.apply(t, y, bus, self.name)

@@ -60,6 +60,7 @@ class WeatherDriver:
         self.plant = plant
         self.waves = scenario.waves
         self.wind_speed0 = float(scenario.wind.speed)
+        self.wind_direction0 = float(scenario.wind.direction_deg)
         problems: list[str] = []
         self.wave_on = any(getattr(history, k) is not None for k in ("hs", "tp", "gamma"))
         if self.wave_on:
@@ -103,6 +104,9 @@ class WeatherDriver:
                 (), (), "m/s", "1-hour mean wind speed of the weather history"
             ),
             "weather_current_speed": Signal((), (), "m/s", "current speed of the weather history"),
+            "weather_wind_direction": Signal(
+                (), (), "rad", "wind going-to direction of the weather history, from North"
+            ),
         }
         self.inputs: dict = {}
 
@@ -136,6 +140,9 @@ class WeatherDriver:
         bus["weather_tp"] = tp
         bus["weather_wind_speed"] = float(h.at("wind_speed", t, self.wind_speed0))
         bus["weather_current_speed"] = float(p.sc[K.S_CUR_SPEED])
+        bus["weather_wind_direction"] = np.deg2rad(
+            float(h.at("wind_direction_deg", t, self.wind_direction0))
+        )
 
 
 def scenario_blocks(scenario, plant) -> list:
