@@ -9,7 +9,11 @@ peer: the ``thesis-study`` closed loop (every block on), as wall time per simula
 Prints a table, asserts nothing (target: all of it together under 10 % of the closed loop).
 First it times the wired blocks (:func:`wired`: each block's updates in a ``fault-line-break``
 run, as a share of that run's wall time).
-Run: ``python benchmarks/bench_supervision.py [--closed-loop-duration S] [--wired-duration S]``;
+First of all it runs the first ``--storm-duration`` seconds of ``hybrid-storm`` with the
+sea-state estimator added (:func:`storm`): its real-time factor against the same scenario
+with the fixed PID+RPD, and each block's share.
+Run: ``python benchmarks/bench_supervision.py [--closed-loop-duration S] [--wired-duration S]
+[--storm-duration S] [--storm-only]``;
 pin it to one core with ``taskset -c 0``.
 """
 
@@ -186,7 +190,35 @@ SUPERVISION_BLOCKS = (
     "tension_margins",
     "line_break_detector",
     "supervisor",
+    "sea_state_estimator",
 )
+
+
+def storm(duration: float) -> tuple[float, float, dict[str, float], float]:
+    """``hybrid-storm`` with the sea-state estimator added: its real-time factor, that of the
+    same scenario with the fixed PID+RPD (no supervisory blocks) run in this process, each
+    block's update wall time and the supervised run's wall time. [-, -, s, s]"""
+    from posmoor.scenario.loader import load_scenario
+    from posmoor.simulation.engine import Simulation
+
+    ov = [f"duration={duration}", "output.checkpoint_interval=1800.0"]
+    sea = "detection.sea_state={window: 1200.0, update_interval: 300.0}"
+    Simulation(load_scenario("hybrid-storm", ["duration=10", sea])).run()  # compile
+    fixed = Simulation(load_scenario("hybrid-storm", [*ov, "supervisor=null", "detection=null"]))
+    rtf_fixed = float(fixed.run().dataset.attrs["real_time_factor"])
+    sim = Simulation(load_scenario("hybrid-storm", [*ov, sea]))
+    spent: dict[str, float] = {}
+    for b in sim.blocks:
+        spent[b.name] = 0.0
+
+        def timed(t, bus, _f=b.update, _n=b.name):
+            t0 = time.perf_counter()
+            _f(t, bus)
+            spent[_n] += time.perf_counter() - t0
+
+        b.update = timed
+    ds = sim.run().dataset
+    return float(ds.attrs["real_time_factor"]), rtf_fixed, spent, float(ds.attrs["wall_time_s"])
 
 
 def wired(duration: float) -> tuple[dict[str, float], float]:
@@ -216,7 +248,23 @@ def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--closed-loop-duration", type=float, default=600.0, help="[s]")
     ap.add_argument("--wired-duration", type=float, default=600.0, help="[s]")
+    ap.add_argument("--storm-duration", type=float, default=3600.0, help="[s]; 0: skip")
+    ap.add_argument("--storm-only", action="store_true", help="only the hybrid-storm part")
     a = ap.parse_args(argv)
+    if a.storm_duration > 0:
+        rtf, rtf_fixed, spent_s, wall_s = storm(a.storm_duration)
+        print(
+            f"hybrid-storm, first {a.storm_duration:g} s, supervisor + sea-state estimator: "
+            f"{rtf:.0f}x real time (target >= 500x); fixed PID+RPD without the supervisory "
+            f"blocks, same process: {rtf_fixed:.0f}x; ratio {rtf / rtf_fixed:.2f}"
+        )
+        print("| block | wall [ms] | share of the run [%] |\n|---|---|---|")
+        for name, sec in spent_s.items():
+            print(f"| {name} | {sec * 1e3:.1f} | {100 * sec / wall_s:.2f} |")
+        sup = sum(spent_s.get(n, 0.0) for n in SUPERVISION_BLOCKS)
+        print(f"supervisory blocks together: {100 * sup / wall_s:.2f} % (target < 10 %)\n")
+        if a.storm_only:
+            return
     spent, wall = wired(a.wired_duration)
     print(f"wired fault-line-break (no break), {a.wired_duration:g} s: wall {wall:.2f} s")
     print("| block | wall [ms] | share of the run [%] |\n|---|---|---|")

@@ -10,8 +10,9 @@ PID+RPD, damping, passive and DP on 5 seeds), both through ``posmoor.batch`` (Da
 worker by default): a killed study resumes where it stopped, finished cases are kept.
 ``report`` reads every finished case's time series and writes
 ``OUT/figures/supervision/<plan>.json`` (per case and mean/spread per mode) and the figures
-beside it. Metrics per case: thruster fuel (the diesel-electric plant's fuel for the recorded
-thruster power, hotel load excluded) [t] and its split by mode; largest offset of CO from the
+beside it. Metrics per case: thruster fuel (what the recorded thruster power adds to the
+diesel-electric plant's fuel for the hotel load: ``fuel(P + hotel) - fuel(hotel)``, so a
+passive rig burns none) [t] and its split by mode; largest offset of CO from the
 mooring centre [m]; smallest line reliability index (thesis eq. 3.47, offline from the
 recorded fairlead tensions, :func:`posmoor.analysis.reliability_post.reliability_index`) [-];
 largest fairlead tension [N]; largest total thruster power as a share of installed [-]; time in
@@ -77,19 +78,30 @@ def case_metrics(ds: xr.Dataset, sc, mbl: np.ndarray | None, label: str, install
     if "power" in ds and sc.thrusters is not None:
         p = np.clip(np.nan_to_num(ds["power"].values), 0.0, None).sum(axis=1)
         pp = sc.thrusters.power_plant
-        fr = fuel_rate(p, pp.generators, pp.rating, pp.efficiency).kg_per_s
+        # the fuel the thrusters add to the hotel load's (passive: 0); the plant burning for
+        # the thrusters alone would charge idle generators to them (13.7 t/day at no thrust)
+        hotel = np.full_like(p, pp.hotel_load * pp.efficiency)
+        fr = (
+            fuel_rate(p + hotel, pp.generators, pp.rating, pp.efficiency).kg_per_s
+            - fuel_rate(hotel, pp.generators, pp.rating, pp.efficiency).kg_per_s
+        )
+        alone = fuel_rate(p, pp.generators, pp.rating, pp.efficiency).kg_per_s
         row["fuel_t"] = float(np.sum(fr * dt) / 1e3)
+        row["fuel_t_thrusters_alone"] = float(np.sum(alone * dt) / 1e3)
         row["fuel_t_by_mode"] = {
             m: float(np.sum((fr * dt)[names == m]) / 1e3) for m in dict.fromkeys(names.tolist())
         }
         row["power_max_share"] = float(p.max() / installed)
         row["power_mean_MW"] = float(p.mean() / 1e6)
     else:
-        row["fuel_t"] = 0.0
+        row["fuel_t"] = row["fuel_t_thrusters_alone"] = 0.0
         row["fuel_t_by_mode"] = {}
         row["power_max_share"] = 0.0
         row["power_mean_MW"] = 0.0
     row["fuel_t_per_day"] = row["fuel_t"] / (row["duration_h"] / 24.0)
+    row["fuel_t_per_day_thrusters_alone"] = row["fuel_t_thrusters_alone"] / (
+        row["duration_h"] / 24.0
+    )
     if "line_tension_fairlead" in ds and mbl is not None:
         ten = ds["line_tension_fairlead"]
         row["tension_max_MN"] = float(np.nanmax(ten.values) / 1e6)
@@ -117,7 +129,9 @@ def _summary(rows: list[dict]) -> dict:
     out = {}
     keys = (
         "fuel_t",
+        "fuel_t_thrusters_alone",
         "fuel_t_per_day",
+        "fuel_t_per_day_thrusters_alone",
         "offset_max_m",
         "reliability_index_min",
         "tension_max_MN",
