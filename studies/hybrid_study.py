@@ -190,8 +190,41 @@ def report(part: str, store: Path, out: Path) -> dict:
     path = out / "figures" / "supervision" / f"{ex.plan.name}.json"
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps(res, indent=1))
+    _summary_figure(res["summary"], ex.plan.name, path.with_suffix(".png"))
     print(json.dumps(res["summary"], indent=1))
     return res
+
+
+def _summary_figure(summary: dict, title: str, path: Path) -> None:
+    """Bars (mean, with the seeds' min-max) of fuel, max offset and power peak per mode."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    modes = list(summary)
+    panels = (
+        ("fuel_t_per_day", "thruster fuel [t/day]", 1.0),
+        ("offset_max_m", "max offset [m]", 1.0),
+        ("power_max_share", "max power / installed [%]", 100.0),
+        ("tension_max_MN", "max line tension [MN]", 1.0),
+    )
+    fig, axes = plt.subplots(1, len(panels), figsize=(3.2 * len(panels), 3.4))
+    for ax, (k, label, f) in zip(axes, panels, strict=True):
+        m = np.array([summary[x][k]["mean"] for x in modes]) * f
+        lo = np.array([summary[x][k]["min"] for x in modes]) * f
+        hi = np.array([summary[x][k]["max"] for x in modes]) * f
+        ok = np.isfinite(m)
+        x = np.arange(len(modes))
+        ax.bar(x[ok], m[ok], color=[f"C{i}" for i in x[ok]])
+        ax.errorbar(x[ok], m[ok], yerr=[m[ok] - lo[ok], hi[ok] - m[ok]], fmt="none", c="k")
+        ax.set_xticks(x, modes, rotation=30, ha="right")
+        ax.set_title(label, fontsize=10)
+    n = max(summary[x]["seeds"] for x in modes)
+    fig.suptitle(f"{title}: mean over up to {n} seeds (bars: min-max)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
 
 
 def _storm_figure(ds: xr.Dataset, path: Path) -> None:
