@@ -191,8 +191,53 @@ def report(part: str, store: Path, out: Path) -> dict:
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps(res, indent=1))
     _summary_figure(res["summary"], ex.plan.name, path.with_suffix(".png"))
+    path.with_suffix(".md").write_text(markdown_summary(res["summary"]))
     print(json.dumps(res["summary"], indent=1))
     return res
+
+
+def markdown_summary(summary: dict) -> str:
+    """The per-mode summary as a markdown table: mean +- sample std (min-max) over seeds."""
+
+    def cell(d: dict, f: float = 1.0, nd: int = 2) -> str:
+        m, sd, lo, hi = (d[k] * f for k in ("mean", "std", "min", "max"))
+        if not math.isfinite(m):
+            return "-"
+        if not math.isfinite(sd):
+            return f"{m:.{nd}f}"
+        return f"{m:.{nd}f} +- {sd:.{nd}f} ({lo:.{nd}f}-{hi:.{nd}f})"
+
+    rows = (
+        ("seeds", None),
+        ("thruster fuel [t]", ("fuel_t", 1.0, 1)),
+        ("thruster fuel [t/day]", ("fuel_t_per_day", 1.0, 1)),
+        ("max offset [m]", ("offset_max_m", 1.0, 1)),
+        ("min reliability index [-]", ("reliability_index_min", 1.0, 2)),
+        ("max line tension [MN]", ("tension_max_MN", 1.0, 2)),
+        ("max tension / MBL [-]", ("utilisation_max", 1.0, 3)),
+        ("max power / installed [%]", ("power_max_share", 100.0, 0)),
+        ("mean thruster power [MW]", ("power_mean_MW", 1.0, 1)),
+        ("switches", ("switches", 1.0, 1)),
+        ("shortest gap between switches [s]", ("switch_gap_min_s", 1.0, 0)),
+    )
+    modes = list(summary)
+    out = ["| | " + " | ".join(modes) + " |", "|---|" + "---|" * len(modes)]
+    for label, spec in rows:
+        if spec is None:
+            vals = [str(summary[m]["seeds"]) for m in modes]
+        else:
+            k, f, nd = spec
+            vals = [cell(summary[m][k], f, nd) for m in modes]
+        out.append(f"| {label} | " + " | ".join(vals) + " |")
+    hours = [
+        ", ".join(f"{k} {v:.2f}" for k, v in summary[m]["hours_in_mode"].items()) for m in modes
+    ]
+    out.append("| time in mode [h] | " + " | ".join(hours) + " |")
+    fuel = [
+        ", ".join(f"{k} {v:.2f}" for k, v in summary[m]["fuel_t_by_mode"].items()) for m in modes
+    ]
+    out.append("| fuel by mode [t] | " + " | ".join(fuel) + " |")
+    return "\n".join(out) + "\n"
 
 
 def _summary_figure(summary: dict, title: str, path: Path) -> None:
