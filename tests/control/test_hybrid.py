@@ -35,6 +35,7 @@ def dp_run():
     return _fixed("dp-assist", 900)
 
 
+@pytest.mark.slow  # shares the 15-minute dp-assist run
 def test_dp_assist_gains_are_its_own_design(dp_run):
     sc, sim, _ = dp_run
     ctl = next(b for b in sim.blocks if b.name == "controller")
@@ -51,6 +52,7 @@ def test_dp_assist_gains_are_its_own_design(dp_run):
     assert np.all(np.diag(d.pid.Kp) > np.diag(ctl.inner.design.pid.Kp))
 
 
+@pytest.mark.slow
 def test_dp_assist_holds_the_mean_load_with_thrust(dp_run):
     sc, _, ds = dp_run
     assert np.all(ds["mode"].values == MODES.index("dp-assist"))
@@ -168,3 +170,16 @@ def test_compare_tabulates_the_supervisor_against_a_fixed_mode(tmp_path):
     assert pid["tension_max"] <= np.nanmax(ten) / 1e3 + 1e-9
     paths = write_comparison(rows, tmp_path)
     assert "Time in damping" in paths["markdown"].read_text()
+
+
+def test_bad_mode_law_settings_are_refused_with_the_field():
+    with pytest.raises(ScenarioError, match="dp_assist.periods.*surge"):
+        load_scenario("thesis-study", ["supervisor={dp_assist: {periods: [0.5, 70.0, 60.0]}}"])
+    with pytest.raises(ScenarioError, match="damping_gain"):
+        load_scenario("thesis-study", ["supervisor={damping_gain: 0.0}"])
+    # a dp-assist period longer than the moored one (K_p < 0) is refused when built
+    sc = load_scenario(
+        "thesis-study", ["duration=10", "supervisor={dp_assist: {periods: [400.0, 70.0, 60.0]}}"]
+    )
+    with pytest.raises(ScenarioError, match="period"):
+        Simulation(sc)

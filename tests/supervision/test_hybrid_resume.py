@@ -7,6 +7,7 @@ from __future__ import annotations
 import json
 
 import numpy as np
+import pytest
 
 from posmoor import __version__
 from posmoor.scenario.loader import load_scenario
@@ -25,6 +26,7 @@ HYBRID = [
 ]
 
 
+@pytest.mark.slow  # three closed-loop runs of up to 10 minutes (about 1 min)
 def test_hybrid_run_stopped_and_resumed_equals_the_uninterrupted_run(tmp_path):
     sc = load_scenario("thesis-study", HYBRID)
     ref = Simulation(sc).run()

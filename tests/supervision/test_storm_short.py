@@ -20,6 +20,9 @@ SHORT = [
 ]
 
 
+pytestmark = pytest.mark.slow  # two 25-minute closed-loop runs (about 1 min)
+
+
 @pytest.fixture(scope="module")
 def runs():
     res = run_variants("hybrid-storm", ["supervisor", "pid:supervisor=null"], SHORT)
