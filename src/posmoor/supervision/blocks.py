@@ -290,6 +290,9 @@ PROVIDES = {
     "mode": "the supervisor (supervisor: with rules)",
     "line_break_statistic": "the model-based line-break detector (detection.line_break_residual, "
     "with an observer)",
+    "hs": "the sea-state estimator (detection.sea_state, sensors.position)",
+    "tp": "the sea-state estimator (detection.sea_state, sensors.position)",
+    "wave_direction": "the sea-state estimator (detection.sea_state, sensors.position)",
 }
 
 
@@ -324,6 +327,10 @@ def scenario_blocks(scenario, plant) -> list:
         from posmoor.supervision.recovery import recovery_block
 
         blocks.append(recovery_block(det, plant, h_est))
+    if det.sea_state is not None:  # the sea-state estimator (hybrid lane)
+        from posmoor.supervision.seastate import sea_state_block
+
+        blocks.append(sea_state_block(det.sea_state, scenario, plant))
     if sup is not None:
         blocks.append(SupervisorBlock(sup, sup.sample_time))
     return blocks
