@@ -2,7 +2,7 @@
 without the reconfiguration.
 
 *Reconfigured*: the built-in ``fault-line-break``: the detector's ``lines_broken`` moves the
-supervisor to reliability (the PID holds the rig) and ``detection.recovery`` switches the
+supervisor to dp-assist (the thrusters take the mean load off the remaining lines) and ``detection.recovery`` switches the
 observer, the PID gains and the detector to the reduced mooring. *Not reconfigured*: the same
 detector raises the same alarm, but nothing acts on it (``detection.recovery: false`` and no
 supervisor rule on ``lines_broken``). *Models only*: recovery off, the supervisor rule kept

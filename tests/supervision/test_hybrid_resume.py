@@ -30,13 +30,16 @@ HYBRID = [
 def test_hybrid_run_stopped_and_resumed_equals_the_uninterrupted_run(tmp_path):
     sc = load_scenario("thesis-study", HYBRID)
     ref = Simulation(sc).run()
-    calls = [0]
+    now = [0.0]  # stop at a simulated time: chunks are not steps (in-chunk samples)
 
-    def stop() -> bool:
-        calls[0] += 1
-        return calls[0] == 2000  # about t = 400 s: after the switch, mid-window
+    def progress(t: float, duration: float) -> None:
+        now[0] = t
 
-    part = Simulation(sc).run(checkpoint=CheckpointWriter(tmp_path, sc, __version__), stop=stop)
+    part = Simulation(sc).run(
+        checkpoint=CheckpointWriter(tmp_path, sc, __version__),
+        progress=progress,
+        stop=lambda: now[0] > 400.0,  # after the switch, mid-window
+    )
     assert not part.completed
     man = read_manifest(tmp_path)
     res = Simulation(sc).run(

@@ -97,7 +97,7 @@ def test_line_break_without_load_cells_detected_within_60_s_and_isolated(broken_
     assert np.all(mask[t < t_iso] == 0) and mask[-1, 0] == 1 and mask[-1, 1:].sum() == 0
     # the supervisor escalates at the detection, before the isolation has named the line
     mode = ds["mode"].values
-    assert np.all(mode[(t > t_det + 1e-6)] == MODES.index("reliability"))
+    assert np.all(mode[(t > t_det + 1e-6)] == MODES.index("dp-assist"))
     assert ds.line_break_statistic.values[t < BREAK_AT].max() < 1.0
 
 

@@ -36,4 +36,4 @@ def test_fault_line_break_detected_and_escalated():
     alarms = [(t, m) for t, m in events if m.startswith("alarm")]
     assert len(alarms) == 1 and "line 1 broken" in alarms[0][1]
     assert 0.0 < alarms[0][0] - 500.0 < 2.0
-    assert ds["mode"].values[-1] == MODES.index("reliability")
+    assert ds["mode"].values[-1] == MODES.index("dp-assist")

@@ -91,7 +91,7 @@ supervisor:
     - {signal: mean_env_load, comparison: ">", threshold: 3.0e6, hysteresis: 3.0e5, mode: positioning}
     - {signal: offset, comparison: ">", threshold: 15.0, hysteresis: 3.0, mode: positioning}
     - {signal: tension_margin_min, comparison: "<", threshold: 0.45, hysteresis: 0.05, mode: reliability}
-    - {signal: lines_broken, comparison: ">=", threshold: 1, mode: reliability, immediate: true}
+    - {signal: lines_broken, comparison: ">=", threshold: 1, mode: dp-assist, immediate: true}  # the thrusters take the mean load off the remaining lines
     - {signal: tension_margin_min, comparison: "<", threshold: 0.2, hysteresis: 0.05, mode: dp-assist, immediate: true}
 thrusters:
   enabled: true

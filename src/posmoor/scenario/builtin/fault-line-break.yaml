@@ -97,7 +97,7 @@ supervisor:
     - {signal: mean_env_load, comparison: ">", threshold: 1.5e6, hysteresis: 2.0e5, mode: damping}
     - {signal: mean_env_load, comparison: ">", threshold: 3.0e6, hysteresis: 3.0e5, mode: positioning}
     - {signal: offset, comparison: ">", threshold: 15.0, hysteresis: 3.0, mode: positioning}
-    - {signal: lines_broken, comparison: ">=", threshold: 1, mode: reliability, immediate: true}
+    - {signal: lines_broken, comparison: ">=", threshold: 1, mode: dp-assist, immediate: true}  # the thrusters take the mean load off the remaining lines
     - {signal: offset, comparison: ">", threshold: 30.0, hysteresis: 5.0, mode: dp-assist, immediate: true}
 thrusters:
   enabled: true
