@@ -2,11 +2,11 @@
 without the reconfiguration.
 
 *Reconfigured*: the built-in ``fault-line-break``: the detector's ``lines_broken`` moves the
-supervisor to dp-assist (the thrusters take the mean load off the remaining lines) and ``detection.recovery`` switches the
-observer, the PID gains and the detector to the reduced mooring. *Not reconfigured*: the same
-detector raises the same alarm, but nothing acts on it (``detection.recovery: false`` and no
-supervisor rule on ``lines_broken``). *Models only*: recovery off, the supervisor rule kept
-(what the model switch alone adds).
+supervisor to dp-assist (the thrusters take the mean load off the remaining lines) and
+``detection.recovery`` switches the observer, the PID gains and the detector to the reduced
+mooring. *Not reconfigured*: the same detector raises the same alarm, but nothing acts on it
+(``detection.recovery: false`` and no supervisor rule on ``lines_broken``). *Models only*:
+recovery off, the supervisor rule kept (what the model switch alone adds).
 
 Usage: ``PYTHONPATH=src python3 studies/recovery_pays.py [OUT_DIR] [SEEDS...]``
 Writes ``OUT_DIR/recovery_pays.json`` (per sea and seed: worst remaining line's max tension

@@ -294,7 +294,10 @@ class ConsoleSession:
             )
             if supervised:  # the hybrid controller has every mode of the supervisor
                 modes = tuple(MODES)
-        tick = sc.dt * max(1, round(0.2 / sc.dt))
+        # Operator commands reach the loop every 0.4 s of simulated time: a tick at every plant
+        # step cut the compiled chunks 5x more often than the blocks do (console cost at full
+        # speed +24 %; at 0.4 s +5.5 %, benchmarks/bench_console.py).
+        tick = sc.dt * max(1, round(0.4 / sc.dt))
         posref = sc.sensors is not None
         plant = build_plant(sc, int(round(sc.duration / sc.dt)))
         n_thr = 0
