@@ -196,6 +196,22 @@ SUPERVISION_BLOCKS = (
 )
 
 
+def _time_blocks(sim) -> dict[str, float]:
+    """Wrap every block's ``update`` of ``sim`` to add its wall time [s] to the returned
+    dict (by block name) while the run goes."""
+    spent: dict[str, float] = {}
+    for b in sim.blocks:
+        spent[b.name] = 0.0
+
+        def timed(t, bus, _f=b.update, _n=b.name):
+            t0 = time.perf_counter()
+            _f(t, bus)
+            spent[_n] += time.perf_counter() - t0
+
+        b.update = timed
+    return spent
+
+
 def storm(duration: float) -> tuple[float, float, dict[str, float], float]:
     """``hybrid-storm`` with the sea-state estimator added: its real-time factor, that of the
     same scenario with the fixed PID+RPD (no supervisory blocks) run in this process, each
@@ -209,16 +225,7 @@ def storm(duration: float) -> tuple[float, float, dict[str, float], float]:
     fixed = Simulation(load_scenario("hybrid-storm", [*ov, "supervisor=null", "detection=null"]))
     rtf_fixed = float(fixed.run().dataset.attrs["real_time_factor"])
     sim = Simulation(load_scenario("hybrid-storm", [*ov, sea]))
-    spent: dict[str, float] = {}
-    for b in sim.blocks:
-        spent[b.name] = 0.0
-
-        def timed(t, bus, _f=b.update, _n=b.name):
-            t0 = time.perf_counter()
-            _f(t, bus)
-            spent[_n] += time.perf_counter() - t0
-
-        b.update = timed
+    spent = _time_blocks(sim)
     ds = sim.run().dataset
     return float(ds.attrs["real_time_factor"]), rtf_fixed, spent, float(ds.attrs["wall_time_s"])
 
@@ -232,16 +239,7 @@ def wired(duration: float) -> tuple[dict[str, float], float]:
     sc = load_scenario("fault-line-break", [f"duration={duration}", "mooring.failures=[]"])
     Simulation(load_scenario("fault-line-break", ["duration=10"])).run()  # compile
     sim = Simulation(sc)
-    spent: dict[str, float] = {}
-    for b in sim.blocks:
-        spent[b.name] = 0.0
-
-        def timed(t, bus, _f=b.update, _n=b.name):
-            t0 = time.perf_counter()
-            _f(t, bus)
-            spent[_n] += time.perf_counter() - t0
-
-        b.update = timed
+    spent = _time_blocks(sim)
     res = sim.run()
     return spent, float(res.dataset.attrs["wall_time_s"])
 
@@ -266,16 +264,7 @@ def wired_fdi(duration: float) -> tuple[dict[str, float], float]:
     ]
     Simulation(load_scenario("fault-reference", ov[1:] + ["duration=10"])).run()  # compile
     sim = Simulation(load_scenario("fault-reference", ov))
-    spent: dict[str, float] = {}
-    for b in sim.blocks:
-        spent[b.name] = 0.0
-
-        def timed(t, bus, _f=b.update, _n=b.name):
-            t0 = time.perf_counter()
-            _f(t, bus)
-            spent[_n] += time.perf_counter() - t0
-
-        b.update = timed
+    spent = _time_blocks(sim)
     res = sim.run()
     return spent, float(res.dataset.attrs["wall_time_s"])
 

@@ -26,6 +26,7 @@ from posmoor.simulation.checkpoint import (
     snapshot_state,
 )
 from posmoor.simulation.engine import Simulation
+from tests.stopping import stop_past
 
 PASSIVE = ["duration=1000", "output.checkpoint_interval=100", "waves.n_components=64"]
 # closed loop with every kind of event state: a scheduled line break, a frozen and a lossy
@@ -53,17 +54,6 @@ def _stop_after(n_calls: int):
     return stop
 
 
-def _stop_past(t_stop: float):
-    """``(progress, stop)``: stop at the first chunk end past ``t_stop`` [s] of simulated time
-    (chunks are not steps: blocks run on in-chunk samples do not cut them)."""
-    now = [0.0]
-
-    def progress(t: float, duration: float) -> None:
-        now[0] = t
-
-    return progress, lambda: now[0] > t_stop
-
-
 def _assert_identical(a, b) -> None:
     assert list(a.data_vars) == list(b.data_vars)
     for v in a.data_vars:
@@ -78,7 +68,7 @@ def _interrupt_and_resume(sc, tmp_path, n_calls, t_stop=None):
     if t_stop is None:
         part = sim.run(checkpoint=writer, stop=_stop_after(n_calls))
     else:
-        progress, stop = _stop_past(t_stop)
+        progress, stop = stop_past(t_stop)
         part = sim.run(checkpoint=writer, stop=stop, progress=progress)
     assert not part.completed
     man = read_manifest(tmp_path)

@@ -12,6 +12,7 @@ import pytest
 from posmoor.errors import ScenarioError
 from posmoor.scenario.loader import load_scenario
 from posmoor.simulation.engine import Simulation
+from tests.stopping import stop_past
 
 T0, RATE = 300.0, 0.05  # drift-off start [s] and speed [m/s]
 DRIFT = (
@@ -124,15 +125,9 @@ def test_resume_across_the_exclusion_and_a_monitored_trip(tmp_path):
         ],
     )
     ref = Simulation(sc).run()
-    now = [0.0]  # stop at a simulated time: chunks are not steps (in-chunk samples)
-
-    def progress(t: float, duration: float) -> None:
-        now[0] = t
-
+    progress, stop = stop_past(340.0)
     part = Simulation(sc).run(
-        checkpoint=CheckpointWriter(tmp_path, sc, __version__),
-        progress=progress,
-        stop=lambda: now[0] > 340.0,
+        checkpoint=CheckpointWriter(tmp_path, sc, __version__), progress=progress, stop=stop
     )
     assert not part.completed
     man = read_manifest(tmp_path)

@@ -13,6 +13,7 @@ from posmoor import __version__
 from posmoor.scenario.loader import load_scenario
 from posmoor.simulation.checkpoint import CheckpointWriter, read_manifest
 from posmoor.simulation.engine import Simulation
+from tests.stopping import stop_past
 
 HYBRID = [
     "duration=600",
@@ -30,15 +31,9 @@ HYBRID = [
 def test_hybrid_run_stopped_and_resumed_equals_the_uninterrupted_run(tmp_path):
     sc = load_scenario("thesis-study", HYBRID)
     ref = Simulation(sc).run()
-    now = [0.0]  # stop at a simulated time: chunks are not steps (in-chunk samples)
-
-    def progress(t: float, duration: float) -> None:
-        now[0] = t
-
+    progress, stop = stop_past(400.0)  # after the switch, mid-window
     part = Simulation(sc).run(
-        checkpoint=CheckpointWriter(tmp_path, sc, __version__),
-        progress=progress,
-        stop=lambda: now[0] > 400.0,  # after the switch, mid-window
+        checkpoint=CheckpointWriter(tmp_path, sc, __version__), progress=progress, stop=stop
     )
     assert not part.completed
     man = read_manifest(tmp_path)

@@ -12,6 +12,7 @@ from posmoor.errors import ScenarioError
 from posmoor.scenario.loader import load_scenario
 from posmoor.simulation.engine import Simulation
 from posmoor.simulation.plant import build_plant
+from tests.stopping import stop_past
 
 BREAK_AT = 1400.0
 
@@ -118,15 +119,9 @@ def test_detection_isolation_and_recovery_resume(tmp_path):
     ev = json.loads(ref.dataset.attrs["events"])
     t_det = next(t for t, m in ev if m.startswith("detection"))
     t_rec = next(t for t, m in ev if m.startswith("recovery"))
-    now = [0.0]  # stop at a simulated time: chunks are not steps (in-chunk samples)
-
-    def progress(t: float, duration: float) -> None:
-        now[0] = t
-
+    progress, stop = stop_past(t_det + 1.0)
     part = Simulation(sc).run(
-        checkpoint=CheckpointWriter(tmp_path, sc, __version__),
-        progress=progress,
-        stop=lambda: now[0] > t_det + 1.0,
+        checkpoint=CheckpointWriter(tmp_path, sc, __version__), progress=progress, stop=stop
     )
     assert not part.completed
     man = read_manifest(tmp_path)
