@@ -99,6 +99,7 @@ def mark_time_axes(ax: Axes, ds: xr.Dataset, label: bool = False) -> None:
         ax.axvline(
             t0 + ramp, color="0.45", ls=":", lw=1.0, label="end of the load ramp" if label else None
         )
+    t1 = float(ds["time"].values[-1]) if ds["time"].size else t0
     for k, (te, text) in enumerate(_events(ds)):
         # a figure label, not the log: without the values in brackets, at most 70 characters
         # (a long alarm text once squeezed the axes to nothing)
@@ -106,15 +107,20 @@ def mark_time_axes(ax: Axes, ds: xr.Dataset, label: bool = False) -> None:
         text = text if len(text) <= 70 else text[:67] + "..."
         ax.axvline(te, color="tab:red", ls="--", lw=1.0, label=text if label else None)
         if label:
+            # in the right half the text goes left of its line, so it stays inside the axes;
+            # kept out of the layout (a label running past the figure squeezed the axes)
+            right = t1 > t0 and (te - t0) / (t1 - t0) > 0.5
             ax.annotate(
                 text,
                 (te, 1.0),
                 xycoords=("data", "axes fraction"),
-                xytext=(3, -10 - 10 * k),
+                xytext=(-3 if right else 3, -10 - 10 * k),
                 textcoords="offset points",
+                ha="right" if right else "left",
                 fontsize=7,
                 color="tab:red",
-            )
+                annotation_clip=False,
+            ).set_in_layout(False)
 
 
 def plot_timeseries(ds: xr.Dataset, variable: str = "eta") -> Figure:
@@ -526,7 +532,9 @@ def plot_thrusters(ds: xr.Dataset) -> Figure:
         mark_time_axes(ax, ds, label=ax is axes[0])
         ax.set_ylabel(f"{name} [{unit}]")
         ax.grid(True, alpha=0.3)
-        ax.legend(loc="upper right", fontsize=7, ncol=4)
+        # beside the axes: with the start-up, ramp and event entries a legend inside covered
+        # the traces and ran past the figure's left edge
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7)
     axes[-1].set_xlabel("time [s]")
     fig.suptitle(f"{run_title(ds)}\nthrust and power per thruster")
     return fig
