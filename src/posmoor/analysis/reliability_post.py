@@ -1,6 +1,6 @@
 """Offline reliability index of each mooring line from a results dataset's fairlead tensions.
 
-Thesis eq. 3.47 with the extreme's scatter (:mod:`posmoor.guidance.reliability`) over a moving
+Thesis eq. 3.47 with the extreme's scatter (:mod:`posmoor.mooring.reliability`) over a moving
 window, by the same statistics as the online setpoint-chasing block, so that runs with and
 without the block are compared on one measure (posmoor issue 7).
 """
@@ -14,13 +14,13 @@ import numpy as np
 import xarray as xr
 from numpy.typing import ArrayLike
 
-from posmoor.analysis.extremes import (
+from posmoor.mooring.reliability import reliability_index as _index
+from posmoor.stats.extremes import (
     STORM_DURATION,
     MovingWindowExtremes,
     extreme_by_gust_factor,
     gust_factor,
 )
-from posmoor.guidance.reliability import reliability_index as _index
 
 __all__ = ["reliability_index", "window_statistics"]
 
@@ -82,7 +82,7 @@ def reliability_index(
 
         delta_i = (T_c,i - T_i - D_i) / sqrt((cov T_c,i)^2 + sigma_ex,i^2)     (eq. 3.47 + scatter)
 
-    (``guidance.reliability.reliability_index``), the index the chasing block computes online
+    (``mooring.reliability.reliability_index``), the index the chasing block computes online
     from the same window (with its defaults for the keyword values here). A window holding a
     sample of a broken line (tension below ``broken_below``) gives NaN for that line.
 

@@ -1,7 +1,7 @@
 """Optimal setpoint chasing on a structural reliability criterion (thesis sec. 3.7, eq. 3.45-3.50).
 
 Fang and Blanke (2011) and Fang et al. (2013): move the position (and heading) setpoint so that
-the reliability indices of the lines (eq. 3.47, :mod:`posmoor.guidance.reliability`) meet their
+the reliability indices of the lines (eq. 3.47, :mod:`posmoor.mooring.reliability`) meet their
 target, from the tensions linearised about the present working point; errata 21 re-derived.
 
 The package is split along its seams: :mod:`.config` (the scenario section),

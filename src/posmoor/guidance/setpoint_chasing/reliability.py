@@ -14,10 +14,10 @@ from numpy.typing import ArrayLike, NDArray
 from posmoor.analysis.extremes import (
     MIN_PEAKS,
 )
-from posmoor.guidance.reliability import reliability_index
 from posmoor.guidance.setpoint_chasing.config import (
     SetpointChasingConfig,
 )
+from posmoor.mooring.reliability import reliability_index
 from posmoor.mooring.system import MooringSystem
 
 Array = NDArray[np.float64]

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from posmoor.analysis.extremes import (
+from posmoor.stats.extremes import (
     EULER_GAMMA,
     MIN_CYCLES,
     MIN_PEAKS,

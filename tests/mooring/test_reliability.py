@@ -5,17 +5,17 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from posmoor.analysis.extremes import (
-    Gumbel,
-    MovingWindowExtremes,
-    fit_weibull_series,
-    gust_factor,
-)
-from posmoor.guidance.reliability import (
+from posmoor.mooring.reliability import (
     line_reliability_indices,
     reliability_index,
     reliability_index_gumbel,
     reliability_index_gust,
+)
+from posmoor.stats.extremes import (
+    Gumbel,
+    MovingWindowExtremes,
+    fit_weibull_series,
+    gust_factor,
 )
 
 DT = 0.5  # [s]
