@@ -13,8 +13,8 @@ from __future__ import annotations
 import argparse
 import sys
 
-from posmoor.vessel.builtin import VESSEL_DIR as OUT
-from posmoor.vessel.builtin import build
+from posmoor.scenario.builtin_vessels import VESSEL_DIR as OUT
+from posmoor.scenario.builtin_vessels import build
 from posmoor.vessel.io import save_vessel
 
 

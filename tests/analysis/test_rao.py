@@ -5,8 +5,9 @@ import numpy as np
 import pytest
 from scipy import signal
 
-from posmoor.analysis.rao import h1_estimate, rao, response_spectrum_from_rao, scenario_rao
+from posmoor.analysis.rao import h1_estimate, rao, response_spectrum_from_rao
 from posmoor.hydro.database import HydroDatabase
+from posmoor.simulation.rao import scenario_rao
 
 
 def _one_dof_db(m_a: float, b: float, c: float, x: float) -> HydroDatabase:
@@ -89,7 +90,7 @@ def test_default_scenario_rao_limits_and_moored_period(default_rao):
 def test_controller_impedance_is_the_closed_loop_pid_and_rpd(default_rao):
     import dataclasses
 
-    from posmoor.analysis.rao import controller_impedance
+    from posmoor.control.impedance import controller_impedance
     from posmoor.simulation.stability import analyse_scenario
 
     sc, ds0 = default_rao

@@ -32,7 +32,7 @@ def _after(res):
 
 
 def test_compare_metrics_skip_the_startup(run):
-    from posmoor.control.compare import variant_metrics
+    from posmoor.studies.compare import variant_metrics
 
     ds, keep = _after(run)
     row = variant_metrics(run)

@@ -135,7 +135,7 @@ def test_reliability_without_catenary_lines_is_refused():
 
 
 def test_compare_tabulates_the_supervisor_against_a_fixed_mode(tmp_path):
-    from posmoor.control.compare import (
+    from posmoor.studies.compare import (
         HYBRID_METRICS,
         comparison_table,
         run_variants,

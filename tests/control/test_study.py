@@ -14,11 +14,11 @@ import pytest
 from posmoor.analysis.linear import LinearSystem
 from posmoor.analysis.spectra import response_spectrum
 from posmoor.control.blocks import design_control
-from posmoor.control.compare import run_variants
 from posmoor.control.stability import StabilityModel
 from posmoor.scenario.loader import load_scenario
 from posmoor.simulation.engine import build_plant
-from posmoor.vessel.scaling import scale_scenario
+from posmoor.simulation.scaling import scale_scenario
+from posmoor.studies.compare import run_variants
 
 FULL = ["duration=1500", "output.interval=0.8"]
 LINEAR = {"type": "linear", "natural_periods": {"surge": 166.4, "sway": 157.6, "yaw": 139.2}}

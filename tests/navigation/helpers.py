@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import posmoor
 from posmoor.scenario.models import Scenario
-from posmoor.vessel.scaling import scale_scenario
+from posmoor.simulation.scaling import scale_scenario
 
 LINEAR = {"type": "linear", "natural_periods": {"surge": 166.4, "sway": 157.6, "yaw": 139.2}}
 

@@ -11,13 +11,13 @@ import numpy as np
 import pytest
 
 import posmoor
-from posmoor.analysis.rao import scenario_rao
 from posmoor.errors import ScenarioError
 from posmoor.hydro import load_database, save
 from posmoor.hydro.cummins import harmonic_fit
 from posmoor.hydro.radiation import fit_radiation
 from posmoor.simulation.engine import Simulation
 from posmoor.simulation.plant import _low_frequency_added_mass
+from posmoor.simulation.rao import scenario_rao
 from posmoor.vessel.io import load_vessel
 
 

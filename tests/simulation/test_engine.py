@@ -10,7 +10,7 @@ from posmoor.analysis.decay import decay_analysis
 from posmoor.hydro.loads import wave_loads_kernel
 from posmoor.signals import U_LOAD6, Signal
 from posmoor.simulation.engine import Simulation, SimulationDiverged
-from posmoor.vessel.scaling import scale_scenario
+from posmoor.simulation.scaling import scale_scenario
 
 CALM = ["waves.spectrum=none", "wind.speed=0", "current.speed=0"]
 # the thesis's linear slot, tuned to Table 4.3 x 10 (errata 13)

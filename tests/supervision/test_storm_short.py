@@ -8,7 +8,7 @@ import json
 import numpy as np
 import pytest
 
-from posmoor.control.compare import comparison_table, run_variants
+from posmoor.studies.compare import comparison_table, run_variants
 
 SHORT = [
     "duration=1500",

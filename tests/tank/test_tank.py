@@ -204,7 +204,7 @@ def test_given_sea_is_the_engine_sea(rig):
     from posmoor.errors import ScenarioError
     from posmoor.scenario.models import Scenario
     from posmoor.simulation.engine import simulate
-    from posmoor.vessel.scaling import scale_scenario
+    from posmoor.simulation.scaling import scale_scenario
 
     sc, _, _ = rig
     rng = np.random.default_rng(3)

@@ -13,11 +13,11 @@ import pytest
 from posmoor.scenario.loader import load_scenario
 from posmoor.signals import U_LOAD6, Signal
 from posmoor.simulation.engine import Simulation
+from posmoor.simulation.scaling import scale_scenario
 from posmoor.thrusters.allocation import configuration_matrix
 from posmoor.thrusters.azimuth import wrap_pi
 from posmoor.thrusters.blocks import build_blocks, fuel_summary
 from posmoor.thrusters.config import ThrustersConfig, scale_thrusters_config
-from posmoor.vessel.scaling import scale_scenario
 
 CALM = ["waves.spectrum=none", "wind.speed=0", "current.speed=0"]
 # the linear slot (thesis Table 4.3 x 10), whose stiffness G_mo gives the static offsets

@@ -3,7 +3,7 @@
 import numpy as np
 
 import posmoor
-from posmoor.vessel.scaling import scale_scenario
+from posmoor.simulation.scaling import scale_scenario
 
 OV = [
     "waves.spectrum=none",

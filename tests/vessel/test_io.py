@@ -116,7 +116,7 @@ def test_other_boundary_errors(tmp_path):
 
 
 def test_builtin_files_are_what_tools_make_vessels_generates():
-    from posmoor.vessel.builtin import VESSEL_DIR, build
+    from posmoor.scenario.builtin_vessels import VESSEL_DIR, build
 
     for name, data in build().items():
         on_disk = yaml.safe_load((VESSEL_DIR / f"{name}.yaml").read_text(encoding="utf-8"))

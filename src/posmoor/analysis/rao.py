@@ -8,6 +8,8 @@ Piersol 2010 ch. 6) estimates RAOs from measured or simulated irregular-wave rec
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.signal import coherence, csd, welch
@@ -136,142 +138,38 @@ def h1_estimate(
 
 
 def controller_impedance(model, omega: ArrayLike) -> CArray:
-    """Z(omega) of the linearised PID + roll-pitch damping: tau_6 = -Z eta (per e^{i omega t}).
+    """Deprecated here: use :func:`posmoor.control.impedance.controller_impedance`.
 
-    From the controller of :func:`posmoor.control.stability.closed_loop` (true states):
-    tau_h = -(K_p + i omega K_d + K_i / (i omega)) eta_h + (i omega D_rpd + (i omega)^2 K_acc
-    / (1 + i omega T_f)) [phi, theta], applied through the deep-thruster map.
-
-    Parameters
-    ----------
-    model : posmoor.control.stability.StabilityModel
-    omega : array_like
-        [rad/s], > 0.
-
-    Returns
-    -------
-    (nw, 6, 6) complex array
-        [N/m, N/rad, ...]
+    The controller's impedance is control design (issue 10's layers); this forwarder warns and
+    goes in the release after next.
     """
-    from posmoor.control.pid import H as HDOF
-    from posmoor.control.rpd import deep_thruster_map
+    warnings.warn(
+        "posmoor.analysis.rao.controller_impedance moved to posmoor.control.impedance; the old "
+        "name goes in the release after next",
+        DeprecationWarning,
+        stacklevel=2,
+    )
+    from posmoor.simulation.rao import controller_impedance as impedance
 
-    w = np.atleast_1d(np.asarray(omega, float))
-    s = 1j * w[:, None, None]
-    B6 = deep_thruster_map(model.l_z)
-    Sh = np.zeros((3, 6))
-    Sh[[0, 1, 2], list(HDOF)] = 1.0
-    Spq = np.zeros((2, 6))
-    Spq[[0, 1], [3, 4]] = 1.0
-    pid = (model.Kp + s * model.Kd + model.Ki / s) @ Sh
-    rpd = s * model.D_rpd
-    if model.K_acc is not None:
-        rpd = rpd + s**2 * model.K_acc / (1.0 + s * model.acc_filter_time)
-    return B6 @ (pid - rpd @ Spq)
+    return impedance(model, omega)
 
 
-def scenario_rao(
-    scenario,
-    omega: ArrayLike | None = None,
-    controller: bool = False,
-    added_mass: str = "database",
-):
-    """RAOs of the moored rig of a scenario and the response spectra in its sea state.
+def scenario_rao(scenario, *args, **kwargs):
+    """Deprecated here: use :func:`posmoor.simulation.rao.scenario_rao` (same arguments).
 
-    The database gives A(omega), B(omega) and X(omega, beta); the vessel file its M_RB, its
-    (calibrated) restoring G and linear damping D_L (viscous, added to B(omega)); the mooring
-    enters linearised about the still-water position (G_mo, D_mo, as for ``posmoor
-    stability``), the controller optionally (``controller``; true states, no wave filter, so
-    it overstates the feedback at wave frequency). Long-crested sea at the scenario's heading
-    relative to the rig's initial yaw. ``added_mass = "vessel"`` uses the vessel file's
-    constant (calibrated) M_A instead of A(omega): the RAO of the time-domain plant as it is.
-
-    Returns
-    -------
-    xarray.Dataset
-        ``rao`` amplitude [m/m, rad/m], ``rao_phase`` [rad], ``wave_spectrum`` [m^2 s/rad],
-        ``response_spectrum`` [m^2 s/rad, rad^2 s/rad], ``significant_response`` (4 sqrt m0)
-        [m, rad]; coordinates omega [rad/s], dof.
-
-    Raises
-    ------
-    ValueError
-        The scenario has no hydrodynamic database (``hydro``) or no sea (``waves``).
+    The RAO of a whole scenario builds its vessel and closed-loop model through the engine, so
+    it sits at the engine's level (issue 10); this forwarder warns and goes in the release after
+    next.
     """
-    import xarray as xr
+    warnings.warn(
+        "posmoor.analysis.rao.scenario_rao moved to posmoor.simulation.rao; the old name goes "
+        "in the release after next",
+        DeprecationWarning,
+        stacklevel=2,
+    )
+    from posmoor.simulation.rao import scenario_rao as rao_of_scenario
 
-    from posmoor.environment.spectra import make_spectrum
-    from posmoor.simulation.engine import resolve_vessel_and_database
-    from posmoor.simulation.stability import analyse_scenario
-
-    if added_mass not in ("database", "vessel"):
-        raise ValueError(f"added_mass = {added_mass!r}; allowed: 'database' or 'vessel'")
-    if scenario.waves.spectrum == "none" or scenario.waves.hs <= 0:
-        raise ValueError(
-            f"waves.spectrum = {scenario.waves.spectrum!r}, waves.hs = {scenario.waves.hs!r}: "
-            "the RAO needs a sea state (a spectrum other than 'none' and hs > 0)"
-        )
-    vessel, db = resolve_vessel_and_database(scenario)
-    if db is None:
-        raise ValueError("hydro: the scenario's vessel has no hydrodynamic database")
-    _, model = analyse_scenario(scenario)
-    w = (
-        np.linspace(max(db.omega[0], 0.02), db.omega[-1], 400)
-        if omega is None
-        else np.asarray(omega, float)
-    )
-    beta = np.deg2rad(scenario.waves.direction_deg - scenario.initial.angles_deg[2])
-    Z = controller_impedance(model, w) if controller else None
-    r = rao(
-        db,
-        vessel.M_RB,
-        w,
-        float(beta),
-        damping_extra=vessel.D_L + model.D_mo,
-        restoring=vessel.G,
-        restoring_extra=model.G_mo,
-        impedance_extra=Z,
-        added_mass=vessel.M_A if added_mass == "vessel" else None,
-    )
-    S = make_spectrum(
-        scenario.waves.spectrum, scenario.waves.hs, scenario.waves.tp, scenario.waves.gamma
-    )(w)
-    Sr = response_spectrum_from_rao(r, S)
-    sig = 4.0 * np.sqrt(np.trapezoid(Sr, w, axis=0))
-    dof = ["surge", "sway", "heave", "roll", "pitch", "yaw"]
-    unit = ["m/m", "m/m", "m/m", "rad/m", "rad/m", "rad/m"]
-    return xr.Dataset(
-        {
-            "rao": (
-                ("omega", "dof"),
-                np.abs(r),
-                {"units": ", ".join(unit), "long_name": "RAO amplitude"},
-            ),
-            "rao_phase": (
-                ("omega", "dof"),
-                np.angle(r),
-                {"units": "rad", "long_name": "RAO phase (lead on the elevation at CO)"},
-            ),
-            "wave_spectrum": (("omega",), S, {"units": "m2 s/rad", "long_name": "wave spectrum"}),
-            "response_spectrum": (
-                ("omega", "dof"),
-                Sr,
-                {
-                    "units": "m2 s/rad (translations), rad2 s/rad (rotations)",
-                    "long_name": "response spectrum",
-                },
-            ),
-            "significant_response": (("dof",), sig, {"units": "m, rad", "long_name": "4 sqrt(m0)"}),
-        },
-        coords={"omega": ("omega", w, {"units": "rad/s"}), "dof": dof},
-        attrs={
-            "scenario": scenario.name,
-            "relative_heading_deg": float(np.rad2deg(beta)),
-            "controller": "linearised PID+RPD (true states)" if controller else "none",
-            "mooring": "linearised about the still-water position",
-            "added_mass": "A(omega) of the database" if added_mass == "database" else "vessel M_A",
-        },
-    )
+    return rao_of_scenario(scenario, *args, **kwargs)
 
 
 def plot_rao(ds):

@@ -217,7 +217,7 @@ def _impedance(w: Array, M: Array, B: Array, C: Array, model=None) -> NDArray[np
     w3 = np.asarray(w, float)[:, None, None]
     H = -(w3**2) * M + 1j * w3 * B + C
     if model is not None and w3.size:
-        from posmoor.analysis.rao import controller_impedance
+        from posmoor.control.impedance import controller_impedance
 
         H = H + controller_impedance(model, np.asarray(w, float))
     return H

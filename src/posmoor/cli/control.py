@@ -21,7 +21,7 @@ app = typer.Typer(
 )
 
 #: ``(scenario, plant) -> list of blocks`` used by ``compare``; None: the default of
-#: :func:`posmoor.control.compare.default_blocks_factory` (ideal thrusters, true states).
+#: :func:`posmoor.studies.compare.default_blocks_factory` (ideal thrusters, true states).
 blocks_factory = None
 
 out = Console()
@@ -177,9 +177,9 @@ def compare(
     duration: Annotated[float | None, typer.Option(help="Simulated time [s]")] = None,
 ) -> None:
     """Run variants on the same seed; print and write a table like thesis Table 4.4."""
-    from posmoor.control.compare import comparison_table, run_variants, write_comparison
     from posmoor.scenario.loader import ScenarioError
     from posmoor.simulation.engine import SimulationDiverged
+    from posmoor.studies.compare import comparison_table, run_variants, write_comparison
 
     ov = list(set_ or [])
     if duration is not None:
@@ -200,7 +200,7 @@ def compare(
     name = next(iter(results.values())).scenario.name
     outdir = output or Path(f"posmoor-compare-{name}")
     paths = write_comparison(rows, outdir, f"{name}: controller variants (same seed)")
-    from posmoor.control.compare import table_metrics
+    from posmoor.studies.compare import table_metrics
 
     seed = next(iter(results.values())).scenario.seed
     t = Table(

@@ -92,8 +92,9 @@ def rao_cmd(
 ) -> None:
     """RAOs of the moored rig (mooring linearised) and its response spectra in the scenario's
     sea state: rao.nc, rao.png and a table of significant responses (4 sqrt m0)."""
-    from posmoor.analysis.rao import plot_rao, scenario_rao
+    from posmoor.analysis.rao import plot_rao
     from posmoor.scenario.loader import ScenarioError, load_scenario
+    from posmoor.simulation.rao import scenario_rao
 
     try:
         sc = load_scenario(scenario, None)

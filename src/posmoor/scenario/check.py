@@ -7,16 +7,22 @@ import numpy as np
 from posmoor.scenario.models import Scenario
 
 
-def derived_quantities(sc: Scenario, plant=None) -> dict:
+def derived_quantities(sc: Scenario, plant) -> dict:
     """Natural periods, wave statistics and time-step adequacy of a validated scenario.
 
-    Raises :class:`~posmoor.scenario.loader.ScenarioError` for problems that need the vessel
-    (the same checks a run makes before it starts).
-    """
-    from posmoor.simulation.engine import build_plant
+    Parameters
+    ----------
+    sc : Scenario
+        The validated scenario.
+    plant : posmoor.simulation.plant.Plant
+        Its plant, as built by ``scenario.validate.prepare`` (``prepare(sc).simulation.plant``;
+        the scenario layer does not build plants itself, issue 10's one-way imports).
 
-    if plant is None:
-        plant = build_plant(sc, 1)
+    Returns
+    -------
+    dict
+        Sections of derived quantities, printed by ``posmoor scenario check``.
+    """
     v = plant.vessel
     info: dict = {
         "vessel": {

@@ -3,7 +3,9 @@
 ``cyberrig1-thesis`` (Appendix D matrices, errata 9 and 10, Froude-scaled entry by entry,
 errata 12) and ``cyberrig1`` (the same calibrated to the decay tests of Tables 4.2 and 4.3,
 errata 11 and 13). ``tools/make_vessels.py`` writes them into :data:`VESSEL_DIR`; the test
-suite checks that the files there are what :func:`build` gives.
+suite checks that the files there are what :func:`build` gives. It sits in the scenario layer
+(it needs the vessel and the thrusters and writes the scenarios' built-in vessel files; it
+was ``posmoor.vessel.builtin``, an upward import from the vessel to the thrusters).
 """
 
 from __future__ import annotations
@@ -22,7 +24,7 @@ from posmoor.vessel.model import Vessel, WindAreas
 from posmoor.vessel.scaling import scale_vessel
 
 #: where the built-in vessel files live (package data)
-VESSEL_DIR = Path(__file__).resolve().parents[1] / "scenario" / "vessels"
+VESSEL_DIR = Path(__file__).resolve().parent / "vessels"
 LAMBDA = 100.0  # thesis section 2.5.2
 SQRT_LAMBDA = np.sqrt(LAMBDA)
 

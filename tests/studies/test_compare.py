@@ -5,15 +5,15 @@ import pytest
 from typer.testing import CliRunner
 
 from posmoor.control.blocks import IdealActuator, build_blocks
-from posmoor.control.compare import (
+from posmoor.control.config import ControlConfig
+from posmoor.signals import U_LOAD6, Port, Signal
+from posmoor.studies.compare import (
     comparison_table,
     markdown_table,
     parse_variant,
     run_variants,
     write_comparison,
 )
-from posmoor.control.config import ControlConfig
-from posmoor.signals import U_LOAD6, Port, Signal
 
 SHORT = ["duration=300", "dt=0.4", "output.interval=0.8", "wind.gusts=false"]
 
