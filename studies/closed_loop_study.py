@@ -24,7 +24,10 @@ from pathlib import Path
 import numpy as np
 
 from posmoor.analysis.delay import delayed_rates
-from posmoor.analysis.signals import band_power, band_std, transfer_at
+from posmoor.analysis.signals import band_std, transfer_at
+from posmoor.studies.closed_loop import band_series, resonance_energy_flow, tracked_damping_ratio
+from posmoor.studies.pages import render_template, table_sections
+from posmoor.thrusters.rig import thruster_depth, vessel_thrusters
 
 # Variants of the full-scale study: name -> overrides of the thesis-study scenario.
 NOISE_FREE = "sensors.position.noise_std=[0,0,0,0,0,0],sensors.position.bias_std=[0,0,0,0,0,0]"
@@ -33,8 +36,9 @@ FULL_VARIANTS = {
     "pid": "control.mode=pid",
     "pid+rpd": "control.mode=pid+rpd",
     "pid+rpd gyro": "control.mode=pid+rpd,observer.rate_source=gyro",
-    "pid true": "control.mode=pid,sensors=null,observer=null",
-    "pid+rpd true": "control.mode=pid+rpd,sensors=null,observer=null,"
+    # True-state feedback is said explicitly since issue 10 (never a fallback).
+    "pid true": "control.mode=pid,control.feedback=true-state,sensors=null,observer=null",
+    "pid+rpd true": "control.mode=pid+rpd,control.feedback=true-state,sensors=null,observer=null,"
     "control.rpd.rate_source='true'",
     "pid clean": "control.mode=pid," + NOISE_FREE,
     "pid+rpd clean": "control.mode=pid+rpd," + NOISE_FREE,
@@ -51,62 +55,10 @@ BANDS = {
 }
 
 
-def _series(ds):
-    """Signals whose band content is tabulated: name -> (values, unit)."""
-    out = {}
-    for dof in ("surge", "sway"):
-        out[dof] = (ds.eta.sel(dof=dof).values, "m")
-    for dof in ("roll", "pitch"):
-        out[dof] = (np.rad2deg(ds.eta.sel(dof=dof).values), "deg")
-    if "tau_demand" in ds:
-        out["X demand"] = (ds.tau_demand.sel(dof="surge").values / 1e3, "kN")
-        out["Y demand"] = (ds.tau_demand.sel(dof="sway").values / 1e3, "kN")
-    if "tau_thrusters" in ds:
-        out["X delivered"] = (ds.tau_thrusters.sel(dof="surge").values / 1e3, "kN")
-        out["Y delivered"] = (ds.tau_thrusters.sel(dof="sway").values / 1e3, "kN")
-    return out
-
-
-def resonance_energy_flow(ds, keep, plant, band=(0.1, 0.25)) -> dict:
-    """Where the thrusters put energy in the roll/pitch resonance band, and the observer lag.
-
-    Mean power of the delivered thrust's roll and pitch moments (-l_z Y p, +l_z X q, errata
-    23) in ``band`` [rad/s] (positive: energy INTO the mode; ``band_power``), and the phase
-    lag of the observer's surge / sway velocity behind the true one at the pitch / roll
-    natural frequency (the PID's D-term acts on it; ``transfer_at``). [kW, deg]
-    """
-    from posmoor.control.blocks import CYBERRIG1_THRUSTER_DEPTH
-
-    out = {
-        "pitch_power_from_thrust_kW": math.nan,
-        "roll_power_from_thrust_kW": math.nan,
-        "surge_velocity_lag_deg": math.nan,
-        "sway_velocity_lag_deg": math.nan,
-    }
-    if "tau_thrusters" not in ds:
-        return out
-    t = ds.time.values[keep]
-    lz = CYBERRIG1_THRUSTER_DEPTH
-    X = lz * ds.tau_thrusters.sel(dof="surge").values[keep]
-    Y = -lz * ds.tau_thrusters.sel(dof="sway").values[keep]
-    q, p = ds.nu.sel(dof="pitch").values[keep], ds.nu.sel(dof="roll").values[keep]
-    out["pitch_power_from_thrust_kW"] = band_power(t, X, q, *band) / 1e3
-    out["roll_power_from_thrust_kW"] = band_power(t, Y, p, *band) / 1e3
-    if "nu_hat" in ds:
-        segment = (min(2048, int(keep.sum())) + 0.5) * float(t[1] - t[0])
-        for i, dof, mode in ((0, "surge", "pitch"), (1, "sway", "roll")):
-            wn = 2 * np.pi / plant.natural_periods[mode]
-            _, lag = transfer_at(
-                t, ds.nu.values[keep, i], ds.nu_hat.values[keep, i], wn, segment=segment
-            )
-            out[f"{dof}_velocity_lag_deg"] = lag
-    return out
-
-
 def run_full_variant(job):
     """One variant of one sea state: Table 4.4 metrics, fuel, band stds, spectra to plot."""
     from posmoor.analysis.spectra import response_spectrum
-    from posmoor.control.compare import run_variants, variant_metrics
+    from posmoor.studies.compare import run_variants, variant_metrics
     from posmoor.thrusters.blocks import fuel_summary
     from posmoor.thrusters.power import fuel_rate
 
@@ -144,10 +96,17 @@ def run_full_variant(job):
         )
     else:
         row["power_max_settled"] = math.nan
-    row.update(resonance_energy_flow(ds, keep, res.plant))
+    row.update(
+        resonance_energy_flow(
+            ds,
+            keep,
+            res.plant.natural_periods,
+            thruster_depth(vessel_thrusters(res.plant.vessel)),
+        )
+    )
     bands = {}
     spectra = {}
-    for sig, (x, unit) in _series(ds).items():
+    for sig, (x, unit) in band_series(ds).items():
         bands[sig] = {b: band_std(t[keep], x[keep], lo, hi) for b, (lo, hi) in BANDS.items()}
         bands[sig]["unit"] = unit
         w, S = response_spectrum(t[keep], x[keep], nperseg=min(4096, int(keep.sum())))
@@ -157,7 +116,7 @@ def run_full_variant(job):
 
 
 def part_full(out: Path, jobs: int, duration: float | None) -> dict:
-    from posmoor.control.compare import write_comparison
+    from posmoor.studies.compare import write_comparison
 
     work = [(s, n, ov, duration) for s in SEA_STATES for n, ov in FULL_VARIANTS.items()]
     results: dict = {s: {"rows": [], "bands": {}, "spectra": {}} for s in SEA_STATES}
@@ -237,7 +196,7 @@ def rate_lag_deg(ds, i: int, wn: float, t0: float = 20.0) -> float:
 
 def run_model_variant(job):
     from posmoor.analysis.spectra import response_spectrum
-    from posmoor.control.compare import run_variants
+    from posmoor.studies.compare import run_variants
 
     name, ov, duration = job
     extra = [f"duration={duration}"] if duration else []
@@ -323,25 +282,6 @@ def design_zeta(sc, dof: str) -> float:
     return r.roll_added_damping if dof == "roll" else r.pitch_added_damping
 
 
-def _tracked_zeta(model, D_dir, s_end: float, dof: str, hook, steps: int = 20) -> float:
-    """Damping ratio of the ``dof`` pair at D_rpd = s_end D_dir, followed from s = 0. [-]
-
-    Roll and pitch have almost the same frequency, so the pair is followed among the
-    eigenvalues that the gain moves (those not already in the loop without it), by nearest
-    neighbour from the pair's eigenvalue at s = 0.
-    """
-    cl0 = model.build(D_rpd=0 * D_dir, observer=hook)
-    lam = cl0.mode(dof).eigenvalue
-    if s_end == 0.0:
-        return float(-lam.real / abs(lam))
-    ev0 = np.linalg.eigvals(cl0.A)
-    for s in np.linspace(0.0, s_end, steps + 1)[1:]:
-        ev = np.linalg.eigvals(model.build(D_rpd=s * D_dir, observer=hook).A)
-        moved = [e for e in ev if e.imag > 0 and np.min(np.abs(ev0 - e)) > 1e-7 * abs(e)]
-        lam = min(moved, key=lambda e: abs(e - lam))
-    return float(-lam.real / abs(lam))
-
-
 def part_stability(out: Path, model_rows: dict | None) -> dict:
     import subprocess
     import sys
@@ -425,9 +365,9 @@ def part_stability(out: Path, model_rows: dict | None) -> dict:
             "gain": gain,
             "lag_deg": lag,
             "equivalent_delay_s": tau,
-            "zeta_without_rpd": _tracked_zeta(model, unit, 0.0, dof, hook),
-            "zeta_at_half_gain": _tracked_zeta(model, unit, 0.5, dof, hook),
-            "zeta_with_rpd": _tracked_zeta(model, unit, 1.0, dof, hook),
+            "zeta_without_rpd": tracked_damping_ratio(model, unit, 0.0, dof, hook),
+            "zeta_at_half_gain": tracked_damping_ratio(model, unit, 0.5, dof, hook),
+            "zeta_with_rpd": tracked_damping_ratio(model, unit, 1.0, dof, hook),
             "stable_with_rpd": bool(model.build(D_rpd=unit, observer=hook).stable),
             # frequency-domain estimate: design added damping x gain x cos(lag)
             "added_damping_estimate": float(design_zeta(sc, dof) * gain * np.cos(np.deg2rad(lag))),
@@ -460,7 +400,7 @@ def _f(v, fmt="{:.4g}") -> str:
 
 def write_tables(out: Path) -> Path:
     """``tables.md``: every table of docs/closed-loop-study.md, from the parts' JSON files."""
-    from posmoor.control.compare import METRICS
+    from posmoor.studies.compare import METRICS
 
     lines: list[str] = []
     if (out / "full.json").exists():
@@ -591,40 +531,16 @@ def write_tables(out: Path) -> Path:
     return path
 
 
-def _table_sections(tables_md: Path) -> dict[str, list[str]]:
-    """The tables of ``tables.md`` by their ``###`` heading (a heading may hold several)."""
-    sections: dict[str, list[str]] = {}
-    head, block = None, []
-    for line in [*tables_md.read_text().splitlines(), ""]:
-        if line.startswith("|") and head is not None:
-            block.append(line)
-            continue
-        if block:
-            sections.setdefault(head, []).append("\n".join(block))
-            block = []
-        if line.startswith("### "):
-            head = line[4:]
-    return sections
-
-
 def write_document(docs: Path, tables_md: Path) -> Path:
     """``docs/closed-loop-study.md``: the prose of ``studies/closed-loop-study.md.j2`` with the
     tables of ``tables.md`` filled in (Jinja2)."""
-    import jinja2
-
-    sections = _table_sections(tables_md)
+    sections = table_sections(tables_md.read_text())
 
     def table(heading: str, k: int = 0) -> str:
         return sections[heading][k]
 
-    env = jinja2.Environment(
-        loader=jinja2.FileSystemLoader(Path(__file__).parent),
-        undefined=jinja2.StrictUndefined,
-        keep_trailing_newline=True,
-        autoescape=False,  # Markdown, not HTML
-    )
     path = docs / "closed-loop-study.md"
-    path.write_text(env.get_template("closed-loop-study.md.j2").render(table=table))
+    path.write_text(render_template(Path(__file__).parent, "closed-loop-study.md.j2", table=table))
     return path
 
 

@@ -24,8 +24,9 @@ from pathlib import Path
 import numpy as np
 
 from posmoor.analysis.records import dump_records, load_records
+from posmoor.studies.pages import render_template
+from posmoor.studies.runs import run_keeping_partial, thrust_energy
 from posmoor.thrusters.azimuth import cyberrig1_thrusters
-from posmoor.thrusters.power import equal_share_power
 
 #: Smogeli (2006) 4 MW azimuth (references.md): bollard KT0, KQ0, diameter [m].
 KT0, KQ0, D_PROP = 0.445, 0.0666, 4.0
@@ -117,19 +118,12 @@ RUNS = [
 def _run(job: tuple[str, str, list[str]]) -> dict:
     from posmoor.analysis.reliability_post import reliability_index
     from posmoor.scenario.loader import load_scenario
-    from posmoor.simulation.engine import Simulation, SimulationDiverged
 
     case, name, ov = job
     scen = CASES.get(case, "storm-reliability")
     sc = load_scenario(scen, list(ov))
     t0 = time.perf_counter()
-    partial: list = []
-    diverged = None
-    try:
-        res = Simulation(sc).run(checkpoint=partial.append)
-    except SimulationDiverged as err:  # keep the last checkpoint (every 1800 s) and say so
-        diverged = str(err)
-        res = partial[-1]
+    res, diverged = run_keeping_partial(sc)  # diverged: the last checkpoint (every 1800 s)
     wall = time.perf_counter() - t0
     ds = res.dataset
     plant = getattr(res, "plant", None)
@@ -155,24 +149,8 @@ def _run(job: tuple[str, str, list[str]]) -> dict:
     row["max_tension_line"] = int(np.nanargmax(np.nanmax(ten, axis=0))) + 1
     row["max_util"] = row["max_tension"] / float(np.max(mbl))
     row["max_offset"] = float(np.nanmax(off))
-    tname = "tau_thrusters_cmd" if "tau_thrusters_cmd" in ds else "tau_thrusters"
-    if "power" in ds:  # QP allocation and thruster dynamics: the recorded shaft power
-        pw = np.nan_to_num(np.asarray(ds.power.sum("thruster").values, dtype=float))
-        row["energy_recorded"] = float(np.trapezoid(pw, t) / 3.6e9)  # [MWh]
-        row["power_recorded_mean"] = float(np.mean(pw) / 1e6)  # [MW]
-    if tname in ds:
-        tau = np.asarray(ds[tname].values, dtype=float)
-        tau = np.nan_to_num(tau)
-        nu = np.asarray(ds.nu.values, dtype=float)
-        p_mech = np.abs(np.sum(tau * nu, axis=1))
-        # bollard |T|^(3/2) power of the load shared by the eight 4 MW units (a lower bound)
-        p_prop = equal_share_power(tau, cyberrig1_thrusters()[0], N_THRUSTERS)
-        row["energy_mech"] = float(np.trapezoid(p_mech, t) / 3.6e9)  # [MWh]
-        row["energy_prop"] = float(np.trapezoid(p_prop, t) / 3.6e9)  # [MWh]
-        row["power_prop_mean"] = float(np.mean(p_prop) / 1e6)  # [MW]
-        row["thrust_mean"] = float(np.mean(np.hypot(tau[:, 0], tau[:, 1])) / 1e6)  # [MN]
-    else:
-        row.update(energy_mech=0.0, energy_prop=0.0, power_prop_mean=0.0, thrust_mean=0.0)
+    # bollard |T|^(3/2) power of the load shared by the eight 4 MW units (a lower bound)
+    row.update(thrust_energy(ds, cyberrig1_thrusters()[0], N_THRUSTERS))
     # offline index, the same for every variant
     if sc.duration >= WINDOW + 60.0:
         idx = reliability_index(ds, mbl, MBL_COV, WINDOW)
@@ -477,19 +455,6 @@ def _div(r: dict) -> str:
     )
 
 
-def _template(name: str):
-    """A Jinja2 template beside this script: the study's prose, in Markdown."""
-    import jinja2
-
-    env = jinja2.Environment(
-        loader=jinja2.FileSystemLoader(Path(__file__).parent),
-        undefined=jinja2.StrictUndefined,
-        keep_trailing_newline=True,
-        autoescape=False,  # Markdown, not HTML
-    )
-    return env.get_template(name)
-
-
 def report(by: dict, tables: dict, wall_total: float) -> str:
     """The Markdown report: the prose of ``studies/reliability-study.md.j2`` with the tables
     and numbers from the runs filled in."""
@@ -529,7 +494,7 @@ def report(by: dict, tables: dict, wall_total: float) -> str:
         math=math, survey_table=survey_table, _f=_f, _div=_div, THRESHOLD=THRESHOLD,
         N_THRUSTERS=N_THRUSTERS, WINDOW=WINDOW, MBL_COV=MBL_COV,
     )  # fmt: skip
-    return _template("reliability-study.md.j2").render(**names)
+    return render_template(Path(__file__).parent, "reliability-study.md.j2", **names)
 
 
 def main() -> None:
