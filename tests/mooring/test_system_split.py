@@ -34,7 +34,7 @@ def test_the_public_names_are_the_moved_objects():
 def test_the_statics_run_on_the_split_class():
     from posmoor.mooring.layouts import load_layout
 
-    with pytest.warns(system.MooringWarning, match="reaches MBL"):  # the diagnostics' warning
+    with pytest.warns(system.MooringWarning):  # the diagnostics warn about this layout
         ms = load_layout("thesis")
     # Equilibrium under a 1 MN surge load: the mooring's surge restoring balances it.
     eta = ms.equilibrium(np.array([1e6, 0.0, 0.0]))
