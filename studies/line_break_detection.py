@@ -111,6 +111,41 @@ def breaks(out: Path) -> None:
                 print(json.dumps(row), flush=True)
 
 
+#: Signals kept by ``record``: the residual detector is a function of eta_hat and bias_hat
+#: alone, so any detector can be replayed on them offline (``replay``)
+KEEP = ("eta", "nu", "eta_hat", "bias_hat", "env_load_residual", "line_break_statistic")
+#: The in-run detector made inert (a threshold for one false alarm in 1e12 s per line): no
+#: detection, so no recovery and no supervisor rule acts, and the record up to any detector's
+#: first alarm is what that detector would have seen in its own run
+INERT = "detection.line_break_residual.mean_time_between_false_alarms=1e12"
+
+
+def record(out: Path, what: str) -> None:
+    """Record eta_hat and bias_hat at 1 s of the break runs (``breaks``, no load cells) or of
+    fault-free harsh weather (``faultfree``: seeds 42, 43, 10 h each), one NetCDF per run."""
+    out.mkdir(parents=True, exist_ok=True)
+    if what == "faultfree":
+        cases = [(f"ff{seed}", seed, 36000.0, ["mooring.failures=[]", *HARSH]) for seed in (42, 43)]
+    else:
+        cases = [
+            (f"break-{seed}-{line}", seed, BREAK_AT + 200.0,
+             [f"mooring.failures=[{{line: {line}, time: {BREAK_AT}}}]", *ov])
+            for seed, ov in SEAS.values() for line in range(1, 9)
+        ]  # fmt: skip
+    for name, seed, duration, ov in cases:
+        path = out / f"{name}.nc"
+        if path.exists():
+            continue
+        sc = load_scenario(
+            "fault-line-break",
+            [f"duration={duration}", f"seed={seed}", "output.interval=1.0", INERT, *ov],
+        )
+        ds = Simulation(sc).run().dataset
+        ds[list(KEEP)].to_netcdf(path.with_suffix(".tmp"), engine="h5netcdf")
+        path.with_suffix(".tmp").rename(path)
+        print(name, flush=True)
+
+
 def plot(out: Path) -> None:
     import matplotlib
 
@@ -145,6 +180,8 @@ def main() -> None:
         faultfree(out, [int(s) for s in sys.argv[3:]] or [21, 22, 23])
     elif what == "breaks":
         breaks(out)
+    elif what == "record":
+        record(out, sys.argv[3])
     else:
         plot(out)
 

@@ -137,6 +137,10 @@ def build_blocks(sensors_cfg: SensorsConfig, observer_cfg: ObserverConfig, scena
                 scenario.wind.direction_deg,
             )
         )
+    if sensors_cfg.wave_radar.enabled:
+        from posmoor.sensors.wave_radar import wave_radar_block
+
+        blocks.append(wave_radar_block(sensors_cfg.wave_radar, scenario, plant))
     if sensors_cfg.tension.enabled:
         from posmoor.sensors.tension import TensionSensor
 

@@ -194,6 +194,47 @@ class HydroacousticConfig(_Model):
     )
 
 
+class WaveRadarConfig(_Model):
+    """Wave radar: the undisturbed wave elevation at one or more points around the rig
+    (issue 13), with white noise and random dropouts (:mod:`posmoor.sensors.wave_radar`)."""
+
+    enabled: bool = Field(False, description="Include the wave radar")
+    sample_time: float | None = Field(
+        1.0, gt=0.0, le=10.0, description="Sample interval [s], multiple of dt; null: dt"
+    )
+    frame: Literal["body", "earth"] = Field(
+        "body",
+        description="body: points fixed to the rig (x forward, y starboard, about CO, moving "
+        "with it); earth: fixed NED points",
+    )
+    points: list[Annotated[list[float], Field(min_length=2, max_length=2)]] = Field(
+        [[-80.0, 0.0], [-95.0, 0.0], [-87.5, 13.0]],
+        min_length=1,
+        max_length=16,
+        description="Measurement points [x, y] [m] in the chosen frame, outside the hull; the "
+        "default is an equilateral 3-point array of 15 m sides, 20-36 m astern of the hull "
+        "(a mean direction from cross-spectra needs three points not on a line, closer "
+        "than half the shortest wavelength used)",
+    )
+    noise_std: float = Field(
+        0.05, ge=0.0, le=5.0, description="White measurement noise std [m], 0-5"
+    )
+    dropout_probability: float = Field(
+        0.0,
+        ge=0.0,
+        lt=1.0,
+        description="Probability that a sample of a point is missing (NaN) [-], in [0, 1)",
+    )
+    hull_footprint: list[Annotated[float, Field(gt=0.0)]] = Field(
+        [118.5, 95.4],
+        min_length=2,
+        max_length=2,
+        description="Length and breadth of the hull's plan-view rectangle about CO [m] "
+        "(default CyberRig I's L_oa x B_oa); body-frame points inside it are refused",
+    )
+    faults: list[FaultWindow] = Field(default_factory=list, description="Fault windows")
+
+
 class SensorsConfig(_Model):
     """All sensors of a run."""
 
@@ -213,6 +254,9 @@ class SensorsConfig(_Model):
         None,
         description="A second DGNSS receiver (its own correction link, noise and drift) for "
         "three-reference median voting; only its north and east are used; null: none",
+    )
+    wave_radar: WaveRadarConfig = Field(
+        default_factory=WaveRadarConfig, description="Wave radar (sea-state estimation)"
     )
 
 

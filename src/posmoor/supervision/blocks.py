@@ -327,6 +327,11 @@ def scenario_blocks(scenario, plant) -> list:
         from posmoor.supervision.recovery import recovery_block
 
         blocks.append(recovery_block(det, plant, h_est))
+    if det.sea_state_radar is not None:  # before the motion-based one, which may read it
+        from posmoor.supervision.seastate_radar import sea_state_radar_block
+
+        alone = det.sea_state is None
+        blocks.append(sea_state_radar_block(det.sea_state_radar, scenario, alone))
     if det.sea_state is not None:  # the sea-state estimator (hybrid lane)
         from posmoor.supervision.seastate import sea_state_block
 

@@ -542,6 +542,56 @@ class SeaStateConfig(_Model):
         return self
 
 
+class SeaStateRadarConfig(_Model):
+    """Sea state from a wave radar's elevation record (:mod:`posmoor.supervision.seastate_radar`):
+    Hs = 4 sqrt(m0) and Tp from a Welch spectrum over a window, the mean direction from the
+    cross-spectra of three or more points."""
+
+    window: float = Field(
+        1200.0, ge=120.0, le=10800.0, description="Analysis window [s], in [120, 10800]"
+    )
+    segment: float = Field(
+        200.0, ge=30.0, le=3600.0, description="Welch segment length [s] (<= window / 2)"
+    )
+    update_interval: float = Field(
+        300.0, gt=0.0, le=3600.0, description="Re-estimation interval [s]"
+    )
+    omega_min: float = Field(0.2, gt=0.0, le=5.0, description="Wave band low end [rad/s]")
+    omega_max: float = Field(2.0, gt=0.0, le=10.0, description="Wave band high end [rad/s]")
+    tp_min: float = Field(3.0, gt=1.0, le=30.0, description="Smallest Tp fitted [s]")
+    tp_max: float = Field(25.0, gt=1.0, le=40.0, description="Largest Tp fitted [s]")
+    gamma: float | None = Field(
+        None, ge=1.0, le=7.0, description="JONSWAP gamma of the Tp fit; null: DNV default"
+    )
+    max_gap: float = Field(
+        10.0,
+        ge=0.0,
+        le=120.0,
+        description="Longest run of missing samples bridged by linear interpolation [s]; a "
+        "window with a longer gap, or more than 10 % missing, gives no new estimate",
+    )
+    replace_motion_estimate: bool = Field(
+        True,
+        description="With detection.sea_state as well: the radar's Hs, Tp (and direction, "
+        "with three points) replace the motion-based ones whenever the radar has an "
+        "estimate; false: both are written (hs and hs_radar)",
+    )
+
+    @model_validator(mode="after")
+    def _check(self) -> SeaStateRadarConfig:
+        if self.omega_max <= self.omega_min:
+            raise ValueError(
+                f"omega_max = {self.omega_max} rad/s must exceed omega_min = {self.omega_min}"
+            )
+        if self.tp_max <= self.tp_min:
+            raise ValueError(f"tp_max = {self.tp_max} s must exceed tp_min = {self.tp_min} s")
+        if self.segment > 0.5 * self.window:
+            raise ValueError(
+                f"segment = {self.segment} s is longer than window / 2 = {0.5 * self.window} s"
+            )
+        return self
+
+
 # -- wired into a scenario ----------------------------------------------------------------------
 
 
@@ -595,6 +645,10 @@ class DetectionConfig(_Model):
         None,
         description="Sea-state estimator from the measured motions (signals hs, tp, "
         "wave_direction; needs the position reference); null: off",
+    )
+    sea_state_radar: SeaStateRadarConfig | None = Field(
+        None,
+        description="Sea state from the wave radar (needs sensors.wave_radar); null: off",
     )
     offset: bool = Field(
         True,

@@ -477,6 +477,10 @@ class SeaStateBlock:
         self.est = SeaStateEstimator(config, rao)
         self._last = np.full(6, np.nan)
         self.inputs = {"y_position": Port((6,), U_POS6)}
+        # the wave radar's estimate (detection.sea_state_radar), when the run has one
+        self.radar = False
+        for k, u in (("hs_radar", "m"), ("tp_radar", "s"), ("wave_direction_radar", "rad")):
+            self.inputs[k] = Port((), u, optional=True)
         sc = lambda u, ln: Signal((), (), u, ln)  # noqa: E731
         self.outputs = {
             "hs": sc("m", "estimated significant wave height (from the rig's motions)"),
@@ -506,6 +510,11 @@ class SeaStateBlock:
         if n < self.est.count and self.est.t_estimate == t:  # a new estimate
             bus["hs"], bus["tp"] = e[0], e[1]
             bus["wave_direction"], bus["seastate_fit_residual"] = e[2], e[3]
+        if self.radar:  # the radar's Hs, Tp (and direction) replace the motions' (fdi-line2)
+            for k in ("hs", "tp", "wave_direction"):
+                v = float(bus[k + "_radar"])
+                if math.isfinite(v):
+                    bus[k] = v
 
 
 def sea_state_block(config: SeaStateConfig, scenario, plant) -> SeaStateBlock:
@@ -533,4 +542,7 @@ def sea_state_block(config: SeaStateConfig, scenario, plant) -> SeaStateBlock:
     db = load_database(name)
     K = None if plant.mooring is None else np.asarray(plant.mooring.G_mo, dtype=float)
     rao = motion_rao(plant.vessel, db, omega=np.linspace(0.03, 2.5, 989), stiffness=K)
-    return SeaStateBlock(config, rao)
+    blk = SeaStateBlock(config, rao)
+    radar = getattr(scenario.detection, "sea_state_radar", None)
+    blk.radar = radar is not None and radar.replace_motion_estimate
+    return blk
