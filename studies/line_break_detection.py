@@ -122,10 +122,10 @@ INERT = "detection.line_break_residual.mean_time_between_false_alarms=1e12"
 
 def record(out: Path, what: str) -> None:
     """Record eta_hat and bias_hat at 1 s of the break runs (``breaks``, no load cells) or of
-    fault-free harsh weather (``faultfree``: seeds 42, 43, 10 h each), one NetCDF per run."""
+    fault-free harsh weather (``faultfree``: seeds 42, 43, 11 h each), one NetCDF per run."""
     out.mkdir(parents=True, exist_ok=True)
     if what == "faultfree":
-        cases = [(f"ff{seed}", seed, 36000.0, ["mooring.failures=[]", *HARSH]) for seed in (42, 43)]
+        cases = [(f"ff{seed}", seed, 39600.0, ["mooring.failures=[]", *HARSH]) for seed in (42, 43)]
     else:
         cases = [
             (f"break-{seed}-{line}", seed, BREAK_AT + 200.0,
@@ -144,6 +144,109 @@ def record(out: Path, what: str) -> None:
         ds[list(KEEP)].to_netcdf(path.with_suffix(".tmp"), engine="h5netcdf")
         path.with_suffix(".tmp").rename(path)
         print(name, flush=True)
+
+
+#: The whitened detector (fdi-line2): 10 s windows, the noise covariance of the 10 s means
+#: over a 160 s horizon (16 windows: the CUSUM's sums grow like that, the means stay
+#: correlated that long) from 3.7 h of harsh weather (seed 41), std x 1.17 for margin:
+#: [1.44, 0.20, 1.45] MN / MN m, correlation YN 0.70 (XY, XN under 0.05)
+WHITENED = {
+    "sample_time": 10.0,
+    "noise_std": [1.7e6, 2.4e5, 1.7e6],
+    "noise_correlation": [0.0, 0.0, 0.7],
+}
+SETTINGS = {"diagonal (scenario)": {}, "whitened": WHITENED}
+
+
+def _plant():
+    from posmoor.simulation.plant import build_plant
+
+    sc = load_scenario("fault-line-break", [])
+    return sc, build_plant(sc, 10)
+
+
+def _replay(sc, plant, path: Path, update: dict):
+    import xarray as xr
+
+    from posmoor.supervision.line_residual import replay
+
+    ds = xr.open_dataset(path)
+    t = ds.time.values
+    ui = 1.0 if np.allclose(np.diff(t[:50]), 1.0) else 2.0  # a 0.4 s record: every 2 s
+    sel = np.abs(t / ui - np.round(t / ui)) < 1e-6
+    cfg = sc.detection.line_break_residual.model_copy(update={**update, "update_interval": ui})
+    G = np.asarray(plant.mooring.G_mo)
+    ev, st = replay(cfg, plant.mooring_system, G, t[sel], ds.eta_hat.values[sel],
+                    ds.bias_hat.values[sel])  # fmt: skip
+    return ds, cfg, ev, st, t[sel]
+
+
+def replays(out: Path, rec: Path) -> None:
+    """Replay both detector settings on the recorded runs (``record``): ``replay.jsonl``."""
+    sc, plant = _plant()
+    rows = []
+    for path in sorted(rec.glob("ff*.nc")):
+        for name, upd in SETTINGS.items():
+            ds, cfg, ev, st, t = _replay(sc, plant, path, upd)
+            watched = float(t[-1] - cfg.start_time - cfg.warmup)
+            rows.append({"record": path.stem, "setting": name, "watched_s": watched,
+                         "alarms": [(e.time, e.message) for e in ev],
+                         "max_statistic": float(np.nanmax(st))})  # fmt: skip
+            print(rows[-1], flush=True)
+    for path in sorted(rec.glob("break-*.nc")):
+        seed, line = (int(x) for x in path.stem.split("-")[1:])
+        sea = next(k for k, v in SEAS.items() if v[0] == seed)
+        for name, upd in SETTINGS.items():
+            ds, cfg, ev, st, t = _replay(sc, plant, path, upd)
+            det = [e.time for e in ev if e.kind in ("detection", "alarm")]
+            iso = [e for e in ev if e.kind == "alarm"]
+            rows.append({
+                "record": path.stem, "setting": name, "sea": sea, "line": line,
+                "false_before": sum(1 for x in det if x < BREAK_AT),
+                "delay_detect_s": (min(det) - BREAK_AT) if det else None,
+                "delay_isolate_s": (iso[0].time - BREAK_AT) if iso else None,
+                "isolated": iso[0].component if iso else None,
+                "ambiguous": bool(iso and iso[0].values.get("ambiguous")),
+            })  # fmt: skip
+            print(rows[-1], flush=True)
+    (out / "replay.jsonl").write_text("".join(json.dumps(r) + "\n" for r in rows))
+
+
+def bound(out: Path, rec: Path) -> None:
+    """Signal-to-noise of each line's break per CUSUM sample and Lorden's delay bound.
+
+    For a CUSUM on white samples with a per-sample Kullback-Leibler information ``q/2``
+    (``q = d' Sigma^-1 d``, d the line's load at the mean pre-break position), the least
+    mean delay any detector with the same mean time between false alarms (ARL0 samples)
+    can reach is ``~ 2 ln(ARL0) / q`` samples (Lorden 1971); Siegmund's ARL for the designed
+    threshold is the CUSUM's own. Writes ``bound.json``.
+    """
+    from posmoor.supervision.cusum import siegmund_arl
+    from posmoor.supervision.detectors import ResidualLineBreakDetector
+    from posmoor.supervision.line_residual import LineLoadModel
+
+    sc, plant = _plant()
+    model = LineLoadModel(plant.mooring_system)
+    res = {}
+    for sea, (seed, _) in SEAS.items():
+        ds = __import__("xarray").open_dataset(rec / f"break-{seed}-1.nc")
+        t = ds.time.values
+        pre = (t >= 1200.0) & (t < BREAK_AT)
+        F = np.mean([model.loads(e) for e in ds.eta_hat.values[pre][::10]], axis=0)
+        for name, upd in SETTINGS.items():
+            cfg = sc.detection.line_break_residual.model_copy(update=upd)
+            det = ResidualLineBreakDetector(cfg, F)
+            arl0 = cfg.mean_time_between_false_alarms * det.n / cfg.sample_time
+            res.setdefault(name, {})[sea] = [
+                {"line": i + 1, "load_MN": (F[i] / 1e6).round(3).tolist(),
+                 "snr": float(det.snr[i]),
+                 "lorden_s": float(2 * np.log(arl0) / det.snr[i] ** 2 * cfg.sample_time),
+                 "cusum_s": float(siegmund_arl(det.h_std[i], det.snr[i] / 2, det.snr[i])
+                                  * cfg.sample_time)}
+                for i in range(det.n)
+            ]  # fmt: skip
+    (out / "bound.json").write_text(json.dumps(res, indent=1))
+    print(json.dumps(res)[:2000])
 
 
 def plot(out: Path) -> None:
@@ -182,6 +285,10 @@ def main() -> None:
         breaks(out)
     elif what == "record":
         record(out, sys.argv[3])
+    elif what == "replay":
+        replays(out, Path(sys.argv[3]))
+    elif what == "bound":
+        bound(out, Path(sys.argv[3]))
     else:
         plot(out)
 

@@ -262,6 +262,15 @@ class ResidualLineBreakConfig(_Model):
         max_length=3,
         description="Fault-free std of the bias residual [X, Y, N] [N, N, N m], each > 0",
     )
+    noise_correlation: list[float] | None = Field(
+        None,
+        min_length=3,
+        max_length=3,
+        description="Correlation coefficients [XY, XN, YN] of the residual's noise [-], each "
+        "in (-1, 1), the matrix positive definite: the CUSUM then whitens the residual with "
+        "the full covariance (the sway force and the yaw moment of the environment are "
+        "strongly correlated); null: uncorrelated (diagonal)",
+    )
     baseline_time_constant: float = Field(
         900.0,
         gt=0.0,
@@ -292,7 +301,32 @@ class ResidualLineBreakConfig(_Model):
     def _check(self) -> ResidualLineBreakConfig:
         if any(not s > 0.0 for s in self.noise_std):
             raise ValueError(f"noise_std = {self.noise_std}: each entry must be > 0")
+        r = self.noise_correlation
+        if r is not None:
+            C = [[1.0, r[0], r[1]], [r[0], 1.0, r[2]], [r[1], r[2], 1.0]]
+            det = (
+                C[0][0] * (C[1][1] * C[2][2] - C[1][2] ** 2)
+                - C[0][1] * (C[0][1] * C[2][2] - C[1][2] * C[0][2])
+                + C[0][2] * (C[0][1] * C[1][2] - C[1][1] * C[0][2])
+            )
+            if any(not -1.0 < x < 1.0 for x in r) or det <= 1e-9:
+                raise ValueError(
+                    f"noise_correlation = {r}: each entry must lie in (-1, 1) and the "
+                    f"correlation matrix must be positive definite (its determinant is {det:.3g})"
+                )
         return self
+
+    def weight_matrix(self) -> list[list[float]]:
+        """Inverse noise covariance Sigma^-1 [1/N^2, ...]: diag(1/noise_std^2) without
+        ``noise_correlation``."""
+        import numpy as np
+
+        s = np.asarray(self.noise_std, dtype=float)
+        if self.noise_correlation is None:
+            return np.diag(1.0 / s**2).tolist()
+        r = self.noise_correlation
+        C = np.array([[1.0, r[0], r[1]], [r[0], 1.0, r[2]], [r[1], r[2], 1.0]])
+        return np.linalg.inv(C * np.outer(s, s)).tolist()
 
 
 class ModelResidualLineBreakConfig(ResidualLineBreakConfig):

@@ -114,7 +114,8 @@ class ResidualLineBreakDetector:
     line i on the rig in the same frame. With the residual ``r = b_hat - b_ref`` (``b_ref`` a
     slow baseline of the fault-free bias: the mean over ``warmup``, then exponential forgetting
     with ``baseline_time_constant``; held during isolation and learned afresh after an alarm)
-    and fault-free covariance ``Sigma = diag(noise_std^2)``, each hypothesis "line i broke" has
+    and fault-free covariance ``Sigma`` (``diag(noise_std^2)``, or full with
+    ``noise_correlation``), each hypothesis "line i broke" has
     the signature ``d_i = -f_i`` and the log-likelihood-ratio increment ``s_i = d_i^T Sigma^-1 r
     - q_i / 2``, ``q_i = d_i^T Sigma^-1 d_i`` (Basseville and Nikiforov 1993, sec. 7.2, known
     change direction). Each ``g_i = max(0, g_i + s_i)``; the first to pass ``h_i`` detects the
@@ -162,8 +163,9 @@ class ResidualLineBreakDetector:
                 "at the initial position, so their break leaves no signature in the bias"
             )
         self.n = f0.shape[0]
-        self.w = 1.0 / np.asarray(config.noise_std, dtype=float) ** 2
-        q = np.einsum("ij,j,ij->i", f0, self.w, f0)
+        # Sigma^-1: diagonal, or full with config.noise_correlation (fdi-line2)
+        self.w = np.asarray(config.weight_matrix(), dtype=float)
+        q = np.einsum("ij,jk,ik->i", f0, self.w, f0)
         self.snr = np.sqrt(q)  # design shift per line [sigma]
         t_fa = config.mean_time_between_false_alarms * self.n
         # Floored at H_MIN: for a line whose signature is many sigmas (a big yaw moment)
@@ -227,7 +229,7 @@ class ResidualLineBreakDetector:
             return self.broken
         r = b - self.baseline
         d = -np.asarray(line_forces, dtype=float)
-        s = d @ (self.w * r) - 0.5 * np.einsum("ij,j,ij->i", d, self.w, d)
+        s = d @ (self.w @ r) - 0.5 * np.einsum("ij,jk,ik->i", d, self.w, d)
         self.g = np.where(self.broken, 0.0, np.maximum(0.0, self.g + s))
         # residual sum since the statistics were last all zero: the CUSUM's maximum-likelihood
         # estimate of the change time (Page 1954), so isolation starts with every changed
@@ -265,8 +267,8 @@ class ResidualLineBreakDetector:
             # neighbour): Lambda_i = (d_i' W S)^2 / (2 m q_i), S the residual sum since detection
             self._sum += r
             self._m += 1
-            q = np.einsum("ij,j,ij->i", d, self.w, d)
-            proj = d @ (self.w * self._sum)
+            q = np.einsum("ij,jk,ik->i", d, self.w, d)
+            proj = d @ (self.w @ self._sum)
             lam = np.where(self.broken | (proj <= 0.0), 0.0, proj**2 / (2.0 * self._m * q))
             order = np.argsort(lam)[::-1]
             i = int(order[0])

@@ -227,7 +227,7 @@ class ResidualLineBreakBlock:
             d = ResidualLineBreakDetector.__new__(ResidualLineBreakDetector)
             d.config = self.config
             d.n = self.n
-            d.w = 1.0 / np.asarray(self.config.noise_std, dtype=float) ** 2
+            d.w = np.asarray(self.config.weight_matrix(), dtype=float)
             d.events = []
             self.det = d
         d.h, d.h_std, d.snr = self._design
@@ -345,3 +345,47 @@ def residual_block(det, scenario, plant, has_observer: bool) -> ResidualLineBrea
             f"multiple of update_interval = {cfg.update_interval} s"
         )
     return ResidualLineBreakBlock(cfg, system, np.asarray(plant.mooring.G_mo))
+
+
+def replay(
+    config: ModelResidualLineBreakConfig,
+    system,
+    G_mo: Array,
+    time: Array,
+    eta_hat: Array,
+    bias_hat: Array,
+) -> tuple[list, Array]:
+    """Run the :class:`ResidualLineBreakBlock` over a recorded ``eta_hat`` and ``bias_hat``
+    (a study's tool: one recorded run tells how any detector setting would have done).
+
+    Exact for a run whose own detector did not act before the first alarm replayed (the
+    detector feeds nothing back until it alarms), e.g. a run with the in-run detector inert.
+
+    Parameters
+    ----------
+    config : ModelResidualLineBreakConfig
+    system : MooringSystem
+    G_mo : (6, 6) array
+        The observer's linear mooring stiffness. [N/m, N m/rad]
+    time : (N,) array
+        Record times, every ``config.update_interval``. [s]
+    eta_hat, bias_hat : (N, 6) arrays
+        [m, rad], [N, N m]
+
+    Returns
+    -------
+    events : list of Event
+    statistic : (N,) array
+        ``line_break_statistic`` after each sample. [-]
+    """
+    from posmoor.signals import open_bus
+
+    blk = ResidualLineBreakBlock(config, system, G_mo)
+    bus = open_bus([blk], eta_hat=np.zeros(6), bias_hat=np.zeros(6))
+    blk.reset(float(time[0]), bus)
+    stat = np.zeros(len(time))
+    for k, t in enumerate(time):
+        bus["eta_hat"], bus["bias_hat"] = eta_hat[k], bias_hat[k]
+        blk.update(float(t), bus)
+        stat[k] = float(bus["line_break_statistic"])
+    return blk.events, stat
