@@ -6,12 +6,19 @@ Usage (one background run each, results appended as JSON lines, so a rerun skips
     PYTHONPATH=src nice python3 studies/line_break_detection.py faultfree OUT_DIR [SEEDS...]
     PYTHONPATH=src nice python3 studies/line_break_detection.py breaks OUT_DIR
     PYTHONPATH=src python3 studies/line_break_detection.py plot OUT_DIR
+    PYTHONPATH=src nice python3 studies/line_break_detection.py record REC_DIR breaks|faultfree
+    PYTHONPATH=src python3 studies/line_break_detection.py replay OUT_DIR REC_DIR
+    PYTHONPATH=src python3 studies/line_break_detection.py bound OUT_DIR REC_DIR
 
 ``faultfree``: 8 h of Hs 9.5 m, Tp 13.5 s, wind 25 m/s, current 0.8 m/s per seed, no load
 cells; counts detections and alarms and keeps the largest statistic. ``breaks``: each of the
 8 lines breaks at 1400 s in three sea states (seeds differ), once with the model-based
 detector (``fault-line-break``) and once with load cells (``fault-line-break-loadcells``).
-``plot`` writes ``docs/figures/line-break-delays.png``.
+``plot`` writes ``docs/figures/line-break-delays.png``. ``record`` keeps eta_hat and bias_hat
+of the break runs (no load cells) and of 2 x 11 h of fault-free harsh weather with the in-run
+detector inert (NetCDF, not committed); ``replay`` runs the diagonal and the whitened
+detector over them (``replay.jsonl``), ``bound`` gives each line's signal-to-noise and
+Lorden's delay bound (``bound.json``).
 """
 
 from __future__ import annotations
@@ -250,27 +257,34 @@ def bound(out: Path, rec: Path) -> None:
 
 
 def plot(out: Path) -> None:
+    """``docs/figures/line-break-delays.png``: the delay distributions with load cells
+    (``breaks.jsonl``) and without, for both detector settings (``replay.jsonl``)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     rows = _done(out / "breaks.jsonl")
-    fig, ax = plt.subplots(1, 2, figsize=(10, 4))
-    for a, name, title in (
-        (ax[0], "fault-line-break-loadcells", "load cells"),
-        (ax[1], "fault-line-break", "no load cells (bias residual)"),
-    ):
-        r = [x for x in rows if x["scenario"] == name]
+    rep = [r for r in _done(out / "replay.jsonl") if "line" in r]
+    panels = [
+        ("load cells", [x for x in rows if x["scenario"] == "fault-line-break-loadcells"], 2.0)
+    ]
+    panels += [
+        (f"no load cells, {k}", [x for x in rep if x["setting"] == k], 60.0) for k in SETTINGS
+    ]
+    fig, ax = plt.subplots(1, len(panels), figsize=(4.2 * len(panels), 3.8), sharey=True)
+    for a, (title, r, target) in zip(ax, panels, strict=True):
         for key, lab in (("delay_detect_s", "detected"), ("delay_isolate_s", "isolated")):
             d = np.sort([x[key] for x in r if x[key] is not None])
             if d.size:
                 a.step(d, np.arange(1, d.size + 1) / len(r), where="post", label=lab)
-        a.axvline(2.0 if "loadcells" in name else 60.0, color="k", ls=":", label="target")
-        a.set_title(f"{title}: {len(r)} breaks")
+        a.axvline(target, color="k", ls=":", label="target")
+        if target > 2.0:  # the two settings on one axis
+            a.set_xlim(0.0, 200.0)
+        a.set_title(f"{title}: {len(r)} breaks", fontsize=10)
         a.set_xlabel("delay after the break [s]")
-        a.set_ylabel("fraction of breaks")
         a.legend(loc="lower right")
+    ax[0].set_ylabel("fraction of breaks")
     fig.tight_layout()
     Path("docs/figures").mkdir(parents=True, exist_ok=True)
     fig.savefig("docs/figures/line-break-delays.png", dpi=110)

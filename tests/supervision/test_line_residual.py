@@ -14,7 +14,7 @@ from posmoor.simulation.engine import Simulation
 from posmoor.simulation.plant import build_plant
 from posmoor.supervision.config import MODES, ModelResidualLineBreakConfig
 from posmoor.supervision.detectors import ResidualLineBreakDetector
-from posmoor.supervision.line_residual import LineLoadModel, environmental_residual
+from posmoor.supervision.line_residual import LineLoadModel, environmental_residual, replay
 
 BREAK_AT = 1400.0  # after the 600 s start-up and the 600 s baseline warm-up
 HARSH = ["waves.hs=9.5", "waves.tp=13.5", "wind.speed=25.0", "current.speed=0.8"]
@@ -77,7 +77,11 @@ def test_large_signature_keeps_a_working_threshold():
 def broken_run():
     sc = load_scenario(
         "fault-line-break",
-        [f"duration={BREAK_AT + 100}", f"mooring.failures=[{{line: 1, time: {BREAK_AT}}}]"],
+        [
+            f"duration={BREAK_AT + 100}",
+            f"mooring.failures=[{{line: 1, time: {BREAK_AT}}}]",
+            "output.interval=1.0",  # every residual evaluation recorded (the replay test)
+        ],
     )
     return Simulation(sc).run().dataset
 
@@ -99,6 +103,25 @@ def test_line_break_without_load_cells_detected_within_60_s_and_isolated(broken_
     mode = ds["mode"].values
     assert np.all(mode[(t > t_det + 1e-6)] == MODES.index("dp-assist"))
     assert ds.line_break_statistic.values[t < BREAK_AT].max() < 1.0
+
+
+def test_replay_of_the_recorded_estimates_gives_the_in_run_detection(broken_run):
+    """replay() drives the block over the recorded eta_hat and bias_hat: the same window means
+    and the same detection, to the last bit, up to the detection (after it the run's recovery
+    changes the model, which a replay does not know)."""
+    ds = broken_run
+    sc = load_scenario("fault-line-break", [])
+    plant = build_plant(sc, 10)
+    t = ds.time.values
+    ev, stat = replay(
+        sc.detection.line_break_residual, plant.mooring_system, np.asarray(plant.mooring.G_mo),
+        t, ds.eta_hat.values, ds.bias_hat.values,
+    )  # fmt: skip
+    in_run = [t_ for t_, m in _events(ds) if m.startswith("detection")][0]
+    assert ev[0].kind == "detection" and ev[0].component == "line 1"
+    assert ev[0].time == pytest.approx(in_run, abs=1e-9)
+    before = t <= in_run + 1e-9
+    np.testing.assert_array_equal(stat[before], ds.line_break_statistic.values[before])
 
 
 @pytest.mark.slow
