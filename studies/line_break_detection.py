@@ -153,16 +153,30 @@ def record(out: Path, what: str) -> None:
         print(name, flush=True)
 
 
-#: The whitened detector (fdi-line2): 10 s windows, the noise covariance of the 10 s means
-#: over a 160 s horizon (16 windows: the CUSUM's sums grow like that, the means stay
-#: correlated that long) from 3.7 h of harsh weather (seed 41), std x 1.17 for margin:
-#: [1.44, 0.20, 1.45] MN / MN m, correlation YN 0.70 (XY, XN under 0.05)
+#: The whitened detector (fdi-line2): 10 s windows; the noise covariance of the 10 s means
+#: taken over a 160 s horizon (sums of 16 windows / 16: the means stay correlated that long),
+#: correlation YN 0.70-0.77 (XY, XN under 0.2) in all three fault-free records. Std: the
+#: largest of the three records ([1.44, 0.31, 1.75] MN / MN m) x 1.3, yaw x 1.8 for its heavy
+#: tails (yaw transients of +-1.7 deg at 20 m excursions put -10 MN m spikes in the yaw
+#: residual without their sway partner). Tighter settings false-alarmed or came close
+#: (docs/supervision.md): x 1.39 on seed 41's std alone alarmed twice in seed 43
 WHITENED = {
     "sample_time": 10.0,
-    "noise_std": [1.7e6, 2.4e5, 1.7e6],
+    "noise_std": [1.9e6, 4.0e5, 3.2e6],
     "noise_correlation": [0.0, 0.0, 0.7],
 }
-SETTINGS = {"diagonal (scenario)": {}, "whitened": WHITENED}
+#: The same whitening calibrated on seed 41's 3.7 h alone (std x 1.39): the sharper design,
+#: which false-alarmed twice in seed 43
+WHITENED_SEED41 = {
+    "sample_time": 10.0,
+    "noise_std": [2.0e6, 2.8e5, 2.0e6],
+    "noise_correlation": [0.0, 0.0, 0.7],
+}
+SETTINGS = {
+    "diagonal (scenario)": {},
+    "whitened": WHITENED,
+    "whitened, seed 41 calibration": WHITENED_SEED41,
+}
 
 
 def _plant():
