@@ -127,12 +127,13 @@ KEEP = ("eta", "nu", "eta_hat", "bias_hat", "env_load_residual", "line_break_sta
 INERT = "detection.line_break_residual.mean_time_between_false_alarms=1e12"
 
 
-def record(out: Path, what: str) -> None:
+def record(out: Path, what: str, seeds: tuple[int, ...] = (42, 43)) -> None:
     """Record eta_hat and bias_hat at 1 s of the break runs (``breaks``, no load cells) or of
-    fault-free harsh weather (``faultfree``: seeds 42, 43, 11 h each), one NetCDF per run."""
+    fault-free harsh weather (``faultfree``: seeds 42, 43 or those given, 11 h each), one
+    NetCDF per run."""
     out.mkdir(parents=True, exist_ok=True)
     if what == "faultfree":
-        cases = [(f"ff{seed}", seed, 39600.0, ["mooring.failures=[]", *HARSH]) for seed in (42, 43)]
+        cases = [(f"ff{seed}", seed, 39600.0, ["mooring.failures=[]", *HARSH]) for seed in seeds]
     else:
         cases = [
             (f"break-{seed}-{line}", seed, BREAK_AT + 200.0,
@@ -312,7 +313,7 @@ def main() -> None:
     elif what == "breaks":
         breaks(out)
     elif what == "record":
-        record(out, sys.argv[3])
+        record(out, sys.argv[3], tuple(int(x) for x in sys.argv[4:]) or (42, 43))
     elif what == "replay":
         replays(out, Path(sys.argv[3]))
     elif what == "bound":

@@ -13,6 +13,7 @@ followed.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -141,7 +142,7 @@ class WaveRadar:
         bus["y_wave_radar"] = self._faults.apply(t, z, bus, self.name)
 
 
-def wave_radar_block(cfg: WaveRadarConfig, scenario, plant) -> WaveRadar:
+def wave_radar_block(cfg: WaveRadarConfig, scenario: Any, plant: Any) -> WaveRadar:
     """The :class:`WaveRadar` of a scenario (``sensors.wave_radar``), or a ValueError naming
     the field: a sample time that is not a multiple of dt, a point inside the hull, a run
     without waves (nothing to measure)."""

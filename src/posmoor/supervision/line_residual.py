@@ -28,6 +28,15 @@ ratio test with a known change (Page's CUSUM, one per line) is the optimal detec
 1971) and its false-alarm rate has a closed-form design (Siegmund's ARL,
 :mod:`posmoor.supervision.cusum`). A GLR over an unknown magnitude is used only for isolation,
 where the observer's still-converging bias makes the size unreliable but the direction not.
+
+Why the full covariance (``noise_correlation``, opt-in). The residual's sway force and yaw
+moment move together (correlation 0.70-0.77 over the CUSUM's horizon in harsh weather from the
+north: the lateral environmental load acts at a lever arm about CO). A leeward line's
+signature has Y and N of opposite signs against that correlation, so a diagonal design
+overrates the noise along it; the LLR with ``Sigma^-1`` full uses it. Its gain at the design
+false-alarm rate is limited by the yaw residual's heavy tails (docs/supervision.md).
+:func:`replay` drives the block over recorded estimates, so a study can compare settings on
+one set of runs.
 """
 
 from __future__ import annotations

@@ -27,6 +27,7 @@ with a longer gap or more than 10 % missing gives no new estimate (the last one 
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -204,12 +205,12 @@ class RadarSeaState:
         r = self.points @ R.T  # NED baselines (the translation cancels in the phases)
         fs = 1.0 / self.sample_time
         B = np.array([r[q] - r[p] for p, q in self._pairs])  # (npair, 2)
-        ph, wts = [], None
+        ph, mag = [], []
         for p, q in self._pairs:
             f, P = csd(z[:, p], z[:, q], fs=fs, nperseg=self.nseg)
             ph.append(np.angle(P))  # = -k . (r_q - r_p)
-            if wts is None:
-                wts = np.abs(P)
+            mag.append(np.abs(P))
+        wts = np.mean(mag, axis=0)  # the bins' energy weights
         omega = 2.0 * np.pi * f
         kmag = wavenumber(np.maximum(omega, 1e-6), self.depth)
         ok = (omega >= c.omega_min) & (omega <= c.omega_max) & (kmag * self._span < np.pi)
@@ -309,7 +310,9 @@ class SeaStateRadarBlock:
                 bus[k] = float(v)
 
 
-def sea_state_radar_block(config: SeaStateRadarConfig, scenario, standalone: bool):
+def sea_state_radar_block(
+    config: SeaStateRadarConfig, scenario: Any, standalone: bool
+) -> SeaStateRadarBlock:
     """The :class:`SeaStateRadarBlock` of a scenario, or a ValueError naming the field: no
     radar, a window shorter than two segments of radar samples, body-frame points without
     the position reference's heading."""
