@@ -160,7 +160,9 @@ def record(out: Path, what: str, seeds: tuple[int, ...] = (42, 43)) -> None:
 #: largest of the three records ([1.44, 0.31, 1.75] MN / MN m) x 1.3, yaw x 1.8 for its heavy
 #: tails (yaw transients of +-1.7 deg at 20 m excursions put -10 MN m spikes in the yaw
 #: residual without their sway partner). Tighter settings false-alarmed or came close
-#: (docs/supervision.md): x 1.39 on seed 41's std alone alarmed twice in seed 43
+#: (docs/supervision.md): x 1.39 on seed 41's std alone alarmed twice in seed 43. Out of
+#: sample (seeds 44, 45, recorded after this was fixed) this setting alarmed once in 21 h,
+#: in a fast 27 m surge the observer's bias did not follow: not the scenario's default
 WHITENED = {
     "sample_time": 10.0,
     "noise_std": [1.9e6, 4.0e5, 3.2e6],
