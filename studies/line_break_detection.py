@@ -6,12 +6,19 @@ Usage (one background run each, results appended as JSON lines, so a rerun skips
     PYTHONPATH=src nice python3 studies/line_break_detection.py faultfree OUT_DIR [SEEDS...]
     PYTHONPATH=src nice python3 studies/line_break_detection.py breaks OUT_DIR
     PYTHONPATH=src python3 studies/line_break_detection.py plot OUT_DIR
+    PYTHONPATH=src nice python3 studies/line_break_detection.py record REC_DIR breaks|faultfree
+    PYTHONPATH=src python3 studies/line_break_detection.py replay OUT_DIR REC_DIR
+    PYTHONPATH=src python3 studies/line_break_detection.py bound OUT_DIR REC_DIR
 
 ``faultfree``: 8 h of Hs 9.5 m, Tp 13.5 s, wind 25 m/s, current 0.8 m/s per seed, no load
 cells; counts detections and alarms and keeps the largest statistic. ``breaks``: each of the
 8 lines breaks at 1400 s in three sea states (seeds differ), once with the model-based
 detector (``fault-line-break``) and once with load cells (``fault-line-break-loadcells``).
-``plot`` writes ``docs/figures/line-break-delays.png``.
+``plot`` writes ``docs/figures/line-break-delays.png``. ``record`` keeps eta_hat and bias_hat
+of the break runs (no load cells) and of 2 x 11 h of fault-free harsh weather with the in-run
+detector inert (NetCDF, not committed); ``replay`` runs the diagonal and the whitened
+detector over them (``replay.jsonl``), ``bound`` gives each line's signal-to-noise and
+Lorden's delay bound (``bound.json``).
 """
 
 from __future__ import annotations
@@ -111,28 +118,190 @@ def breaks(out: Path) -> None:
                 print(json.dumps(row), flush=True)
 
 
+#: Signals kept by ``record``: the residual detector is a function of eta_hat and bias_hat
+#: alone, so any detector can be replayed on them offline (``replay``)
+KEEP = ("eta", "nu", "eta_hat", "bias_hat", "env_load_residual", "line_break_statistic")
+#: The in-run detector made inert (a threshold for one false alarm in 1e12 s per line): no
+#: detection, so no recovery and no supervisor rule acts, and the record up to any detector's
+#: first alarm is what that detector would have seen in its own run
+INERT = "detection.line_break_residual.mean_time_between_false_alarms=1e12"
+
+
+def record(out: Path, what: str, seeds: tuple[int, ...] = (42, 43)) -> None:
+    """Record eta_hat and bias_hat at 1 s of the break runs (``breaks``, no load cells) or of
+    fault-free harsh weather (``faultfree``: seeds 42, 43 or those given, 11 h each), one
+    NetCDF per run."""
+    out.mkdir(parents=True, exist_ok=True)
+    if what == "faultfree":
+        cases = [(f"ff{seed}", seed, 39600.0, ["mooring.failures=[]", *HARSH]) for seed in seeds]
+    else:
+        cases = [
+            (f"break-{seed}-{line}", seed, BREAK_AT + 200.0,
+             [f"mooring.failures=[{{line: {line}, time: {BREAK_AT}}}]", *ov])
+            for seed, ov in SEAS.values() for line in range(1, 9)
+        ]  # fmt: skip
+    for name, seed, duration, ov in cases:
+        path = out / f"{name}.nc"
+        if path.exists():
+            continue
+        sc = load_scenario(
+            "fault-line-break",
+            [f"duration={duration}", f"seed={seed}", "output.interval=1.0", INERT, *ov],
+        )
+        ds = Simulation(sc).run().dataset
+        ds[list(KEEP)].to_netcdf(path.with_suffix(".tmp"), engine="h5netcdf")
+        path.with_suffix(".tmp").rename(path)
+        print(name, flush=True)
+
+
+#: The whitened detector (fdi-line2): 10 s windows; the noise covariance of the 10 s means
+#: taken over a 160 s horizon (sums of 16 windows / 16: the means stay correlated that long),
+#: correlation YN 0.70-0.77 (XY, XN under 0.2) in all three fault-free records. Std: the
+#: largest of the three records ([1.44, 0.31, 1.75] MN / MN m) x 1.3, yaw x 1.8 for its heavy
+#: tails (yaw transients of +-1.7 deg at 20 m excursions put -10 MN m spikes in the yaw
+#: residual without their sway partner). Tighter settings false-alarmed or came close
+#: (docs/supervision.md): x 1.39 on seed 41's std alone alarmed twice in seed 43. Out of
+#: sample (seeds 44, 45, recorded after this was fixed) this setting alarmed once in 21 h,
+#: in a fast 27 m surge the observer's bias did not follow: not the scenario's default
+WHITENED = {
+    "sample_time": 10.0,
+    "noise_std": [1.9e6, 4.0e5, 3.2e6],
+    "noise_correlation": [0.0, 0.0, 0.7],
+}
+#: The same whitening calibrated on seed 41's 3.7 h alone (std x 1.39): the sharper design,
+#: which false-alarmed twice in seed 43
+WHITENED_SEED41 = {
+    "sample_time": 10.0,
+    "noise_std": [2.0e6, 2.8e5, 2.0e6],
+    "noise_correlation": [0.0, 0.0, 0.7],
+}
+SETTINGS = {
+    "diagonal (scenario)": {},
+    "whitened": WHITENED,
+    "whitened, seed 41 calibration": WHITENED_SEED41,
+}
+
+
+def _plant():
+    from posmoor.simulation.plant import build_plant
+
+    sc = load_scenario("fault-line-break", [])
+    return sc, build_plant(sc, 10)
+
+
+def _replay(sc, plant, path: Path, update: dict):
+    import xarray as xr
+
+    from posmoor.supervision.line_residual import replay
+
+    ds = xr.open_dataset(path)
+    t = ds.time.values
+    ui = 1.0 if np.allclose(np.diff(t[:50]), 1.0) else 2.0  # a 0.4 s record: every 2 s
+    sel = np.abs(t / ui - np.round(t / ui)) < 1e-6
+    cfg = sc.detection.line_break_residual.model_copy(update={**update, "update_interval": ui})
+    G = np.asarray(plant.mooring.G_mo)
+    ev, st = replay(cfg, plant.mooring_system, G, t[sel], ds.eta_hat.values[sel],
+                    ds.bias_hat.values[sel])  # fmt: skip
+    return ds, cfg, ev, st, t[sel]
+
+
+def replays(out: Path, rec: Path) -> None:
+    """Replay both detector settings on the recorded runs (``record``): ``replay.jsonl``."""
+    sc, plant = _plant()
+    rows = []
+    for path in sorted(rec.glob("ff*.nc")):
+        for name, upd in SETTINGS.items():
+            ds, cfg, ev, st, t = _replay(sc, plant, path, upd)
+            watched = float(t[-1] - cfg.start_time - cfg.warmup)
+            rows.append({"record": path.stem, "setting": name, "watched_s": watched,
+                         "alarms": [(e.time, e.message) for e in ev],
+                         "max_statistic": float(np.nanmax(st))})  # fmt: skip
+            print(rows[-1], flush=True)
+    for path in sorted(rec.glob("break-*.nc")):
+        seed, line = (int(x) for x in path.stem.split("-")[1:])
+        sea = next(k for k, v in SEAS.items() if v[0] == seed)
+        for name, upd in SETTINGS.items():
+            ds, cfg, ev, st, t = _replay(sc, plant, path, upd)
+            det = [e.time for e in ev if e.kind in ("detection", "alarm")]
+            iso = [e for e in ev if e.kind == "alarm"]
+            rows.append({
+                "record": path.stem, "setting": name, "sea": sea, "line": line,
+                "false_before": sum(1 for x in det if x < BREAK_AT),
+                "delay_detect_s": (min(det) - BREAK_AT) if det else None,
+                "delay_isolate_s": (iso[0].time - BREAK_AT) if iso else None,
+                "isolated": iso[0].component if iso else None,
+                "ambiguous": bool(iso and iso[0].values.get("ambiguous")),
+            })  # fmt: skip
+            print(rows[-1], flush=True)
+    (out / "replay.jsonl").write_text("".join(json.dumps(r) + "\n" for r in rows))
+
+
+def bound(out: Path, rec: Path) -> None:
+    """Signal-to-noise of each line's break per CUSUM sample and Lorden's delay bound.
+
+    For a CUSUM on white samples with a per-sample Kullback-Leibler information ``q/2``
+    (``q = d' Sigma^-1 d``, d the line's load at the mean pre-break position), the least
+    mean delay any detector with the same mean time between false alarms (ARL0 samples)
+    can reach is ``~ 2 ln(ARL0) / q`` samples (Lorden 1971); Siegmund's ARL for the designed
+    threshold is the CUSUM's own. Writes ``bound.json``.
+    """
+    from posmoor.supervision.cusum import siegmund_arl
+    from posmoor.supervision.detectors import ResidualLineBreakDetector
+    from posmoor.supervision.line_residual import LineLoadModel
+
+    sc, plant = _plant()
+    model = LineLoadModel(plant.mooring_system)
+    res = {}
+    for sea, (seed, _) in SEAS.items():
+        ds = __import__("xarray").open_dataset(rec / f"break-{seed}-1.nc")
+        t = ds.time.values
+        pre = (t >= 1200.0) & (t < BREAK_AT)
+        F = np.mean([model.loads(e) for e in ds.eta_hat.values[pre][::10]], axis=0)
+        for name, upd in SETTINGS.items():
+            cfg = sc.detection.line_break_residual.model_copy(update=upd)
+            det = ResidualLineBreakDetector(cfg, F)
+            arl0 = cfg.mean_time_between_false_alarms * det.n / cfg.sample_time
+            res.setdefault(name, {})[sea] = [
+                {"line": i + 1, "load_MN": (F[i] / 1e6).round(3).tolist(),
+                 "snr": float(det.snr[i]),
+                 "lorden_s": float(2 * np.log(arl0) / det.snr[i] ** 2 * cfg.sample_time),
+                 "cusum_s": float(siegmund_arl(det.h_std[i], det.snr[i] / 2, det.snr[i])
+                                  * cfg.sample_time)}
+                for i in range(det.n)
+            ]  # fmt: skip
+    (out / "bound.json").write_text(json.dumps(res, indent=1))
+    print(json.dumps(res)[:2000])
+
+
 def plot(out: Path) -> None:
+    """``docs/figures/line-break-delays.png``: the delay distributions with load cells
+    (``breaks.jsonl``) and without, for both detector settings (``replay.jsonl``)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     rows = _done(out / "breaks.jsonl")
-    fig, ax = plt.subplots(1, 2, figsize=(10, 4))
-    for a, name, title in (
-        (ax[0], "fault-line-break-loadcells", "load cells"),
-        (ax[1], "fault-line-break", "no load cells (bias residual)"),
-    ):
-        r = [x for x in rows if x["scenario"] == name]
+    rep = [r for r in _done(out / "replay.jsonl") if "line" in r]
+    panels = [
+        ("load cells", [x for x in rows if x["scenario"] == "fault-line-break-loadcells"], 2.0)
+    ]
+    panels += [
+        (f"no load cells, {k}", [x for x in rep if x["setting"] == k], 60.0) for k in SETTINGS
+    ]
+    fig, ax = plt.subplots(1, len(panels), figsize=(4.2 * len(panels), 3.8), sharey=True)
+    for a, (title, r, target) in zip(ax, panels, strict=True):
         for key, lab in (("delay_detect_s", "detected"), ("delay_isolate_s", "isolated")):
             d = np.sort([x[key] for x in r if x[key] is not None])
             if d.size:
                 a.step(d, np.arange(1, d.size + 1) / len(r), where="post", label=lab)
-        a.axvline(2.0 if "loadcells" in name else 60.0, color="k", ls=":", label="target")
-        a.set_title(f"{title}: {len(r)} breaks")
+        a.axvline(target, color="k", ls=":", label="target")
+        if target > 2.0:  # the two settings on one axis
+            a.set_xlim(0.0, 200.0)
+        a.set_title(f"{title}: {len(r)} breaks", fontsize=10)
         a.set_xlabel("delay after the break [s]")
-        a.set_ylabel("fraction of breaks")
         a.legend(loc="lower right")
+    ax[0].set_ylabel("fraction of breaks")
     fig.tight_layout()
     Path("docs/figures").mkdir(parents=True, exist_ok=True)
     fig.savefig("docs/figures/line-break-delays.png", dpi=110)
@@ -145,6 +314,12 @@ def main() -> None:
         faultfree(out, [int(s) for s in sys.argv[3:]] or [21, 22, 23])
     elif what == "breaks":
         breaks(out)
+    elif what == "record":
+        record(out, sys.argv[3], tuple(int(x) for x in sys.argv[4:]) or (42, 43))
+    elif what == "replay":
+        replays(out, Path(sys.argv[3]))
+    elif what == "bound":
+        bound(out, Path(sys.argv[3]))
     else:
         plot(out)
 
