@@ -381,3 +381,52 @@ def test_fuel_rate_at_full_and_part_load() -> None:
     assert float(fuel_rate(8e6, 2, rating).kg_per_s) < float(fuel_rate(8e6, 4, rating).kg_per_s)
     with pytest.raises(ValueError, match="n_generators"):
         fuel_rate(1e6, 0, rating)
+
+
+def _reversing_demand(k: int) -> list[float]:
+    """A surge demand that reverses every 15 calls and goes beyond capacity at times, so that
+    with a rate limit the azimuths' whole wedges point the wrong way (idle, turned towards
+    T_e,i' lambda) for a while after each reversal."""
+    s = (1.0 if (k // 15) % 2 == 0 else -1.0) * (4e6 if k % 3 == 0 else 1.5e6)
+    return [s, 2e5 * math.sin(0.3 * k), 3e6 * math.sin(0.7 * k)]
+
+
+@pytest.mark.parametrize("dt", [0.5, 1.0])
+@pytest.mark.parametrize("failed", [False, True])
+def test_allocate_into_is_allocate_bit_for_bit(dt: float, failed: bool) -> None:
+    """The loop's one-call path (allocate_into, used by the allocation block) is the same
+    arithmetic as allocate + its result: equal thrust, angle, residual, shortfall and
+    allocator angles, with measured azimuths, idle turns, sectors and failures."""
+    if not QPAllocator(TH).compiled:
+        pytest.skip("this quadprog build does not export qpgen2_")
+    make = _failed_sectored if failed else (lambda: QPAllocator(TH))
+    ref, fast = make(), make()
+    r = len(TH)
+    factor = np.ones(r)
+    factor[6] = 0.5 if failed else 1.0
+    thrust, alpha, residual = np.zeros(r), np.zeros(r), np.zeros(6)
+    rng = np.random.default_rng(3)
+    idle = 0
+    for k in range(60):
+        d = np.zeros(6)
+        d[[0, 1, 5]] = _reversing_demand(k)
+        measured = wrap_pi(ref.alpha + 0.01 * rng.standard_normal(r))
+        a = ref.allocate(d, dt=dt, alpha_present=measured)
+        shortfall = fast.allocate_into(d, dt, measured, factor, thrust, alpha, residual)
+        np.testing.assert_array_equal(thrust, a.thrust / factor)
+        np.testing.assert_array_equal(alpha, a.alpha)
+        np.testing.assert_array_equal(residual[[0, 1, 5]], a.residual)
+        np.testing.assert_array_equal(fast.alpha, ref.alpha)
+        assert shortfall == a.shortfall
+        idle += int(np.sum((np.abs(a.thrust) <= 1e-12 * CAP) & ~ref._fail.stopped))
+    assert idle > 0  # the idle turn was exercised
+
+
+def test_allocate_into_refuses_a_non_finite_demand() -> None:
+    qp = QPAllocator(TH)
+    if not qp.compiled:
+        pytest.skip("this quadprog build does not export qpgen2_")
+    z = np.zeros(8)
+    with pytest.raises(ValueError, match="tau = .*must be finite"):
+        qp.allocate_into(np.array([np.nan, 0, 0, 0, 0, 0.0]), 1.0, None, np.ones(8), z, z.copy(),
+                         np.zeros(6))  # fmt: skip

@@ -201,6 +201,7 @@ class AllocationBlock:
         self._demand = np.zeros(6)
         self._residual = np.zeros(6)
         self._qp = isinstance(self.allocator, QPAllocator)
+        self._fast = self._qp and self.allocator.compiled
 
     def _notice_failures(self, t: float, bus: Bus) -> list[str]:
         """Hand the allocator the failures that are due and known; returns their names."""
@@ -244,6 +245,22 @@ class AllocationBlock:
                 self._removed[i] = True
                 self.allocator.mark_failed(int(i), "stopped")
                 noticed.append(f"thruster {i + 1} (detected failed by the monitor: removed)")
+        if self._fast:  # one compiled call, straight into the bus (no result object)
+            thrust_cmd, alpha_cmd, b_res = self._b_out
+            shortfall = self.allocator.allocate_into(
+                demand, self.sample_time, self._b_azimuth, self._cmd_factor, thrust_cmd,
+                alpha_cmd, b_res,
+            )  # fmt: skip
+            self._b_shortfall[...] = shortfall
+            for what in noticed:
+                bus.events.append(
+                    (
+                        t,
+                        f"allocation: failure of {what} taken into account, demand "
+                        f"redistributed; shortfall {100 * shortfall:.1f} %",
+                    )
+                )
+            return
         if self._qp:
             az = self._b_azimuth.copy() if self._azimuth else None
             res = self.allocator.allocate(demand, dt=self.sample_time, alpha_present=az)

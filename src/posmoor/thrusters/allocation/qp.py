@@ -361,15 +361,7 @@ class QPAllocator:
         f = self._fail
         alpha = self.alpha.copy()  # the linearisation angles, set up in place
         if self._direct:
-            d = self._packed.get(self._n_pk)
-            if d is None:  # packed once per layout (see posmoor.thrusters.allocation.packed)
-                d = self._packed[self._n_pk] = QPData(
-                    ct, b_tmpl, self._g_inv, self._a, n_eq, fw, iw, self._dof_idx, self._scales,
-                    f.frozen, layout, self._rot, self._rot_slot, self._rate_rot,
-                    self._sector_rot, self._nsec_rot, poly_nx, poly_ny, self._poly_b, self._f0,
-                    self._frz, self._frz_slot, f.frozen_angle, self.positions,
-                    self._power_coeff, self._sat_level,
-                )  # fmt: skip
+            d = self._packed_data()
             ierr, iters, out = packed.solve(d, demand, alpha, measured, dt_f, dt is None)
             self.alpha = alpha
             if ierr == 1:
@@ -423,6 +415,78 @@ class QPAllocator:
                 self._dof_idx,
             )
         return self._result(out, demand, dt, iters)
+
+    def _packed_data(self) -> QPData:
+        """The packed data of the present layout (built once per layout and failure state)."""
+        f = self._fail
+        ct, b_tmpl, n_eq, layout, fw, iw, poly_nx, poly_ny = self._layout(self._n_pk)
+        d = self._packed.get(self._n_pk)
+        if d is None:  # packed once per layout (see posmoor.thrusters.allocation.packed)
+            d = self._packed[self._n_pk] = QPData(
+                ct, b_tmpl, self._g_inv, self._a, n_eq, fw, iw, self._dof_idx, self._scales,
+                f.frozen, layout, self._rot, self._rot_slot, self._rate_rot,
+                self._sector_rot, self._nsec_rot, poly_nx, poly_ny, self._poly_b, self._f0,
+                self._frz, self._frz_slot, f.frozen_angle, self.positions,
+                self._power_coeff, self._sat_level,
+            )  # fmt: skip
+        return d
+
+    @property
+    def compiled(self) -> bool:
+        """Whether :meth:`allocate_into` is available (quadprog exports ``qpgen2_``)."""
+        return self._direct
+
+    def allocate_into(
+        self,
+        tau: Array,
+        dt: float,
+        alpha_present: Array | None,
+        cmd_factor: Array,
+        thrust_out: Array,
+        alpha_out: Array,
+        residual_out: Array,
+    ) -> float:
+        """:meth:`allocate` for the loop: the same allocation, written into the caller's
+        arrays in one compiled call (no result object; ``compiled`` must be true).
+
+        Parameters
+        ----------
+        tau : (6,) ndarray
+            Demand (only the controlled DOFs are read). [N, N m]
+        dt : float
+            Time to the next allocation, for the azimuth rate limit. [s]
+        alpha_present : (r,) ndarray or None
+            Measured azimuth angles to linearise about. [rad]
+        cmd_factor : (r,) ndarray
+            Remaining thrust share per propeller; ``thrust_out`` = planned thrust / it. [-]
+        thrust_out, alpha_out : (r,) ndarray
+            Written: commanded thrust [N] and azimuth [rad].
+        residual_out : (6,) ndarray
+            Written in the controlled DOFs: demand minus the commanded load. [N, N m]
+
+        Returns
+        -------
+        float
+            The shortfall (see :class:`AllocationResult`). [-]
+        """
+        if dt != self._dt_last:  # the polygon rows depend on the rate-limit wedge only
+            if not (math.isfinite(dt) and dt >= 0.0):
+                raise ValueError(f"dt = {dt!r}: must be >= 0 s")
+            self._n_pk, self._dt_last = self._polygon_rows(dt), dt
+        measured = _NO_ANGLES if alpha_present is None else alpha_present
+        if measured.shape[0] not in (0, self.alpha.shape[0]):
+            raise ValueError(
+                f"alpha_present has shape {measured.shape}, expected {self.alpha.shape}"
+            )
+        status, shortfall = packed.allocate_into(
+            self._packed_data(), tau, self.alpha, measured, float(dt), False, cmd_factor,
+            thrust_out, alpha_out, residual_out,
+        )  # fmt: skip
+        if status == 1:
+            raise ValueError("constraints are inconsistent, no solution")
+        if status == 2:
+            raise ValueError(f"tau = {tau!r}: must be finite")
+        return shortfall
 
     def _result(self, out: Array, demand: Array, dt: float | None, iters: int) -> AllocationResult:
         """The result from the packed output of ``_qp_finish`` (views into it)."""
