@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from posmoor.seeding import rng_for
-from posmoor.sensors.base import DelayLine, FaultState, GaussMarkov
+from posmoor.sensors.base import DelayLine, FaultState, GaussMarkov, NormalDraws, noisy_sample
 from posmoor.sensors.config import GyroConfig
 from posmoor.signals import U_VEL6, Bus, Port, Signal
 
@@ -22,7 +22,7 @@ class Gyro:
     #: depends only on its inputs and state: the engine may run it on the kernel's in-chunk
     #: samples (posmoor.simulation.engine.in_chunk_blocks), not cutting the chunk every dt
     IN_CHUNK = True
-    STATE = ("_noise_rng", "_bias", "_delay", "_faults")  # mutable state, for checkpoints
+    STATE = ("_noise", "_bias", "_delay", "_faults")  # mutable state, for checkpoints
 
     def __init__(self, cfg: GyroConfig, sample_time: float, seed: int):
         self.cfg = cfg
@@ -40,7 +40,7 @@ class Gyro:
 
     def reset(self, t0: float, bus: Bus) -> None:
         c = self.cfg
-        self._noise_rng = rng_for(self.seed, "sensors.gyro.noise")
+        self._noise = NormalDraws(rng_for(self.seed, "sensors.gyro.noise"), 3)
         self._bias = GaussMarkov(
             np.asarray(c.bias_std),
             c.bias_time_constant,
@@ -49,13 +49,20 @@ class Gyro:
         )
         self._delay = DelayLine(c.latency_samples)
         self._faults = FaultState(self.cfg.faults, 6)
-        self._noise_std = np.asarray(c.noise_std)
+        self._noise_std = np.asarray(c.noise_std, dtype=float)
+        self._mask = np.ones(3)
+        self._nu = bus["nu"]  # the bus's arrays never move during a run
         bus["y_gyro"] = np.full(6, np.nan)
 
     def update(self, t: float, bus: Bus) -> None:
-        v = self._noise_std * self._noise_rng.standard_normal(3)
-        w = self._delay.push(bus["nu"][3:] + self._bias.step() + v)
+        # y[3:] = nu[3:] + bias.step() + noise_std * n, in one compiled call on the same draws
         y = np.full(6, np.nan)
-        y[3:] = w
+        gm = self._bias
+        noisy_sample(
+            self._nu, 3, self._noise.take(), self._noise_std, gm.a, gm._gain, gm.draws.take(),
+            gm.value, self._mask, y,
+        )  # fmt: skip
+        if self._delay.n:
+            y[3:] = self._delay.push(y[3:])
         y = self._faults.apply(t, y, bus, self.name)
         bus["y_gyro"] = y

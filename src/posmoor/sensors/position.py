@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from posmoor.seeding import rng_for
-from posmoor.sensors.base import DelayLine, FaultState, GaussMarkov
+from posmoor.sensors.base import DelayLine, FaultState, GaussMarkov, NormalDraws, noisy_sample
 from posmoor.sensors.config import PositionSensorConfig
 from posmoor.signals import U_POS6, Bus, Port, Signal
 
@@ -43,7 +43,7 @@ class PositionReference:
 
     name = "position_reference"
     IN_CHUNK = True  # on in-chunk samples: posmoor.simulation.engine.in_chunk_blocks
-    STATE = ("_noise_rng", "_bias", "_delay", "_faults", "_last", "_drift")  # for checkpoints
+    STATE = ("_noise", "_bias", "_delay", "_faults", "_last", "_drift")  # for checkpoints
 
     def __init__(
         self,
@@ -75,7 +75,7 @@ class PositionReference:
 
     def reset(self, t0: float, bus: Bus) -> None:
         c = self.cfg
-        self._noise_rng = rng_for(self.seed, f"{self.stream}.noise")
+        self._noise = NormalDraws(rng_for(self.seed, f"{self.stream}.noise"), 6)
         self._bias = GaussMarkov(
             np.asarray(c.bias_std),
             c.bias_time_constant,
@@ -84,7 +84,9 @@ class PositionReference:
         )
         self._delay = DelayLine(c.latency_samples)
         self._faults = FaultState(self.cfg.faults, 6)
-        self._noise_std = np.asarray(c.noise_std)
+        self._noise_std = np.asarray(c.noise_std, dtype=float)
+        self._mask = self.mask.astype(float)
+        self._eta = bus["eta"]  # the bus's arrays never move during a run
         self._injected = "position_fault" in bus  # fixed for the run
         self._last = np.full(6, np.nan)
         self._drift = np.zeros(6)
@@ -93,10 +95,15 @@ class PositionReference:
     def update(self, t: float, bus: Bus) -> None:
         # Noise and drift are drawn every sample, faults or not, so that a fault window does
         # not shift the random streams of the rest of the run.
-        v = self._noise_std * self._noise_rng.standard_normal(6)
-        b = self._bias.step()
-        y = self._delay.push(bus["eta"] + b + v)
-        y[~self.mask] = np.nan
+        # y = eta + bias.step() + noise_std * n, NaN where not measured: one compiled call
+        y = np.empty(6)
+        gm = self._bias
+        noisy_sample(
+            self._eta, 0, self._noise.take(), self._noise_std, gm.a, gm._gain, gm.draws.take(),
+            gm.value, self._mask, y,
+        )  # fmt: skip
+        if self._delay.n:
+            y = self._delay.push(y)
         y = self._faults.apply(t, y, bus, self.name)
         if self._injected:
             y = self._inject(bus["position_fault"], y)
