@@ -151,3 +151,47 @@ def test_tension_sensor_needs_lines():
                 "sensors={tension: {enabled: true}}",
             ],
         )
+
+
+def test_block_draws_are_the_per_sample_stream():
+    """NormalDraws hands out, row by row, the numbers one standard_normal(size) call per
+    sample would give (across block refills), so the compiled sensors keep the streams."""
+    from posmoor.sensors.base import NormalDraws
+
+    a, b = np.random.default_rng(11), np.random.default_rng(11)
+    d = NormalDraws(a, 3, block=7)
+    got = np.array([d.take().copy() for _ in range(50)])
+    want = np.array([b.standard_normal(3) for _ in range(50)])
+    np.testing.assert_array_equal(got, want)
+
+
+def test_compiled_sensor_samples_are_the_numpy_formula_bit_for_bit():
+    """The gyro and the position reference (one compiled call per sample) give, sample by
+    sample, what their NumPy model y = x + b + s n (Gauss-Markov b, white n) gives on the
+    same seeded streams, for 6-DOF and 3-DOF references with drift."""
+    from posmoor.seeding import rng_for
+
+    n, h = 300, 0.4
+    rng = np.random.default_rng(5)
+    eta = rng.standard_normal((n, 6))
+    for dofs in ("6dof", "3dof"):
+        cfg = PositionSensorConfig(dofs=dofs, bias_std=[0.5, 0.4, 0.1, 1e-3, 1e-3, 2e-3])
+        y = _drive(PositionReference(cfg, h, seed=4), n, h, eta_fn=lambda t: eta[round(t / h)])
+        noise = rng_for(4, "sensors.position.noise")
+        gm = GaussMarkov(np.asarray(cfg.bias_std), cfg.bias_time_constant, h,
+                         rng_for(4, "sensors.position.bias"))  # fmt: skip
+        mask = np.ones(6, bool) if dofs == "6dof" else np.isin(np.arange(6), (0, 1, 5))
+        for k in range(n):
+            v = np.asarray(cfg.noise_std) * noise.standard_normal(6)
+            want = eta[k] + gm.step() + v
+            want[~mask] = np.nan
+            np.testing.assert_array_equal(y[k], want)
+    gcfg = GyroConfig(bias_std=[1e-4, 2e-4, 3e-4])
+    y = _drive(Gyro(gcfg, 0.2, seed=2), n, 0.2, nu_fn=lambda t: eta[round(t / 0.2)])
+    noise = rng_for(2, "sensors.gyro.noise")
+    gm = GaussMarkov(np.asarray(gcfg.bias_std), gcfg.bias_time_constant, 0.2,
+                     rng_for(2, "sensors.gyro.bias"))  # fmt: skip
+    for k in range(n):
+        v = np.asarray(gcfg.noise_std) * noise.standard_normal(3)
+        np.testing.assert_array_equal(y[k, 3:], eta[k, 3:] + gm.step() + v)
+        assert np.all(np.isnan(y[k, :3]))
