@@ -11,7 +11,8 @@ In one run it times the scenario with every block on and the same scenario with 
 off (passive: no control, thrusters, sensors or observer), and prints both real-time factors,
 their ratio (issue 10: target >= 0.6, aim 0.8; >= 1500x real time with the blocks on) and
 the engine's own share (target < 5 %). Prints tables, asserts nothing. Run:
-``.venv/bin/python benchmarks/bench_closed_loop.py [--duration S] [--scenario NAME]``.
+``.venv/bin/python benchmarks/bench_closed_loop.py [--duration S] [--scenario NAME]
+[--repeat N]`` (best of N runs per case).
 Pin it to one core with ``taskset -c 0`` (numba and BLAS are single-threaded here).
 """
 
@@ -186,9 +187,16 @@ def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--scenario", default="thesis-study")
     ap.add_argument("--duration", type=float, default=None, help="simulated time [s]")
+    ap.add_argument(
+        "--repeat", type=int, default=1, help="runs of each case; the fastest is reported"
+    )
     a = ap.parse_args(argv)
-    on = run(a.scenario, a.duration)
-    off = run(a.scenario, a.duration, BLOCKS_OFF)
+    # best of N (the least CPU time): on a shared machine the slower runs measure the others
+    on = min((run(a.scenario, a.duration) for _ in range(a.repeat)), key=lambda r: r["wall"])
+    off = min(
+        (run(a.scenario, a.duration, BLOCKS_OFF) for _ in range(a.repeat)),
+        key=lambda r: r["wall"],
+    )
     print(table(on))
     print()
     print(table(off).replace("closed loop", "blocks off:", 1))

@@ -51,12 +51,13 @@ class Gyro:
         self._faults = FaultState(self.cfg.faults, 6)
         self._noise_std = np.asarray(c.noise_std, dtype=float)
         self._mask = np.ones(3)
+        self._nan6 = np.full(6, np.nan)  # the output's template (u, v, w are never measured)
         self._nu = bus["nu"]  # the bus's arrays never move during a run
         bus["y_gyro"] = np.full(6, np.nan)
 
     def update(self, t: float, bus: Bus) -> None:
         # y[3:] = nu[3:] + bias.step() + noise_std * n, in one compiled call on the same draws
-        y = np.full(6, np.nan)
+        y = self._nan6.copy()
         gm = self._bias
         noisy_sample(
             self._nu, 3, self._noise.take(), self._noise_std, gm.a, gm._gain, gm.draws.take(),

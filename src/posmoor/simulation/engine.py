@@ -481,19 +481,19 @@ class Simulation:
             }
             writer.write(self, k, engine, min(rec.x.shape[0], -(-k // self.stride)))
 
-        def run_update(update, t_k: float, k: int) -> None:
-            try:
-                update(t_k, bus)
-            except (ArithmeticError, ValueError, np.linalg.LinAlgError) as e:
-                if isinstance(e, PosmoorError):
-                    raise  # an input error found late keeps its own class
-                name = getattr(getattr(update, "__self__", None), "name", "?")
-                raise SimulationDiverged(
-                    f"block {name} failed at t = {t_k:.2f} s "
-                    f"({type(e).__name__}: {e}); non-finite signals: "
-                    + (", ".join(_nonfinite_inputs(self.wiring, bus)) or "none"),
-                    self._diverged(k, wall0, f"block {name} failed: {e}"),
-                ) from e
+        def block_failed(update, t_k: float, k: int, e: Exception) -> SimulationDiverged:
+            # a block's update raised: the diagnosis, with the results up to step k
+            name = getattr(getattr(update, "__self__", None), "name", "?")
+            return SimulationDiverged(
+                f"block {name} failed at t = {t_k:.2f} s "
+                f"({type(e).__name__}: {e}); non-finite signals: "
+                + (", ".join(_nonfinite_inputs(self.wiring, bus)) or "none"),
+                self._diverged(k, wall0, f"block {name} failed: {e}"),
+            )
+
+        # what a block's update may raise when its numbers go wrong (an input error found
+        # late, a PosmoorError, keeps its own class)
+        block_errors = (ArithmeticError, ValueError, np.linalg.LinAlgError)
 
         # views of the kernel's sample rows, and the in-chunk updates due per phase of their
         # steps (tabulated once, like the Schedule)
@@ -503,27 +503,49 @@ class Simulation:
         if s_period > 100_000:  # too long to tabulate (as in Schedule): per sample
             s_period = 0
         s_due = [tuple(u for u, m in sampled if r % m == 0) for r in range(s_period)]
+        # eta and nu side by side on the bus (the plant's signals are declared in that order):
+        # one copy of the sample's state instead of two
+        (e0, e1), (n0, n1) = bus.offsets["eta"], bus.offsets["nu"]
+        b_x = bus.buffer[e0:n1] if e1 == n0 and e1 - e0 == 6 and n1 - n0 == 6 else None
+        s_x = samples[:, K.C_X : K.C_X + 12]
+        stride = self.stride
 
         def run_samples(rows: int, end: int) -> None:
             # the in-chunk blocks on the kernel's samples, in step order, as if each sample
             # had been a chunk end: the plant's signals on the bus, the catenary report, the
-            # due updates, the recorder rows up to the next sample (zero-order hold)
+            # due updates, the recorder rows up to the next sample (zero-order hold; the
+            # recorder's hold written out here, it runs once per sample)
             steps = samples[:rows, K.C_STEP].astype(np.int64).tolist()
             steps.append(end)
-            for i in range(rows):
-                j = steps[i]
-                t_j = j * dt
-                b_t[...] = t_j
-                b_eta[:] = s_eta[i]
-                b_nu[:] = s_nu[i]
-                if has_lines and s_nfail[i] > 0.0:
-                    report_catenary(int(s_nfail[i]), None, j, s_failed[i])
-                due_j = (
-                    s_due[j % s_period] if s_period else tuple(u for u, m in sampled if j % m == 0)
-                )
-                for update in due_j:
-                    run_update(update, t_j, j)
-                rec.hold(j, steps[i + 1])
+            nfail = s_nfail[:rows].tolist() if has_lines else None
+            table, region = rec.table, rec.region
+            update, t_j, j = None, 0.0, 0
+            try:
+                for i in range(rows):
+                    j = steps[i]
+                    t_j = j * dt
+                    b_t[...] = t_j
+                    if b_x is not None:
+                        b_x[:] = s_x[i]
+                    else:
+                        b_eta[:] = s_eta[i]
+                        b_nu[:] = s_nu[i]
+                    if nfail is not None and nfail[i] > 0.0:
+                        report_catenary(int(nfail[i]), None, j, s_failed[i])
+                    due_j = (
+                        s_due[j % s_period]
+                        if s_period
+                        else tuple(u for u, m in sampled if j % m == 0)
+                    )
+                    for update in due_j:
+                        update(t_j, bus)
+                    r0, r1 = -(-j // stride), -(-steps[i + 1] // stride)
+                    if r1 > r0:
+                        table[r0:r1] = region
+            except block_errors as e:
+                if isinstance(e, PosmoorError):
+                    raise
+                raise block_failed(update, t_j, j, e) from e
 
         try:
             while k < n:
@@ -535,10 +557,20 @@ class Simulation:
                 if due:
                     plant_to_bus(k)
                     t_k = k * dt
-                    for update in due:
-                        run_update(update, t_k, k)
+                    update = None
+                    try:
+                        for update in due:
+                            update(t_k, bus)
+                    except block_errors as e:
+                        if isinstance(e, PosmoorError):
+                            raise
+                        raise block_failed(update, t_k, k, e) from e
                     np.add(tau_thr, tau_dyn, out=tau_ext)
-                    if not np.all(np.isfinite(tau_ext)):
+                    # a finite sum of six finite loads (one Python float), checked entry by
+                    # entry only when it is not
+                    if not math.isfinite(sum(tau_ext.tolist())) and not np.all(
+                        np.isfinite(tau_ext)
+                    ):
                         bad = _nonfinite_inputs(self.wiring, bus)
                         msg = (
                             f"simulation diverged at t = {t_k:.2f} s: the load the blocks "

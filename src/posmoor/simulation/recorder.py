@@ -69,6 +69,16 @@ class Recorder:
         """The array the kernel writes quasi-static tensions into ((n_out, 0, 2) if none)."""
         return self._kernel_tensions
 
+    @property
+    def table(self) -> np.ndarray:
+        """(n_out, recorded bus entries): the bus's recorded region on every output row."""
+        return self._table
+
+    @property
+    def region(self) -> np.ndarray:
+        """The bus's recorded signals, one contiguous view of its buffer (what a row holds)."""
+        return self._region
+
     def hold(self, k0: int, k1: int) -> None:
         """Record the bus values (constant over plant steps ``k0 .. k1 - 1``) on their rows."""
         r0, r1 = -(-k0 // self.stride), -(-k1 // self.stride)
