@@ -188,6 +188,14 @@ class PassiveObserver(_ObserverBase):
         # the bus arrays read and written every sample (they never move during a run)
         self._y, self._tau = bus["y_position"], bus["tau_thrusters"]
         names = ("eta_hat", "nu_hat", "nu_hat_model", "bias_hat", "eta_wf_hat")
+        lo = bus.offsets.get(names[0], (0, 0))[0]
+        if not self.gyro_aided and all(
+            bus.offsets.get(n) == (lo + 6 * j, lo + 6 * j + 6) for j, n in enumerate(names)
+        ):
+            # the five outputs lie side by side on the bus: the step writes them there
+            self._out = bus.buffer[lo : lo + N_STATE]
+            self._dst: tuple = ()
+            return
         self._dst = tuple(
             (bus[n], self._out[6 * j : 6 * j + 6])
             for j, n in enumerate(names)
