@@ -232,6 +232,8 @@ class AllocationBlock:
         if self.open_loop:
             demand[:] = self.open_loop_demand(t)
             self._b_demand[:] = demand
+        elif self._fast:
+            demand = self._b_demand  # only read, by the compiled call
         else:
             demand[:] = self._b_demand
         noticed = self._notice_failures(t, bus) if self._pending else []
