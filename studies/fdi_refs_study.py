@@ -4,6 +4,12 @@ docs/supervision.md, ``docs/figures/supervision/fdi-refs.png``.
 
 Run from the repository root: ``python studies/fdi_refs_study.py [--out DIR]``;
 ``--false-alarms`` runs the fault-free check instead (4 x 6 hours, about 5 minutes).
+
+Two references (``fault-reference-2ref``: one DGNSS and the HPR):
+``--two-ref`` runs drift-offs of 2-10 cm/s, a drift along the sea, an HPR drift, a jump and a
+freeze (onset 600 s, 12 minutes each) and appends one JSON line per case to
+``studies/out/two_reference.jsonl``; ``--two-ref-false-alarms`` runs 6 fault-free hours into
+the same file; ``--two-ref-plot`` draws ``docs/figures/supervision/two-reference.png``.
 """
 
 from __future__ import annotations
@@ -59,13 +65,161 @@ def false_alarms(hours: float = 6.0) -> None:
         print(f"| {seed} | {sea} | {n} | {err:.4f} |")
 
 
+#: Onset of the two-reference faults [s]: after the start-up and the calibration windows.
+T_FAULT = 600.0
+OUT_2REF = Path("studies/out/two_reference.jsonl")
+
+
+def _low_frequency(t: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """The true low-frequency motion: zero-phase 4th-order Butterworth at 0.3 rad/s (the
+    wave band starts above 0.4 rad/s in this sea). [m]"""
+    from scipy.signal import butter, filtfilt
+
+    b, a = butter(4, 0.3 / (np.pi / (t[1] - t[0])), btype="low")
+    return filtfilt(b, a, x, axis=0)
+
+
+#: name -> (overrides, the faulty reference's label, drift rate [m/s] or None)
+TWO_REF_CASES: dict[str, tuple[list[str], str | None, float | None]] = {}
+for _rate in (0.02, 0.03, 0.05, 0.075, 0.10):
+    for _seed in (1, 2):
+        TWO_REF_CASES[f"dgnss drift {100 * _rate:g} cm/s, seed {_seed}"] = (
+            [
+                f"seed={_seed}",
+                "sensors.position.faults=[{kind: drift, start: 600, end: 1e6, rate: "
+                f"[{0.8 * _rate:.4g}, {0.6 * _rate:.4g}, 0, 0, 0, 0]}}]",
+            ],
+            "dgnss",
+            _rate,
+        )
+TWO_REF_CASES["dgnss drift 5 cm/s north (along the sea), seed 1"] = (
+    ["sensors.position.faults=[{kind: drift, start: 600, end: 1e6, rate: [0.05, 0, 0, 0, 0, 0]}]"],
+    "dgnss",
+    0.05,
+)
+TWO_REF_CASES["hpr drift 5 cm/s, seed 1"] = (
+    [
+        "sensors.position.faults=[]",
+        "sensors.hydroacoustic.faults=[{kind: drift, start: 600, end: 1e6, rate: "
+        "[0.04, 0.03, 0, 0, 0, 0]}]",
+    ],
+    "hpr",
+    0.05,
+)
+TWO_REF_CASES["dgnss jump 2 m, seed 1"] = (
+    [
+        "sensors.position.faults=[{kind: jump, start: 600, end: 1e6, "
+        "offset: [1.6, 1.2, 0, 0, 0, 0]}]"
+    ],
+    "dgnss",
+    None,
+)
+TWO_REF_CASES["dgnss freeze, seed 1"] = (
+    ["sensors.position.faults=[{kind: freeze, start: 600, end: 1e6}]"],
+    "dgnss",
+    None,
+)
+
+
+def two_reference_case(name: str, duration: float = 1320.0) -> dict:
+    """One ``fault-reference-2ref`` case: exclusions and alarms, and the errors of the
+    estimate the controller uses (``eta_hat`` against the true low-frequency position) and of
+    the observer's predicted measurement (``eta_hat + eta_wf_hat`` against ``eta``)."""
+    ov, faulty, rate = TWO_REF_CASES[name]
+    sc = load_scenario("fault-reference-2ref", [f"duration={duration}", *ov])
+    ds = Simulation(sc).run().dataset
+    ev = json.loads(ds.attrs["events"])
+    t = ds.time.values
+    eta = ds.eta.values
+    lf = _low_frequency(t, eta[:, :2])
+    eh = ds.eta_hat.values
+    e_lf = np.hypot(eh[:, 0] - lf[:, 0], eh[:, 1] - lf[:, 1])
+    p = eh + ds.eta_wf_hat.values
+    e_p = np.hypot(p[:, 0] - eta[:, 0], p[:, 1] - eta[:, 1])
+    excl = [(tt, m) for tt, m in ev if m.startswith("exclude")]
+    alarms = [(tt, m) for tt, m in ev if m.startswith("alarm")]
+    first = next(((tt, m) for tt, m in excl if tt >= T_FAULT), None)
+    pre = (t > 100.0) & (t < T_FAULT)
+    out = {
+        "case": name,
+        "faulty": faulty,
+        "rate_m_s": rate,
+        "exclusions": excl,
+        "alarms": alarms,
+        "false_before_fault": len([1 for tt, _ in excl + alarms if tt < T_FAULT]),
+        "eta_hat_lf_error_max_before_m": float(e_lf[pre].max()),
+        "prediction_error_max_before_m": float(e_p[pre].max()),
+    }
+    if first is not None:
+        t_ex, msg = first
+        won = f"({faulty})" in msg
+        win = (t >= T_FAULT) & (t <= t_ex + 1e-9)
+        after = t > t_ex
+        out.update(
+            t_exclusion_s=t_ex - T_FAULT,
+            excluded_right_one=won,
+            drift_at_exclusion_m=(rate * (t_ex - T_FAULT)) if rate else None,
+            eta_hat_lf_error_max_to_exclusion_m=float(e_lf[win].max()),
+            eta_hat_lf_error_max_after_m=float(e_lf[after].max()),
+            eta_hat_lf_error_p99_after_m=float(np.quantile(e_lf[after], 0.99)),
+            prediction_error_max_after_m=float(e_p[after].max()),
+        )
+    return out
+
+
+def two_reference(names=None) -> None:
+    """Every two-reference case (or ``names``) into :data:`OUT_2REF`, one JSON line each."""
+    OUT_2REF.parent.mkdir(parents=True, exist_ok=True)
+    for name in names or TWO_REF_CASES:
+        r = two_reference_case(name)
+        with OUT_2REF.open("a") as f:
+            f.write(json.dumps(r) + "\n")
+        print(json.dumps(r), flush=True)
+
+
+def two_reference_false_alarms(hours: float = 6.0, seed: int = 7) -> None:
+    """``fault-reference-2ref`` without the drift-off for ``hours``: every alarm and
+    exclusion, the largest GLR statistic is in the events only if it alarms."""
+    sc = load_scenario(
+        "fault-reference-2ref",
+        [
+            f"duration={hours * 3600.0}",
+            f"seed={seed}",
+            "sensors.position.faults=[]",
+            "output.interval=2.0",
+        ],
+    )
+    ds = Simulation(sc).run().dataset
+    ev = json.loads(ds.attrs["events"])
+    bad = [(t, m) for t, m in ev if m.split()[0] in ("alarm", "exclude", "readmit")]
+    r = {
+        "case": f"fault-free {hours:g} h, seed {seed}",
+        "alarms_exclusions": bad,
+        "real_time_factor": float(ds.attrs["real_time_factor"]),
+    }
+    OUT_2REF.parent.mkdir(parents=True, exist_ok=True)
+    with OUT_2REF.open("a") as f:
+        f.write(json.dumps(r) + "\n")
+    print(json.dumps(r), flush=True)
+
+
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default="docs/figures/supervision", help="figure folder")
     ap.add_argument(
         "--false-alarms", action="store_true", help="run the 24 fault-free hours instead"
     )
+    ap.add_argument("--two-ref", action="store_true", help="the two-reference cases")
+    ap.add_argument(
+        "--two-ref-false-alarms", action="store_true", help="6 fault-free two-reference hours"
+    )
     a = ap.parse_args(argv)
+    if a.two_ref:
+        two_reference()
+        return
+    if a.two_ref_false_alarms:
+        two_reference_false_alarms()
+        return
     if a.false_alarms:
         false_alarms()
         return

@@ -351,3 +351,219 @@ def shaft_speed_cmd(thrust, ct_f, ct_r, t_f, t_r, n_max, out):
         if ct > 0.0 and T != 0.0:
             n = math.copysign(math.sqrt(abs(T) / ct), T)
         out[i] = min(max(n, -n_max[i]), n_max[i])
+
+
+@njit(cache=True)
+def ramp_glr(t, d, ring, head, mu, a, sigma2, out):
+    """One sample of the two-reference ramp GLR (see posmoor.supervision.voting.RampGLR).
+
+    ``ring`` (N, 3) holds rows [t, d_north, d_east] (NaN: empty), ``head[0]`` the index of
+    the newest row, ``mu`` (3,) [have, mu_north, mu_east] the pre-window mean of the
+    difference (the first full window's mean, then an exponential mean of the rows leaving
+    the window with weight ``mu_weight`` = ``out[4]`` on entry). ``out`` gets [g, t0,
+    s_north, s_east]: the largest statistic over the onsets in the window, its onset and the
+    slope estimate there. [-, s, m/s, m/s]
+    """
+    n = ring.shape[0]
+    k = (int(head[0]) + 1) % n
+    if math.isfinite(ring[k, 0]):  # the oldest row leaves the window
+        if mu[0] == 0.0:
+            s0 = 0.0
+            s1 = 0.0
+            for i in range(n):
+                s0 += ring[i, 1]
+                s1 += ring[i, 2]
+            mu[0], mu[1], mu[2] = 1.0, s0 / n, s1 / n
+        else:
+            mu[1] += a * (ring[k, 1] - mu[1])
+            mu[2] += a * (ring[k, 2] - mu[2])
+    ring[k, 0], ring[k, 1], ring[k, 2] = t, d[0], d[1]
+    head[0] = k
+    out[0], out[1], out[2], out[3] = 0.0, np.nan, 0.0, 0.0
+    if mu[0] == 0.0:
+        return
+    # onsets from the newest row backwards, with running sums over the rows after it
+    # (times relative to t): A = sum r, B = sum tau r, C = count, D = sum tau, E = sum tau^2
+    A0 = 0.0
+    A1 = 0.0
+    B0 = 0.0
+    B1 = 0.0
+    C = 0.0
+    D = 0.0
+    E = 0.0
+    for m in range(n):
+        j = (k - m) % n
+        tj = ring[j, 0] - t
+        if C >= 2.0:
+            Q = E - 2.0 * tj * D + tj * tj * C
+            if Q > 0.0:
+                S0 = B0 - tj * A0
+                S1 = B1 - tj * A1
+                g = (S0 * S0 + S1 * S1) / (sigma2 * Q)
+                if g > out[0]:
+                    out[0], out[1], out[2], out[3] = g, ring[j, 0], S0 / Q, S1 / Q
+        r0 = ring[j, 1] - mu[1]
+        r1 = ring[j, 2] - mu[2]
+        A0 += r0
+        A1 += r1
+        B0 += tj * r0
+        B1 += tj * r1
+        C += 1.0
+        D += tj
+        E += tj * tj
+
+
+@njit(cache=True)
+def _compensate(y0, y1, t_valid, t, have_p, pn, pe, hist, head, out, i):
+    """``out[i] = y + p(t) - p(t_valid)``: a late fix moved to the present with the
+    observer's predicted motion, p interpolated (as numpy.interp) in the ring ``hist`` of
+    rows [t, p_north, p_east]; unchanged without a prediction covering ``t_valid``."""
+    out[i, 0], out[i, 1] = y0, y1
+    if not have_p or t - t_valid <= 1e-9:
+        return
+    nh = hist.shape[0]
+    k = int(head[0])
+    # oldest finite row: the ring fills in order, so its finite rows follow one another
+    first = -1
+    cnt = 0
+    for m in range(nh):
+        j = (k + 1 + m) % nh
+        if math.isfinite(hist[j, 0]):
+            if first < 0:
+                first = m
+            cnt += 1
+    if cnt < 2 or t_valid < hist[(k + 1 + first) % nh, 0]:
+        return
+    a = (k + 1 + first) % nh
+    for m in range(first, nh - 1):
+        a = (k + 1 + m) % nh
+        b = (a + 1) % nh
+        if hist[b, 0] > t_valid or b == k:
+            if t_valid >= hist[b, 0]:  # at or past the newest row
+                out[i, 0] = y0 + pn - hist[b, 1]
+                out[i, 1] = y1 + pe - hist[b, 2]
+                return
+            dx = hist[b, 0] - hist[a, 0]
+            v0 = (hist[b, 1] - hist[a, 1]) / dx * (t_valid - hist[a, 0]) + hist[a, 1]
+            v1 = (hist[b, 2] - hist[a, 2]) / dx * (t_valid - hist[a, 0]) + hist[a, 2]
+            out[i, 0] = y0 + pn - v0
+            out[i, 1] = y1 + pe - v1
+            return
+
+
+@njit(cache=True)
+def voter_update(
+    t,
+    srcs,
+    tvs,
+    has_tv,
+    lat,
+    eh,
+    ew,
+    hist,
+    head,
+    t_seen,
+    vals,
+    before,
+    sigma,
+    inv_var,
+    median,
+    pred_std,
+    jump_gate,
+    freeze_time,
+    readmit_time,
+    max_abs,
+    k,
+    h,
+    last,
+    changed_at,
+    accepted,
+    consistent_since,
+    g_plus,
+    g_minus,
+    fused,
+    weights,
+    code,
+    stat,
+    innov,
+    glr_on,
+    glr_ring,
+    glr_head,
+    glr_mu,
+    glr_a,
+    glr_sigma2,
+    glr_out,
+    iso_hist,
+    iso_head,
+    y_out,
+    late_gain,
+):
+    """One update of the position voter block (PositionVoterBlock): the observer's
+    prediction into its history, each reference's new fix (latency compensated) into
+    ``vals``, the vote (vote_step), the two-reference ramp GLR (ramp_glr) on a sample with
+    both fixes, and ``y_out`` (the primary's fix with the voted north and east). Returns
+    True when the GLR statistic reaches ``glr_out[4]`` (its threshold, set on entry)."""
+    n = vals.shape[0]
+    pn = eh[0] + ew[0]
+    pe = eh[1] + ew[1]
+    have_p = math.isfinite(pn) and math.isfinite(pe)
+    if have_p:
+        kk = (int(head[0]) + 1) % hist.shape[0]
+        head[0] = kk
+        hist[kk, 0], hist[kk, 1], hist[kk, 2] = t, pn, pe
+    for i in range(n):
+        y = srcs[i]
+        vals[i, 0] = np.nan
+        vals[i, 1] = np.nan
+        if not has_tv[i]:
+            if math.isfinite(y[0]) and math.isfinite(y[1]):
+                _compensate(y[0], y[1], t - lat[i], t, have_p, pn, pe, hist, head, vals, i)
+            continue
+        tv = tvs[i][0]
+        if math.isfinite(tv) and tv != t_seen[i]:
+            t_seen[i] = tv
+            _compensate(y[0], y[1], tv, t, have_p, pn, pe, hist, head, vals, i)
+    any_acc = False
+    for i in range(n):
+        before[i] = accepted[i]
+        any_acc = any_acc or accepted[i]
+    use_p = have_p and n > 2 and not any_acc
+    pred = np.empty(2)
+    pred[0], pred[1] = pn, pe
+    vote_step(
+        t, vals, use_p, pred, sigma, inv_var, median, pred_std, jump_gate, freeze_time,
+        readmit_time, max_abs, k, h, last, changed_at, accepted, consistent_since, g_plus,
+        g_minus, fused, weights, code, stat, innov,
+    )  # fmt: skip
+    y0 = srcs[0]
+    for c in range(6):
+        y_out[c] = y0[c]
+    # only late fixes in use: their innovation y - p(t_valid) reaches the observer a latency
+    # late; scaled by late_gain so that the delayed injection loop stays stable
+    late = have_p and late_gain != 1.0
+    for i in range(n):
+        if weights[i] > 0.0 and not has_tv[i] and lat[i] <= 0.0:
+            late = False
+    if late and math.isfinite(fused[0]):
+        fused[0] = pn + late_gain * (fused[0] - pn)
+        fused[1] = pe + late_gain * (fused[1] - pe)
+    y_out[0], y_out[1] = fused[0], fused[1]
+    alarm = False
+    if glr_on:
+        r = (int(iso_head[0]) + 1) % iso_hist.shape[0]
+        iso_head[0] = r
+        iso_hist[r, 0] = t
+        iso_hist[r, 1], iso_hist[r, 2] = vals[0, 0], vals[0, 1]
+        iso_hist[r, 3], iso_hist[r, 4] = vals[1, 0], vals[1, 1]
+        iso_hist[r, 5], iso_hist[r, 6] = ew[0], ew[1]
+        both = accepted[0] and accepted[1] and before[0] and before[1]
+        fin = True
+        for c in range(2):
+            fin = fin and math.isfinite(vals[0, c]) and math.isfinite(vals[1, c])
+        if both and fin:
+            d = np.empty(2)
+            d[0] = vals[0, 0] - vals[1, 0]
+            d[1] = vals[0, 1] - vals[1, 1]
+            ramp_glr(t, d, glr_ring, glr_head, glr_mu, glr_a, glr_sigma2, glr_out)
+            alarm = glr_out[0] >= glr_out[4]
+    return alarm

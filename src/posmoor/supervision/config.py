@@ -404,6 +404,65 @@ class ReferenceSpec(_Model):
     noise_std: float = Field(gt=0.0, le=100.0, description="Horizontal noise std [m], > 0")
 
 
+class TwoReferenceConfig(_Model):
+    """Two-reference drift isolation (posmoor.supervision.voting.RampGLR and
+    :func:`~posmoor.supervision.voting.isolate_ramp`): a GLR for a ramp in the difference of
+    the two references detects a drift-off; the rig's inertia (its true motion has no velocity
+    step) tells which reference carries it."""
+
+    window: float = Field(
+        60.0, gt=5.0, le=600.0, description="Onsets searched: the last window seconds [s]"
+    )
+    noise_std: float | None = Field(
+        None,
+        gt=0.0,
+        le=100.0,
+        description="Std of the white part of the difference of the two fixes, per axis [m]; "
+        "null: from the two sensors' white noise (sqrt(s1^2 + s2^2))",
+    )
+    baseline_time_constant: float = Field(
+        300.0,
+        gt=1.0,
+        le=86400.0,
+        description="Exponential mean of the difference before the window (the two "
+        "references' slow errors) [s]",
+    )
+    mean_time_between_false_alarms: float = Field(
+        3.15e8, gt=0.0, le=1e12, description="Design mean time between false alarms [s]"
+    )
+    lead: float = Field(
+        40.0, gt=5.0, le=300.0, description="History before the onset the isolation fits [s]"
+    )
+    isolation_margin: float = Field(
+        9.0,
+        gt=0.0,
+        le=1e6,
+        description="Twice the log-likelihood ratio the isolation needs [-] (9: odds of "
+        "90 to 1); below it: an alarm, both kept, tried again at the next alarm sample",
+    )
+    isolation_time: float = Field(
+        40.0,
+        gt=1.0,
+        le=600.0,
+        description="Isolation is tried only this long after the onset [s]: later the "
+        "controller's reaction to the drifting fix moves the rig itself (a kink in the true "
+        "motion); past it the alarm stands, both kept",
+    )
+    calibration_span: float = Field(
+        20.0,
+        gt=1.0,
+        le=300.0,
+        description="Fault-free windows (lead + span) learn the true motion's kink spread "
+        "per axis, one every span seconds [s]; about the detection delay",
+    )
+    calibration_time_constant: float = Field(
+        1800.0, gt=10.0, le=86400.0, description="Memory of that learning [s]"
+    )
+    calibration_windows: int = Field(
+        5, ge=1, le=1000, description="Fault-free windows needed before isolating [-]"
+    )
+
+
 class VotingConfig(_Model):
     """Position reference voting: weighting, median voting, drift/jump/freeze, exclusion."""
 
@@ -441,6 +500,20 @@ class VotingConfig(_Model):
         le=86400.0,
         description="An excluded reference consistent this long comes back [s]",
     )
+    late_only_gain: float = Field(
+        0.5,
+        gt=0.0,
+        le=1.0,
+        description="While only late references (latency, time-stamped fixes) are in use, "
+        "the fix fed to the observer is p + gain (y - p(t_valid)) [-], in (0, 1]: below 1 "
+        "the observer's injection loop, closed a latency late, stays stable (1: the passive "
+        "observer on a 1 s late HPR alone diverged; 0.5 holds)",
+    )
+    two_reference: TwoReferenceConfig | None = Field(
+        None,
+        description="With exactly two references: detect a drift-off by a ramp GLR on their "
+        "difference and isolate it by the rig's inertia; null: a disagreement alarm only",
+    )
 
     @model_validator(mode="after")
     def _check(self) -> VotingConfig:
@@ -458,6 +531,11 @@ class VotingConfig(_Model):
         names = [r.name for r in self.references]
         if len(set(names)) != n:
             raise ValueError(f"references: names must differ, got {names}")
+        if self.two_reference is not None and n != 2:
+            raise ValueError(
+                f"two_reference is for exactly two references (references: {n} given); "
+                "allowed with three or more: null (the median arbitrates)"
+            )
         return self
 
 

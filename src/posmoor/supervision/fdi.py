@@ -31,7 +31,13 @@ from posmoor.supervision.blocks import log_event
 from posmoor.supervision.config import GyroMonitorConfig, ThrusterMonitorConfig, VotingConfig
 from posmoor.supervision.detectors import ThrusterMonitor
 from posmoor.supervision.events import Event
-from posmoor.supervision.voting import gyro_monitor, position_voter
+from posmoor.supervision.voting import (
+    gyro_monitor,
+    isolate_ramp,
+    position_voter,
+    ramp_glr_threshold,
+    ramp_kink,
+)
 from posmoor.thrusters.blocks import _RAMP_BW
 
 
@@ -211,20 +217,24 @@ class PositionVoterBlock:
     tests, inverse-variance weighting, readmission); ``y_position`` is the primary sensor's
     output with north and east replaced by the voted fix (NaN, so that the observer
     dead-reckons, while no reference is accepted). Heave, roll, pitch and yaw (MRU and
-    gyrocompass) pass through.
+    gyrocompass) pass through. The whole update is one compiled call
+    (:func:`posmoor.supervision._kernels.voter_update`, on the bus arrays bound at reset);
+    Python runs only when something happens (an event, a disagreement).
 
     **Three or more references** (``method: median``): each is tested against the median of
     the others, so a drifting one is isolated and excluded (the fused fix then comes from the
     others); while none is accepted the observer's prediction arbitrates readmission.
 
-    **Two references** (pairwise consistency): the CUSUM on their difference detects that
-    they disagree, but not which one is wrong. The observer's prediction cannot arbitrate a
-    slow drift: the observer follows the fused fix, so its prediction carries most of the
-    drift of the more precise reference, and after a suspension its dead-reckoning carries the
-    velocity it learnt from it (measured: in a DGNSS + HPR drift-off the voter readmitted the
-    drifting DGNSS). Both are therefore kept, ``references_disagree`` is set and an
-    ``alarm`` event asks for the operator. A jump, freeze or range fault is isolated by its
-    own test in either case.
+    **Two references**: the CUSUM on their difference detects that they disagree, not which
+    one is wrong (the observer follows the fused fix, so its prediction sides with the more
+    precise one). Without ``two_reference`` both are kept, ``references_disagree`` is set and
+    an ``alarm`` event asks for the operator. With ``two_reference``, a GLR for a ramp in
+    their difference (:func:`~posmoor.supervision.voting.ramp_glr_threshold`) detects a
+    drift-off, and :func:`~posmoor.supervision.voting.isolate_ramp` names the reference with
+    the velocity step the rig's inertia rules out; that one is excluded (an ``exclude``
+    event with both statistics). When the isolation is not clear (``isolation_margin``) the
+    alarm is raised and both are kept; it is tried again at each later alarm sample. A jump,
+    freeze or range fault is isolated by its own test in either case.
 
     Parameters
     ----------
@@ -233,18 +243,32 @@ class PositionVoterBlock:
         One per reference of ``config.references``, in that order.
     sample_time : float
         The primary reference's sample time (one vote per fix). [s]
+    white_std : (n,) array, optional
+        White-noise std of each reference's horizontal fix (for the two-reference test;
+        default: the voting ``noise_std``). [m]
+    pair_sample_time : float, optional
+        Interval of the samples with both fixes, the slower reference's (two-reference
+        test; default ``sample_time``). [s]
     """
 
     name = "position_voter"
     STATE = (
         "_g_plus", "_g_minus", "_accepted", "_weights", "_last", "_changed_at",
-        "_consistent_since", "_hist", "_head", "_t_seen", "_disagree",
+        "_consistent_since", "_hist", "_head", "_t_seen", "_disagree", "_glr_ring",
+        "_glr_head", "_glr_mu", "_iso_hist", "_iso_head", "_cal",
     )  # fmt: skip
 
     #: Length of the prediction history kept for latency compensation [s].
     HISTORY = 30.0
 
-    def __init__(self, config: VotingConfig, sources: list, sample_time: float):
+    def __init__(
+        self,
+        config: VotingConfig,
+        sources: list,
+        sample_time: float,
+        white_std=None,
+        pair_sample_time: float | None = None,
+    ):
         self.config = config
         self.sources = list(sources)
         self.n = len(self.sources)
@@ -275,6 +299,26 @@ class PositionVoterBlock:
         }
         self._primary = self.sources[0][0]
         self._nh = int(round(self.HISTORY / self.sample_time)) + 2
+        self._lat = np.array([float(lat) for _, _, lat in self.sources])
+        self._has_tv = np.array([tsig is not None for _, tsig, _ in self.sources])
+        self.white_std = (
+            np.array([r.noise_std for r in config.references], dtype=float)
+            if white_std is None
+            else np.asarray(white_std, dtype=float)
+        )
+        tr = config.two_reference
+        self.pair = tr
+        if tr is not None:
+            s2 = (
+                tr.noise_std**2
+                if tr.noise_std is not None
+                else float(np.sum(self.white_std[:2] ** 2))
+            )
+            self._glr = np.array([s2, 0.0])  # [sigma^2, threshold]
+        # pair samples come at the slower reference's fixes (the HPR's pings)
+        self._pair_dt = float(pair_sample_time or self.sample_time)
+        self._n_glr = 0
+        self._n_iso = 0
 
     def reset(self, t0: float, bus: Bus) -> None:
         v = position_voter(self.config)
@@ -288,42 +332,51 @@ class PositionVoterBlock:
         self._t_seen = np.full(self.n, np.nan)
         self._disagree = np.array([0.0, np.nan])  # [flag, consistent since [s]]
         self._vals = np.full((self.n, 2), np.nan)
+        self._before = np.ones(self.n, dtype=bool)
+        tr = self.pair
+        # two-reference GLR: ring of [t, d_north, d_east] pair samples, pre-window mean
+        # [have, north, east]; isolation history of [t, y1 (2), y2 (2), eta_wf_hat (2)]
+        self._n_glr = int(math.ceil(tr.window / self._pair_dt)) if tr is not None else 1
+        self._n_iso = (
+            int(math.ceil((tr.window + tr.lead) / self.sample_time)) + 2 if tr is not None else 1
+        )
+        self._glr_ring = np.full((self._n_glr, 3), np.nan)
+        self._glr_head = np.zeros(1)
+        self._glr_mu = np.zeros(3)
+        self._iso_hist = np.full((self._n_iso, 7), np.nan)
+        self._iso_head = np.zeros(1)
+        self._glr_out = np.zeros(5)
+        # learnt kink spread of the true motion: [windows, mean square north, east, next [s]]
+        self._cal = np.array([0.0, 0.0, 0.0, t0 + (tr.lead + tr.calibration_span if tr else 0)])
+        if tr is not None:
+            self._glr[1] = ramp_glr_threshold(
+                tr.window, self._pair_dt, tr.mean_time_between_false_alarms
+            )
+            self._glr_out[4] = self._glr[1]
+            self._glr_a = 1.0 - math.exp(-self._pair_dt / tr.baseline_time_constant)
+        else:
+            self._glr_a = 0.0
+        # the bus arrays read and written (they never move during a run)
+        self._src = tuple(bus[sig] for sig, _, _ in self.sources)
+        nan1 = np.full(1, np.nan)
+        self._tv = tuple(
+            bus[tsig].reshape(1) if tsig is not None else nan1 for _, tsig, _ in self.sources
+        )
+        self._eh, self._ew = bus["eta_hat"], bus["eta_wf_hat"]
         bus["y_position"] = np.full(6, np.nan)
         bus["references_valid"] = float(self.n)
         bus["reference_weights"] = np.full(self.n, 1.0 / self.n)
         bus["references_disagree"] = 0.0
+        self._y_out = bus["y_position"]
+        self._rv = bus["references_valid"].reshape(1)
+        self._rw = bus["reference_weights"]
+        self._rd = bus["references_disagree"].reshape(1)
 
     def _bind(self) -> None:
         v = self.voter  # its state is the block's arrays (restored in place or not)
         v.g_plus, v.g_minus = self._g_plus, self._g_minus
         v.accepted, v.weights, v.last = self._accepted, self._weights, self._last
         v.changed_at, v.consistent_since = self._changed_at, self._consistent_since
-
-    def _prediction(self, t: float, bus: Bus) -> np.ndarray | None:
-        e, w = bus["eta_hat"], bus["eta_wf_hat"]
-        pn, pe = float(e[0] + w[0]), float(e[1] + w[1])
-        if not (math.isfinite(pn) and math.isfinite(pe)):
-            return None
-        k = (int(self._head[0]) + 1) % self._nh  # ring buffer: row k is the newest
-        self._head[0] = k
-        h = self._hist[k]
-        h[0], h[1], h[2] = t, pn, pe
-        return np.array([pn, pe])
-
-    def _compensate(self, y: np.ndarray, t_valid: float, t: float, p) -> np.ndarray:
-        """``y + p(t) - p(t_valid)``: the fix moved to the present with the observer's
-        predicted motion (unchanged without a prediction covering ``t_valid``)."""
-        if p is None or t - t_valid <= 1e-9:
-            return y
-        k = int(self._head[0])
-        h = np.roll(self._hist, -(k + 1), axis=0)  # oldest first
-        h = h[np.isfinite(h[:, 0])]
-        if h.shape[0] < 2 or t_valid < h[0, 0]:
-            return y
-        then = np.array(
-            [np.interp(t_valid, h[:, 0], h[:, 1]), np.interp(t_valid, h[:, 0], h[:, 2])]
-        )
-        return y + p - then
 
     def _pairwise(self, t: float, vals: np.ndarray, fused: np.ndarray, new: list, pair):
         """Two references: a drift alarm says that they disagree, not which one drifts (the
@@ -371,40 +424,148 @@ class PositionVoterBlock:
                 new.append(Event(t, "readmit", v.source, "position references agree again", "", {}))
         return fused, new
 
+    def _isolate(self, t: float, vals: np.ndarray, fused: np.ndarray, new: list):
+        """The ramp GLR has alarmed: isolate by the rig's inertia and exclude the faulty
+        reference, or raise the disagreement alarm (both kept) when it is not clear."""
+        v, tr = self.voter, self.pair
+        g, t0, sn, se = (float(x) for x in self._glr_out[:4])
+        h = self._history(t0 - tr.lead)
+        y = np.stack([h[:, 1:3] - h[:, 5:7], h[:, 3:5] - h[:, 5:7]], axis=1)
+        # the motion's kink spread learnt over span seconds after an onset, grown in
+        # proportion for a longer stretch (a velocity change grows with time)
+        grow = max(1.0, (t - t0) / tr.calibration_span)
+        ms = np.sqrt(np.maximum(self._cal[1:3], 1e-8)) * grow
+        if self._cal[0] >= tr.calibration_windows and t - t0 <= tr.isolation_time + 1e-9:
+            f, stat, kap = isolate_ramp(h[:, 0], y, t0, self.white_std[:2], ms)
+        else:  # spread not learnt yet, or too late after the onset: no isolation
+            f, stat, kap = 0, 0.0, np.zeros((2, 2))
+        vals_ = {
+            "glr": g,
+            "threshold": float(self._glr[1]),
+            "onset_s": t0,
+            "slope_north": sn,
+            "slope_east": se,
+            "isolation": stat,
+            "isolation_margin": tr.isolation_margin,
+            "kink_1_north": float(kap[0, 0]),
+            "kink_1_east": float(kap[0, 1]),
+            "kink_2_north": float(kap[1, 0]),
+            "kink_2_east": float(kap[1, 1]),
+            "motion_kink_std_north": float(ms[0]),
+            "motion_kink_std_east": float(ms[1]),
+        }
+        if stat >= tr.isolation_margin:
+            lab = v._label(f)
+            self._accepted[f] = False
+            self._consistent_since[f] = np.nan
+            self._g_plus[f] = 0.0
+            self._g_minus[f] = 0.0
+            self._glr_ring[:] = np.nan
+            self._glr_mu[:] = 0.0
+            self._disagree[:] = (0.0, np.nan)
+            o = 1 - f
+            ok = bool(np.all(np.isfinite(vals[o])))
+            self._weights[:] = 0.0
+            self._weights[o] = 1.0 if ok else 0.0
+            fused = vals[o].copy() if ok else np.full(2, np.nan)
+            new.append(
+                Event(
+                    t,
+                    "exclude",
+                    v.source,
+                    f"{lab} excluded: drift (two-reference ramp GLR {g:.3g} >= "
+                    f"{self._glr[1]:.3g} from {t0:.1f} s, slope "
+                    f"{math.hypot(sn, se):.3g} m/s; isolated by the rig's inertia, "
+                    f"{stat:.3g} >= {tr.isolation_margin:.3g})",
+                    lab,
+                    vals_,
+                )
+            )
+        elif self._disagree[0] == 0.0:
+            labels = " and ".join(v._label(j) for j in range(2))
+            new.append(
+                Event(
+                    t,
+                    "alarm",
+                    v.source,
+                    f"{labels} disagree (two-reference ramp GLR {g:.3g} >= {self._glr[1]:.3g}"
+                    f" from {t0:.1f} s); isolation unclear ({stat:.3g} < "
+                    f"{tr.isolation_margin:.3g}): both kept, operator action needed",
+                    labels,
+                    vals_,
+                )
+            )
+            self._disagree[:] = (1.0, np.nan)
+        return fused, new
+
+    def _history(self, since: float) -> np.ndarray:
+        """Rows of the isolation history from ``since`` on, oldest first."""
+        k = int(self._iso_head[0])
+        h = np.roll(self._iso_hist, -(k + 1), axis=0)
+        return h[np.isfinite(h[:, 0]) & (h[:, 0] >= since - 1e-9)]
+
+    def _calibrate(self, t: float) -> None:
+        """One fault-free window: the kink at ``t - span`` of reference 1's low-frequency
+        fix, less its noise share, into the mean square of the true motion's kink per axis
+        (while both references are in use, agree and the GLR is quiet)."""
+        tr, c = self.pair, self._cal
+        c[3] = t + tr.calibration_span
+        quiet = self._glr_out[0] < 0.5 * self._glr[1] and self._disagree[0] == 0.0
+        if not (quiet and self._accepted[:2].all()):
+            return
+        t0 = t - tr.calibration_span
+        h = self._history(t0 - tr.lead)
+        ms = np.zeros(2)
+        for ax in range(2):
+            k, sd = ramp_kink(h[:, 0], h[:, 1 + ax] - h[:, 5 + ax], t0, self.white_std[0])
+            if not math.isfinite(sd):
+                return
+            ms[ax] = k * k - sd * sd
+        a = 1.0 - math.exp(-tr.calibration_span / tr.calibration_time_constant)
+        a = max(1.0 / (c[0] + 1.0), a)  # a plain mean of the first windows
+        c[1:3] += a * (ms - c[1:3])
+        c[0] += 1.0
+
     def update(self, t: float, bus: Bus) -> None:
+        v = self.voter
+        if self.pair is not None and t >= self._cal[3] - 1e-9:
+            self._calibrate(t)
+        alarm = K.voter_update(
+            t, self._src, self._tv, self._has_tv, self._lat, self._eh, self._ew, self._hist,
+            self._head, self._t_seen, self._vals, self._before, v.sigma, v._inv_var,
+            v.method == "median", v.prediction_std, v.jump_gate, v.freeze_time,
+            v.readmit_time, v.max_abs, v.k, v.h, self._last, self._changed_at, self._accepted,
+            self._consistent_since, self._g_plus, self._g_minus, v._fused, self._weights,
+            v._code, v._stat, v._innov, self.pair is not None, self._glr_ring, self._glr_head,
+            self._glr_mu, self._glr_a, float(self._glr[0]) if self.pair is not None else 1.0,
+            self._glr_out, self._iso_hist, self._iso_head, self._y_out,
+            self.config.late_only_gain,
+        )  # fmt: skip
+        pair = self._before.sum() == 2
+        if v._code.any() or alarm or (pair and self._disagree[0] == 1.0):
+            self._slow(t, bus, alarm, pair)
+        self._rv[0] = float(self._accepted.sum())
+        self._rw[:] = self._weights
+        self._rd[0] = self._disagree[0]
+
+    def _slow(self, t: float, bus: Bus, alarm: bool, pair: bool) -> None:
+        """Events, the two-reference logic and the outputs they change (rare)."""
         self._bind()
         v = self.voter
-        p = self._prediction(t, bus)
-        vals = self._vals
-        for i, (sig, tsig, lat) in enumerate(self.sources):
-            y = bus[sig]
-            vals[i] = np.nan
-            if tsig is None:
-                if math.isfinite(float(y[0])) and math.isfinite(float(y[1])):
-                    vals[i] = self._compensate(y[:2], t - lat, t, p)
-                continue
-            tv = float(bus[tsig])
-            if math.isfinite(tv) and tv != self._t_seen[i]:  # a new fix
-                self._t_seen[i] = tv
-                vals[i] = self._compensate(y[:2], tv, t, p)
         n_ev = len(v.events)
-        # with three or more references the median of the others arbitrates; the observer's
-        # prediction only while none is accepted (it follows the fused fix otherwise)
-        before = self._accepted.copy()
-        pred = p if self.n > 2 and not before.any() else None
-        fused = v.step(t, vals, pred)
+        if v._code.any():
+            v._events(t)
         new = v.events[n_ev:]
-        if before.sum() == 2:  # two left in use: a drift alarm cannot be isolated
-            fused, new = self._pairwise(t, vals, fused, new, before)
-            v.events[n_ev:] = new
+        fused = v._fused.copy()
+        vals = self._vals
+        if pair:  # two left in use: a CUSUM drift alarm cannot be isolated
+            fused, new = self._pairwise(t, vals, fused, new, self._before.copy())
+        if alarm and self._accepted[:2].all():
+            fused, new = self._isolate(t, vals, fused, new)
+        v.events[n_ev:] = new
         for ev in new:
             log_event(bus, ev)
-        out = bus[self._primary].copy()
-        out[0], out[1] = fused[0], fused[1]
-        bus["y_position"] = out
-        bus["references_valid"] = float(self._accepted.sum())
-        bus["reference_weights"] = self._weights
-        bus["references_disagree"] = self._disagree[0]
+        self._y_out[0], self._y_out[1] = fused[0], fused[1]
 
 
 PROVIDES = {
@@ -563,6 +724,8 @@ def _voting(scenario: Any, det) -> list:
     dt = scenario.dt
     blocks: list = []
     sources: list = []
+    white: list[float] = []
+    rates: list[float] = []
     kinds = [r.kind for r in vc.references]
     for k, r in enumerate(vc.references):
         field = f"detection.voting.references[{k}].kind"
@@ -585,6 +748,10 @@ def _voting(scenario: Any, det) -> list:
                 "for a reference the rig does not have; a single reference cannot be voted on)"
             )
         h = resolve_sample_time(cfg.sample_time, dt, f"sensors.{section}.sample_time")
+        # the white noise of its horizontal fix and its fix interval (two-reference test)
+        ns = cfg.noise_std
+        white.append(float(ns if isinstance(ns, float | int) else max(ns[0], ns[1])))
+        rates.append(h)
         if second:
             blocks.append(
                 PositionReference(
@@ -607,6 +774,7 @@ def _voting(scenario: Any, det) -> list:
     order = [i0] + [i for i in range(len(kinds)) if i != i0]
     vc = vc.model_copy(update={"references": [vc.references[i] for i in order]})
     sources = [sources[i] for i in order]
+    white = [white[i] for i in order]
     h_pos = resolve_sample_time(sensors.position.sample_time, dt, "sensors.position.sample_time")
     obs = getattr(scenario, "observer", None)
     if obs is None or obs.kind == "none":
@@ -614,7 +782,9 @@ def _voting(scenario: Any, det) -> list:
             "detection.voting needs an observer (observer.kind: passive or ekf): it feeds the "
             "observer and uses its prediction"
         )
-    blocks.append(PositionVoterBlock(vc, sources, h_pos))
+    blocks.append(
+        PositionVoterBlock(vc, sources, h_pos, white_std=white, pair_sample_time=max(rates))
+    )
     return blocks
 
 

@@ -215,3 +215,109 @@ def gyro_monitor(config: GyroMonitorConfig) -> SignalVoter:
         max_abs=config.max_rate,
         source="gyro",
     )
+
+
+def ramp_glr_threshold(window: float, sample_time: float, mtbf: float) -> float:
+    """Threshold of the two-reference ramp GLR for a design mean time between false alarms.
+
+    For a ramp ``d_k = s (t_k - t_0)+ + e_k`` in the difference of two references (white
+    ``e_k`` of std sigma per axis, pre-window mean removed), the likelihood ratio maximised
+    over the slope s (2 axes) at a fixed onset t_0 is ``g = |S|^2 / (sigma^2 Q)``,
+    ``S = sum tau_k r_k``, ``Q = sum tau_k^2`` (tau = t - t_0); under no fault g is
+    chi-square with 2 degrees of freedom, ``P(g >= h) = exp(-h / 2)``. The test takes the
+    largest g over the ``window / sample_time`` onsets of the window; a Bonferroni bound over
+    them and over the samples of ``mtbf`` gives ``h = 2 ln(n_onsets mtbf / sample_time)``
+    (conservative: neighbouring onsets and samples are strongly correlated). [-]
+
+    Parameters
+    ----------
+    window, sample_time, mtbf : float
+        [s], [s], [s]
+    """
+    n = max(window / sample_time, 1.0)
+    return 2.0 * math.log(n * mtbf / sample_time)
+
+
+def ramp_kink(t: Array, y: Array, t0: float, sigma: float) -> tuple[float, float]:
+    """Velocity step at ``t0`` in one low-frequency record: least squares of
+    ``y = a + b (t - t0) + kappa (t - t0)+`` (a line plus a kink), and the std of
+    ``kappa`` from white noise ``sigma``. ([m/s], [m/s]); (0, inf) with too few samples.
+
+    Parameters
+    ----------
+    t, y : (m,) arrays
+        [s], [m] (NaN: no sample)
+    t0 : float
+        [s]
+    sigma : float
+        [m]
+    """
+    ok = np.isfinite(y)
+    x = (np.asarray(t, dtype=float)[ok] - t0) / 10.0  # conditioning: tens of seconds
+    if x.size < 4 or x.max() <= 0.0 or x.min() >= 0.0:
+        return 0.0, math.inf
+    A = np.column_stack([np.ones_like(x), x, np.maximum(x, 0.0)])
+    AtA = A.T @ A
+    beta = np.linalg.solve(AtA, A.T @ y[ok])
+    var = sigma**2 * np.linalg.inv(AtA)[2, 2]
+    return float(beta[2]) / 10.0, math.sqrt(var) / 10.0
+
+
+def isolate_ramp(
+    t: Array, y: Array, t0: float, sigma: Array, motion_std: Array
+) -> tuple[int, float, Array]:
+    """Which of two references carries a ramp that starts at ``t0``: the rig's inertia.
+
+    Both references see the same true motion ``x(t)``, so their difference cannot say which
+    one drifts. The physics can, in part: a drift-off puts a velocity step ``s`` at ``t0``
+    into one reference, while the rig's true low-frequency velocity (wave-frequency motion
+    taken out with the observer's estimate) changes only as its unmodelled loads allow. Fit
+    each reference and axis with a line plus a kink at ``t0`` (:func:`ramp_kink`), giving
+    ``kappa_r = m + s_r + n_r``: ``m`` the kink-like part of the true motion over the window
+    (common to both, std ``motion_std`` per axis, learnt from fault-free windows), ``s_r``
+    the fault (zero for the healthy one), ``n_r`` the fit's noise (std from the reference's
+    white noise). If reference 0 drifts, ``kappa_1 ~ N(0, motion_std^2 + std_1^2)`` while
+    ``kappa_0`` is free, and the other way round, so twice the log-likelihood ratio of "0
+    drifts" against "1 drifts" is (up to the log-determinant term, dropped)
+
+        L = sum_axes kappa_0^2 / (motion_std^2 + std_0^2) - kappa_1^2 / (motion_std^2 + std_1^2)
+
+    ``L > 0`` names reference 0. An axis along which the rig's slow motion is lively (surge
+    in a head sea: slow-drift loads change its velocity by centimetres per second within
+    20 s) has a large ``motion_std`` and weighs little; an axis across the sea decides.
+
+    Parameters
+    ----------
+    t : (m,) array
+        Sample times. [s]
+    y : (m, 2, 2) array
+        [sample, reference, north/east] low-frequency fixes, NaN where a reference has none.
+        [m]
+    t0 : float
+        Onset of the ramp (the GLR's estimate). [s]
+    sigma : (2,) array
+        White-noise std of each reference. [m]
+    motion_std : (2,) array
+        Std of the true motion's kink estimate over such a window, north and east. [m/s]
+
+    Returns
+    -------
+    faulty : int
+        0 or 1.
+    statistic : float
+        ``|L|`` (twice the log-likelihood ratio of the choice against the other). [-]
+    kappa : (2, 2) array
+        The kinks [reference, north/east]. [m/s]
+    """
+    kap = np.zeros((2, 2))
+    L = 0.0
+    for c in range(2):
+        v = []
+        for r in range(2):
+            k, sd = ramp_kink(t, y[:, r, c], t0, float(sigma[r]))
+            if not math.isfinite(sd):
+                return 0, 0.0, kap
+            kap[r, c] = k
+            v.append(float(motion_std[c]) ** 2 + sd**2)
+        L += kap[0, c] ** 2 / v[0] - kap[1, c] ** 2 / v[1]
+    return (0 if L > 0.0 else 1), abs(L), kap
