@@ -49,6 +49,26 @@ def timed_run(name: str, duration: float) -> tuple[dict[str, tuple[float, int]],
     return {k: (v[0], v[1]) for k, v in spent.items()}, wall
 
 
+def per_update(name: str) -> dict[str, float]:
+    """Best of three timings of 5000 ``update`` calls of the voter and of the observer on
+    the bus of a finished 60 s run of ``name`` (time moving on), per call. [s]"""
+    sim = Simulation(load_scenario(name, ["duration=60", "sensors.position.faults=[]"]))
+    sim.run()
+    bus = sim.bus
+    out = {}
+    for b in sim.blocks:
+        if b.name not in ("position_voter", "passive_observer"):
+            continue
+        best = float("inf")
+        for r in range(3):
+            t0 = time.perf_counter()
+            for k in range(5000):
+                b.update(60.0 + 0.4 * (r * 5000 + k), bus)
+            best = min(best, (time.perf_counter() - t0) / 5000)
+        out[b.name] = best
+    return out
+
+
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--duration", type=float, default=600.0, help="[s]")
@@ -70,6 +90,11 @@ def main(argv=None) -> None:
                 f"voter / observer per update: {(v[0] / v[1]) / (o[0] / o[1]):.2f}; "
                 f"voter share {100 * v[0] / wall:.2f} %"
             )
+        pu = per_update(name)
+        print(
+            "micro-benchmark, best of 3 x 5000 updates: "
+            + ", ".join(f"{k} {1e6 * x:.1f} us" for k, x in pu.items())
+        )
 
 
 if __name__ == "__main__":

@@ -73,17 +73,21 @@ def test_kink_fit_and_isolation_name_the_reference_with_the_velocity_step():
         assert f == faulty and stat > 9.0
 
 
-@pytest.fixture(scope="module")
-def drift():
-    sc = load_scenario(
+def _scenario():
+    return load_scenario(
         "fault-reference-2ref",
         [
             "duration=345",
+            "output.checkpoint_interval=100",
             f"sensors.position.faults=[{{kind: drift, start: {T0}, end: 1e6, "
             f"rate: [{RATE[0]}, {RATE[1]}, 0, 0, 0, 0]}}]",
         ],
     )
-    return Simulation(sc).run().dataset
+
+
+@pytest.fixture(scope="module")
+def drift():
+    return Simulation(_scenario()).run().dataset
 
 
 def test_two_reference_drift_off_is_excluded_before_1_m(drift):
@@ -117,3 +121,27 @@ def test_two_reference_test_needs_exactly_two_references():
             "fault-reference",
             ["detection.voting.method=weighted", "detection.voting.two_reference={}"],
         )
+
+
+def test_resume_across_the_two_reference_exclusion(drift, tmp_path):
+    """The voter's packed state (GLR window, isolation history, learnt motion spread) crosses
+    a checkpoint taken during the drift-off: resumed equals uninterrupted."""
+    from posmoor import __version__
+    from posmoor.simulation.checkpoint import CheckpointWriter, read_manifest
+    from tests.stopping import stop_past
+
+    sc = _scenario()
+    progress, stop = stop_past(T0 + 5.0)
+    part = Simulation(sc).run(
+        checkpoint=CheckpointWriter(tmp_path, sc, __version__), progress=progress, stop=stop
+    )
+    assert not part.completed
+    man = read_manifest(tmp_path)
+    assert T0 < man["time_s"] < T0 + 15.0  # before the exclusion
+    res = Simulation(sc).run(
+        checkpoint=CheckpointWriter(tmp_path, sc, __version__, man), resume_from=tmp_path
+    )
+    a, b = drift, res.dataset
+    for v in a.data_vars:
+        assert np.array_equal(a[v].values, b[v].values, equal_nan=True), v
+    assert a.attrs["events"] == b.attrs["events"]

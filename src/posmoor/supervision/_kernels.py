@@ -451,78 +451,75 @@ def _compensate(y0, y1, t_valid, t, have_p, pn, pe, hist, head, out, i):
             return
 
 
+#: Order of the voter block's state arrays in its packed buffer (voter_update's ``so``).
+VOTER_STATE = (
+    "g_plus", "g_minus", "last", "changed_at", "consistent_since", "weights", "hist", "head",
+    "t_seen", "vals", "glr_ring", "glr_head", "glr_mu", "glr_out", "iso_hist", "iso_head",
+    "fused", "stat", "innov",
+)  # fmt: skip
+#: voter_update's ``par``: [median, prediction std, freeze time, readmit time, max abs,
+#: CUSUM k, CUSUM h, GLR on, GLR baseline weight, GLR sigma^2, late gain]
+#: voter_update's ``io`` (offsets in the bus buffer): [eta_hat, eta_wf_hat, y_position,
+#: references_valid, reference_weights, references_disagree, then n sources, n times of
+#: validity (-1: none)]
+
+
 @njit(cache=True)
-def voter_update(
-    t,
-    srcs,
-    tvs,
-    has_tv,
-    lat,
-    eh,
-    ew,
-    hist,
-    head,
-    t_seen,
-    vals,
-    before,
-    sigma,
-    inv_var,
-    median,
-    pred_std,
-    jump_gate,
-    freeze_time,
-    readmit_time,
-    max_abs,
-    k,
-    h,
-    last,
-    changed_at,
-    accepted,
-    consistent_since,
-    g_plus,
-    g_minus,
-    fused,
-    weights,
-    code,
-    stat,
-    innov,
-    glr_on,
-    glr_ring,
-    glr_head,
-    glr_mu,
-    glr_a,
-    glr_sigma2,
-    glr_out,
-    iso_hist,
-    iso_head,
-    y_out,
-    late_gain,
-):
-    """One update of the position voter block (PositionVoterBlock): the observer's
-    prediction into its history, each reference's new fix (latency compensated) into
-    ``vals``, the vote (vote_step), the two-reference ramp GLR (ramp_glr) on a sample with
-    both fixes, and ``y_out`` (the primary's fix with the voted north and east). Returns
-    True when the GLR statistic reaches ``glr_out[4]`` (its threshold, set on entry)."""
-    n = vals.shape[0]
-    pn = eh[0] + ew[0]
-    pe = eh[1] + ew[1]
+def _view(buf, so, j):
+    return buf[so[j] : so[j + 1]]
+
+
+@njit(cache=True)
+def voter_update(t, bus, io, buf, so, accepted, before, code, sigma, inv_var, jump_gate, lat, par):
+    """One update of the position voter block (PositionVoterBlock), read from and written to
+    the bus buffer ``bus`` at the offsets ``io``, its state packed in ``buf`` (VOTER_STATE at
+    offsets ``so``): the observer's prediction into its history, each reference's new fix
+    (latency compensated), the vote (vote_step), the two-reference ramp GLR (ramp_glr) on a
+    sample with both fixes, and the outputs (``y_position``: the primary's fix with the voted
+    north and east). Returns bit flags: 1 the GLR statistic has reached its threshold
+    (``glr_out[4]``), 2 an event code is set, 4 two references were in use."""
+    n = sigma.size
+    g_plus = _view(buf, so, 0).reshape((n, 2))
+    g_minus = _view(buf, so, 1).reshape((n, 2))
+    last = _view(buf, so, 2).reshape((n, 2))
+    changed_at = _view(buf, so, 3)
+    consistent_since = _view(buf, so, 4)
+    weights = _view(buf, so, 5)
+    hist = _view(buf, so, 6).reshape((-1, 3))
+    head = _view(buf, so, 7)
+    t_seen = _view(buf, so, 8)
+    vals = _view(buf, so, 9).reshape((n, 2))
+    glr_ring = _view(buf, so, 10).reshape((-1, 3))
+    glr_head = _view(buf, so, 11)
+    glr_mu = _view(buf, so, 12)
+    glr_out = _view(buf, so, 13)
+    iso_hist = _view(buf, so, 14).reshape((-1, 7))
+    iso_head = _view(buf, so, 15)
+    fused = _view(buf, so, 16)
+    stat = _view(buf, so, 17)
+    innov = _view(buf, so, 18)
+    eh = io[0]
+    ew = io[1]
+    pn = bus[eh] + bus[ew]
+    pe = bus[eh + 1] + bus[ew + 1]
     have_p = math.isfinite(pn) and math.isfinite(pe)
     if have_p:
         kk = (int(head[0]) + 1) % hist.shape[0]
         head[0] = kk
         hist[kk, 0], hist[kk, 1], hist[kk, 2] = t, pn, pe
     for i in range(n):
-        y = srcs[i]
+        y0 = bus[io[6 + i]]
+        y1 = bus[io[6 + i] + 1]
         vals[i, 0] = np.nan
         vals[i, 1] = np.nan
-        if not has_tv[i]:
-            if math.isfinite(y[0]) and math.isfinite(y[1]):
-                _compensate(y[0], y[1], t - lat[i], t, have_p, pn, pe, hist, head, vals, i)
+        if io[6 + n + i] < 0:
+            if math.isfinite(y0) and math.isfinite(y1):
+                _compensate(y0, y1, t - lat[i], t, have_p, pn, pe, hist, head, vals, i)
             continue
-        tv = tvs[i][0]
+        tv = bus[io[6 + n + i]]
         if math.isfinite(tv) and tv != t_seen[i]:
             t_seen[i] = tv
-            _compensate(y[0], y[1], tv, t, have_p, pn, pe, hist, head, vals, i)
+            _compensate(y0, y1, tv, t, have_p, pn, pe, hist, head, vals, i)
     any_acc = False
     for i in range(n):
         before[i] = accepted[i]
@@ -531,31 +528,33 @@ def voter_update(
     pred = np.empty(2)
     pred[0], pred[1] = pn, pe
     vote_step(
-        t, vals, use_p, pred, sigma, inv_var, median, pred_std, jump_gate, freeze_time,
-        readmit_time, max_abs, k, h, last, changed_at, accepted, consistent_since, g_plus,
+        t, vals, use_p, pred, sigma, inv_var, par[0] != 0.0, par[1], jump_gate, par[2],
+        par[3], par[4], par[5], par[6], last, changed_at, accepted, consistent_since, g_plus,
         g_minus, fused, weights, code, stat, innov,
     )  # fmt: skip
-    y0 = srcs[0]
+    yo = io[2]
+    p0 = io[6]
     for c in range(6):
-        y_out[c] = y0[c]
+        bus[yo + c] = bus[p0 + c]
     # only late fixes in use: their innovation y - p(t_valid) reaches the observer a latency
-    # late; scaled by late_gain so that the delayed injection loop stays stable
-    late = have_p and late_gain != 1.0
+    # late; scaled by the late gain so that the delayed injection loop stays stable
+    gain = par[10]
+    late = have_p and gain != 1.0
     for i in range(n):
-        if weights[i] > 0.0 and not has_tv[i] and lat[i] <= 0.0:
+        if weights[i] > 0.0 and io[6 + n + i] < 0 and lat[i] <= 0.0:
             late = False
     if late and math.isfinite(fused[0]):
-        fused[0] = pn + late_gain * (fused[0] - pn)
-        fused[1] = pe + late_gain * (fused[1] - pe)
-    y_out[0], y_out[1] = fused[0], fused[1]
+        fused[0] = pn + gain * (fused[0] - pn)
+        fused[1] = pe + gain * (fused[1] - pe)
+    bus[yo], bus[yo + 1] = fused[0], fused[1]
     alarm = False
-    if glr_on:
+    if par[7] != 0.0:
         r = (int(iso_head[0]) + 1) % iso_hist.shape[0]
         iso_head[0] = r
         iso_hist[r, 0] = t
         iso_hist[r, 1], iso_hist[r, 2] = vals[0, 0], vals[0, 1]
         iso_hist[r, 3], iso_hist[r, 4] = vals[1, 0], vals[1, 1]
-        iso_hist[r, 5], iso_hist[r, 6] = ew[0], ew[1]
+        iso_hist[r, 5], iso_hist[r, 6] = bus[ew], bus[ew + 1]
         both = accepted[0] and accepted[1] and before[0] and before[1]
         fin = True
         for c in range(2):
@@ -564,6 +563,16 @@ def voter_update(
             d = np.empty(2)
             d[0] = vals[0, 0] - vals[1, 0]
             d[1] = vals[0, 1] - vals[1, 1]
-            ramp_glr(t, d, glr_ring, glr_head, glr_mu, glr_a, glr_sigma2, glr_out)
+            ramp_glr(t, d, glr_ring, glr_head, glr_mu, par[8], par[9], glr_out)
             alarm = glr_out[0] >= glr_out[4]
-    return alarm
+    na = 0.0
+    nb = 0
+    flags = 1 if alarm else 0
+    for i in range(n):
+        na += 1.0 if accepted[i] else 0.0
+        nb += 1 if before[i] else 0
+        bus[io[4] + i] = weights[i]
+        if code[i] != NONE:
+            flags |= 2
+    bus[io[3]] = na
+    return flags | (4 if nb == 2 else 0)

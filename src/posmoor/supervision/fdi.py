@@ -255,7 +255,7 @@ class PositionVoterBlock:
     STATE = (
         "_g_plus", "_g_minus", "_accepted", "_weights", "_last", "_changed_at",
         "_consistent_since", "_hist", "_head", "_t_seen", "_disagree", "_glr_ring",
-        "_glr_head", "_glr_mu", "_iso_hist", "_iso_head", "_cal",
+        "_glr_head", "_glr_mu", "_glr_out", "_iso_hist", "_iso_head", "_cal",
     )  # fmt: skip
 
     #: Length of the prediction history kept for latency compensation [s].
@@ -323,50 +323,68 @@ class PositionVoterBlock:
     def reset(self, t0: float, bus: Bus) -> None:
         v = position_voter(self.config)
         self.voter = v
-        # the component's state arrays, named for --resume
-        self._g_plus, self._g_minus = v.g_plus, v.g_minus
-        self._accepted, self._weights, self._last = v.accepted, v.weights, v.last
-        self._changed_at, self._consistent_since = v.changed_at, v.consistent_since
-        self._hist = np.full((self._nh, 3), np.nan)  # ring of rows [t, p_north, p_east]
-        self._head = np.zeros(1)  # index of the newest row
-        self._t_seen = np.full(self.n, np.nan)
-        self._disagree = np.array([0.0, np.nan])  # [flag, consistent since [s]]
-        self._vals = np.full((self.n, 2), np.nan)
-        self._before = np.ones(self.n, dtype=bool)
-        tr = self.pair
+        n, tr = self.n, self.pair
         # two-reference GLR: ring of [t, d_north, d_east] pair samples, pre-window mean
-        # [have, north, east]; isolation history of [t, y1 (2), y2 (2), eta_wf_hat (2)]
+        # [have, north, east], [g, t0, s_north, s_east, threshold]; isolation history of
+        # [t, y1 (2), y2 (2), eta_wf_hat (2)]
         self._n_glr = int(math.ceil(tr.window / self._pair_dt)) if tr is not None else 1
         self._n_iso = (
             int(math.ceil((tr.window + tr.lead) / self.sample_time)) + 2 if tr is not None else 1
         )
-        self._glr_ring = np.full((self._n_glr, 3), np.nan)
-        self._glr_head = np.zeros(1)
-        self._glr_mu = np.zeros(3)
-        self._iso_hist = np.full((self._n_iso, 7), np.nan)
-        self._iso_head = np.zeros(1)
-        self._glr_out = np.zeros(5)
+        # every float state array is a view into one buffer, so that the compiled update
+        # takes one argument for all of them (K.VOTER_STATE order); restored in place
+        shapes = {
+            "g_plus": ((n, 2), 0.0), "g_minus": ((n, 2), 0.0), "last": ((n, 2), np.nan),
+            "changed_at": ((n,), np.nan), "consistent_since": ((n,), np.nan),
+            "weights": ((n,), 0.0), "hist": ((self._nh, 3), np.nan), "head": ((1,), 0.0),
+            "t_seen": ((n,), np.nan), "vals": ((n, 2), np.nan),
+            "glr_ring": ((self._n_glr, 3), np.nan), "glr_head": ((1,), 0.0),
+            "glr_mu": ((3,), 0.0), "glr_out": ((5,), 0.0),
+            "iso_hist": ((self._n_iso, 7), np.nan), "iso_head": ((1,), 0.0),
+            "fused": ((2,), 0.0), "stat": ((n,), 0.0), "innov": ((n,), 0.0),
+        }  # fmt: skip
+        sizes = [int(np.prod(shapes[k][0])) for k in K.VOTER_STATE]
+        self._so = np.concatenate([[0], np.cumsum(sizes)]).astype(np.int64)
+        self._buf = np.empty(int(self._so[-1]))
+        for j, k in enumerate(K.VOTER_STATE):
+            shape, fill = shapes[k]
+            view = self._buf[self._so[j] : self._so[j + 1]].reshape(shape)
+            view[...] = fill
+            setattr(self, "_" + k, view)
+        self._accepted, self._before = v.accepted, np.ones(n, dtype=bool)
+        v.g_plus, v.g_minus, v.last = self._g_plus, self._g_minus, self._last
+        v.changed_at, v.consistent_since = self._changed_at, self._consistent_since
+        v.weights, v._fused, v._stat, v._innov = self._weights, self._fused, self._stat, self._innov
+        self._disagree = np.array([0.0, np.nan])  # [flag, consistent since [s]]
         # learnt kink spread of the true motion: [windows, mean square north, east, next [s]]
         self._cal = np.array([0.0, 0.0, 0.0, t0 + (tr.lead + tr.calibration_span if tr else 0)])
+        self._glr_a = 0.0
         if tr is not None:
             self._glr[1] = ramp_glr_threshold(
                 tr.window, self._pair_dt, tr.mean_time_between_false_alarms
             )
             self._glr_out[4] = self._glr[1]
             self._glr_a = 1.0 - math.exp(-self._pair_dt / tr.baseline_time_constant)
-        else:
-            self._glr_a = 0.0
-        # the bus arrays read and written (they never move during a run)
-        self._src = tuple(bus[sig] for sig, _, _ in self.sources)
-        nan1 = np.full(1, np.nan)
-        self._tv = tuple(
-            bus[tsig].reshape(1) if tsig is not None else nan1 for _, tsig, _ in self.sources
-        )
-        self._eh, self._ew = bus["eta_hat"], bus["eta_wf_hat"]
+        self._par = np.array(
+            [
+                float(v.method == "median"), v.prediction_std, v.freeze_time, v.readmit_time,
+                v.max_abs, v.k, v.h, float(tr is not None), self._glr_a,
+                float(self._glr[0]) if tr is not None else 1.0, self.config.late_only_gain,
+            ]
+        )  # fmt: skip
         bus["y_position"] = np.full(6, np.nan)
         bus["references_valid"] = float(self.n)
         bus["reference_weights"] = np.full(self.n, 1.0 / self.n)
         bus["references_disagree"] = 0.0
+        # the bus signals read and written, as offsets into its one buffer
+        names = ["eta_hat", "eta_wf_hat", "y_position", "references_valid", "reference_weights"]
+        names += ["references_disagree"] + [sig for sig, _, _ in self.sources]
+        off = [bus.offsets[x][0] for x in names]
+        off += [bus.offsets[ts][0] if ts is not None else -1 for _, ts, _ in self.sources]
+        self._io = np.array(off, dtype=np.int64)
+        self._bus_buf = bus.buffer
+        for x in names:  # each is a view of that buffer (Bus: one array per run)
+            assert np.shares_memory(bus[x], self._bus_buf), x
         self._y_out = bus["y_position"]
         self._rv = bus["references_valid"].reshape(1)
         self._rw = bus["reference_weights"]
@@ -530,23 +548,13 @@ class PositionVoterBlock:
         v = self.voter
         if self.pair is not None and t >= self._cal[3] - 1e-9:
             self._calibrate(t)
-        alarm = K.voter_update(
-            t, self._src, self._tv, self._has_tv, self._lat, self._eh, self._ew, self._hist,
-            self._head, self._t_seen, self._vals, self._before, v.sigma, v._inv_var,
-            v.method == "median", v.prediction_std, v.jump_gate, v.freeze_time,
-            v.readmit_time, v.max_abs, v.k, v.h, self._last, self._changed_at, self._accepted,
-            self._consistent_since, self._g_plus, self._g_minus, v._fused, self._weights,
-            v._code, v._stat, v._innov, self.pair is not None, self._glr_ring, self._glr_head,
-            self._glr_mu, self._glr_a, float(self._glr[0]) if self.pair is not None else 1.0,
-            self._glr_out, self._iso_hist, self._iso_head, self._y_out,
-            self.config.late_only_gain,
+        f = K.voter_update(
+            t, self._bus_buf, self._io, self._buf, self._so, self._accepted, self._before,
+            v._code, v.sigma, v._inv_var, v.jump_gate, self._lat, self._par,
         )  # fmt: skip
-        pair = self._before.sum() == 2
-        if v._code.any() or alarm or (pair and self._disagree[0] == 1.0):
-            self._slow(t, bus, alarm, pair)
-        self._rv[0] = float(self._accepted.sum())
-        self._rw[:] = self._weights
-        self._rd[0] = self._disagree[0]
+        # bit flags: 1 GLR alarm, 2 an event code, 4 two references were in use
+        if f & 3 or (f & 4 and self._disagree[0] == 1.0):
+            self._slow(t, bus, bool(f & 1), bool(f & 4))
 
     def _slow(self, t: float, bus: Bus, alarm: bool, pair: bool) -> None:
         """Events, the two-reference logic and the outputs they change (rare)."""
@@ -566,6 +574,9 @@ class PositionVoterBlock:
         for ev in new:
             log_event(bus, ev)
         self._y_out[0], self._y_out[1] = fused[0], fused[1]
+        self._rv[0] = float(self._accepted.sum())
+        self._rw[:] = self._weights
+        self._rd[0] = self._disagree[0]
 
 
 PROVIDES = {
