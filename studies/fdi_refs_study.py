@@ -203,6 +203,81 @@ def two_reference_false_alarms(hours: float = 6.0, seed: int = 7) -> None:
     print(json.dumps(r), flush=True)
 
 
+def two_reference_plot(out: Path) -> None:
+    """The 5 cm/s drift-off of ``fault-reference-2ref`` (seed 1) and the drift at exclusion
+    of every rate in :data:`OUT_2REF` against the detection bound ``(3 h sigma^2 v)^(1/3)``."""
+    from posmoor.supervision.voting import ramp_glr_threshold
+
+    sc = load_scenario(
+        "fault-reference-2ref",
+        [
+            "duration=720",
+            "sensors.position.faults=[{kind: drift, start: 600, end: 1e6, "
+            "rate: [0.04, 0.03, 0, 0, 0, 0]}]",
+        ],
+    )
+    ds = Simulation(sc).run().dataset
+    t, eta = ds.time.values, ds.eta.values
+    lf = _low_frequency(t, eta[:, :2])
+    ev = json.loads(ds.attrs["events"])
+    t_ex = _first(ev, "exclude position-reference")
+    k = (t > T_FAULT - 40.0) & (t < T_FAULT + 100.0)
+
+    def err(y, ref):
+        return np.hypot(y[:, 0] - ref[:, 0], y[:, 1] - ref[:, 1])
+
+    fig, ax = plt.subplots(2, 1, figsize=(9, 8))
+    ax[0].plot(t[k] - T_FAULT, err(ds.y_position_dgnss.values, eta)[k], lw=0.8, label="DGNSS")
+    hp = ds.y_hydroacoustic.values
+    tv = ds.t_hydroacoustic.values
+    ok = np.isfinite(tv) & k
+    eta_v = np.c_[np.interp(tv[ok], t, eta[:, 0]), np.interp(tv[ok], t, eta[:, 1])]
+    hpr = np.hypot(hp[ok, 0] - eta_v[:, 0], hp[ok, 1] - eta_v[:, 1])
+    ax[0].plot(t[ok] - T_FAULT, hpr, ".", ms=3, label="HPR (at its time of validity)")
+    ax[0].plot(
+        t[k] - T_FAULT, err(ds.eta_hat.values, lf)[k], "k", lw=1.5, label="eta_hat - true LF"
+    )
+    ax[0].axvline(t_ex - T_FAULT, color="r", lw=1, label="DGNSS excluded")
+    ax[0].axhline(1.0, color="k", ls="--", lw=1)
+    ax[0].set(
+        xlabel="time from the drift-off [s]",
+        ylabel="horizontal error [m]",
+        title="fault-reference-2ref: 5 cm/s DGNSS drift-off, DGNSS + HPR only",
+        ylim=(0.0, 3.0),
+    )
+    ax[0].legend(fontsize=7, loc="upper left")
+    rows = [json.loads(x) for x in OUT_2REF.read_text().splitlines()] if OUT_2REF.exists() else []
+    h = ramp_glr_threshold(60.0, 1.0, 3.15e8)
+    v = np.linspace(0.015, 0.11, 50)
+    ax[1].plot(100 * v, (3.0 * h * 0.11 * v) ** (1.0 / 3.0), "k-", lw=1, label="bound")
+    seen = set()
+    for r in rows:
+        if r.get("rate_m_s") and r.get("excluded_right_one"):
+            lab = "HPR drifts" if r["faulty"] == "hpr" else "DGNSS drifts"
+            ax[1].plot(
+                100 * r["rate_m_s"],
+                r["drift_at_exclusion_m"],
+                "s" if r["faulty"] == "hpr" else "o",
+                color="C1" if r["faulty"] == "hpr" else "C0",
+                ms=6,
+                label=None if lab in seen else lab,
+            )
+            seen.add(lab)
+    ax[1].axhline(1.0, color="k", ls="--", lw=1)
+    ax[1].set(
+        xlabel="drift-off rate [cm/s]",
+        ylabel="drift at exclusion [m]",
+        title="drift at a right exclusion against the bound (3 h sigma_d^2 v)^(1/3), "
+        "h = 47.3, sigma_d = 0.33 m",
+        ylim=(0.0, 2.0),
+    )
+    ax[1].legend(fontsize=7)
+    fig.tight_layout()
+    out.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out / "two-reference.png", dpi=110)
+    print(f"wrote {out / 'two-reference.png'}; exclusion at {t_ex - T_FAULT:.1f} s")
+
+
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default="docs/figures/supervision", help="figure folder")
@@ -213,7 +288,11 @@ def main(argv=None) -> None:
     ap.add_argument(
         "--two-ref-false-alarms", action="store_true", help="6 fault-free two-reference hours"
     )
+    ap.add_argument("--two-ref-plot", action="store_true", help="the two-reference figure")
     a = ap.parse_args(argv)
+    if a.two_ref_plot:
+        two_reference_plot(Path(a.out))
+        return
     if a.two_ref:
         two_reference()
         return
