@@ -4,6 +4,12 @@ docs/supervision.md, ``docs/figures/supervision/fdi-refs.png``.
 
 Run from the repository root: ``python studies/fdi_refs_study.py [--out DIR]``;
 ``--false-alarms`` runs the fault-free check instead (4 x 6 hours, about 5 minutes).
+
+Two references (``fault-reference-2ref``: one DGNSS and the HPR):
+``--two-ref`` runs drift-offs of 2-10 cm/s, a drift along the sea, an HPR drift, a jump and a
+freeze (onset 600 s, 12 minutes each) and appends one JSON line per case to
+``studies/out/two_reference.jsonl``; ``--two-ref-false-alarms`` runs 6 fault-free hours into
+the same file; ``--two-ref-plot`` draws ``docs/figures/supervision/two-reference.png``.
 """
 
 from __future__ import annotations
@@ -59,13 +65,240 @@ def false_alarms(hours: float = 6.0) -> None:
         print(f"| {seed} | {sea} | {n} | {err:.4f} |")
 
 
+#: Onset of the two-reference faults [s]: after the start-up and the calibration windows.
+T_FAULT = 600.0
+OUT_2REF = Path("studies/out/two_reference.jsonl")
+
+
+def _low_frequency(t: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """The true low-frequency motion: zero-phase 4th-order Butterworth at 0.3 rad/s (the
+    wave band starts above 0.4 rad/s in this sea). [m]"""
+    from scipy.signal import butter, filtfilt
+
+    b, a = butter(4, 0.3 / (np.pi / (t[1] - t[0])), btype="low")
+    return filtfilt(b, a, x, axis=0)
+
+
+#: name -> (overrides, the faulty reference's label, drift rate [m/s] or None)
+TWO_REF_CASES: dict[str, tuple[list[str], str | None, float | None]] = {}
+for _rate in (0.02, 0.03, 0.05, 0.075, 0.10):
+    for _seed in (1, 2):
+        TWO_REF_CASES[f"dgnss drift {100 * _rate:g} cm/s, seed {_seed}"] = (
+            [
+                f"seed={_seed}",
+                "sensors.position.faults=[{kind: drift, start: 600, end: 1e6, rate: "
+                f"[{0.8 * _rate:.4g}, {0.6 * _rate:.4g}, 0, 0, 0, 0]}}]",
+            ],
+            "dgnss",
+            _rate,
+        )
+TWO_REF_CASES["dgnss drift 5 cm/s north (along the sea), seed 1"] = (
+    ["sensors.position.faults=[{kind: drift, start: 600, end: 1e6, rate: [0.05, 0, 0, 0, 0, 0]}]"],
+    "dgnss",
+    0.05,
+)
+TWO_REF_CASES["hpr drift 5 cm/s, seed 1"] = (
+    [
+        "sensors.position.faults=[]",
+        "sensors.hydroacoustic.faults=[{kind: drift, start: 600, end: 1e6, rate: "
+        "[0.04, 0.03, 0, 0, 0, 0]}]",
+    ],
+    "hpr",
+    0.05,
+)
+TWO_REF_CASES["dgnss jump 2 m, seed 1"] = (
+    [
+        "sensors.position.faults=[{kind: jump, start: 600, end: 1e6, "
+        "offset: [1.6, 1.2, 0, 0, 0, 0]}]"
+    ],
+    "dgnss",
+    None,
+)
+TWO_REF_CASES["dgnss freeze, seed 1"] = (
+    ["sensors.position.faults=[{kind: freeze, start: 600, end: 1e6}]"],
+    "dgnss",
+    None,
+)
+
+
+def two_reference_case(name: str, duration: float = 1320.0) -> dict:
+    """One ``fault-reference-2ref`` case: exclusions and alarms, and the errors of the
+    estimate the controller uses (``eta_hat`` against the true low-frequency position) and of
+    the observer's predicted measurement (``eta_hat + eta_wf_hat`` against ``eta``)."""
+    ov, faulty, rate = TWO_REF_CASES[name]
+    sc = load_scenario("fault-reference-2ref", [f"duration={duration}", *ov])
+    ds = Simulation(sc).run().dataset
+    ev = json.loads(ds.attrs["events"])
+    t = ds.time.values
+    eta = ds.eta.values
+    lf = _low_frequency(t, eta[:, :2])
+    eh = ds.eta_hat.values
+    e_lf = np.hypot(eh[:, 0] - lf[:, 0], eh[:, 1] - lf[:, 1])
+    p = eh + ds.eta_wf_hat.values
+    e_p = np.hypot(p[:, 0] - eta[:, 0], p[:, 1] - eta[:, 1])
+    excl = [(tt, m) for tt, m in ev if m.startswith("exclude")]
+    alarms = [(tt, m) for tt, m in ev if m.startswith("alarm")]
+    first = next(((tt, m) for tt, m in excl if tt >= T_FAULT), None)
+    pre = (t > 100.0) & (t < T_FAULT)
+    out = {
+        "case": name,
+        "faulty": faulty,
+        "rate_m_s": rate,
+        "exclusions": excl,
+        "alarms": alarms,
+        "false_before_fault": len([1 for tt, _ in excl + alarms if tt < T_FAULT]),
+        "eta_hat_lf_error_max_before_m": float(e_lf[pre].max()),
+        "prediction_error_max_before_m": float(e_p[pre].max()),
+    }
+    if first is not None:
+        t_ex, msg = first
+        won = f"({faulty})" in msg
+        win = (t >= T_FAULT) & (t <= t_ex + 1e-9)
+        after = t > t_ex
+        out.update(
+            t_exclusion_s=t_ex - T_FAULT,
+            excluded_right_one=won,
+            drift_at_exclusion_m=(rate * (t_ex - T_FAULT)) if rate else None,
+            eta_hat_lf_error_max_to_exclusion_m=float(e_lf[win].max()),
+            eta_hat_lf_error_max_after_m=float(e_lf[after].max()),
+            eta_hat_lf_error_p99_after_m=float(np.quantile(e_lf[after], 0.99)),
+            prediction_error_max_after_m=float(e_p[after].max()),
+        )
+    return out
+
+
+def two_reference(names=None) -> None:
+    """Every two-reference case (or ``names``) into :data:`OUT_2REF`, one JSON line each."""
+    OUT_2REF.parent.mkdir(parents=True, exist_ok=True)
+    for name in names or TWO_REF_CASES:
+        r = two_reference_case(name)
+        with OUT_2REF.open("a") as f:
+            f.write(json.dumps(r) + "\n")
+        print(json.dumps(r), flush=True)
+
+
+def two_reference_false_alarms(hours: float = 6.0, seed: int = 7) -> None:
+    """``fault-reference-2ref`` without the drift-off for ``hours``: every alarm and
+    exclusion, the largest GLR statistic is in the events only if it alarms."""
+    sc = load_scenario(
+        "fault-reference-2ref",
+        [
+            f"duration={hours * 3600.0}",
+            f"seed={seed}",
+            "sensors.position.faults=[]",
+            "output.interval=2.0",
+        ],
+    )
+    ds = Simulation(sc).run().dataset
+    ev = json.loads(ds.attrs["events"])
+    bad = [(t, m) for t, m in ev if m.split()[0] in ("alarm", "exclude", "readmit")]
+    r = {
+        "case": f"fault-free {hours:g} h, seed {seed}",
+        "alarms_exclusions": bad,
+        "real_time_factor": float(ds.attrs["real_time_factor"]),
+    }
+    OUT_2REF.parent.mkdir(parents=True, exist_ok=True)
+    with OUT_2REF.open("a") as f:
+        f.write(json.dumps(r) + "\n")
+    print(json.dumps(r), flush=True)
+
+
+def two_reference_plot(out: Path) -> None:
+    """The 5 cm/s drift-off of ``fault-reference-2ref`` (seed 1) and the drift at exclusion
+    of every rate in :data:`OUT_2REF` against the detection bound ``(3 h sigma^2 v)^(1/3)``."""
+    from posmoor.supervision.voting import ramp_glr_threshold
+
+    sc = load_scenario(
+        "fault-reference-2ref",
+        [
+            "duration=720",
+            "sensors.position.faults=[{kind: drift, start: 600, end: 1e6, "
+            "rate: [0.04, 0.03, 0, 0, 0, 0]}]",
+        ],
+    )
+    ds = Simulation(sc).run().dataset
+    t, eta = ds.time.values, ds.eta.values
+    lf = _low_frequency(t, eta[:, :2])
+    ev = json.loads(ds.attrs["events"])
+    t_ex = _first(ev, "exclude position-reference")
+    k = (t > T_FAULT - 40.0) & (t < T_FAULT + 100.0)
+
+    def err(y, ref):
+        return np.hypot(y[:, 0] - ref[:, 0], y[:, 1] - ref[:, 1])
+
+    fig, ax = plt.subplots(2, 1, figsize=(9, 8))
+    ax[0].plot(t[k] - T_FAULT, err(ds.y_position_dgnss.values, eta)[k], lw=0.8, label="DGNSS")
+    hp = ds.y_hydroacoustic.values
+    tv = ds.t_hydroacoustic.values
+    ok = np.isfinite(tv) & k
+    eta_v = np.c_[np.interp(tv[ok], t, eta[:, 0]), np.interp(tv[ok], t, eta[:, 1])]
+    hpr = np.hypot(hp[ok, 0] - eta_v[:, 0], hp[ok, 1] - eta_v[:, 1])
+    ax[0].plot(t[ok] - T_FAULT, hpr, ".", ms=3, label="HPR (at its time of validity)")
+    ax[0].plot(
+        t[k] - T_FAULT, err(ds.eta_hat.values, lf)[k], "k", lw=1.5, label="eta_hat - true LF"
+    )
+    ax[0].axvline(t_ex - T_FAULT, color="r", lw=1, label="DGNSS excluded")
+    ax[0].axhline(1.0, color="k", ls="--", lw=1)
+    ax[0].set(
+        xlabel="time from the drift-off [s]",
+        ylabel="horizontal error [m]",
+        title="fault-reference-2ref: 5 cm/s DGNSS drift-off, DGNSS + HPR only",
+        ylim=(0.0, 3.0),
+    )
+    ax[0].legend(fontsize=7, loc="upper left")
+    rows = [json.loads(x) for x in OUT_2REF.read_text().splitlines()] if OUT_2REF.exists() else []
+    h = ramp_glr_threshold(60.0, 1.0, 3.15e8)
+    v = np.linspace(0.015, 0.11, 50)
+    ax[1].plot(100 * v, (3.0 * h * 0.11 * v) ** (1.0 / 3.0), "k-", lw=1, label="bound")
+    seen = set()
+    for r in rows:
+        if r.get("rate_m_s") and r.get("excluded_right_one"):
+            lab = "HPR drifts" if r["faulty"] == "hpr" else "DGNSS drifts"
+            ax[1].plot(
+                100 * r["rate_m_s"],
+                r["drift_at_exclusion_m"],
+                "s" if r["faulty"] == "hpr" else "o",
+                color="C1" if r["faulty"] == "hpr" else "C0",
+                ms=6,
+                label=None if lab in seen else lab,
+            )
+            seen.add(lab)
+    ax[1].axhline(1.0, color="k", ls="--", lw=1)
+    ax[1].set(
+        xlabel="drift-off rate [cm/s]",
+        ylabel="drift at exclusion [m]",
+        title="drift at a right exclusion against the bound (3 h sigma_d^2 v)^(1/3), "
+        "h = 47.3, sigma_d = 0.33 m",
+        ylim=(0.0, 2.0),
+    )
+    ax[1].legend(fontsize=7)
+    fig.tight_layout()
+    out.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out / "two-reference.png", dpi=110)
+    print(f"wrote {out / 'two-reference.png'}; exclusion at {t_ex - T_FAULT:.1f} s")
+
+
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default="docs/figures/supervision", help="figure folder")
     ap.add_argument(
         "--false-alarms", action="store_true", help="run the 24 fault-free hours instead"
     )
+    ap.add_argument("--two-ref", action="store_true", help="the two-reference cases")
+    ap.add_argument(
+        "--two-ref-false-alarms", action="store_true", help="6 fault-free two-reference hours"
+    )
+    ap.add_argument("--two-ref-plot", action="store_true", help="the two-reference figure")
     a = ap.parse_args(argv)
+    if a.two_ref_plot:
+        two_reference_plot(Path(a.out))
+        return
+    if a.two_ref:
+        two_reference()
+        return
+    if a.two_ref_false_alarms:
+        two_reference_false_alarms()
+        return
     if a.false_alarms:
         false_alarms()
         return

@@ -351,3 +351,228 @@ def shaft_speed_cmd(thrust, ct_f, ct_r, t_f, t_r, n_max, out):
         if ct > 0.0 and T != 0.0:
             n = math.copysign(math.sqrt(abs(T) / ct), T)
         out[i] = min(max(n, -n_max[i]), n_max[i])
+
+
+@njit(cache=True)
+def ramp_glr(t, d, ring, head, mu, a, sigma2, out):
+    """One sample of the two-reference ramp GLR (see posmoor.supervision.voting.RampGLR).
+
+    ``ring`` (N, 3) holds rows [t, d_north, d_east] (NaN: empty), ``head[0]`` the index of
+    the newest row, ``mu`` (3,) [have, mu_north, mu_east] the pre-window mean of the
+    difference (the first full window's mean, then an exponential mean of the rows leaving
+    the window with weight ``mu_weight`` = ``out[4]`` on entry). ``out`` gets [g, t0,
+    s_north, s_east]: the largest statistic over the onsets in the window, its onset and the
+    slope estimate there. [-, s, m/s, m/s]
+    """
+    n = ring.shape[0]
+    k = (int(head[0]) + 1) % n
+    if math.isfinite(ring[k, 0]):  # the oldest row leaves the window
+        if mu[0] == 0.0:
+            s0 = 0.0
+            s1 = 0.0
+            for i in range(n):
+                s0 += ring[i, 1]
+                s1 += ring[i, 2]
+            mu[0], mu[1], mu[2] = 1.0, s0 / n, s1 / n
+        else:
+            mu[1] += a * (ring[k, 1] - mu[1])
+            mu[2] += a * (ring[k, 2] - mu[2])
+    ring[k, 0], ring[k, 1], ring[k, 2] = t, d[0], d[1]
+    head[0] = k
+    out[0], out[1], out[2], out[3] = 0.0, np.nan, 0.0, 0.0
+    if mu[0] == 0.0:
+        return
+    # onsets from the newest row backwards, with running sums over the rows after it
+    # (times relative to t): A = sum r, B = sum tau r, C = count, D = sum tau, E = sum tau^2
+    A0 = 0.0
+    A1 = 0.0
+    B0 = 0.0
+    B1 = 0.0
+    C = 0.0
+    D = 0.0
+    E = 0.0
+    for m in range(n):
+        j = (k - m) % n
+        tj = ring[j, 0] - t
+        if C >= 2.0:
+            Q = E - 2.0 * tj * D + tj * tj * C
+            if Q > 0.0:
+                S0 = B0 - tj * A0
+                S1 = B1 - tj * A1
+                g = (S0 * S0 + S1 * S1) / (sigma2 * Q)
+                if g > out[0]:
+                    out[0], out[1], out[2], out[3] = g, ring[j, 0], S0 / Q, S1 / Q
+        r0 = ring[j, 1] - mu[1]
+        r1 = ring[j, 2] - mu[2]
+        A0 += r0
+        A1 += r1
+        B0 += tj * r0
+        B1 += tj * r1
+        C += 1.0
+        D += tj
+        E += tj * tj
+
+
+@njit(cache=True)
+def _compensate(y0, y1, t_valid, t, have_p, pn, pe, hist, head, out, i):
+    """``out[i] = y + p(t) - p(t_valid)``: a late fix moved to the present with the
+    observer's predicted motion, p interpolated (as numpy.interp) in the ring ``hist`` of
+    rows [t, p_north, p_east]; unchanged without a prediction covering ``t_valid``."""
+    out[i, 0], out[i, 1] = y0, y1
+    if not have_p or t - t_valid <= 1e-9:
+        return
+    nh = hist.shape[0]
+    k = int(head[0])
+    # oldest finite row: the ring fills in order, so its finite rows follow one another
+    first = -1
+    cnt = 0
+    for m in range(nh):
+        j = (k + 1 + m) % nh
+        if math.isfinite(hist[j, 0]):
+            if first < 0:
+                first = m
+            cnt += 1
+    if cnt < 2 or t_valid < hist[(k + 1 + first) % nh, 0]:
+        return
+    a = (k + 1 + first) % nh
+    for m in range(first, nh - 1):
+        a = (k + 1 + m) % nh
+        b = (a + 1) % nh
+        if hist[b, 0] > t_valid or b == k:
+            if t_valid >= hist[b, 0]:  # at or past the newest row
+                out[i, 0] = y0 + pn - hist[b, 1]
+                out[i, 1] = y1 + pe - hist[b, 2]
+                return
+            dx = hist[b, 0] - hist[a, 0]
+            v0 = (hist[b, 1] - hist[a, 1]) / dx * (t_valid - hist[a, 0]) + hist[a, 1]
+            v1 = (hist[b, 2] - hist[a, 2]) / dx * (t_valid - hist[a, 0]) + hist[a, 2]
+            out[i, 0] = y0 + pn - v0
+            out[i, 1] = y1 + pe - v1
+            return
+
+
+#: Order of the voter block's state arrays in its packed buffer (voter_update's ``so``).
+VOTER_STATE = (
+    "g_plus", "g_minus", "last", "changed_at", "consistent_since", "weights", "hist", "head",
+    "t_seen", "vals", "glr_ring", "glr_head", "glr_mu", "glr_out", "iso_hist", "iso_head",
+    "fused", "stat", "innov",
+)  # fmt: skip
+#: voter_update's ``par``: [median, prediction std, freeze time, readmit time, max abs,
+#: CUSUM k, CUSUM h, GLR on, GLR baseline weight, GLR sigma^2, late gain]
+#: voter_update's ``io`` (offsets in the bus buffer): [eta_hat, eta_wf_hat, y_position,
+#: references_valid, reference_weights, references_disagree, then n sources, n times of
+#: validity (-1: none)]
+
+
+@njit(cache=True)
+def _view(buf, so, j):
+    return buf[so[j] : so[j + 1]]
+
+
+@njit(cache=True)
+def voter_update(t, bus, io, buf, so, accepted, before, code, sigma, inv_var, jump_gate, lat, par):
+    """One update of the position voter block (PositionVoterBlock), read from and written to
+    the bus buffer ``bus`` at the offsets ``io``, its state packed in ``buf`` (VOTER_STATE at
+    offsets ``so``): the observer's prediction into its history, each reference's new fix
+    (latency compensated), the vote (vote_step), the two-reference ramp GLR (ramp_glr) on a
+    sample with both fixes, and the outputs (``y_position``: the primary's fix with the voted
+    north and east). Returns bit flags: 1 the GLR statistic has reached its threshold
+    (``glr_out[4]``), 2 an event code is set, 4 two references were in use."""
+    n = sigma.size
+    g_plus = _view(buf, so, 0).reshape((n, 2))
+    g_minus = _view(buf, so, 1).reshape((n, 2))
+    last = _view(buf, so, 2).reshape((n, 2))
+    changed_at = _view(buf, so, 3)
+    consistent_since = _view(buf, so, 4)
+    weights = _view(buf, so, 5)
+    hist = _view(buf, so, 6).reshape((-1, 3))
+    head = _view(buf, so, 7)
+    t_seen = _view(buf, so, 8)
+    vals = _view(buf, so, 9).reshape((n, 2))
+    glr_ring = _view(buf, so, 10).reshape((-1, 3))
+    glr_head = _view(buf, so, 11)
+    glr_mu = _view(buf, so, 12)
+    glr_out = _view(buf, so, 13)
+    iso_hist = _view(buf, so, 14).reshape((-1, 7))
+    iso_head = _view(buf, so, 15)
+    fused = _view(buf, so, 16)
+    stat = _view(buf, so, 17)
+    innov = _view(buf, so, 18)
+    eh = io[0]
+    ew = io[1]
+    pn = bus[eh] + bus[ew]
+    pe = bus[eh + 1] + bus[ew + 1]
+    have_p = math.isfinite(pn) and math.isfinite(pe)
+    if have_p:
+        kk = (int(head[0]) + 1) % hist.shape[0]
+        head[0] = kk
+        hist[kk, 0], hist[kk, 1], hist[kk, 2] = t, pn, pe
+    for i in range(n):
+        y0 = bus[io[6 + i]]
+        y1 = bus[io[6 + i] + 1]
+        vals[i, 0] = np.nan
+        vals[i, 1] = np.nan
+        if io[6 + n + i] < 0:
+            if math.isfinite(y0) and math.isfinite(y1):
+                _compensate(y0, y1, t - lat[i], t, have_p, pn, pe, hist, head, vals, i)
+            continue
+        tv = bus[io[6 + n + i]]
+        if math.isfinite(tv) and tv != t_seen[i]:
+            t_seen[i] = tv
+            _compensate(y0, y1, tv, t, have_p, pn, pe, hist, head, vals, i)
+    any_acc = False
+    for i in range(n):
+        before[i] = accepted[i]
+        any_acc = any_acc or accepted[i]
+    use_p = have_p and n > 2 and not any_acc
+    pred = np.empty(2)
+    pred[0], pred[1] = pn, pe
+    vote_step(
+        t, vals, use_p, pred, sigma, inv_var, par[0] != 0.0, par[1], jump_gate, par[2],
+        par[3], par[4], par[5], par[6], last, changed_at, accepted, consistent_since, g_plus,
+        g_minus, fused, weights, code, stat, innov,
+    )  # fmt: skip
+    yo = io[2]
+    p0 = io[6]
+    for c in range(6):
+        bus[yo + c] = bus[p0 + c]
+    # only late fixes in use: their innovation y - p(t_valid) reaches the observer a latency
+    # late; scaled by the late gain so that the delayed injection loop stays stable
+    gain = par[10]
+    late = have_p and gain != 1.0
+    for i in range(n):
+        if weights[i] > 0.0 and io[6 + n + i] < 0 and lat[i] <= 0.0:
+            late = False
+    if late and math.isfinite(fused[0]):
+        fused[0] = pn + gain * (fused[0] - pn)
+        fused[1] = pe + gain * (fused[1] - pe)
+    bus[yo], bus[yo + 1] = fused[0], fused[1]
+    alarm = False
+    if par[7] != 0.0:
+        r = (int(iso_head[0]) + 1) % iso_hist.shape[0]
+        iso_head[0] = r
+        iso_hist[r, 0] = t
+        iso_hist[r, 1], iso_hist[r, 2] = vals[0, 0], vals[0, 1]
+        iso_hist[r, 3], iso_hist[r, 4] = vals[1, 0], vals[1, 1]
+        iso_hist[r, 5], iso_hist[r, 6] = bus[ew], bus[ew + 1]
+        both = accepted[0] and accepted[1] and before[0] and before[1]
+        fin = True
+        for c in range(2):
+            fin = fin and math.isfinite(vals[0, c]) and math.isfinite(vals[1, c])
+        if both and fin:
+            d = np.empty(2)
+            d[0] = vals[0, 0] - vals[1, 0]
+            d[1] = vals[0, 1] - vals[1, 1]
+            ramp_glr(t, d, glr_ring, glr_head, glr_mu, par[8], par[9], glr_out)
+            alarm = glr_out[0] >= glr_out[4]
+    na = 0.0
+    nb = 0
+    flags = 1 if alarm else 0
+    for i in range(n):
+        na += 1.0 if accepted[i] else 0.0
+        nb += 1 if before[i] else 0
+        bus[io[4] + i] = weights[i]
+        if code[i] != NONE:
+            flags |= 2
+    bus[io[3]] = na
+    return flags | (4 if nb == 2 else 0)
