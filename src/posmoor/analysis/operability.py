@@ -453,6 +453,11 @@ def site_plan(
 
     Wind and current go with the waves (collinear, the worst case for a spread mooring).
     """
+    if getattr(site, "period", "tp") != "tp":
+        raise ValueError(
+            f"site '{site.name}': its period law is of {site.period}, a sea state's spectrum "
+            "needs Tp; give a Hs-Tp model for a plan"
+        )
     states = []
     for h in hs_values:
         tp = float(site.tp.median(h))

@@ -15,13 +15,17 @@ Method = Literal["iform", "isorm", "highest-density"]
 
 @dataclass(frozen=True)
 class Contour:
-    """An N-year contour: points (Hs [m], Tp [s]) and how it was made."""
+    """An N-year contour: points (Hs [m], period [s]) and how it was made.
+
+    ``tp`` holds the site's period: Tp, or Tz for a site with ``period="tz"`` (``period``).
+    """
 
     method: str
     return_period_years: float
     alpha: float
     hs: NDArray[np.float64]
     tp: NDArray[np.float64]
+    period: str = "tp"
 
     @property
     def beta(self) -> float:
@@ -57,7 +61,9 @@ def contour(
     site : SiteModel
     return_period_years : float
         Return period [years], > 0; the exceedance probability per 3-hour state is
-        ``alpha = 3 / (N 8766)`` (virocon ``calculate_alpha``).
+        posmoor's ``alpha = 3 h / (N 8766 h)`` (:meth:`SiteModel.exceedance_probability`,
+        365.25-day years: the conversion virocon's ``calculate_alpha`` makes too, and the one
+        its published contours use, checked in ``tests/metocean``).
     method : {"iform", "isorm", "highest-density"}
         Inverse FORM (Winterstein et al. 1993), inverse SORM (Chai and Leira 2018), or the
         highest-density contour (Haselsteiner et al. 2017), each as virocon computes it (the
@@ -69,7 +75,7 @@ def contour(
 
     if not return_period_years > 0:
         raise ValueError(f"return_period_years = {return_period_years!r}: must be > 0")
-    alpha = virocon.calculate_alpha(3.0, return_period_years)
+    alpha = site.exceedance_probability(return_period_years)
     model = site.virocon_model()
     if method == "iform":
         c = virocon.IFORMContour(model, alpha, n_points=n_points)
@@ -83,4 +89,6 @@ def contour(
     else:
         raise ValueError(f"method = {method!r}: must be 'iform', 'isorm' or 'highest-density'")
     xy = np.asarray(c.coordinates, dtype=float)
-    return Contour(method, float(return_period_years), float(alpha), xy[:, 0], xy[:, 1])
+    return Contour(
+        method, float(return_period_years), float(alpha), xy[:, 0], xy[:, 1], site.period
+    )

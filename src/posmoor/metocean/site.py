@@ -90,9 +90,12 @@ class HsMarginal:
 
 @dataclass(frozen=True)
 class TpGivenHs:
-    """Tp given Hs log-normal: ``mu = a1 + a2 Hs^a3``, ``sigma^2 = b1 + b2 exp(-b3 Hs)``.
+    """The period given Hs log-normal: ``mu = a1 + a2 Hs^a3`` and the spread of ln T.
 
-    mu and sigma are those of ln Tp (Tp in s, Hs in m).
+    mu and sigma are those of ln T (T in s, Hs in m). ``sigma_form="variance"`` (the
+    published northern North Sea models, Haver 2002): ``sigma^2 = b1 + b2 exp(-b3 Hs)``;
+    ``sigma_form="std"`` (DNV-RP-C205 sec. 3.6.3, Vanem and Bitner-Gregersen 2012):
+    ``sigma = b1 + b2 exp(-b3 Hs)``.
     """
 
     a1: float
@@ -101,12 +104,21 @@ class TpGivenHs:
     b1: float
     b2: float
     b3: float
+    sigma_form: Literal["variance", "std"] = "variance"
+
+    def __post_init__(self) -> None:
+        if self.sigma_form not in ("variance", "std"):
+            raise ValueError(
+                f"tp.sigma_form = {self.sigma_form!r}: must be 'variance' (sigma^2 = b1 + b2 "
+                "exp(-b3 Hs)) or 'std' (sigma = b1 + b2 exp(-b3 Hs))"
+            )
 
     def mu(self, h: ArrayLike) -> Array:
         return self.a1 + self.a2 * np.asarray(h, dtype=float) ** self.a3
 
     def sigma(self, h: ArrayLike) -> Array:
-        return np.sqrt(self.b1 + self.b2 * np.exp(-self.b3 * np.asarray(h, dtype=float)))
+        s = self.b1 + self.b2 * np.exp(-self.b3 * np.asarray(h, dtype=float))
+        return s if self.sigma_form == "std" else np.sqrt(s)
 
     def cdf(self, t: ArrayLike, h: ArrayLike) -> Array:
         t = np.clip(np.asarray(t, dtype=float), 1e-300, None)
@@ -162,6 +174,10 @@ class SiteModel:
     sector_probability : tuple of float
         Probability of each sector [-], summing to 1.
     wind_current : WindCurrentGivenSea
+    period : {"tp", "tz"}
+        The period the conditional law is of: the spectral peak period Tp (every built-in
+        site; what a plan's sea states need) or the zero-up-crossing period Tz (a model such
+        as DNV-RP-C205's Hs-Tz: contours and probabilities only).
     """
 
     name: str
@@ -171,8 +187,11 @@ class SiteModel:
     sectors_deg: tuple[float, ...] = (0.0, 45.0, 90.0, 135.0, 180.0, 225.0, 270.0, 315.0)
     sector_probability: tuple[float, ...] = (0.125,) * 8
     wind_current: WindCurrentGivenSea = field(default_factory=WindCurrentGivenSea)
+    period: Literal["tp", "tz"] = "tp"
 
     def __post_init__(self) -> None:
+        if self.period not in ("tp", "tz"):
+            raise ValueError(f"period = {self.period!r}: must be 'tp' or 'tz'")
         p = np.asarray(self.sector_probability, dtype=float)
         if len(p) != len(self.sectors_deg):
             raise ValueError(
@@ -205,8 +224,16 @@ class SiteModel:
         def _mu(x, a=t.a1, b=t.a2, c=t.a3):
             return a + b * x**c
 
-        def _sigma(x, a=t.b1, b=t.b2, c=t.b3):
-            return np.sqrt(a + b * np.exp(-c * x))
+        sigma_tex = "$a + b e^{-c x}$" if t.sigma_form == "std" else "$\\sqrt{a + b e^{-c x}}$"
+        if t.sigma_form == "std":
+
+            def _sigma(x, a=t.b1, b=t.b2, c=t.b3):
+                return a + b * np.exp(-c * x)
+
+        else:
+
+            def _sigma(x, a=t.b1, b=t.b2, c=t.b3):
+                return np.sqrt(a + b * np.exp(-c * x))
 
         return GlobalHierarchicalModel(
             [
@@ -216,7 +243,7 @@ class SiteModel:
                     "conditional_on": 0,
                     "parameters": {
                         "mu": DependenceFunction(_mu, latex="$a + b x^c$"),
-                        "sigma": DependenceFunction(_sigma, latex="$\\sqrt{a + b e^{-c x}}$"),
+                        "sigma": DependenceFunction(_sigma, latex=sigma_tex),
                     },
                 },
             ]
@@ -304,7 +331,8 @@ def site_from_parameters(data: dict) -> SiteModel:
 
     ``hs: {kind: weibull3, alpha, beta, gamma}`` or ``{kind: lonowe, alpha, beta, mu, sigma,
     eta}``; ``tp: {a1, a2, a3, b1, b2, b3}``; ``sectors_deg``, ``sector_probability``;
-    ``wind_current: {wind_factor, tidal_current, wind_current_k, ...}``.
+    ``wind_current: {wind_factor, tidal_current, wind_current_k, ...}``; ``period: tp`` (the
+    default) or ``tz``; ``tp`` may say ``sigma_form: std`` (DNV-RP-C205's sigma of ln T).
     """
     try:
         hs = HsMarginal(**data["hs"])
@@ -316,6 +344,8 @@ def site_from_parameters(data: dict) -> SiteModel:
             kw["sector_probability"] = tuple(float(x) for x in data["sector_probability"])
         if "wind_current" in data:
             kw["wind_current"] = WindCurrentGivenSea(**data["wind_current"])
+        if "period" in data:
+            kw["period"] = str(data["period"])
         return SiteModel(
             name=str(data.get("name", "user")),
             reference=str(data.get("reference", "user parameters")),
