@@ -121,6 +121,49 @@ class Plan(BaseModel):
             )
         return v
 
+    @field_validator("operability")
+    @classmethod
+    def _operability(cls, v: dict[str, Any] | None) -> dict[str, Any] | None:
+        # checked here, not when `posmoor operability` reads the store: a misspelt criterion
+        # must not cost a whole batch (lazy import: analysis sits above batch)
+        if v is None:
+            return v
+        from posmoor.analysis.operability import OperabilityConfig
+        from posmoor.metocean import get_site, site_from_parameters
+
+        try:
+            cfg = OperabilityConfig(**v)
+        except ValidationError as err:
+            probs = []
+            for e in err.errors(include_url=False):
+                loc = ".".join(str(p) for p in e.get("loc", ()))
+                if e.get("type") == "extra_forbidden":
+                    import difflib
+
+                    parent = OperabilityConfig
+                    for part in e["loc"][:-1]:
+                        f = parent.model_fields.get(str(part))
+                        ann = getattr(f, "annotation", None) if f is not None else None
+                        parent = ann if isinstance(ann, type) else parent
+                    key = str(e["loc"][-1])
+                    close = difflib.get_close_matches(key, list(parent.model_fields), n=1)
+                    hint = f" (did you mean '{close[0]}'?)" if close else ""
+                    probs.append(
+                        f"operability.{loc}: unknown key{hint}; allowed: "
+                        f"{', '.join(parent.model_fields)}"
+                    )
+                else:
+                    probs.append(f"operability.{loc} = {e.get('input')!r}: {e.get('msg')}")
+            raise ValueError("; ".join(probs)) from None
+        try:
+            if isinstance(cfg.site, str):
+                get_site(cfg.site)
+            else:
+                site_from_parameters(cfg.site)
+        except ValueError as e:
+            raise ValueError(f"operability.site: {e}") from None
+        return v
+
     @field_validator("cases")
     @classmethod
     def _non_empty_cases(cls, v: list[dict[str, Any]] | None) -> list[dict[str, Any]] | None:
@@ -267,6 +310,17 @@ def expand(plan: Plan, base_dir: Path | None = None, source: str = "plan") -> Ex
             raise BatchError(["product.case: the name 'case' is taken by the cases list"], source)
         axes["case"] = list(plan.cases)
     problems: list[str] = []
+    if plan.operability is not None:
+        from posmoor.analysis.operability import OperabilityConfig
+
+        for role, name in OperabilityConfig(**plan.operability).axes.model_dump().items():
+            if name not in axes:
+                problems.append(
+                    f"operability.axes.{role} = '{name}': not an axis of the plan (axes: "
+                    f"{', '.join(axes) or 'none'}); name the axis that holds the {role}s"
+                )
+        if problems:
+            raise BatchError(problems, source)
     try:
         base_sc = load_scenario(base, list(common))
     except ScenarioError as e:
