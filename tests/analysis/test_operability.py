@@ -123,3 +123,37 @@ def test_missing_axis_is_named():
     ds = _batch({"passive": 2.5, "pm": 1.0}).rename({"mode": "control"})
     with pytest.raises(ValueError, match="'mode' is not an axis"):
         evaluate(ds, CFG, case_duration=1800.0)
+
+
+def test_a_mode_run_only_where_it_matters_is_judged_on_the_cells_run():
+    """Cells none of whose seeds ran are not judged: the limit comes from the states run."""
+    ds = _batch({"passive": 2.5, "pm": 1.0})
+    full = evaluate(ds, CFG, case_duration=10800.0).dataset
+    st = ds.status.values.copy()
+    st[0, :, 1] = 0  # pm not run at Hs 2 m (any heading)
+    st[:, 2, 1] = 0  # nor in beam seas at all
+    part = evaluate(ds.assign(status=(ds.status.dims, st)), CFG, case_duration=10800.0).dataset
+    assert not part.judged.values[0, 0, 1] and part.judged.values[1, 0, 1]
+    # head and quartering seas: the same limit as with every state run (Hs 2 passed there)
+    np.testing.assert_allclose(part.hs_limit.values[:2, 1], full.hs_limit.values[:2, 1])
+    assert np.isnan(float(part.hs_limit[2, 1]))  # beam seas: nothing run, no limit
+    # a mode with a heading undetermined has no operability, windows or annual fuel
+    assert np.isnan(float(part.operability.sel(mode="pm")))
+    assert np.isnan(part.window_probability.sel(mode="pm").values).all()
+    assert np.isnan(float(part.fuel_tonnes_per_year.sel(mode="pm")))
+    # the other mode is untouched
+    assert float(part.operability.sel(mode="passive")) == float(
+        full.operability.sel(mode="passive")
+    )
+    # the smallest state run fails with smaller ones not run: the limit is undetermined
+    st2 = ds.status.values.copy()
+    st2[0, :, 0] = 0
+    big = ds.assign(offset_max=ds.offset_max * 6.0, status=(ds.status.dims, st2))
+    res = evaluate(big, CFG, case_duration=10800.0).dataset
+    assert np.isnan(res.hs_limit.sel(mode="passive").values).all()
+    assert (
+        evaluate(ds.assign(offset_max=ds.offset_max * 6.0), CFG, 10800.0).dataset.hs_limit.sel(
+            mode="passive"
+        )
+        == 0.0
+    ).all()

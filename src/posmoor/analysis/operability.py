@@ -14,6 +14,7 @@ operability is the site's probability of Hs below that limit, weighted over the 
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
@@ -240,21 +241,31 @@ def evaluate(ds: xr.Dataset, config: OperabilityConfig | dict, case_duration: fl
     gov = np.nanmax(np.where(np.isfinite(ratio), ratio, -np.inf), axis=0)
     done = np.isin(status, (1, 3)).all(axis=-1)
     passed = (gov <= 1.0) & done
-    # limiting Hs per heading and mode, from the states sorted by Hs
+    # a cell none of whose seeds has run (all unfinished, status 0) is not judged: a plan may
+    # run a mode only at the sea states that bracket its limit; a failed case judges its
+    # cell failed
+    judged = ~(status == 0).all(axis=-1)
+    # limiting Hs per heading and mode, from the judged states sorted by Hs
     srt = np.argsort(hs)
     lim = np.zeros((nh, nm))
     for j in range(nh):
         for k in range(nm):
-            r = gov[srt, j, k]
-            ok = passed[srt, j, k]
+            jd = judged[srt, j, k]
+            hj = hs[srt][jd]
+            r = gov[srt, j, k][jd]
+            ok = passed[srt, j, k][jd]
             fail = np.flatnonzero(~ok)
-            if fail.size == 0:
-                lim[j, k] = hs[srt][-1]  # all pass: credited up to the largest state run
+            if hj.size == 0:
+                lim[j, k] = np.nan  # nothing run for this heading and mode
+            elif fail.size == 0:
+                lim[j, k] = hj[-1]  # all pass: credited up to the largest state run
             elif fail[0] == 0:
-                lim[j, k] = 0.0  # the smallest state fails: no workable weather credited
+                # the smallest judged state fails: no workable weather credited when it is the
+                # plan's smallest, undetermined (NaN) when smaller states were not run
+                lim[j, k] = 0.0 if jd[0] else np.nan
             else:
                 i0, i1 = fail[0] - 1, fail[0]
-                h0, h1, r0, r1 = hs[srt][i0], hs[srt][i1], r[i0], r[i1]
+                h0, h1, r0, r1 = hj[i0], hj[i1], r[i0], r[i1]
                 f = (1.0 - r0) / (r1 - r0) if np.isfinite(r1) and r1 > r0 else 0.0
                 lim[j, k] = h0 + np.clip(f, 0.0, 1.0) * (h1 - h0)
     # operability per heading and mode, and weighted over the site's sectors
@@ -275,6 +286,9 @@ def evaluate(ds: xr.Dataset, config: OperabilityConfig | dict, case_duration: fl
     winp = np.zeros((nm, len(cfg.windows_hours)))
     ser_op = np.zeros(nm)
     for k in range(nm):
+        if not np.isfinite(lim[:, k]).all():  # a heading's limit undetermined
+            ser_op[k], winp[k] = np.nan, np.nan
+            continue
         ok = ser.hs <= lim[near_ser, k]
         ser_op[k] = ok.mean()
         winp[k] = window_probability(ok, ser.dt_hours, cfg.windows_hours)
@@ -285,7 +299,9 @@ def evaluate(ds: xr.Dataset, config: OperabilityConfig | dict, case_duration: fl
         fuel = np.full(status.shape, np.nan)
     # the screen clears passive cases only (closed loop always runs): no propulsion fuel
     fuel[status == 3] = 0.0
-    fuel_mean = np.nanmean(np.where(np.isfinite(fuel), fuel, np.nan), axis=-1)
+    with np.errstate(all="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # a cell not run: all seeds NaN
+        fuel_mean = np.nanmean(np.where(np.isfinite(fuel), fuel, np.nan), axis=-1)
     hq = np.linspace(0.0, site.hs_return_value(100.0), 400)
     w = np.diff(site.hs.cdf(np.concatenate([[0.0], 0.5 * (hq[1:] + hq[:-1]), [np.inf]])))
     fuel_year = np.zeros(nm)
@@ -294,6 +310,8 @@ def evaluate(ds: xr.Dataset, config: OperabilityConfig | dict, case_duration: fl
             [np.interp(hq, hs[srt], np.nan_to_num(fuel_mean[srt, j, k])) @ w for j in range(nh)]
         )
         fuel_year[k] = 365.25 * (p_sec * per_head[near]).sum()
+        if not judged[..., k].all():
+            fuel_year[k] = np.nan  # the year's weather needs every sea state and heading
     cname = np.array(names)
     out = xr.Dataset(
         {
@@ -308,6 +326,11 @@ def evaluate(ds: xr.Dataset, config: OperabilityConfig | dict, case_duration: fl
             "ratio": (("criterion", "sea_state", "heading", "mode"), ratio),
             "governing_ratio": (("sea_state", "heading", "mode"), gov),
             "passed": (("sea_state", "heading", "mode"), passed),
+            "judged": (
+                ("sea_state", "heading", "mode"),
+                judged,
+                {"long_name": "cell run (time domain or screen); not run cells are not judged"},
+            ),
             "screened": (
                 ("sea_state", "heading", "mode"),
                 screened,
@@ -388,16 +411,21 @@ def plot(result: Operability, outdir: str | Path) -> list[Path]:
         im = a.pcolormesh(
             sc.tp_edges, sc.hs_edges, pm, cmap="Blues", norm=matplotlib.colors.LogNorm()
         )
-        worst = ds["passed"].sel(mode=m).all("heading").values
+        dm = ds.sel(mode=m)
+        jd = dm["judged"] if "judged" in ds else xr.ones_like(dm["passed"])
+        # pass: every heading run passes; states with no heading run are not drawn
+        worst = (dm["passed"] | ~jd).all("heading").values
+        run = jd.any("heading").values
         if "screened" in ds:  # judged by the frequency-domain screen at every heading
-            scr = ds["screened"].sel(mode=m).all("heading").values
+            scr = dm["screened"].all("heading").values
         else:
             scr = np.zeros_like(worst)
+        part = "" if bool(jd.all()) else " run"
         for sel, mk, col, lab in (
-            (worst & ~scr, "o", "tab:green", "pass (all headings)"),
-            (~worst & ~scr, "x", "tab:red", "fail (a heading)"),
-            (worst & scr, "s", "none", "pass, screened (FD)"),
-            (~worst & scr, "D", "none", "fail, screened (FD)"),
+            (run & worst & ~scr, "o", "tab:green", f"pass (all headings{part})"),
+            (run & ~worst & ~scr, "x", "tab:red", "fail (a heading)"),
+            (run & worst & scr, "s", "none", "pass, screened (FD)"),
+            (run & ~worst & scr, "D", "none", "fail, screened (FD)"),
         ):
             if not sel.any():
                 continue
@@ -408,7 +436,9 @@ def plot(result: Operability, outdir: str | Path) -> list[Path]:
             else:
                 a.scatter(x, y, marker=mk, c=col, label=lab)
         for h in heads:
-            a.axhline(float(ds.hs_limit.sel(mode=m, heading=h)), lw=0.8, ls="--", color="k")
+            lim_h = float(ds.hs_limit.sel(mode=m, heading=h))
+            if np.isfinite(lim_h):
+                a.axhline(lim_h, lw=0.8, ls="--", color="k")
         a.set_title(f"{m}: limiting Hs per heading (dashed)", fontsize=9)
         a.set_xlabel("Tp [s]")
         a.set_xlim(2, 22)
