@@ -4,16 +4,17 @@
 #     formats: py:percent
 # ---
 # %% [markdown]
-# # Operability study: CyberRig I on the north-sea spread, passive vs position mooring
+# # Operability study: CyberRig I on the north-sea spread, passive vs PM vs the supervisor
 #
 # Regenerates the numbers and figures of `docs/operability-study.md` (posmoor issue 14):
 #
-#     python docs/examples/operability_study.py [--store DIR] [--workers 2]
+#     python docs/examples/operability_study.py [--store DIR] [--workers 2] [--no-run]
 #
 # The cases are the built-in plan `operability-north-sea` (`posmoor batch show
-# operability-north-sea`): 7 sea states x 3 headings x 2 modes x 3 seeds = 126 cases of
-# 25 min simulated, the first 5 min left out of the records. A killed run resumes where
-# it stopped (the store keeps finished cases).
+# operability-north-sea`): 7 sea states x 3 headings x 3 modes (passive, PM, the hybrid
+# supervisor) x 3 seeds = 189 cases of 25 min simulated, the first 5 min left out of the
+# records. A killed run resumes where it stopped (the store keeps finished cases);
+# `--no-run` judges the cases already in the store (cells not run are not judged).
 
 # %%
 from __future__ import annotations
@@ -29,6 +30,7 @@ from posmoor.metocean import contour, get_site
 ap = argparse.ArgumentParser()
 ap.add_argument("--store", default="posmoor-batch-operability-north-sea")
 ap.add_argument("--workers", type=int, default=None)
+ap.add_argument("--no-run", action="store_true", help="judge the store as it is")
 ap.add_argument(
     "--out", default=str(Path(__file__).resolve().parents[1] / "figures" / "operability")
 )
@@ -57,20 +59,35 @@ for method in ("iform", "isorm"):
 # ## Run (or resume) the plan, then judge every case
 
 # %%
-rep = batch.run("operability-north-sea", args.store, workers=args.workers, progress=True)
 plan = batch.load_plan("operability-north-sea")[0]
+if args.no_run:
+    from posmoor.batch.store import Store
+
+    Store(args.store).register(batch.expand(plan), replace=True)
+else:
+    rep = batch.run("operability-north-sea", args.store, workers=args.workers, progress=True)
 ds = batch.open(args.store, plan.name)
 res = evaluate(ds, plan.operability, case_duration=1200.0)
 files = plot(res, out)
 summ = res.summary()
 summ["site_numbers"] = site_numbers
-summ["batch"] = {"cases": rep.total, "computed": len(rep.computed), "failed": len(rep.failed)}
+if not args.no_run:
+    summ["batch"] = {"cases": rep.total, "computed": len(rep.computed), "failed": len(rep.failed)}
 d = res.dataset
-summ["gain_pm_over_passive"] = {
-    "percentage_points": 100
-    * float(d.operability.sel(mode="pm") - d.operability.sel(mode="passive")),
-    "hours_per_year": float(d.hours_per_year.sel(mode="pm") - d.hours_per_year.sel(mode="passive")),
-}
+for m in [str(x) for x in d.mode.values if str(x) != "passive"]:
+    summ[f"gain_{m}_over_passive"] = {
+        "percentage_points": 100
+        * float(d.operability.sel(mode=m) - d.operability.sel(mode="passive")),
+        "hours_per_year": float(
+            d.hours_per_year.sel(mode=m) - d.hours_per_year.sel(mode="passive")
+        ),
+        "hs_limit_gain_m": {
+            f"{h:g}": float(
+                d.hs_limit.sel(mode=m, heading=h) - d.hs_limit.sel(mode="passive", heading=h)
+            )
+            for h in d.heading.values
+        },
+    }
 summ["governing"] = {
     f"{m} {h}": [
         str(
@@ -80,6 +97,7 @@ summ["governing"] = {
         )
         + f" {float(d.governing_ratio.sel(mode=m, heading=h)[i]):.2f} @ Hs {float(d.hs[i]):g}"
         for i in range(d.sizes["sea_state"])
+        if bool(d.judged.sel(mode=m, heading=h)[i])
     ]
     for m in d.mode.values
     for h in d.heading.values

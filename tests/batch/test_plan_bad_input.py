@@ -71,3 +71,44 @@ def test_operability_axes_must_be_axes_of_the_plan():
     assert len(probs) == 2  # heading and mode
     assert "operability.axes.heading = 'heading': not an axis of the plan" in probs[0]
     assert "axes: waves.hs, seed" in probs[0]
+
+
+def test_cli_operability_no_run_judges_only_the_cells_in_the_store(tmp_path):
+    """A mode run at one sea state of two: judged there, its limit bounded by what ran."""
+    import json
+
+    import yaml
+    from typer.testing import CliRunner
+
+    from posmoor.cli import app
+
+    states = [{"waves.hs": 2.0, "waves.tp": 8.8}, {"waves.hs": 4.0, "waves.tp": 10.5}]
+    plan = {
+        "name": "op-part",
+        "base": "default",
+        "set": ["duration=40", "output.interval=1.0"],
+        "transient": 10.0,
+        "product": {
+            "sea_state": states,
+            "heading": [{"label": "180", "waves.direction_deg": 180.0}],
+            "mode": [{"label": "passive"}],
+            "seed": [1, 2, 3],
+        },
+        "operability": {"criteria": {"offset": 20.0}, "series_years": 2},
+    }
+    part = dict(plan, name="op-part-low", product=dict(plan["product"], sea_state=states[:1]))
+    part.pop("operability")
+    store = tmp_path / "s"
+    batch.run(part, store, serial=True, progress=False)
+    pfile = tmp_path / "op.yaml"
+    pfile.write_text(yaml.safe_dump(plan))
+    r = CliRunner().invoke(
+        app, ["operability", str(pfile), "--store", str(store), "--no-run", "--json"]
+    )
+    assert r.exit_code == 0, r.output
+    rep = json.loads((store / "operability" / "operability.json").read_text())["modes"]
+    assert rep["passive"]["judged_cells"] == 1 and rep["passive"]["cells"] == 2
+    # Hs 2 m passes (offsets of a few metres): credited up to the largest state run, no more
+    assert rep["passive"]["hs_limit_m"]["180"] == 2.0
+    assert not list((store / "cases").glob("*.error.json"))
+    assert len(list((store / "cases").glob("*.nc"))) == 3  # nothing more was run

@@ -137,6 +137,7 @@ class Operability:
                 },
                 "fuel_tonnes_per_year": float(d["fuel_tonnes_per_year"]),
                 "cells": int(d["passed"].size),
+                "judged_cells": int(d["judged"].sum()) if "judged" in d else int(d["passed"].size),
                 "screened_cells": int(d["screened"].sum()) if "screened" in d else 0,
             }
         return out

@@ -237,6 +237,14 @@ def operability(
     serial: _SERIAL = False,
     replace_plan: _REPLACE = False,
     as_json: Annotated[bool, typer.Option("--json", help="Machine-readable output")] = False,
+    no_run: Annotated[
+        bool,
+        typer.Option(
+            "--no-run",
+            help="Judge the cases already in the store; cells none of whose seeds has run "
+            "are not judged",
+        ),
+    ] = False,
 ) -> None:
     """Run (or resume) a plan, then judge each sea state, heading and mode against the criteria.
 
@@ -257,7 +265,16 @@ def operability(
             "operability-north-sea)"
         )
     store = store or _default_store(plan)
-    _run(plan, store, scheduler, workers, serial, replace_plan, quiet=as_json)
+    if not no_run:
+        _run(plan, store, scheduler, workers, serial, replace_plan, quiet=as_json)
+    else:  # record the plan's manifest so that the cases already stored can be opened
+        from posmoor.batch import expand
+        from posmoor.batch.store import Store
+
+        try:
+            Store(store).register(expand(*load_plan(plan)), replace=replace_plan)
+        except BatchError as e:
+            _fail(str(e))
     ds = open_store(store, p.name)
     duration = float(load_plan_duration(plan))
     try:
@@ -289,6 +306,15 @@ def operability(
             lim,
             f"{d['fuel_tonnes_per_year']:.0f}",
             f"{d['screened_cells']} of {d['cells']}",
+        )
+    if any(d.get("judged_cells", d["cells"]) < d["cells"] for d in summ["modes"].values()):
+        out.print(
+            "not every cell has run: "
+            + ", ".join(
+                f"{m} {d['judged_cells']} of {d['cells']}" for m, d in summ["modes"].items()
+            )
+            + " judged (nan: a limit the cells run do not determine)",
+            highlight=False,
         )
     out.print(t)
     if any(d["screened_cells"] for d in summ["modes"].values()):
