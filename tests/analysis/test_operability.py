@@ -141,6 +141,11 @@ def test_a_mode_run_only_where_it_matters_is_judged_on_the_cells_run():
     assert np.isnan(float(part.operability.sel(mode="pm")))
     assert np.isnan(part.window_probability.sel(mode="pm").values).all()
     assert np.isnan(float(part.fuel_tonnes_per_year.sel(mode="pm")))
+    # every heading run somewhere: the fuel of a state not run is its nearest run state's
+    st3 = ds.status.values.copy()
+    st3[0, :, 1] = 0
+    res3 = evaluate(ds.assign(status=(ds.status.dims, st3)), CFG, 10800.0).dataset
+    assert float(res3.fuel_tonnes_per_year.sel(mode="pm")) == pytest.approx(40 * 365.25)
     # the other mode is untouched
     assert float(part.operability.sel(mode="passive")) == float(
         full.operability.sel(mode="passive")

@@ -307,12 +307,17 @@ def evaluate(ds: xr.Dataset, config: OperabilityConfig | dict, case_duration: fl
     w = np.diff(site.hs.cdf(np.concatenate([[0.0], 0.5 * (hq[1:] + hq[:-1]), [np.inf]])))
     fuel_year = np.zeros(nm)
     for k in range(nm):
-        per_head = np.array(
-            [np.interp(hq, hs[srt], np.nan_to_num(fuel_mean[srt, j, k])) @ w for j in range(nh)]
-        )
+        per_head = np.zeros(nh)
+        for j in range(nh):
+            # over the states run: a state not run takes the nearest run state's fuel (np.interp
+            # holds the end values), none run at a heading leaves the year undetermined
+            jd = judged[srt, j, k]
+            if not jd.any():
+                per_head[j] = np.nan
+                continue
+            f = np.nan_to_num(fuel_mean[srt, j, k][jd])
+            per_head[j] = np.interp(hq, hs[srt][jd], f) @ w
         fuel_year[k] = 365.25 * (p_sec * per_head[near]).sum()
-        if not judged[..., k].all():
-            fuel_year[k] = np.nan  # the year's weather needs every sea state and heading
     cname = np.array(names)
     out = xr.Dataset(
         {
