@@ -146,6 +146,11 @@ def test_a_mode_run_only_where_it_matters_is_judged_on_the_cells_run():
     st3[0, :, 1] = 0
     res3 = evaluate(ds.assign(status=(ds.status.dims, st3)), CFG, 10800.0).dataset
     assert float(res3.fuel_tonnes_per_year.sel(mode="pm")) == pytest.approx(40 * 365.25)
+    # a cell with one seed unfinished is not judged either (a store judged while it runs)
+    st4 = ds.status.values.copy()
+    st4[1, 0, 0, 0] = 0
+    res4 = evaluate(ds.assign(status=(ds.status.dims, st4)), CFG, 10800.0).dataset
+    assert not bool(res4.judged[1, 0, 0]) and bool(res4.judged[2, 0, 0])
     # the other mode is untouched
     assert float(part.operability.sel(mode="passive")) == float(
         full.operability.sel(mode="passive")

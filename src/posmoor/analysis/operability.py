@@ -242,10 +242,10 @@ def evaluate(ds: xr.Dataset, config: OperabilityConfig | dict, case_duration: fl
     gov = np.nanmax(np.where(np.isfinite(ratio), ratio, -np.inf), axis=0)
     done = np.isin(status, (1, 3)).all(axis=-1)
     passed = (gov <= 1.0) & done
-    # a cell none of whose seeds has run (all unfinished, status 0) is not judged: a plan may
-    # run a mode only at the sea states that bracket its limit; a failed case judges its
-    # cell failed
-    judged = ~(status == 0).all(axis=-1)
+    # a cell with a seed unfinished (status 0) is not judged: a plan may run a mode only at
+    # the sea states that bracket its limit, and a store may be judged while it runs; a
+    # failed case judges its cell failed
+    judged = (status != 0).all(axis=-1)
     # limiting Hs per heading and mode, from the judged states sorted by Hs
     srt = np.argsort(hs)
     lim = np.zeros((nh, nm))
