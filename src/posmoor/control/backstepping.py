@@ -439,9 +439,11 @@ class BacksteppingBlock:
     Reads ``eta_hat``/``nu_hat`` (6,) of an observer, or the true ``eta``/``nu`` with
     ``feedback = "true-state"``; ``eta_d``, ``nu_d``, ``a_d`` (3,) of the reference model when
     it is in the diagram, else ``setpoint`` (3,) of the chasing block, else the configured
-    setpoint; ``line_active``; ``line_tension_allowance`` and ``line_index_scale`` (n,) [N]
-    from the chasing block (else 0 and ``mbl_cov`` MBL); ``tau_env_mean`` ((6,) body axes) at
-    reset as the bias' initial value (projected onto the bias box).
+    setpoint; ``line_active`` (the plant's truth), or ``line_active_detected`` of the
+    recovery block when the scenario has ``detection.recovery``; ``line_tension_allowance``
+    and ``line_index_scale`` (n,) [N] from the chasing block (else 0 and ``mbl_cov`` MBL);
+    ``tau_env_mean`` ((6,) body axes) at reset as the bias' initial value (projected onto
+    the bias box).
     Writes ``tau_demand`` (6,) [N, N m] body axes (roll and pitch from the thruster depth;
     ``f tau`` saturated at the capacity), ``tau_backstepping`` (the unramped, unsaturated
     law), ``backstepping_ramp`` f, ``reliability_margin`` (smallest m, with the blended D_i
@@ -504,6 +506,9 @@ class BacksteppingBlock:
             "a_d": Port((3,), U_ACC3, optional=True),
             "setpoint": Port((3,), U_POS3, optional=True),
             "line_active": Port((n,), "1", optional=True),
+            # the control system's mask after a detected break (detection.recovery), which
+            # replaces the plant's true line_active (scheduled-break knowledge) when present
+            "line_active_detected": Port((n,), "1", optional=True),
             "line_tension_allowance": Port((n,), "N", optional=True),
             "line_index_scale": Port((n,), "N", optional=True),
             "tau_env_mean": Port((6,), U_LOAD6, delayed=True, optional=True),  # at reset
@@ -526,7 +531,9 @@ class BacksteppingBlock:
         # spread offers; a threshold above it cannot be met anywhere near the centre.
         check_threshold(cfg.threshold, self.system, cfg.mbl_cov)
         self._ref = "eta_d" if "eta_d" in bus else ("setpoint" if "setpoint" in bus else None)
-        self._has_active = "line_active" in bus
+        self._active_input = next(
+            (k for k in ("line_active_detected", "line_active") if k in bus), None
+        )
         self._has_stats = "line_tension_allowance" in bus and "line_index_scale" in bus
         eta = bus[self.eta_input]
         self.b_hat = np.zeros(3)
@@ -633,8 +640,8 @@ class BacksteppingBlock:
     def _line_stats(self, bus: Bus) -> tuple[NDArray[np.bool_], Array, Array]:
         n = self.system.n_lines
         act = self.system.active.copy()
-        if self._has_active:
-            act &= bus["line_active"] > 0.5
+        if self._active_input is not None:
+            act &= bus[self._active_input] > 0.5
         if self._has_stats:
             return act, bus["line_tension_allowance"], bus["line_index_scale"]
         return act, np.zeros(n), np.asarray(self.config.mbl_cov * self.system.mbl, float)

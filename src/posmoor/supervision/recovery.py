@@ -11,11 +11,15 @@ What switches, the moment a detector names a line (``lines_broken_mask``):
   grows by the stiffness the mooring lost;
 - the model-based line-break detector follows the observer's new ``G_mo`` (its residual stays
   the environmental load) and no longer counts the line;
-- the supervisor gets ``lines_broken`` (a rule on it moves to reliability).
+- setpoint chasing and the backstepping law (and the reliability indices they compute) drop
+  the line: the block writes ``line_active_detected`` (1 intact, 0 detected broken), which
+  they read instead of the plant's true ``line_active``;
+- the supervisor gets ``lines_broken`` from the detector (a rule on it moves to dp-assist in
+  the built-in scenarios).
 
-Setpoint chasing and the backstepping law read the plant's ``line_active`` (the simulated
-truth) for their reliability indices, so they use the reduced mooring from the break itself;
-they are not switched by the detector here.
+Without this block (no ``detection.recovery``) setpoint chasing and the backstepping law read
+the plant's ``line_active``: the simulated truth, i.e. the knowledge of a scheduled break from
+the moment it happens (the thesis' line-break studies).
 
 A ``recovery`` event names the line and what switched. The switch is opt-in
 (``detection.recovery``), so runs without it are unchanged.
@@ -25,15 +29,16 @@ from __future__ import annotations
 
 import numpy as np
 
-from posmoor.signals import Bus, Port
+from posmoor.signals import Bus, Port, Signal
 
 
 class RecoveryBlock:
     """Switch the observer, the controller and the residual detector to the reduced mooring.
 
-    Reads ``lines_broken_mask`` (n,). Writes nothing on the bus: it changes the model
-    matrices of the blocks it was attached to (:meth:`attach`). ``STATE`` holds the lines
-    already removed; a resumed run re-installs them at its first update.
+    Reads ``lines_broken_mask`` (n,). Writes ``line_active_detected`` (n,) [-] (1 intact,
+    0 removed after its detection) for setpoint chasing and the backstepping law, and changes
+    the model matrices of the blocks it was attached to (:meth:`attach`). ``STATE`` holds the
+    lines already removed; a resumed run re-installs them at its first update.
 
     Parameters
     ----------
@@ -55,7 +60,11 @@ class RecoveryBlock:
         self.n = system.n_lines
         self.sample_time = float(sample_time)
         self.inputs = {"lines_broken_mask": Port((self.n,), "1")}
-        self.outputs: dict = {}
+        self.outputs = {
+            "line_active_detected": Signal(
+                (self.n,), ("line",), "1", "1 intact, 0 broken as detected (control's mask)"
+            )
+        }
         self.targets: list = []
 
     def attach(self, blocks) -> None:
@@ -75,6 +84,7 @@ class RecoveryBlock:
         self._installed = np.zeros(self.n, dtype=bool)
         self._G = self.G0.copy()
         self.events: list[tuple[float, str]] = []
+        bus["line_active_detected"] = np.ones(self.n)
 
     def reduced_stiffness(self, broken) -> np.ndarray:
         """Linear stiffness at rest of the spread without the given lines (bool mask)."""
@@ -92,6 +102,7 @@ class RecoveryBlock:
         want = self.applied > 0.5
         if np.array_equal(want, self._installed):
             return
+        bus["line_active_detected"] = np.where(want, 0.0, 1.0)
         G_new = self.reduced_stiffness(want)
         done = []
         for obs in getattr(self, "observers", []):

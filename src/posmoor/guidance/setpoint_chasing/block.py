@@ -75,6 +75,10 @@ class SetpointChasingBlock:
        back towards the rig, never further away, so it does not walk out to the safety
        circle while the rig stays where it is.
 
+    Which lines count: the recovery block's ``line_active_detected`` when the scenario has
+    ``detection.recovery`` (a line drops out from its detector's alarm), else the plant's
+    ``line_active`` (the simulated truth: a scheduled break is known when it happens).
+
     Writes ``setpoint`` (3,) [x, y, psi] and the same as ``eta_r`` (the
     reference model's input name, eq. 3.51c), ``reliability_index`` (n,) (NaN for a
     broken line), ``env_load_estimate`` (3,) NED [X, Y, N] and, for the backstepping
@@ -122,6 +126,9 @@ class SetpointChasingBlock:
             "y_tension": Port((n,), "N", optional=True),
             "line_tension": Port((n,), "N", optional=True),
             "line_active": Port((n,), "1", optional=True),
+            # the control system's line mask after a detected break (detection.recovery);
+            # without it, the plant's true line_active (scheduled-break knowledge)
+            "line_active_detected": Port((n,), "1", optional=True),
             "tau_thrusters": Port((6,), U_LOAD6, delayed=True, optional=True, default=0.0),
             # a slowly varying mean: last sample's value is as good (breaks a loop with the
             # block that estimates it from the setpoint's response)
@@ -163,7 +170,9 @@ class SetpointChasingBlock:
         self.following = True
         self._k = 0
         self._tension_input = next((k for k in ("y_tension", "line_tension") if k in bus), None)
-        self._has_active = "line_active" in bus
+        self._active_input = next(
+            (k for k in ("line_active_detected", "line_active") if k in bus), None
+        )
         self._has_env = "tau_env_mean" in bus
         eta = bus[self.position_input]
         self.setpoint = self.op.copy()
@@ -203,8 +212,8 @@ class SetpointChasingBlock:
 
     def _active(self, bus: Bus) -> NDArray[np.bool_]:
         act = self.system.active.copy()
-        if self._has_active:
-            act &= bus["line_active"] > 0.5
+        if self._active_input is not None:
+            act &= bus[self._active_input] > 0.5
         return act
 
     def _statistics(self, act: NDArray[np.bool_]) -> None:
