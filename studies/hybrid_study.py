@@ -2,7 +2,8 @@
 
     nice python studies/hybrid_study.py fuel  --store runs/hybrid [--workers 1]
     nice python studies/hybrid_study.py storm --store runs/hybrid [--workers 1]
-    python studies/hybrid_study.py report --store runs/hybrid --out docs
+    python studies/hybrid_study.py report --store runs/hybrid --out docs \
+        [--reuse OLD_STORE --fresh "seed=1 mode=supervisor" ...]
 
 ``fuel`` runs the plan ``studies/hybrid-fuel.yaml`` (thesis-study, 3 h, hybrid against DP on
 5 seeds) and ``storm`` the plan ``studies/hybrid-storm.yaml`` (hybrid-storm, 12 h, supervisor,
@@ -163,8 +164,38 @@ def _summary(rows: list[dict]) -> dict:
     return out
 
 
-def report(part: str, store: Path, out: Path) -> dict:
-    """Metrics of every finished case of a plan, written as JSON (and figures)."""
+def _reused_record(reuse: Path | None, plan: str, label: str) -> Path | None:
+    """The time series of the case ``label`` in an older store's manifest of ``plan``.
+
+    For cases whose scenario did not change but whose hash did (the scenario model gained
+    fields with defaults since that store was written; golden results are unchanged by
+    such fields), so that only the changed cases are rerun.
+    """
+    if reuse is None:
+        return None
+    man = reuse / "plans" / f"{plan}.json"
+    if not man.exists():
+        return None
+    for c in json.loads(man.read_text())["cases"]:
+        if c["label"] == label:
+            ts = reuse / "cases" / f"{c['hash']}.ts.nc"
+            return ts if ts.exists() else None
+    return None
+
+
+def report(
+    part: str,
+    store: Path,
+    out: Path,
+    reuse: Path | None = None,
+    fresh: tuple[str, ...] = (),
+) -> dict:
+    """Metrics of every finished case of a plan, written as JSON (and figures).
+
+    A case missing from ``store`` is read from ``reuse`` (an older store of the same plan,
+    matched by label, see :func:`_reused_record`) unless its label is in ``fresh`` (the cases
+    a change touched: they must come from ``store``). Its row says ``"record": "reused"``.
+    """
     from posmoor.batch.plan import expand
     from posmoor.batch.runner import _loaded
     from posmoor.simulation.engine import Simulation
@@ -175,6 +206,10 @@ def report(part: str, store: Path, out: Path) -> dict:
     installed = installed_power(Simulation(ex.cases[0].scenario, control_system=False).plant)
     for c in ex.cases:
         ts = store / "cases" / f"{c.hash}.ts.nc"
+        source = "this store"
+        if not ts.exists() and c.label not in fresh:
+            ts = _reused_record(reuse, ex.plan.name, c.label) or ts
+            source = "reused"
         if not ts.exists():
             continue
         if mbl is None and c.scenario.mooring is not None and c.scenario.mooring.layout:
@@ -184,16 +219,92 @@ def report(part: str, store: Path, out: Path) -> dict:
             ds = ds.load()
         has_lines = c.scenario.mooring is not None and c.scenario.mooring.type != "none"
         rows.append(case_metrics(ds, c.scenario, mbl if has_lines else None, c.label, installed))
+        rows[-1]["record"] = source
         if part == "storm" and "mode=supervisor" in c.label and "seed=1 " in c.label + " ":
             _storm_figure(ds, out / "figures" / "supervision" / "storm-supervisor-seed1.png")
     res = {"plan": ex.plan.name, "cases": rows, "summary": _summary(rows)}
+    if part == "storm":
+        res["claim"] = storm_claim(rows)
     path = out / "figures" / "supervision" / f"{ex.plan.name}.json"
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps(res, indent=1))
     _summary_figure(res["summary"], ex.plan.name, path.with_suffix(".png"))
-    path.with_suffix(".md").write_text(markdown_summary(res["summary"]))
+    md = markdown_summary(res["summary"])
+    if part == "storm":
+        md += "\n" + markdown_claim(res["claim"])
+    path.with_suffix(".md").write_text(md)
     print(json.dumps(res["summary"], indent=1))
     return res
+
+
+#: the storm claim's safety figures: (key, larger is worse)
+SAFETY = (("offset_max_m", True), ("tension_max_MN", True), ("reliability_index_min", False))
+#: fixed modes that keep the lines (DP drifts off without them: no tension or index)
+FIXED_MOORED = ("pid+rpd", "damping", "passive")
+
+
+def storm_claim(rows: list[dict]) -> dict:
+    """Per seed and for the mean: the supervisor against the best fixed mode on each safety
+    figure (largest offset, largest tension, smallest reliability index), and fuel against
+    fixed PID+RPD. ``ok`` is "no worse" at the printed precision (0.1 m, 0.01 MN, 0.01)."""
+    by: dict[str, dict[str, dict]] = {}
+    for r in rows:
+        seed, mode = r["case"].split()[0].split("=")[1], r["case"].split("mode=")[-1]
+        by.setdefault(seed, {})[mode] = r
+    tol = {"offset_max_m": 0.05, "tension_max_MN": 0.005, "reliability_index_min": 0.005}
+    seeds = sorted(s for s, m in by.items() if "supervisor" in m and "pid+rpd" in m)
+    out: dict = {"seeds": {}, "mean": {}}
+
+    def compare(sup: dict, fixed: dict[str, dict]) -> dict:
+        res = {}
+        for k, worse_up in SAFETY:
+            vals = {m: fixed[m][k] for m in FIXED_MOORED if m in fixed}
+            best = (min if worse_up else max)(vals, key=vals.get)
+            d = sup[k] - vals[best]
+            ok = d <= tol[k] if worse_up else d >= -tol[k]
+            res[k] = {"supervisor": sup[k], "best_fixed": best, "best": vals[best], "ok": ok}
+        res["fuel_t"] = {
+            "supervisor": sup["fuel_t"],
+            "pid+rpd": fixed["pid+rpd"]["fuel_t"],
+            "ok": sup["fuel_t"] < fixed["pid+rpd"]["fuel_t"],
+        }
+        return res
+
+    for s in seeds:
+        out["seeds"][s] = compare(by[s]["supervisor"], by[s])
+    if seeds:
+        keys = [k for k, _ in SAFETY] + ["fuel_t"]
+        modes = ["supervisor", *FIXED_MOORED]
+        mean = {
+            m: {k: float(np.mean([by[s][m][k] for s in seeds])) for k in keys}
+            for m in modes
+            if all(m in by[s] for s in seeds)
+        }
+        out["mean"] = compare(mean["supervisor"], mean)
+    return out
+
+
+def markdown_claim(claim: dict) -> str:
+    """The storm claim per seed and for the mean as a markdown table."""
+    head = (
+        "| seed | max offset [m] sup / best fixed | max tension [MN] sup / best fixed "
+        "| min index sup / best fixed | fuel [t] sup / PID+RPD |"
+    )
+    out = [head, "|---|---|---|---|---|"]
+    items = [*claim["seeds"].items()] + ([("mean", claim["mean"])] if claim["mean"] else [])
+    for seed, c in items:
+        cells = []
+        for k, nd in (("offset_max_m", 1), ("tension_max_MN", 2), ("reliability_index_min", 2)):
+            e = c[k]
+            mark = "ok" if e["ok"] else "**worse**"
+            cells.append(
+                f"{e['supervisor']:.{nd}f} / {e['best']:.{nd}f} ({e['best_fixed']}) {mark}"
+            )
+        f = c["fuel_t"]
+        more = "ok" if f["ok"] else "**more**"
+        cells.append(f"{f['supervisor']:.1f} / {f['pid+rpd']:.1f} {more}")
+        out.append(f"| {seed} | " + " | ".join(cells) + " |")
+    return "\n".join(out) + "\n"
 
 
 def markdown_summary(summary: dict) -> str:
@@ -306,10 +417,19 @@ def main() -> None:
     ap.add_argument("--store", type=Path, default=Path("runs/hybrid"))
     ap.add_argument("--out", type=Path, default=Path("docs"))
     ap.add_argument("--workers", type=int, default=1)
+    ap.add_argument(
+        "--reuse", type=Path, default=None, help="report: an older store of the same plans"
+    )
+    ap.add_argument(
+        "--fresh",
+        action="append",
+        default=[],
+        help="report: a case label that must come from --store (repeatable)",
+    )
     a = ap.parse_args()
     if a.action == "report":
         for part in [a.part] if a.part else ["fuel", "storm"]:
-            report(part, a.store, a.out)
+            report(part, a.store, a.out, a.reuse, tuple(a.fresh))
     else:
         run(a.action, a.store, a.workers)
 

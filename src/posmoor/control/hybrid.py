@@ -18,8 +18,12 @@ scenario has a ``supervisor:`` section. It reads ``mode`` (flag of
   above ``backstepping.threshold``. Its ramp ``f`` fades it out where the margins are large,
   so a scenario that wants the law fully on whenever the supervisor picks it sets
   ``backstepping.ramp_full`` / ``ramp_off`` above the margins it expects (hybrid-storm does).
-  Needs catenary lines (``mooring.layout``); without them a rule asking for reliability is
-  refused when the blocks are built.
+  Its margins subtract the dynamic allowance D_i of eq. 3.47 only when a setpoint-chasing
+  block feeds it the window statistics; alone it guards the quasi-static index and lets the
+  lines carry more of the load than the PID, which is why the built-in supervised scenarios
+  ask for dp-assist, not reliability, on tension margins and line breaks. Needs catenary
+  lines (``mooring.layout``); without them a rule asking for reliability is refused when
+  the blocks are built.
 - ``dp-assist`` (4): a DP law with its own gains, ``supervisor.dp_assist``: the same
   nonlinear PID (+RPD, + wind feed-forward) structure designed for shorter periods (70/70/60 s
   by default, against 100/100/90 s for positioning) and a three times stronger integral

@@ -93,8 +93,15 @@ supervisor:
     - {signal: mean_env_load, comparison: ">", threshold: 0.8e6, hysteresis: 1.0e5, mode: damping}
     - {signal: mean_env_load, comparison: ">", threshold: 1.3e6, hysteresis: 1.5e5, mode: positioning}
     - {signal: offset, comparison: ">", threshold: 15.0, hysteresis: 3.0, mode: positioning}
-    - {signal: tension_margin_min, comparison: "<", threshold: 0.45, hysteresis: 0.05, mode: reliability}
-    - {signal: lines_broken, comparison: ">=", threshold: 1, mode: reliability, immediate: true}
+    # Lines near their limit (a fairlead above 55 % of MBL): dp-assist, the stiffer PID whose
+    # thrusters take the mean load off the lines. Not reliability: the backstepping law guards
+    # only its quasi-static index margin (no dynamic allowance D_i of eq. 3.47), so it lets
+    # the lines carry more of the load than the PID; on the storm seeds where it engaged, max
+    # offset, max tension and min index came out worse than fixed PID+RPD's. dp-assist held
+    # the rig closer at lower tension than PID+RPD near the peak (docs/supervision.md).
+    - {signal: tension_margin_min, comparison: "<", threshold: 0.45, hysteresis: 0.05, mode: dp-assist}
+    # A lost line: dp-assist at once, as in the fault scenarios (recovery pays with it).
+    - {signal: lines_broken, comparison: ">=", threshold: 1, mode: dp-assist, immediate: true}
     - {signal: tension_margin_min, comparison: "<", threshold: 0.2, hysteresis: 0.05, mode: dp-assist, immediate: true}
 backstepping:              # the reliability mode's law (thesis eq. 3.53-3.54)
   threshold: 3.0           # [-] every line's reliability index kept above it
