@@ -1,6 +1,6 @@
 # posmoor batch plan of the hybrid fuel study (issue 13, docs/supervision.md): the thesis-study
-# sea (Hs 5 m, Tp 7.854 s, wind 15 m/s, current 0.5 m/s) for 1 hour, hybrid position mooring
-# (the supervisor over PID+RPD) against DP without lines, on the same 3 seeds.
+# sea (Hs 5 m, Tp 7.854 s, wind 15 m/s, current 0.5 m/s) for 3 hours, hybrid position mooring
+# (the supervisor over PID+RPD) against DP without lines, on the same 5 seeds.
 # Operating limit (stated before the runs): a 20 m watch circle, 10 % of the 200 m depth (the
 # operability study's criterion); thruster power peaks below 50 % of the 32 MW installed.
 # Conventions: NED earth frame; SI units, keys ending _deg in degrees.
@@ -8,12 +8,12 @@ name: hybrid-fuel
 version: 1
 base: thesis-study
 set:
-  - duration=3600.0        # [s] 1 hour per case (3 h planned; cut to fit the shared machine)
+  - duration=10800.0       # [s] 3 hours per case
   - output.interval=1.0    # [s] results sample interval
 transient: 0.0             # [s] the run's own start-up is left out
 store_timeseries: true
 product:
-  seed: [1, 2, 3]
+  seed: [1, 2, 3, 4, 5]
   mode:
     - label: hybrid
       sensors.tension.enabled: true
@@ -23,8 +23,8 @@ product:
                   tension_margins: true, mean_load_time_constant: 600.0, offset: true}
       # The rules for this sea: the mooring carries the mean load (damping once the mean load
       # is felt), thrust for the mean load only near the limit (positioning beyond 15 m, 5 m
-      # below the 20 m watch circle) or when a line is lost or overloaded.
-      backstepping: {ramp_full: 20.0, ramp_off: 25.0}   # reliability: the law fully on
+      # below the 20 m watch circle) or when a line is lost or overloaded (dp-assist: the
+      # thrusters take the mean load off the remaining lines, as in the fault scenarios).
       supervisor:
         initial_mode: passive
         default_mode: passive
@@ -34,6 +34,6 @@ product:
         rules:
           - {signal: mean_env_load, comparison: ">", threshold: 3.0e5, hysteresis: 1.0e5, mode: damping}
           - {signal: offset, comparison: ">", threshold: 15.0, hysteresis: 5.0, mode: positioning}
-          - {signal: lines_broken, comparison: ">=", threshold: 1, mode: reliability, immediate: true}
+          - {signal: lines_broken, comparison: ">=", threshold: 1, mode: dp-assist, immediate: true}
           - {signal: tension_margin_min, comparison: "<", threshold: 0.2, hysteresis: 0.05, mode: dp-assist, immediate: true}
     - {label: dp, control.mode: dp, mooring.type: none, mooring.layout: null}

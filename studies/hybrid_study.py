@@ -189,13 +189,24 @@ def report(
     out: Path,
     reuse: Path | None = None,
     fresh: tuple[str, ...] = (),
+    rows_from: Path | None = None,
 ) -> dict:
     """Metrics of every finished case of a plan, written as JSON (and figures).
 
     A case missing from ``store`` is read from ``reuse`` (an older store of the same plan,
     matched by label, see :func:`_reused_record`) unless its label is in ``fresh`` (the cases
     a change touched: they must come from ``store``). Its row says ``"record": "reused"``.
+    ``rows_from``: an earlier report's JSON whose rows of reused records are taken as they
+    are (the same record gives the same metrics; the offline reliability index is the slow
+    part).
     """
+    known = {}
+    if rows_from is not None:
+        known = {
+            r["case"]: r
+            for r in json.loads(rows_from.read_text())["cases"]
+            if r.get("record") == "reused"
+        }
     from posmoor.batch.plan import expand
     from posmoor.batch.runner import _loaded
     from posmoor.simulation.engine import Simulation
@@ -211,6 +222,9 @@ def report(
             ts = _reused_record(reuse, ex.plan.name, c.label) or ts
             source = "reused"
         if not ts.exists():
+            continue
+        if source == "reused" and c.label in known:
+            rows.append(known[c.label])
             continue
         if mbl is None and c.scenario.mooring is not None and c.scenario.mooring.layout:
             plant = Simulation(c.scenario, control_system=False).plant
@@ -426,10 +440,13 @@ def main() -> None:
         default=[],
         help="report: a case label that must come from --store (repeatable)",
     )
+    ap.add_argument(
+        "--rows-from", type=Path, default=None, help="report: rows of reused records from JSON"
+    )
     a = ap.parse_args()
     if a.action == "report":
         for part in [a.part] if a.part else ["fuel", "storm"]:
-            report(part, a.store, a.out, a.reuse, tuple(a.fresh))
+            report(part, a.store, a.out, a.reuse, tuple(a.fresh), a.rows_from)
     else:
         run(a.action, a.store, a.workers)
 
