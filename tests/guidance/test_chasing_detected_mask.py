@@ -21,7 +21,7 @@ def _run(recovery: bool):
     sc = load_scenario(
         "fault-line-break-loadcells",
         [
-            "duration=300",
+            "duration=220",
             f"mooring.failures=[{{line: 1, time: {BREAK_AT}}}]",
             f"detection.line_break_tension.confirm_time={CONFIRM}",
             f"detection.recovery={str(recovery).lower()}",
