@@ -32,6 +32,9 @@ class TensionSensor:
     """
 
     name = "tension_sensor"
+    #: reads only the plant's line tensions (sampled by the kernel inside a chunk) and its own
+    #: state: runs on the in-chunk samples (posmoor.simulation.engine.in_chunk_blocks)
+    IN_CHUNK = True
     STATE = ("_rng", "_drift", "_faults")  # mutable state, for checkpoints
 
     def __init__(self, cfg: TensionSensorConfig, sample_time: float, seed: int, n_lines: int):

@@ -113,7 +113,9 @@ def _diagnose(sc: Scenario, plant: Plant, x_good: Array, x_try_t: float) -> str:
 
 
 #: plant signals an in-chunk block may read: the kernel's samples hold the state at the step
-_SAMPLED_SIGNALS = frozenset({"t", "eta", "nu"})
+#: and, with quasi-static lines, their true fairlead tensions (the activity flags change only
+#: between chunks: a break on tension ends the chunk)
+_SAMPLED_SIGNALS = frozenset({"t", "eta", "nu", "line_tension", "line_active"})
 #: what the plant reads from the blocks: a block writing it always cuts the chunk
 _PLANT_INPUTS = frozenset({"tau_thrusters", "tau_mooring_dynamic"})
 
@@ -129,7 +131,8 @@ def in_chunk_blocks(blocks: list, wiring, dt: float) -> list[bool]:
     the same recorder rows and events), one kernel restart and one pass of the engine's loop
     fewer per sample (issue 10). It holds when
 
-    * of the plant's signals it reads only ``t``, ``eta``, ``nu`` (what a sample holds);
+    * of the plant's signals it reads only ``t``, ``eta``, ``nu`` and the quasi-static lines'
+      ``line_tension``, ``line_active`` (what a sample holds);
     * it writes nothing the plant reads (the thrust, the dynamic lines' load);
     * its other inputs come from blocks that cut the chunk (they are constant over it, as
       they were at its samples), from other in-chunk blocks (run before it at the same
@@ -498,7 +501,9 @@ class Simulation:
         # views of the kernel's sample rows, and the in-chunk updates due per phase of their
         # steps (tabulated once, like the Schedule)
         s_eta, s_nu = samples[:, K.C_X : K.C_X + 6], samples[:, K.C_X + 6 : K.C_X + 12]
-        s_nfail, s_failed = samples[:, K.C_NFAIL], samples[:, K.S_COLS :]
+        s_nfail = samples[:, K.C_NFAIL]
+        s_failed = samples[:, K.S_COLS : K.S_COLS + n_lines]
+        s_tens = samples[:, K.S_COLS + n_lines : K.S_COLS + 2 * n_lines]
         s_period = math.lcm(*(m for _, m in sampled)) if sampled else 1
         if s_period > 100_000:  # too long to tabulate (as in Schedule): per sample
             s_period = 0
@@ -516,8 +521,10 @@ class Simulation:
                 b_t[...] = t_j
                 b_eta[:] = s_eta[i]
                 b_nu[:] = s_nu[i]
-                if has_lines and s_nfail[i] > 0.0:
-                    report_catenary(int(s_nfail[i]), None, j, s_failed[i])
+                if has_lines:
+                    b_tens[:] = s_tens[i]  # the kernel's solve at this sample (load cells)
+                    if s_nfail[i] > 0.0:
+                        report_catenary(int(s_nfail[i]), None, j, s_failed[i])
                 due_j = (
                     s_due[j % s_period] if s_period else tuple(u for u, m in sampled if j % m == 0)
                 )

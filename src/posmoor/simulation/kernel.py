@@ -58,7 +58,8 @@ N_SC = 16
 L_WAVE1, L_WAVE2, L_WIND, L_CURRENT, L_MOORING, L_EXT = range(6)
 N_LOADS = 6
 # Columns of a row of ``samples``: the global step, the state (12,), the catenary solve's
-# non-converged line count, then one flag per line (1: its Newton solve did not converge).
+# non-converged line count, then one flag per line (1: its Newton solve did not converge),
+# then the true fairlead tension of each line [N] (for in-chunk load-cell blocks).
 C_STEP, C_X, C_NFAIL = 0, 1, 13
 S_COLS = 14
 # Rows of the per-component scratch ``wt`` (N, 6, 6): interpolated Re X, Im X and D at the
@@ -73,7 +74,7 @@ N_W = 6
 #: input and output DOFs), its states ``xr`` and their stage input, derivative and RK4 slopes,
 #: then the in-chunk samples of the state (see :func:`integrate`): ``samp`` (3,) int64 holds the
 #: sample step ``m`` (0: none), the rows written in this chunk and whether the true line
-#: tensions are solved at each sample; ``samples`` (rows, S_COLS + lines) the rows.
+#: tensions are solved at each sample; ``samples`` (rows, S_COLS + 2 lines) the rows.
 FIELDS = (
     "mats", "MA_sym", "sc", "wind_half", "bound",
     "omega", "amp", "phase", "direction", "cosb", "sinb", "kappa", "headings", "Xre", "Xim",
@@ -523,9 +524,11 @@ def _sample(k, x, d, samp, samples, qs):
             d.t_anchor,
         )
         samples[j, C_NFAIL] = nf
-        for i in range(d.active.size):
+        n_lines = d.active.size
+        for i in range(n_lines):
             bad = d.active[i] > 0.5 and d.hv[i, 0] == 0.0 and d.hv[i, 1] == 0.0
             samples[j, S_COLS + i] = 1.0 if bad else 0.0
+            samples[j, S_COLS + n_lines + i] = d.t_fair[i]  # what a load cell reads there
     samp[1] = j + 1
 
 
@@ -841,7 +844,7 @@ def pack(
         np.zeros(nx),
         np.zeros((5, nx)),
         np.array([int(sample_every), 0, int(bool(sample_lines))], dtype=np.int64),
-        np.zeros((int(sample_rows) if sample_every else 0, S_COLS + n_lines)),
+        np.zeros((int(sample_rows) if sample_every else 0, S_COLS + 2 * n_lines)),
         *_qtf_pack(qtf, n),
     )
 

@@ -59,6 +59,9 @@ class OffsetEstimator:
     """
 
     name = "offset_estimator"
+    #: a pure function of its inputs and state: runs on the plant kernel's in-chunk samples
+    #: (posmoor.simulation.engine.in_chunk_blocks), not cutting the chunk at its own samples
+    IN_CHUNK = True
     STATE = ()
 
     def __init__(self, setpoint, sample_time: float):
@@ -86,6 +89,9 @@ class MeanLoadEstimator:
     """
 
     name = "mean_load_estimator"
+    #: a pure function of its inputs and state: runs on the plant kernel's in-chunk samples
+    #: (posmoor.simulation.engine.in_chunk_blocks), not cutting the chunk at its own samples
+    IN_CHUNK = True
     STATE = ("mean", "count")
 
     def __init__(self, time_constant: float, sample_time: float):
@@ -125,6 +131,9 @@ class TensionMargins:
     """Largest measured tension and smallest margin ``(MBL - T)/MBL`` over the lines."""
 
     name = "tension_margins"
+    #: a pure function of its inputs and state: runs on the plant kernel's in-chunk samples
+    #: (posmoor.simulation.engine.in_chunk_blocks), not cutting the chunk at its own samples
+    IN_CHUNK = True
     STATE = ()
 
     def __init__(self, mbl, sample_time: float):
@@ -164,6 +173,9 @@ class LineBreakDetector:
     """
 
     name = "line_break_detector"
+    #: a pure function of its inputs and state: runs on the plant kernel's in-chunk samples
+    #: (posmoor.simulation.engine.in_chunk_blocks), not cutting the chunk at its own samples
+    IN_CHUNK = True
     STATE = ("_reference", "_low_since", "_broken", "_t_last")
 
     def __init__(self, config: TensionLineBreakConfig, n_lines: int, sample_time: float):
