@@ -9,6 +9,7 @@ from pydantic import ValidationError
 from posmoor.environment import spectra
 from posmoor.environment import waves as wv
 from posmoor.environment.history import (
+    AmplitudeTable,
     WeatherHistory,
     amplitudes,
     band_energy_missing,
@@ -26,11 +27,13 @@ STORM = {
 }
 
 
-def _realise(history, waves, seed, dt=0.5, update=1.0, n=512):
-    """zeta(t) of the fixed component set with amplitudes updated every ``update`` s."""
+def _realise(history, waves, seed, dt=0.5, update=1.0, n=512, step=0.0):
+    """zeta(t) of the fixed component set with amplitudes updated every ``update`` s (from
+    the :class:`AmplitudeTable` of ``step``: 0 exact, else linear between exact ones)."""
     lo, hi = history_band(history, waves)
     S0 = spectra.make_spectrum(waves.spectrum, waves.hs, waves.tp, waves.gamma)
     comps = wv.realise_waves(S0, n, lo, hi, np.pi, np.random.default_rng(seed))
+    table = AmplitudeTable(history, waves, comps.omega, comps.d_omega, step)
     t = np.arange(0.0, history.time[-1], dt)
     t_upd = np.floor(t / update) * update
     zeta = np.empty(t.size)
@@ -38,21 +41,21 @@ def _realise(history, waves, seed, dt=0.5, update=1.0, n=512):
     last = None
     for i in range(t.size):
         if t_upd[i] != last:
-            hs, tp, g = sea_state_at(history, waves, float(t_upd[i]))
-            a = amplitudes(waves.spectrum, comps.omega, comps.d_omega, hs, tp, g)
+            a = table.at(float(t_upd[i]))
             last = t_upd[i]
         zeta[i] = a @ np.cos(comps.omega * t[i] + comps.phase)
     return t, zeta, comps
 
 
 @pytest.mark.slow
-def test_storm_history_reproduces_hs_in_windows():
+@pytest.mark.parametrize("step", [0.0, 60.0])  # exact; the plant's table (default 60 s)
+def test_storm_history_reproduces_hs_in_windows(step):
     h = WeatherHistory(**STORM)
     waves = Waves(hs=5.0, tp=10.0, gamma=3.3)
     window = 1800.0
     ratios = []
     for seed in range(3):
-        t, z, _ = _realise(h, waves, seed, dt=0.5, update=10.0)
+        t, z, _ = _realise(h, waves, seed, dt=0.5, update=10.0, step=step)
         for w0 in np.arange(0.0, t[-1] - window + 1, window):
             sel = (t >= w0) & (t < w0 + window)
             # the intended Hs of a window: the energy mean sqrt(<Hs(t)^2>)
@@ -82,6 +85,34 @@ def test_updates_give_no_jump_in_elevation():
     # 6 m in 1200 s: 5 mm/s of Hs; the jump is a few mm, a 0.2 s step moves zeta by ~0.5 m
     assert max(jumps) < 0.01
     assert max(jumps) < 0.05 * np.mean(steps)
+
+
+def test_amplitude_table_is_exact_at_its_ends_continuous_and_close_between():
+    """Linear between exact evaluations every 60 s and at the history's times: over the
+    12-hour storm the error is below 1e-4 of the largest amplitude (the bound the module
+    states; the one-second hold of the updates leaves about as much), Hs within 1e-5."""
+    h = WeatherHistory(**{**STORM, "time": [0.0, 6 * HOUR + 30.0, 12 * HOUR]})  # off-grid knot
+    waves = Waves(hs=5.0, tp=10.0, gamma=None)  # DNV gamma: kinks in gamma(Hs, Tp) too
+    lo, hi = history_band(h, waves)
+    S0 = spectra.make_spectrum("jonswap", 5.0, 10.0, 3.3)
+    c = wv.realise_waves(S0, 256, lo, hi, np.pi, np.random.default_rng(2))
+    table = AmplitudeTable(h, waves, c.omega, c.d_omega, 60.0)
+    exact = AmplitudeTable(h, waves, c.omega, c.d_omega, 0.0)
+    err, hs_err = 0.0, 0.0
+    for t in np.arange(0.0, 12 * HOUR + 120.0, 7.0):
+        a, e = table.at(float(t)).copy(), exact.at(float(t))
+        err = max(err, float(np.max(np.abs(a - e)) / np.max(e)))
+        hs_err = max(hs_err, abs(float(np.sqrt(np.sum(a**2) / np.sum(e**2))) - 1.0))
+    assert err < 1e-4 and hs_err < 1e-5, (err, hs_err)
+    # exact at the grid and at the history's own time (the storm's peak, a kink in Hs(t))
+    for t in (0.0, 600.0, 6 * HOUR + 30.0, 12 * HOUR):
+        np.testing.assert_allclose(table.at(t), exact.at(t), rtol=1e-12, atol=1e-15)
+    # no jump where one interval ends and the next begins: the line reaches the next end
+    for t_end in (660.0, 6 * HOUR + 30.0):
+        before = table.at(t_end - 1e-6).copy()
+        assert np.max(np.abs(table.at(t_end) - before)) < 1e-8 * np.max(before)
+    # after the history's end the last sea state holds
+    np.testing.assert_allclose(table.at(13 * HOUR), exact.at(12 * HOUR), rtol=1e-12)
 
 
 def test_band_check_and_band_union():

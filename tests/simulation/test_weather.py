@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from posmoor.environment.history import amplitudes, sea_state_at
+from posmoor.environment.history import AmplitudeTable, amplitudes, sea_state_at
 from posmoor.errors import ScenarioError
 from posmoor.scenario.loader import load_scenario
 from posmoor.simulation.engine import Simulation
@@ -38,14 +38,19 @@ def test_plant_follows_the_history():
         ds.weather_current_speed.values[:-1], h.at("current_speed", t_upd, 0)[:-1], rtol=1e-12
     )
     # the elevation the kernel wrote is that of the fixed components with the history's
-    # amplitudes at the last update (an independent evaluation in NumPy)
+    # amplitudes at the last update: the table's (exact every 60 s, linear between), and
+    # within 1 mm of the exact local spectrum's (an independent evaluation in NumPy)
     eta = ds.eta.values
+    table = AmplitudeTable(h, sc.waves, p.waves.omega, p.waves.d_omega, h.amplitude_step)
+    assert h.amplitude_step == 60.0
     for i in range(0, t.size - 1, 97):
+        arg = p.omega * t[i] - p.kappa * (eta[i, 0] * p.cosb + eta[i, 1] * p.sinb) + p.phase
+        a = table.at(float(t_upd[i]))
+        assert ds.wave_elevation.values[i] == pytest.approx(a @ np.cos(arg), abs=1e-9)
         a = amplitudes(
             "jonswap", p.waves.omega, p.waves.d_omega, *sea_state_at(h, sc.waves, t_upd[i])
         )
-        arg = p.omega * t[i] - p.kappa * (eta[i, 0] * p.cosb + eta[i, 1] * p.sinb) + p.phase
-        assert ds.wave_elevation.values[i] == pytest.approx(a @ np.cos(arg), abs=1e-9)
+        assert ds.wave_elevation.values[i] == pytest.approx(a @ np.cos(arg), abs=1e-3)
     # the wind record was scaled by U(t)/U0: its mean follows the history
     half = p.wind_half
     n = half.size

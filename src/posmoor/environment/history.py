@@ -16,6 +16,16 @@ second for a 10 m build-up over 6 hours). The record is locally stationary: a wi
 against the time scale of the history has ``4 std(zeta) = sqrt(mean Hs(t)^2)`` in
 expectation (checked in ``tests/environment/test_history.py``).
 
+The amplitudes are evaluated exactly at most ``amplitude_step`` apart (60 s by default, and
+at the history's own times) and interpolated linearly in between (:class:`AmplitudeTable`):
+an update then costs a few microseconds instead of a spectrum evaluation. The interpolation
+error is ``step^2 / 8 * max |d^2 a_k / dt^2|`` (zero for a history of Hs alone: a_k is
+linear in Hs); an interval is halved until its middle is within 1e-4 of the largest
+amplitude (:data:`AMPLITUDE_TOL`). For the 12-hour ``hybrid-storm`` history (Hs 2 -> 12 ->
+2 m, Tp 7 -> 14 -> 7 s, 256 components) the 60 s intervals already are: the error is at
+most 7e-5 of the largest amplitude and 7e-6 of Hs, no more than the one-second hold of
+the updates itself leaves (``tests/environment/test_history.py`` measures it).
+
 References
 ----------
 Priestley, M. B. (1965), "Evolutionary spectra and non-stationary processes", J. R. Stat.
@@ -24,6 +34,8 @@ DNV-RP-C205 (2010), sec. 3.5 (sea-state parameters, breaking limit).
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 from numpy.typing import NDArray
@@ -80,6 +92,13 @@ class WeatherHistory(BaseModel):
         le=60.0,
         description="How often the amplitudes, wind and current follow the history [s]; a "
         "whole multiple of dt",
+    )
+    amplitude_step: float = Field(
+        60.0,
+        ge=0.0,
+        le=3600.0,
+        description="The wave amplitudes are the exact local spectrum's every amplitude_step "
+        "(and at the history's times), linear in time between [s]; 0: exact at every update",
     )
 
     @model_validator(mode="after")
@@ -157,6 +176,94 @@ def amplitudes(
         return np.zeros_like(omega)
     S = spectra.make_spectrum(kind, hs, tp, gamma)
     return np.sqrt(2.0 * np.asarray(S(omega), dtype=float) * d_omega)
+
+
+#: Largest deviation of the interpolated amplitudes from the exact ones in the middle of an
+#: interval of :class:`AmplitudeTable`, relative to the largest amplitude there [-]
+AMPLITUDE_TOL = 1e-4
+#: How often an interval may be halved to meet it (60 s / 2^12 = 15 ms) [-]
+MAX_HALVINGS = 12
+
+
+class AmplitudeTable:
+    """Component amplitudes of a history at any time, linear between exact evaluations.
+
+    The exact amplitudes (:func:`amplitudes` of the local sea state, :func:`sea_state_at`) are
+    evaluated at the ends of the interval holding ``t``: the multiples of ``step`` and the
+    history's own times (where Hs(t), Tp(t) have kinks), halved towards ``t`` until the
+    straight line between its ends is within :data:`AMPLITUDE_TOL` of the exact amplitudes
+    at its middle; between the ends the amplitudes are that straight line in time. Only the
+    present interval's two ends are kept; the intervals depend on the history alone, so the
+    values depend on ``t`` alone, not on the calls before (a resumed run gets the same
+    numbers).
+
+    Parameters
+    ----------
+    history : WeatherHistory
+    waves : Waves
+        The scenario's stationary section (spectrum kind, what the history leaves out).
+    omega, d_omega : (n,) array
+        The components' frequencies and bin widths. [rad/s]
+    step : float
+        Interval between exact evaluations; 0: exact at every call. [s]
+    """
+
+    def __init__(self, history: WeatherHistory, waves, omega: Array, d_omega: Array, step: float):
+        self.history, self.waves = history, waves
+        self.omega = np.asarray(omega, dtype=float)
+        self.d_omega = np.asarray(d_omega, dtype=float)
+        self.step = float(step)
+        self.knots = np.asarray(history.time, dtype=float)
+        self._lo, self._hi = np.inf, -np.inf  # the interval held (none yet)
+        self._a0 = np.zeros_like(self.omega)
+        self._slope = np.zeros_like(self.omega)
+
+    def exact(self, t: float) -> Array:
+        """The local spectrum's amplitudes at ``t`` [s]. [m]"""
+        hs, tp, gamma = sea_state_at(self.history, self.waves, t)
+        return amplitudes(self.waves.spectrum, self.omega, self.d_omega, hs, tp, gamma)
+
+    def _load(self, t: float) -> None:
+        g = math.floor(t / self.step) * self.step
+        kn = self.knots
+        i = int(np.searchsorted(kn, t, side="right"))  # kn[i - 1] <= t < kn[i]
+        lo = max(g, float(kn[i - 1])) if i > 0 else g
+        hi = g + self.step
+        if i < kn.size:
+            hi = min(hi, float(kn[i]))
+        a_lo, a_hi = self.exact(lo), self.exact(hi)
+        # halve the interval (towards t) until the straight line is within AMPLITUDE_TOL of
+        # the exact amplitudes at its middle: that deviation is the interpolation error
+        # step^2/8 a'' itself, so a fast-changing history gets short intervals
+        for _ in range(MAX_HALVINGS):
+            mid = 0.5 * (lo + hi)
+            a_mid = self.exact(mid)
+            scale = max(float(a_lo.max()), float(a_hi.max()), float(a_mid.max()))
+            if np.max(np.abs(a_mid - 0.5 * (a_lo + a_hi))) <= AMPLITUDE_TOL * scale:
+                break
+            if t < mid:
+                hi, a_hi = mid, a_mid
+            else:
+                lo, a_lo = mid, a_mid
+        self._slope[:] = (a_hi - a_lo) / (hi - lo)
+        self._a0[:] = a_lo
+        self._lo, self._hi = lo, hi
+
+    def at(self, t: float, out: Array | None = None) -> Array:
+        """Amplitudes at ``t`` [s] (into ``out`` when given). [m]"""
+        if self.step <= 0.0:
+            a = self.exact(t)
+            if out is None:
+                return a
+            out[:] = a
+            return out
+        if not self._lo <= t < self._hi:
+            self._load(t)
+        if out is None:
+            out = np.empty_like(self._a0)
+        np.multiply(self._slope, t - self._lo, out=out)
+        out += self._a0
+        return out
 
 
 def band_energy_missing(

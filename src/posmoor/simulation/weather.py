@@ -8,18 +8,23 @@ the current speed and direction, the wind direction. The mean wind speed is appl
 when the block is built: the plant's wind record (gusts drawn for ``wind.speed``) is scaled
 by ``U(t) / wind.speed``, so the turbulence intensity stays that of the stationary record.
 No kernel change is needed and the elevation stays continuous (the phases never change).
+The amplitudes come from an :class:`~posmoor.environment.history.AmplitudeTable` (exact
+every ``weather.amplitude_step``, linear in between) and the other parameters from arrays
+made once, so an update costs microseconds (issue 13 benchmark: it was 10 % of the
+``hybrid-storm`` run, most of it a spectrum evaluation per second).
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from posmoor.environment.history import (
+    AmplitudeTable,
     WeatherHistory,
-    amplitudes,
     band_energy_missing,
     history_band,
-    sea_state_at,
 )
 from posmoor.errors import ScenarioError
 from posmoor.signals import Bus, Signal
@@ -97,6 +102,24 @@ class WeatherDriver:
                 self._scale_wind(scenario)
         if problems:
             raise ScenarioError(problems, scenario.name)
+        if self.wave_on:
+            self.table = AmplitudeTable(
+                history, scenario.waves, self.omega, self.d_omega, history.amplitude_step
+            )
+        # each parameter as (times, values) arrays, made once (directions unwrapped as in
+        # WeatherHistory.at), None where the history leaves it out
+        t_h = np.asarray(history.time, dtype=float)
+        self._series: dict[str, tuple | None] = {}
+        for k in ("hs", "tp", "wind_speed", "wind_direction_deg", "current_speed",
+                  "current_direction_deg"):  # fmt: skip
+            v = getattr(history, k)
+            if v is None:
+                self._series[k] = None
+                continue
+            y = np.asarray(v, dtype=float)
+            if k.endswith("_deg"):
+                y = np.rad2deg(np.unwrap(np.deg2rad(y)))
+            self._series[k] = (t_h, y)
         self.outputs = {
             "weather_hs": Signal((), (), "m", "significant wave height Hs of the weather history"),
             "weather_tp": Signal((), (), "s", "peak period Tp of the weather history"),
@@ -125,24 +148,27 @@ class WeatherDriver:
     def reset(self, t0: float, bus: Bus) -> None:
         self.update(t0, bus)
 
+    def _at(self, name: str, t: float, default: float) -> float:
+        """The history's ``name`` at ``t`` (as WeatherHistory.at, on the cached arrays)."""
+        s = self._series[name]
+        return float(default) if s is None else float(np.interp(t, s[0], s[1]))
+
     def update(self, t: float, bus: Bus) -> None:
-        h, p = self.history, self.plant
-        hs, tp, gamma = sea_state_at(h, self.waves, t)
+        p = self.plant
         if self.wave_on:
-            p.amp[:] = amplitudes(self.waves.spectrum, self.omega, self.d_omega, hs, tp, gamma)
-        if h.current_speed is not None:
-            p.sc[K.S_CUR_SPEED] = float(h.at("current_speed", t, 0.0))
-        if h.current_direction_deg is not None:
-            p.sc[K.S_CUR_DIR] = np.deg2rad(float(h.at("current_direction_deg", t, 0.0)))
-        if h.wind_direction_deg is not None:
-            p.sc[K.S_WIND_DIR] = np.deg2rad(float(h.at("wind_direction_deg", t, 0.0)))
-        bus["weather_hs"] = hs
-        bus["weather_tp"] = tp
-        bus["weather_wind_speed"] = float(h.at("wind_speed", t, self.wind_speed0))
+            self.table.at(t, out=p.amp)
+        if self._series["current_speed"] is not None:
+            p.sc[K.S_CUR_SPEED] = self._at("current_speed", t, 0.0)
+        if self._series["current_direction_deg"] is not None:
+            p.sc[K.S_CUR_DIR] = math.radians(self._at("current_direction_deg", t, 0.0))
+        wind_dir = self._at("wind_direction_deg", t, self.wind_direction0)
+        if self._series["wind_direction_deg"] is not None:
+            p.sc[K.S_WIND_DIR] = math.radians(wind_dir)
+        bus["weather_hs"] = self._at("hs", t, self.waves.hs)
+        bus["weather_tp"] = self._at("tp", t, self.waves.tp)
+        bus["weather_wind_speed"] = self._at("wind_speed", t, self.wind_speed0)
         bus["weather_current_speed"] = float(p.sc[K.S_CUR_SPEED])
-        bus["weather_wind_direction"] = np.deg2rad(
-            float(h.at("wind_direction_deg", t, self.wind_direction0))
-        )
+        bus["weather_wind_direction"] = math.radians(wind_dir)
 
 
 def scenario_blocks(scenario, plant) -> list:
