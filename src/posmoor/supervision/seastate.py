@@ -328,14 +328,16 @@ class SeaStateEstimator:
 
         gamma0 = 3.3 if c.gamma is None else c.gamma
         tps = np.arange(c.tp_min, c.tp_max + 1e-9, 0.5)
-        gg = np.empty((tps.size, self.beta_grid.size))
-        gp = np.empty_like(gg)
-        for i, tp in enumerate(tps):
-            # coarse search: spectrum at the bin centres times the smoothed RAO products
-            # (the window-consistent model is used in the refinement below)
-            G = jonswap(self.omega, 1.0, tp, gamma0)[None, :, None, None] * self._C * Wm
-            gg[i] = np.sum(np.abs(G) ** 2, axis=(1, 2, 3))
-            gp[i] = np.sum((np.conj(G) * Pw).real, axis=(1, 2, 3))
+        # coarse search: spectrum at the bin centres times the smoothed RAO products (the
+        # window-consistent model is used in the refinement below). With G = S_f C_bfij W_ij
+        # (S real), |G|^2 and Re<G, P W> are the spectrum's square and itself against two
+        # (nb, nf) tables: two matrix products for the whole (Tp, heading) grid
+        CW = self._C * Wm
+        cw2 = np.sum(CW.real**2 + CW.imag**2, axis=(2, 3))  # (nb, nf)
+        cp = np.sum(CW.real * Pw.real + CW.imag * Pw.imag, axis=(2, 3))
+        S = np.stack([jonswap(self.omega, 1.0, tp, gamma0) for tp in tps])  # (ntp, nf)
+        gg = (S * S) @ cw2.T
+        gp = S @ cp.T
         a = np.maximum(gp / gg, 0.0)
         J = (norm - 2.0 * a * gp + a * a * gg) / norm
         it, ib = np.unravel_index(int(np.argmin(J)), J.shape)
@@ -353,25 +355,42 @@ class SeaStateEstimator:
         # on Hs around the two-parameter search, to 0.1 %. The misfit valley along Hs-Tp is
         # flat (the rig sees mostly the spectrum's low-frequency flank): stopping at 0.5 %
         # left Hs 3 % low, a fixed three passes 2 % high (20 seeds; converged: +0.3 %).
+        # The plain iteration oscillates about the fixed point (ratio about -0.4), so from
+        # the second pass on the next Hs for gamma is the secant root of F(hs) - hs: the
+        # same fixed point in three or four passes instead of up to eight (issue 13
+        # benchmark: each pass is a Nelder-Mead search of ~45 compiled misfit evaluations).
+        # The first pass starts from the grid's best point with a simplex of one grid step;
+        # later passes start from the last optimum, which moves with gamma only, with a
+        # simplex a fifth that size.
+        d_tp, d_beta = 0.5, 0.1
+        prev: tuple[float, float] | None = None
         for _ in range(1 if c.gamma is not None else 8):
-            hs_prev = hs_g
+            hs_in = hs_g
             r = minimize(
                 objective,
                 x0=x0,
-                args=(hs_g,),
+                args=(hs_in,),
                 method="Nelder-Mead",
                 options={
                     "xatol": 0.01,
                     "fatol": 1e-8,
-                    "initial_simplex": [x0, [x0[0] + 0.5, x0[1]], [x0[0], x0[1] + 0.1]],
+                    "initial_simplex": [x0, [x0[0] + d_tp, x0[1]], [x0[0], x0[1] + d_beta]],
                 },
             )
+            d_tp, d_beta = 0.1, 0.02
             x0 = [float(r.x[0]), float(r.x[1])]
-            g = c.gamma if c.gamma is not None else dnv_gamma(max(hs_g, 0.1), x0[0])
+            g = c.gamma if c.gamma is not None else dnv_gamma(max(hs_in, 0.1), x0[0])
             a_best, resid = solve(self._model(x0[0], g, x0[1]))
-            hs_g = math.sqrt(a_best)
-            if abs(hs_g - hs_prev) <= 0.001 * hs_g:
+            hs_out = math.sqrt(a_best)
+            res_fp = hs_out - hs_in
+            if abs(res_fp) <= 0.001 * hs_out:
                 break
+            hs_g = hs_out
+            if prev is not None and res_fp != prev[1]:
+                h_sec = hs_in - res_fp * (hs_in - prev[0]) / (res_fp - prev[1])
+                if 0.5 * hs_out <= h_sec <= 2.0 * hs_out:  # else the plain step
+                    hs_g = h_sec
+            prev = (hs_in, res_fp)
         tp, beta = x0
         return math.sqrt(a_best), tp, float(np.mod(beta, 2.0 * np.pi)), resid
 
