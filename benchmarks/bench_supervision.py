@@ -13,7 +13,7 @@ First of all it runs the first ``--storm-duration`` seconds of ``hybrid-storm`` 
 sea-state estimator added (:func:`storm`): its real-time factor against the same scenario
 with the fixed PID+RPD, and each block's share.
 Run: ``python benchmarks/bench_supervision.py [--closed-loop-duration S] [--wired-duration S]
-[--storm-duration S] [--storm-only]``;
+[--storm-duration S] [--storm-stretch start|peak] [--storm-only]``;
 pin it to one core with ``taskset -c 0``.
 """
 
@@ -196,38 +196,122 @@ SUPERVISION_BLOCKS = (
 )
 
 
-def _time_blocks(sim) -> dict[str, float]:
-    """Wrap every block's ``update`` of ``sim`` to add its wall time [s] to the returned
-    dict (by block name) while the run goes."""
+def _time_blocks(sim, clock=time.perf_counter) -> dict[str, float]:
+    """Wrap every block's ``update`` of ``sim`` to add its time [s] on ``clock`` (wall, or
+    ``time.process_time`` for this process's CPU time) to the returned dict (by block
+    name) while the run goes."""
     spent: dict[str, float] = {}
     for b in sim.blocks:
         spent[b.name] = 0.0
 
         def timed(t, bus, _f=b.update, _n=b.name):
-            t0 = time.perf_counter()
+            t0 = clock()
             _f(t, bus)
-            spent[_n] += time.perf_counter() - t0
+            spent[_n] += clock() - t0
 
         b.update = timed
     return spent
 
 
-def storm(duration: float) -> tuple[float, float, dict[str, float], float]:
-    """``hybrid-storm`` with the sea-state estimator added: its real-time factor, that of the
-    same scenario with the fixed PID+RPD (no supervisory blocks) run in this process, each
-    block's update wall time and the supervised run's wall time. [-, -, s, s]"""
+def _kernel_timer(clock=time.process_time):
+    """Time the plant kernel's calls on ``clock``: (restore function, dict with ``s``, the
+    seconds, and ``n``, the calls). The engine calls ``kernel.integrate`` through the
+    module, so wrapping it there sees every chunk."""
+    from posmoor.simulation import kernel as K
+
+    orig = K.integrate
+    acc = {"s": 0.0, "n": 0}
+
+    def counted(*a):
+        t0 = clock()
+        r = orig(*a)
+        acc["s"] += clock() - t0
+        acc["n"] += 1
+        return r
+
+    K.integrate = counted
+
+    def restore():
+        K.integrate = orig
+
+    return restore, acc
+
+
+def storm(duration: float, stretch: str = "start") -> dict:
+    """``hybrid-storm`` with the sea-state estimator added against the same scenario with the
+    fixed PID+RPD (no supervisory blocks), run in this process.
+
+    Both runs are timed in wall time (the engine's ``real_time_factor``) and in this
+    process's CPU time (``time.process_time``: what one core spends on the run, the
+    figure that holds on a shared machine where the wall clock also counts the other
+    processes' turns). ``stretch="peak"`` runs the storm's peak (Hs 12 m, Tp 14 s, wind
+    30 m/s, current 1 m/s held) instead of its first ``duration`` seconds.
+
+    Returns
+    -------
+    dict
+        ``rtf_wall``, ``rtf_cpu``, ``rtf_wall_fixed``, ``rtf_cpu_fixed`` [-]; ``cpu_s`` [s];
+        ``spent`` (block name -> CPU seconds of its updates), ``kernel_s`` [s] and
+        ``kernel_calls`` [-] of the supervised run.
+    """
     from posmoor.scenario.loader import load_scenario
     from posmoor.simulation.engine import Simulation
 
     ov = [f"duration={duration}", "output.checkpoint_interval=1800.0"]
+    if stretch == "peak":
+        ov += [
+            "weather.hs=[12.0, 12.0, 12.0]",
+            "weather.tp=[14.0, 14.0, 14.0]",
+            "weather.wind_speed=[30.0, 30.0, 30.0]",
+            "weather.current_speed=[1.0, 1.0, 1.0]",
+        ]
     sea = "detection.sea_state={window: 1200.0, update_interval: 300.0}"
     Simulation(load_scenario("hybrid-storm", ["duration=10", sea])).run()  # compile
     fixed = Simulation(load_scenario("hybrid-storm", [*ov, "supervisor=null", "detection=null"]))
+    c0 = time.process_time()
     rtf_fixed = float(fixed.run().dataset.attrs["real_time_factor"])
+    cpu_fixed = time.process_time() - c0
     sim = Simulation(load_scenario("hybrid-storm", [*ov, sea]))
-    spent = _time_blocks(sim)
-    ds = sim.run().dataset
-    return float(ds.attrs["real_time_factor"]), rtf_fixed, spent, float(ds.attrs["wall_time_s"])
+    spent = _time_blocks(sim, time.process_time)
+    restore, kern = _kernel_timer()
+    try:
+        c0 = time.process_time()
+        ds = sim.run().dataset
+        cpu = time.process_time() - c0
+    finally:
+        restore()
+    return {
+        "rtf_wall": float(ds.attrs["real_time_factor"]),
+        "rtf_cpu": duration / cpu,
+        "rtf_wall_fixed": rtf_fixed,
+        "rtf_cpu_fixed": duration / cpu_fixed,
+        "cpu_s": cpu,
+        "spent": spent,
+        "kernel_s": kern["s"],
+        "kernel_calls": kern["n"],
+    }
+
+
+def print_storm(duration: float, stretch: str, r: dict) -> None:
+    """The storm figures of :func:`storm` as text and a Markdown table."""
+    what = f"first {duration:g} s" if stretch == "start" else f"{duration:g} s at the peak"
+    print(
+        f"hybrid-storm, {what}, supervisor + sea-state estimator: "
+        f"{r['rtf_cpu']:.0f}x real time in CPU time ({r['rtf_wall']:.0f}x wall; target >= "
+        f"500x on one core); fixed PID+RPD without the supervisory blocks, same process: "
+        f"{r['rtf_cpu_fixed']:.0f}x CPU ({r['rtf_wall_fixed']:.0f}x wall); CPU ratio "
+        f"{r['rtf_cpu'] / r['rtf_cpu_fixed']:.2f}; {r['kernel_calls']} kernel calls"
+    )
+    cpu = r["cpu_s"]
+    print("| part | CPU [ms] | share of the run [%] |\n|---|---|---|")
+    print(f"| plant kernel (RK4 chunks) | {r['kernel_s'] * 1e3:.0f} | "
+          f"{100 * r['kernel_s'] / cpu:.1f} |")  # fmt: skip
+    for name, sec in r["spent"].items():
+        print(f"| {name} | {sec * 1e3:.0f} | {100 * sec / cpu:.1f} |")
+    rest = cpu - r["kernel_s"] - sum(r["spent"].values())
+    print(f"| engine loop, recorder, timers | {rest * 1e3:.0f} | {100 * rest / cpu:.1f} |")
+    sup = sum(r["spent"].get(n, 0.0) for n in SUPERVISION_BLOCKS)
+    print(f"supervisory blocks together: {100 * sup / cpu:.2f} % (target < 10 %)\n")
 
 
 def wired(duration: float) -> tuple[dict[str, float], float]:
@@ -276,19 +360,15 @@ def main(argv=None) -> None:
     ap.add_argument("--fdi-duration", type=float, default=600.0, help="[s]")
     ap.add_argument("--storm-duration", type=float, default=3600.0, help="[s]; 0: skip")
     ap.add_argument("--storm-only", action="store_true", help="only the hybrid-storm part")
+    ap.add_argument(
+        "--storm-stretch",
+        choices=("start", "peak"),
+        default="start",
+        help="the storm's first --storm-duration seconds, or as long at its peak (Hs 12 m)",
+    )
     a = ap.parse_args(argv)
     if a.storm_duration > 0:
-        rtf, rtf_fixed, spent_s, wall_s = storm(a.storm_duration)
-        print(
-            f"hybrid-storm, first {a.storm_duration:g} s, supervisor + sea-state estimator: "
-            f"{rtf:.0f}x real time (target >= 500x); fixed PID+RPD without the supervisory "
-            f"blocks, same process: {rtf_fixed:.0f}x; ratio {rtf / rtf_fixed:.2f}"
-        )
-        print("| block | wall [ms] | share of the run [%] |\n|---|---|---|")
-        for name, sec in spent_s.items():
-            print(f"| {name} | {sec * 1e3:.1f} | {100 * sec / wall_s:.2f} |")
-        sup = sum(spent_s.get(n, 0.0) for n in SUPERVISION_BLOCKS)
-        print(f"supervisory blocks together: {100 * sup / wall_s:.2f} % (target < 10 %)\n")
+        print_storm(a.storm_duration, a.storm_stretch, storm(a.storm_duration, a.storm_stretch))
         if a.storm_only:
             return
     spent, wall = wired_fdi(a.fdi_duration)
