@@ -37,8 +37,10 @@ def tension_step(
     code,
     ref_out,
 ):
-    """One step of the load-cell line-break test; code[i] = 1 for a new break."""
+    """One step of the load-cell line-break test; code[i] = 1 for a new break. Returns the
+    number of new breaks."""
     a = 1.0 - math.exp(-dt / tau_ref) if dt > 0.0 else 0.0
+    n_new = 0
     for i in range(T.size):
         code[i] = 0
         Ti = T[i]
@@ -62,6 +64,8 @@ def tension_step(
         if t - low_since[i] >= confirm - 1e-9:
             broken[i] = True
             code[i] = 1
+            n_new += 1
+    return n_new
 
 
 @njit(cache=True)

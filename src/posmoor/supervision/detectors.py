@@ -84,12 +84,12 @@ class TensionLineBreakDetector:
         self._t = t
         have = expected is not None
         exp = np.ascontiguousarray(expected, dtype=float) if have else self._ref
-        K.tension_step(
+        n_new = K.tension_step(
             float(t), dt, T, exp, have, c.collapse_ratio, c.confirm_time,
             c.reference_time_constant, self.reference, self.low_since, self.broken,
             self._code, self._ref,
         )  # fmt: skip
-        for i in np.flatnonzero(self._code):
+        for i in np.flatnonzero(self._code) if n_new else ():
             ref = float(self._ref[i])
             self.events.append(
                 Event(

@@ -448,7 +448,9 @@ class SeaStateEstimator:
             :attr:`estimate`.
         """
         i = self.count % self.nbuf
-        self.buf[i] = np.asarray(motions, dtype=float)[list(self.dofs)]
+        row = self.buf[i]
+        for c, d in enumerate(self.dofs):  # element by element: a few DOFs, once a second
+            row[c] = motions[d]
         self.psi[i] = psi
         self.zeta[i] = zeta
         self.count += 1
@@ -495,6 +497,7 @@ class SeaStateBlock:
         self.sample_time = float(config.sample_time)
         self.est = SeaStateEstimator(config, rao)
         self._last = np.full(6, np.nan)
+        self._used = tuple(sorted({*self.est.dofs, 5}))  # the DOFs fitted and the heading
         self.inputs = {"y_position": Port((6,), U_POS6)}
         sc = lambda u, ln: Signal((), (), u, ln)  # noqa: E731
         self.outputs = {
@@ -514,14 +517,20 @@ class SeaStateBlock:
 
     def update(self, t: float, bus) -> None:
         y = bus["y_position"]
-        ok = np.isfinite(y)
-        self._last[ok] = y[ok]
-        if not np.all(np.isfinite(self._last[list(self.est.dofs)])) or not math.isfinite(
-            self._last[5]
-        ):
+        last = self._last
+        # the last fix of each DOF used and of the heading, element by element (a handful of
+        # scalars once a second: NumPy's per-call overhead would be most of the block's cost)
+        complete = True
+        for i in self._used:
+            v = float(y[i])
+            if math.isfinite(v):
+                last[i] = v
+            elif not math.isfinite(float(last[i])):
+                complete = False
+        if not complete:
             return  # no complete fix yet
         n = self.est.count
-        e = self.est.step(t, self._last, float(self._last[5]))
+        e = self.est.step(t, last, float(last[5]))
         if n < self.est.count and self.est.t_estimate == t:  # a new estimate
             bus["hs"], bus["tp"] = e[0], e[1]
             bus["wave_direction"], bus["seastate_fit_residual"] = e[2], e[3]
