@@ -237,7 +237,7 @@ def _kernel_timer(clock=time.process_time):
     return restore, acc
 
 
-def storm(duration: float, stretch: str = "start") -> dict:
+def storm(duration: float, stretch: str = "start", sea_update: float = 600.0) -> dict:
     """``hybrid-storm`` with the sea-state estimator added against the same scenario with the
     fixed PID+RPD (no supervisory blocks), run in this process.
 
@@ -245,7 +245,11 @@ def storm(duration: float, stretch: str = "start") -> dict:
     process's CPU time (``time.process_time``: what one core spends on the run, the
     figure that holds on a shared machine where the wall clock also counts the other
     processes' turns). ``stretch="peak"`` runs the storm's peak (Hs 12 m, Tp 14 s, wind
-    30 m/s, current 1 m/s held) instead of its first ``duration`` seconds.
+    30 m/s, current 1 m/s held) instead of its first ``duration`` seconds. The sea-state
+    estimator fits its 1200 s window every ``sea_update`` seconds (600 s: half the window,
+    so consecutive windows overlap by half; the estimate's age is 600-1200 s instead of
+    600-900 s with the default 300 s, about 0.14 m more lag of Hs in this storm's build-up
+    of 1.7 m per hour).
 
     Returns
     -------
@@ -265,7 +269,7 @@ def storm(duration: float, stretch: str = "start") -> dict:
             "weather.wind_speed=[30.0, 30.0, 30.0]",
             "weather.current_speed=[1.0, 1.0, 1.0]",
         ]
-    sea = "detection.sea_state={window: 1200.0, update_interval: 300.0}"
+    sea = f"detection.sea_state={{window: 1200.0, update_interval: {sea_update}}}"
     Simulation(load_scenario("hybrid-storm", ["duration=10", sea])).run()  # compile
     fixed = Simulation(load_scenario("hybrid-storm", [*ov, "supervisor=null", "detection=null"]))
     c0 = time.process_time()
@@ -361,6 +365,9 @@ def main(argv=None) -> None:
     ap.add_argument("--storm-duration", type=float, default=3600.0, help="[s]; 0: skip")
     ap.add_argument("--storm-only", action="store_true", help="only the hybrid-storm part")
     ap.add_argument(
+        "--sea-update", type=float, default=600.0, help="sea-state fit interval [s] (storm)"
+    )
+    ap.add_argument(
         "--storm-stretch",
         choices=("start", "peak"),
         default="start",
@@ -368,7 +375,9 @@ def main(argv=None) -> None:
     )
     a = ap.parse_args(argv)
     if a.storm_duration > 0:
-        print_storm(a.storm_duration, a.storm_stretch, storm(a.storm_duration, a.storm_stretch))
+        r = storm(a.storm_duration, a.storm_stretch, a.sea_update)
+        print(f"(sea-state fit every {a.sea_update:g} s)")
+        print_storm(a.storm_duration, a.storm_stretch, r)
         if a.storm_only:
             return
     spent, wall = wired_fdi(a.fdi_duration)

@@ -139,6 +139,7 @@ class TensionMargins:
     def __init__(self, mbl, sample_time: float):
         self.mbl = np.asarray(mbl, dtype=float)
         self._inv_mbl = 1.0 / self.mbl
+        self._ratio = np.empty_like(self.mbl)  # scratch for T / MBL
         self.sample_time = float(sample_time)
         n = self.mbl.size
         self.inputs = {"y_tension": Port((n,), "N")}
@@ -153,10 +154,11 @@ class TensionMargins:
 
     def update(self, t: float, bus: Bus) -> None:
         y = bus["y_tension"]
-        t_max = float(np.max(y))
+        t_max = float(y.max())  # the method: a third of np.max's call overhead
         if math.isfinite(t_max):  # every reading present (the usual case): no masking
             bus["tension_max"] = t_max
-            bus["tension_margin_min"] = 1.0 - float(np.max(y * self._inv_mbl))
+            np.multiply(y, self._inv_mbl, out=self._ratio)
+            bus["tension_margin_min"] = 1.0 - float(self._ratio.max())
             return
         ok = np.isfinite(y)
         if ok.any():
