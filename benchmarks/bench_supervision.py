@@ -272,9 +272,14 @@ def storm(duration: float, stretch: str = "start", sea_update: float = 600.0) ->
     sea = f"detection.sea_state={{window: 1200.0, update_interval: {sea_update}}}"
     Simulation(load_scenario("hybrid-storm", ["duration=10", sea])).run()  # compile
     fixed = Simulation(load_scenario("hybrid-storm", [*ov, "supervisor=null", "detection=null"]))
-    c0 = time.process_time()
-    rtf_fixed = float(fixed.run().dataset.attrs["real_time_factor"])
-    cpu_fixed = time.process_time() - c0
+    _time_blocks(fixed, time.process_time)  # the same timers as the supervised run's
+    restore, _ = _kernel_timer()
+    try:
+        c0 = time.process_time()
+        rtf_fixed = float(fixed.run().dataset.attrs["real_time_factor"])
+        cpu_fixed = time.process_time() - c0
+    finally:
+        restore()
     sim = Simulation(load_scenario("hybrid-storm", [*ov, sea]))
     spent = _time_blocks(sim, time.process_time)
     restore, kern = _kernel_timer()
