@@ -59,6 +59,9 @@ class OffsetEstimator:
     """
 
     name = "offset_estimator"
+    #: a pure function of its inputs and state: runs on the plant kernel's in-chunk samples
+    #: (posmoor.simulation.engine.in_chunk_blocks), not cutting the chunk at its own samples
+    IN_CHUNK = True
     STATE = ()
 
     def __init__(self, setpoint, sample_time: float):
@@ -86,6 +89,9 @@ class MeanLoadEstimator:
     """
 
     name = "mean_load_estimator"
+    #: a pure function of its inputs and state: runs on the plant kernel's in-chunk samples
+    #: (posmoor.simulation.engine.in_chunk_blocks), not cutting the chunk at its own samples
+    IN_CHUNK = True
     STATE = ("mean", "count")
 
     def __init__(self, time_constant: float, sample_time: float):
@@ -125,11 +131,15 @@ class TensionMargins:
     """Largest measured tension and smallest margin ``(MBL - T)/MBL`` over the lines."""
 
     name = "tension_margins"
+    #: a pure function of its inputs and state: runs on the plant kernel's in-chunk samples
+    #: (posmoor.simulation.engine.in_chunk_blocks), not cutting the chunk at its own samples
+    IN_CHUNK = True
     STATE = ()
 
     def __init__(self, mbl, sample_time: float):
         self.mbl = np.asarray(mbl, dtype=float)
         self._inv_mbl = 1.0 / self.mbl
+        self._ratio = np.empty_like(self.mbl)  # scratch for T / MBL
         self.sample_time = float(sample_time)
         n = self.mbl.size
         self.inputs = {"y_tension": Port((n,), "N")}
@@ -144,10 +154,11 @@ class TensionMargins:
 
     def update(self, t: float, bus: Bus) -> None:
         y = bus["y_tension"]
-        t_max = float(np.max(y))
+        t_max = float(y.max())  # the method: a third of np.max's call overhead
         if math.isfinite(t_max):  # every reading present (the usual case): no masking
             bus["tension_max"] = t_max
-            bus["tension_margin_min"] = 1.0 - float(np.max(y * self._inv_mbl))
+            np.multiply(y, self._inv_mbl, out=self._ratio)
+            bus["tension_margin_min"] = 1.0 - float(self._ratio.max())
             return
         ok = np.isfinite(y)
         if ok.any():
@@ -164,6 +175,9 @@ class LineBreakDetector:
     """
 
     name = "line_break_detector"
+    #: a pure function of its inputs and state: runs on the plant kernel's in-chunk samples
+    #: (posmoor.simulation.engine.in_chunk_blocks), not cutting the chunk at its own samples
+    IN_CHUNK = True
     STATE = ("_reference", "_low_since", "_broken", "_t_last")
 
     def __init__(self, config: TensionLineBreakConfig, n_lines: int, sample_time: float):
