@@ -129,3 +129,21 @@ def test_results_file_passes_the_cf_checker(run, tmp_path):
     }
     # it did check the variables (units through udunits2, standard names against the table)
     assert "eta_roll" in checker.results["variables"]
+
+
+def test_offset_at_mbl_cached_per_layout_content():
+    """The offset at MBL of the results' attributes is computed once per layout content: the
+    cached value is the layout's own (eight directions, MooringSystem.offset_at_mbl), and a
+    layout that differs (fairleads 5 m deeper) gets its own."""
+    from posmoor.mooring.layouts import load_layout
+    from posmoor.simulation.results import MBL_DIRECTIONS_DEG, offset_at_mbl_cached
+
+    s = load_layout("north-sea")
+    direct = min(s.offset_at_mbl(d)[0] for d in MBL_DIRECTIONS_DEG)
+    assert offset_at_mbl_cached(s) == direct
+    assert offset_at_mbl_cached(load_layout("north-sea")) == direct  # from the cache
+    deeper = load_layout("north-sea", fairlead_z=20.0)
+    assert offset_at_mbl_cached(deeper) == min(
+        deeper.offset_at_mbl(d)[0] for d in MBL_DIRECTIONS_DEG
+    )
+    assert offset_at_mbl_cached(deeper) != direct

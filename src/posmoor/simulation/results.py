@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import datetime as _dt
+import hashlib
 import json
 import os
 import re
@@ -426,11 +427,42 @@ def annotate(ds: xr.Dataset, scenario, plant) -> xr.Dataset:
                 np.asarray(system.anchors[:, k], dtype=float),
                 {"units": "m", "long_name": f"anchor position, NED {name}"},
             )
+        off = offset_at_mbl_cached(system)
+        if off is not None:
+            ds.attrs["offset_at_mbl_m"] = off
+    return ds
+
+
+#: Offset at MBL per mooring layout content (:func:`offset_at_mbl_cached`), this process.
+_MBL_CACHE: dict[str, float | None] = {}
+
+
+def _layout_key(system) -> str:
+    """SHA-256 of what a layout's static solution depends on: anchors, fairleads, the line
+    compositions (their dataclass repr holds every number exactly), depth, intact lines and
+    the strain limit."""
+    h = hashlib.sha256()
+    for a in (system.anchors, system.fairleads_body, system.active):
+        arr = np.ascontiguousarray(a)
+        h.update(str((arr.dtype.str, arr.shape)).encode())
+        h.update(arr.tobytes())
+    h.update(repr((system.lines, float(system.depth), system.max_strain)).encode())
+    return h.hexdigest()
+
+
+def offset_at_mbl_cached(system) -> float | None:
+    """Smallest horizontal offset at which a line reaches its MBL over
+    :data:`MBL_DIRECTIONS_DEG` (:meth:`MooringSystem.offset_at_mbl`) [m], None if never.
+
+    Computed once per process and layout content (about 300 catenary solves, 6 % of a
+    passive hour's case before): a batch worker runs hundreds of cases on one layout.
+    """
+    key = _layout_key(system)
+    if key not in _MBL_CACHE:
         offs = [system.offset_at_mbl(d)[0] for d in MBL_DIRECTIONS_DEG]
         finite = [o for o in offs if np.isfinite(o)]
-        if finite:
-            ds.attrs["offset_at_mbl_m"] = float(min(finite))
-    return ds
+        _MBL_CACHE[key] = float(min(finite)) if finite else None
+    return _MBL_CACHE[key]
 
 
 class Results:
