@@ -133,3 +133,22 @@ def test_current_rotation():
         np.testing.assert_allclose(
             current_velocity_body_kernel(0.8, 2.0, p), current_velocity_body(0.8, 2.0, p)
         )
+
+
+def test_wind_series_rotation_is_the_direct_sum():
+    """The phasor-rotation sum (wind.gust_sum: rotation) is the same realisation as the
+    direct sum over a 3-hour record at a simulation's half steps: within 1e-10 m/s (the
+    direct sum's own argument round-off at t = 3 h is ~1e-11 rad per harmonic)."""
+    t = np.arange(2 * 54000 + 3) * 0.1
+    a = wind_speed_series(t, 15.0, np.random.default_rng(3), method="rotation")
+    b = wind_speed_series(t, 15.0, np.random.default_rng(3))
+    assert np.abs(a - b).max() < 1e-10
+    assert np.std(a) > 1.0  # gusts of the NPD spectrum's size, not a constant
+    # unequal spacing is always summed directly
+    tu = np.sort(np.random.default_rng(1).uniform(0.0, 600.0, 500))
+    np.testing.assert_array_equal(
+        wind_speed_series(tu, 12.0, np.random.default_rng(7), method="rotation"),
+        wind_speed_series(tu, 12.0, np.random.default_rng(7)),
+    )
+    with pytest.raises(ValueError, match="method"):
+        wind_speed_series(t[:10], 12.0, np.random.default_rng(7), method="fft")

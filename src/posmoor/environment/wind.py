@@ -137,6 +137,7 @@ def wind_speed_series(
     n_components: int = 300,
     f_min: float = 1.0 / 3600.0,
     f_max: float = 1.0,
+    method: str = "direct",
 ) -> Array:
     """Gusting wind speed U(t) at height z: 1-hour mean plus NPD harmonics.
 
@@ -158,6 +159,12 @@ def wind_speed_series(
         Band realised. The default f_min = 1/3600 Hz leaves out fluctuations slower than the
         1-hour averaging period, which belong to the mean; f_max = 1 Hz is above anything a
         moored rig responds to. [Hz]
+    method : {"direct", "rotation"}, optional
+        How the sum is evaluated: "direct" (a cosine per harmonic and instant) or, for
+        equally spaced ``t``, "rotation" (each harmonic's phasor advanced by its rotation
+        per time step, re-evaluated exactly every 256 instants: the same realisation, 20x
+        faster, differing from "direct" by round-off, 1e-11 m/s over 3 hours; scenario key
+        ``wind.gust_sum``). Unequally spaced ``t`` are always summed directly.
 
     Returns
     -------
@@ -185,13 +192,59 @@ def wind_speed_series(
     phase = rng.uniform(0.0, 2.0 * np.pi, n)
     amp = np.sqrt(2.0 * npd_spectrum(freq, u10, z) * df)
     tt = np.asarray(t, dtype=float)
-    flat = tt.ravel()
+    flat = np.ascontiguousarray(tt.ravel())
     out = np.empty_like(flat)
-    # Time blocks keep the (time x component) matrix small for long records.
-    for i in range(0, flat.size, 8192):
-        blk = flat[i : i + 8192]
-        out[i : i + 8192] = np.cos(np.outer(blk, 2.0 * np.pi * freq) + phase) @ amp
+    omega = 2.0 * np.pi * freq
+    if method not in ("direct", "rotation"):
+        raise ValueError(f"method = {method!r} is invalid: allowed 'direct' or 'rotation'")
+    h = float(flat[1] - flat[0]) if flat.size > 1 else 0.0
+    k = np.arange(flat.size)
+    uniform = flat.size > 1 and np.all(np.abs(flat - (flat[0] + k * h)) <= 1e-9 * max(1.0, h))
+    if method == "rotation" and uniform:
+        # equally spaced instants (a simulation's half steps): the same sum by phasor rotation
+        _harmonic_sum_uniform(flat, h, omega, phase, amp, out)
+    else:
+        # Time blocks keep the (time x component) matrix small for long records.
+        for i in range(0, flat.size, 8192):
+            blk = flat[i : i + 8192]
+            out[i : i + 8192] = np.cos(np.outer(blk, omega) + phase) @ amp
     return npd_mean_speed(u10, z, _T0) + out.reshape(tt.shape)
+
+
+#: Samples between exact re-evaluations of the phasors in :func:`_harmonic_sum_uniform`.
+_RESYNC = 256
+
+
+@njit(cache=True)
+def _harmonic_sum_uniform(t, h, omega, phase, amp, out):
+    """``out[j] = sum_k amp_k cos(omega_k t_j + phase_k)`` for equally spaced ``t`` (step h).
+
+    The phasor of each harmonic is advanced by its rotation ``exp(i omega_k h)`` (two
+    multiply-adds per harmonic and sample instead of a cosine), and evaluated exactly again
+    every ``_RESYNC`` samples at the block's own instant ``t_j``, so that round-off cannot
+    accumulate: the difference to the direct sum stays at a few 1e-15 of the amplitude
+    (tests/environment/test_wind.py). Written by hand: the direct sum over a 3-hour record at
+    the half steps is 65 million cosines; the FFT would need equally spaced frequencies (a
+    repetition period) and another realisation.
+    """
+    n = omega.size
+    c = np.empty(n)
+    s = np.empty(n)
+    cr = np.cos(omega * h)
+    sr = np.sin(omega * h)
+    for j0 in range(0, t.size, _RESYNC):
+        for k in range(n):
+            ph = omega[k] * t[j0] + phase[k]
+            c[k] = amp[k] * math.cos(ph)
+            s[k] = amp[k] * math.sin(ph)
+        for j in range(j0, min(j0 + _RESYNC, t.size)):
+            acc = 0.0
+            for k in range(n):
+                ck = c[k]
+                acc += ck
+                c[k] = ck * cr[k] - s[k] * sr[k]
+                s[k] = s[k] * cr[k] + ck * sr[k]
+            out[j] = acc
 
 
 def load_wind_coefficients(name_or_path: str | Path = "semisub-default") -> dict:

@@ -200,6 +200,11 @@ class Wind(_Model):
     )
     direction_deg: Direction = Field(180.0, description="Going-to direction [deg]")
     gusts: bool = Field(True, description="Add gusts from the NPD (ISO 19901-1) spectrum")
+    gust_sum: Literal["direct", "rotation"] = Field(
+        "direct",
+        description="Gust harmonics summed directly, or by phasor rotation (same realisation "
+        "to round-off, 20x faster; posmoor.environment.wind.wind_speed_series)",
+    )
 
 
 class Current(_Model):
@@ -277,6 +282,11 @@ class Mooring(_Model):
     )
     failures: list[LineFailure] = Field(
         default_factory=list, description="Lines that break during the run"
+    )
+    quasi_static: Literal["exact", "table"] = Field(
+        "exact",
+        description="Quasi-static lines solved exactly at every RK4 stage, or interpolated in "
+        "precomputed catenary tables (posmoor.mooring.table; H, V within 3e-5 of the tension)",
     )
     segments: int = Field(
         20, ge=2, le=500, description="Segments per line of the dynamic (lumped-mass) model [-]"

@@ -27,6 +27,7 @@ from numba.experimental import structref
 from posmoor.environment.wind import wind_load_kernel
 from posmoor.hydro.loads import _heading_bracket
 from posmoor.mooring.system import spread_force_kernel
+from posmoor.mooring.table import spread_force_table
 from posmoor.simulation.qtf_kernel import empty_arrays as _qtf_empty
 from posmoor.simulation.qtf_kernel import slow_drift_qtf
 from posmoor.vessel.kinematics import rzyx_entries
@@ -85,6 +86,7 @@ FIELDS = (
     "rad", "rad_in", "rad_out", "xr", "xr_in", "xr_dot", "rk_r",
     "samp", "samples",
     "qtf_head", "qtf_re", "qtf_im", "qtf_cs",
+    "qs_tabs", "qs_grids", "qs_tab_of_line",
 )  # fmt: skip
 
 
@@ -406,20 +408,7 @@ def rhs(t, x, wind_u, d, xdot, record, stage):
     # Quasi-static catenary lines (posmoor.mooring.system), warm-started from the last call.
     if sc[S_QS] > 0.5:
         tqs = work[12]
-        spread_force_kernel(
-            x[:6],
-            d.anchors,
-            d.fairleads_body,
-            d.length,
-            d.ea,
-            d.w,
-            d.cb,
-            d.active,
-            d.hv,
-            tqs,
-            d.t_fair,
-            d.t_anchor,
-        )
+        _lines(x, d, tqs)
         for i in range(6):
             tmoor[i] += tqs[i]
             # ballast: heave, roll and pitch trimmed so the rig floats at eta = 0 with its
@@ -485,6 +474,23 @@ def rhs(t, x, wind_u, d, xdot, record, stage):
             loads[L_EXT, i] = tau_ext[i]
 
 
+@njit(cache=True, inline="always")
+def _lines(x, d, tau):
+    """Load of the quasi-static lines at state ``x`` into ``tau`` (6,), tensions into
+    ``d.t_fair``, ``d.t_anchor``: the exact catenaries (warm-started Newton solves), or their
+    tables with ``mooring.quasi_static: table`` (:mod:`posmoor.mooring.table`). Returns the
+    count of solves that did not converge."""
+    if d.qs_tab_of_line.size > 0:
+        return spread_force_table(
+            x[:6], d.anchors, d.fairleads_body, d.length, d.ea, d.w, d.cb, d.active, d.hv,
+            tau, d.t_fair, d.t_anchor, d.qs_tabs, d.qs_grids, d.qs_tab_of_line,
+        )  # fmt: skip
+    return spread_force_kernel(
+        x[:6], d.anchors, d.fairleads_body, d.length, d.ea, d.w, d.cb, d.active, d.hv,
+        tau, d.t_fair, d.t_anchor,
+    )  # fmt: skip
+
+
 @njit(cache=True)
 def wave_elevation_at(t, x, y, omega, amp, phase, cosb, sinb, kappa):
     """Wave elevation (positive up) at NED point (x, y). [m]"""
@@ -508,20 +514,7 @@ def _sample(k, x, d, samp, samples, qs):
     samples[j, C_NFAIL] = 0.0
     if qs and samp[2] > 0:
         # rk[4] is the stage state, written before it is read in every step: free here
-        nf = spread_force_kernel(
-            x[:6],
-            d.anchors,
-            d.fairleads_body,
-            d.length,
-            d.ea,
-            d.w,
-            d.cb,
-            d.active,
-            d.hv,
-            d.rk[4, :6],
-            d.t_fair,
-            d.t_anchor,
-        )
+        nf = _lines(x, d, d.rk[4, :6])
         samples[j, C_NFAIL] = nf
         for i in range(d.active.size):
             bad = d.active[i] > 0.5 and d.hv[i, 0] == 0.0 and d.hv[i, 1] == 0.0
@@ -738,6 +731,7 @@ def pack(
     sample_rows: int = 0,
     sample_lines: bool = False,
     qtf=None,
+    qs_table=None,
 ) -> PlantData:
     """The :class:`PlantData` of a plant, its outputs and fresh scratch arrays.
 
@@ -780,6 +774,10 @@ def pack(
         ``(head, tre, tim)`` of :func:`posmoor.simulation.qtf_kernel.qtf_arrays`: the slow
         drift from the full QTF instead of Newman's (``waves.slow_drift: full-qtf``); none
         (zero-size arrays) by default.
+    qs_table : tuple, optional
+        ``(tabs, grids, tab_of_line)`` of :func:`posmoor.mooring.table.spread_tables`: the
+        quasi-static lines' forces from tables (``mooring.quasi_static: table``); none (the
+        exact catenaries) by default.
     """
     c = np.ascontiguousarray
     if waves is None:
@@ -843,6 +841,19 @@ def pack(
         np.array([int(sample_every), 0, int(bool(sample_lines))], dtype=np.int64),
         np.zeros((int(sample_rows) if sample_every else 0, S_COLS + n_lines)),
         *_qtf_pack(qtf, n),
+        *_table_pack(qs_table),
+    )
+
+
+def _table_pack(qs_table):
+    """The PlantData fields of the catenary tables (zero-size: the exact catenaries)."""
+    if qs_table is None:
+        return np.zeros((0, 2, 2, 2, 4)), np.zeros((0, 6)), np.zeros(0, np.int64)
+    c = np.ascontiguousarray
+    return (
+        c(qs_table[0], dtype=float),
+        c(qs_table[1], dtype=float),
+        c(qs_table[2], dtype=np.int64),
     )
 
 

@@ -76,6 +76,9 @@ class Plant:
     #: (head, tre, tim) of the full QTF at the components (waves.slow_drift full-qtf,
     #: :func:`posmoor.simulation.qtf_kernel.qtf_arrays`), or None for Newman's slow drift
     qtf: tuple | None = None
+    #: (tabs, grids, tab_of_line) of the quasi-static lines' catenary tables
+    #: (mooring.quasi_static: table, :func:`posmoor.mooring.table.spread_tables`), or None
+    qs_table: tuple | None = None
 
     def wind_load(self, u_rw: float, v_rw: float) -> Array:
         """Wind load (6,) in body axes about CO at the relative wind velocity ``(u_rw, v_rw)``
@@ -128,6 +131,7 @@ class Plant:
             wind=(self.wind_angles, self.wind_C),
             radiation=self.radiation,
             qtf=self.qtf,
+            qs_table=self.qs_table,
             **outputs,
         )
 
@@ -350,7 +354,10 @@ def build_plant(sc: Scenario, n_steps: int) -> Plant:
     if wind_on and sc.wind.gusts:
         r = np.sqrt(sc.scale)
         wind_half = (
-            wd.wind_speed_series(t_half * r, sc.wind.speed * r, rng_for(sc.seed, "wind")) / r
+            wd.wind_speed_series(
+                t_half * r, sc.wind.speed * r, rng_for(sc.seed, "wind"), method=sc.wind.gust_sum
+            )
+            / r
         )
     else:
         wind_half = np.full(t_half.size, sc.wind.speed)
@@ -391,6 +398,7 @@ def build_plant(sc: Scenario, n_steps: int) -> Plant:
     scal[K.S_WIND_ON] = float(wind_on)
     qs = sc.mooring.type == "quasi-static"
     scal[K.S_QS] = float(qs)
+    qs_table = None
     if qs:
         brk = np.full(system.n_lines, np.inf)
         for f in sc.mooring.failures:
@@ -406,6 +414,13 @@ def build_plant(sc: Scenario, n_steps: int) -> Plant:
                 sc.name,
             ) from None
         ml = K.mooring_lines(line_arrays, brk, ballast)
+        if sc.mooring.quasi_static == "table":
+            from posmoor.mooring.table import spread_tables
+
+            try:
+                qs_table = spread_tables(line_arrays, system.depth)
+            except ValueError as err:
+                raise _scenario_error([f"mooring.quasi_static = 'table': {err}"], sc.name) from None
     else:
         ml = K.mooring_lines(None)
     if sc.mooring.type == "dynamic" and system is not None:
@@ -466,6 +481,7 @@ def build_plant(sc: Scenario, n_steps: int) -> Plant:
         radiation_mode="constant" if radiation is None else "memory",
         radiation=None if radiation is None else _radiation_arrays(radiation),
         qtf=qtf,
+        qs_table=qs_table,
     )
 
 
