@@ -63,6 +63,8 @@ class BatchReport:
     failed: dict[str, str] = field(default_factory=dict)
     wall_s: float = 0.0
     case_wall_s: float = 0.0
+    #: wall time of each case computed this time, inside its worker (the spread) [s]
+    case_walls: list[float] = field(default_factory=list)
     workers: int = 1
     screened: dict[str, str] = field(default_factory=dict)
 
@@ -221,6 +223,7 @@ def run(
 
     def _finish(h: str, out: dict) -> None:
         rep.case_wall_s += float(out.get("wall", 0.0))
+        rep.case_walls.append(float(out.get("wall", 0.0)))
         if "error" in out:
             st.write_error(h, todo[h].label, out["error"])
             rep.failed[h] = out["error"].splitlines()[0]
