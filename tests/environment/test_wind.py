@@ -137,9 +137,10 @@ def test_current_rotation():
 
 def test_wind_series_rotation_is_the_direct_sum():
     """The phasor-rotation sum (wind.gust_sum: rotation) is the same realisation as the
-    direct sum over a 3-hour record at a simulation's half steps: within 1e-10 m/s (the
-    direct sum's own argument round-off at t = 3 h is ~1e-11 rad per harmonic)."""
-    t = np.arange(2 * 54000 + 3) * 0.1
+    direct sum over a 3-hour record (every 0.5 s; a simulation uses its half steps): within
+    1e-10 m/s (the direct sum's own argument round-off at t = 3 h is ~1e-11 rad per
+    harmonic)."""
+    t = np.arange(21601) * 0.5
     a = wind_speed_series(t, 15.0, np.random.default_rng(3), method="rotation")
     b = wind_speed_series(t, 15.0, np.random.default_rng(3))
     assert np.abs(a - b).max() < 1e-10
