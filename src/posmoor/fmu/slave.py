@@ -12,6 +12,7 @@ and waits there for its next ``do_step``, so that the FMU integrates exactly wha
 
 from __future__ import annotations
 
+import gc
 import math
 import queue
 import threading
@@ -237,6 +238,13 @@ class PosmoorSlave(Fmi2Slave):
         self._sim = Simulation(sc, [gate], plant=probe.plant)
         self._dt = sc.dt
         self._gate.target = 0.0
+        # Inside an FMU the host's Python runs posmoor through pythonfmu's embedded binding,
+        # and a full garbage collection there crashed the host (segmentation fault while
+        # traversing Cython's shared `_cython_3_*` runtime module; fmpy 0.3, pythonfmu 0.7,
+        # found by walking gc.get_objects() in the FMU). Freezing what is alive now (the
+        # imported modules, the built plant) keeps every later collection off those objects;
+        # the run's own garbage is still collected.
+        gc.freeze()
         self._thread = threading.Thread(target=self._run, name="posmoor-fmu", daemon=True)
         self._thread.start()
         self._receive()
