@@ -25,7 +25,7 @@ demo: $(VENV)/.base
 
 test: $(VENV)/.test
 	$(BIN)/ruff check src tests benchmarks tools studies
-	$(BIN)/ruff format --check src tests benchmarks tools studies
+	$(BIN)/ruff format --check src tests benchmarks tools studies README.md docs
 	$(BIN)/python -m mypy
 	$(BIN)/lint-imports
 	@# .gitignore must not hide tracked files (only checked in a git checkout)

@@ -3,7 +3,7 @@
 # Conventions: NED earth frame; body x forward, y starboard, z down; SI units at MODEL scale,
 # keys ending _deg in degrees; waves travel TOWARDS direction_deg, clockwise from North.
 # Built as: thesis-study on the linear mooring slot (surge/sway/yaw 166.4/157.6/139.2 s full
-# scale), Froude-scaled by posmoor.vessel.scaling.scale_scenario(..., 0.01), controller from
+# scale), Froude-scaled by posmoor.simulation.scaling.scale_scenario(..., 0.01), controller from
 # ControlConfig.froude_scaled(100) of thesis-study's, then the tank sea of Table B.2.
 # Variants: docs/closed-loop-study.md part 2 (gyro rates: observer.rate_source=gyro; no
 # delay: sensors.position.latency_samples=0; real thrusters: thrusters.enabled=true).
