@@ -27,6 +27,7 @@ from numba import njit
 from numpy.typing import NDArray
 
 from posmoor.mooring.catenary import catenary_kernel
+from posmoor.mooring.spread_kernel import add_line_pull, fairlead_geometry, load_to_body
 from posmoor.vessel.kinematics import rzyx_entries
 
 Array = NDArray[np.float64]
@@ -191,27 +192,22 @@ def spread_force_table(
     tables (``tabs[tab_of_line[i]]``, ``grids[...]``), the exact catenary outside a table.
 
     The geometry (fairlead at ``p + R(Theta) r_b``, Fossen 2021 eq. 2.18; span, rise, the
-    line's pull ``[-H e, +V]`` in NED; ``tau = [R^T F; R^T M]``) is the exact kernel's,
-    repeated here so that the exact kernel (another lane's) stays untouched. ``hv`` gets the
+    line's pull ``[-H e, +V]`` in NED; ``tau = [R^T F; R^T M]``) is the exact kernel's own
+    (the inlined helpers of :mod:`posmoor.mooring.spread_kernel`). ``hv`` gets the
     tabulated (H, V), the warm start of any later exact solve. Returns the number of exact
     solves that did not converge.
     """
-    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rzyx_entries(eta[3], eta[4], eta[5])
-    fx = fy = fz = mx = my = mz = 0.0
+    r = rzyx_entries(eta[3], eta[4], eta[5])
+    sums = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     nfail = 0
     for i in range(anchors.shape[0]):
         if active[i] < 0.5:
             t_fair_out[i] = 0.0
             t_anchor_out[i] = 0.0
             continue
-        b0, b1, b2 = fairleads_body[i, 0], fairleads_body[i, 1], fairleads_body[i, 2]
-        ax = r00 * b0 + r01 * b1 + r02 * b2
-        ay = r10 * b0 + r11 * b1 + r12 * b2
-        az = r20 * b0 + r21 * b1 + r22 * b2
-        dx = eta[0] + ax - anchors[i, 0]
-        dy = eta[1] + ay - anchors[i, 1]
-        x_f = math.sqrt(dx * dx + dy * dy)
-        z_f = anchors[i, 2] - (eta[2] + az)
+        ax, ay, az, dx, dy, x_f, z_f = fairlead_geometry(
+            r, fairleads_body[i, 0], fairleads_body[i, 1], fairleads_body[i, 2], eta, anchors[i]
+        )
         k = tab_of_line[i]
         inside = False
         h = v = 0.0
@@ -226,11 +222,11 @@ def spread_force_table(
             hv[i, 0] = h
             hv[i, 1] = v
         else:
-            r = catenary_kernel(
+            res = catenary_kernel(
                 x_f, z_f, length[i], ea[i], w[i], cb[i], True, hv[i, 0], hv[i, 1],
                 _TOL, _MAX_ITER,
             )  # fmt: skip
-            h, v, h_a, v_a, ok = r[0], r[1], r[2], r[3], r[11]
+            h, v, h_a, v_a, ok = res[0], res[1], res[2], res[3], res[11]
             if ok:
                 hv[i, 0] = h
                 hv[i, 1] = v
@@ -240,26 +236,8 @@ def spread_force_table(
                 hv[i, 1] = 0.0
             t_anchor_out[i] = math.sqrt(h_a * h_a + v_a * v_a)
         t_fair_out[i] = math.sqrt(h * h + v * v)
-        if x_f > 0.0:
-            ex = dx / x_f
-            ey = dy / x_f
-        else:
-            ex = ey = 0.0
-        gx = -h * ex
-        gy = -h * ey
-        gz = v
-        fx += gx
-        fy += gy
-        fz += gz
-        mx += ay * gz - az * gy
-        my += az * gx - ax * gz
-        mz += ax * gy - ay * gx
-    tau_out[0] = r00 * fx + r10 * fy + r20 * fz
-    tau_out[1] = r01 * fx + r11 * fy + r21 * fz
-    tau_out[2] = r02 * fx + r12 * fy + r22 * fz
-    tau_out[3] = r00 * mx + r10 * my + r20 * mz
-    tau_out[4] = r01 * mx + r11 * my + r21 * mz
-    tau_out[5] = r02 * mx + r12 * my + r22 * mz
+        sums = add_line_pull(sums, h, v, dx, dy, x_f, ax, ay, az)
+    load_to_body(r, sums, tau_out)
     return nfail
 
 
