@@ -6,6 +6,7 @@ repos:
     hooks:
       - id: ruff-check
       - id: ruff-format
+        types_or: [python, pyi, markdown]  # README.md and docs/ too, as make test checks
   - repo: local
     hooks:
       - id: mypy
@@ -14,10 +15,9 @@ repos:
         language: system
         pass_filenames: false
         types: [python]
-      # Import layering, once the import-linter contracts are in pyproject.toml:
-      # - id: lint-imports
-      #   name: import-linter contracts
-      #   entry: lint-imports
-      #   language: system
-      #   pass_filenames: false
-      #   types: [python]
+      - id: lint-imports
+        name: import-linter contracts (pyproject.toml)
+        entry: lint-imports
+        language: system
+        pass_filenames: false
+        types: [python]
