@@ -20,6 +20,7 @@ __all__ = [
     "add_line_pull",
     "fairlead_geometry",
     "load_to_body",
+    "solve_line",
     "spread_force_kernel",
 ]
 
@@ -48,6 +49,26 @@ def fairlead_geometry(r, b0, b1, b2, eta, anchor):
     x_f = math.sqrt(dx * dx + dy * dy)
     z_f = anchor[2] - (eta[2] + az)
     return ax, ay, az, dx, dy, x_f, z_f
+
+
+@njit(cache=True, inline="always")
+def solve_line(i, x_f, z_f, length, ea, w, cb, hv):
+    """Exact catenary of line ``i`` at span ``x_f`` and rise ``z_f`` [m], warm-started from
+    and writing back its (H, V) in ``hv`` (zeroed when it does not converge, so the next
+    call starts cold). Returns ``h, v, h_a, v_a`` [N] (fairlead and anchor components) and
+    1 if the solve failed, else 0. Shared by the exact and the tabulated spread kernels."""
+    res = catenary_kernel(
+        x_f, z_f, length[i], ea[i], w[i], cb[i], True, hv[i, 0], hv[i, 1],
+        KERNEL_TOL, KERNEL_MAX_ITER,
+    )  # fmt: skip
+    h, v, h_a, v_a, ok = res[0], res[1], res[2], res[3], res[11]
+    if ok:
+        hv[i, 0] = h
+        hv[i, 1] = v
+        return h, v, h_a, v_a, 0
+    hv[i, 0] = 0.0
+    hv[i, 1] = 0.0
+    return h, v, h_a, v_a, 1
 
 
 @njit(cache=True, inline="always")
@@ -137,18 +158,8 @@ def spread_force_kernel(
         ax, ay, az, dx, dy, x_f, z_f = fairlead_geometry(
             r, fairleads_body[i, 0], fairleads_body[i, 1], fairleads_body[i, 2], eta, anchors[i]
         )
-        res = catenary_kernel(
-            x_f, z_f, length[i], ea[i], w[i], cb[i], True, hv[i, 0], hv[i, 1],
-            KERNEL_TOL, KERNEL_MAX_ITER,
-        )  # fmt: skip
-        h, v, h_a, v_a, ok = res[0], res[1], res[2], res[3], res[11]
-        if ok:
-            hv[i, 0] = h
-            hv[i, 1] = v
-        else:
-            nfail += 1
-            hv[i, 0] = 0.0
-            hv[i, 1] = 0.0
+        h, v, h_a, v_a, failed = solve_line(i, x_f, z_f, length, ea, w, cb, hv)
+        nfail += failed
         t_fair_out[i] = math.sqrt(h * h + v * v)
         t_anchor_out[i] = math.sqrt(h_a * h_a + v_a * v_a)
         sums = add_line_pull(sums, h, v, dx, dy, x_f, ax, ay, az)

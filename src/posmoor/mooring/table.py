@@ -27,7 +27,12 @@ from numba import njit
 from numpy.typing import NDArray
 
 from posmoor.mooring.catenary import catenary_kernel
-from posmoor.mooring.spread_kernel import add_line_pull, fairlead_geometry, load_to_body
+from posmoor.mooring.spread_kernel import (
+    add_line_pull,
+    fairlead_geometry,
+    load_to_body,
+    solve_line,
+)
 from posmoor.vessel.kinematics import rzyx_entries
 
 Array = NDArray[np.float64]
@@ -222,18 +227,8 @@ def spread_force_table(
             hv[i, 0] = h
             hv[i, 1] = v
         else:
-            res = catenary_kernel(
-                x_f, z_f, length[i], ea[i], w[i], cb[i], True, hv[i, 0], hv[i, 1],
-                _TOL, _MAX_ITER,
-            )  # fmt: skip
-            h, v, h_a, v_a, ok = res[0], res[1], res[2], res[3], res[11]
-            if ok:
-                hv[i, 0] = h
-                hv[i, 1] = v
-            else:
-                nfail += 1
-                hv[i, 0] = 0.0
-                hv[i, 1] = 0.0
+            h, v, h_a, v_a, failed = solve_line(i, x_f, z_f, length, ea, w, cb, hv)
+            nfail += failed
             t_anchor_out[i] = math.sqrt(h_a * h_a + v_a * v_a)
         t_fair_out[i] = math.sqrt(h * h + v * v)
         sums = add_line_pull(sums, h, v, dx, dy, x_f, ax, ay, az)
