@@ -21,7 +21,7 @@ from numba import njit
 from numba.core import types
 from numba.experimental import structref
 
-from posmoor.mooring.lumped.kernels import _set_fairleads
+from posmoor.mooring.lumped.kernels import _set_fairleads, node_drag_seabed_acceleration
 
 __all__ = [
     "ComposedData",
@@ -258,79 +258,11 @@ def composed_forces(
             # Gravity and buoyancy, eq. 2.15 (per unstretched length after the 1+e factor),
             # with the point load's net weight.
             fz += wet_k * lh
-            # Morison drag relative to the current, eq. 2.16a/b, over the stretched length
-            # (f (1+e) ds of eq. 2.13).
-            ux = current[0] - v[i, k, 0]
-            uy = current[1] - v[i, k, 1]
-            uz = current[2] - v[i, k, 2]
-            uq = ux * qx + uy * qy + uz * qz
-            upx = ux - uq * qx
-            upy = uy - uq * qy
-            upz = uz - uq * qz
-            up = math.sqrt(upx * upx + upy * upy + upz * upz)
-            cn = half_cn * lsh * up
-            ct = half_ct * lsh * abs(uq) * uq
-            fx += cn * upx + ct * qx
-            fy += cn * upy + ct * qy
-            fz += cn * upz + ct * qz
-            m_node = mass_k * lh
-            if relax > 0.0:
-                fx -= relax * m_node * v[i, k, 0]
-                fy -= relax * m_node * v[i, k, 1]
-                fz -= relax * m_node * v[i, k, 2]
-            # Seabed: vertical spring-damper on penetration (Hall & Goupee 2015), optional
-            # regularised Coulomb friction opposing the horizontal sliding velocity. The spring
-            # enters the acceleration; the damper and friction are returned as rates.
-            bs = 0.0
-            bd = 0.0
-            bx = 0.0
-            by = 0.0
-            gz = 0.0
-            gh = 0.0
-            d_max = 0.0
-            pen = r[i, k, 2] - depth
-            if pen > 0.0:
-                cz = cb_d * lh
-                ks = kb_d * lh
-                bs = -pen * ks
-                bd = -cz * v[i, k, 2]
-                gz = cz * (1.0 - beta * qz * qz) * inv_a
-                if mu[i] > 0.0:
-                    # Friction (MoorDyn v2, Housner et al. 2022): mu N against the sliding
-                    # velocity, linear below v_fric (taken implicitly, as a damping rate) ...
-                    vh = math.sqrt(v[i, k, 0] * v[i, k, 0] + v[i, k, 1] * v[i, k, 1])
-                    f_cap = mu[i] * abs(bs + bd)
-                    ch = f_cap / max(vh, v_fric)
-                    bx = -ch * v[i, k, 0]
-                    by = -ch * v[i, k, 1]
-                    gh = ch * inv_a
-                    # ... plus the stick spring with what capacity is left (none when sliding
-                    # at v_fric or faster), explicit like the normal spring of the same k.
-                    d_max = max(f_cap - ch * vh, 0.0) / ks
-                    sx = stick[i, k, 0]
-                    sy = stick[i, k, 1]
-                    sd = math.sqrt(sx * sx + sy * sy)
-                    if sd > d_max:
-                        sx *= d_max / sd
-                        sy *= d_max / sd
-                    fx -= ks * sx
-                    fy -= ks * sy
-            fnet[i, k, 0] = fx + bx
-            fnet[i, k, 1] = fy + by
-            fnet[i, k, 2] = fz + bs + bd
-            damp[i, k, 0] = gz
-            damp[i, k, 1] = gh
-            damp[i, k, 2] = d_max
-            if k == 0 or (k == n and not free_end[i]):
-                acc[i, k, 0] = 0.0
-                acc[i, k, 1] = 0.0
-                acc[i, k, 2] = 0.0
-                continue
-            fz += bs
-            fq = (fx * qx + fy * qy + fz * qz) * beta
-            acc[i, k, 0] = (fx - fq * qx) * inv_a
-            acc[i, k, 1] = (fy - fq * qy) * inv_a
-            acc[i, k, 2] = (fz - fq * qz) * inv_a
+            node_drag_seabed_acceleration(
+                r, v, stick, current, free_end, fnet, acc, damp, i, k, n,
+                fx, fy, fz, qx, qy, qz, lh, lsh, half_cn, half_ct, mass_k, relax,
+                depth, cb_d, kb_d, mu[i], v_fric, beta, inv_a,
+            )  # fmt: skip
 
 
 @njit(cache=True)
