@@ -9,7 +9,7 @@ import pytest
 import xarray as xr
 
 from posmoor.studies.closed_loop import resonance_energy_flow, tracked_damping_ratio
-from posmoor.studies.pages import render_template, table_sections
+from posmoor.studies.pages import render_string, table_sections
 
 DOFS = ["surge", "sway", "heave", "roll", "pitch", "yaw"]
 
@@ -94,14 +94,14 @@ def test_resonance_energy_flow_without_thrusters_is_nan():
     assert all(np.isnan(v) for v in out.values())
 
 
-def test_table_sections_and_a_strict_template(tmp_path):
+def test_table_sections_and_a_strict_template():
     text = "# T\n| a |\n\n### One\n| x | y |\n|---|---|\n\n| z |\n### Two\n| w |\n"
     s = table_sections(text)
     assert s == {"One": ["| x | y |\n|---|---|", "| z |"], "Two": ["| w |"]}
-    (tmp_path / "p.md.j2").write_text("value {{ v }} & {{ table('One', 1) }}\n")
-    page = render_template(tmp_path, "p.md.j2", v=1.5, table=lambda h, k=0: s[h][k])
+    prose = "value {{ v }} & {{ table('One', 1) }}\n"
+    page = render_string(prose, {"v": 1.5, "table": lambda h, k=0: s[h][k]})
     assert page == "value 1.5 & | z |\n"  # Markdown: "&" is not escaped
     import jinja2
 
     with pytest.raises(jinja2.UndefinedError, match="'v' is undefined"):
-        render_template(tmp_path, "p.md.j2", table=lambda h, k=0: s[h][k])
+        render_string(prose, {"table": lambda h, k=0: s[h][k]})

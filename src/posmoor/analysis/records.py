@@ -1,6 +1,6 @@
 """Reduced run results as JSON: nested dicts and lists of numbers, strings and NumPy arrays.
 
-Used as the studies' run caches (``studies/reliability_study.py --cache``). JSON, not pickle:
+Used as the studies' run caches (``posmoor.studies.reliability.run_study``). JSON, not pickle:
 a cache file given on the command line is data, and loading it must never run code. Arrays are
 written as ``{"__ndarray__": [...], "dtype": ..., "shape": [...]}``; NaN and infinities as
 JSON's ``NaN``/``Infinity`` (Python's json reads them back).

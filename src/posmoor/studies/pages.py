@@ -1,49 +1,47 @@
-"""Rendering a study's page: its prose (a Jinja2 Markdown template) with its numbers filled in.
+"""Filling a study page's prose with its numbers, and reading the tables of a page.
 
-The studies in the repository's ``studies/`` folder keep their prose in Markdown templates
-beside the script (``studies/<name>.md.j2``) and render them into ``docs/``. Undefined names
-are an error (``jinja2.StrictUndefined``), so a page never shows an empty cell for a number
-the run did not produce.
+A study's Markdown cells (:mod:`posmoor.studies.notebook`) carry ``{{ expression }}``
+placeholders, filled by Jinja2 from the names the study's code defined. Undefined names are
+an error (``jinja2.StrictUndefined``), so a page never shows an empty cell for a number the
+run did not produce.
 """
 
 from __future__ import annotations
 
-from pathlib import Path
+from collections.abc import Mapping
 
-__all__ = ["render_template", "table_sections"]
+__all__ = ["render_string", "table_sections"]
 
 
-def render_template(folder: str | Path, name: str, **context: object) -> str:
-    """The template ``folder/name`` rendered with ``context``; Markdown, so no HTML escaping.
+def render_string(text: str, context: Mapping[str, object]) -> str:
+    """``text`` with its Jinja2 placeholders filled from ``context``; Markdown, no escaping.
 
     Parameters
     ----------
-    folder : str or Path
-        Folder of the template (a study's own folder).
-    name : str
-        File name, e.g. ``"closed-loop-study.md.j2"``.
-    **context
-        Names the template uses.
+    text : str
+        Markdown with ``{{ expression }}`` placeholders.
+    context : mapping
+        Names the expressions use (Python's builtins are not included: pass ``format`` etc.
+        or use Jinja2's filters).
 
     Returns
     -------
     str
-        The rendered page.
+        The filled text; a trailing newline is kept.
 
     Raises
     ------
     jinja2.UndefinedError
-        The template uses a name that ``context`` does not give.
+        An expression uses a name that ``context`` does not give.
     """
     import jinja2  # the `studies` extra
 
     env = jinja2.Environment(
-        loader=jinja2.FileSystemLoader(Path(folder)),
         undefined=jinja2.StrictUndefined,
         keep_trailing_newline=True,
         autoescape=False,  # Markdown, not HTML
     )
-    return env.get_template(name).render(**context)
+    return env.from_string(text).render(**context)
 
 
 def table_sections(text: str) -> dict[str | None, list[str]]:

@@ -1,23 +1,21 @@
-"""Regenerate the numbers and figures of docs/closed-loop-study.md (posmoor issue 6).
+"""The closed-loop study's runs (docs/closed-loop-study.md, posmoor issue 6): the parts.
 
-    python studies/closed_loop_study.py --out docs [--parts full,model,stability] [--jobs 2]
-                                        [--duration S]      (or: make studies)
-
-Parts: ``full`` (thesis study, two sea states, passive / PID / PID+RPD with observer, true
-states, gyro rates, DP reference), ``model`` (the 1:100 tank case with camera delay),
-``stability`` (linear closed-loop analysis and root locus). Each part writes JSON into
-``OUT/figures/closed-loop/`` and figures beside it; ``--duration`` shortens every run (the
-report uses the full 3 hours, 1080 s at model scale). Then ``tables.md`` is written from the
-JSON files and ``OUT/closed-loop-study.md`` is rendered from the prose in
-``studies/closed-loop-study.md.j2`` with those tables filled in (``--parts none``: only that).
+``full``: ``thesis-study`` and ``thesis-study-harsh``, each variant of :data:`FULL_VARIANTS`
+(Table 4.4 metrics, fuel, band standard deviations, spectra); ``model``: the 1:100 tank case
+``model-tank-rpd`` with and without the camera delay, observer or gyro rates (rate-estimate
+and thruster-chain transfer at the natural frequency); ``stability``: the default design's
+linear closed loop and the model-scale verdict with each rate signal's gain and lag as a
+delay. Each part writes its JSON (and figures) into one folder, the study's figures folder;
+:mod:`posmoor.studies.closed_loop_tables` turns the JSON into the page's tables. The study
+itself is the notebook ``studies/closed-loop-study.md``.
 """
 
 from __future__ import annotations
 
-import argparse
 import json
 import math
 import time
+from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
@@ -26,10 +24,20 @@ import numpy as np
 from posmoor.analysis.delay import delayed_rates
 from posmoor.analysis.signals import band_std, transfer_at
 from posmoor.studies.closed_loop import band_series, resonance_energy_flow, tracked_damping_ratio
-from posmoor.studies.pages import render_template, table_sections
 from posmoor.thrusters.rig import thruster_depth, vessel_thrusters
 
-# Variants of the full-scale study: name -> overrides of the thesis-study scenario.
+__all__ = [
+    "BANDS",
+    "FULL_VARIANTS",
+    "MODEL_BAND",
+    "MODEL_VARIANTS",
+    "SEA_STATES",
+    "part_full",
+    "part_model",
+    "part_stability",
+    "run_parts",
+]
+
 NOISE_FREE = "sensors.position.noise_std=[0,0,0,0,0,0],sensors.position.bias_std=[0,0,0,0,0,0]"
 FULL_VARIANTS = {
     "passive": "control.mode=passive,thrusters.enabled=false",
@@ -55,8 +63,21 @@ BANDS = {
 }
 
 
-def run_full_variant(job):
-    """One variant of one sea state: Table 4.4 metrics, fuel, band stds, spectra to plot."""
+def _map(fn: Callable, work: list, jobs: int) -> Iterator:
+    """``fn`` over ``work`` in ``jobs`` processes, in order (in this process for one job)."""
+    if jobs <= 1:
+        yield from map(fn, work)
+        return
+    with ProcessPoolExecutor(max_workers=jobs) as ex:
+        yield from ex.map(fn, work)
+
+
+def run_full_variant(job: tuple[str, str, str, float | None]) -> tuple:
+    """One variant of one sea state: Table 4.4 metrics, fuel, band stds, spectra to plot.
+
+    ``job`` is (scenario, variant name, overrides, duration [s] or None); returns (scenario,
+    name, row of metrics, band standard deviations, spectra).
+    """
     from posmoor.analysis.spectra import response_spectrum
     from posmoor.studies.compare import run_variants, variant_metrics
     from posmoor.thrusters.blocks import fuel_summary
@@ -115,20 +136,41 @@ def run_full_variant(job):
     return scen, name, row, bands, spectra
 
 
-def part_full(out: Path, jobs: int, duration: float | None) -> dict:
+def part_full(
+    out: Path,
+    jobs: int = 2,
+    duration: float | None = None,
+    variants: Iterable[str] | None = None,
+    sea_states: Iterable[str] | None = None,
+) -> dict:
+    """Run the full-scale part; writes ``full.json``, per sea state ``comparison.*`` and
+    ``spectra.png`` into ``out``.
+
+    Parameters
+    ----------
+    out : Path
+        The study's figures folder.
+    jobs : int
+        Runs in parallel (processes).
+    duration : float, optional
+        Every run's duration [s]; None: the scenarios' 3 hours.
+    variants, sea_states : iterable of str, optional
+        Subsets of :data:`FULL_VARIANTS` and :data:`SEA_STATES` (default: all).
+    """
     from posmoor.studies.compare import write_comparison
 
-    work = [(s, n, ov, duration) for s in SEA_STATES for n, ov in FULL_VARIANTS.items()]
-    results: dict = {s: {"rows": [], "bands": {}, "spectra": {}} for s in SEA_STATES}
-    with ProcessPoolExecutor(max_workers=jobs) as ex:
-        for scen, name, row, bands, spectra in ex.map(run_full_variant, work):
-            print(
-                f"  {scen} / {name}: {row['wall_s']:.0f} s wall, RTF {row['real_time_factor']:.0f}",
-                flush=True,
-            )
-            results[scen]["rows"].append({"variant": name, **row})
-            results[scen]["bands"][name] = bands
-            results[scen]["spectra"][name] = spectra
+    names = list(FULL_VARIANTS) if variants is None else list(variants)
+    seas = list(SEA_STATES) if sea_states is None else list(sea_states)
+    work = [(s, n, FULL_VARIANTS[n], duration) for s in seas for n in names]
+    results: dict = {s: {"rows": [], "bands": {}, "spectra": {}} for s in seas}
+    for scen, name, row, bands, spectra in _map(run_full_variant, work, jobs):
+        print(
+            f"  {scen} / {name}: {row['wall_s']:.0f} s wall, RTF {row['real_time_factor']:.0f}",
+            flush=True,
+        )
+        results[scen]["rows"].append({"variant": name, **row})
+        results[scen]["bands"][name] = bands
+        results[scen]["spectra"][name] = spectra
     for scen, r in results.items():
         write_comparison(r["rows"], out / scen, title=f"{scen}: {SEA_STATES[scen]}")
         plot_spectra(r["spectra"], out / scen / "spectra.png", scen)
@@ -144,8 +186,9 @@ def plot_spectra(
     spectra: dict,
     path: Path,
     title: str,
-    names=("passive", "pid", "pid+rpd", "pid+rpd gyro", "pid true"),
+    names: tuple[str, ...] = ("passive", "pid", "pid+rpd", "pid+rpd gyro", "pid true"),
 ) -> None:
+    """Response spectra of the variants ``names`` (those in ``spectra``) in six panels."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
@@ -189,12 +232,9 @@ MODEL_VARIANTS = {
 MODEL_BAND = (1.0, 2.5)
 
 
-def rate_lag_deg(ds, i: int, wn: float, t0: float = 20.0) -> float:
-    """Phase lag of nu_hat behind nu in DOF i at wn, from their cross-spectrum. [deg]"""
-    return transfer_at(ds.time.values, ds.nu.values[:, i], ds.nu_hat.values[:, i], wn, t0)[1]
-
-
-def run_model_variant(job):
+def run_model_variant(job: tuple[str, str, float | None]) -> tuple:
+    """One variant of ``model-tank-rpd``: band stds, rate-estimate and thruster-chain transfer
+    at the roll and pitch natural frequencies, added-damping estimate; (name, row, spectra)."""
     from posmoor.analysis.spectra import response_spectrum
     from posmoor.studies.compare import run_variants
 
@@ -244,13 +284,23 @@ def run_model_variant(job):
     return name, row, spectra
 
 
-def part_model(out: Path, jobs: int, duration: float | None) -> dict:
-    work = [(n, ov, duration) for n, ov in MODEL_VARIANTS.items()]
+def part_model(
+    out: Path,
+    jobs: int = 2,
+    duration: float | None = None,
+    variants: Iterable[str] | None = None,
+) -> dict:
+    """Run the model-scale part; writes ``model.json`` and ``model-tank-rpd-spectra.png``.
+
+    ``variants``: a subset of :data:`MODEL_VARIANTS` (default: all); ``duration`` [s] at
+    model scale (None: 1080 s). Returns name -> row.
+    """
+    names = list(MODEL_VARIANTS) if variants is None else list(variants)
+    work = [(n, MODEL_VARIANTS[n], duration) for n in names]
     rows, spectra = {}, {}
-    with ProcessPoolExecutor(max_workers=jobs) as ex:
-        for name, row, spec in ex.map(run_model_variant, work):
-            print(f"  model-tank-rpd / {name}: {row['wall_s']:.0f} s wall", flush=True)
-            rows[name], spectra[name] = row, spec
+    for name, row, spec in _map(run_model_variant, work, jobs):
+        print(f"  model-tank-rpd / {name}: {row['wall_s']:.0f} s wall", flush=True)
+        rows[name], spectra[name] = row, spec
     (out / "model.json").write_text(json.dumps(rows, indent=1))
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
@@ -260,6 +310,8 @@ def part_model(out: Path, jobs: int, duration: float | None) -> dict:
     shown = ("passive", "observer-RPD, 1.5 s delay", "observer-RPD, no delay", "gyro-RPD")
     for ax, dof in zip(fig.subplots(1, 2), ("roll", "pitch"), strict=True):
         for i, n in enumerate(shown):
+            if n not in spectra:
+                continue
             w, S = spectra[n][dof]
             ax.semilogy(w, np.maximum(S, 1e-12), color=f"C{i}", lw=1, label=n)
         ax.axvspan(*MODEL_BAND, color="0.9", zorder=0)
@@ -282,7 +334,11 @@ def design_zeta(sc, dof: str) -> float:
     return r.roll_added_damping if dof == "roll" else r.pitch_added_damping
 
 
-def part_stability(out: Path, model_rows: dict | None) -> dict:
+def part_stability(out: Path, model_rows: dict | None = None) -> dict:
+    """Linear analysis: ``posmoor stability default --plot`` (its text and root locus), and
+    the model-scale verdict for each rate signal (the linear observer with and without the
+    camera delay, the gyro low-pass, and the gains and lags measured in ``model_rows``);
+    writes ``stability.json``, ``stability-default.txt`` and ``stability-default.png``."""
     import subprocess
     import sys
 
@@ -381,201 +437,45 @@ def part_stability(out: Path, model_rows: dict | None) -> dict:
     return result
 
 
-# -- the report's tables ---------------------------------------------------------------------
-EXTRA_ROWS = (
-    ("max_offset_settled", "Max offset after the first 600 s", "m", "{:.2f}"),
-    ("power_max_settled", "Thruster power max after the first 600 s", "kW", "{:.0f}"),
-    ("fuel_t_per_day_thrusters", "Fuel, thrusters only", "t/day", "{:.1f}"),
-    ("fuel_t_per_day_with_hotel", "Fuel incl. 3 MW hotel load", "t/day", "{:.1f}"),
-    ("pitch_power_from_thrust_kW", "Thrust power into pitch, 0.1-0.25 rad/s", "kW", "{:.2f}"),
-    ("roll_power_from_thrust_kW", "Thrust power into roll, 0.1-0.25 rad/s", "kW", "{:.2f}"),
-    ("surge_velocity_lag_deg", "u_hat lag behind u at the pitch frequency", "deg", "{:.0f}"),
-    ("real_time_factor", "Real-time factor (2 runs in parallel)", "-", "{:.0f}"),
-)
+PARTS = ("full", "model", "stability")
 
 
-def _f(v, fmt="{:.4g}") -> str:
-    return "-" if v is None or not np.isfinite(v) else fmt.format(v)
+def run_parts(
+    parts: Iterable[str],
+    out: str | Path,
+    jobs: int = 2,
+    duration: float | None = None,
+    variants: Iterable[str] | None = None,
+) -> None:
+    """Run the study's ``parts`` (of :data:`PARTS`, in that order) into the folder ``out``.
 
+    ``variants`` limits both the full-scale and the model-scale variants to those names (a
+    short check of the study); the stability part reads the model part's ``model.json``.
 
-def write_tables(out: Path) -> Path:
-    """``tables.md``: every table of docs/closed-loop-study.md, from the parts' JSON files."""
-    from posmoor.studies.compare import METRICS
-
-    lines: list[str] = []
-    if (out / "full.json").exists():
-        full = json.loads((out / "full.json").read_text())
-        for scen, r in full.items():
-            rows = r["rows"]
-            lines += [
-                f"### {scen} ({SEA_STATES.get(scen, '')}), Table 4.4 style",
-                "",
-                "| Parameter | " + " | ".join(x["variant"] for x in rows) + " | Unit |",
-                "|---|" + "---|" * (len(rows) + 1),
-            ]
-            for key, label, unit in METRICS:
-                lines.append(
-                    f"| {label} | " + " | ".join(_f(x[key]) for x in rows) + f" | {unit} |"
-                )
-            for key, label, unit, fmt in EXTRA_ROWS:
-                lines.append(
-                    f"| {label} | " + " | ".join(_f(x.get(key), fmt) for x in rows) + f" | {unit} |"
-                )
-            lines.append("")
-            lines += [
-                f"### {scen}: standard deviation by frequency band",
-                "",
-                "| signal | band [rad/s] | " + " | ".join(x["variant"] for x in rows) + " | unit |",
-                "|---|---|" + "---|" * (len(rows) + 1),
-            ]
-            for sig in ("surge", "sway", "roll", "pitch", "X demand", "X delivered", "Y demand"):
-                for band in BANDS:
-                    vals = [r["bands"][x["variant"]].get(sig, {}).get(band) for x in rows]
-                    unit = next(
-                        (
-                            r["bands"][x["variant"]][sig]["unit"]
-                            for x in rows
-                            if sig in r["bands"][x["variant"]]
-                        ),
-                        "",
-                    )
-                    lines.append(
-                        f"| {sig} | {band} | "
-                        + " | ".join(_f(v, "{:.3g}") for v in vals)
-                        + f" | {unit} |"
-                    )
-            lines.append("")
-    if (out / "model.json").exists():
-        m = json.loads((out / "model.json").read_text())
-        names = list(m)
-        lines += [
-            "### model-tank-rpd (1:100, 1080 s = 3 h full scale)",
-            "",
-            "| quantity | " + " | ".join(names) + " | unit |",
-            "|---|" + "---|" * (len(names) + 1),
-        ]
-        for key, label, unit, fmt in (
-            ("roll_band_std", "roll std, 1.0-2.5 rad/s", "deg", "{:.4f}"),
-            ("pitch_band_std", "pitch std, 1.0-2.5 rad/s", "deg", "{:.4f}"),
-            ("roll_std", "roll std, all", "deg", "{:.3f}"),
-            ("pitch_std", "pitch std, all", "deg", "{:.3f}"),
-            ("roll_rate_gain", "rate estimate gain at w_n (roll)", "-", "{:.2f}"),
-            ("roll_rate_lag_deg", "rate estimate lag at w_n (roll)", "deg", "{:.0f}"),
-            ("pitch_rate_lag_deg", "rate estimate lag at w_n (pitch)", "deg", "{:.0f}"),
-            ("roll_thruster_gain", "thruster chain gain at w_n (sway)", "-", "{:.2f}"),
-            ("roll_thruster_lag_deg", "thruster chain lag at w_n (sway)", "deg", "{:.0f}"),
-            ("roll_added_damping_estimate", "added roll damping, 0.2 gain cos(lag)", "-", "{:.3f}"),
-            (
-                "pitch_added_damping_estimate",
-                "added pitch damping, 0.2 gain cos(lag)",
-                "-",
-                "{:.3f}",
-            ),
-            ("Y_demand_std_N", "sway demand std", "N", "{:.2f}"),
-            ("Y_delivered_std_N", "sway thrust delivered std", "N", "{:.2f}"),
-        ):
-            lines.append(
-                f"| {label} | " + " | ".join(_f(m[n].get(key), fmt) for n in names) + f" | {unit} |"
+    Raises
+    ------
+    ValueError
+        An unknown part or variant name (before anything runs).
+    """
+    parts = list(parts)
+    bad = sorted(set(parts) - set(PARTS))
+    if bad:
+        raise ValueError(f"parts {bad}: allowed {list(PARTS)}")
+    names = None if variants is None else list(variants)
+    if names is not None:
+        unknown = sorted(set(names) - set(FULL_VARIANTS) - set(MODEL_VARIANTS))
+        if unknown:
+            raise ValueError(
+                f"variants {unknown}: allowed {sorted(set(FULL_VARIANTS) | set(MODEL_VARIANTS))}"
             )
-        lines.append("")
-    if (out / "stability.json").exists():
-        st = json.loads((out / "stability.json").read_text())
-        d = st["default"]
-        lines += [
-            "### default: closed-loop modes (linear, true states)",
-            "",
-            "| mode | eigenvalue [1/s] | damping ratio | natural period [s] | "
-            "without RPD: damping ratio |",
-            "|---|---|---|---|---|",
-        ]
-        z0 = {x["name"]: x["damping_ratio"] for x in d["modes_without_rpd"]}
-        for x in d["modes"]:
-            lines.append(
-                f"| {x['name']} | {x['real']:.5f} {x['imag']:+.5f}j | "
-                f"{x['damping_ratio']:.4f} | {x['natural_period_s']:.1f} | "
-                f"{_f(z0.get(x['name']), '{:.4f}')} |"
-            )
-        lines += [
-            "",
-            "| gain | design value [N s/rad] | damping sign | d zeta / d gain "
-            "[per N s/rad] | unstable at [N s/rad] |",
-            "|---|---|---|---|---|",
-        ]
-        for g in ("d_yp", "d_xq"):
-            v = d["rpd"][g]
-            lines.append(
-                f"| {g} ({v['mode']}) | {d['gains'][g]:.3g} | "
-                f"{'+' if v['damping_sign'] > 0 else '-'} | "
-                f"{v['dzeta_per_gain']:.3g} | {v['destabilising_gain']:.3g} |"
-            )
-        lines.append("")
-        mv = st["model"]["verdicts"]
-        lines += [
-            "### model-tank-rpd: linear verdict with the rate signal's gain and lag",
-            "",
-            "| rate signal | dof | gain | lag [deg] | zeta without RPD | zeta with "
-            "RPD | stable | estimate 0.2 gain cos(lag) |",
-            "|---|---|---|---|---|---|---|---|",
-        ]
-        for label, v in mv.items():
-            for dof, e in v.items():
-                lines.append(
-                    f"| {label} | {dof} | {e['gain']:.2f} | {e['lag_deg']:.0f} | "
-                    f"{e['zeta_without_rpd']:.3f} | {e['zeta_with_rpd']:.3f} | "
-                    f"{'yes' if e['stable_with_rpd'] else 'NO'} | "
-                    f"{e['added_damping_estimate']:.3f} |"
-                )
-        lines.append("")
-    path = out / "tables.md"
-    path.write_text("\n".join(lines))
-    return path
-
-
-def write_document(docs: Path, tables_md: Path) -> Path:
-    """``docs/closed-loop-study.md``: the prose of ``studies/closed-loop-study.md.j2`` with the
-    tables of ``tables.md`` filled in (Jinja2)."""
-    sections = table_sections(tables_md.read_text())
-
-    def table(heading: str, k: int = 0) -> str:
-        return sections[heading][k]
-
-    path = docs / "closed-loop-study.md"
-    path.write_text(render_template(Path(__file__).parent, "closed-loop-study.md.j2", table=table))
-    return path
-
-
-def main(argv=None) -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", default="docs", help="documentation folder (figures go below it)")
-    ap.add_argument(
-        "--parts",
-        default="full,model,stability",
-        help="comma-separated: full, model, stability (none: tables only)",
-    )
-    ap.add_argument("--jobs", type=int, default=2, help="parallel runs")
-    ap.add_argument(
-        "--duration",
-        type=float,
-        default=None,
-        help="override every run's duration [s] (at the run's scale)",
-    )
-    a = ap.parse_args(argv)
-    out = Path(a.out) / "figures" / "closed-loop"
+    out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    parts = a.parts.split(",")
     if "full" in parts:
-        part_full(out, a.jobs, a.duration)
-    model_rows = None
+        full = None if names is None else [n for n in names if n in FULL_VARIANTS]
+        part_full(out, jobs, duration, full)
     if "model" in parts:
-        model_rows = part_model(out, a.jobs, a.duration)
-    elif (out / "model.json").exists():
-        model_rows = json.loads((out / "model.json").read_text())
+        model = None if names is None else [n for n in names if n in MODEL_VARIANTS]
+        part_model(out, jobs, duration, model)
     if "stability" in parts:
-        part_stability(out, model_rows)
-    tables = write_tables(out)
-    print(f"tables: {tables}")
-    print(f"document: {write_document(Path(a.out), tables)}")
-
-
-if __name__ == "__main__":
-    main()
+        path = out / "model.json"
+        part_stability(out, json.loads(path.read_text()) if path.exists() else None)
