@@ -99,6 +99,9 @@ def test_command_line_writes_checks_and_refuses(tmp_path):
     assert "+# A study of 3 runs" in r.output and page.read_text().startswith("# A study of 2")
     r = run(app, ["render", nb, "-o", str(page), "--set", "NN=1"])
     assert r.exit_code == 2 and "NN is not set" in _text(r) and "allowed: N, SCALE" in _text(r)
+    (tmp_path / "bad.md").write_text(NOTEBOOK.replace("{{ n }} rows", "{{ m }} rows"))
+    r = run(app, ["render", str(tmp_path / "bad.md"), "-o", str(page)])
+    assert r.exit_code == 1 and "cell 6 (Markdown): 'm' is undefined" in _text(r)
     r = run(app, ["render", str(tmp_path / "none.md"), "-o", str(page)])
     assert r.exit_code == 2 and "none.md: no such notebook" in _text(r)
 

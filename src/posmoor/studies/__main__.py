@@ -77,6 +77,9 @@ def render(
         if parameters and "parameters cell" in str(err):
             raise typer.BadParameter(str(err), param_hint="--set") from None
         raise
+    except RuntimeError as err:  # the prose names a number the code did not make
+        typer.echo(f"error: {err}", err=True)
+        raise typer.Exit(1) from None
     if check:
         old = out.read_text(encoding="utf-8") if out.is_file() else ""
         if old != page:
