@@ -33,6 +33,9 @@ from posmoor.scenario.loader import load_scenario
 from posmoor.simulation.engine import Simulation
 
 HARSH = ["waves.hs=9.5", "waves.tp=13.5", "wind.speed=25.0", "current.speed=0.8"]
+#: A second harsh sea for the out-of-sample fault-free check (leeward: seas not used in the
+#: design): shorter, steeper waves, less wind
+HARSH8 = ["waves.hs=8.0", "waves.tp=11.5", "wind.speed=22.0", "current.speed=0.7"]
 SEAS = {  # name -> (seed, overrides)
     "thesis Hs 5 m": (31, []),
     "Hs 7 m": (32, ["waves.hs=7.0", "waves.tp=11.0", "wind.speed=20.0", "current.speed=0.6"]),
@@ -121,19 +124,24 @@ def breaks(out: Path) -> None:
 #: Signals kept by ``record``: the residual detector is a function of eta_hat and bias_hat
 #: alone, so any detector can be replayed on them offline (``replay``)
 KEEP = ("eta", "nu", "eta_hat", "bias_hat", "env_load_residual", "line_break_statistic")
+#: Kept as well where the run has them (records made from the leeward session on)
+KEEP_MORE = ("nu_hat", "tau_thrusters")
 #: The in-run detector made inert (a threshold for one false alarm in 1e12 s per line): no
 #: detection, so no recovery and no supervisor rule acts, and the record up to any detector's
 #: first alarm is what that detector would have seen in its own run
 INERT = "detection.line_break_residual.mean_time_between_false_alarms=1e12"
 
 
-def record(out: Path, what: str, seeds: tuple[int, ...] = (42, 43)) -> None:
+def record(
+    out: Path, what: str, seeds: tuple[int, ...] = (42, 43), duration: float = 39600.0
+) -> None:
     """Record eta_hat and bias_hat at 1 s of the break runs (``breaks``, no load cells) or of
-    fault-free harsh weather (``faultfree``: seeds 42, 43 or those given, 11 h each), one
-    NetCDF per run."""
+    fault-free harsh weather (``faultfree``: seeds 42, 43 or those given, 11 h each or
+    ``duration`` [s]; ``faultfree-hs8``: the second harsh sea), one NetCDF per run."""
     out.mkdir(parents=True, exist_ok=True)
-    if what == "faultfree":
-        cases = [(f"ff{seed}", seed, 39600.0, ["mooring.failures=[]", *HARSH]) for seed in seeds]
+    if what in ("faultfree", "faultfree-hs8"):
+        sea, tag = (HARSH, "ff") if what == "faultfree" else (HARSH8, "ff8-")
+        cases = [(f"{tag}{seed}", seed, duration, ["mooring.failures=[]", *sea]) for seed in seeds]
     else:
         cases = [
             (f"break-{seed}-{line}", seed, BREAK_AT + 200.0,
@@ -149,7 +157,8 @@ def record(out: Path, what: str, seeds: tuple[int, ...] = (42, 43)) -> None:
             [f"duration={duration}", f"seed={seed}", "output.interval=1.0", INERT, *ov],
         )
         ds = Simulation(sc).run().dataset
-        ds[list(KEEP)].to_netcdf(path.with_suffix(".tmp"), engine="h5netcdf")
+        keep = list(KEEP) + [v for v in KEEP_MORE if v in ds]
+        ds[keep].to_netcdf(path.with_suffix(".tmp"), engine="h5netcdf")
         path.with_suffix(".tmp").rename(path)
         print(name, flush=True)
 
@@ -175,10 +184,25 @@ WHITENED_SEED41 = {
     "noise_std": [2.0e6, 2.8e5, 2.0e6],
     "noise_correlation": [0.0, 0.0, 0.7],
 }
+#: The lag-matched whitened detector (leeward): the mooring model's load through the
+#: observer's bias lag (``model_lag``, 3 stages of 7 s: the bias's measured step response,
+#: 38 % of a break's load after 10-20 s and 77 % after 20-30 s; 7 s gave the least yaw
+#: residual over the 46 fault-free hours of ff41-ff45, 0.45-0.51 MN m at 10 s against
+#: 0.68-0.80 unlagged, and cut its largest 10 s mean from 5-20 to 2.8-3.8 MN m). The yaw
+#: transients gone, no extra yaw margin: ``noise_std`` is the largest 160 s horizon std of
+#: ff41-ff45 with this lag ([1.35, 0.30, 1.62] MN / MN m) x 1.1; YN correlation 0.78-0.83
+LAGGED = {
+    "sample_time": 10.0,
+    "noise_std": [1.5e6, 3.3e5, 1.8e6],
+    "noise_correlation": [0.0, 0.0, 0.8],
+    "model_lag": [7.0, 7.0, 7.0],
+    "model_lag_order": 3,
+}
 SETTINGS = {
     "diagonal (scenario)": {},
     "whitened": WHITENED,
     "whitened, seed 41 calibration": WHITENED_SEED41,
+    "lag-matched whitened": LAGGED,
 }
 
 
@@ -206,21 +230,34 @@ def _replay(sc, plant, path: Path, update: dict):
 
 
 def replays(out: Path, rec: Path) -> None:
-    """Replay both detector settings on the recorded runs (``record``): ``replay.jsonl``."""
+    """Replay every detector setting on the recorded runs (``record``), appended to
+    ``replay.jsonl`` (a (record, setting) pair already there is skipped)."""
     sc, plant = _plant()
+    done = {(r["record"], r["setting"]) for r in _done(out / "replay.jsonl")}
     rows = []
+
+    def keep(row: dict) -> None:
+        with (out / "replay.jsonl").open("a") as f:
+            f.write(json.dumps(row) + "\n")
+        print(row, flush=True)
+
     for path in sorted(rec.glob("ff*.nc")):
         for name, upd in SETTINGS.items():
+            if (path.stem, name) in done:
+                continue
             ds, cfg, ev, st, t = _replay(sc, plant, path, upd)
             watched = float(t[-1] - cfg.start_time - cfg.warmup)
             rows.append({"record": path.stem, "setting": name, "watched_s": watched,
+                         "sea": "Hs 8 m" if path.stem.startswith("ff8-") else "harsh Hs 9.5 m",
                          "alarms": [(e.time, e.message) for e in ev],
                          "max_statistic": float(np.nanmax(st))})  # fmt: skip
-            print(rows[-1], flush=True)
+            keep(rows[-1])
     for path in sorted(rec.glob("break-*.nc")):
         seed, line = (int(x) for x in path.stem.split("-")[1:])
         sea = next(k for k, v in SEAS.items() if v[0] == seed)
         for name, upd in SETTINGS.items():
+            if (path.stem, name) in done:
+                continue
             ds, cfg, ev, st, t = _replay(sc, plant, path, upd)
             det = [e.time for e in ev if e.kind in ("detection", "alarm")]
             iso = [e for e in ev if e.kind == "alarm"]
@@ -232,8 +269,7 @@ def replays(out: Path, rec: Path) -> None:
                 "isolated": iso[0].component if iso else None,
                 "ambiguous": bool(iso and iso[0].values.get("ambiguous")),
             })  # fmt: skip
-            print(rows[-1], flush=True)
-    (out / "replay.jsonl").write_text("".join(json.dumps(r) + "\n" for r in rows))
+            keep(rows[-1])
 
 
 def bound(out: Path, rec: Path) -> None:
@@ -315,7 +351,10 @@ def main() -> None:
     elif what == "breaks":
         breaks(out)
     elif what == "record":
-        record(out, sys.argv[3], tuple(int(x) for x in sys.argv[4:]) or (42, 43))
+        opt = [x for x in sys.argv[4:] if x.startswith("--duration=")]
+        seeds = tuple(int(x) for x in sys.argv[4:] if not x.startswith("--"))
+        dur = float(opt[0].split("=")[1]) if opt else 39600.0
+        record(out, sys.argv[3], seeds or (42, 43), dur)
     elif what == "replay":
         replays(out, Path(sys.argv[3]))
     elif what == "bound":

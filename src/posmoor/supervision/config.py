@@ -390,9 +390,29 @@ class ModelResidualLineBreakConfig(ResidualLineBreakConfig):
         le=1e6,
         description="Time constant of the slow baseline the residual is taken against [s]",
     )
+    model_lag: list[float] | None = Field(
+        None,
+        min_length=3,
+        max_length=3,
+        description="Time constants [X, Y, N] [s], each >= 0 and at most 120 s, of the "
+        "lag applied to the mooring model's load before it is taken from the observer's "
+        "bias (model_lag_order first-order stages each): the bias follows a change of the "
+        "lines' load with the observer's lag, so an unlagged model leaves that lag times the "
+        "rate of change in the residual at fast, large excursions (leeward, "
+        "docs/supervision.md); null: no lag",
+    )
+    model_lag_order: int = Field(
+        2, ge=1, le=6, description="Number of first-order stages of model_lag [-], 1 to 6"
+    )
 
     @model_validator(mode="after")
     def _check_interval(self) -> ModelResidualLineBreakConfig:
+        lag = self.model_lag
+        if lag is not None and any(not 0.0 <= x <= 120.0 for x in lag):
+            raise ValueError(
+                f"model_lag = {lag} s: each time constant [X, Y, N] must lie in [0, 120] s "
+                "(the observer's bias lag is tens of seconds); null for no lag"
+            )
         if self.update_interval > self.sample_time:
             raise ValueError(
                 f"update_interval = {self.update_interval} s is longer than sample_time = "

@@ -169,6 +169,7 @@ class ResidualLineBreakBlock:
         "_run_sum",
         "_last",
         "_hv",
+        "_lag",
     )
 
     def __init__(self, config: ModelResidualLineBreakConfig, system, G_mo: Array):
@@ -221,6 +222,14 @@ class ResidualLineBreakBlock:
         self._sum = np.zeros(3)
         self._run_sum = np.zeros(3)
         self._last = np.full(3, np.nan)
+        # the model_lag stages (NaN: started at the first evaluation)
+        self._lag = np.full((self.config.model_lag_order, 3), np.nan)
+        lag = self.config.model_lag
+        self._lag_a = (
+            None
+            if lag is None
+            else np.array([1.0 - math.exp(-self.sample_time / x) if x > 0 else 1.0 for x in lag])
+        )
         self.events = []
         self.det: ResidualLineBreakDetector | None = None
         bus["env_load_residual"] = self._last
@@ -261,6 +270,20 @@ class ResidualLineBreakBlock:
         t_det = np.nan if d._t_detect is None else d._t_detect
         self._scal[:] = (d._t_last, d._k, t_det, d._m, d._run_m)
 
+    def _lagged_model(self, eta: Array, f: Array) -> Array:
+        """``model_lag``: the model's load ``G_mo eta_hat + sum_i F_i(eta_hat)`` through the
+        stages of the observer's bias lag (first-order each, exact for a load held over the
+        update interval). [N, N, N m]"""
+        m = np.array([self.G_mo[i] @ eta for i in _H]) + np.sum(f, axis=0)
+        y = self._lag
+        if np.isnan(y[0, 0]):
+            y[:] = m
+        a = self._lag_a
+        for j in range(y.shape[0]):
+            y[j] += a * (m - y[j])
+            m = y[j]
+        return y[-1]
+
     def _design_thresholds(self, forces: Array) -> None:
         """h per line for the target rate, from the signatures at the present position."""
         probe = ResidualLineBreakDetector(self.config, forces)
@@ -275,7 +298,10 @@ class ResidualLineBreakBlock:
         if not (np.all(np.isfinite(eta)) and np.all(np.isfinite(b))):
             return
         f = self.model.loads(eta, self._active > 0.5)
-        self._acc += environmental_residual(b, eta, self.G_mo, f)
+        if self._lag_a is None:
+            self._acc += environmental_residual(b, eta, self.G_mo, f)
+        else:
+            self._acc += b[list(_H)] - self._lagged_model(eta, f)
         self._acc_f += f
         self._count[0] += 1.0
         # one detector sample per sample_time window (counted from start_time)
