@@ -95,12 +95,25 @@ def test_recovery_pays_worst_remaining_line_and_offset_lower():
     assert t_w < 0.95 * t_n
 
 
+#: the lag-matched whitened setting (studies/line_break_detection.py LAGGED): its model_lag
+#: stages are state too
+LAGGED = [
+    "detection.line_break_residual.sample_time=10.0",
+    "detection.line_break_residual.noise_std=[1.5e6, 3.3e5, 1.8e6]",
+    "detection.line_break_residual.noise_correlation=[0.0, 0.0, 0.8]",
+    "detection.line_break_residual.model_lag=[7.0, 7.0, 7.0]",
+    "detection.line_break_residual.model_lag_order=3",
+]
+
+
 @pytest.mark.slow
-def test_detection_isolation_and_recovery_resume(tmp_path):
+@pytest.mark.parametrize("setting", [[], LAGGED], ids=["diagonal", "lag-matched"])
+def test_detection_isolation_and_recovery_resume(tmp_path, setting):
     """Stopped just after the detection and resumed: the window sums, CUSUM, change-time sums,
-    the catenary warm start and the recovery's removed lines cross the checkpoint; the
-    results equal the uninterrupted run's bit for bit. (Short start-up and warm-up; without
-    the supervisor: the hybrid controller does not resume yet, see docs/supervision.md.)"""
+    the catenary warm start, the model lag's stages and the recovery's removed lines cross
+    the checkpoint; the results equal the uninterrupted run's bit for bit. (Short start-up and
+    warm-up; without the supervisor: the hybrid controller does not resume yet, see
+    docs/supervision.md.)"""
     from posmoor import __version__
     from posmoor.simulation.checkpoint import CheckpointWriter, read_manifest
 
@@ -113,19 +126,23 @@ def test_detection_isolation_and_recovery_resume(tmp_path):
             "supervisor=null",
             "detection.line_break_residual.start_time=200",
             "detection.line_break_residual.warmup=200",
+            *setting,
         ],
     )
     ref = Simulation(sc).run()
     ev = json.loads(ref.dataset.attrs["events"])
     t_det = next(t for t, m in ev if m.startswith("detection"))
     t_rec = next(t for t, m in ev if m.startswith("recovery"))
-    progress, stop = stop_past(t_det + 1.0)
+    # between the detection and the recovery; when the isolation named the line at the
+    # detection's own sample (the lag-matched setting), within that last window before it
+    split = t_rec - t_det > 2.0
+    progress, stop = stop_past(t_det + 1.0 if split else t_det - 5.0)
     part = Simulation(sc).run(
         checkpoint=CheckpointWriter(tmp_path, sc, __version__), progress=progress, stop=stop
     )
     assert not part.completed
     man = read_manifest(tmp_path)
-    assert t_det < man["time_s"] <= t_rec
+    assert (t_det < man["time_s"] <= t_rec) if split else (t_det - 10.0 < man["time_s"] < t_det)
     res = Simulation(sc).run(
         checkpoint=CheckpointWriter(tmp_path, sc, __version__, man), resume_from=tmp_path
     )
