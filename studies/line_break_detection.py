@@ -7,6 +7,8 @@ Usage (one background run each, results appended as JSON lines, so a rerun skips
     PYTHONPATH=src nice python3 studies/line_break_detection.py breaks OUT_DIR
     PYTHONPATH=src python3 studies/line_break_detection.py plot OUT_DIR
     PYTHONPATH=src nice python3 studies/line_break_detection.py record REC_DIR breaks|faultfree
+    PYTHONPATH=src nice python3 studies/line_break_detection.py record REC_DIR faultfree-hs8 \
+        SEEDS... [--duration=S]
     PYTHONPATH=src python3 studies/line_break_detection.py replay OUT_DIR REC_DIR
     PYTHONPATH=src python3 studies/line_break_detection.py bound OUT_DIR REC_DIR
 
@@ -16,9 +18,13 @@ cells; counts detections and alarms and keeps the largest statistic. ``breaks``:
 detector (``fault-line-break``) and once with load cells (``fault-line-break-loadcells``).
 ``plot`` writes ``docs/figures/line-break-delays.png``. ``record`` keeps eta_hat and bias_hat
 of the break runs (no load cells) and of 2 x 11 h of fault-free harsh weather with the in-run
-detector inert (NetCDF, not committed); ``replay`` runs the diagonal and the whitened
-detector over them (``replay.jsonl``), ``bound`` gives each line's signal-to-noise and
-Lorden's delay bound (``bound.json``).
+detector inert (NetCDF, not committed; ``faultfree-hs8`` the second harsh sea, Hs 8 m);
+``replay`` runs every detector setting of ``SETTINGS`` (the diagonal, the two whitened and
+the lag-matched whitened) over them (appended to ``replay.jsonl``), ``bound`` gives each
+line's signal-to-noise and Lorden's delay bound (``bound.json``). The leeward session's
+records: the design set ff41-ff45 and the 24 breaks (fdi-line2), then, after the
+lag-matched setting was fixed, the fresh ff46 (harsh, 11 h), ff47 (harsh, 3.7 h:
+``--duration=13200``) and ff8-48 (Hs 8 m, 11 h).
 """
 
 from __future__ import annotations
