@@ -31,6 +31,18 @@ product:
         dwell_time: 600.0
         damping_gain: 0.3        # [-] 0.3 K_d: full K_d peaks at 19 MW in this sea (trial)
         transfer_rate: [2.0e5, 2.0e5, 2.0e7]
+        # Power peaks (docs/supervision.md, Fuel and wear): positioning no longer pulls the rig
+        # to the setpoint (there the thrusters carried the whole mean load and peaked at 100 %
+        # of installed); it starts at the estimate and holds the rig's mean position, where the
+        # lines hold the mean load. A 0.3 MN thrust bias towards the setpoint keeps the small
+        # damping demand from reversing (reversals sent the azimuths round and the allocation
+        # answered with opposing thrusts: 30-57 % peaks in damping). The power management
+        # limit keeps the demand's steady power below 30 % of installed: the allocation and
+        # the thruster dynamics deliver up to 1.4 times that estimate (criterion: 50 %).
+        positioning_reference: mean-position
+        mean_position_time_constant: 600.0   # [s]
+        thrust_bias: 3.0e5       # [N]
+        power_limit: 0.3         # [-] of the 32 MW installed
         rules:
           - {signal: mean_env_load, comparison: ">", threshold: 3.0e5, hysteresis: 1.0e5, mode: damping}
           - {signal: offset, comparison: ">", threshold: 15.0, hysteresis: 5.0, mode: positioning}

@@ -239,6 +239,8 @@ def report(
     res = {"plan": ex.plan.name, "cases": rows, "summary": _summary(rows)}
     if part == "storm":
         res["claim"] = storm_claim(rows)
+    if part == "fuel":
+        _fuel_figure(ex, store, reuse, installed, out / "figures" / "supervision")
     path = out / "figures" / "supervision" / f"{ex.plan.name}.json"
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps(res, indent=1))
@@ -421,6 +423,60 @@ def _storm_figure(ds: xr.Dataset, path: Path) -> None:
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
+#: the fuel study's seed shown as a time series (the one whose peak reached 100 % before the
+#: bumpless, power-limited positioning)
+FUEL_FIGURE_SEED = 3
+
+
+def _fuel_figure(ex, store: Path, reuse: Path | None, installed: float, out: Path) -> None:
+    """Mode, offset, thruster power and demand of one hybrid seed of the fuel plan over 3 h,
+    with the watch circle, the positioning rule, the 50 % power criterion and the power limit
+    (``hybrid-fuel-seed<N>.png``)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    label = f"seed={FUEL_FIGURE_SEED} mode=hybrid"
+    case = next((c for c in ex.cases if c.label == label), None)
+    if case is None:
+        return
+    ts = store / "cases" / f"{case.hash}.ts.nc"
+    if not ts.exists():
+        ts = _reused_record(reuse, ex.plan.name, label) or ts
+    if not ts.exists():
+        return
+    with xr.open_dataset(ts, engine="h5netcdf") as ds:
+        ds = ds.load()
+    t = ds.time.values / 3600.0
+    eta = ds.eta.values
+    p = np.clip(np.nan_to_num(ds["power"].values), 0.0, None).sum(axis=1)
+    dem = ds.tau_demand.values
+    fig, ax = plt.subplots(4, 1, figsize=(8, 8.5), sharex=True)
+    ax[0].step(t, ds["mode"].values, where="post")
+    ax[0].set_yticks(range(3), MODE_NAMES[:3])
+    ax[1].plot(t, np.hypot(eta[:, 0], eta[:, 1]), lw=0.5)
+    ax[1].axhline(20.0, c="r", lw=1, label="watch circle 20 m")
+    ax[1].axhline(15.0, c="k", ls=":", lw=1, label="positioning rule 15 m")
+    ax[1].set_ylabel("offset [m]")
+    ax[1].legend(fontsize=7, loc="upper right")
+    ax[2].plot(t, 100.0 * p / installed, lw=0.5)
+    ax[2].axhline(50.0, c="r", lw=1, label="criterion 50 %")
+    share = case.scenario.supervisor.power_limit
+    if share is not None:
+        ax[2].axhline(100.0 * share, c="k", ls=":", lw=1, label="power limit (demand)")
+    ax[2].set_ylabel("thruster power [% inst.]")
+    ax[2].legend(fontsize=7, loc="upper right")
+    ax[3].plot(t, np.hypot(dem[:, 0], dem[:, 1]) / 1e6, lw=0.5)
+    ax[3].set_ylabel("|X, Y| demand [MN]")
+    ax[3].set_xlabel("time [h]")
+    fig.suptitle(f"hybrid-fuel, seed {FUEL_FIGURE_SEED}: the supervisor in the thesis-study sea")
+    fig.tight_layout()
+    out.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out / f"hybrid-fuel-seed{FUEL_FIGURE_SEED}.png", dpi=90)
     plt.close(fig)
 
 

@@ -42,6 +42,39 @@ starts that PID's integrator where the demand at rest equals the thrust being de
 reliability sets the law's load estimate so its demand equals the last one: the thrusters
 keep carrying the mean load across the switch instead of dropping it and taking it up again.
 
+**Positioning from the mean position (opt-in, ``supervisor.positioning_reference:
+mean-position``).** Positioning entered from passive or damping does not take the rig back to
+the scenario's setpoint: a PID started there sees the whole excursion as error, and once the
+rig is back at the setpoint the thrusters carry the whole mean environmental load and fight
+every slow-drift swing with it (in the thesis-study sea that peaked at 100 % of the installed
+power, docs/supervision.md). Instead the controller low-passes the position estimate
+(``mean_position_time_constant``, first order, updated in every mode): in passive and damping,
+which add no mean thrust, that is the rig's mean position, where the lines hold the mean load.
+At the switch the PID's reference starts at rest at the present estimate (so the proportional
+part starts at zero and the integrator at zero) and moves to that mean position, frozen at the
+switch, through a copy of the scenario's reference model (thesis eq. 3.51-3.52, its periods
+and speed and acceleration limits). The thrusters then add stiffness and damping against the
+slow-drift swings without taking the mean load off the lines. Heading keeps the scenario's
+reference. Positioning entered from a thrusting mode (dp-assist, reliability) keeps the
+scenario's reference and the load hand-over above.
+
+**Thrust bias (opt-in, ``supervisor.thrust_bias``).** Damping and positioning from the mean
+position ask for little thrust whose direction turns with the slow velocity; a small demand
+that reverses sends the azimuths round, and while they turn the allocation meets it with large
+opposing thrusts (measured in the thesis-study sea: 1.5-3 MN of commanded thrust for
+0.04-0.7 MN of demand, 30-57 % of installed power for a few seconds). A constant thrust of
+``thrust_bias`` newtons from the rig's mean position towards the setpoint (in body axes) is
+added to those demands, as DP systems bias their thrusters at low load, so the demand keeps
+its direction and the azimuths stay aligned; the bias takes that much of the mean load off the
+lines (it costs fuel: about 0.6 MW for 0.3 MN on CyberRig I's eight units).
+
+**Power limit (opt-in, ``supervisor.power_limit``).** As a power management system does, the
+[X, Y, N] demand of every mode is scaled down (direction kept) so that its steady thruster
+power, :class:`posmoor.thrusters.power.PowerLimit`, stays at most ``power_limit`` times the
+installed power; the limit is applied to the mode's demand before the bumpless transfer and
+to the transfer's output (a rate-bounded path between two demands inside the limit can leave
+it), so the commanded demand never exceeds it.
+
 **Stability across switches (dwell time).** Each mode's closed loop is exponentially stable on
 its own: passive and damping are the moored rig (stable through its line stiffness and
 hydrodynamic damping) with added damping; positioning and dp-assist are PID loops designed
@@ -64,9 +97,11 @@ from __future__ import annotations
 import numpy as np
 
 from posmoor.control.pid import H
+from posmoor.guidance.reference_model import ReferenceModel
 from posmoor.signals import Bus, Port
 from posmoor.supervision.config import MODES, SupervisorConfig
 from posmoor.supervision.supervisor import BumplessTransfer
+from posmoor.thrusters.power import PowerLimit
 from posmoor.vessel.kinematics import Rpsi
 
 _H = list(H)
@@ -89,13 +124,27 @@ class HybridController:
         The reliability law; None: no rule may ask for reliability.
     dp_assist : PositionMooringController, optional
         The dp-assist law (own gains); None: no rule may ask for dp-assist.
+    power_limit : PowerLimit, optional
+        The power management limit on the demand (module docstring); None: no limit.
+    reference_model : ReferenceModel, optional
+        A copy of the scenario's reference model, run by this controller for positioning from
+        the mean position (``supervisor.positioning_reference: mean-position``); None: the
+        positioning PID follows the scenario's reference.
     """
 
     name = "controller"
     #: its own state and the laws' (restored in place by run --resume)
-    STATE = ("_last_mode", "bt", "inner", "dp", "bs")
+    STATE = ("_last_mode", "bt", "inner", "dp", "bs", "_mean_pos", "_target", "_chase", "_ref")
 
-    def __init__(self, inner, config: SupervisorConfig, reliability=None, dp_assist=None):
+    def __init__(
+        self,
+        inner,
+        config: SupervisorConfig,
+        reliability=None,
+        dp_assist=None,
+        power_limit: PowerLimit | None = None,
+        reference_model: ReferenceModel | None = None,
+    ):
         self.inner = inner
         self.design = inner.design
         self.sample_time = inner.sample_time
@@ -115,6 +164,20 @@ class HybridController:
         self._B_pinv = np.linalg.pinv(self.B)  # tau_demand = B v -> v (B has full column rank)
         self.bt = BumplessTransfer(np.asarray(self.config.transfer_rate, dtype=float))
         self._last_mode = np.zeros(1)
+        self.limit = power_limit
+        self._ref = reference_model
+        # positioning from the mean position: the low-passed estimate [x, y, psi] [m, rad]
+        # (psi unused), the reference's target frozen at the switch, 1.0 while the own
+        # reference drives the PID, and the reference the PID reads (eta_d, nu_d)
+        self._mean_pos = np.full(3, np.nan)
+        self._target = np.zeros(3)
+        self._chase = np.zeros(1)
+        self._eta_ref = np.zeros(3)
+        self._nu_ref = np.zeros(3)
+        self._a_ref = np.zeros(3)
+        self._alpha = -np.expm1(-self.sample_time / config.mean_position_time_constant)
+        self.bias = float(config.thrust_bias)
+        self._track = self._ref is not None or self.bias > 0.0
 
     def reset(self, t0: float, bus: Bus) -> None:
         self.inner.reset(t0, bus)
@@ -125,12 +188,84 @@ class HybridController:
             bus["tau_demand"] = np.zeros(6)
         self.bt = BumplessTransfer(np.asarray(self.config.transfer_rate, dtype=float))
         self._last_mode = np.array([float(MODES.index(self.config.initial_mode))])
+        self._chase[0] = 0.0
+        eta = bus[self.inner.eta_input]
+        self._mean_pos[:] = eta[_H] if np.all(np.isfinite(eta[_H])) else np.nan
+        if self._ref is not None:
+            self._reset_reference(bus)
+
+    def _reset_reference(self, bus: Bus) -> None:
+        """Let the positioning PID read this controller's reference instead of the scenario's.
+
+        The PID reads its reference through the (eta_d, nu_d) entries of the input tuple its
+        reset built; they become this controller's arrays, which copy the scenario's
+        reference except while positioning runs from the mean position.
+        """
+        inner = self.inner
+        ins = getattr(inner, "_in", None)
+        if not (isinstance(ins, tuple) and len(ins) == 7 and np.shape(ins[2]) == (3,)):
+            raise RuntimeError(
+                "supervisor.positioning_reference = 'mean-position' needs the positioning "
+                "PID's input layout (eta, nu, eta_d, nu_d, rates, wind, residual)"
+            )
+        self._scn_ref = (ins[2], ins[3])
+        self._eta_ref[:] = ins[2]
+        self._nu_ref[:] = ins[3]
+        inner._in = (*ins[:2], self._eta_ref, self._nu_ref, *ins[4:])
+        self._ref._eta_r = self._target
+        self._ref._dst = (self._eta_ref, self._nu_ref, self._a_ref)
+
+    def _track_mean_position(self, bus: Bus) -> None:
+        """One step of the first-order low-pass of the position estimate (x, y)."""
+        eta = bus[self.inner.eta_input]
+        x = eta[_H]
+        if not np.all(np.isfinite(x[:2])):
+            return
+        m = self._mean_pos
+        if not np.all(np.isfinite(m[:2])):
+            m[:] = x
+        else:
+            m[:2] += self._alpha * (x[:2] - m[:2])
+            m[2] = x[2]
+
+    def _bias_force(self, bus: Bus) -> np.ndarray:
+        """The thrust bias [X, Y] in body axes: ``supervisor.thrust_bias`` from the mean
+        position towards the setpoint (zero within 0.5 m of it). [N]"""
+        d = self.inner.setpoint[:2] - self._mean_pos[:2]
+        r = float(np.hypot(d[0], d[1]))
+        psi = float(bus[self.inner.eta_input][5])
+        if not (r > 0.5 and np.isfinite(psi)):
+            return np.zeros(2)
+        return self.bias * (Rpsi(psi)[:2, :2].T @ (d / r))
+
+    def _start_reference(self, bus: Bus) -> None:
+        """Positioning from passive or damping: the reference at rest at the estimate, moving
+        to the mean position (module docstring)."""
+        eta = bus[self.inner.eta_input][_H]
+        m = self._mean_pos
+        if not (np.all(np.isfinite(eta)) and np.all(np.isfinite(m[:2]))):
+            self._chase[0] = 0.0
+            return
+        self._target[:2] = m[:2]
+        self._target[2] = self._scn_ref[0][2]
+        st = self._ref.state
+        st[0:3] = eta
+        st[3:6] = eta
+        st[6:9] = 0.0
+        self._ref.a_d[:] = 0.0
+        self._eta_ref[:] = eta
+        self._nu_ref[:] = 0.0
+        self._chase[0] = 1.0
 
     def _hand_over(self, mode: int, last: int, bus: Bus) -> None:
         """Start the new mode's law from the present state (module docstring)."""
         out = self.bt.output
+        if self._ref is not None:
+            self._chase[0] = 0.0
         if mode == POSITIONING and last not in THRUSTING:
             self.inner.pid_integral[:] = 0.0
+            if self._ref is not None:
+                self._start_reference(bus)
         elif mode in (POSITIONING, DP_ASSIST) and last in THRUSTING:
             law = self.inner if mode == POSITIONING else self.dp
             law.start_integral(bus[law.eta_input], self.B @ out)
@@ -154,9 +289,19 @@ class HybridController:
                 raise RuntimeError(f"mode {MODES[mode]} has no law in this scenario")
             bt.switch()
             self._hand_over(mode, last, bus)
+        if self._track:
+            self._track_mean_position(bus)
         if mode == POSITIONING:
+            if self._ref is not None:
+                if self._chase[0] == 1.0:
+                    self._ref.update(t, bus)  # writes self._eta_ref, self._nu_ref
+                else:
+                    self._eta_ref[:] = self._scn_ref[0]
+                    self._nu_ref[:] = self._scn_ref[1]
             self.inner.update(t, bus)
             demand = self._B_pinv @ bus["tau_demand"]
+            if self.bias > 0.0 and self._chase[0] == 1.0:
+                demand[:2] += self._bias_force(bus)
         elif mode == DP_ASSIST:
             self.dp.update(t, bus)
             demand = self._B_pinv @ bus["tau_demand"]
@@ -174,9 +319,17 @@ class HybridController:
             if mode == DAMPING:
                 nu = bus[self.inner.nu_input][_H]
                 demand = -self.Kd @ np.where(np.isfinite(nu), nu, 0.0)
+                if self.bias > 0.0:
+                    demand[:2] += self._bias_force(bus)
             else:
                 demand = np.zeros(3)
+        lim = self.limit
+        if lim is not None:
+            demand = lim.scale(demand)
         out = bt.step(t, demand)
+        if lim is not None and lim.power(out) > lim.limit:
+            out = lim.scale(out)
+            bt.output = out
         self._last_mode[0] = mode
         bus["tau_demand"] = self.B @ out
 
@@ -227,4 +380,32 @@ def hybrid_controller(inner, scenario, plant) -> HybridController:
     setpoint = np.array([ref.setpoint[0], ref.setpoint[1], np.deg2rad(ref.heading_deg)])
     wind = (scenario.wind.speed, float(np.deg2rad(scenario.wind.direction_deg)))
     dp = PositionMooringController(design, setpoint, plant.vessel.wind, scenario.air_density, wind)
-    return HybridController(inner, sup, reliability=bs, dp_assist=dp)
+    limit = None
+    if sup.power_limit is not None:
+        from posmoor.thrusters.rig import vessel_thrusters
+
+        try:
+            limit = PowerLimit(vessel_thrusters(plant.vessel), sup.power_limit)
+        except ValueError as e:
+            raise ValueError(
+                f"supervisor.power_limit = {sup.power_limit}: needs the rig's thruster data "
+                f"({e}); allowed: a vessel with extras.thrusters, or no power_limit"
+            ) from None
+    refm = None
+    if sup.positioning_reference == "mean-position":
+        # a copy of the scenario's reference model (control/blocks.py build_blocks), run by
+        # the hybrid controller itself from the position at the switch
+        axes = (ref.surge, ref.sway, ref.yaw)
+        refm = ReferenceModel(
+            setpoint,
+            [a.period for a in axes],
+            [a.damping_ratio for a in axes],
+            [a.filter_time for a in axes],
+            [ref.max_speed, ref.max_speed, np.deg2rad(ref.max_yaw_rate_deg)],
+            [ref.max_acceleration, ref.max_acceleration, np.deg2rad(ref.max_yaw_acceleration_deg)],
+            inner.sample_time,
+            position_input=inner.eta_input,
+        )
+    return HybridController(
+        inner, sup, reliability=bs, dp_assist=dp, power_limit=limit, reference_model=refm
+    )

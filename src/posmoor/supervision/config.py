@@ -149,6 +149,37 @@ class SupervisorConfig(_Model):
         description="Gains of the dp-assist mode's PID (periods [s], damping ratio, integral "
         "factor)",
     )
+    power_limit: float | None = Field(
+        None,
+        gt=0.0,
+        le=1.0,
+        description="Power-management limit of the hybrid controller as a share of the "
+        "installed thruster power [-], in (0, 1]: the [X, Y, N] demand is scaled down so that "
+        "its steady thruster power stays below it (posmoor.control.hybrid); null: no limit",
+    )
+    positioning_reference: Literal["scenario", "mean-position"] = Field(
+        "scenario",
+        description="Where positioning entered from passive or damping holds the rig: "
+        "'scenario' (the scenario's reference, eta_d) or 'mean-position' (a reference that "
+        "starts at the position estimate and moves to the rig's mean position, where the lines "
+        "hold the mean load)",
+    )
+    thrust_bias: float = Field(
+        0.0,
+        ge=0.0,
+        le=1e8,
+        description="Thrust bias [N], >= 0: a constant horizontal thrust from the rig's mean "
+        "position towards the setpoint added to the damping demand (and to positioning from "
+        "the mean position), so that a small demand does not reverse and the azimuths stay "
+        "aligned; 0: none",
+    )
+    mean_position_time_constant: float = Field(
+        600.0,
+        gt=0.0,
+        le=86400.0,
+        description="Time constant of the low-pass filter giving the rig's mean position for "
+        "positioning_reference 'mean-position' [s], in (0, 86400]",
+    )
 
     @model_validator(mode="after")
     def _check(self) -> SupervisorConfig:

@@ -5,6 +5,7 @@ Specific fuel oil consumption (SFOC) of the generator sets against their load sh
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import NamedTuple
 
 import numpy as np
@@ -145,3 +146,65 @@ def equal_share_power(tau: ArrayLike, unit: ThrusterData, n_thrusters: int) -> A
     t = np.asarray(tau, dtype=np.float64)
     share = np.hypot(t[:, 0], t[:, 1]) / int(n_thrusters)
     return int(n_thrusters) * propeller_power(share, unit)
+
+
+class PowerLimit:
+    """Power-management limit on a horizontal thrust demand [X, Y, N] (opt-in, issue 13).
+
+    A diesel-electric rig's power management system (PMS) keeps the thrusters' consumption
+    below the power it has made available by scaling the thrust demand down (thrust or power
+    limitation; Radan 2008, integrated control of marine electrical power systems, NTNU;
+    Sørensen 2011, a survey of DP control systems, Annu. Rev. Control 35). Here the
+    steady shaft power of a demand is estimated from its minimum-norm distribution over the
+    thrusters as free force vectors (the extended-thrust pseudo-inverse, each unit's
+    ``f_i = (f_x, f_y)`` from ``tau = A f``), each at the bollard ``|T|^(3/2)`` law of
+    :func:`~posmoor.thrusters.azimuth.propeller_power` (thesis eq. 2.28e-2.29):
+    ``P(tau) = sum_i c_i |f_i(tau)|^(3/2)``. Because ``f`` is linear in ``tau``, P is
+    homogeneous of degree 3/2, so ``s = min(1, (P_max / P(tau))^(2/3))`` gives
+    ``P(s tau) = min(P(tau), P_max)`` exactly: the demand keeps its direction and loses only
+    what exceeds the limit. Written here because no library models a rig's PMS limit; the
+    pseudo-inverse is NumPy's.
+
+    The estimate is the steady power of the best spread of the load (no thrust lost to
+    azimuth angles on their way, to interaction or to a shaft accelerating); the delivered
+    power of an allocator and the thruster dynamics can sit above it, so a limit is set with
+    a margin under the figure it must respect (the fuel study uses 0.40 for a 0.50 target).
+
+    Parameters
+    ----------
+    thrusters : sequence of ThrusterData
+        The rig's units (positions about CO in body axes [m], propeller data).
+    share : float
+        Limit as a share of the installed power (sum of ``max_power``), in (0, 1]. [-]
+    """
+
+    def __init__(self, thrusters: Sequence[ThrusterData], share: float):
+        units = list(thrusters)
+        if not units:
+            raise ValueError("power limit: the rig has no thrusters (allowed: >= 1 unit)")
+        if not 0.0 < float(share) <= 1.0:
+            raise ValueError(f"power_limit = {share!r}: must be in (0, 1] of installed power")
+        n = len(units)
+        a = np.zeros((3, 2 * n))
+        for i, u in enumerate(units):
+            x, y = float(u.position[0]), float(u.position[1])
+            a[0, 2 * i], a[1, 2 * i + 1] = 1.0, 1.0
+            a[2, 2 * i], a[2, 2 * i + 1] = -y, x  # N = x f_y - y f_x about CO
+        self._pinv = np.linalg.pinv(a)  # (2n, 3): tau -> minimum-norm unit forces
+        self._c = np.array([float(propeller_power(1.0, u)) for u in units])  # [W / N^1.5]
+        self.installed = float(sum(u.max_power for u in units))  # [W]
+        self.share = float(share)
+        self.limit = self.share * self.installed  # [W]
+
+    def power(self, tau: ArrayLike) -> float:
+        """Steady shaft power of the demand ``tau`` = [X, Y, N] (class docstring). [W]"""
+        f = (self._pinv @ np.asarray(tau, dtype=np.float64)).reshape(-1, 2)
+        return float(self._c @ np.hypot(f[:, 0], f[:, 1]) ** 1.5)
+
+    def scale(self, tau: ArrayLike) -> Array:
+        """``tau`` scaled down so that :meth:`power` is at most the limit. [N, N, N m]"""
+        t = np.asarray(tau, dtype=np.float64)
+        p = self.power(t)
+        if p <= self.limit:
+            return t.copy()
+        return np.asarray(t * (self.limit / p) ** (2.0 / 3.0), dtype=np.float64)
