@@ -57,22 +57,27 @@ def test_bad_power_settings_are_refused_with_the_field():
         load_scenario("thesis-study", ["supervisor={mean_position_time_constant: 0.0}"])
 
 
-@pytest.fixture(scope="module")
-def switched():
-    """Damping while the mean load comes in (the rig drifts 7-9 m off), then positioning from
-    a 3 m offset rule after the 100 s dwell, with a 10 % power limit; the mean position is
-    low-passed over 60 s so that it has settled by the switch."""
+def _scenario(extra=()):
     sup = (
         "supervisor={initial_mode: damping, default_mode: damping, dwell_time: 100, "
         "damping_gain: 0.3, positioning_reference: mean-position, "
         "mean_position_time_constant: 60.0, "
-        f"power_limit: {LIMIT}, rules: [{{signal: offset, comparison: '>', threshold: 3.0, "
+        f"thrust_bias: 3.0e5, power_limit: {LIMIT}, "
+        "rules: [{signal: offset, comparison: '>', threshold: 3.0, "
         "hysteresis: 1.0, mode: positioning}]}"
     )
-    sc = load_scenario(
+    return load_scenario(
         "thesis-study",
-        ["duration=240", "waves.n_components=64", "detection={offset: true}", sup],
+        ["duration=240", "waves.n_components=64", "detection={offset: true}", sup, *extra],
     )
+
+
+@pytest.fixture(scope="module")
+def switched():
+    """Damping while the mean load comes in (the rig drifts 7-9 m off), then positioning from
+    a 3 m offset rule after the 100 s dwell, with a 10 % power limit and a 0.3 MN thrust bias;
+    the mean position is low-passed over 60 s so that it has settled by the switch."""
+    sc = _scenario()
     sim = Simulation(sc)
     return sc, sim, sim.run().dataset
 
@@ -117,3 +122,27 @@ def test_demand_power_stays_below_the_limit(switched):
     # (the limit bounds the demand's steady power; what the allocator and the thruster
     # dynamics deliver around a small, reversing demand is not bounded by it: that is what
     # supervisor.thrust_bias is for, docs/supervision.md)
+
+
+@pytest.mark.slow  # three runs of 4 minutes (about 25 s)
+def test_run_stopped_in_positioning_and_resumed_equals_the_uninterrupted_run(tmp_path):
+    from posmoor import __version__
+    from posmoor.simulation.checkpoint import CheckpointWriter, read_manifest
+    from tests.stopping import stop_past
+
+    sc = _scenario(["output.checkpoint_interval=100"])
+    ref = Simulation(sc).run()
+    progress, stop = stop_past(150.0)  # positioning from the mean position since 100 s
+    part = Simulation(sc).run(
+        checkpoint=CheckpointWriter(tmp_path, sc, __version__), progress=progress, stop=stop
+    )
+    assert not part.completed
+    man = read_manifest(tmp_path)
+    res = Simulation(sc).run(
+        checkpoint=CheckpointWriter(tmp_path, sc, __version__, man), resume_from=tmp_path
+    )
+    a, b = ref.dataset, res.dataset
+    sw = [te for te, m in json.loads(a.attrs["events"]) if "-> positioning" in m]
+    assert sw and sw[0] < man["time_s"] < sc.duration
+    for v in a.data_vars:
+        assert np.array_equal(a[v].values, b[v].values, equal_nan=True), v
