@@ -17,7 +17,9 @@ passive rig burns none) [t] and its split by mode; largest offset of CO from the
 mooring centre [m]; smallest line reliability index (thesis eq. 3.47, offline from the
 recorded fairlead tensions, :func:`posmoor.analysis.reliability_post.reliability_index`) [-];
 largest fairlead tension [N]; largest total thruster power as a share of installed [-]; time in
-each mode [h]; number of switches and the shortest time between two [s].
+each mode [h]; number of switches and the shortest time between two [s]. The fuel report also
+draws one hybrid seed over the 3 hours (``hybrid-fuel-seed3.png``: mode, offset, thruster
+power against the 50 % criterion and the power limit, demand).
 """
 
 from __future__ import annotations
