@@ -10,6 +10,14 @@ Two references (``fault-reference-2ref``: one DGNSS and the HPR):
 freeze (onset 600 s, 12 minutes each) and appends one JSON line per case to
 ``studies/out/two_reference.jsonl``; ``--two-ref-false-alarms`` runs 6 fault-free hours into
 the same file; ``--two-ref-plot`` draws ``docs/figures/supervision/two-reference.png``.
+
+Gyrocompasses and the third reference (lane refs3): ``--gyro`` runs ``fault-gyro`` cases
+(drift rates, seeds, two compasses with the rate-aided heading, freeze, jump) into
+``studies/out/gyrocompass.jsonl``; ``--gyro-false-alarms`` runs 4 x 6 fault-free hours with
+three compasses and the rate-aided heading into the same file; ``--three-ref`` runs
+``fault-reference-3ref`` (DGNSS drift along the sea, two DGNSS + HPR) and writes the
+two-reference along-sea bound, into ``studies/out/two_reference.jsonl``; ``--gyro-plot``
+draws ``docs/figures/supervision/fault-gyro.png``.
 """
 
 from __future__ import annotations
@@ -278,6 +286,313 @@ def two_reference_plot(out: Path) -> None:
     print(f"wrote {out / 'two-reference.png'}; exclusion at {t_ex - T_FAULT:.1f} s")
 
 
+OUT_GYRO = Path("studies/out/gyrocompass.jsonl")
+#: The rate-aided heading of the two-compass cases and of the false-alarm runs.
+AIDED = "detection.heading_voting.rate_aided={time_constant: 600.0, noise_std: 0.003}"
+DEG_MIN = np.radians(1.0) / 60.0  # [rad/s] per deg/min
+
+
+def _gyro_fault(unit: int, kind: str, value: float | None = None) -> str:
+    extra = ""
+    if kind == "drift":
+        extra = f", rate: [0, 0, 0, 0, 0, {value:.6g}]"
+    elif kind == "jump":
+        extra = f", offset: [0, 0, 0, 0, 0, {value:.6g}]"
+    return (
+        f"sensors.gyrocompasses.faults=[{{unit: {unit}, kind: {kind}, start: {T_FAULT}, "
+        f"end: 1e6{extra}}}]"
+    )
+
+
+#: name -> (overrides, the faulty unit's label, drift rate [rad/s] or None)
+GYRO_CASES: dict[str, tuple[list[str], str, float | None]] = {}
+for _r in (0.1, 0.25, 0.5, 1.0, 2.0, 5.0):
+    for _seed in (1, 2):
+        GYRO_CASES[f"3 compasses, unit 1 drifts {_r:g} deg/min, seed {_seed}"] = (
+            [f"seed={_seed}", _gyro_fault(1, "drift", _r * DEG_MIN)],
+            "gyrocompass-1",
+            _r * DEG_MIN,
+        )
+for _r in (0.25, 0.5, 1.0):
+    for _unit in (1, 2):
+        GYRO_CASES[f"2 compasses + rate aid, unit {_unit} drifts {_r:g} deg/min, seed 1"] = (
+            ["sensors.gyrocompasses.count=2", AIDED, _gyro_fault(_unit, "drift", _r * DEG_MIN)],
+            f"gyrocompass-{_unit}",
+            _r * DEG_MIN,
+        )
+GYRO_CASES["3 compasses, unit 2 freezes, seed 1"] = (
+    [_gyro_fault(2, "freeze")],
+    "gyrocompass-2",
+    None,
+)
+GYRO_CASES["3 compasses, unit 3 jumps 0.5 deg, seed 1"] = (
+    [_gyro_fault(3, "jump", np.radians(0.5))],
+    "gyrocompass-3",
+    None,
+)
+GYRO_CASES["2 compasses + rate aid, unit 1 freezes, seed 1"] = (
+    ["sensors.gyrocompasses.count=2", AIDED, _gyro_fault(1, "freeze")],
+    "gyrocompass-1",
+    None,
+)
+
+
+def gyro_case(name: str, duration: float = 1320.0) -> dict:
+    """One ``fault-gyro`` case: exclusions, the faulty unit's error at its exclusion, and the
+    largest errors of the voted heading (``y_position`` yaw) and of the observer's predicted
+    heading (``eta_hat + eta_wf_hat``) against the true heading."""
+    ov, faulty, rate = GYRO_CASES[name]
+    sc = load_scenario("fault-gyro", [f"duration={duration}", *ov])
+    ds = Simulation(sc).run().dataset
+    ev = json.loads(ds.attrs["events"])
+    t, eta = ds.time.values, ds.eta.values[:, 5]
+    e_v = np.degrees(np.abs(ds.y_position.values[:, 5] - eta))
+    e_o = np.degrees(np.abs(ds.eta_hat.values[:, 5] + ds.eta_wf_hat.values[:, 5] - eta))
+    excl = [(tt, m) for tt, m in ev if m.startswith("exclude")]
+    first = next(((tt, m) for tt, m in excl if tt >= T_FAULT), None)
+    pre = (t > 100.0) & (t < T_FAULT)
+    out: dict = {
+        "case": name,
+        "faulty": faulty,
+        "rate_deg_min": rate / DEG_MIN if rate else None,
+        "exclusions": excl,
+        "false_before_fault": len([1 for tt, _ in excl if tt < T_FAULT]),
+        "voted_heading_error_max_before_deg": float(e_v[pre].max()),
+        "observer_heading_error_max_before_deg": float(e_o[pre].max()),
+        "real_time_factor": float(ds.attrs["real_time_factor"]),
+    }
+    if first is not None:
+        t_ex, msg = first
+        after = t > t_ex + 1e-9
+        win = (t >= T_FAULT) & ~after
+        out.update(
+            t_exclusion_s=t_ex - T_FAULT,
+            excluded_right_one=f"({faulty})" in msg,
+            unit_error_at_exclusion_deg=float(np.degrees(rate * (t_ex - T_FAULT)))
+            if rate
+            else None,
+            voted_heading_error_max_to_exclusion_deg=float(e_v[win].max()),
+            voted_heading_error_max_after_deg=float(e_v[after].max()),
+            observer_heading_error_max_after_deg=float(e_o[after].max()),
+        )
+    return out
+
+
+def _append(path: Path, rec: dict) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with path.open("a") as f:
+        f.write(json.dumps(rec) + "\n")
+    print(json.dumps(rec), flush=True)
+
+
+def gyro(names=None) -> None:
+    """Every gyrocompass case (or ``names``) into :data:`OUT_GYRO`, one JSON line each."""
+    for name in names or GYRO_CASES:
+        _append(OUT_GYRO, gyro_case(name))
+
+
+def gyro_false_alarms(hours: float = 6.0) -> None:
+    """``fault-gyro`` without the drift, three compasses and the rate-aided heading, for
+    ``len(FAULT_FREE) x hours`` (the seeds and storm of :data:`FAULT_FREE`): every exclusion
+    and readmission, and the largest slow disagreement of a unit with the median of the other
+    two in units of the CUSUM's reference value ``k sigma_pair`` (below 1: the CUSUM drains)."""
+    for seed, extra in FAULT_FREE:
+        ov = [
+            f"duration={hours * 3600.0}",
+            f"seed={seed}",
+            "sensors.gyrocompasses.faults=[]",
+            AIDED,
+            "output.interval=2.0",
+            *extra,
+        ]
+        sc = load_scenario("fault-gyro", ov)
+        ds = Simulation(sc).run().dataset
+        ev = json.loads(ds.attrs["events"])
+        bad = [(t, m) for t, m in ev if m.split()[0] in ("alarm", "exclude", "readmit")]
+        psi = ds.y_gyrocompass.values
+        hv = sc.detection.heading_voting
+        k_sigma = 0.5 * hv.drift.shift * np.sqrt(2.0) * hv.noise_std
+        worst = 0.0
+        for i in range(3):
+            others = np.delete(psi, i, axis=1).mean(axis=1)
+            # the slow part: a 60 s moving mean of the innovation (the noise averages out)
+            d = np.convolve(psi[:, i] - others, np.ones(30) / 30.0, mode="valid")
+            worst = max(worst, float(np.abs(d).max() / k_sigma))
+        _append(
+            OUT_GYRO,
+            {
+                "case": f"fault-free {hours:g} h, seed {seed}"
+                + (", storm Hs 9.5 m" if extra else ", thesis sea"),
+                "alarms_exclusions": bad,
+                "slow_disagreement_max_over_k_sigma": worst,
+                "voted_heading_error_max_deg": float(
+                    np.degrees(np.abs(ds.y_position.values[:, 5] - ds.eta.values[:, 5]).max())
+                ),
+                "real_time_factor": float(ds.attrs["real_time_factor"]),
+            },
+        )
+
+
+#: name -> overrides of ``fault-reference-3ref`` (onset 600 s)
+THREE_REF_CASES = {
+    f"dgnss 1 drift {100 * r:g} cm/s north (along the sea), seed {s}": [
+        f"seed={s}",
+        "sensors.position.faults=[{kind: drift, start: 600, end: 1e6, rate: "
+        f"[{r:.4g}, 0, 0, 0, 0, 0]}}]",
+    ]
+    for r, s in ((0.05, 1), (0.05, 2), (0.05, 3), (0.02, 1), (0.10, 1))
+}
+
+
+def three_reference(duration: float = 1320.0) -> None:
+    """``fault-reference-3ref`` along-sea drift-offs (two DGNSS + HPR, median voting) into
+    :data:`OUT_2REF`, then the two-reference along-sea bound from the motion's kink spread the
+    two-reference runs learnt (their alarm events)."""
+    for name, ov in THREE_REF_CASES.items():
+        rate = float(ov[1].split("rate: [")[1].split(",")[0])
+        sc = load_scenario("fault-reference-3ref", [f"duration={duration}", *ov])
+        ds = Simulation(sc).run().dataset
+        ev = json.loads(ds.attrs["events"])
+        t, eta = ds.time.values, ds.eta.values
+        lf = _low_frequency(t, eta[:, :2])
+        eh = ds.eta_hat.values
+        e_lf = np.hypot(eh[:, 0] - lf[:, 0], eh[:, 1] - lf[:, 1])
+        y = ds.y_position.values
+        e_fix = np.hypot(y[:, 0] - eta[:, 0], y[:, 1] - eta[:, 1])
+        excl = [(tt, m) for tt, m in ev if m.startswith("exclude")]
+        first = next(((tt, m) for tt, m in excl if tt >= T_FAULT), None)
+        rec: dict = {
+            "case": "fault-reference-3ref: " + name,
+            "faulty": "dgnss-1",
+            "rate_m_s": rate,
+            "exclusions": excl,
+            "false_before_fault": len([1 for tt, _ in excl if tt < T_FAULT]),
+        }
+        if first is not None:
+            t_ex, msg = first
+            win = (t >= T_FAULT) & (t <= t_ex + 1e-9)
+            ok = t > 1.0
+            rec.update(
+                t_exclusion_s=t_ex - T_FAULT,
+                excluded_right_one="(dgnss-1)" in msg,
+                drift_at_exclusion_m=rate * (t_ex - T_FAULT),
+                eta_hat_lf_error_max_to_exclusion_m=float(e_lf[win].max()),
+                eta_hat_lf_error_max_after_m=float(e_lf[t > t_ex].max()),
+                voted_fix_error_max_m=float(e_fix[ok].max()),
+            )
+        _append(OUT_2REF, rec)
+    _append(OUT_2REF, along_sea_bound())
+
+
+def along_sea_bound() -> dict:
+    """Why a drift along the sea cannot be isolated with two references at the design
+    false-alarm rate: the isolation needs the drift's velocity step s to stand out of the
+    true motion's own kink (std m, learnt per axis), ``L ~ s^2 / m^2 >= margin`` gives
+    ``s >= sqrt(margin) m``; the detection needs ``D = (3 h sigma_d^2 s)^(1/3) <= 1 m``, i.e.
+    ``s <= 1 / (3 h sigma_d^2)``. Both at once need ``sqrt(margin) m <= 1 / (3 h sigma_d^2)``.
+    ``m`` comes from the two-reference runs' learnt spreads (their alarm / exclusion events)."""
+    from posmoor.supervision.voting import ramp_glr_threshold
+
+    rows = [json.loads(x) for x in OUT_2REF.read_text().splitlines()] if OUT_2REF.exists() else []
+    m_n: list[float] = []
+    for r in rows:
+        for _, msg in r.get("alarms", []) + r.get("exclusions", []):
+            if "motion_kink_std_north = " in msg:
+                m_n.append(float(msg.split("motion_kink_std_north = ")[1].split(",")[0]))
+    h = ramp_glr_threshold(60.0, 1.0, 3.15e8)
+    sigma_d = float(np.hypot(0.1, 0.3))
+    margin = 9.0
+    s_detect = 1.0 / (3.0 * h * sigma_d**2)  # [m/s] fastest drift detected before 1 m
+    m = float(np.min(m_n)) if m_n else float("nan")
+    s_isolate = float(np.sqrt(margin) * m)  # [m/s] slowest drift isolated along the sea
+    return {
+        "case": "two-reference along-sea bound",
+        "glr_threshold": h,
+        "sigma_d_m": sigma_d,
+        "fastest_drift_detected_before_1m_m_s": s_detect,
+        "motion_kink_std_north_m_s_min_max": [m, float(np.max(m_n)) if m_n else None],
+        "isolation_margin": margin,
+        "slowest_drift_isolated_along_sea_m_s": s_isolate,
+        "drift_at_detection_of_that_m": float((3.0 * h * sigma_d**2 * s_isolate) ** (1 / 3)),
+        "within_1m_possible": bool(s_isolate <= s_detect),
+    }
+
+
+def gyro_plot(out: Path) -> None:
+    """``fault-gyro`` (unit 1 drifts 0.5 deg/min) around the exclusion, the two-compass case
+    with the rate-aided heading, and the unit error at exclusion against the drift rate from
+    :data:`OUT_GYRO`."""
+    fig, ax = plt.subplots(3, 1, figsize=(9, 11))
+    for row, ov, title in (
+        (0, [], "fault-gyro: three compasses, median vote; unit 1 drifts 0.5 deg/min"),
+        (
+            1,
+            ["sensors.gyrocompasses.count=2", AIDED],
+            "two compasses + the rate-aided heading; unit 1 drifts 0.5 deg/min",
+        ),
+    ):
+        sc = load_scenario(
+            "fault-gyro", ["duration=780", _gyro_fault(1, "drift", 0.5 * DEG_MIN), *ov]
+        )
+        ds = Simulation(sc).run().dataset
+        t, eta = ds.time.values, ds.eta.values[:, 5]
+        k = (t > T_FAULT - 30.0) & (t < T_FAULT + 150.0)
+        psi = ds.y_gyrocompass.values
+        for i in range(psi.shape[1]):
+            ax[row].plot(
+                t[k] - T_FAULT, np.degrees(psi[k, i] - eta[k]), lw=0.8, label=f"compass {i + 1}"
+            )
+        if row == 1:
+            a = ds.heading_rate_aided.values
+            ax[row].plot(
+                t[k] - T_FAULT, np.degrees(a[k] - eta[k]), lw=1.0, label="rate-aided heading"
+            )
+        ax[row].plot(
+            t[k] - T_FAULT,
+            np.degrees(ds.y_position.values[k, 5] - eta[k]),
+            "k",
+            lw=1.5,
+            label="voted heading",
+        )
+        ev = json.loads(ds.attrs["events"])
+        t_ex = _first(ev, "exclude gyrocompass")
+        ax[row].axvline(t_ex - T_FAULT, color="r", lw=1, label="unit 1 excluded")
+        ax[row].axhline(0.5, color="k", ls="--", lw=1)
+        ax[row].set(
+            xlabel="time from the drift onset [s]",
+            ylabel="heading error [deg]",
+            title=title,
+            ylim=(-0.15, 0.6),
+        )
+        ax[row].legend(fontsize=7, ncol=3, loc="upper left")
+    rows = [json.loads(x) for x in OUT_GYRO.read_text().splitlines()] if OUT_GYRO.exists() else []
+    seen = set()
+    for r in rows:
+        if r.get("rate_deg_min") and r.get("excluded_right_one"):
+            two = r["case"].startswith("2 compasses")
+            lab = "2 compasses + rate aid" if two else "3 compasses"
+            ax[2].plot(
+                r["rate_deg_min"],
+                r["unit_error_at_exclusion_deg"],
+                "s" if two else "o",
+                color="C1" if two else "C0",
+                label=None if lab in seen else lab,
+            )
+            seen.add(lab)
+    ax[2].axhline(0.5, color="k", ls="--", lw=1)
+    ax[2].set(
+        xscale="log",
+        xlabel="drift rate of the faulty unit [deg/min]",
+        ylabel="its heading error at exclusion [deg]",
+        title="error of the drifting unit when it is excluded",
+    )
+    ax[2].legend(fontsize=7)
+    fig.tight_layout()
+    out.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out / "fault-gyro.png", dpi=110)
+    print(f"wrote {out / 'fault-gyro.png'}")
+
+
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default="docs/figures/supervision", help="figure folder")
@@ -289,7 +604,24 @@ def main(argv=None) -> None:
         "--two-ref-false-alarms", action="store_true", help="6 fault-free two-reference hours"
     )
     ap.add_argument("--two-ref-plot", action="store_true", help="the two-reference figure")
+    ap.add_argument("--gyro", action="store_true", help="the gyrocompass cases")
+    ap.add_argument(
+        "--gyro-false-alarms", action="store_true", help="4 x 6 fault-free gyrocompass hours"
+    )
+    ap.add_argument("--gyro-plot", action="store_true", help="the gyrocompass figure")
+    ap.add_argument(
+        "--three-ref", action="store_true", help="along-sea drift with three references"
+    )
     a = ap.parse_args(argv)
+    for flag, run in (
+        (a.gyro, gyro),
+        (a.gyro_false_alarms, gyro_false_alarms),
+        (a.three_ref, three_reference),
+        (a.gyro_plot, lambda: gyro_plot(Path(a.out))),
+    ):
+        if flag:
+            run()
+            return
     if a.two_ref_plot:
         two_reference_plot(Path(a.out))
         return

@@ -119,8 +119,11 @@ def build_blocks(sensors_cfg: SensorsConfig, observer_cfg: ObserverConfig, scena
     h_pos = resolve_sample_time(ps.sample_time, dt, "sensors.position.sample_time")
     if ps.enabled:
         # with reference voting (detection.voting) the voter writes y_position for the observer
-        voted = getattr(getattr(scenario, "detection", None), "voting", None) is not None
+        det = getattr(scenario, "detection", None)
+        voted = getattr(det, "voting", None) is not None
         out = "y_position_dgnss" if voted else "y_position"
+        if getattr(det, "heading_voting", None) is not None:
+            out = "y_position_sensor"  # the heading voter puts in the gyrocompasses' heading
         blocks.append(PositionReference(ps, h_pos, scenario.seed, output=out))
     if sensors_cfg.gyro.enabled:
         h = resolve_sample_time(sensors_cfg.gyro.sample_time, dt, "sensors.gyro.sample_time")

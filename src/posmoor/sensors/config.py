@@ -127,6 +127,76 @@ class GyroConfig(_Model):
     faults: list[FaultWindow] = Field(default_factory=list, description="Fault windows")
 
 
+class GyrocompassFault(FaultWindow):
+    """A fault window on one gyrocompass of ``sensors.gyrocompasses`` (``unit``, from 1);
+    ``rate`` / ``offset`` in DOF order, only the yaw entry (index 5) used [rad/s, rad]."""
+
+    unit: int = Field(ge=1, le=16, description="The gyrocompass that fails, numbered from 1")
+
+
+class GyrocompassConfig(_Model):
+    """Redundant gyrocompasses (issue 13; DP class 2/3 practice: three, voted): each unit
+    measures the heading ``psi_k = psi + b_k + v_k`` with its own white noise, first-order
+    Gauss-Markov slow error and random streams (``sensors.gyrocompass_<k>``).
+
+    With them the heading the observer reads (``y_position`` entry yaw) is the voted one
+    (``detection.heading_voting``), not the position sensor's.
+    """
+
+    count: int = Field(3, ge=1, le=16, description="Number of gyrocompasses [-], 1-16")
+    sample_time: float | None = Field(
+        None,
+        gt=0.0,
+        le=3600.0,
+        description="Sample interval [s]; null: the position sensor's (the heading is "
+        "voted at every position fix, so any other value is refused)",
+    )
+    noise_std: list[NonNeg] = Field(
+        [0.00035],
+        min_length=1,
+        max_length=16,
+        description="White heading noise std [rad]: one value for every unit or one per "
+        "unit; each >= 0",
+    )
+    bias_std: list[NonNeg] = Field(
+        [0.0],
+        min_length=1,
+        max_length=16,
+        description="Stationary std of the slow heading error [rad] (settling, speed and "
+        "latitude errors): one value or one per unit; each >= 0",
+    )
+    bias_time_constant: float = Field(
+        1800.0, gt=0.0, le=1e7, description="Correlation time of the slow error [s], > 0"
+    )
+    latency_samples: int = Field(0, ge=0, le=10000, description="Output delay [samples]")
+    faults: list[GyrocompassFault] = Field(
+        default_factory=list,
+        description="Fault windows, each naming its unit: dropout / freeze / drift / jump",
+    )
+
+    @model_validator(mode="after")
+    def _check(self) -> GyrocompassConfig:
+        for name in ("noise_std", "bias_std"):
+            k = len(getattr(self, name))
+            if k not in (1, self.count):
+                raise ValueError(
+                    f"{name} has {k} entries for count = {self.count} gyrocompasses; "
+                    f"allowed: 1 (every unit) or {self.count} (one per unit)"
+                )
+        for i, f in enumerate(self.faults):
+            if f.unit > self.count:
+                raise ValueError(
+                    f"faults[{i}].unit = {f.unit}, but count = {self.count} gyrocompasses; "
+                    f"allowed: 1-{self.count}"
+                )
+        return self
+
+    def per_unit(self, name: str) -> list[float]:
+        """``noise_std`` or ``bias_std`` for each unit. [rad]"""
+        v = list(getattr(self, name))
+        return v * self.count if len(v) == 1 else v
+
+
 class WindSensorConfig(_Model):
     """Anemometer: the true wind speed and going-to direction at the rig, plus white noise."""
 
@@ -243,6 +313,11 @@ class SensorsConfig(_Model):
     )
     gyro: GyroConfig = Field(default_factory=GyroConfig, description="Rate gyros")
     wind: WindSensorConfig = Field(default_factory=WindSensorConfig, description="Wind sensor")
+    gyrocompasses: GyrocompassConfig | None = Field(
+        None,
+        description="Redundant gyrocompasses voted for the observer's heading (needs "
+        "detection.heading_voting); null: the heading of sensors.position",
+    )
     tension: TensionSensorConfig = Field(
         default_factory=TensionSensorConfig, description="Line-tension load cells"
     )

@@ -599,6 +599,66 @@ class GyroMonitorConfig(_Model):
         return self
 
 
+class RateAidConfig(_Model):
+    """The rate-aided heading: a pseudo-reference for the heading vote, the heading carried
+    forward by the rate gyros' Euler rate and pulled to the voted heading with a long time
+    constant (a complementary filter), ``a_dot = psi_dot_gyro + (psi_voted - a) / T``."""
+
+    time_constant: float = Field(
+        600.0,
+        gt=10.0,
+        le=86400.0,
+        description="T [s]: the pull to the voted heading; a drift of one compass reaches "
+        "the aided heading only through it (a share t / T of it after t seconds)",
+    )
+    noise_std: float = Field(
+        0.003,
+        gt=0.0,
+        le=1.0,
+        description="Std of the aided heading's error [rad] for the vote: the rate gyro's "
+        "white noise integrated over T (sigma_r sqrt(h T / 2)) plus a bias times T; it sets "
+        "the pseudo-reference's weight in the median and its own CUSUM",
+    )
+
+
+class HeadingVotingConfig(_Model):
+    """Voting among redundant gyrocompasses (``sensors.gyrocompasses``): median /
+    2-out-of-3, jump, freeze, range and CUSUM drift tests, exclusion and readmission; the
+    observer reads the voted heading."""
+
+    noise_std: float = Field(
+        0.0015,
+        gt=0.0,
+        le=1.0,
+        description="Std of each compass in the vote [rad]: white noise plus room for the "
+        "slow errors, so that two healthy units' slow disagreement stays below the CUSUM's "
+        "reference value (shift / 2 sigma of the pair)",
+    )
+    jump_limit: float = Field(
+        0.01,
+        gt=0.0,
+        le=3.2,
+        description="Largest true heading change between two samples [rad]; a step beyond "
+        "it plus six noise sigmas of a difference is a jump",
+    )
+    freeze_time: float = Field(
+        5.0, gt=0.0, le=3600.0, description="Unchanged heading this long is a freeze [s]"
+    )
+    drift: CusumDesign = Field(
+        default_factory=lambda: CusumDesign(shift=2.0),
+        description="CUSUM on each unit's innovation against the median of the others (in "
+        "its sigma); the false-alarm rate is shared among the units",
+    )
+    readmit_time: float = Field(
+        60.0, gt=0.0, le=86400.0, description="An excluded unit consistent this long returns [s]"
+    )
+    rate_aided: RateAidConfig | None = Field(
+        None,
+        description="Add the rate-aided heading (needs sensors.gyro) as a pseudo-reference: "
+        "with two compasses it is what isolates a drift (needed then); null: compasses only",
+    )
+
+
 # -- sea state --------------------------------------------------------------------------------
 
 
@@ -778,6 +838,11 @@ class DetectionConfig(_Model):
         description="Vote among two or more position references (sensors.position and "
         "sensors.hydroacoustic, matched by each reference's kind); the observer reads the "
         "voted fix; null: off",
+    )
+    heading_voting: HeadingVotingConfig | None = Field(
+        None,
+        description="Vote among the gyrocompasses (sensors.gyrocompasses) and feed the voted "
+        "heading to the observer; null: off",
     )
     gyro_monitor: GyroMonitorConfig | None = Field(
         None,

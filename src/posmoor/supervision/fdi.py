@@ -28,11 +28,17 @@ import numpy as np
 from posmoor.signals import U_POS6, Bus, Port, Signal
 from posmoor.supervision import _kernels as K
 from posmoor.supervision.blocks import log_event
-from posmoor.supervision.config import GyroMonitorConfig, ThrusterMonitorConfig, VotingConfig
+from posmoor.supervision.config import (
+    GyroMonitorConfig,
+    HeadingVotingConfig,
+    ThrusterMonitorConfig,
+    VotingConfig,
+)
 from posmoor.supervision.detectors import ThrusterMonitor
 from posmoor.supervision.events import Event
 from posmoor.supervision.voting import (
     gyro_monitor,
+    heading_voter,
     isolate_ramp,
     position_voter,
     ramp_glr_threshold,
@@ -580,6 +586,7 @@ class PositionVoterBlock:
 
 
 PROVIDES = {
+    "gyrocompasses_valid": "the heading voter (detection.heading_voting, sensors.gyrocompasses)",
     "gyros_valid": "the gyro monitor (detection.gyro_monitor, sensors.gyro)",
     "references_valid": "the position-reference voter (detection.voting)",
     "y_hydroacoustic": "the hydroacoustic reference (sensors.hydroacoustic.enabled, with "
@@ -719,6 +726,212 @@ def _gyro(scenario: Any, det) -> list:
     return [GyroMonitorBlock(gc)]
 
 
+class HeadingVoterBlock:
+    """Votes among redundant gyrocompasses and writes the heading the observer reads.
+
+    At every position fix (the position sensor's sample time) the units' headings
+    (``y_gyrocompass``), unwrapped to the branch of the last voted heading, go to a
+    :class:`~posmoor.supervision.voting.SignalVoter`
+    (:func:`~posmoor.supervision.voting.heading_voter`): jump, freeze, range and a CUSUM on
+    each unit's innovation against the median of the others. The voted heading is the
+    inverse-variance mean of the accepted compasses (NaN while none is: the observer then
+    carries its heading on its model); the output is the position sensor's fix
+    (``y_position_sensor``) with its yaw entry replaced by it, so north, east, heave, roll and
+    pitch pass through and a position voter downstream sees the voted heading too.
+
+    **Rate-aided heading** (``rate_aided``, needs the rate gyros): a pseudo-reference
+    ``a``, the heading carried by the gyros' Euler rate ``psi_dot = (q sin phi + r cos phi) /
+    cos theta`` (Fossen 2021, sec. 2.2.1, the Euler-angle transform T(Theta); phi and theta
+    from the MRU in the sensor fix, q and r from ``y_gyro``; trapezoidal between fixes) and
+    pulled to the voted heading with the time constant T,
+    ``a_dot = psi_dot + (psi_voted - a) / T``. A compass drift of slope s reaches ``a`` only
+    as ``s t^2 / (2 n T)`` after t seconds, so ``a`` is a third opinion that does not follow
+    the fault. With **two compasses** it is what isolates a drift: each compass is then
+    tested against the median (the mean) of the other and ``a``, and the drifting one's
+    innovation is about twice the healthy one's. Without it two compasses could only tell
+    that they disagree (the CUSUMs on the two innovations are the same test), so two
+    compasses without the aid are refused at wiring. A rate-gyro fault moves ``a`` alone: it
+    is the pseudo-reference that is then excluded. Left with one compass and ``a``, the pair
+    cannot be told apart again: a later disagreement excludes the compass (the
+    lower-numbered), a double fault this design does not isolate.
+
+    Each exclusion and readmission is an event naming the unit (``reference k
+    (gyrocompass-k)``) with its statistic and threshold.
+
+    Parameters
+    ----------
+    config : HeadingVotingConfig
+    n : int
+        Number of gyrocompasses.
+    sample_time : float
+        The position sensor's sample time (one vote per fix). [s]
+    output : str
+        ``y_position`` (read by the observer) or ``y_position_dgnss`` (read by a position
+        voter).
+    """
+
+    name = "heading_voter"
+    #: depends only on its inputs (in-chunk sensors) and state: run on the kernel's in-chunk
+    #: samples (posmoor.simulation.engine.in_chunk_blocks)
+    IN_CHUNK = True
+    STATE = ("_g_plus", "_g_minus", "_accepted", "_last", "_changed_at", "_consistent_since",
+             "_aid")  # fmt: skip
+
+    def __init__(self, config: HeadingVotingConfig, n: int, sample_time: float, output: str):
+        self.config = config
+        self.n = int(n)
+        self.sample_time = float(sample_time)
+        self.output = output
+        ra = config.rate_aided
+        self.aided = ra is not None
+        self._T = ra.time_constant if ra is not None else math.nan  # [s]
+        self.inputs = {
+            "y_gyrocompass": Port((self.n,), "rad"),
+            "y_position_sensor": Port((6,), U_POS6),
+        }
+        if self.aided:
+            self.inputs["y_gyro"] = Port((6,), "rad/s (p, q, r; u, v, w are NaN)")
+        self.outputs = {
+            output: Signal(
+                (6,),
+                ("dof",),
+                U_POS6,
+                "position fix with the voted gyrocompass heading (yaw NaN: no compass accepted)",
+            ),
+            "gyrocompasses_valid": _scalar("-", "number of gyrocompasses accepted"),
+            "gyrocompass_weights": Signal(
+                (self.n,), ("gyrocompass",), "1", "weight of each gyrocompass in the heading"
+            ),
+            "heading_rate_aided": _scalar(
+                "rad", "rate-aided heading (pseudo-reference of the vote; NaN: not used)"
+            ),
+        }
+
+    def reset(self, t0: float, bus: Bus) -> None:
+        v = heading_voter(self.config, self.n, self.sample_time)
+        self.voter = v
+        self._g_plus, self._g_minus = v.g_plus, v.g_minus
+        self._accepted, self._last = v.accepted, v.last
+        self._changed_at, self._consistent_since = v.changed_at, v.consistent_since
+        # [voted heading (unwrapped branch), aided heading a, Euler rate at the last fix]
+        self._aid = np.full(3, np.nan)
+        self._iv = np.full(self.n, 1.0 / self.config.noise_std**2)
+        self._rows = np.empty((v.n, 1))
+        bus[self.output] = np.full(6, np.nan)
+        bus["gyrocompasses_valid"] = float(self.n)
+        bus["gyrocompass_weights"] = np.full(self.n, 1.0 / self.n)
+        bus["heading_rate_aided"] = np.nan
+
+    def _euler_rate(self, y: np.ndarray, g: np.ndarray) -> float:
+        """psi_dot from the gyros' q, r and the MRU's roll and pitch (r alone without them)."""
+        q, r = float(g[4]), float(g[5])
+        phi, theta = float(y[3]), float(y[4])
+        if not (math.isfinite(phi) and math.isfinite(theta)):
+            return r
+        return (q * math.sin(phi) + r * math.cos(phi)) / math.cos(theta)
+
+    def update(self, t: float, bus: Bus) -> None:
+        v, n, aid = self.voter, self.n, self._aid
+        y = bus["y_position_sensor"].copy()
+        psi = np.asarray(bus["y_gyrocompass"], dtype=float)
+        ref = aid[0]
+        if not math.isfinite(ref):  # the branch: the first unit with an output
+            ok = np.isfinite(psi)
+            ref = float(psi[ok][0]) if ok.any() else math.nan
+        rows = self._rows
+        if math.isfinite(ref):
+            # whole turns only, so a unit's value is its own to the bit (the freeze test
+            # compares samples exactly)
+            rows[:n, 0] = psi + 2.0 * math.pi * np.round((ref - psi) / (2.0 * math.pi))
+        else:
+            rows[:n, 0] = np.nan
+        if self.aided:
+            rate = self._euler_rate(y, bus["y_gyro"])
+            h = self.sample_time
+            if not math.isfinite(rate):
+                aid[1:] = np.nan  # no rate: restart from the voted heading at the next one
+            elif not math.isfinite(aid[1]):
+                aid[1], aid[2] = ref, rate
+            else:
+                aid[1] += 0.5 * h * (aid[2] + rate) + (h / self._T) * (ref - aid[1])
+                aid[2] = rate
+            rows[n, 0] = aid[1]
+        n_ev = len(v.events)
+        v.step(t, rows)
+        for ev in v.events[n_ev:]:
+            log_event(bus, ev)
+        w = np.where(self._accepted[:n] & np.isfinite(rows[:n, 0]), self._iv, 0.0)
+        ws = float(w.sum())
+        if ws > 0.0:
+            w /= ws
+            aid[0] = float(w @ np.nan_to_num(rows[:n, 0]))
+            y[5] = aid[0]
+        else:
+            y[5] = np.nan  # no compass accepted: keep the branch, the observer dead-reckons
+            aid[0] = ref
+        bus[self.output] = y
+        bus["gyrocompasses_valid"] = float(self._accepted[:n].sum())
+        bus["gyrocompass_weights"] = w
+        bus["heading_rate_aided"] = aid[1] if self.aided else np.nan
+
+
+def _heading(scenario: Any, det) -> list:
+    """The gyrocompass sensor block and the heading voter (``sensors.gyrocompasses`` with
+    ``detection.heading_voting``), refusing an incomplete pair naming the field."""
+    from posmoor.sensors.config import SensorsConfig, resolve_sample_time
+    from posmoor.sensors.gyrocompass import Gyrocompasses
+
+    sensors = scenario.sensors or SensorsConfig()
+    gc = sensors.gyrocompasses
+    hv = det.heading_voting if det is not None else None
+    if gc is None and hv is None:
+        return []
+    if gc is None:
+        raise ValueError(
+            "detection.heading_voting needs gyrocompasses (sensors.gyrocompasses, count >= 2); "
+            "allowed without them: null"
+        )
+    if hv is None:
+        raise ValueError(
+            f"sensors.gyrocompasses (count = {gc.count}) needs detection.heading_voting, which "
+            "feeds their voted heading to the observer; allowed without it: null"
+        )
+    if gc.count < 2:
+        raise ValueError(
+            f"sensors.gyrocompasses.count = {gc.count}: detection.heading_voting needs at least "
+            "two gyrocompasses (a single compass cannot be voted on); allowed: 2-16"
+        )
+    if gc.count == 2 and hv.rate_aided is None:
+        raise ValueError(
+            "detection.heading_voting.rate_aided = null with sensors.gyrocompasses.count = 2: "
+            "two compasses alone tell that they disagree, not which one drifts; allowed: a "
+            "rate_aided section (with sensors.gyro) or count >= 3"
+        )
+    if hv.rate_aided is not None and not sensors.gyro.enabled:
+        raise ValueError(
+            "detection.heading_voting.rate_aided needs the rate gyros (sensors.gyro.enabled: "
+            "true); allowed without them: null"
+        )
+    ps = sensors.position
+    if not ps.enabled:
+        raise ValueError(
+            "sensors.gyrocompasses needs the position sensor (sensors.position.enabled: true), "
+            "whose fix carries the voted heading"
+        )
+    h = resolve_sample_time(ps.sample_time, scenario.dt, "sensors.position.sample_time")
+    if gc.sample_time is not None:
+        hg = resolve_sample_time(gc.sample_time, scenario.dt, "sensors.gyrocompasses.sample_time")
+        if abs(hg - h) > 1e-9 * h:
+            raise ValueError(
+                f"sensors.gyrocompasses.sample_time = {gc.sample_time} s differs from "
+                f"sensors.position.sample_time = {h} s; allowed: {h} or null (the heading is "
+                "voted at every position fix)"
+            )
+    voted = det is not None and det.voting is not None
+    out = "y_position_dgnss" if voted else "y_position"
+    return [Gyrocompasses(gc, h, scenario.seed), HeadingVoterBlock(hv, gc.count, h, out)]
+
+
 #: The reference kinds simulated, and the sensor section that provides each.
 REFERENCE_SENSORS = {"dgnss": "position", "hydroacoustic": "hydroacoustic"}
 
@@ -806,4 +1019,5 @@ def scenario_blocks(scenario: Any, plant: Any) -> list:
     blocks = _thruster_monitor(scenario, plant, det)
     blocks += _voting(scenario, det)
     blocks += _gyro(scenario, det)
+    blocks += _heading(scenario, det)
     return blocks

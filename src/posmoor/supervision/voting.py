@@ -13,7 +13,12 @@ import numpy as np
 from numpy.typing import NDArray
 
 from posmoor.supervision import _kernels as K
-from posmoor.supervision.config import CusumDesign, GyroMonitorConfig, VotingConfig
+from posmoor.supervision.config import (
+    CusumDesign,
+    GyroMonitorConfig,
+    HeadingVotingConfig,
+    VotingConfig,
+)
 from posmoor.supervision.cusum import design_threshold
 from posmoor.supervision.events import Event
 
@@ -214,6 +219,43 @@ def gyro_monitor(config: GyroMonitorConfig) -> SignalVoter:
         drift=config.drift,
         max_abs=config.max_rate,
         source="gyro",
+    )
+
+
+def heading_voter(config: HeadingVotingConfig, n: int, sample_time: float) -> SignalVoter:
+    """A :class:`SignalVoter` for ``n`` gyrocompass headings [rad] (and, with
+    ``config.rate_aided``, the rate-aided heading as one more, last, pseudo-reference).
+
+    With three or more in the vote (compasses plus the aided heading) the arbiter of each is
+    the median of the others (``method="median"``), so one drifting, jumping or frozen unit
+    is isolated and excluded (2-out-of-3 with three). The headings must come unwrapped to one
+    branch (the caller's job: :class:`~posmoor.supervision.fdi.HeadingVoterBlock`).
+
+    Parameters
+    ----------
+    config : HeadingVotingConfig
+    n : int
+        Number of gyrocompasses (>= 2).
+    sample_time : float
+        Vote interval (the CUSUM's design sample). [s]
+    """
+    names = [f"gyrocompass-{k + 1}" for k in range(n)]
+    sigma = [config.noise_std] * n
+    if config.rate_aided is not None:
+        names.append("rate-aided heading")
+        sigma.append(config.rate_aided.noise_std)
+    return SignalVoter(
+        names=names,
+        sigma=np.array(sigma),
+        dim=1,
+        method="median" if len(names) >= 3 else "weighted",
+        prediction_std=1.0,  # no prediction is given: the compasses arbitrate each other
+        jump_limit=config.jump_limit,
+        freeze_time=config.freeze_time,
+        readmit_time=config.readmit_time,
+        sample_time=sample_time,
+        drift=config.drift,
+        source="gyrocompass",
     )
 
 
