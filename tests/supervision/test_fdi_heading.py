@@ -46,14 +46,16 @@ def test_drifting_gyrocompass_excluded_before_half_a_degree(three):
     valid = ds.gyrocompasses_valid.values
     assert np.all(valid[t < t_ex - 1e-9] == 3.0) and np.all(valid[t > t_ex + 1e-9] == 2.0)
     after = t > t_ex + 1e-9
-    np.testing.assert_array_equal(
-        ds.gyrocompass_weights.values[after], [[0.0, 0.5, 0.5]] * after.sum()
-    )
-    # the heading the observer reads is the mean of the accepted compasses (equal weights) ...
+    before = t < t_ex - 1e-9
+    w = ds.gyrocompass_weights.values
+    np.testing.assert_array_equal(w[after], [[0.0, 0.5, 0.5]] * after.sum())
+    # the heading the observer reads: the median of three (one unit at weight 1) ...
     y, psi = ds.y_position.values[:, 5], ds.y_gyrocompass.values
-    np.testing.assert_allclose(y[t < t_ex - 1e-9], psi[t < t_ex - 1e-9].mean(axis=1), atol=1e-12)
+    np.testing.assert_array_equal(y[before], np.median(psi[before], axis=1))
+    assert np.all(np.sort(w[before], axis=1) == [0.0, 0.0, 1.0])
+    # ... and the mean of the two left after the exclusion
     np.testing.assert_allclose(y[after], psi[after, 1:].mean(axis=1), atol=1e-12)
-    # ... never 0.5 deg off the true heading, nor is the observer's estimate after start-up
+    # never 0.5 deg off the true heading, nor is the observer's estimate after start-up
     eta = ds.eta.values[:, 5]
     assert np.abs(y - eta)[t > 1.0].max() < 0.2 * BOUND
     p = ds.eta_hat.values[:, 5] + ds.eta_wf_hat.values[:, 5]

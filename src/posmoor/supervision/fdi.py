@@ -733,11 +733,12 @@ class HeadingVoterBlock:
     (``y_gyrocompass``), unwrapped to the branch of the last voted heading, go to a
     :class:`~posmoor.supervision.voting.SignalVoter`
     (:func:`~posmoor.supervision.voting.heading_voter`): jump, freeze, range and a CUSUM on
-    each unit's innovation against the median of the others. The voted heading is the
-    inverse-variance mean of the accepted compasses (NaN while none is: the observer then
-    carries its heading on its model); the output is the position sensor's fix
-    (``y_position_sensor``) with its yaw entry replaced by it, so north, east, heave, roll and
-    pitch pass through and a position voter downstream sees the voted heading too.
+    each unit's innovation against the median of the others. The voted heading is the median
+    of the accepted compasses (2-out-of-3 with three: a faulty unit cannot pull it by more
+    than the healthy units' spread before it is excluded; the mean of two; NaN while none is
+    accepted: the observer then carries its heading on its model). The output is the position
+    sensor's fix (``y_position_sensor``) with its yaw entry replaced by it, so north, east,
+    heave, roll and pitch pass through and a position voter downstream sees the voted heading.
 
     **Rate-aided heading** (``rate_aided``, needs the rate gyros): a pseudo-reference
     ``a``, the heading carried by the gyros' Euler rate ``psi_dot = (q sin phi + r cos phi) /
@@ -800,7 +801,10 @@ class HeadingVoterBlock:
             ),
             "gyrocompasses_valid": _scalar("-", "number of gyrocompasses accepted"),
             "gyrocompass_weights": Signal(
-                (self.n,), ("gyrocompass",), "1", "weight of each gyrocompass in the heading"
+                (self.n,),
+                ("gyrocompass",),
+                "1",
+                "weight of each gyrocompass in the voted heading (the median)",
             ),
             "heading_rate_aided": _scalar(
                 "rad", "rate-aided heading (pseudo-reference of the vote; NaN: not used)"
@@ -815,7 +819,6 @@ class HeadingVoterBlock:
         self._changed_at, self._consistent_since = v.changed_at, v.consistent_since
         # [voted heading (unwrapped branch), aided heading a, Euler rate at the last fix]
         self._aid = np.full(3, np.nan)
-        self._iv = np.full(self.n, 1.0 / self.config.noise_std**2)
         self._rows = np.empty((v.n, 1))
         bus[self.output] = np.full(6, np.nan)
         bus["gyrocompasses_valid"] = float(self.n)
@@ -860,11 +863,19 @@ class HeadingVoterBlock:
         v.step(t, rows)
         for ev in v.events[n_ev:]:
             log_event(bus, ev)
-        w = np.where(self._accepted[:n] & np.isfinite(rows[:n, 0]), self._iv, 0.0)
-        ws = float(w.sum())
-        if ws > 0.0:
-            w /= ws
-            aid[0] = float(w @ np.nan_to_num(rows[:n, 0]))
+        # the voted heading: the median of the accepted units (2-out-of-3 with three: one
+        # faulty unit moves it by no more than the healthy units' spread, even before its
+        # exclusion); with two, their mean
+        w = np.zeros(n)
+        use = np.flatnonzero(self._accepted[:n] & np.isfinite(rows[:n, 0]))
+        if use.size:
+            order = use[np.argsort(rows[use, 0], kind="stable")]
+            m = order.size
+            if m % 2:
+                w[order[m // 2]] = 1.0
+            else:
+                w[order[m // 2 - 1]] = w[order[m // 2]] = 0.5
+            aid[0] = float(w[use] @ rows[use, 0])
             y[5] = aid[0]
         else:
             y[5] = np.nan  # no compass accepted: keep the branch, the observer dead-reckons

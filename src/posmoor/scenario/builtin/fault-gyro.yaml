@@ -87,7 +87,8 @@ detection:
     drift:
       shift: 2.0           # [sigma] CUSUM design change
       mean_time_between_false_alarms: 3.15e8   # [s] 10 years, shared among the units
-    readmit_time: 60.0     # [s]
+    readmit_time: 600.0    # [s] longer than a slow drift stays inside the 3-sigma readmission
+                           # gate after its exclusion (60 s cycled at 0.1 deg/min)
     rate_aided: null       # three compasses: the median arbitrates
 thrusters:
   enabled: true
