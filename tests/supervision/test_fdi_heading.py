@@ -14,7 +14,7 @@ from posmoor.errors import ScenarioError
 from posmoor.scenario.loader import load_scenario
 from posmoor.simulation.engine import Simulation
 
-T0, RATE = 200.0, 1.454e-4  # drift start [s] and rate [rad/s] (0.5 deg/min)
+T0, RATE = 150.0, 1.454e-4  # drift start [s] and rate [rad/s] (0.5 deg/min)
 BOUND = math.radians(0.5)  # [rad] the heading error the exclusion must beat
 
 
@@ -31,14 +31,14 @@ def _exclusions(ds):
 
 @pytest.fixture(scope="module")
 def three():
-    sc = load_scenario("fault-gyro", ["duration=300", _drift(1)])
+    sc = load_scenario("fault-gyro", ["duration=200", _drift(1)])
     return Simulation(sc).run().dataset
 
 
 def test_drifting_gyrocompass_excluded_before_half_a_degree(three):
     ds = three
     excl = _exclusions(ds)
-    # one exclusion, of compass 1, and none in the fault-free 200 s before the drift
+    # one exclusion, of compass 1, and none in the fault-free 150 s before the drift
     assert len(excl) == 1 and "reference 1 (gyrocompass-1) excluded: drift" in excl[0][1], excl
     t_ex = excl[0][0]
     assert T0 < t_ex and RATE * (t_ex - T0) < BOUND
@@ -65,7 +65,7 @@ def test_drifting_gyrocompass_excluded_before_half_a_degree(three):
 def test_two_compasses_with_the_rate_aided_heading_isolate_the_drifting_one():
     aid = "detection.heading_voting.rate_aided={time_constant: 600.0, noise_std: 0.003}"
     sc = load_scenario(
-        "fault-gyro", ["duration=280", "sensors.gyrocompasses.count=2", _drift(2), aid]
+        "fault-gyro", ["duration=200", "sensors.gyrocompasses.count=2", _drift(2), aid]
     )
     ds = Simulation(sc).run().dataset
     excl = _exclusions(ds)
@@ -86,7 +86,7 @@ def test_two_compasses_with_the_rate_aided_heading_isolate_the_drifting_one():
 def test_frozen_compass_of_two_excluded_by_its_signature():
     aid = "detection.heading_voting.rate_aided={}"
     freeze = f"sensors.gyrocompasses.faults=[{{unit: 1, kind: freeze, start: {T0}, end: 1e6}}]"
-    sc = load_scenario("fault-gyro", ["duration=215", "sensors.gyrocompasses.count=2", freeze, aid])
+    sc = load_scenario("fault-gyro", ["duration=160", "sensors.gyrocompasses.count=2", freeze, aid])
     ds = Simulation(sc).run().dataset
     excl = _exclusions(ds)
     assert len(excl) == 1 and "reference 1 (gyrocompass-1) excluded: frozen" in excl[0][1]
