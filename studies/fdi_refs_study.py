@@ -288,7 +288,7 @@ def two_reference_plot(out: Path) -> None:
 
 OUT_GYRO = Path("studies/out/gyrocompass.jsonl")
 #: The rate-aided heading of the two-compass cases and of the false-alarm runs.
-AIDED = "detection.heading_voting.rate_aided={time_constant: 600.0, noise_std: 0.003}"
+AIDED = "detection.heading_voting.rate_aided={time_constant: 600.0, noise_std: 0.005}"
 DEG_MIN = np.radians(1.0) / 60.0  # [rad/s] per deg/min
 
 

@@ -63,7 +63,7 @@ def test_drifting_gyrocompass_excluded_before_half_a_degree(three):
 
 
 def test_two_compasses_with_the_rate_aided_heading_isolate_the_drifting_one():
-    aid = "detection.heading_voting.rate_aided={time_constant: 600.0, noise_std: 0.003}"
+    aid = "detection.heading_voting.rate_aided={time_constant: 600.0, noise_std: 0.005}"
     sc = load_scenario(
         "fault-gyro", ["duration=200", "sensors.gyrocompasses.count=2", _drift(2), aid]
     )

@@ -612,7 +612,7 @@ class RateAidConfig(_Model):
         "the aided heading only through it (a share t / T of it after t seconds)",
     )
     noise_std: float = Field(
-        0.003,
+        0.005,
         gt=0.0,
         le=1.0,
         description="Std of the aided heading's error [rad] for the vote: the rate gyro's "
@@ -627,7 +627,7 @@ class HeadingVotingConfig(_Model):
     observer reads the voted heading."""
 
     noise_std: float = Field(
-        0.0015,
+        0.0025,
         gt=0.0,
         le=1.0,
         description="Std of each compass in the vote [rad]: white noise plus room for the "

@@ -79,9 +79,11 @@ control:
     gain: 1.0              # [-] share of the estimated mean wind load countered
 detection:
   heading_voting:          # the gyrocompasses voted before the observer
-    # noise_std [rad]: white noise plus room for the slow errors: two healthy units' slow
-    # disagreement (0.0005 rad std each) stays below the CUSUM's reference value
-    noise_std: 0.0015
+    # noise_std [rad]: white noise plus room for the slow errors: a unit's slow disagreement
+    # with the median of the others (0.0006 rad std) must stay below the CUSUM's reference
+    # value k sigma_pair = sqrt(2) x 0.0025 = 0.0035 rad (5.8 std); 0.0015 (3.4 std)
+    # excluded a healthy unit in 6 fault-free hours
+    noise_std: 0.0025
     jump_limit: 0.01       # [rad] largest true heading change between two fixes
     freeze_time: 5.0       # [s]
     drift:
