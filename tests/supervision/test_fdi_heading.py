@@ -135,3 +135,38 @@ def test_frozen_compass_of_two_excluded_by_its_signature():
 def test_bad_heading_voting_input_refused_with_the_field(overrides, message):
     with pytest.raises(ScenarioError, match=message):
         Simulation(load_scenario("fault-gyro", ["duration=10", *overrides]))
+
+
+def test_heading_vote_stopped_and_resumed_equals_the_uninterrupted_run(tmp_path):
+    from posmoor import __version__
+    from posmoor.simulation.checkpoint import CheckpointWriter, read_manifest
+    from tests.stopping import stop_past
+
+    # two compasses + the rate-aided heading, drift from 120 s, exclusion after the checkpoint:
+    # the CUSUMs, the aided heading and the voted branch cross it
+    ov = [
+        "duration=170",
+        "output.checkpoint_interval=100",
+        "sensors.gyrocompasses.count=2",
+        "detection.heading_voting.rate_aided={}",
+        "sensors.gyrocompasses.faults=[{unit: 2, kind: drift, start: 120, end: 1e6, "
+        "rate: [0, 0, 0, 0, 0, 5.8e-4]}]",
+    ]
+    sc = load_scenario("fault-gyro", ov)
+    ref = Simulation(sc).run()
+    progress, stop = stop_past(130.0)
+    part = Simulation(sc).run(
+        checkpoint=CheckpointWriter(tmp_path, sc, __version__), progress=progress, stop=stop
+    )
+    assert not part.completed
+    man = read_manifest(tmp_path)
+    res = Simulation(sc).run(
+        checkpoint=CheckpointWriter(tmp_path, sc, __version__, man), resume_from=tmp_path
+    )
+    a, b = ref.dataset, res.dataset
+    for v in a.data_vars:
+        assert np.array_equal(a[v].values, b[v].values, equal_nan=True), v
+    assert a.attrs["events"] == b.attrs["events"]
+    excl = _exclusions(a)
+    assert len(excl) == 1 and "(gyrocompass-2)" in excl[0][1]
+    assert man["time_s"] < excl[0][0]  # the exclusion came after the resume
