@@ -30,7 +30,13 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import numpy as np  # noqa: E402
 
 from posmoor.control.pid import NonlinearPID, PIDGains  # noqa: E402
+from posmoor.signals import Bus, Signal  # noqa: E402
 from posmoor.supervision import config as C  # noqa: E402
+from posmoor.supervision.blocks import (  # noqa: E402
+    LineBreakDetector,
+    SupervisorBlock,
+    TensionMargins,
+)
 from posmoor.supervision.detectors import (  # noqa: E402
     ResidualLineBreakDetector,
     TensionLineBreakDetector,
@@ -107,14 +113,54 @@ def components(rng: np.random.Generator) -> dict[str, tuple[float, float]]:
     sig = np.column_stack(
         [4.0 + rng.standard_normal(5000), 10 + rng.standard_normal(5000), np.zeros(5000)]
     )
-    out["supervisor"] = (per_call(lambda k: sup.step(float(k), sig[k % 5000]), 5000), 1.0)
+    out["supervisor (component step)"] = (
+        per_call(lambda k: sup.step(float(k), sig[k % 5000]), 5000),
+        1.0,
+    )
+
+    # the wired block (compiled rules on the bus buffer; the component's step only at a
+    # switch), as in a run
+    blk = SupervisorBlock(sup.config, 1.0)
+    bus = Bus({n: Signal((), (), "1", n) for n in (*sup.signals, "mode")})
+    blk.reset(0.0, bus)
+
+    def sup_block(k):
+        v = sig[k % 5000]
+        bus["hs"], bus["offset"], bus["lines_broken"] = v
+        blk.update(float(k), bus)
+
+    out["supervisor block (compiled rules)"] = (per_call(sup_block, 5000), 1.0)
 
     T = 1.2e6 * (1.0 + 0.1 * rng.standard_normal((5000, 8)))
     det_t = TensionLineBreakDetector(C.TensionLineBreakConfig(), 8)
-    out["line break, load cells (8 lines)"] = (
+    out["line break, load cells (component step, 8 lines)"] = (
         per_call(lambda k: det_t.step(0.2 * k, T[k % 5000]), 5000),
         0.2,
     )
+    lb = LineBreakDetector(C.TensionLineBreakConfig(), 8, 0.4)
+    mg = TensionMargins(np.full(8, 7.0e6), 2.0)
+    bus_t = Bus(
+        {
+            "y_tension": Signal((8,), ("line",), "N", "y"),
+            "lines_broken_mask": Signal((8,), ("line",), "1", "m"),
+            "lines_broken": Signal((), (), "1", "n"),
+            "tension_max": Signal((), (), "N", "t"),
+            "tension_margin_min": Signal((), (), "1", "m"),
+        }
+    )
+    lb.reset(0.0, bus_t)
+    mg.reset(0.0, bus_t)
+
+    def lb_block(k):
+        bus_t["y_tension"] = T[k % 5000]
+        lb.update(0.4 * k, bus_t)
+
+    def mg_block(k):
+        bus_t["y_tension"] = T[k % 5000]
+        mg.update(2.0 * k, bus_t)
+
+    out["load-cell detector block (8 lines, with the bus write)"] = (per_call(lb_block, 5000), 0.4)
+    out["tension margins block (8 lines, with the bus write)"] = (per_call(mg_block, 5000), 2.0)
 
     f = rng.normal(0.0, 1e6, (8, 3))
     cfg_r = C.ResidualLineBreakConfig(warmup=0.0)
@@ -362,29 +408,8 @@ def wired_fdi(duration: float) -> tuple[dict[str, float], float]:
     return spent, float(res.dataset.attrs["wall_time_s"])
 
 
-def main(argv=None) -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--closed-loop-duration", type=float, default=600.0, help="[s]")
-    ap.add_argument("--wired-duration", type=float, default=600.0, help="[s]")
-    ap.add_argument("--fdi-duration", type=float, default=600.0, help="[s]")
-    ap.add_argument("--storm-duration", type=float, default=3600.0, help="[s]; 0: skip")
-    ap.add_argument("--storm-only", action="store_true", help="only the hybrid-storm part")
-    ap.add_argument(
-        "--sea-update", type=float, default=600.0, help="sea-state fit interval [s] (storm)"
-    )
-    ap.add_argument(
-        "--storm-stretch",
-        choices=("start", "peak"),
-        default="start",
-        help="the storm's first --storm-duration seconds, or as long at its peak (Hs 12 m)",
-    )
-    a = ap.parse_args(argv)
-    if a.storm_duration > 0:
-        r = storm(a.storm_duration, a.storm_stretch, a.sea_update)
-        print(f"(sea-state fit every {a.sea_update:g} s)")
-        print_storm(a.storm_duration, a.storm_stretch, r)
-        if a.storm_only:
-            return
+def wired_tables(a) -> None:
+    """The block shares of the wired fault-reference and fault-line-break runs."""
     spent, wall = wired_fdi(a.fdi_duration)
     print(
         f"wired fault-reference + thruster and gyro monitors, {a.fdi_duration:g} s: "
@@ -409,6 +434,38 @@ def main(argv=None) -> None:
         f"supervision blocks together: {100 * sup / wall:.2f} % of the closed loop "
         "(target < 10 %)\n"
     )
+
+
+def main(argv=None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--closed-loop-duration", type=float, default=600.0, help="[s]")
+    ap.add_argument("--wired-duration", type=float, default=600.0, help="[s]")
+    ap.add_argument("--fdi-duration", type=float, default=600.0, help="[s]")
+    ap.add_argument("--storm-duration", type=float, default=3600.0, help="[s]; 0: skip")
+    ap.add_argument("--storm-only", action="store_true", help="only the hybrid-storm part")
+    ap.add_argument(
+        "--components-only",
+        action="store_true",
+        help="after the storm, only the per-call table (not the wired runs)",
+    )
+    ap.add_argument(
+        "--sea-update", type=float, default=600.0, help="sea-state fit interval [s] (storm)"
+    )
+    ap.add_argument(
+        "--storm-stretch",
+        choices=("start", "peak"),
+        default="start",
+        help="the storm's first --storm-duration seconds, or as long at its peak (Hs 12 m)",
+    )
+    a = ap.parse_args(argv)
+    if a.storm_duration > 0:
+        r = storm(a.storm_duration, a.storm_stretch, a.sea_update)
+        print(f"(sea-state fit every {a.sea_update:g} s)")
+        print_storm(a.storm_duration, a.storm_stretch, r)
+        if a.storm_only:
+            return
+    if not a.components_only:
+        wired_tables(a)
     parts = components(np.random.default_rng(1))
     loop = closed_loop(a.closed_loop_duration)
     pid = parts["PID step (baseline)"][0]
@@ -424,7 +481,7 @@ def main(argv=None) -> None:
     total = 0.0
     for name, (sec, h) in parts.items():
         per_s = sec / h
-        if not name.startswith("PID"):
+        if not name.startswith("PID") and "component step" not in name:  # blocks counted
             total += per_s
         print(
             f"| {name} | {sec * 1e6:.1f} | {sec / pid:.2f} | {h:g} | {per_s * 1e6:.1f} "

@@ -144,6 +144,31 @@ def test_cross_spectra_match_scipy_csd(estimator):
             assert np.allclose(P[:, i, j], ref, rtol=1e-10, atol=1e-14 * np.abs(ref).max())
 
 
+def _weighted(est, P, Wm=None):
+    """The fit's weights (or Wm) and weighted spectra (SeaStateEstimator.fit), full and
+    packed."""
+    if Wm is None:
+        scale = 1.0 / np.sqrt(np.maximum(np.einsum("fii->i", P).real, 1e-300))
+        Wm = scale[:, None] * scale[None, :]
+    Pw = P * Wm
+    return Wm, Pw, float(np.sum(np.abs(Pw) ** 2)), est._pack(Wm * (1.0 + 1.0j)), est._pack(Pw)
+
+
+def _numpy_misfit(est, tp, g, beta, Wm, Pw, norm):
+    """Best Hs^2 and misfit of the numpy model (the definition, no compiled kernel)."""
+    G = est._model(tp, g, beta) * Wm
+    a = max(float(np.sum((np.conj(G) * Pw).real)) / float(np.sum(np.abs(G) ** 2)), 0.0)
+    return a, float(np.sum(np.abs(Pw - a * G) ** 2)) / norm
+
+
+def _window(rig, seed, hs=HS, tp=TP):
+    t = np.arange(0.0, 1800.0, 1.0)
+    sea = realise_waves(
+        lambda w: jonswap(w, hs, tp), 400, 0.2, 2.0, DIRECTION, np.random.default_rng(seed)
+    )
+    return linear_response(rig[2], sea, PSI, t), np.full(t.size, PSI)
+
+
 def test_compiled_misfit_equals_the_numpy_model(estimator):
     from posmoor.environment.spectra import jonswap as jonswap_np
     from posmoor.supervision import _kernels as K
@@ -156,15 +181,94 @@ def test_compiled_misfit_equals_the_numpy_model(estimator):
     est = estimator
     nd = len(est.dofs)
     P = est._model(10.0, 2.0, 2.0) * 4.0 + 1e-3 * rng.standard_normal((est.omega.size, nd, nd))
-    Wm = np.ones((nd, nd)) / np.abs(P).max()
-    Pw = P * Wm
-    norm = float(np.sum(np.abs(Pw) ** 2))
+    P = 0.5 * (P + np.conj(np.swapaxes(P, 1, 2)))  # cross-spectra are Hermitian
+    Wm, Pw, norm, Wp, Pp = _weighted(est, P, np.ones((nd, nd)) / np.abs(P).max())
+    # the distinct frequencies stand for the whole smoothing grid (quarter bins)
+    assert est._wu.size < est._wf.size / 4
+    assert np.allclose(est._wu[est._inv], est._wf, rtol=1e-14, atol=0.0)
     for tp, g, beta in ((9.0, 1.5, 1.0), (10.0, 2.0, 2.0), (14.0, 3.3, 5.9)):
-        G = est._model(tp, g, beta) * Wm
-        a = max(float(np.sum((np.conj(G) * Pw).real)) / float(np.sum(np.abs(G) ** 2)), 0.0)
-        r = float(np.sum(np.abs(Pw - a * G) ** 2)) / norm
-        ak, rk = K.seastate_misfit(tp, g, beta, est._wf, est._K, est._Cf, Wm, Pw, norm)
-        assert ak == pytest.approx(a, rel=1e-10) and rk == pytest.approx(r, rel=1e-8, abs=1e-14)
+        a, r = _numpy_misfit(est, tp, g, beta, Wm, Pw, norm)
+        ak, rk = est._solve_at(tp, g, beta, Wp, Pp, norm)
+        assert ak == pytest.approx(a, rel=1e-12) and rk == pytest.approx(r, rel=1e-9, abs=1e-14)
+
+
+def test_compiled_nelder_mead_takes_scipys_steps(rig, estimator):
+    """The compiled search against scipy.optimize.minimize(method="Nelder-Mead") with the
+    same options on the same objective: the same vertices, so the same optimum."""
+    from scipy.optimize import minimize
+
+    from posmoor.environment.spectra import dnv_gamma
+
+    est = estimator
+    c = est.config
+    y, psi = _window(rig, 11)
+    Wm, Pw, norm, Wp, Pp = _weighted(est, est.measured_cross_spectra(y))
+
+    def objective(x, hs_g):
+        tp, beta = x
+        if not c.tp_min <= tp <= c.tp_max:
+            return 1e3
+        return est._solve_at(tp, dnv_gamma(max(hs_g, 0.1), tp), beta, Wp, Pp, norm)[1]
+
+    n_iter = []
+    starts = (
+        ([11.0, 3.0], (0.5, 0.1), 6.0),
+        ([9.0, 2.5], (0.5, 0.1), 4.0),
+        ([19.8, 3.1], (0.5, 0.1), 6.0),  # next to tp_max: the penalty
+        ([11.2, 2.95], (0.1, 0.02), 5.8),
+    )
+    for x0, d, hs_g in starts:
+        sim0 = np.array([x0, [x0[0] + d[0], x0[1]], [x0[0], x0[1] + d[1]]])
+        r = minimize(
+            objective, x0=x0, args=(hs_g,), method="Nelder-Mead",
+            options={"xatol": 0.01, "fatol": 1e-8, "initial_simplex": sim0},
+        )  # fmt: skip
+        mine = est._search(sim0, hs_g, math.nan, Wp, Pp, norm)
+        assert mine == [float(r.x[0]), float(r.x[1])]
+        n_iter.append(r.nit)
+    assert min(n_iter) > 5  # real searches, not a first-step stop
+
+
+def test_fit_equals_the_scipy_and_numpy_fit_it_replaced(rig, estimator):
+    """The whole fit (coarse grid, gamma fixed point) with the compiled search and misfit
+    against the same fit on SciPy's Nelder-Mead and the numpy model (the previous
+    implementation). Stated tolerance: Hs and Tp within 1e-6 relative, the heading within
+    1e-6 rad (measured: equal to about 1e-12; the misfits differ only in rounding)."""
+    from scipy.optimize import minimize
+
+    from posmoor.environment.spectra import dnv_gamma
+
+    class Reference(SeaStateEstimator):
+        def _search(self, sim0, hs_g, gamma_fix, Wp, Pp, norm):
+            c = self.config
+            Wm, Pw = self._ref_w
+
+            def objective(x):
+                tp, beta = x
+                if not c.tp_min <= tp <= c.tp_max:
+                    return 1e3
+                g = c.gamma if c.gamma is not None else dnv_gamma(max(hs_g, 0.1), tp)
+                return _numpy_misfit(self, tp, g, beta, Wm, Pw, norm)[1]
+
+            r = minimize(
+                objective, x0=sim0[0], method="Nelder-Mead",
+                options={"xatol": 0.01, "fatol": 1e-8, "initial_simplex": sim0},
+            )  # fmt: skip
+            return [float(r.x[0]), float(r.x[1])]
+
+        def _solve_at(self, tp, gamma, beta, Wp, Pp, norm):
+            return _numpy_misfit(self, tp, gamma, beta, *self._ref_w, norm)
+
+    ref = Reference(estimator.config, rig[2])
+    for seed, hs, tp in ((21, 3.0, 8.0), (22, 6.0, 11.0), (23, 10.0, 14.0)):
+        y, psi = _window(rig, seed, hs, tp)
+        Wm, Pw, *_ = _weighted(ref, ref.measured_cross_spectra(y))
+        ref._ref_w = (Wm, Pw)
+        a = estimator.estimate_window(y, psi)
+        b = ref.estimate_window(y, psi)
+        assert a[0] == pytest.approx(b[0], rel=1e-6) and a[1] == pytest.approx(b[1], rel=1e-6)
+        assert abs(np.angle(np.exp(1j * (a[2] - b[2])))) < 1e-6
+        assert a[3] == pytest.approx(b[3], rel=1e-6, abs=1e-12)
 
 
 def test_documented_latency_a_step_in_hs_shows_fully_one_window_later(rig):

@@ -1,8 +1,13 @@
-"""Compiled per-step kernels of the detectors and the voter.
+"""Compiled per-step kernels of the supervisory layer: the detectors, the voter, the
+supervisor's rules, the tension margins and the sea-state estimator's samples and fit.
 
 The detectors run at the plant's rate on a handful of channels; in NumPy their per-call
 overhead (a few microseconds per array operation) would cost as much as a PID step, so the
-arithmetic lives here and the classes keep only the events (rare) in Python.
+arithmetic lives here and the classes keep only the events (rare) in Python. Each kernel
+does the arithmetic of the Python code it replaced, in the same order where the results
+must stay bit-identical (the rules, margins and detectors; tests hold them equal to the
+Python paths); the sea-state fit's misfit is the same up to rounding (see
+:func:`seastate_misfit_packed`).
 """
 
 from __future__ import annotations
@@ -307,44 +312,6 @@ def jonswap_unit(w, tp, gamma):
 
 
 @njit(cache=True)
-def seastate_misfit(tp, gamma, beta, wf, K, Cf, Wm, Pw, norm):
-    """Best Hs^2 and relative misfit of the window-consistent model (SeaStateEstimator).
-
-    ``G_fij = sum_m K_m S_1(wf_fm) C_fmij(beta)``, C linear on the periodic heading grid;
-    ``a = max(Re<G W, P W> / |G W|^2, 0)``, misfit ``|P W - a G W|^2 / norm``.
-    """
-    nb, nf, nm, nd, _ = Cf.shape
-    x = (beta % (2.0 * math.pi)) / (2.0 * math.pi) * nb
-    j0 = int(math.floor(x)) % nb
-    j1 = (j0 + 1) % nb
-    u = x - math.floor(x)
-    G = np.zeros((nf, nd, nd), dtype=np.complex128)
-    for f in range(nf):
-        for m in range(nm):
-            s = K[m] * jonswap_unit(wf[f, m], tp, gamma)
-            for i in range(nd):
-                for j in range(nd):
-                    G[f, i, j] += s * ((1.0 - u) * Cf[j0, f, m, i, j] + u * Cf[j1, f, m, i, j])
-    gg = 0.0
-    gp = 0.0
-    for f in range(nf):
-        for i in range(nd):
-            for j in range(nd):
-                g = G[f, i, j] * Wm[i, j]
-                G[f, i, j] = g
-                gg += g.real * g.real + g.imag * g.imag
-                gp += g.real * Pw[f, i, j].real + g.imag * Pw[f, i, j].imag
-    a = max(gp / gg, 0.0) if gg > 0.0 else 0.0
-    r = 0.0
-    for f in range(nf):
-        for i in range(nd):
-            for j in range(nd):
-                d = Pw[f, i, j] - a * G[f, i, j]
-                r += d.real * d.real + d.imag * d.imag
-    return a, r / norm
-
-
-@njit(cache=True)
 def shaft_speed_cmd(thrust, ct_f, ct_r, t_f, t_r, n_max, out):
     """Commanded shaft speed of each thruster (eq. 2.29a inverted, see
     posmoor.supervision.fdi.commanded_shaft_speed) into ``out``. [rev/s]"""
@@ -580,3 +547,326 @@ def voter_update(t, bus, io, buf, so, accepted, before, code, sigma, inv_var, ju
             flags |= 2
     bus[io[3]] = na
     return flags | (4 if nb == 2 else 0)
+
+
+# -- sea-state fit (SeaStateEstimator.fit): the misfit on packed Hermitian products and a
+# compiled Nelder-Mead (issue 13 benchmark) ---------------------------------------------------
+
+
+@njit(cache=True)
+def dnv_gamma_unit(hs, tp):
+    """:func:`posmoor.environment.spectra.dnv_gamma` compiled (the same formula). [-]"""
+    k = tp / math.sqrt(hs)
+    if k <= 3.6:
+        return 5.0
+    if k < 5.0:
+        return math.exp(5.75 - 1.15 * k)
+    return 1.0
+
+
+@njit(cache=True)
+def seastate_misfit_packed(tp, gamma, beta, wu, inv, Kw, Cp, Wp, Pp, mult, norm, S, G):
+    """Best Hs^2 and relative misfit of the window-consistent model, on packed products.
+
+    The window-consistent model of ``SeaStateEstimator._model`` (``G_fij = sum_m K_m
+    S_1(wf_fm) C_fmij(beta)``, C linear on the periodic heading grid), ``a = max(Re<G W,
+    P W> / |G W|^2, 0)`` and the misfit ``|P W - a G W|^2 / norm``, computed with two
+    savings that leave it the same up to rounding:
+
+    * ``S_1`` is evaluated once per distinct frequency ``wu`` (``wf_fm = wu[inv[f, m]]``:
+      the smoothing offsets are quarter bins, so the 25 offsets of neighbouring bins
+      coincide and about 190 frequencies replace ``nf * nm`` = 1050);
+    * the products ``conj(H_i) H_j`` are Hermitian (so are the measured cross-spectra), so
+      only the real diagonal and the real and imaginary parts of the upper triangle are
+      kept: ``Cp[b, f, m, p]``, ``p`` over the packed entries, each counted ``mult[p]``
+      times (1 on the diagonal, 2 above it) in the sums.
+
+    ``Wp``, ``Pp`` are the weights and the weighted measured spectra packed the same way;
+    ``S`` (len(wu)) and ``G`` (nf, np) are scratch.
+    """
+    nb, nf, nm, q = Cp.shape
+    x = (beta % (2.0 * math.pi)) / (2.0 * math.pi) * nb
+    j0 = int(math.floor(x)) % nb
+    j1 = (j0 + 1) % nb
+    u = x - math.floor(x)
+    for k in range(wu.size):
+        S[k] = jonswap_unit(wu[k], tp, gamma)
+    w0 = 1.0 - u
+    gg = 0.0
+    gp = 0.0
+    for f in range(nf):
+        for p in range(q):
+            G[f, p] = 0.0
+        for m in range(nm):
+            s = Kw[m] * S[inv[f, m]]
+            s0, s1 = s * w0, s * u
+            for p in range(q):
+                G[f, p] += s0 * Cp[j0, f, m, p] + s1 * Cp[j1, f, m, p]
+        for p in range(q):
+            g = G[f, p] * Wp[p]
+            G[f, p] = g
+            gg += mult[p] * g * g
+            gp += mult[p] * g * Pp[f, p]
+    a = max(gp / gg, 0.0) if gg > 0.0 else 0.0
+    r = 0.0
+    for f in range(nf):
+        for p in range(q):
+            d = Pp[f, p] - a * G[f, p]
+            r += mult[p] * d * d
+    return a, r / norm
+
+
+@njit(cache=True)
+def _fit_objective(tp, beta, hs_g, gamma_fix, tp_min, tp_max, wu, inv, Kw, Cp, Wp, Pp, mult,
+                   norm, S, G):  # fmt: skip
+    """The fit's objective: the misfit at (Tp, relative heading), gamma fixed or DNV's from
+    (hs_g, Tp); 1e3 outside [tp_min, tp_max]."""
+    if not tp_min <= tp <= tp_max:
+        return 1e3
+    g = gamma_fix if math.isfinite(gamma_fix) else dnv_gamma_unit(max(hs_g, 0.1), tp)
+    return seastate_misfit_packed(tp, g, beta, wu, inv, Kw, Cp, Wp, Pp, mult, norm, S, G)[1]
+
+
+@njit(cache=True)
+def _sort_simplex(sim, fsim):
+    # stable insertion sort by value (three vertices)
+    n = fsim.size
+    for i in range(1, n):
+        f = fsim[i]
+        x0, x1 = sim[i, 0], sim[i, 1]
+        j = i - 1
+        while j >= 0 and f < fsim[j]:
+            fsim[j + 1] = fsim[j]
+            sim[j + 1, 0], sim[j + 1, 1] = sim[j, 0], sim[j, 1]
+            j -= 1
+        fsim[j + 1] = f
+        sim[j + 1, 0], sim[j + 1, 1] = x0, x1
+
+
+@njit(cache=True)
+def seastate_nelder_mead(sim0, hs_g, gamma_fix, tp_min, tp_max, xatol, fatol, max_eval, wu,
+                         inv, Kw, Cp, Wp, Pp, mult, norm, out):  # fmt: skip
+    """Nelder-Mead over (Tp, relative heading) of the sea-state fit, compiled.
+
+    The simplex method of Nelder and Mead (1965) with the standard coefficients (reflection
+    1, expansion 2, contraction 1/2, shrink 1/2) in the order of operations, acceptance
+    tests, stopping test (every vertex within ``xatol`` of the best and every value within
+    ``fatol``) and evaluation budget (``max_eval`` evaluations and iterations, 200 per
+    parameter) of ``scipy.optimize.minimize(method="Nelder-Mead")`` from an initial simplex,
+    which it replaces here: written out because the fit runs inside the simulation and
+    SciPy's iteration costs more Python time than the compiled misfit it calls (a test
+    holds the two equal). ``sim0`` (3, 2) is the initial simplex; ``out`` gets [Tp, beta,
+    misfit, evaluations].
+    """
+    sim = sim0.copy()
+    fsim = np.full(3, np.inf)
+    S = np.empty(wu.size)
+    G = np.empty((Pp.shape[0], Pp.shape[1]))
+    nfev = 0
+    for k in range(3):
+        if nfev >= max_eval:
+            break
+        nfev += 1
+        fsim[k] = _fit_objective(sim[k, 0], sim[k, 1], hs_g, gamma_fix, tp_min, tp_max, wu,
+                                 inv, Kw, Cp, Wp, Pp, mult, norm, S, G)  # fmt: skip
+    _sort_simplex(sim, fsim)
+    it = 1
+    xr = np.empty(2)
+    xt = np.empty(2)
+    while nfev < max_eval and it < max_eval:
+        dx = 0.0
+        df = 0.0
+        for j in range(1, 3):
+            df = max(df, abs(fsim[0] - fsim[j]))
+            for c in range(2):
+                dx = max(dx, abs(sim[j, c] - sim[0, c]))
+        if dx <= xatol and df <= fatol:
+            break
+        xb0 = (sim[0, 0] + sim[1, 0]) / 2.0
+        xb1 = (sim[0, 1] + sim[1, 1]) / 2.0
+        w0, w1 = sim[2, 0], sim[2, 1]
+        # one iteration; a budget run out part-way ends it (the vertices as they are)
+        while True:
+            xr[0], xr[1] = 2.0 * xb0 - w0, 2.0 * xb1 - w1
+            if nfev >= max_eval:
+                break
+            nfev += 1
+            fxr = _fit_objective(xr[0], xr[1], hs_g, gamma_fix, tp_min, tp_max, wu, inv, Kw,
+                                 Cp, Wp, Pp, mult, norm, S, G)  # fmt: skip
+            shrink = False
+            if fxr < fsim[0]:
+                xt[0], xt[1] = 3.0 * xb0 - 2.0 * w0, 3.0 * xb1 - 2.0 * w1  # expansion
+                if nfev >= max_eval:
+                    break
+                nfev += 1
+                fxe = _fit_objective(xt[0], xt[1], hs_g, gamma_fix, tp_min, tp_max, wu, inv,
+                                     Kw, Cp, Wp, Pp, mult, norm, S, G)  # fmt: skip
+                if fxe < fxr:
+                    sim[2, 0], sim[2, 1], fsim[2] = xt[0], xt[1], fxe
+                else:
+                    sim[2, 0], sim[2, 1], fsim[2] = xr[0], xr[1], fxr
+            elif fxr < fsim[1]:
+                sim[2, 0], sim[2, 1], fsim[2] = xr[0], xr[1], fxr
+            else:
+                if fxr < fsim[2]:  # outside contraction
+                    xt[0], xt[1] = 1.5 * xb0 - 0.5 * w0, 1.5 * xb1 - 0.5 * w1
+                else:  # inside contraction
+                    xt[0], xt[1] = 0.5 * xb0 + 0.5 * w0, 0.5 * xb1 + 0.5 * w1
+                if nfev >= max_eval:
+                    break
+                nfev += 1
+                fxc = _fit_objective(xt[0], xt[1], hs_g, gamma_fix, tp_min, tp_max, wu, inv,
+                                     Kw, Cp, Wp, Pp, mult, norm, S, G)  # fmt: skip
+                if fxr < fsim[2]:
+                    ok = fxc <= fxr
+                else:
+                    ok = fxc < fsim[2]
+                if ok:
+                    sim[2, 0], sim[2, 1], fsim[2] = xt[0], xt[1], fxc
+                else:
+                    shrink = True
+            if shrink:
+                stop = False
+                for j in range(1, 3):
+                    sim[j, 0] = sim[0, 0] + 0.5 * (sim[j, 0] - sim[0, 0])
+                    sim[j, 1] = sim[0, 1] + 0.5 * (sim[j, 1] - sim[0, 1])
+                    if nfev >= max_eval:
+                        stop = True
+                        break
+                    nfev += 1
+                    fsim[j] = _fit_objective(sim[j, 0], sim[j, 1], hs_g, gamma_fix, tp_min,
+                                             tp_max, wu, inv, Kw, Cp, Wp, Pp, mult, norm, S,
+                                             G)  # fmt: skip
+                if stop:
+                    break
+            it += 1
+            break
+        _sort_simplex(sim, fsim)
+    out[0], out[1] = sim[0, 0], sim[0, 1]
+    out[2] = min(fsim[0], min(fsim[1], fsim[2]))
+    out[3] = nfev
+
+
+# -- the supervisor's rules and the load-cell blocks on the bus (issue 13 benchmark) ----------
+
+#: supervisor_rules' ``rules`` columns: [bus offset of the signal, comparison (0 ">",
+#: 1 ">=", 2 "<", 3 "<="), threshold, hysteresis, mode flag, immediate (1/0)]
+RULE_OPS = {">": 0, ">=": 1, "<": 2, "<=": 3}
+
+
+@njit(cache=True)
+def supervisor_rules(t, bus, rules, engaged, scratch, mode, t_switch, dwell, default_flag):
+    """The supervisor's rules on the bus buffer, and whether a switch is due.
+
+    Each rule's state machine of ``posmoor.supervision.supervisor._RuleState.update`` on its
+    signal ``bus[rules[r, 0]]`` (NaN keeps the state; engage on the comparison with the
+    threshold, release beyond the hysteresis band), the requested mode (the highest flag
+    among the engaged rules, ``default_flag`` when none) and the switch test of
+    ``Supervisor.step`` (dwell time passed since ``t_switch[0]``, or an immediate rule
+    escalating). Returns 0 when no switch happens: the rules' new states are then committed
+    into ``engaged`` (1/0). Returns 1 when a switch is due, with nothing committed (the new
+    states are in ``scratch``): the caller runs ``Supervisor.step`` for it, which makes the
+    same decision and logs it.
+    """
+    best = -1.0
+    best_i = -1
+    imm = False
+    for r in range(rules.shape[0]):
+        x = bus[int(rules[r, 0])]
+        e = engaged[r] != 0.0
+        if math.isfinite(x):
+            op = int(rules[r, 1])
+            th = rules[r, 2]
+            h = rules[r, 3]
+            if not e:
+                if op == 0:
+                    e = x > th
+                elif op == 1:
+                    e = x >= th
+                elif op == 2:
+                    e = x < th
+                else:
+                    e = x <= th
+            elif op == 0:
+                e = x > th - h if h > 0.0 else x > th
+            elif op == 1:
+                e = x > th - h if h > 0.0 else x >= th
+            elif op == 2:
+                e = x < th + h if h > 0.0 else x < th
+            else:
+                e = x < th + h if h > 0.0 else x <= th
+        scratch[r] = 1.0 if e else 0.0
+        if e:
+            rk = rules[r, 4]
+            if rk > best:
+                best, best_i, imm = rk, r, rules[r, 5] != 0.0
+            elif rk == best and rules[r, 5] != 0.0:
+                imm = True
+    target = default_flag if best_i < 0 else best
+    if target != mode[0]:
+        dwell_ok = t - t_switch[0] >= dwell - 1e-9
+        if dwell_ok or (imm and target > mode[0]):
+            return 1
+    for r in range(rules.shape[0]):
+        engaged[r] = scratch[r]
+    return 0
+
+
+@njit(cache=True)
+def tension_margins_step(y, mbl, inv_mbl, bus, io):
+    """The tension-margins block on the bus buffer: ``bus[io[0]]`` = the largest reading,
+    ``bus[io[1]]`` = the smallest margin ``1 - max(T / MBL)`` when every reading is finite,
+    else over the finite ones ``min((MBL - T) / MBL)`` (nothing written without any), the
+    arithmetic of ``posmoor.supervision.blocks.TensionMargins`` before it was compiled."""
+    n = y.size
+    all_ok = True
+    for i in range(n):
+        if not math.isfinite(y[i]):
+            all_ok = False
+            break
+    if all_ok:
+        t_max = y[0]
+        r_max = y[0] * inv_mbl[0]
+        for i in range(1, n):
+            t_max = max(t_max, y[i])
+            r_max = max(r_max, y[i] * inv_mbl[i])
+        bus[io[0]] = t_max
+        bus[io[1]] = 1.0 - r_max
+        return
+    have = False
+    t_max = 0.0
+    m_min = 0.0
+    for i in range(n):
+        if math.isfinite(y[i]):
+            m = (mbl[i] - y[i]) / mbl[i]
+            if not have:
+                t_max, m_min, have = y[i], m, True
+            else:
+                t_max = max(t_max, y[i])
+                m_min = min(m_min, m)
+    if have:
+        bus[io[0]] = t_max
+        bus[io[1]] = m_min
+
+
+@njit(cache=True)
+def seastate_sample(y, last, used, dofs, buf, psi, zeta, i):
+    """One sample of the sea-state block (SeaStateBlock.update): the last finite fix of each
+    DOF in ``used`` (the fitted DOFs and the heading, 5) kept in ``last``; once each has one,
+    row ``i`` of the window gets ``last[dofs]``, the heading ``last[5]`` and no radar
+    elevation (NaN). Returns False (nothing written) while a DOF has never had a fix."""
+    complete = True
+    for k in range(used.size):
+        d = used[k]
+        v = y[d]
+        if math.isfinite(v):
+            last[d] = v
+        elif not math.isfinite(last[d]):
+            complete = False
+    if not complete:
+        return False
+    for c in range(dofs.size):
+        buf[i, c] = last[dofs[c]]
+    psi[i] = last[5]
+    zeta[i] = np.nan
+    return True

@@ -23,6 +23,7 @@ import math
 import numpy as np
 
 from posmoor.signals import U_LOAD6, U_POS6, Bus, Port, Signal
+from posmoor.supervision import _kernels as _K
 from posmoor.supervision.config import (
     MODES,
     SIGNALS,
@@ -151,8 +152,19 @@ class TensionMargins:
     def reset(self, t0: float, bus: Bus) -> None:
         bus["tension_max"] = np.nan
         bus["tension_margin_min"] = np.nan
+        # one compiled call on the bus buffer per update (issue 13 benchmark), when the
+        # outputs live in it (they do in a wired run)
+        self._y = bus["y_tension"]
+        off = bus.offsets
+        self._io: np.ndarray | None = None
+        if "tension_max" in off and "tension_margin_min" in off and self._y.flags.c_contiguous:
+            self._buf = bus.buffer
+            self._io = np.array([off["tension_max"][0], off["tension_margin_min"][0]])
 
     def update(self, t: float, bus: Bus) -> None:
+        if self._io is not None:
+            _K.tension_margins_step(self._y, self.mbl, self._inv_mbl, self._buf, self._io)
+            return
         y = bus["y_tension"]
         t_max = float(y.max())  # the method: a third of np.max's call overhead
         if math.isfinite(t_max):  # every reading present (the usual case): no masking
@@ -204,19 +216,37 @@ class LineBreakDetector:
         bus["lines_broken"] = 0.0
 
     def update(self, t: float, bus: Bus) -> None:
-        d = self.det  # its state is the block's arrays (whether restored in place or not)
-        d.reference, d.low_since, d.broken = self._reference, self._low_since, self._broken
-        if np.isfinite(self._t_last[0]):
-            d._t = float(self._t_last[0])
-        n_ev = len(self.det.events)
-        broken = self.det.step(t, bus["y_tension"])
+        # the component's step (TensionLineBreakDetector.step) on the block's state arrays
+        # (whether restored in place or not), its compiled kernel called directly: the
+        # component's Python only when a line is declared broken (issue 13 benchmark)
+        d = self.det
+        c = self.config
+        t_last = self._t_last[0]
+        dt = t - t_last if t_last == t_last else 0.0  # NaN before the first update
+        T = bus["y_tension"]
+        if not T.flags.c_contiguous:
+            T = np.ascontiguousarray(T, dtype=float)
+        n_new = _K.tension_step(
+            float(t), dt, T, d._ref, False, c.collapse_ratio, c.confirm_time,
+            c.reference_time_constant, self._reference, self._low_since, self._broken,
+            d._code, d._ref,
+        )  # fmt: skip
         self._t_last[0] = t
-        if self._dirty or len(self.det.events) > n_ev:  # outputs change only with an alarm
+        if self._dirty or n_new:  # outputs change only with an alarm
             self._dirty = False
-            for ev in self.det.events[n_ev:]:
+            d.reference, d.low_since, d.broken, d._t = (
+                self._reference,
+                self._low_since,
+                self._broken,
+                float(t),
+            )
+            n_ev = len(d.events)
+            if n_new:
+                d.log_new_breaks(t, T)
+            for ev in d.events[n_ev:]:
                 log_event(bus, ev)
-            bus["lines_broken_mask"] = broken
-            bus["lines_broken"] = float(broken.sum())
+            bus["lines_broken_mask"] = self._broken
+            bus["lines_broken"] = float(self._broken.sum())
 
 
 class SupervisorBlock:
@@ -264,8 +294,54 @@ class SupervisorBlock:
         self._engaged = np.zeros(len(self.config.rules))
         self._override = np.array([np.nan])  # the operator's mode flag while switched off
         bus["mode"] = self._mode[0]
+        # the rules compiled on the bus buffer (_kernels.supervisor_rules, issue 13
+        # benchmark): an update without a switch or an override is one compiled call, the
+        # Supervisor's Python step only when the rules ask for a switch (the kernel makes the
+        # same decision) or the operator has the mode
+        off = bus.offsets
+        self._rules: np.ndarray | None = None
+        if all(r.signal in off for r in self.config.rules):
+            self._rules = np.array(
+                [
+                    [
+                        off[r.signal][0],
+                        _K.RULE_OPS[r.comparison],
+                        r.threshold,
+                        r.hysteresis,
+                        MODE_FLAGS[r.mode],
+                        1.0 if r.immediate else 0.0,
+                    ]  # fmt: skip
+                    for r in self.config.rules
+                ],
+                dtype=float,
+            ).reshape(len(self.config.rules), 6)
+        self._scratch = np.zeros(len(self.config.rules))
+        self._buf = bus.buffer
+        self._on = bus["supervisor_on"]
+        self._out = bus["mode"]
+        self._dwell = float(self.config.dwell_time)
+        self._default = float(MODE_FLAGS[self.config.default_mode])
 
     def update(self, t: float, bus: Bus) -> None:
+        if (
+            self._rules is not None
+            and not self._on[()] < 0.5
+            and self._override[0] != self._override[0]  # NaN: no override
+            and _K.supervisor_rules(
+                float(t),
+                self._buf,
+                self._rules,
+                self._engaged,
+                self._scratch,
+                self._mode,
+                self._t_switch,
+                self._dwell,
+                self._default,
+            )  # fmt: skip
+            == 0
+        ):
+            self._out[()] = self._mode[0]
+            return
         s = self.sup
         # state from the arrays (a resumed run restores them)
         s.mode = MODES[int(self._mode[0])]

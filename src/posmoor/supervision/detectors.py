@@ -89,7 +89,15 @@ class TensionLineBreakDetector:
             c.reference_time_constant, self.reference, self.low_since, self.broken,
             self._code, self._ref,
         )  # fmt: skip
-        for i in np.flatnonzero(self._code) if n_new else ():
+        if n_new:
+            self.log_new_breaks(t, T)
+        return self.broken
+
+    def log_new_breaks(self, t: float, T: Array) -> None:
+        """An alarm :class:`Event` for each line the last kernel step declared broken
+        (``_code``), with its tension ``T`` [N] and the reference it fell below."""
+        c = self.config
+        for i in np.flatnonzero(self._code):
             ref = float(self._ref[i])
             self.events.append(
                 Event(
@@ -102,7 +110,6 @@ class TensionLineBreakDetector:
                     {"tension": float(T[i]), "expected": ref, "ratio": float(T[i]) / ref},
                 )
             )
-        return self.broken
 
 
 class ResidualLineBreakDetector:

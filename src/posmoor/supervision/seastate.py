@@ -26,7 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.optimize import minimize, minimize_scalar
+from scipy.optimize import minimize_scalar
 from scipy.signal import welch
 
 from posmoor.constants import DOF_NAMES
@@ -246,6 +246,46 @@ class SeaStateEstimator:
             C = Cs
         self._Cf = C
         self._C = np.einsum("m,bfmij->bfij", self._K, C)  # smoothed RAO products
+        self._pack_tables()
+
+    def _pack_tables(self) -> None:
+        """The compiled fit's tables (``_kernels.seastate_misfit_packed``): the RAO products
+        packed as Hermitian (the real diagonal, then the real and imaginary parts of each
+        upper pair i < j, counted twice), and the distinct frequencies of the smoothing grid
+        (the offsets are quarter bins, so neighbouring bins share most of them)."""
+        nd = len(self.dofs)
+        self._pairs = [(i, j) for i in range(nd) for j in range(i + 1, nd)]
+        self._mult = np.array([1.0] * nd + [2.0] * (2 * len(self._pairs)))
+        self._Cp = np.ascontiguousarray(self._pack(self._Cf))
+        dw = 2.0 * np.pi / (self.nseg * self.config.sample_time)
+        pos = np.rint(self._wf / (0.25 * dw)).astype(np.int64)
+        _, first, inv = np.unique(pos, return_index=True, return_inverse=True)
+        wu = self._wf.ravel()[first]
+        inv = inv.reshape(self._wf.shape)
+        if np.max(np.abs(wu[inv] - self._wf)) > 1e-12 * float(np.max(self._wf)):
+            wu, inv = self._wf.ravel().copy(), np.arange(self._wf.size).reshape(self._wf.shape)
+        self._wu = np.ascontiguousarray(wu)
+        self._inv = np.ascontiguousarray(inv, dtype=np.int64)
+        self._Kw = np.ascontiguousarray(self._K)
+        # the coarse grid's Tp values and unit spectra at the bin centres (gamma 3.3 or the
+        # fixed one), the same for every window
+        c = self.config
+        gamma0 = 3.3 if c.gamma is None else c.gamma
+        tps = np.arange(c.tp_min, c.tp_max + 1e-9, 0.5)
+        S = np.stack([jonswap(self.omega, 1.0, tp, gamma0) for tp in tps])  # (ntp, nf)
+        self._coarse = (tps, S)
+
+    def _pack(self, A: CArray) -> Array:
+        """Hermitian (..., nd, nd) -> real (..., nd + 2 n_pairs): the diagonal's real part,
+        then the real and imaginary parts of each upper entry (i < j) in ``_pairs`` order."""
+        nd = len(self.dofs)
+        out = np.empty((*A.shape[:-2], nd + 2 * len(self._pairs)))
+        for i in range(nd):
+            out[..., i] = A[..., i, i].real
+        for k, (i, j) in enumerate(self._pairs):
+            out[..., nd + 2 * k] = A[..., i, j].real
+            out[..., nd + 2 * k + 1] = A[..., i, j].imag
+        return out
 
     def _kernel_fine(self, beta: float) -> CArray:
         """conj(H_i) H_j at a relative mean heading, fine grid. (nf, nm, nd, nd)"""
@@ -326,8 +366,7 @@ class SeaStateEstimator:
             )
             return math.nan, math.nan, float(np.mod(r.x, 2.0 * np.pi)), float(r.fun)
 
-        gamma0 = 3.3 if c.gamma is None else c.gamma
-        tps = np.arange(c.tp_min, c.tp_max + 1e-9, 0.5)
+        tps, S = self._coarse
         # coarse search: spectrum at the bin centres times the smoothed RAO products (the
         # window-consistent model is used in the refinement below). With G = S_f C_bfij W_ij
         # (S real), |G|^2 and Re<G, P W> are the spectrum's square and itself against two
@@ -335,7 +374,6 @@ class SeaStateEstimator:
         CW = self._C * Wm
         cw2 = np.sum(CW.real**2 + CW.imag**2, axis=(2, 3))  # (nb, nf)
         cp = np.sum(CW.real * Pw.real + CW.imag * Pw.imag, axis=(2, 3))
-        S = np.stack([jonswap(self.omega, 1.0, tp, gamma0) for tp in tps])  # (ntp, nf)
         gg = (S * S) @ cw2.T
         gp = S @ cp.T
         a = np.maximum(gp / gg, 0.0)
@@ -344,12 +382,11 @@ class SeaStateEstimator:
         hs_g = math.sqrt(a[it, ib])
         x0 = [tps[it], self.beta_grid[ib]]
 
-        def objective(x, hs_g):
-            tp, beta = x
-            if not c.tp_min <= tp <= c.tp_max:
-                return 1e3
-            g = c.gamma if c.gamma is not None else dnv_gamma(max(hs_g, 0.1), tp)
-            return K.seastate_misfit(tp, g, beta, self._wf, self._K, self._Cf, Wm, Pw, norm)[1]
+        # the compiled search's inputs (packed Hermitian, see _pack_tables)
+        Pp = np.ascontiguousarray(self._pack(Pw))
+        # (a real weight scales both parts of a complex entry)
+        Wp = np.ascontiguousarray(self._pack(Wm * (1.0 + 1.0j)))
+        gamma_fix = math.nan if c.gamma is None else float(c.gamma)
 
         # gamma follows the estimate (DNV default from Hs and Tp): a fixed-point iteration
         # on Hs around the two-parameter search, to 0.1 %. The misfit valley along Hs-Tp is
@@ -366,21 +403,11 @@ class SeaStateEstimator:
         prev: tuple[float, float] | None = None
         for _ in range(1 if c.gamma is not None else 8):
             hs_in = hs_g
-            r = minimize(
-                objective,
-                x0=x0,
-                args=(hs_in,),
-                method="Nelder-Mead",
-                options={
-                    "xatol": 0.01,
-                    "fatol": 1e-8,
-                    "initial_simplex": [x0, [x0[0] + d_tp, x0[1]], [x0[0], x0[1] + d_beta]],
-                },
-            )
+            sim0 = np.array([x0, [x0[0] + d_tp, x0[1]], [x0[0], x0[1] + d_beta]], dtype=float)
+            x0 = self._search(sim0, hs_in, gamma_fix, Wp, Pp, norm)
             d_tp, d_beta = 0.1, 0.02
-            x0 = [float(r.x[0]), float(r.x[1])]
             g = c.gamma if c.gamma is not None else dnv_gamma(max(hs_in, 0.1), x0[0])
-            a_best, resid = solve(self._model(x0[0], g, x0[1]))
+            a_best, resid = self._solve_at(x0[0], g, x0[1], Wp, Pp, norm)
             hs_out = math.sqrt(a_best)
             res_fp = hs_out - hs_in
             if abs(res_fp) <= 0.001 * hs_out:
@@ -393,6 +420,34 @@ class SeaStateEstimator:
             prev = (hs_in, res_fp)
         tp, beta = x0
         return math.sqrt(a_best), tp, float(np.mod(beta, 2.0 * np.pi)), resid
+
+    def _search(
+        self, sim0: Array, hs_g: float, gamma_fix: float, Wp: Array, Pp: Array, norm: float
+    ) -> list[float]:
+        """One Nelder-Mead search of (Tp, relative heading) from the simplex ``sim0`` (3, 2),
+        gamma fixed (``gamma_fix``) or DNV's from ``hs_g``: the compiled
+        ``_kernels.seastate_nelder_mead``, SciPy's method with ``xatol`` 0.01 and ``fatol``
+        1e-8. Returns [Tp [s], beta [rad]]."""
+        c = self.config
+        out = np.empty(4)
+        K.seastate_nelder_mead(
+            sim0, float(hs_g), gamma_fix, float(c.tp_min), float(c.tp_max), 0.01, 1e-8, 400,
+            self._wu, self._inv, self._Kw, self._Cp, Wp, Pp, self._mult, float(norm), out,
+        )  # fmt: skip
+        return [float(out[0]), float(out[1])]
+
+    def _solve_at(
+        self, tp: float, gamma: float, beta: float, Wp: Array, Pp: Array, norm: float
+    ) -> tuple[float, float]:
+        """Best Hs^2 [m^2] and relative misfit [-] of the window-consistent model at (Tp,
+        gamma, beta) (compiled, packed)."""
+        S = np.empty(self._wu.size)
+        G = np.empty(Pp.shape)
+        a, r = K.seastate_misfit_packed(
+            float(tp), float(gamma), float(beta), self._wu, self._inv, self._Kw, self._Cp,
+            Wp, Pp, self._mult, float(norm), S, G,
+        )  # fmt: skip
+        return float(a), float(r)
 
     def estimate_window(self, y: Array, psi: Array, zeta: Array | None = None) -> Array:
         """Estimate from one window of records (no state used).
@@ -454,6 +509,11 @@ class SeaStateEstimator:
         self.psi[i] = psi
         self.zeta[i] = zeta
         self.count += 1
+        return self.update_if_due(t)
+
+    def update_if_due(self, t: float) -> Array:
+        """Re-estimate from the window when it is full and ``update_interval`` has passed
+        since the last estimate (after a sample was added at ``t`` [s]); the estimate."""
         if self.count >= self.nbuf and t - self.t_estimate >= self.config.update_interval - 1e-9:
             order = np.roll(np.arange(self.nbuf), -(self.count % self.nbuf))
             z = self.zeta[order]
@@ -498,6 +558,8 @@ class SeaStateBlock:
         self.est = SeaStateEstimator(config, rao)
         self._last = np.full(6, np.nan)
         self._used = tuple(sorted({*self.est.dofs, 5}))  # the DOFs fitted and the heading
+        self._used_idx = np.array(self._used, dtype=np.int64)
+        self._dof_idx = np.array(self.est.dofs, dtype=np.int64)
         self.inputs = {"y_position": Port((6,), U_POS6)}
         # the wave radar's estimate (detection.sea_state_radar), when the run has one
         self.radar = False
@@ -520,22 +582,17 @@ class SeaStateBlock:
             bus[k] = np.nan
 
     def update(self, t: float, bus) -> None:
-        y = bus["y_position"]
-        last = self._last
-        # the last fix of each DOF used and of the heading, element by element (a handful of
-        # scalars once a second: NumPy's per-call overhead would be most of the block's cost)
-        complete = True
-        for i in self._used:
-            v = float(y[i])
-            if math.isfinite(v):
-                last[i] = v
-            elif not math.isfinite(float(last[i])):
-                complete = False
-        if not complete:
+        # the last fix of each DOF used and of the heading, and the sample into the window
+        # (SeaStateEstimator.step with the heading's fix and no radar), one compiled call
+        est = self.est
+        if not K.seastate_sample(
+            bus["y_position"], self._last, self._used_idx, self._dof_idx, est.buf, est.psi,
+            est.zeta, est.count % est.nbuf,
+        ):  # fmt: skip
             return  # no complete fix yet
-        n = self.est.count
-        e = self.est.step(t, last, float(last[5]))
-        if n < self.est.count and self.est.t_estimate == t:  # a new estimate
+        est.count += 1
+        e = est.update_if_due(t)
+        if est.t_estimate == t:  # a new estimate
             bus["hs"], bus["tp"] = e[0], e[1]
             bus["wave_direction"], bus["seastate_fit_residual"] = e[2], e[3]
         if self.radar:  # the radar's Hs, Tp (and direction) replace the motions' (fdi-line2)
