@@ -12,9 +12,12 @@ run, as a share of that run's wall time).
 First of all it runs the first ``--storm-duration`` seconds of ``hybrid-storm`` with the
 sea-state estimator added (:func:`storm`): its real-time factor against the same scenario
 with the fixed PID+RPD, and each block's share.
+The wired supervisor, load-cell detector and tension margins are also timed as blocks on a
+bus (their compiled updates with the bus writes, as in a run); the component rows marked
+"component step" are shown beside them but not counted twice in the total.
 Run: ``python benchmarks/bench_supervision.py [--closed-loop-duration S] [--wired-duration S]
-[--storm-duration S] [--storm-stretch start|peak] [--storm-only]``;
-pin it to one core with ``taskset -c 0``.
+[--storm-duration S] [--storm-stretch start|peak] [--storm-only] [--components-only]``;
+pin it to one core with ``taskset -c 1``.
 """
 
 from __future__ import annotations

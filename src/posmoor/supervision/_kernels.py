@@ -575,7 +575,7 @@ def seastate_misfit_packed(tp, gamma, beta, wu, inv, Kw, Cp, Wp, Pp, mult, norm,
 
     * ``S_1`` is evaluated once per distinct frequency ``wu`` (``wf_fm = wu[inv[f, m]]``:
       the smoothing offsets are quarter bins, so the 25 offsets of neighbouring bins
-      coincide and about 190 frequencies replace ``nf * nm`` = 1050);
+      coincide: 185 frequencies replace ``nf * nm`` = 1025 with the default segment);
     * the products ``conj(H_i) H_j`` are Hermitian (so are the measured cross-spectra), so
       only the real diagonal and the real and imaginary parts of the upper triangle are
       kept: ``Cp[b, f, m, p]``, ``p`` over the packed entries, each counted ``mult[p]``

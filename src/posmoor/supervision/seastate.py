@@ -252,7 +252,8 @@ class SeaStateEstimator:
         """The compiled fit's tables (``_kernels.seastate_misfit_packed``): the RAO products
         packed as Hermitian (the real diagonal, then the real and imaginary parts of each
         upper pair i < j, counted twice), and the distinct frequencies of the smoothing grid
-        (the offsets are quarter bins, so neighbouring bins share most of them)."""
+        (the offsets are quarter bins, so neighbouring bins share most of them: 185 of 1025
+        with the default segment)."""
         nd = len(self.dofs)
         self._pairs = [(i, j) for i in range(nd) for j in range(i + 1, nd)]
         self._mult = np.array([1.0] * nd + [2.0] * (2 * len(self._pairs)))
