@@ -13,7 +13,10 @@ their ratio (issue 10: target >= 0.6, aim 0.8; >= 1500x real time with the block
 the engine's own share (target < 5 %). Prints tables, asserts nothing. Run:
 ``.venv/bin/python benchmarks/bench_closed_loop.py [--duration S] [--scenario NAME]
 [--repeat N]`` (best of N runs per case).
-Pin it to one core with ``taskset -c 0`` (numba and BLAS are single-threaded here).
+Pin it to one core with ``taskset -c 0`` (numba and BLAS are single-threaded here). A third
+run, with every block making its own update (``Simulation.fuse = False``: no fused control
+samples, :mod:`posmoor.simulation.chain`), is the baseline of the fused one in the same
+process (``--no-baseline`` skips it).
 """
 
 from __future__ import annotations
@@ -29,6 +32,7 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import numpy as np  # noqa: E402
 
 from posmoor.scenario.loader import load_scenario  # noqa: E402
+from posmoor.simulation import chain as C  # noqa: E402
 from posmoor.simulation import engine as E  # noqa: E402
 from posmoor.simulation import kernel as K  # noqa: E402
 from posmoor.simulation.engine import Simulation  # noqa: E402
@@ -73,16 +77,34 @@ def _clock_leak(n: int = 20000) -> float:
 
 
 def run(
-    scenario: str = "thesis-study", duration: float | None = None, overrides: list | None = None
+    scenario: str = "thesis-study",
+    duration: float | None = None,
+    overrides: list | None = None,
+    fuse: bool = True,
 ) -> dict:
-    """One timed run; returns the wall time, real-time factor and the time per part."""
+    """One timed run; returns the wall time, real-time factor and the time per part.
+
+    ``fuse`` False: every block makes its own update (no fused control samples,
+    ``posmoor.simulation.chain``), the loop before they existed."""
     ov = ([] if duration is None else [f"duration={duration}"]) + list(overrides or [])
     # warm-up: a short run of the same diagram loads every compiled kernel from numba's
     # cache (or compiles it), so that no block's first call carries a compilation
-    Simulation(load_scenario(scenario, list(overrides or []) + ["duration=20"])).run()
+    warm = Simulation(load_scenario(scenario, list(overrides or []) + ["duration=20"]))
+    warm.fuse = fuse
+    warm.run()
     sc = load_scenario(scenario, ov)
     sim = Simulation(sc)
+    sim.fuse = fuse
     clocks = {}
+    # the fused control samples (built inside run): one clock for all of their calls
+    fused = _Clock(C.ControlChain.update)
+    members: set[str] = set()
+
+    def chain_update(self, t, bus):
+        members.update(b.name for b in self.blocks)
+        return fused(self, t, bus)
+
+    C.ControlChain.update = chain_update
     for b in sim.blocks:
         c = _Clock(b.update)
         b.update = c  # instance attribute shadows the method; the engine calls b.update
@@ -103,11 +125,20 @@ def run(
     finally:
         K.integrate = kernel.fn
         E.spread_force_kernel = lines.fn
+        C.ControlChain.update = fused.fn
     ds = res.dataset
     # the engine calls the kernel once before its loop starts (compilation / cache load)
     kernel_in_run = kernel.seconds - sim.compile_time
     wall = cpu - sim.compile_time  # CPU time of the loop (the engine's own clock is wall)
     parts = {name: (c.seconds, c.calls, h) for name, (c, h) in clocks.items()}
+    if fused.calls:
+        # the blocks' own updates inside it (samples with a failure due) are booked to them
+        inner = sum(parts[name][0] for name in members)
+        parts["fused control sample (reference model .. thrusters)"] = (
+            fused.seconds - inner,
+            fused.calls,
+            sc.control.sample_time,
+        )
     parts["plant kernel (RK4, waves, wind, lines)"] = (kernel_in_run, kernel.calls - 1, sc.dt)
     if lines.calls:
         parts["plant: line tensions for the bus"] = (lines.seconds, lines.calls, float("nan"))
@@ -190,14 +221,26 @@ def main(argv=None) -> None:
     ap.add_argument(
         "--repeat", type=int, default=1, help="runs of each case; the fastest is reported"
     )
-    a = ap.parse_args(argv)
-    # best of N (the least CPU time): on a shared machine the slower runs measure the others
-    on = min((run(a.scenario, a.duration) for _ in range(a.repeat)), key=lambda r: r["wall"])
-    off = min(
-        (run(a.scenario, a.duration, BLOCKS_OFF) for _ in range(a.repeat)),
-        key=lambda r: r["wall"],
+    ap.add_argument(
+        "--no-baseline",
+        action="store_true",
+        help="skip the run with every block updating on its own (no fused control samples)",
     )
+    a = ap.parse_args(argv)
+    # best of N (the least CPU time): on a shared machine the slower runs measure the others.
+    # The cases alternate, so that a change of the machine's load hits them alike.
+    runs: dict[str, list] = {"on": [], "unfused": [], "off": []}
+    for _ in range(a.repeat):
+        runs["on"].append(run(a.scenario, a.duration))
+        if not a.no_baseline:
+            runs["unfused"].append(run(a.scenario, a.duration, fuse=False))
+        runs["off"].append(run(a.scenario, a.duration, BLOCKS_OFF))
+    on, off = (min(runs[k], key=lambda r: r["wall"]) for k in ("on", "off"))
     print(table(on))
+    if runs["unfused"]:
+        unfused = min(runs["unfused"], key=lambda r: r["wall"])
+        print()
+        print(table(unfused).replace("closed loop", "closed loop, blocks one by one:", 1))
     print()
     print(table(off).replace("closed loop", "blocks off:", 1))
     py, jit = controller_baseline()
@@ -206,14 +249,29 @@ def main(argv=None) -> None:
         f"controller sample, same process, hot: Python laws {py:.0f} us, compiled block "
         f"{jit:.1f} us ({py / jit:.0f}x)"
     )
+    print()
+    if runs["unfused"]:
+        print(
+            f"fused control samples against the blocks one by one: {on['rtf']:.0f}x against "
+            f"{unfused['rtf']:.0f}x ({on['rtf'] / unfused['rtf']:.2f}x); per pair: "
+            + ", ".join(
+                f"{x['rtf'] / y['rtf']:.2f}"
+                for x, y in zip(runs["on"], runs["unfused"], strict=True)
+            )
+        )
     ratio = on["rtf"] / off["rtf"]
     engine = on["parts"]["engine loop (bus, recording)"][0] / on["wall"]
-    print()
     print(
         f"real-time factor blocks on {on['rtf']:.0f}x, blocks off {off['rtf']:.0f}x: ratio "
         f"{ratio:.2f} (target >= {RATIO_TARGET}: {'met' if ratio >= RATIO_TARGET else 'NOT met'}"
-        f"); engine share {100 * engine:.1f} % (target < {100 * ENGINE_TARGET:.0f} %: "
-        f"{'met' if engine < ENGINE_TARGET else 'NOT met'})"
+        f"; per pair: "
+        + ", ".join(
+            f"{x['rtf'] / y['rtf']:.2f}" for x, y in zip(runs["on"], runs["off"], strict=True)
+        )
+        + f"); engine share {100 * engine:.1f} % (target < {100 * ENGINE_TARGET:.0f} %: "
+        f"{'met' if engine < ENGINE_TARGET else 'NOT met'}); "
+        f"{'met' if on['rtf'] >= TARGET else 'NOT met'}: {TARGET:.0f}x with the blocks on; "
+        f"load average {os.getloadavg()[0]:.1f}"
     )
 
 

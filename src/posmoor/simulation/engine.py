@@ -29,6 +29,7 @@ from posmoor.seeding import rng_for  # noqa: F401  (re-exported)
 from posmoor.signals import PLANT, Block, Signal  # noqa: F401  (re-exported)
 from posmoor.simulation import kernel as K
 from posmoor.simulation.assembly import assemble, scenario_blocks  # noqa: F401  (re-exported)
+from posmoor.simulation.chain import fuse_blocks
 from posmoor.simulation.initial import initial_state, set_ramp, start_blocks
 from posmoor.simulation.plant import (  # noqa: F401  (re-exported)
     Plant,
@@ -261,6 +262,10 @@ class Simulation:
         )
         self.blocks = self.wiring.order
         self.bus = self.wiring.bus
+        #: run consecutive compiled blocks of one sample time as one call
+        #: (:func:`posmoor.simulation.chain.fuse_blocks`; the same numbers, False: each
+        #: block's own update, e.g. to time them one by one)
+        self.fuse = True
         self._line_breaks: list[tuple[int, str]] = []
 
     def request_line_break(self, line: int, reason: str = "operator command") -> None:
@@ -415,8 +420,6 @@ class Simulation:
         # blocks that read only the plant's state run on the kernel's in-chunk samples
         # (in_chunk_blocks): they do not cut the chunk at each of their samples
         in_chunk = in_chunk_blocks(blocks, self.wiring, dt)
-        schedule = Schedule(blocks, block_steps, in_chunk=in_chunk)
-        period, due_tab, gap_tab = schedule.period, schedule.due, schedule.gap
         sampled = [
             (b.update, m) for b, m, f in zip(blocks, block_steps, in_chunk, strict=True) if f
         ]
@@ -454,6 +457,14 @@ class Simulation:
                         sc.name,
                     )
                 plant_xr[:] = xr_saved  # Cummins radiation states (in the packed plant data)
+        # The scheduler's table, on the blocks as reset (and restored): consecutive compiled
+        # blocks of one sample time run as one fused call (simulation/chain.py)
+        if self.fuse:
+            units, unit_steps, unit_flags = fuse_blocks(blocks, block_steps, in_chunk)
+        else:
+            units, unit_steps, unit_flags = blocks, block_steps, in_chunk
+        schedule = Schedule(units, unit_steps, in_chunk=unit_flags)
+        period, due_tab, gap_tab = schedule.period, schedule.due, schedule.gap
         # Compile the kernel (or load it from numba's cache) before the clock starts, so the
         # real-time factor measures the simulation, not the compiler.
         t_c = _time.perf_counter()

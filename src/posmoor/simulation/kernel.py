@@ -156,22 +156,32 @@ def prepare_waves(psi, headings, Xre, Xim, Dr, direction, wt):
     """Interpolate X and D of every component at its relative heading beta_k - psi.
 
     Linear on the periodic heading grid, of the real and imaginary parts (not amplitude and
-    phase) and of D; writes ``wt[k, W_*, dof]``.
+    phase) and of D; writes ``wt[k, W_*, dof]``. Consecutive components of one direction
+    (all of them in a long-crested sea) share the heading bracket, found once for them.
     """
     two_pi = 2.0 * np.pi
+    j0 = j1 = 0
+    w = 0.0
+    dh = 1.0
+    last = np.nan
     for k in range(direction.size):
-        j0, j1, w = _heading_bracket(headings, direction[k] - psi)
-        # d/dpsi of a quantity interpolated at beta - psi is minus its slope in beta
-        dh = headings[j1] - headings[j0] if j1 != j0 else 1.0
-        if j1 < j0:
-            dh += two_pi
+        if direction[k] != last:
+            last = direction[k]
+            j0, j1, w = _heading_bracket(headings, direction[k] - psi)
+            # d/dpsi of a quantity interpolated at beta - psi is minus its slope in beta
+            dh = headings[j1] - headings[j0] if j1 != j0 else 1.0
+            if j1 < j0:
+                dh += two_pi
         for i in range(6):
-            wt[k, W_XRE, i] = Xre[k, j0, i] + w * (Xre[k, j1, i] - Xre[k, j0, i])
-            wt[k, W_XIM, i] = Xim[k, j0, i] + w * (Xim[k, j1, i] - Xim[k, j0, i])
-            wt[k, W_SXRE, i] = -(Xre[k, j1, i] - Xre[k, j0, i]) / dh
-            wt[k, W_SXIM, i] = -(Xim[k, j1, i] - Xim[k, j0, i]) / dh
-            wt[k, W_D, i] = Dr[k, j0, i] + w * (Dr[k, j1, i] - Dr[k, j0, i])
-            wt[k, W_SD, i] = -(Dr[k, j1, i] - Dr[k, j0, i]) / dh
+            a0, a1 = Xre[k, j0, i], Xre[k, j1, i]
+            b0, b1 = Xim[k, j0, i], Xim[k, j1, i]
+            c0, c1 = Dr[k, j0, i], Dr[k, j1, i]
+            wt[k, W_XRE, i] = a0 + w * (a1 - a0)
+            wt[k, W_XIM, i] = b0 + w * (b1 - b0)
+            wt[k, W_SXRE, i] = -(a1 - a0) / dh
+            wt[k, W_SXIM, i] = -(b1 - b0) / dh
+            wt[k, W_D, i] = c0 + w * (c1 - c0)
+            wt[k, W_SD, i] = -(c1 - c0) / dh
 
 
 @njit(cache=True, inline="always")
@@ -199,11 +209,6 @@ def eval_waves(t, x, y, psi, omega, amp, phase, cosb, sinb, kappa, wt, out1, out
     precomputed omega_k dt/2 or omega_k dt (``cs[k, 2:6]``) and by the small position
     increment, so the four RK4 stages cost two trig calls per component instead of eight.
     """
-    for i in range(6):
-        out1[i] = 0.0
-        out2[i] = 0.0
-    uu = cs[omega.size, 3:9]  # the unsigned Newman sums, per DOF
-    uu[:] = 0.0
     n = omega.size
     if stage == 0:
         cs[n, 0] = x
@@ -212,6 +217,11 @@ def eval_waves(t, x, y, psi, omega, amp, phase, cosb, sinb, kappa, wt, out1, out
     dx = x - cs[n, 0]
     dy = y - cs[n, 1]
     dp = psi - cs[n, 2]
+    # the sums in scalars (registers), per DOF in the order of the components, as the
+    # arithmetic of the formula above: the same numbers as sums kept in arrays
+    f0 = f1 = f2 = f3 = f4 = f5 = 0.0
+    g0 = g1 = g2 = g3 = g4 = g5 = 0.0
+    u0 = u1 = u2 = u3 = u4 = u5 = 0.0
     for k in range(n):
         if stage == 0:
             ph = omega[k] * t - kappa[k] * (x * cosb[k] + y * sinb[k]) + phase[k]
@@ -233,17 +243,44 @@ def eval_waves(t, x, y, psi, omega, amp, phase, cosb, sinb, kappa, wt, out1, out
                 sn = np.sin(ph)
         ac = amp[k] * c
         asn = amp[k] * sn
-        for i in range(6):
-            out1[i] += (wt[k, W_XRE, i] + dp * wt[k, W_SXRE, i]) * ac - (
-                wt[k, W_XIM, i] + dp * wt[k, W_SXIM, i]
-            ) * asn
-            # Newman: sqrt|D| is not smooth where D changes sign, so it is taken exactly
-            d = wt[k, W_D, i] + dp * wt[k, W_SD, i]
-            r = np.sqrt(abs(d)) * ac
-            out2[i] += r if d >= 0.0 else -r
-            uu[i] += r
-    for i in range(6):
-        out2[i] *= 2.0 * uu[i]
+        # rows of w: W_XRE, W_XIM, W_D, W_SXRE, W_SXIM, W_SD (0..5). Newman: sqrt|D| is not
+        # smooth where D changes sign, so it is taken exactly
+        w = wt[k]
+        f0 += (w[0, 0] + dp * w[3, 0]) * ac - (w[1, 0] + dp * w[4, 0]) * asn
+        f1 += (w[0, 1] + dp * w[3, 1]) * ac - (w[1, 1] + dp * w[4, 1]) * asn
+        f2 += (w[0, 2] + dp * w[3, 2]) * ac - (w[1, 2] + dp * w[4, 2]) * asn
+        f3 += (w[0, 3] + dp * w[3, 3]) * ac - (w[1, 3] + dp * w[4, 3]) * asn
+        f4 += (w[0, 4] + dp * w[3, 4]) * ac - (w[1, 4] + dp * w[4, 4]) * asn
+        f5 += (w[0, 5] + dp * w[3, 5]) * ac - (w[1, 5] + dp * w[4, 5]) * asn
+        d0 = w[2, 0] + dp * w[5, 0]
+        d1 = w[2, 1] + dp * w[5, 1]
+        d2 = w[2, 2] + dp * w[5, 2]
+        d3 = w[2, 3] + dp * w[5, 3]
+        d4 = w[2, 4] + dp * w[5, 4]
+        d5 = w[2, 5] + dp * w[5, 5]
+        r0 = np.sqrt(abs(d0)) * ac
+        r1 = np.sqrt(abs(d1)) * ac
+        r2 = np.sqrt(abs(d2)) * ac
+        r3 = np.sqrt(abs(d3)) * ac
+        r4 = np.sqrt(abs(d4)) * ac
+        r5 = np.sqrt(abs(d5)) * ac
+        g0 += r0 if d0 >= 0.0 else -r0
+        g1 += r1 if d1 >= 0.0 else -r1
+        g2 += r2 if d2 >= 0.0 else -r2
+        g3 += r3 if d3 >= 0.0 else -r3
+        g4 += r4 if d4 >= 0.0 else -r4
+        g5 += r5 if d5 >= 0.0 else -r5
+        u0 += r0
+        u1 += r1
+        u2 += r2
+        u3 += r3
+        u4 += r4
+        u5 += r5
+    uu = cs[n, 3:9]  # the unsigned Newman sums, per DOF
+    uu[0], uu[1], uu[2], uu[3], uu[4], uu[5] = u0, u1, u2, u3, u4, u5
+    out1[0], out1[1], out1[2], out1[3], out1[4], out1[5] = f0, f1, f2, f3, f4, f5
+    out2[0], out2[1], out2[2] = g0 * (2.0 * u0), g1 * (2.0 * u1), g2 * (2.0 * u2)
+    out2[3], out2[4], out2[5] = g3 * (2.0 * u3), g4 * (2.0 * u4), g5 * (2.0 * u5)
 
 
 @njit(cache=True, inline="always")
@@ -501,6 +538,17 @@ def wave_elevation_at(t, x, y, omega, amp, phase, cosb, sinb, kappa):
     return s
 
 
+@njit(cache=True, inline="always")
+def _elevation_from_phasors(amp, cs):
+    """:func:`wave_elevation_at` at the rig from the phasors the step's first RK4 stage
+    stored (``eval_waves``, stage 0: ``cs[k, 0] = cos phi_k``, the same phase expression at
+    the same t, x, y), without another cosine per component. [m]"""
+    s = 0.0
+    for k in range(amp.size):
+        s += amp[k] * cs[k, 0]
+    return s
+
+
 @njit(cache=True)
 def _sample(k, x, d, samp, samples, qs):
     """One in-chunk sample of the state at global step ``k`` (before the step), and, when
@@ -614,9 +662,12 @@ def integrate(x, t0, k0, n_steps, dt, stride, d):
             if row < out_x.shape[0]:
                 out_x[row, :] = x
                 d.out_loads[row, :, :] = d.loads
-                d.out_zeta[row] = wave_elevation_at(
-                    t, x[0], x[1], omega, d.amp, d.phase, d.cosb, d.sinb, d.kappa
-                )
+                if waves_on:  # the step's own phasors, cos phi_k exact at stage 0
+                    d.out_zeta[row] = _elevation_from_phasors(d.amp, cs)
+                else:
+                    d.out_zeta[row] = wave_elevation_at(
+                        t, x[0], x[1], omega, d.amp, d.phase, d.cosb, d.sinb, d.kappa
+                    )
                 if qs:
                     for i in range(d.t_fair.size):
                         d.out_tens[row, i, 0] = d.t_fair[i]

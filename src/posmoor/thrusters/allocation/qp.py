@@ -431,6 +431,24 @@ class QPAllocator:
             )  # fmt: skip
         return d
 
+    def packed_for(self, dt: float) -> QPData:
+        """The packed data :func:`~posmoor.thrusters.allocation.packed.allocate_into` takes
+        for calls ``dt`` [s] apart (the rate-limit wedge sets the polygon rows).
+
+        Valid until the failure state changes (:meth:`mark_failed`, :meth:`restore`); the
+        angles it allocates about are :attr:`alpha` (updated in place by the call).
+
+        Raises
+        ------
+        ValueError
+            ``dt`` is negative or not finite.
+        """
+        if dt != self._dt_last:  # the polygon rows depend on the rate-limit wedge only
+            if not (math.isfinite(dt) and dt >= 0.0):
+                raise ValueError(f"dt = {dt!r}: must be >= 0 s")
+            self._n_pk, self._dt_last = self._polygon_rows(dt), dt
+        return self._packed_data()
+
     @property
     def compiled(self) -> bool:
         """Whether :meth:`allocate_into` is available (quadprog exports ``qpgen2_``)."""
@@ -469,17 +487,13 @@ class QPAllocator:
         float
             The shortfall (see :class:`AllocationResult`). [-]
         """
-        if dt != self._dt_last:  # the polygon rows depend on the rate-limit wedge only
-            if not (math.isfinite(dt) and dt >= 0.0):
-                raise ValueError(f"dt = {dt!r}: must be >= 0 s")
-            self._n_pk, self._dt_last = self._polygon_rows(dt), dt
         measured = _NO_ANGLES if alpha_present is None else alpha_present
         if measured.shape[0] not in (0, self.alpha.shape[0]):
             raise ValueError(
                 f"alpha_present has shape {measured.shape}, expected {self.alpha.shape}"
             )
         status, shortfall = packed.allocate_into(
-            self._packed_data(), tau, self.alpha, measured, float(dt), False, cmd_factor,
+            self.packed_for(dt), tau, self.alpha, measured, float(dt), False, cmd_factor,
             thrust_out, alpha_out, residual_out,
         )  # fmt: skip
         if status == 1:

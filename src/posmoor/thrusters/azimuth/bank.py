@@ -240,11 +240,27 @@ class ThrusterBank:
     def _advance(
         self, dt: float, cmd: Array, thrust_mode: bool, alpha_cmd: ArrayLike
     ) -> BankOutput:
-        if not (math.isfinite(dt) and dt > 0.0):
-            raise ValueError(f"dt = {dt!r}: must be > 0 s")
-        nsub = max(1, math.ceil(dt / self._h_max - 1e-9))
+        nsub = self.substeps(dt)
         out = packed.advance(self._data, cmd, thrust_mode, self._cmd_vec(alpha_cmd), dt, nsub)
         return BankOutput(out[0], out[1], out[2], out[3], out[4], out[5], out[6])
+
+    def substeps(self, dt: float) -> int:
+        """Internal substeps of a step of ``dt`` [s] (each at most ``max_substep``).
+
+        Raises
+        ------
+        ValueError
+            ``dt`` is not a finite positive time.
+        """
+        if not (math.isfinite(dt) and dt > 0.0):
+            raise ValueError(f"dt = {dt!r}: must be > 0 s")
+        return max(1, math.ceil(dt / self._h_max - 1e-9))
+
+    @property
+    def packed(self) -> BankData:
+        """The bank's packed state and constants (:mod:`~posmoor.thrusters.azimuth.packed`),
+        shared with it: what a compiled caller advances in place."""
+        return self._data
 
     def mark_failed(self, i: int, mode: str, *, fraction: float | None = None) -> None:
         """Inject a failure into thruster ``i`` (0-based), for fault simulations.
