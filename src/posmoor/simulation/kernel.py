@@ -75,7 +75,9 @@ N_W = 6
 #: input and output DOFs), its states ``xr`` and their stage input, derivative and RK4 slopes,
 #: then the in-chunk samples of the state (see :func:`integrate`): ``samp`` (3,) int64 holds the
 #: sample step ``m`` (0: none), the rows written in this chunk and whether the true line
-#: tensions are solved at each sample; ``samples`` (rows, S_COLS + 2 lines) the rows.
+#: tensions are solved at each sample; ``samples`` (rows, S_COLS + 2 lines) the rows; the full
+#: QTF and the catenary tables (zero-size when off); last, the wave tables' heading cell kept
+#: per component (``wcell`` (N, 6, 6), ``wkey`` (N, 2), :func:`prepare_waves_cached`).
 FIELDS = (
     "mats", "MA_sym", "sc", "wind_half", "bound",
     "omega", "amp", "phase", "direction", "cosb", "sinb", "kappa", "headings", "Xre", "Xim",
@@ -88,6 +90,7 @@ FIELDS = (
     "samp", "samples",
     "qtf_head", "qtf_re", "qtf_im", "qtf_cs",
     "qs_tabs", "qs_grids", "qs_tab_of_line",
+    "wcell", "wkey",
 )  # fmt: skip
 
 
@@ -182,6 +185,50 @@ def prepare_waves(psi, headings, Xre, Xim, Dr, direction, wt):
             wt[k, W_SXIM, i] = -(b1 - b0) / dh
             wt[k, W_D, i] = c0 + w * (c1 - c0)
             wt[k, W_SD, i] = -(c1 - c0) / dh
+
+
+@njit(cache=True)
+def prepare_waves_cached(psi, headings, Xre, Xim, Dr, direction, wt, cell, key):
+    """:func:`prepare_waves` for the time loop: the same numbers, with each component's
+    heading cell kept between steps.
+
+    The slopes ``wt[k, W_S*]`` and the tables' values at the cell's lower end and their
+    differences across it (``cell[k, 0:3]``, ``cell[k, 3:6]``, for X_re, X_im, D) change only
+    when the bracket ``key[k] = (j0, j1)`` does (a cell is 360 / n_headings degrees of the
+    rig's yaw); in between a step only interpolates in the kept cell, in the same operations.
+    ``key`` starts at -1 (no cell kept).
+    """
+    two_pi = 2.0 * np.pi
+    j0 = j1 = 0
+    w = 0.0
+    dh = 1.0
+    last = np.nan
+    for k in range(direction.size):
+        if direction[k] != last:
+            last = direction[k]
+            j0, j1, w = _heading_bracket(headings, direction[k] - psi)
+            dh = headings[j1] - headings[j0] if j1 != j0 else 1.0
+            if j1 < j0:
+                dh += two_pi
+        if key[k, 0] != j0 or key[k, 1] != j1:
+            key[k, 0] = j0
+            key[k, 1] = j1
+            for i in range(6):
+                a0, b0, c0 = Xre[k, j0, i], Xim[k, j0, i], Dr[k, j0, i]
+                da, db, dc = Xre[k, j1, i] - a0, Xim[k, j1, i] - b0, Dr[k, j1, i] - c0
+                cell[k, 0, i] = a0
+                cell[k, 1, i] = b0
+                cell[k, 2, i] = c0
+                cell[k, 3, i] = da
+                cell[k, 4, i] = db
+                cell[k, 5, i] = dc
+                wt[k, W_SXRE, i] = -da / dh
+                wt[k, W_SXIM, i] = -db / dh
+                wt[k, W_SD, i] = -dc / dh
+        for i in range(6):
+            wt[k, W_XRE, i] = cell[k, 0, i] + w * cell[k, 3, i]
+            wt[k, W_XIM, i] = cell[k, 1, i] + w * cell[k, 4, i]
+            wt[k, W_D, i] = cell[k, 2, i] + w * cell[k, 5, i]
 
 
 @njit(cache=True, inline="always")
@@ -641,7 +688,9 @@ def integrate(x, t0, k0, n_steps, dt, stride, d):
             kb = k
         t = tb + (k - kb) * dt
         if waves_on:
-            prepare_waves(x[5], d.headings, d.Xre, d.Xim, d.Dr, d.direction, d.wt)
+            prepare_waves_cached(
+                x[5], d.headings, d.Xre, d.Xim, d.Dr, d.direction, d.wt, d.wcell, d.wkey
+            )
         rec = (k % stride) == 0
         for m in range(nx):
             xr_in[m] = xr[m]
@@ -715,8 +764,10 @@ def integrate(x, t0, k0, n_steps, dt, stride, d):
 def record_state(t, x, wind_u, d, loads):
     """Loads (into ``loads`` (N_LOADS, 6)) and wave elevation [m] at one instant (for the
     final sample of a run); uses the scratch arrays of ``d``."""
-    if d.omega.size > 0:
-        prepare_waves(x[5], d.headings, d.Xre, d.Xim, d.Dr, d.direction, d.wt)
+    if d.omega.size > 0:  # the loop's cached tables stay consistent with d.wt
+        prepare_waves_cached(
+            x[5], d.headings, d.Xre, d.Xim, d.Dr, d.direction, d.wt, d.wcell, d.wkey
+        )
     d.xr_in[:] = d.xr
     rhs(t, x, wind_u, d, d.rk[4], True, 0)
     loads[:, :] = d.loads
@@ -896,6 +947,8 @@ def pack(
         np.zeros((int(sample_rows) if sample_every else 0, S_COLS + 2 * n_lines)),
         *_qtf_pack(qtf, n),
         *_table_pack(qs_table),
+        np.zeros((n, N_W, 6)),
+        np.full((n, 2), -1, dtype=np.int64),
     )
 
 
