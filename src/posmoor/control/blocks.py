@@ -506,7 +506,9 @@ class PositionMooringController:
 
     def update(self, t: float, bus: Bus) -> None:
         # PID (eq. 3.17-3.19) + RPD (eq. 3.22) + wind FF (eq. 3.20) in one compiled call;
-        # NonlinearPID, RollPitchDamping and wind_feedforward are its readable reference
+        # NonlinearPID, RollPitchDamping and wind_feedforward are its readable reference.
+        # Without a mode input the engine runs this sample fused with the allocation's
+        # (posmoor.simulation.chain.chain_step): a change here goes there too
         d_pid, d_rpd, d_wff, d_dem = self._dst
         mode = float(self._mode)
         if mode == MODE_PASSIVE:  # no demand, the integrator held

@@ -228,6 +228,9 @@ class AllocationBlock:
 
     def update(self, t: float, bus: Bus) -> None:
         """Allocate the demand in effect at ``t`` over the next ``sample_time``."""
+        # the engine runs the compiled path of this sample fused with the controller's and the
+        # thrusters' (posmoor.simulation.chain.chain_step): a change here goes there too
+        # (tests/simulation/test_chain.py checks that both give the same numbers)
         demand = self._demand
         if self.open_loop:
             demand[:] = self.open_loop_demand(t)
@@ -407,6 +410,8 @@ class ThrusterBlock:
 
     def update(self, t: float, bus: Bus) -> None:
         """Advance the bank to ``t``, inject due failures, take the new commands."""
+        # fused with the allocation's sample by the engine (posmoor.simulation.chain): a
+        # change here goes into chain_step too
         h = t - self._t_last
         out = self.bank.step(h, self._cmd, self._alpha_cmd) if h > _T_EPS else None
         self._t_last = t
