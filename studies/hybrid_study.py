@@ -3,7 +3,8 @@
     nice python studies/hybrid_study.py fuel  --store runs/hybrid [--workers 1]
     nice python studies/hybrid_study.py storm --store runs/hybrid [--workers 1]
     python studies/hybrid_study.py report --store runs/hybrid --out docs \
-        [--reuse OLD_STORE --fresh "seed=1 mode=supervisor" ...]
+        [--reuse OLD_STORE --fresh "seed=1 mode=supervisor" ...] [--rows-from OLD.json]
+    nice python studies/hybrid_study.py storm --store runs/hybrid --only mode=supervisor
 
 ``fuel`` runs the plan ``studies/hybrid-fuel.yaml`` (thesis-study, 3 h, hybrid against DP on
 5 seeds) and ``storm`` the plan ``studies/hybrid-storm.yaml`` (hybrid-storm, 12 h, supervisor,
@@ -37,12 +38,21 @@ MODE_NAMES = ("passive", "damping", "positioning", "reliability", "dp-assist")
 FIXED = {"pid+rpd": "positioning", "passive": "passive", "dp": "dp", "damping": "damping"}
 
 
-def run(part: str, store: Path, workers: int) -> None:
-    """Run (or resume) one plan into the store."""
+def run(part: str, store: Path, workers: int, only: tuple[str, ...] = ()) -> None:
+    """Run (or resume) one plan into the store; ``only``: just the cases whose label holds
+    one of these strings (e.g. ``mode=supervisor`` after a rule change)."""
     import posmoor.batch
+    from posmoor.batch.plan import ExpandedPlan, expand
+    from posmoor.batch.runner import _loaded
 
+    ex = expand(*_loaded(str(PLANS[part])))
+    if only:
+        cases = [c for c in ex.cases if any(o in c.label for o in only)]
+        if not cases:
+            raise SystemExit(f"--only {list(only)}: no case of {ex.plan.name} matches")
+        ex = ExpandedPlan(ex.plan, ex.axes, cases, ex.source)
     # a changed plan replaces its manifest; the cases both versions share are kept
-    rep = posmoor.batch.run(str(PLANS[part]), store, workers=workers, replace_plan=True)
+    rep = posmoor.batch.run(ex, store, workers=workers, replace_plan=True)
     print(rep)
 
 
@@ -196,17 +206,15 @@ def report(
     A case missing from ``store`` is read from ``reuse`` (an older store of the same plan,
     matched by label, see :func:`_reused_record`) unless its label is in ``fresh`` (the cases
     a change touched: they must come from ``store``). Its row says ``"record": "reused"``.
-    ``rows_from``: an earlier report's JSON whose rows of reused records are taken as they
-    are (the same record gives the same metrics; the offline reliability index is the slow
-    part).
+    ``rows_from``: an earlier report's JSON (e.g. the committed one): its rows of reused
+    records are taken as they are (the same record gives the same metrics; the offline
+    reliability index is the slow part), and so is its row of a case that neither store
+    holds and that is not in ``fresh`` (the stores those rows came from may be gone; their
+    ``record`` then says "row from <file>").
     """
-    known = {}
+    known: dict[str, dict] = {}
     if rows_from is not None:
-        known = {
-            r["case"]: r
-            for r in json.loads(rows_from.read_text())["cases"]
-            if r.get("record") == "reused"
-        }
+        known = {r["case"]: r for r in json.loads(rows_from.read_text())["cases"]}
     from posmoor.batch.plan import expand
     from posmoor.batch.runner import _loaded
     from posmoor.simulation.engine import Simulation
@@ -222,8 +230,13 @@ def report(
             ts = _reused_record(reuse, ex.plan.name, c.label) or ts
             source = "reused"
         if not ts.exists():
+            if c.label in known and c.label not in fresh:
+                row = dict(known[c.label])
+                if row.get("record") != "reused":
+                    row["record"] = f"row from {rows_from.name}"  # type: ignore[union-attr]
+                rows.append(row)
             continue
-        if source == "reused" and c.label in known:
+        if source == "reused" and c.label in known and known[c.label].get("record") == "reused":
             rows.append(known[c.label])
             continue
         if mbl is None and c.scenario.mooring is not None and c.scenario.mooring.layout:
@@ -441,14 +454,23 @@ def main() -> None:
         help="report: a case label that must come from --store (repeatable)",
     )
     ap.add_argument(
-        "--rows-from", type=Path, default=None, help="report: rows of reused records from JSON"
+        "--rows-from",
+        type=Path,
+        default=None,
+        help="report: rows of reused records, and of cases no store holds, from a JSON",
+    )
+    ap.add_argument(
+        "--only",
+        action="append",
+        default=[],
+        help="fuel/storm: run only the cases whose label holds this (repeatable)",
     )
     a = ap.parse_args()
     if a.action == "report":
         for part in [a.part] if a.part else ["fuel", "storm"]:
             report(part, a.store, a.out, a.reuse, tuple(a.fresh), a.rows_from)
     else:
-        run(a.action, a.store, a.workers)
+        run(a.action, a.store, a.workers, tuple(a.only))
 
 
 if __name__ == "__main__":

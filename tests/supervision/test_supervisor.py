@@ -244,3 +244,118 @@ def test_the_documented_rule_set_is_valid():
     # a storm with a slack reliability index: reliability wins over positioning
     sup.step(700.0, np.array([7.0, 5.0, 2.5, 0.0, 0.6]))
     assert sup.mode == "reliability"
+
+
+# -- off-delay (release_time) ----------------------------------------------------------------
+
+
+def _margin_rule(release_time):
+    rule = {
+        "signal": "tension_margin_min",
+        "comparison": "<",
+        "threshold": 0.45,
+        "hysteresis": 0.05,
+        "mode": "dp-assist",
+        "release_time": release_time,
+    }
+    return SupervisorConfig(
+        initial_mode="positioning", default_mode="positioning", dwell_time=600.0, rules=[rule]
+    )
+
+
+def _peaky_margin(t):
+    """A measured tension margin: wave-group peaks every 300 s that dip to 0.40 (tension at
+    60 % of MBL) until 3000 s, between them 0.70; calm (0.80) afterwards."""
+    m = np.where(t < 3000.0, 0.70, 0.80)
+    m[(t < 3000.0) & (t % 300.0 < 4.0)] = 0.40
+    return m
+
+
+def test_without_off_delay_a_peaky_margin_releases_between_peaks():
+    t = np.arange(0.0, 6000.0, 2.0)
+    sup = Supervisor(_margin_rule(0.0))
+    _run(sup, t, {"tension_margin_min": _peaky_margin(t)})
+    # each dwell ends on a peak or in the trough after it: released at the first trough
+    # sample (4 s after a peak), caught again by a later peak
+    assert [e.component for e in sup.events] == [
+        "dp-assist",
+        "positioning",
+        "dp-assist",
+        "positioning",
+    ]
+    assert sup.switch_times == [600.0, 1204.0, 2100.0, 2704.0]
+
+
+def test_off_delay_holds_the_rule_until_the_peaks_have_passed():
+    t = np.arange(0.0, 6000.0, 2.0)
+    margin = _peaky_margin(t)
+    sup = Supervisor(_margin_rule(1200.0))
+    _run(sup, t, {"tension_margin_min": margin})
+    assert [e.component for e in sup.events] == ["dp-assist", "positioning"]
+    # released at the first sample from which the margin has been >= 0.5 (threshold +
+    # hysteresis) at every sample for 1200 s: the last sample below is 2702 s
+    last_low = float(t[margin < 0.5].max())
+    assert last_low == 2702.0
+    assert sup.switch_times == [600.0, last_low + 2.0 + 1200.0]
+    assert "rules[0] (tension_margin_min < 0.45 -> dp-assist) released" in sup.events[-1].message
+
+
+def test_a_value_back_inside_the_band_restarts_the_off_delay():
+    sup = Supervisor(_margin_rule(100.0))
+    sup.step(600.0, np.array([0.40]))  # engages; dwell from t0 = 0 has passed: dp-assist
+    assert sup.mode == "dp-assist"
+    for tk in np.arange(1300.0, 1380.0, 2.0):  # 80 s above the band...
+        sup.step(tk, np.array([0.60]))
+    sup.step(1380.0, np.array([0.48]))  # ...back inside it (not yet released: 0.48 < 0.5)
+    for tk in np.arange(1382.0, 1481.0, 2.0):  # 98 s above the band: still waiting
+        sup.step(tk, np.array([0.60]))
+    assert sup.mode == "dp-assist"
+    sup.step(1482.0, np.array([0.60]))  # 100 s since 1382 s: released
+    assert sup.mode == "positioning"
+
+
+def test_negative_release_time_is_refused_with_the_field():
+    with pytest.raises(ValidationError) as e:
+        _margin_rule(-1.0)
+    assert "release_time" in str(e.value)
+
+
+def test_the_off_delay_wait_crosses_a_block_restore():
+    """The supervisor block keeps the off-delay's start in STATE (run --resume)."""
+    from posmoor.supervision.blocks import SupervisorBlock
+
+    class _Bus(dict):
+        events: list
+
+    def block_and_bus():
+        bus = _Bus(tension_margin_min=np.nan, supervisor_on=1.0, operator_mode=np.nan)
+        bus.events = []
+        b = SupervisorBlock(_margin_rule(300.0), 2.0)
+        b.reset(0.0, bus)
+        return b, bus
+
+    t = np.arange(0.0, 3000.0, 2.0)
+    margin = np.where((t > 600.0) & (t < 1000.0), 0.40, 0.70)
+    ref, bus = block_and_bus()
+    modes = []
+    for tk, m in zip(t, margin, strict=True):
+        bus["tension_margin_min"] = m
+        ref.update(tk, bus)
+        modes.append(bus["mode"])
+    cut = int(np.searchsorted(t, 1100.0))  # inside the off-delay's wait
+    first, bus1 = block_and_bus()
+    for tk, m in zip(t[:cut], margin[:cut], strict=True):
+        bus1["tension_margin_min"] = m
+        first.update(tk, bus1)
+    second, bus2 = block_and_bus()
+    for name in SupervisorBlock.STATE:
+        getattr(second, name)[...] = getattr(first, name)
+    resumed = []
+    for tk, m in zip(t[cut:], margin[cut:], strict=True):
+        bus2["tension_margin_min"] = m
+        second.update(tk, bus2)
+        resumed.append(bus2["mode"])
+    assert resumed == modes[cut:]
+    # released 300 s after the margin came back (first sample >= 0.5 at 1000 s)
+    k = int(np.flatnonzero(np.diff(modes))[-1]) + 1
+    assert t[k] == pytest.approx(1300.0)

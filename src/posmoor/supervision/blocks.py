@@ -238,7 +238,7 @@ class SupervisorBlock:
     """
 
     name = "supervisor"
-    STATE = ("_mode", "_t_switch", "_engaged", "_override")
+    STATE = ("_mode", "_t_switch", "_engaged", "_release_since", "_override")
 
     def __init__(self, config: SupervisorConfig, sample_time: float):
         self.config = config
@@ -262,6 +262,7 @@ class SupervisorBlock:
         self._mode = np.array([float(MODE_FLAGS[self.config.initial_mode])])
         self._t_switch = np.array([float(t0)])
         self._engaged = np.zeros(len(self.config.rules))
+        self._release_since = np.full(len(self.config.rules), np.nan)  # rules' off-delays
         self._override = np.array([np.nan])  # the operator's mode flag while switched off
         bus["mode"] = self._mode[0]
 
@@ -270,8 +271,9 @@ class SupervisorBlock:
         # state from the arrays (a resumed run restores them)
         s.mode = MODES[int(self._mode[0])]
         s.t_switch = float(self._t_switch[0])
-        for rs, e in zip(s._rules, self._engaged, strict=True):
+        for rs, e, r0 in zip(s._rules, self._engaged, self._release_since, strict=True):
             rs.engaged = bool(e)
+            rs.release_since = float(r0)
         ov = self._override[0]
         s.override_mode = MODES[int(ov)] if math.isfinite(ov) else None
         n_ev = len(s.events)
@@ -289,6 +291,7 @@ class SupervisorBlock:
         self._mode[0] = flag
         self._t_switch[0] = s.t_switch
         self._engaged[:] = [rs.engaged for rs in s._rules]
+        self._release_since[:] = [rs.release_since for rs in s._rules]
         self._override[0] = np.nan if s.override_mode is None else MODE_FLAGS[s.override_mode]
         bus["mode"] = float(flag)
 

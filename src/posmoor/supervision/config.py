@@ -56,6 +56,9 @@ class SwitchRule(_Model):
     The rule engages when the comparison becomes true and releases only when the signal has
     come back past the threshold by ``hysteresis`` (for ``>``: released at
     ``signal <= threshold - hysteresis``; for ``<``: at ``signal >= threshold + hysteresis``).
+    With ``release_time`` > 0 that release condition must hold at every evaluation for
+    ``release_time`` seconds in a row (an off-delay, as in alarm management, ISA-18.2); a
+    value back inside the band restarts the wait.
     """
 
     signal: str = Field(description="Signal name, one of posmoor.supervision.config.SIGNALS")
@@ -69,6 +72,16 @@ class SwitchRule(_Model):
         False,
         description="Escalate at once, before the dwell time has passed (only to a mode higher "
         "than the present one; see the average-dwell-time argument in the supervisor)",
+    )
+    release_time: float = Field(
+        0.0,
+        ge=0.0,
+        le=86400.0,
+        description="Off-delay [s], in [0, 86400]: once engaged, the rule lets go only after "
+        "its release condition (the signal back past the threshold by the hysteresis) has "
+        "held at every evaluation for this long; 0: at the first such value. For a signal "
+        "with fast peaks (the measured tension margin) it releases once the peaks have passed, "
+        "not in the trough between two",
     )
 
     @property

@@ -67,14 +67,16 @@ def dwell_time_bound(closed_loops: list[Array]) -> float:
 
 
 class _RuleState:
-    __slots__ = ("engaged", "index", "rule")
+    __slots__ = ("engaged", "index", "release_since", "rule")
 
     def __init__(self, rule: SwitchRule, index: int):
         self.rule = rule
         self.index = index
         self.engaged = False
+        #: time from which the release condition has held without a break (NaN: it does not)
+        self.release_since = math.nan
 
-    def update(self, x: float) -> bool:
+    def update(self, x: float, t: float) -> bool:
         r = self.rule
         if not math.isfinite(x):  # no estimate yet: keep the last decision
             return self.engaged
@@ -91,13 +93,21 @@ class _RuleState:
         else:
             h = r.hysteresis
             if op == ">":
-                self.engaged = x > r.threshold - h if h > 0.0 else x > r.threshold
+                hold = x > r.threshold - h if h > 0.0 else x > r.threshold
             elif op == ">=":
-                self.engaged = x > r.threshold - h if h > 0.0 else x >= r.threshold
+                hold = x > r.threshold - h if h > 0.0 else x >= r.threshold
             elif op == "<":
-                self.engaged = x < r.threshold + h if h > 0.0 else x < r.threshold
+                hold = x < r.threshold + h if h > 0.0 else x < r.threshold
             else:
-                self.engaged = x < r.threshold + h if h > 0.0 else x <= r.threshold
+                hold = x < r.threshold + h if h > 0.0 else x <= r.threshold
+            if hold or r.release_time <= 0.0:
+                self.engaged = hold
+                self.release_since = math.nan
+            elif not math.isfinite(self.release_since):  # off-delay: the wait starts
+                self.release_since = t
+            elif t - self.release_since >= r.release_time - 1e-9:  # held for release_time
+                self.engaged = False
+                self.release_since = math.nan
         return self.engaged
 
 
@@ -108,7 +118,10 @@ class Supervisor:
     or ``default_mode`` when none is engaged. A switch to it happens once ``dwell_time`` has
     passed since the last switch (at once for an operator override, and for an ``immediate``
     rule asking for a higher mode). Every switch is an :class:`Event` with the rules that
-    asked for it and the signal values.
+    asked for it and the signal values. A rule with ``release_time`` > 0 lets go only once its
+    release condition has held for that long without a break (an off-delay); it can only
+    postpone a de-escalation, never add a switch, so the dwell-time argument of the module
+    docstring is unchanged.
 
     Parameters
     ----------
@@ -194,7 +207,7 @@ class Supervisor:
         best_rule = None
         immediate = False
         for rs, c in zip(self._rules, self._col, strict=True):
-            if rs.update(float(values[c])):
+            if rs.update(float(values[c]), t):
                 r = rank[rs.rule.mode]
                 if r > best:
                     best, best_rule, immediate = r, rs, rs.rule.immediate
