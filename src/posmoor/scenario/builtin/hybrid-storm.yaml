@@ -93,16 +93,20 @@ supervisor:
     - {signal: mean_env_load, comparison: ">", threshold: 0.8e6, hysteresis: 1.0e5, mode: damping}
     - {signal: mean_env_load, comparison: ">", threshold: 1.3e6, hysteresis: 1.5e5, mode: positioning}
     - {signal: offset, comparison: ">", threshold: 15.0, hysteresis: 3.0, mode: positioning}
-    # Lines near their limit (a fairlead above 55 % of MBL): dp-assist, the stiffer PID whose
-    # thrusters take the mean load off the lines. Not reliability: the backstepping law guards
-    # only its quasi-static index margin (no dynamic allowance D_i of eq. 3.47), so it lets
-    # the lines carry more of the load than the PID; on the storm seeds where it engaged, max
-    # offset, max tension and min index came out worse than fixed PID+RPD's. dp-assist held
-    # the rig closer at lower tension than PID+RPD near the peak (docs/supervision.md).
-    - {signal: tension_margin_min, comparison: "<", threshold: 0.45, hysteresis: 0.05, mode: dp-assist}
+    # No rule leaves positioning for dp-assist at a 55 % MBL peak any more: in the storm
+    # study (docs/supervision.md) that switch lowered the largest tension by at most 4 %, but
+    # the smallest reliability index went either way (seed 5 up, seed 1 down, released at the
+    # dwell time or held an hour): at the peak the thrusters are saturated, the one wave
+    # group that sets the index loads the lines about as much under either law, and switches
+    # and hand-backs disturb the PID's integral. Positioning through the peak is fixed
+    # PID+RPD's own trajectory (seed 1: the two agree to 1e-6 m from 14 000 s to the first
+    # switch of the old rules).
     # A lost line: dp-assist at once, as in the fault scenarios (recovery pays with it).
     - {signal: lines_broken, comparison: ">=", threshold: 1, mode: dp-assist, immediate: true}
-    - {signal: tension_margin_min, comparison: "<", threshold: 0.2, hysteresis: 0.05, mode: dp-assist, immediate: true}
+    # A fairlead above 80 % of MBL: dp-assist at once, held until every fairlead has stayed
+    # below 75 % for an hour (release_time, an off-delay: the measured margin swings with each
+    # wave group, and a release in the trough between two would hand back mid-peak).
+    - {signal: tension_margin_min, comparison: "<", threshold: 0.2, hysteresis: 0.05, mode: dp-assist, immediate: true, release_time: 3600.0}
 backstepping:              # the reliability mode's law (thesis eq. 3.53-3.54)
   threshold: 3.0           # [-] every line's reliability index kept above it
   ramp_full: 20.0          # [-] fully on whenever the supervisor picks it (margins < 20)
