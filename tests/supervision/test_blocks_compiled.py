@@ -34,6 +34,7 @@ RULES = [
         "threshold": 0.45,
         "hysteresis": 0.05,
         "mode": "dp-assist",
+        "release_time": 20.0,  # an off-delay (storm rules), waits restarted by the walk
     },  # fmt: skip
     {
         "signal": "tension_margin_min",
@@ -55,6 +56,7 @@ RULES = [
         "threshold": 1e5,
         "hysteresis": 2e4,
         "mode": "passive",
+        "release_time": 7.0,
     },  # fmt: skip
 ]
 SIGNALS = ("hs", "offset", "tension_margin_min", "lines_broken", "mean_env_load")
@@ -100,13 +102,14 @@ def test_compiled_supervisor_equals_the_python_step(seed):
                 bus[s] = v
             bus["supervisor_on"], bus["operator_mode"] = on[k], op[k]
             blk.update(float(k + 1), bus)
-            modes.append((float(bus["mode"]), blk._t_switch[0], *blk._engaged))
+            modes.append((float(bus["mode"]), blk._t_switch[0], *blk._engaged, *blk._release_since))
         runs.append((np.array(modes), list(bus.events)))
     (m_c, ev_c), (m_p, ev_p) = runs
     assert len(ev_p) > 20  # the sequence exercises switches, escalations and overrides
     assert any("immediate escalation" in e for _, e in ev_p)
     assert any("override" in e for _, e in ev_p)
-    assert np.array_equal(m_c, m_p)
+    assert np.isfinite(m_p[:, -len(RULES) :]).any()  # off-delays were waited out
+    assert np.array_equal(m_c, m_p, equal_nan=True)
     assert ev_c == ev_p
 
 

@@ -750,23 +750,27 @@ def seastate_nelder_mead(sim0, hs_g, gamma_fix, tp_min, tp_max, xatol, fatol, ma
 # -- the supervisor's rules and the load-cell blocks on the bus (issue 13 benchmark) ----------
 
 #: supervisor_rules' ``rules`` columns: [bus offset of the signal, comparison (0 ">",
-#: 1 ">=", 2 "<", 3 "<="), threshold, hysteresis, mode flag, immediate (1/0)]
+#: 1 ">=", 2 "<", 3 "<="), threshold, hysteresis, mode flag, immediate (1/0), release time
+#: (the rule's off-delay [s], 0: none)]
 RULE_OPS = {">": 0, ">=": 1, "<": 2, "<=": 3}
 
 
 @njit(cache=True)
-def supervisor_rules(t, bus, rules, engaged, scratch, mode, t_switch, dwell, default_flag):
+def supervisor_rules(
+    t, bus, rules, engaged, release_since, scratch, mode, t_switch, dwell, default_flag
+):
     """The supervisor's rules on the bus buffer, and whether a switch is due.
 
     Each rule's state machine of ``posmoor.supervision.supervisor._RuleState.update`` on its
     signal ``bus[rules[r, 0]]`` (NaN keeps the state; engage on the comparison with the
-    threshold, release beyond the hysteresis band), the requested mode (the highest flag
-    among the engaged rules, ``default_flag`` when none) and the switch test of
+    threshold, release beyond the hysteresis band once that has held for the rule's release
+    time, tracked in ``release_since``: NaN while it does not hold), the requested mode (the
+    highest flag among the engaged rules, ``default_flag`` when none) and the switch test of
     ``Supervisor.step`` (dwell time passed since ``t_switch[0]``, or an immediate rule
     escalating). Returns 0 when no switch happens: the rules' new states are then committed
     into ``engaged`` (1/0). Returns 1 when a switch is due, with nothing committed (the new
-    states are in ``scratch``): the caller runs ``Supervisor.step`` for it, which makes the
-    same decision and logs it.
+    states are in ``scratch``, columns 0 engaged, 1 release_since): the caller runs
+    ``Supervisor.step`` for it, which makes the same decision and logs it.
     """
     best = -1.0
     best_i = -1
@@ -774,6 +778,7 @@ def supervisor_rules(t, bus, rules, engaged, scratch, mode, t_switch, dwell, def
     for r in range(rules.shape[0]):
         x = bus[int(rules[r, 0])]
         e = engaged[r] != 0.0
+        since = release_since[r]
         if math.isfinite(x):
             op = int(rules[r, 1])
             th = rules[r, 2]
@@ -787,15 +792,26 @@ def supervisor_rules(t, bus, rules, engaged, scratch, mode, t_switch, dwell, def
                     e = x < th
                 else:
                     e = x <= th
-            elif op == 0:
-                e = x > th - h if h > 0.0 else x > th
-            elif op == 1:
-                e = x > th - h if h > 0.0 else x >= th
-            elif op == 2:
-                e = x < th + h if h > 0.0 else x < th
             else:
-                e = x < th + h if h > 0.0 else x <= th
-        scratch[r] = 1.0 if e else 0.0
+                if op == 0:
+                    hold = x > th - h if h > 0.0 else x > th
+                elif op == 1:
+                    hold = x > th - h if h > 0.0 else x >= th
+                elif op == 2:
+                    hold = x < th + h if h > 0.0 else x < th
+                else:
+                    hold = x < th + h if h > 0.0 else x <= th
+                rt = rules[r, 6]
+                if hold or rt <= 0.0:  # _RuleState.update's off-delay, step for step
+                    e = hold
+                    since = math.nan
+                elif not math.isfinite(since):
+                    since = t
+                elif t - since >= rt - 1e-9:
+                    e = False
+                    since = math.nan
+        scratch[r, 0] = 1.0 if e else 0.0
+        scratch[r, 1] = since
         if e:
             rk = rules[r, 4]
             if rk > best:
@@ -808,7 +824,8 @@ def supervisor_rules(t, bus, rules, engaged, scratch, mode, t_switch, dwell, def
         if dwell_ok or (imm and target > mode[0]):
             return 1
     for r in range(rules.shape[0]):
-        engaged[r] = scratch[r]
+        engaged[r] = scratch[r, 0]
+        release_since[r] = scratch[r, 1]
     return 0
 
 

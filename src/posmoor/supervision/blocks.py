@@ -268,7 +268,7 @@ class SupervisorBlock:
     """
 
     name = "supervisor"
-    STATE = ("_mode", "_t_switch", "_engaged", "_override")
+    STATE = ("_mode", "_t_switch", "_engaged", "_release_since", "_override")
 
     def __init__(self, config: SupervisorConfig, sample_time: float):
         self.config = config
@@ -292,6 +292,7 @@ class SupervisorBlock:
         self._mode = np.array([float(MODE_FLAGS[self.config.initial_mode])])
         self._t_switch = np.array([float(t0)])
         self._engaged = np.zeros(len(self.config.rules))
+        self._release_since = np.full(len(self.config.rules), np.nan)  # rules' off-delays
         self._override = np.array([np.nan])  # the operator's mode flag while switched off
         bus["mode"] = self._mode[0]
         # the rules compiled on the bus buffer (_kernels.supervisor_rules, issue 13
@@ -310,12 +311,13 @@ class SupervisorBlock:
                         r.hysteresis,
                         MODE_FLAGS[r.mode],
                         1.0 if r.immediate else 0.0,
+                        r.release_time,
                     ]  # fmt: skip
                     for r in self.config.rules
                 ],
                 dtype=float,
-            ).reshape(len(self.config.rules), 6)
-        self._scratch = np.zeros(len(self.config.rules))
+            ).reshape(len(self.config.rules), 7)
+        self._scratch = np.zeros((len(self.config.rules), 2))
         self._buf = bus.buffer
         self._on = bus["supervisor_on"]
         self._out = bus["mode"]
@@ -332,6 +334,7 @@ class SupervisorBlock:
                 self._buf,
                 self._rules,
                 self._engaged,
+                self._release_since,
                 self._scratch,
                 self._mode,
                 self._t_switch,
@@ -346,8 +349,9 @@ class SupervisorBlock:
         # state from the arrays (a resumed run restores them)
         s.mode = MODES[int(self._mode[0])]
         s.t_switch = float(self._t_switch[0])
-        for rs, e in zip(s._rules, self._engaged, strict=True):
+        for rs, e, r0 in zip(s._rules, self._engaged, self._release_since, strict=True):
             rs.engaged = bool(e)
+            rs.release_since = float(r0)
         ov = self._override[0]
         s.override_mode = MODES[int(ov)] if math.isfinite(ov) else None
         n_ev = len(s.events)
@@ -365,6 +369,7 @@ class SupervisorBlock:
         self._mode[0] = flag
         self._t_switch[0] = s.t_switch
         self._engaged[:] = [rs.engaged for rs in s._rules]
+        self._release_since[:] = [rs.release_since for rs in s._rules]
         self._override[0] = np.nan if s.override_mode is None else MODE_FLAGS[s.override_mode]
         bus["mode"] = float(flag)
 
