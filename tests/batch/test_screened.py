@@ -69,9 +69,11 @@ def test_cleared_cells_are_screened_in_the_store_and_judged_by_the_screen(tmp_pa
         for s in range(3)
     ]
     assert max(hand) == pytest.approx(off2, rel=1e-12)
-    # a TD-run case has no screen estimates (NaN), a screened one no TD record (NaN)
+    # a screened case has no TD record (NaN); a TD-run one keeps its screen estimates too
     assert np.isnan(ds.offset_max.isel(sea_state=0)).all()
-    assert np.isnan(ds.screen_offset_mean.isel(sea_state=1)).all()
+    assert np.isfinite(ds.screen_offset_mean.isel(sea_state=1)).all()
+    by = ds.decided_by.squeeze(("heading", "mode")).values
+    assert (by[0] == "screen").all() and (by[1] == "time_domain").all()
 
     res = evaluate(ds, plan["operability"], case_duration=20.0).dataset
     assert bool(res.screened[0, 0, 0]) and not bool(res.screened[1, 0, 0])

@@ -140,6 +140,26 @@ class Operability:
                 "judged_cells": int(d["judged"].sum()) if "judged" in d else int(d["passed"].size),
                 "screened_cells": int(d["screened"].sum()) if "screened" in d else 0,
             }
+            mo = out["modes"][str(m)]
+            if "screen_checked" in d:
+                mo["screen_checked_cells"] = int(d["screen_checked"].sum())
+                mo["screen_check_agrees"] = int(d["screen_agrees"].sum())
+            if (
+                "supervisor_hours_per_year" in d
+                and np.isfinite(d["supervisor_hours_per_year"]).all()
+            ):
+                mo["supervisor_modes"] = {
+                    str(q): {
+                        "hours_per_year": float(
+                            d["supervisor_hours_per_year"].sel(supervisor_mode=q)
+                        ),
+                        "fuel_tonnes_per_year": float(
+                            d["supervisor_fuel_tonnes_per_year"].sel(supervisor_mode=q)
+                        ),
+                    }
+                    for q in ds["supervisor_mode"].values
+                }
+                mo["supervisor_switches_per_hour"] = float(d["supervisor_switches_per_hour"])
         return out
 
 
@@ -300,24 +320,97 @@ def evaluate(ds: xr.Dataset, config: OperabilityConfig | dict, case_duration: fl
         fuel = np.full(status.shape, np.nan)
     # the screen clears passive cases only (closed loop always runs): no propulsion fuel
     fuel[status == 3] = 0.0
-    with np.errstate(all="ignore"), warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)  # a cell not run: all seeds NaN
-        fuel_mean = np.nanmean(np.where(np.isfinite(fuel), fuel, np.nan), axis=-1)
     hq = np.linspace(0.0, site.hs_return_value(100.0), 400)
     w = np.diff(site.hs.cdf(np.concatenate([[0.0], 0.5 * (hq[1:] + hq[:-1]), [np.inf]])))
-    fuel_year = np.zeros(nm)
-    for k in range(nm):
-        per_head = np.zeros(nh)
-        for j in range(nh):
-            # over the states run: a state not run takes the nearest run state's fuel (np.interp
-            # holds the end values), none run at a heading leaves the year undetermined
-            jd = judged[srt, j, k]
-            if not jd.any():
-                per_head[j] = np.nan
-                continue
-            f = np.nan_to_num(fuel_mean[srt, j, k][jd])
-            per_head[j] = np.interp(hq, hs[srt][jd], f) @ w
-        fuel_year[k] = 365.25 * (p_sec * per_head[near]).sum()
+
+    def annual(x: np.ndarray) -> np.ndarray:
+        """Year's mean of a per-case rate (sea state, heading, mode, seed): the seeds' mean
+        interpolated in Hs over the states run (one not run takes the nearest run state's
+        value: np.interp holds the end values), weighted by the Hs marginal and the sectors;
+        NaN for a mode with a heading none of whose states has run."""
+        with np.errstate(all="ignore"), warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)  # a cell not run: all seeds NaN
+            xm = np.nanmean(np.where(np.isfinite(x), x, np.nan), axis=-1)
+        yr = np.zeros(nm)
+        for k in range(nm):
+            per_head = np.zeros(nh)
+            for j in range(nh):
+                jd = judged[srt, j, k]
+                if not jd.any():
+                    per_head[j] = np.nan
+                    continue
+                per_head[j] = np.interp(hq, hs[srt][jd], np.nan_to_num(xm[srt, j, k][jd])) @ w
+            yr[k] = (p_sec * per_head[near]).sum()
+        return yr
+
+    fuel_year = 365.25 * annual(fuel)
+    # the supervisor's modes (posmoor.batch.extract._mode_record): a mode of the plan whose
+    # cases recorded them gets its year's hours and fuel per supervisor mode
+    sup_vars = {}
+    if "mode_time_fraction" in ds and "supervisor_mode" in ds.dims:
+        sup_modes = [str(x) for x in ds["supervisor_mode"].values]
+        has = np.isfinite(ds["mode_time_fraction"].transpose(*order, "supervisor_mode").values)
+        has_mode = has.any(axis=(0, 1, 3, 4))  # per plan mode
+        tf = ds["mode_time_fraction"].transpose(*order, "supervisor_mode").values
+        fb = ds["fuel_tonnes_per_day_by_mode"].transpose(*order, "supervisor_mode").values
+        sw = ds["mode_switches"].transpose(*order).values
+        hours = np.full((nm, len(sup_modes)), np.nan)
+        fuel_by = np.full((nm, len(sup_modes)), np.nan)
+        for q in range(len(sup_modes)):
+            hours[:, q] = 8766.0 * annual(tf[..., q])
+            fuel_by[:, q] = 365.25 * annual(fb[..., q])
+        hours[~has_mode] = np.nan
+        fuel_by[~has_mode] = np.nan
+        # switches per hour of the run's time, mean over the cells run
+        with np.errstate(all="ignore"), warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            rec_h = float(case_duration) / 3600.0
+            sw_h = np.array([np.nanmean(sw[:, :, k]) / rec_h for k in range(nm)])
+        sw_h[~has_mode] = np.nan
+        sup_vars = {
+            "supervisor_hours_per_year": (
+                ("mode", "supervisor_mode"),
+                hours,
+                {"units": "h", "long_name": "hours a year in each supervisor mode"},
+            ),
+            "supervisor_fuel_tonnes_per_year": (
+                ("mode", "supervisor_mode"),
+                fuel_by,
+                {"units": "t", "long_name": "fuel a year burnt in each supervisor mode"},
+            ),
+            "supervisor_switches_per_hour": (
+                ("mode",),
+                sw_h,
+                {"units": "1/h", "long_name": "mode switches per hour, mean over the cases"},
+            ),
+        }
+    # the screen's check subset: decided cells run in time domain all the same
+    if "screen_decision" in ds and "screen_check" in ds:
+        dec = ds["screen_decision"].transpose(*order).values.astype(str)
+        chk = ds["screen_check"].transpose(*order).values.astype(bool)
+        checked = chk.all(axis=-1) & (status == 1).all(axis=-1)
+        agrees = checked & (passed == (dec == "pass").all(axis=-1))
+        sr = ds["screen_ratio"].transpose(*order).values
+        with np.errstate(all="ignore"), warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            scr_ratio = np.nanmax(sr, axis=-1)
+        sup_vars |= {
+            "screen_checked": (
+                ("sea_state", "heading", "mode"),
+                checked,
+                {"long_name": "decided by the screen and run in time domain to check it"},
+            ),
+            "screen_agrees": (
+                ("sea_state", "heading", "mode"),
+                agrees,
+                {"long_name": "a checked cell whose time-domain verdict is the screen's"},
+            ),
+            "screen_ratio": (
+                ("sea_state", "heading", "mode"),
+                scr_ratio,
+                {"units": "1", "long_name": "screened governing ratio, largest over seeds"},
+            ),
+        }
     cname = np.array(names)
     out = xr.Dataset(
         {
@@ -349,6 +442,7 @@ def evaluate(ds: xr.Dataset, config: OperabilityConfig | dict, case_duration: fl
             "series_operability": (("mode",), ser_op, {"units": "1"}),
             "window_probability": (("mode", "window"), winp, {"units": "1"}),
             "fuel_tonnes_per_year": (("mode",), fuel_year, {"units": "t"}),
+            **sup_vars,
         },
         coords={
             "criterion": cname,
@@ -358,6 +452,11 @@ def evaluate(ds: xr.Dataset, config: OperabilityConfig | dict, case_duration: fl
             "heading": ("heading", heads, {"units": "deg", "long_name": "waves going to"}),
             "mode": modes,
             "window": ("window", np.asarray(cfg.windows_hours, float), {"units": "h"}),
+            **(
+                {"supervisor_mode": [str(x) for x in ds["supervisor_mode"].values]}
+                if "supervisor_hours_per_year" in sup_vars
+                else {}
+            ),
         },
         attrs={
             "site": site.name,
@@ -466,8 +565,25 @@ def plot(result: Operability, outdir: str | Path) -> list[Path]:
     fig.savefig(files[-1], dpi=110, bbox_inches="tight")
     plt.close(fig)
     # annual fuel per mode
-    fig, a = plt.subplots(figsize=(4.5, 3.5))
-    a.bar(modes, ds["fuel_tonnes_per_year"].values, color="tab:orange")
+    fig, a = plt.subplots(figsize=(5.5, 3.8))
+    a.bar(modes, ds["fuel_tonnes_per_year"].values, color="tab:orange", label="all modes")
+    if "supervisor_fuel_tonnes_per_year" in ds:  # the supervisor's fuel split by its modes
+        fb = ds["supervisor_fuel_tonnes_per_year"]
+        colours = plt.get_cmap("viridis")(np.linspace(0.1, 0.9, fb.sizes["supervisor_mode"]))
+        for k, m in enumerate(modes):
+            row = fb.sel(mode=m).values
+            if not np.isfinite(row).all():
+                continue
+            bottom = 0.0
+            for q, v in enumerate(row):
+                if v <= 0.0:
+                    continue
+                name = str(fb.supervisor_mode.values[q])
+                a.bar(k, v, bottom=bottom, width=0.5, color=colours[q], label=f"in {name}")
+                bottom += v
+        h, lab = a.get_legend_handles_labels()
+        keep = dict(zip(lab, h, strict=True))  # one legend entry per label
+        a.legend(keep.values(), keep.keys(), fontsize=7)
     a.set_ylabel("fuel [t/year] (thrusters + hotel when on)")
     files.append(outdir / "annual_fuel.png")
     fig.savefig(files[-1], dpi=110, bbox_inches="tight")

@@ -142,4 +142,69 @@ def case_record(results, transient: float = 0.0) -> xr.Dataset:
     coords = {"dof": ("dof", list(DOF_NAMES))}
     if "line" in ds.coords:
         coords["line"] = ("line", np.asarray(ds["line"].values))
+    if "mode" in ds and getattr(sc, "supervisor", None) is not None:
+        data.update(_mode_record(ds, sc))
+        from posmoor.supervision.config import MODES
+
+        coords["supervisor_mode"] = ("supervisor_mode", list(MODES))
     return xr.Dataset(data, coords=coords)
+
+
+def _mode_record(ds: xr.Dataset, scenario) -> dict:
+    """Time in each supervisor mode, switches and fuel by mode over the record (issue 14).
+
+    ``mode_time_fraction`` (supervisor_mode,) [-] and ``mode_time`` [s] (the run's time) of
+    the recorded samples in each mode of :data:`posmoor.supervision.config.MODES`;
+    ``mode_switches`` [-], changes of mode between consecutive samples of the record (a
+    switch and back within one output interval is not seen); ``fuel_tonnes_per_day_by_mode``
+    [t/day], each mode's share of the record's mean fuel rate: its time fraction times the
+    mean rate while in it (:func:`posmoor.thrusters.blocks.fuel_summary` on the mode's
+    samples), so the shares add up to the record's mean rate (the start-up and the plan's
+    transient left out, where ``fuel_tonnes_per_day`` is over the run after its start-up).
+    """
+    from posmoor.supervision.config import MODES
+
+    m = np.asarray(ds["mode"].values).astype(int)  # -1: no mode yet (NaN flag)
+    t = np.asarray(ds["time"].values, dtype=float)
+    dt = float(t[1] - t[0]) if t.size > 1 else 0.0
+    frac = np.array([np.mean(m == i) if m.size else np.nan for i in range(len(MODES))])
+    valid = m[m >= 0]
+    switches = int(np.count_nonzero(np.diff(valid) != 0)) if valid.size > 1 else 0
+    fuel = np.full(len(MODES), np.nan)
+    th = getattr(scenario, "thrusters", None)
+    if "power" in ds and th is not None:
+        from posmoor.thrusters.blocks import fuel_summary
+
+        for i in range(len(MODES)):
+            sel = np.flatnonzero(m == i)
+            if sel.size == 0:
+                fuel[i] = 0.0
+                continue
+            rate = float(fuel_summary(ds.isel(time=sel), th).get("fuel_tonnes_per_day", np.nan))
+            fuel[i] = frac[i] * rate
+    dim = ("supervisor_mode",)
+    return {
+        "mode_time_fraction": (
+            dim,
+            frac,
+            {"units": "1", "long_name": "fraction of the record in each supervisor mode"},
+        ),
+        "mode_time": (
+            dim,
+            frac * m.size * dt,
+            {"units": "s", "long_name": "time of the record in each supervisor mode"},
+        ),
+        "mode_switches": (
+            (),
+            switches,
+            {"units": "1", "long_name": "supervisor mode changes in the record"},
+        ),
+        "fuel_tonnes_per_day_by_mode": (
+            dim,
+            fuel,
+            {
+                "units": "t/day",
+                "long_name": "each supervisor mode's share of the record's mean fuel rate",
+            },
+        ),
+    }

@@ -49,6 +49,34 @@ class ScreenConfig(BaseModel):
     limits: dict[str, float] | None = Field(
         None, description="offset [m], line_utilisation [-], roll_pitch_deg [deg]"
     )
+    criteria: list[str] | None = Field(
+        None,
+        description="Criteria the screen judges (default: every screened one with a limit: "
+        "offset, line_utilisation, roll_pitch_deg)",
+    )
+    check: int = Field(
+        0,
+        ge=0,
+        description="Screen-decided cells (cases without an operability section) also run "
+        "in time domain to check the screen: those nearest the margin, passes and fails "
+        "alternately [-]",
+    )
+
+    @field_validator("criteria")
+    @classmethod
+    def _known_criteria(cls, v: list[str] | None) -> list[str] | None:
+        if v is None:
+            return v
+        allowed = ("offset", "line_utilisation", "roll_pitch_deg")
+        bad = [k for k in v if k not in allowed]
+        if bad:
+            raise ValueError(
+                f"screen.criteria: {', '.join(repr(k) for k in bad)} not screened; allowed: "
+                f"{', '.join(allowed)} (the screen has no thrusters)"
+            )
+        if not v:
+            raise ValueError("screen.criteria: an empty list screens nothing; omit it or name one")
+        return v
 
     @field_validator("limits")
     @classmethod
@@ -82,6 +110,11 @@ class Plan(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
     name: str = Field(description="Plan name (the store keeps one manifest per name)")
+    extends: str | None = Field(
+        None,
+        description="Built-in plan name or YAML path this plan starts from: its keys are "
+        "taken, and this plan's top-level keys replace them",
+    )
     version: int = Field(1, ge=1, description="Plan version [-]; bump it when the plan changes")
     description: str = Field("", description="Free text")
     base: str = Field("default", description="Built-in scenario name or YAML path")
@@ -271,6 +304,8 @@ class ExpandedPlan:
             "posmoor_version": __version__,
             # the screen's settings (not in the plan hash: a new margin keeps the results)
             "screen": None if self.plan.screen is None else self.plan.screen.model_dump(),
+            # hash -> {decision, ratio, check} once the screen has run (posmoor.batch.runner)
+            **({} if self.plan.screen is None else {"screen_decisions": {}}),
             "axes": {k: [_jsonable(v) for v in vals] for k, vals in self.axes.items()},
             "cases": [
                 {"index": list(c.index), "label": c.label, "hash": c.hash} for c in self.cases
@@ -285,6 +320,18 @@ def _jsonable(v: Any) -> Any:
 def record_spec(plan: Plan) -> dict:
     """What a case stores beyond its summary record (part of the case hash)."""
     return {"timeseries": bool(plan.store_timeseries), "transient": float(plan.transient)}
+
+
+def case_record_spec(spec: dict, scenario: Any) -> dict:
+    """A case's record spec: a case with a mode supervisor also keeps its modes.
+
+    Time in each mode, switches and fuel by mode (:func:`posmoor.batch.extract.case_record`)
+    came with this spec entry, so a supervisor case stored before them gets a new hash and is
+    recomputed, while passive and PM cases keep theirs.
+    """
+    if getattr(scenario, "supervisor", None) is not None:
+        return {**spec, "supervisor_modes": 1}
+    return spec
 
 
 def expand(plan: Plan, base_dir: Path | None = None, source: str = "plan") -> ExpandedPlan:
@@ -366,7 +413,9 @@ def expand(plan: Plan, base_dir: Path | None = None, source: str = "plan") -> Ex
                 seen.add(msg)
                 problems.append(msg)
             continue
-        cases.append(Case(tuple(idx), label, tuple(ov), sc, case_hash(sc, spec)))
+        cases.append(
+            Case(tuple(idx), label, tuple(ov), sc, case_hash(sc, case_record_spec(spec, sc)))
+        )
     if problems:
         raise BatchError(problems, source)
     return ExpandedPlan(plan, axes, cases, source)
@@ -413,6 +462,7 @@ def load_plan(name_or_path: str | Path | Plan | dict) -> tuple[Plan, Path | None
             raise BatchError([f"not valid YAML: {e}"], source) from None
     if not isinstance(data, dict):
         raise BatchError([f"a plan is a mapping of keys, got {type(data).__name__}"], source)
+    data = _extended(data, base_dir, source)
     try:
         plan = Plan.model_validate(data)
     except ValidationError as err:
@@ -439,3 +489,38 @@ def _plan_msg(e: dict) -> str:
     if msg.startswith(loc.split(".")[0]):
         return msg
     return f"{loc} = {e.get('input')!r}: {msg}"
+
+
+def _extended(data: dict, base_dir: Path | None, source: str, depth: int = 0) -> dict:
+    """A plan mapping with its ``extends`` parent's keys under its own (top level only)."""
+    parent = data.get("extends")
+    if parent is None:
+        return data
+    if not isinstance(parent, str):
+        raise BatchError(
+            [f"extends = {parent!r}: a built-in plan name or a plan YAML path"], source
+        )
+    if depth >= 8:
+        raise BatchError([f"extends = '{parent}': more than 8 levels (a cycle?)"], source)
+    p = Path(parent)
+    if p.suffix.lower() in (".yaml", ".yml"):
+        if not p.is_absolute() and base_dir is not None:
+            p = base_dir / p
+        if not p.exists():
+            raise BatchError([f"extends = '{parent}': file not found"], source)
+        text, pdir = p.read_text(), p.parent
+    else:
+        try:
+            text, pdir = builtin_text(parent), None
+        except BatchError as e:
+            raise BatchError([f"extends: {m}" for m in e.problems], source) from None
+    try:
+        pdata = yaml.safe_load(text)
+    except yaml.YAMLError as e:
+        raise BatchError([f"extends = '{parent}': not valid YAML: {e}"], source) from None
+    if not isinstance(pdata, dict):
+        raise BatchError([f"extends = '{parent}': not a plan (a mapping of keys)"], source)
+    pdata = _extended(pdata, pdir, source, depth + 1)
+    merged = {k: v for k, v in pdata.items() if k != "extends"}
+    merged.update(data)
+    return merged

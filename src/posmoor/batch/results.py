@@ -48,8 +48,12 @@ def open_store(store: str | os.PathLike, plan: str | None = None) -> xr.Dataset:
         axes in front (NaN where a case is unfinished, failed or screened), ``status`` (0
         unfinished, 1 done, 2 failed, 3 screened: cleared by the plan's frequency-domain
         screen, not run in time domain) and ``case_hash``; the screened cases' estimates as
-        the ``screen_*`` variables of :func:`posmoor.batch.screen.screen_record` (NaN
-        elsewhere). Grouped axes (sea states, modes) get a label
+        the ``screen_*`` variables of :func:`posmoor.batch.screen.screen_record` for every
+        case the plan's screen computed (NaN elsewhere); ``decided_by`` (``time_domain``,
+        ``screen`` or ''), and with a screen ``screen_decision`` (pass, fail, run),
+        ``screen_ratio`` (largest screened extreme / limit, over the duration the plan judges)
+        and ``screen_check`` (decided by the screen, run in time domain to check it).
+        Grouped axes (sea states, modes) get a label
         coordinate and one numeric coordinate per key, e.g. ``sea_state:waves.hs``.
     """
     st = Store(store, create=False)
@@ -66,19 +70,36 @@ def open_store(store: str | os.PathLike, plan: str | None = None) -> xr.Dataset:
     dims = tuple(axes)
     status = np.zeros(shape, dtype=np.int8)
     hashes = np.full(shape, "", dtype=object)
+    decided_by = np.full(shape, "", dtype=object)
+    decision = np.full(shape, "", dtype=object)
+    ratio = np.full(shape, np.nan)
+    check = np.zeros(shape, dtype=bool)
     records: dict[tuple, xr.Dataset] = {}
     screens: dict[tuple, xr.Dataset] = {}
     use_screen = man.get("screen") is not None  # only a plan with a screen counts them
+    # the plan's screen decisions; a store written before they were kept in the manifest
+    # (None) held a screen file only for the cases its screen cleared
+    decisions: dict | None = man.get("screen_decisions") if use_screen else {}
     for c in man["cases"]:
         idx = tuple(c["index"])
-        hashes[idx] = c["hash"]
-        if st.done(c["hash"]):
+        h = c["hash"]
+        hashes[idx] = h
+        d = (decisions or {}).get(h)
+        if d is not None:
+            decision[idx] = d["decision"]
+            ratio[idx] = float(d["ratio"]) if d.get("ratio") is not None else np.nan
+            check[idx] = bool(d.get("check", False))
+        if use_screen and st.screened(h):
+            screens[idx] = st.read_screen(h)
+        cleared = d is not None and d["decision"] in ("pass", "fail") and not check[idx]
+        if st.done(h):
             status[idx] = 1
-            records[idx] = st.read_case(c["hash"])
-        elif use_screen and st.screened(c["hash"]):
+            decided_by[idx] = "time_domain"
+            records[idx] = st.read_case(h)
+        elif use_screen and st.screened(h) and (cleared or decisions is None):
             status[idx] = 3
-            screens[idx] = st.read_screen(c["hash"])
-        elif st.error(c["hash"]) is not None:
+            decided_by[idx] = "screen"
+        elif st.error(h) is not None:
             status[idx] = 2
     coords: dict = {}
     for n, vals in axes.items():
@@ -90,20 +111,44 @@ def open_store(store: str | os.PathLike, plan: str | None = None) -> xr.Dataset:
             {"long_name": "case status: 0 unfinished, 1 done, 2 failed, 3 screened"},
         ),
         "case_hash": (dims, hashes.astype(str), {"long_name": "content hash of the case"}),
+        "decided_by": (
+            dims,
+            decided_by.astype(str),
+            {"long_name": "what judged the case: time_domain, screen (not run), '' not yet"},
+        ),
     }
+    if use_screen:
+        data["screen_decision"] = (
+            dims,
+            decision.astype(str),
+            {"long_name": "the plan's screen: pass, fail (clear of the margin) or run"},
+        )
+        data["screen_ratio"] = (
+            dims,
+            ratio,
+            {"units": "1", "long_name": "largest screened extreme / limit over the criteria"},
+        )
+        data["screen_check"] = (
+            dims,
+            check,
+            {"long_name": "screen-decided, run in time domain all the same to check it"},
+        )
     for recs in (records, screens):
-        if not recs:
-            continue
-        proto = next(iter(recs.values()))
-        for v in proto.data_vars:
-            vdims = proto[v].dims
-            arr = np.full(shape + proto[v].shape, np.nan)
+        # the union of the records' variables: a variable only some cases have (the
+        # supervisor's modes) is NaN in the others
+        protos: dict[str, xr.DataArray] = {}
+        for rec in recs.values():
+            for v in rec.data_vars:
+                protos.setdefault(str(v), rec[v])
+            for c in rec.coords:
+                coords.setdefault(str(c), (c, rec[c].values))
+        for v, proto in protos.items():
+            vdims = proto.dims
+            arr = np.full(shape + proto.shape, np.nan)
             for idx, rec in recs.items():
-                if v in rec and rec[v].shape == proto[v].shape:
+                if v in rec and rec[v].shape == proto.shape:
                     arr[idx] = rec[v].values
-            data[v] = (dims + vdims, arr, dict(proto[v].attrs))
-        for c in proto.coords:
-            coords.setdefault(c, (c, proto[c].values))
+            data[v] = (dims + vdims, arr, dict(proto.attrs))
     ds = xr.Dataset(data, coords=coords)
     ds.attrs.update(
         {

@@ -66,7 +66,10 @@ class BatchReport:
     #: wall time of each case computed this time, inside its worker (the spread) [s]
     case_walls: list[float] = field(default_factory=list)
     workers: int = 1
+    #: cases decided by the frequency-domain screen (hash -> pass / fail), not run
     screened: dict[str, str] = field(default_factory=dict)
+    #: screen-decided cases run in time domain all the same, to check the screen
+    checked: set[str] = field(default_factory=set)
 
     @property
     def done(self) -> int:
@@ -198,16 +201,31 @@ def run(
     todo: dict[str, Any] = {}
     clear: set[str] = set()
     if ex.plan.screen is not None:  # frequency-domain screen: time domain only near a limit
-        from posmoor.batch.screen import screen_plan, screen_record, write_table
+        from posmoor.batch.screen import check_subset, screen_plan, screen_record, write_table
 
         results: dict = {}
-        rows = screen_plan(ex, results=results)
+        rows = screen_plan(ex, results=results, closed_loop=False)
+        rep.checked = check_subset(ex, rows, ex.plan.screen.check)
+        for r in rows:
+            r["check"] = r["hash"] in rep.checked
         write_table(rows, st.path / "screen" / f"{ex.plan.name}.csv")
-        rep.screened = {r["hash"]: r["decision"] for r in rows if r["decision"] != "run"}
+        rep.screened = {
+            r["hash"]: r["decision"]
+            for r in rows
+            if r["decision"] != "run" and r["hash"] not in rep.checked
+        }
         clear = set(rep.screened)
-        for h in clear:  # a cleared case is "screened" in the store, with its estimates
-            if not st.done(h) and not st.screened(h):
-                st.write_screen(h, screen_record(results[h]))
+        for h, res in results.items():  # every screened case keeps its estimates
+            if not st.screened(h):
+                st.write_screen(h, screen_record(res))
+        st.write_decisions(
+            ex.plan.name,
+            {
+                r["hash"]: {"decision": r["decision"], "ratio": r["ratio"], "check": r["check"]}
+                for r in rows
+                if "offset_max_m" in r
+            },
+        )
     n_clear = 0
     for c in ex.cases:
         if c.hash in clear and not st.done(c.hash):

@@ -509,9 +509,24 @@ def screen_limits(plan) -> dict[str, float]:
     """Limits a plan's screen judges against: ``screen.limits`` or the operability criteria."""
     cfg = plan.screen
     if cfg is not None and cfg.limits:
-        return dict(cfg.limits)
-    crit = (plan.operability or {}).get("criteria", {}) or {}
-    return {k: float(v) for k, v in crit.items() if k in _CRITERIA and v is not None}
+        lim = dict(cfg.limits)
+    else:
+        crit = (plan.operability or {}).get("criteria", {}) or {}
+        if plan.operability is not None and not crit:  # the operability's default criteria
+            from posmoor.analysis.operability import Criteria
+
+            crit = Criteria().model_dump()
+        lim = {k: float(v) for k, v in crit.items() if k in _CRITERIA and v is not None}
+    if cfg is not None and cfg.criteria is not None:
+        lim = {k: v for k, v in lim.items() if k in cfg.criteria}
+    return lim
+
+
+def governing_ratio(row: dict, limits: dict[str, float]) -> float:
+    """Largest screened extreme / limit of a screen row over the limits (NaN: none)."""
+    r = [row[_CRITERIA[k][0]] / v for k, v in limits.items() if _CRITERIA[k][0] in row]
+    r = [x for x in r if np.isfinite(x)]
+    return float(max(r)) if r else math.nan
 
 
 def decide(row: dict, limits: dict[str, float], margin: float, closed_loop: bool) -> str:
@@ -555,7 +570,9 @@ def _seed_axis(ex) -> int | None:
     return names.index(name) if name in names else None
 
 
-def screen_plan(ex, margin: float | None = None, results: dict | None = None) -> list[dict]:
+def screen_plan(
+    ex, margin: float | None = None, results: dict | None = None, closed_loop: bool = True
+) -> list[dict]:
     """Screen every case of an expanded plan (:func:`posmoor.batch.plan.expand`).
 
     With an ``operability`` section the maxima are judged over its reference duration (the
@@ -571,6 +588,9 @@ def screen_plan(ex, margin: float | None = None, results: dict | None = None) ->
         Overrides ``screen.margin`` (default 0.2 without a ``screen`` section). [-]
     results : dict, optional
         Filled with ``hash -> ScreenResult`` of every case the screen computed.
+    closed_loop : bool
+        Also compute the (passive) screen of closed-loop cases, for orientation; they run in
+        time domain either way. False saves the screen's time on them (a batch run).
 
     Returns
     -------
@@ -586,15 +606,17 @@ def screen_plan(ex, margin: float | None = None, results: dict | None = None) ->
     for c in ex.cases:
         row: dict = {"hash": c.hash, "label": c.label}
         closed = getattr(c.scenario, "control", None) is not None
-        try:
-            res = screen_scenario(c.scenario)
-            row.update(res.row(dur))
-            if results is not None:
-                results[c.hash] = res
-        except Exception as e:  # noqa: BLE001 - a case the screen cannot judge runs in full
-            row["error"] = f"{type(e).__name__}: {e}"
+        if closed_loop or not closed:
+            try:
+                res = screen_scenario(c.scenario)
+                row.update(res.row(dur))
+                if results is not None:
+                    results[c.hash] = res
+            except Exception as e:  # noqa: BLE001 - a case the screen cannot judge runs in full
+                row["error"] = f"{type(e).__name__}: {e}"
         row["closed_loop"] = closed
-        row["decision"] = decide(row, limits, m, closed)
+        row["ratio"] = governing_ratio(row, limits) if "error" not in row else math.nan
+        row["decision"] = decide(row, limits, m, closed) if "offset_max_m" in row else "run"
         rows.append(row)
     ax = _seed_axis(ex)
     if ax is not None:  # a cell's seeds are cleared together or not at all
@@ -606,6 +628,45 @@ def screen_plan(ex, margin: float | None = None, results: dict | None = None) ->
             if len(got) > 1:
                 r["decision"] = "run"
     return rows
+
+
+def check_subset(ex, rows: list[dict], n: int) -> set[str]:
+    """Hashes of the screen-decided cases that also run in time domain to check the screen.
+
+    The ``n`` decided cells (cases, without an operability seed axis) nearest the margin:
+    the passes with the largest screened ratio to the limit and the fails with the smallest,
+    taken alternately (a pass first), so that the check is where the screen is least sure.
+    All seeds of a chosen cell run, so that operability judges it from time domain alone.
+    """
+    if n <= 0:
+        return set()
+    ax = _seed_axis(ex)
+
+    def cell(c) -> tuple:
+        return c.index if ax is None else c.index[:ax] + c.index[ax + 1 :]
+
+    cells: dict[tuple, list] = {}
+    for c, r in zip(ex.cases, rows, strict=True):
+        if r["decision"] in ("pass", "fail"):
+            cells.setdefault(cell(c), []).append((c.hash, r))
+    by = {"pass": [], "fail": []}
+    for key, members in cells.items():
+        d = members[0][1]["decision"]
+        ratios = [m[1]["ratio"] for m in members]
+        worst = max(ratios) if d == "pass" else min(ratios)  # nearest the band
+        by[d].append((abs(worst - 1.0), key))
+    for d in by:
+        by[d].sort()
+    chosen: list[tuple] = []
+    order = ["pass", "fail"]
+    i = 0
+    while len(chosen) < n and (by["pass"] or by["fail"]):
+        d = order[i % 2]
+        if by[d]:
+            chosen.append(by[d].pop(0)[1])
+        i += 1
+    keep = set(chosen)
+    return {h for key, members in cells.items() if key in keep for h, _ in members}
 
 
 def write_table(rows: list[dict], path) -> None:

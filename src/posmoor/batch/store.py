@@ -14,8 +14,9 @@ Layout::
     STORE/cases/HASH.nc            the record of a finished case (posmoor.batch.extract)
     STORE/cases/HASH.ts.nc         its time series, when the plan stores them
     STORE/cases/HASH.error.json    the error of a failed case (removed when it succeeds)
-    STORE/cases/HASH.screen.nc     the frequency-domain screen of a case a plan's screen
-                                   cleared (posmoor.batch.screen.screen_record): "screened"
+    STORE/cases/HASH.screen.nc     the frequency-domain screen of a case a plan screened
+                                   (posmoor.batch.screen.screen_record); the plan's manifest
+                                   says which it decided ("screened": not run) and which run
 """
 
 from __future__ import annotations
@@ -129,8 +130,15 @@ class Store:
         name = ex.plan.name
         p = self.path / "plans" / f"{name}.json"
         new = ex.manifest()
-        if p.exists() and not replace:
-            old = json.loads(p.read_text())
+        old = json.loads(p.read_text()) if p.exists() else None
+        if (
+            old is not None
+            and "screen_decisions" in new
+            and old.get("plan_hash") == new["plan_hash"]
+            and old.get("screen") == new["screen"]
+        ):  # the same plan and screen: its decisions stand (posmoor operability --no-run)
+            new["screen_decisions"] = old.get("screen_decisions", {})
+        if old is not None and not replace:
             if old.get("plan_hash") != new["plan_hash"]:
                 raise BatchError(
                     [
@@ -143,6 +151,16 @@ class Store:
                     ]
                 )
         _atomic_write_text(p, json.dumps(new, indent=1))
+
+    def write_decisions(self, name: str, decisions: dict[str, dict]) -> None:
+        """Record the plan's screen decisions in its manifest (hash -> decision, ratio, check).
+
+        Plan-scoped, not per case file: the same case may be cleared by one plan's margin and
+        run by another's.
+        """
+        man = self.manifest(name)
+        man["screen_decisions"] = decisions
+        _atomic_write_text(self.path / "plans" / f"{name}.json", json.dumps(man, indent=1))
 
     # cases ---------------------------------------------------------------------------------
     def case_path(self, h: str) -> Path:

@@ -89,10 +89,11 @@ def _run(plan, store, scheduler, workers, serial, replace_plan, quiet=False):
         f"{len(rep.computed)} computed, {len(rep.failed)} failed, {rep.wall_s:.1f} s",
         highlight=False,
     )
-    if rep.screened:
+    if rep.screened or rep.checked:
         out.print(
-            f"  {len(rep.screened)} cases clear of the limits by the frequency-domain screen, "
-            f"not run in time domain (table: {rep.store / 'screen'})",
+            f"  {len(rep.screened)} cases decided by the frequency-domain screen (clear of the "
+            f"limits by the margin), not run in time domain; {len(rep.checked)} decided cases "
+            f"run all the same as its check (table: {rep.store / 'screen'})",
             highlight=False,
         )
     for h, msg in rep.failed.items():
@@ -317,6 +318,22 @@ def operability(
             highlight=False,
         )
     out.print(t)
+    chk = [d for d in summ["modes"].values() if d.get("screen_checked_cells")]
+    if chk:
+        n_chk = sum(d["screen_checked_cells"] for d in chk)
+        n_ok = sum(d["screen_check_agrees"] for d in chk)
+        out.print(
+            f"screen check: {n_ok} of {n_chk} screen-decided cells run in time domain got "
+            "the screen's verdict",
+            highlight=False,
+        )
+    sup = {m: d for m, d in summ["modes"].items() if "supervisor_modes" in d}
+    if sup:
+        ts = Table("mode", "supervisor mode", "hours/year", "fuel [t/y]")
+        for m, d in sup.items():
+            for q, v in d["supervisor_modes"].items():
+                ts.add_row(m, q, f"{v['hours_per_year']:.0f}", f"{v['fuel_tonnes_per_year']:.0f}")
+        out.print(ts)
     if any(d["screened_cells"] for d in summ["modes"].values()):
         out.print(
             "screened cells: sea state x heading judged by the frequency-domain screen "

@@ -10,7 +10,7 @@
 # first 5 min left out (the rig settling onto its mean offset): 20-min records (short: the
 # seeds' maxima are taken to 3 hours by the Gumbel law's max-stability, see the study).
 name: operability-north-sea
-version: 3
+version: 4                 # 4: the supervisor's cases keep its modes (new hashes for them)
 description: >
   CyberRig I on the north-sea spread (quasi-static catenaries), passive mooring against
   position mooring (DGNSS + MRU, gyros, passive observer, PID + roll-pitch damping, QP
