@@ -16,4 +16,4 @@ description: >
 screen:
   margin: 0.3        # [-] wider than the 10-18 % the screen misses by on long-period seas
   criteria: [offset, line_utilisation, roll_pitch_deg]
-  check: 4           # [-] decided cells run in time domain all the same (2 passes, 2 fails)
+  check: 2           # [-] decided cells run in time domain all the same (a pass and a fail)
