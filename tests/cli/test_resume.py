@@ -31,34 +31,15 @@ def _cli(*args: str):
     return CliRunner().invoke(app, list(args))
 
 
-PASSIVE = [
-    "duration=12000",
-    "output.checkpoint_interval=600",
-    "output.interval=1.0",
-    "waves.n_components=64",
-]
-CLOSED = [
-    "duration=2400",
-    "output.checkpoint_interval=200",
-    "waves.n_components=64",
-    "mooring.failures=[{line: 1, time: 600}]",
-    "sensors.position.faults=[{kind: dropout, start: 300, end: 360}]",
-    "thrusters.failures=[{thruster: 2, time: 900, mode: frozen}]",
-]
-
-
-def _start(out, name: str, sets: list[str]) -> subprocess.Popen:
+def _kill_and_resume(tmp_path, name: str, sets: list[str], refusals: bool = False):
+    out = tmp_path / "run"
     set_args = [a for s in sets for a in ("--set", s)]
-    return subprocess.Popen(
+    p = subprocess.Popen(
         [sys.executable, "-m", "posmoor", "run", name, "-o", str(out), "--no-plots", *set_args],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
     )
-
-
-def _kill(p: subprocess.Popen, out, sets: list[str]) -> tuple[int, float, float]:
-    """SIGKILL a run at a random instant after its first checkpoint: (seed, first, t_kill)."""
     manifest = out / "checkpoint" / "manifest.json"
     try:
         deadline = time.monotonic() + 300.0
@@ -79,32 +60,6 @@ def _kill(p: subprocess.Popen, out, sets: list[str]) -> tuple[int, float, float]
         if p.poll() is None:
             p.kill()
     assert p.returncode == -signal.SIGKILL
-    return seed, first, t_kill
-
-
-@pytest.fixture(scope="module")
-def killed(tmp_path_factory):
-    """Both runs started together (their start-ups overlap), then each killed in turn: the
-    passive one first (it is the faster to reach its end)."""
-    runs = {
-        "default": (tmp_path_factory.mktemp("passive") / "run", PASSIVE),
-        "thesis-study": (tmp_path_factory.mktemp("closed") / "run", CLOSED),
-    }
-    procs = {name: _start(out, name, sets) for name, (out, sets) in runs.items()}
-    try:
-        return {
-            name: (out, sets, _kill(procs[name], out, sets)) for name, (out, sets) in runs.items()
-        }
-    finally:
-        for p in procs.values():
-            if p.poll() is None:
-                p.kill()
-
-
-def _kill_and_resume(killed, name: str, refusals: bool = False):
-    out, sets, (seed, first, t_kill) = killed[name]
-    set_args = [a for s in sets for a in ("--set", s)]
-    manifest = out / "checkpoint" / "manifest.json"
     assert not (out / "results.nc").exists()  # killed: nothing but the checkpoint
     man = json.loads(manifest.read_text())
     assert first <= man["time_s"] < float(sets[0].split("=")[1])
@@ -117,7 +72,7 @@ def _kill_and_resume(killed, name: str, refusals: bool = False):
         # another seed than the checkpoint's is refused, naming the field
         r = _cli("run", "--resume", str(out), "--seed", "12345")
         assert r.exit_code == 2 and "scenario differs" in r.output and "seed" in r.output
-        r = _cli("run", "--resume", str(out.parent))
+        r = _cli("run", "--resume", str(tmp_path))
         assert r.exit_code == 2 and "no checkpoint to resume" in r.output
         assert "Traceback" not in r.output
     r = _cli("run", "--resume", str(out), "--no-plots")
@@ -138,12 +93,26 @@ def _assert_equal_to_uninterrupted(res, name, sets, seed):
 
 
 @pytest.mark.slow
-def test_passive_run_killed_and_resumed_equals_the_uninterrupted_run(killed):
-    res, seed = _kill_and_resume(killed, "default", refusals=True)
-    _assert_equal_to_uninterrupted(res, "default", PASSIVE, seed)
+def test_passive_run_killed_and_resumed_equals_the_uninterrupted_run(tmp_path):
+    sets = [
+        "duration=12000",
+        "output.checkpoint_interval=600",
+        "output.interval=1.0",
+        "waves.n_components=64",
+    ]
+    res, seed = _kill_and_resume(tmp_path, "default", sets, refusals=True)
+    _assert_equal_to_uninterrupted(res, "default", sets, seed)
 
 
 @pytest.mark.slow
-def test_closed_loop_run_killed_and_resumed_equals_the_uninterrupted_run(killed):
-    res, seed = _kill_and_resume(killed, "thesis-study")
-    _assert_equal_to_uninterrupted(res, "thesis-study", CLOSED, seed)
+def test_closed_loop_run_killed_and_resumed_equals_the_uninterrupted_run(tmp_path):
+    sets = [
+        "duration=2400",
+        "output.checkpoint_interval=200",
+        "waves.n_components=64",
+        "mooring.failures=[{line: 1, time: 600}]",
+        "sensors.position.faults=[{kind: dropout, start: 300, end: 360}]",
+        "thrusters.failures=[{thruster: 2, time: 900, mode: frozen}]",
+    ]
+    res, seed = _kill_and_resume(tmp_path, "thesis-study", sets)
+    _assert_equal_to_uninterrupted(res, "thesis-study", sets, seed)
