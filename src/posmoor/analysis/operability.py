@@ -566,24 +566,31 @@ def plot(result: Operability, outdir: str | Path) -> list[Path]:
     plt.close(fig)
     # annual fuel per mode
     fig, a = plt.subplots(figsize=(5.5, 3.8))
-    a.bar(modes, ds["fuel_tonnes_per_year"].values, color="tab:orange", label="all modes")
-    if "supervisor_fuel_tonnes_per_year" in ds:  # the supervisor's fuel split by its modes
+    total = ds["fuel_tonnes_per_year"].values
+    split = np.zeros(len(modes), dtype=bool)  # modes whose bar is stacked by supervisor mode
+    if "supervisor_fuel_tonnes_per_year" in ds:
         fb = ds["supervisor_fuel_tonnes_per_year"]
+        split = np.array([np.isfinite(fb.sel(mode=m).values).all() for m in modes])
+    x = np.arange(len(modes))
+    a.bar(x[~split], total[~split], width=0.6, color="tab:orange", label="fuel")
+    if split.any():  # the supervisor's fuel split by its modes, stacked to its total
         colours = plt.get_cmap("viridis")(np.linspace(0.1, 0.9, fb.sizes["supervisor_mode"]))
         for k, m in enumerate(modes):
-            row = fb.sel(mode=m).values
-            if not np.isfinite(row).all():
+            if not split[k]:
                 continue
+            row = fb.sel(mode=m).values
             bottom = 0.0
             for q, v in enumerate(row):
                 if v <= 0.0:
                     continue
                 name = str(fb.supervisor_mode.values[q])
-                a.bar(k, v, bottom=bottom, width=0.5, color=colours[q], label=f"in {name}")
+                a.bar(k, v, bottom=bottom, width=0.6, color=colours[q], label=f"in {name}")
                 bottom += v
         h, lab = a.get_legend_handles_labels()
         keep = dict(zip(lab, h, strict=True))  # one legend entry per label
         a.legend(keep.values(), keep.keys(), fontsize=7)
+    a.set_xticks(x, modes)
+    a.set_xlim(-0.75, len(modes) - 0.25)
     a.set_ylabel("fuel [t/year] (thrusters + hotel when on)")
     files.append(outdir / "annual_fuel.png")
     fig.savefig(files[-1], dpi=110, bbox_inches="tight")
