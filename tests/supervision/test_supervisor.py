@@ -322,14 +322,13 @@ def test_negative_release_time_is_refused_with_the_field():
 
 def test_the_off_delay_wait_crosses_a_block_restore():
     """The supervisor block keeps the off-delay's start in STATE (run --resume)."""
+    from posmoor.signals import Bus, Signal
     from posmoor.supervision.blocks import SupervisorBlock
 
-    class _Bus(dict):
-        events: list
-
     def block_and_bus():
-        bus = _Bus(tension_margin_min=np.nan, supervisor_on=1.0, operator_mode=np.nan)
-        bus.events = []
+        names = ("tension_margin_min", "supervisor_on", "operator_mode", "mode")
+        bus = Bus({n: Signal((), (), "1", n) for n in names})  # the block runs on the bus buffer
+        bus["tension_margin_min"], bus["supervisor_on"], bus["operator_mode"] = np.nan, 1.0, np.nan
         b = SupervisorBlock(_margin_rule(300.0), 2.0)
         b.reset(0.0, bus)
         return b, bus
@@ -341,7 +340,7 @@ def test_the_off_delay_wait_crosses_a_block_restore():
     for tk, m in zip(t, margin, strict=True):
         bus["tension_margin_min"] = m
         ref.update(tk, bus)
-        modes.append(bus["mode"])
+        modes.append(float(bus["mode"]))
     cut = int(np.searchsorted(t, 1100.0))  # inside the off-delay's wait
     first, bus1 = block_and_bus()
     for tk, m in zip(t[:cut], margin[:cut], strict=True):
@@ -354,7 +353,7 @@ def test_the_off_delay_wait_crosses_a_block_restore():
     for tk, m in zip(t[cut:], margin[cut:], strict=True):
         bus2["tension_margin_min"] = m
         second.update(tk, bus2)
-        resumed.append(bus2["mode"])
+        resumed.append(float(bus2["mode"]))
     assert resumed == modes[cut:]
     # released 300 s after the margin came back (first sample >= 0.5 at 1000 s)
     k = int(np.flatnonzero(np.diff(modes))[-1]) + 1
