@@ -28,7 +28,7 @@ from posmoor.control.rpd import (
 )
 from posmoor.environment.wind import load_wind_coefficients
 from posmoor.errors import ScenarioError
-from posmoor.guidance.reference_model import ReferenceModel
+from posmoor.guidance.reference_model import reference_model_from_config
 from posmoor.signals import U_LOAD6, U_POS3, U_POS6, U_VEL3, U_VEL6, Bus, Port, Signal
 from posmoor.thrusters.rig import thruster_depth, vessel_thrusters
 from posmoor.vessel.calibrate import natural_modes
@@ -648,16 +648,8 @@ def build_blocks(config: ControlConfig, scenario, plant) -> list:
     design = design_control(config, scenario, plant)
     ref = config.reference
     setpoint = np.array([ref.setpoint[0], ref.setpoint[1], np.deg2rad(ref.heading_deg)])
-    axes = (ref.surge, ref.sway, ref.yaw)
-    refm = ReferenceModel(
-        setpoint,
-        [a.period for a in axes],
-        [a.damping_ratio for a in axes],
-        [a.filter_time for a in axes],
-        [ref.max_speed, ref.max_speed, np.deg2rad(ref.max_yaw_rate_deg)],
-        [ref.max_acceleration, ref.max_acceleration, np.deg2rad(ref.max_yaw_acceleration_deg)],
-        design.sample_time,
-        position_input=FEEDBACK_INPUTS[config.feedback][0],
+    refm = reference_model_from_config(
+        ref, setpoint, design.sample_time, FEEDBACK_INPUTS[config.feedback][0]
     )
     wind = (
         scenario.wind.speed,

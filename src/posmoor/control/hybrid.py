@@ -97,7 +97,7 @@ from __future__ import annotations
 import numpy as np
 
 from posmoor.control.pid import H
-from posmoor.guidance.reference_model import ReferenceModel
+from posmoor.guidance.reference_model import ReferenceModel, reference_model_from_config
 from posmoor.signals import Bus, Port
 from posmoor.supervision.config import MODES, SupervisorConfig
 from posmoor.supervision.supervisor import BumplessTransfer
@@ -393,19 +393,9 @@ def hybrid_controller(inner, scenario, plant) -> HybridController:
             ) from None
     refm = None
     if sup.positioning_reference == "mean-position":
-        # a copy of the scenario's reference model (control/blocks.py build_blocks), run by
+        # a copy of the scenario's reference model (as control/blocks.py builds it), run by
         # the hybrid controller itself from the position at the switch
-        axes = (ref.surge, ref.sway, ref.yaw)
-        refm = ReferenceModel(
-            setpoint,
-            [a.period for a in axes],
-            [a.damping_ratio for a in axes],
-            [a.filter_time for a in axes],
-            [ref.max_speed, ref.max_speed, np.deg2rad(ref.max_yaw_rate_deg)],
-            [ref.max_acceleration, ref.max_acceleration, np.deg2rad(ref.max_yaw_acceleration_deg)],
-            inner.sample_time,
-            position_input=inner.eta_input,
-        )
+        refm = reference_model_from_config(ref, setpoint, inner.sample_time, inner.eta_input)
     return HybridController(
         inner, sup, reliability=bs, dp_assist=dp, power_limit=limit, reference_model=refm
     )

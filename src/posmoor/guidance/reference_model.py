@@ -258,3 +258,33 @@ class ReferenceModel:
         bus["eta_d"] = self.state[3:6]
         bus["nu_d"] = self.state[6:9]
         bus["a_d"] = self.a_d
+
+
+def reference_model_from_config(
+    ref, setpoint: NDArray, sample_time: float, position_input: str
+) -> ReferenceModel:
+    """The reference model a scenario's ``control.reference`` section describes.
+
+    Parameters
+    ----------
+    ref : posmoor.control.config.ReferenceConfig
+        Per-axis (surge, sway, yaw) period [s], damping ratio [-] and filter time [s], speed
+        and acceleration limits ([m/s], [m/s^2]; yaw in [deg/s], [deg/s^2]).
+    setpoint : ndarray, shape (3,)
+        Initial setpoint (north [m], east [m], heading [rad]).
+    sample_time : float
+        Update interval. [s]
+    position_input : str
+        Name of the position signal the model starts from.
+    """
+    axes = (ref.surge, ref.sway, ref.yaw)
+    return ReferenceModel(
+        setpoint,
+        [a.period for a in axes],
+        [a.damping_ratio for a in axes],
+        [a.filter_time for a in axes],
+        [ref.max_speed, ref.max_speed, np.deg2rad(ref.max_yaw_rate_deg)],
+        [ref.max_acceleration, ref.max_acceleration, np.deg2rad(ref.max_yaw_acceleration_deg)],
+        sample_time,
+        position_input=position_input,
+    )
