@@ -11,7 +11,7 @@ name: operability-north-sea-screened
 extends: operability-north-sea
 description: >
   The operability study (operability-north-sea) with the frequency-domain screen deciding the
-  passive cases clear of the limits by more than 30 %; the four decided cells nearest the
+  passive cases clear of the limits by more than 30 %; the two decided cells nearest the
   margin run in time domain as a check.
 screen:
   margin: 0.3        # [-] wider than the 10-18 % the screen misses by on long-period seas
