@@ -1,7 +1,8 @@
 """A pure time delay as a linear state-space model, for the closed-loop stability analysis
 (:mod:`posmoor.control.stability`) of a measurement delay (e.g. the tank's camera).
 
-Moved from the closed-loop study (``studies/closed_loop_study.py``).
+Moved from the closed-loop study (then ``studies/closed_loop_study.py``, now the notebook
+``studies/closed-loop-study.md``).
 """
 
 from __future__ import annotations

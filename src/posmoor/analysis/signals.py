@@ -1,7 +1,8 @@
 """Signal measures used by the studies: band-limited standard deviations, transfer estimates
 between two records, and the power a load feeds into a resonant mode.
 
-Moved from the closed-loop study (``studies/closed_loop_study.py``) so that studies, reports
+Moved from the closed-loop study (then ``studies/closed_loop_study.py``, now the notebook
+``studies/closed-loop-study.md``) so that studies, reports
 and tests share one tested implementation.
 """
 

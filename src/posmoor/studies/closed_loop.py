@@ -3,8 +3,8 @@
 Where the thrusters put energy in the roll/pitch resonance band and how far the observer's
 velocity lags the true one (:func:`resonance_energy_flow`), and the damping ratio of a mode
 pair followed along a gain path of the linear closed-loop model
-(:func:`tracked_damping_ratio`). The study script ``studies/closed_loop_study.py`` runs the
-scenarios and tables them.
+(:func:`tracked_damping_ratio`). The study's notebook ``studies/closed-loop-study.md`` runs
+the scenarios (:mod:`posmoor.studies.closed_loop_runs`) and tables them.
 """
 
 from __future__ import annotations
