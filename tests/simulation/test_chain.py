@@ -11,12 +11,12 @@ run are left to the blocks.
 
 from __future__ import annotations
 
-import numpy as np
 import pytest
 
 import posmoor
 from posmoor.simulation import chain as C
 from posmoor.simulation.engine import Simulation
+from tests.equality import assert_same_results
 
 OV = ["duration=60", "output.interval=1.0"]
 FAILURES = (
@@ -50,21 +50,12 @@ def _run(fuse: bool, extra: list[str], monkeypatch=None):
     return sim.run().dataset, counts
 
 
-def _assert_same(a, b):
-    assert set(a.data_vars) == set(b.data_vars)
-    for name in a.data_vars:
-        x, y = np.asarray(a[name].values), np.asarray(b[name].values)
-        if x.dtype.kind in "fiub":
-            assert np.array_equal(x, y, equal_nan=True), name
-    assert a.attrs["events"] == b.attrs["events"]
-
-
 @pytest.mark.parametrize("case", ["plain", "failures"])
 def test_fused_samples_are_bit_identical_to_the_blocks(monkeypatch, case):
     extra = [FAILURES] if case == "failures" else []
     fused, counts = _run(True, extra, monkeypatch)
     blocks, _ = _run(False, extra)
-    _assert_same(fused, blocks)
+    assert_same_results(fused, blocks)
     n_samples = 60  # control samples at t = 1 .. 60 s (t = 0 is the blocks' reset)
     if case == "plain":
         assert counts == {"fused": n_samples, "blocks": 0}

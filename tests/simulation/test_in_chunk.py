@@ -9,13 +9,13 @@ also through a line that breaks on tension inside a chunk; and the chunks are fe
 
 from __future__ import annotations
 
-import numpy as np
 import pytest
 
 import posmoor
 from posmoor.simulation import engine as E
 from posmoor.simulation import kernel as K
 from posmoor.simulation.engine import Simulation, in_chunk_blocks
+from tests.equality import assert_same_results
 
 OV = ["duration=40", "output.interval=0.6"]  # stride 3: rows fall between gyro samples too
 
@@ -39,15 +39,6 @@ def _run(monkeypatch, sampled: bool, extra: list[str]):
     return ds, len(calls), dict(zip([b.name for b in sim.blocks], flags, strict=True))
 
 
-def _assert_same(a, b):
-    assert set(a.data_vars) == set(b.data_vars)
-    for name in a.data_vars:
-        x, y = np.asarray(a[name].values), np.asarray(b[name].values)
-        if x.dtype.kind in "fiub":
-            assert np.array_equal(x, y, equal_nan=True), name
-    assert a.attrs["events"] == b.attrs["events"]
-
-
 @pytest.mark.parametrize("case", ["plain", "tension-break"])
 def test_in_chunk_gyro_gives_the_same_numbers_with_fewer_chunks(monkeypatch, case):
     extra: list[str] = []
@@ -63,7 +54,7 @@ def test_in_chunk_gyro_gives_the_same_numbers_with_fewer_chunks(monkeypatch, cas
     # the sensors and the observer; the controller, allocation and thrusters cut the chunk
     on = {k for k, v in flags.items() if v}
     assert on == {"gyro", "position_reference", "passive_observer"}
-    _assert_same(samp, cut)
+    assert_same_results(samp, cut)
     if case == "tension-break":
         assert "broke: fairlead tension" in samp.attrs["events"]
     # the gyro samples every 0.2 s, the sensors and observer every 0.4 s; now only the

@@ -17,6 +17,7 @@ import posmoor
 from posmoor.simulation import engine as E
 from posmoor.simulation import kernel as K
 from posmoor.simulation.engine import Simulation, in_chunk_blocks
+from tests.equality import assert_same_results
 
 # stride 3: rows fall between the samples; line 1 (windward) breaks between two samples
 OV = ["duration=30", "output.interval=0.6", "mooring.failures=[{line: 1, time: 12.2}]"]
@@ -45,12 +46,7 @@ def test_load_cells_in_chunk_give_the_same_numbers_with_fewer_chunks(monkeypatch
     cut, n_cut, _ = _run(monkeypatch, False)
     samp, n_samp, on = _run(monkeypatch, True)
     assert {"tension_sensor", "line_break_detector", "tension_margins"} <= on
-    assert set(samp.data_vars) == set(cut.data_vars)
-    for name in samp.data_vars:
-        x, y = np.asarray(samp[name].values), np.asarray(cut[name].values)
-        if x.dtype.kind in "fiub":
-            assert np.array_equal(x, y, equal_nan=True), name
-    assert samp.attrs["events"] == cut.attrs["events"]
+    assert_same_results(samp, cut)
     assert "alarm line-break/tension: line 1 broken" in samp.attrs["events"]
     # measured tensions are the load cells' readings of the kernel's solve, noise ~2 %
     y = samp["y_tension"].values[5:20, 1]

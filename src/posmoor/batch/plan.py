@@ -22,6 +22,8 @@ from posmoor import __version__
 #: Version of what a case stores (:mod:`posmoor.batch.extract`); part of every case hash, so
 #: that a change of the stored record never mixes old and new results.
 RECORD_VERSION = 2
+#: the criteria the frequency-domain screen estimates (it has no thrusters)
+SCREENED = ("offset", "line_utilisation", "roll_pitch_deg")
 
 
 class BatchError(ValueError):
@@ -67,7 +69,7 @@ class ScreenConfig(BaseModel):
     def _known_criteria(cls, v: list[str] | None) -> list[str] | None:
         if v is None:
             return v
-        allowed = ("offset", "line_utilisation", "roll_pitch_deg")
+        allowed = SCREENED
         bad = [k for k in v if k not in allowed]
         if bad:
             raise ValueError(
@@ -83,7 +85,7 @@ class ScreenConfig(BaseModel):
     def _known(cls, v: dict[str, float] | None) -> dict[str, float] | None:
         if v is None:
             return v
-        allowed = ("offset", "line_utilisation", "roll_pitch_deg")
+        allowed = SCREENED
         bad = [k for k in v if k not in allowed]
         if bad:
             raise ValueError(
