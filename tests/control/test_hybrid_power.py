@@ -126,21 +126,12 @@ def test_demand_power_stays_below_the_limit(switched):
 
 @pytest.mark.slow  # three runs of 4 minutes (about 25 s)
 def test_run_stopped_in_positioning_and_resumed_equals_the_uninterrupted_run(tmp_path):
-    from posmoor import __version__
-    from posmoor.simulation.checkpoint import CheckpointWriter, read_manifest
-    from tests.stopping import stop_past
+    from tests.stopping import stop_and_resume
 
     sc = _scenario(["output.checkpoint_interval=100"])
     ref = Simulation(sc).run()
-    progress, stop = stop_past(150.0)  # positioning from the mean position since 100 s
-    part = Simulation(sc).run(
-        checkpoint=CheckpointWriter(tmp_path, sc, __version__), progress=progress, stop=stop
-    )
-    assert not part.completed
-    man = read_manifest(tmp_path)
-    res = Simulation(sc).run(
-        checkpoint=CheckpointWriter(tmp_path, sc, __version__, man), resume_from=tmp_path
-    )
+    # stopped in positioning (from the mean position since 100 s)
+    man, res = stop_and_resume(sc, tmp_path, 150.0)
     a, b = ref.dataset, res.dataset
     sw = [te for te, m in json.loads(a.attrs["events"]) if "-> positioning" in m]
     assert sw and sw[0] < man["time_s"] < sc.duration

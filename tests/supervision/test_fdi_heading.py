@@ -138,9 +138,7 @@ def test_bad_heading_voting_input_refused_with_the_field(overrides, message):
 
 
 def test_heading_vote_stopped_and_resumed_equals_the_uninterrupted_run(tmp_path):
-    from posmoor import __version__
-    from posmoor.simulation.checkpoint import CheckpointWriter, read_manifest
-    from tests.stopping import stop_past
+    from tests.stopping import stop_and_resume
 
     # two compasses + the rate-aided heading, drift from 120 s, exclusion after the checkpoint:
     # the CUSUMs, the aided heading and the voted branch cross it
@@ -154,15 +152,7 @@ def test_heading_vote_stopped_and_resumed_equals_the_uninterrupted_run(tmp_path)
     ]
     sc = load_scenario("fault-gyro", ov)
     ref = Simulation(sc).run()
-    progress, stop = stop_past(130.0)
-    part = Simulation(sc).run(
-        checkpoint=CheckpointWriter(tmp_path, sc, __version__), progress=progress, stop=stop
-    )
-    assert not part.completed
-    man = read_manifest(tmp_path)
-    res = Simulation(sc).run(
-        checkpoint=CheckpointWriter(tmp_path, sc, __version__, man), resume_from=tmp_path
-    )
+    man, res = stop_and_resume(sc, tmp_path, 130.0)
     a, b = ref.dataset, res.dataset
     for v in a.data_vars:
         assert np.array_equal(a[v].values, b[v].values, equal_nan=True), v

@@ -126,21 +126,11 @@ def test_two_reference_test_needs_exactly_two_references():
 def test_resume_across_the_two_reference_exclusion(drift, tmp_path):
     """The voter's packed state (GLR window, isolation history, learnt motion spread) crosses
     a checkpoint taken during the drift-off: resumed equals uninterrupted."""
-    from posmoor import __version__
-    from posmoor.simulation.checkpoint import CheckpointWriter, read_manifest
-    from tests.stopping import stop_past
+    from tests.stopping import stop_and_resume
 
     sc = _scenario()
-    progress, stop = stop_past(T0 + 5.0)
-    part = Simulation(sc).run(
-        checkpoint=CheckpointWriter(tmp_path, sc, __version__), progress=progress, stop=stop
-    )
-    assert not part.completed
-    man = read_manifest(tmp_path)
+    man, res = stop_and_resume(sc, tmp_path, T0 + 5.0)
     assert T0 < man["time_s"] < T0 + 15.0  # before the exclusion
-    res = Simulation(sc).run(
-        checkpoint=CheckpointWriter(tmp_path, sc, __version__, man), resume_from=tmp_path
-    )
     a, b = drift, res.dataset
     for v in a.data_vars:
         assert np.array_equal(a[v].values, b[v].values, equal_nan=True), v

@@ -12,7 +12,7 @@ import pytest
 from posmoor.errors import ScenarioError
 from posmoor.scenario.loader import load_scenario
 from posmoor.simulation.engine import Simulation
-from tests.stopping import stop_past
+from tests.stopping import stop_and_resume
 
 T0, RATE = 300.0, 0.05  # drift-off start [s] and speed [m/s]
 DRIFT = (
@@ -110,8 +110,6 @@ def test_voting_on_a_reference_the_rig_does_not_have_is_refused():
 def test_resume_across_the_exclusion_and_a_monitored_trip(tmp_path):
     """The fault-detection blocks' STATE crosses a checkpoint: a run stopped after the
     DGNSS exclusion and the thruster alarm and resumed equals the uninterrupted run."""
-    from posmoor import __version__
-    from posmoor.simulation.checkpoint import CheckpointWriter, read_manifest
 
     sc = load_scenario(
         "fault-reference",
@@ -125,16 +123,8 @@ def test_resume_across_the_exclusion_and_a_monitored_trip(tmp_path):
         ],
     )
     ref = Simulation(sc).run()
-    progress, stop = stop_past(340.0)
-    part = Simulation(sc).run(
-        checkpoint=CheckpointWriter(tmp_path, sc, __version__), progress=progress, stop=stop
-    )
-    assert not part.completed
-    man = read_manifest(tmp_path)
+    man, res = stop_and_resume(sc, tmp_path, 340.0)
     assert 330.0 < man["time_s"] < 400.0
-    res = Simulation(sc).run(
-        checkpoint=CheckpointWriter(tmp_path, sc, __version__, man), resume_from=tmp_path
-    )
     a, b = ref.dataset, res.dataset
     for v in a.data_vars:
         assert np.array_equal(a[v].values, b[v].values, equal_nan=True), v

@@ -9,11 +9,9 @@ import json
 import numpy as np
 import pytest
 
-from posmoor import __version__
 from posmoor.scenario.loader import load_scenario
-from posmoor.simulation.checkpoint import CheckpointWriter, read_manifest
 from posmoor.simulation.engine import Simulation
-from tests.stopping import stop_past
+from tests.stopping import stop_and_resume
 
 HYBRID = [
     "duration=600",
@@ -31,15 +29,7 @@ HYBRID = [
 def test_hybrid_run_stopped_and_resumed_equals_the_uninterrupted_run(tmp_path):
     sc = load_scenario("thesis-study", HYBRID)
     ref = Simulation(sc).run()
-    progress, stop = stop_past(400.0)  # after the switch, mid-window
-    part = Simulation(sc).run(
-        checkpoint=CheckpointWriter(tmp_path, sc, __version__), progress=progress, stop=stop
-    )
-    assert not part.completed
-    man = read_manifest(tmp_path)
-    res = Simulation(sc).run(
-        checkpoint=CheckpointWriter(tmp_path, sc, __version__, man), resume_from=tmp_path
-    )
+    man, res = stop_and_resume(sc, tmp_path, 400.0)  # after the switch, mid-window
     assert res.completed
     a, b = ref.dataset, res.dataset
     for v in a.data_vars:

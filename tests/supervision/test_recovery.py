@@ -12,7 +12,7 @@ from posmoor.errors import ScenarioError
 from posmoor.scenario.loader import load_scenario
 from posmoor.simulation.engine import Simulation
 from posmoor.simulation.plant import build_plant
-from tests.stopping import stop_past
+from tests.stopping import stop_and_resume
 
 BREAK_AT = 1400.0
 
@@ -114,8 +114,6 @@ def test_detection_isolation_and_recovery_resume(tmp_path, setting):
     the checkpoint; the results equal the uninterrupted run's bit for bit. (Short start-up and
     warm-up; without the supervisor: the hybrid controller does not resume yet, see
     docs/supervision.md.)"""
-    from posmoor import __version__
-    from posmoor.simulation.checkpoint import CheckpointWriter, read_manifest
 
     sc = load_scenario(
         "fault-line-break",
@@ -136,16 +134,8 @@ def test_detection_isolation_and_recovery_resume(tmp_path, setting):
     # between the detection and the recovery; when the isolation named the line at the
     # detection's own sample (the lag-matched setting), within that last window before it
     split = t_rec - t_det > 2.0
-    progress, stop = stop_past(t_det + 1.0 if split else t_det - 5.0)
-    part = Simulation(sc).run(
-        checkpoint=CheckpointWriter(tmp_path, sc, __version__), progress=progress, stop=stop
-    )
-    assert not part.completed
-    man = read_manifest(tmp_path)
+    man, res = stop_and_resume(sc, tmp_path, t_det + 1.0 if split else t_det - 5.0)
     assert (t_det < man["time_s"] <= t_rec) if split else (t_det - 10.0 < man["time_s"] < t_det)
-    res = Simulation(sc).run(
-        checkpoint=CheckpointWriter(tmp_path, sc, __version__, man), resume_from=tmp_path
-    )
     a, b = ref.dataset, res.dataset
     for v in a.data_vars:
         assert np.array_equal(a[v].values, b[v].values, equal_nan=True), v
