@@ -37,6 +37,7 @@ import numpy as np
 
 from posmoor.scenario.loader import load_scenario
 from posmoor.simulation.engine import Simulation
+from posmoor.supervision.line_residual import LAG_MATCHED
 
 HARSH = ["waves.hs=9.5", "waves.tp=13.5", "wind.speed=25.0", "current.speed=0.8"]
 #: A second harsh sea for the out-of-sample fault-free check (leeward: seas not used in the
@@ -197,13 +198,7 @@ WHITENED_SEED41 = {
 #: 0.68-0.80 unlagged, and cut its largest 10 s mean from 5-20 to 2.8-3.8 MN m). The yaw
 #: transients gone, no extra yaw margin: ``noise_std`` is the largest 160 s horizon std of
 #: ff41-ff45 with this lag ([1.35, 0.30, 1.62] MN / MN m) x 1.1; YN correlation 0.78-0.83
-LAGGED = {
-    "sample_time": 10.0,
-    "noise_std": [1.5e6, 3.3e5, 1.8e6],
-    "noise_correlation": [0.0, 0.0, 0.8],
-    "model_lag": [7.0, 7.0, 7.0],
-    "model_lag_order": 3,
-}
+LAGGED = LAG_MATCHED
 SETTINGS = {
     "diagonal (scenario)": {},
     "whitened": WHITENED,

@@ -16,7 +16,11 @@ from posmoor.scenario.loader import load_scenario
 from posmoor.signals import open_bus
 from posmoor.simulation.plant import build_plant
 from posmoor.supervision.config import ModelResidualLineBreakConfig
-from posmoor.supervision.line_residual import LineLoadModel, ResidualLineBreakBlock
+from posmoor.supervision.line_residual import (
+    LAG_MATCHED,
+    LineLoadModel,
+    ResidualLineBreakBlock,
+)
 
 H = [0, 1, 5]
 LAG = [12.0, 8.0, 6.0]  # [s] per DOF
@@ -93,14 +97,6 @@ def test_bad_lag_refused_with_the_field(update, field):
         ModelResidualLineBreakConfig(**update)
 
 
-#: The lag-matched whitened setting of studies/line_break_detection.py (LAGGED)
-LAGGED = {
-    "sample_time": 10.0,
-    "noise_std": [1.5e6, 3.3e5, 1.8e6],
-    "noise_correlation": [0.0, 0.0, 0.8],
-    "model_lag": [7.0, 7.0, 7.0],
-    "model_lag_order": 3,
-}
 BREAK_AT = 1400.0
 
 
@@ -142,7 +138,7 @@ def test_leeward_break_detected_within_60_s_with_the_lag_matched_whitened_cusum(
     against a 1.2 MN X std) is found in under 60 s, and nothing is found before it."""
     sc, plant, ds = leeward_run
     t = ds.time.values
-    det, stat = _replayed(sc, plant, ds, LAGGED)
+    det, stat = _replayed(sc, plant, ds, LAG_MATCHED)
     assert det and 0.0 < det[0].time - BREAK_AT < 60.0
     assert det[0].component in ("line 4", "line 5")  # the leeward pair: isolation names which
     assert stat[t < BREAK_AT].max() < 0.5

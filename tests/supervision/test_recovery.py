@@ -12,6 +12,7 @@ from posmoor.errors import ScenarioError
 from posmoor.scenario.loader import load_scenario
 from posmoor.simulation.engine import Simulation
 from posmoor.simulation.plant import build_plant
+from posmoor.supervision.line_residual import LAG_MATCHED
 from tests.stopping import stop_and_resume
 
 BREAK_AT = 1400.0
@@ -95,15 +96,9 @@ def test_recovery_pays_worst_remaining_line_and_offset_lower():
     assert t_w < 0.95 * t_n
 
 
-#: the lag-matched whitened setting (studies/line_break_detection.py LAGGED): its model_lag
-#: stages are state too
-LAGGED = [
-    "detection.line_break_residual.sample_time=10.0",
-    "detection.line_break_residual.noise_std=[1.5e6, 3.3e5, 1.8e6]",
-    "detection.line_break_residual.noise_correlation=[0.0, 0.0, 0.8]",
-    "detection.line_break_residual.model_lag=[7.0, 7.0, 7.0]",
-    "detection.line_break_residual.model_lag_order=3",
-]
+#: the lag-matched whitened setting (posmoor.supervision.line_residual.LAG_MATCHED): its
+#: model_lag stages are state too
+LAGGED = [f"detection.line_break_residual.{k}={v}" for k, v in LAG_MATCHED.items()]
 
 
 @pytest.mark.slow

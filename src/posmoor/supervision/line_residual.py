@@ -55,6 +55,20 @@ from posmoor.vessel.kinematics import rzyx_entries
 Array = np.ndarray
 _H = (0, 1, 5)  # horizontal DOFs: X, Y, N
 
+#: The lag-matched whitened design of the model-based line-break residual (issue 13, leeward
+#: breaks; docs/supervision.md): ``detection.line_break_residual`` fields. The mooring
+#: model's load passes through the observer's bias lag (3 stages of 7 s, its measured step
+#: response), 10 s windows, the full noise covariance (the largest 160 s-horizon std of the
+#: design records x 1.1; sway-yaw correlation 0.8); one false alarm in 1000 h for the eight
+#: lines. Opt-in: the built-in fault-line-break keeps the diagonal design.
+LAG_MATCHED: dict = {
+    "sample_time": 10.0,
+    "noise_std": [1.5e6, 3.3e5, 1.8e6],
+    "noise_correlation": [0.0, 0.0, 0.8],
+    "model_lag": [7.0, 7.0, 7.0],
+    "model_lag_order": 3,
+}
+
 
 class LineLoadModel:
     """Each line's quasi-static load on the rig at a position, NED horizontal [X, Y, N].
