@@ -13,7 +13,7 @@ from posmoor.navigation.model import (
 )
 from posmoor.navigation.observers import ExtendedKalmanFilter, GyroRates, PassiveObserver
 from posmoor.sensors.config import SensorsConfig, resolve_sample_time
-from posmoor.sensors.gyro import Gyro
+from posmoor.sensors.gyro import gyro_block
 from posmoor.sensors.position import PositionReference
 from posmoor.sensors.wind import WindSensor
 
@@ -127,7 +127,7 @@ def build_blocks(sensors_cfg: SensorsConfig, observer_cfg: ObserverConfig, scena
         blocks.append(PositionReference(ps, h_pos, scenario.seed, output=out))
     if sensors_cfg.gyro.enabled:
         h = resolve_sample_time(sensors_cfg.gyro.sample_time, dt, "sensors.gyro.sample_time")
-        blocks.append(Gyro(sensors_cfg.gyro, h, scenario.seed))
+        blocks.append(gyro_block(sensors_cfg.gyro, h, scenario.seed))
     if sensors_cfg.wind.enabled:
         h = resolve_sample_time(sensors_cfg.wind.sample_time, dt, "sensors.wind.sample_time")
         blocks.append(

@@ -101,10 +101,30 @@ class PositionSensorConfig(_Model):
     )
 
 
+class RateGyroFault(FaultWindow):
+    """A fault window on one rate-gyro unit of ``sensors.gyro`` (``unit``, from 1; default 1,
+    the only unit when ``count = 1``); ``rate`` [rad/s^2] / ``offset`` [rad/s] in DOF order,
+    only the p, q, r entries (indices 3-5) used."""
+
+    unit: int = Field(1, ge=1, le=16, description="The rate-gyro unit that fails, from 1")
+
+
 class GyroConfig(_Model):
-    """Rate gyros for p, q, r (body frame): ``y = omega + b_g + v``."""
+    """Rate gyros for p, q, r (body frame): ``y = omega + b_g + v``.
+
+    ``count`` > 1: redundant units (DP class 2/3 practice: three MRUs), each with the same
+    noise model and its own random streams and faults, voted by
+    ``detection.rate_gyro_voting`` (which then writes the ``y_gyro`` every consumer reads).
+    """
 
     enabled: bool = Field(False, description="Include the rate gyros")
+    count: int = Field(
+        1,
+        ge=1,
+        le=16,
+        description="Number of rate-gyro units [-], 1-16; more than one needs "
+        "detection.rate_gyro_voting (at least 3)",
+    )
     sample_time: float | None = Field(
         None, gt=0.0, le=3600.0, description="Sample interval [s], multiple of dt; null: dt"
     )
@@ -124,7 +144,20 @@ class GyroConfig(_Model):
         3600.0, gt=0.0, le=1e7, description="Correlation time of the gyro bias [s], > 0"
     )
     latency_samples: int = Field(0, ge=0, le=10000, description="Output delay [samples]")
-    faults: list[FaultWindow] = Field(default_factory=list, description="Fault windows")
+    faults: list[RateGyroFault] = Field(
+        default_factory=list,
+        description="Fault windows (dropout / freeze / drift / jump), each naming its unit",
+    )
+
+    @model_validator(mode="after")
+    def _check_units(self) -> GyroConfig:
+        for i, f in enumerate(self.faults):
+            if f.unit > self.count:
+                raise ValueError(
+                    f"faults[{i}].unit = {f.unit}, but count = {self.count} rate gyros; "
+                    f"allowed: 1-{self.count}"
+                )
+        return self
 
 
 class GyrocompassFault(FaultWindow):

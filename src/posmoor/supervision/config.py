@@ -663,6 +663,52 @@ class GyroMonitorConfig(_Model):
         return self
 
 
+class RateGyroVotingConfig(_Model):
+    """Voting among redundant rate-gyro units (``sensors.gyro.count`` >= 3): median of the
+    accepted units per rate, jump, freeze, range, dropout and CUSUM drift tests on each unit
+    against the median of the others, exclusion and readmission; every consumer of
+    ``y_gyro`` (roll-pitch damping, gyro-aided observer rates, rate-aided heading) reads the
+    voted rates (:class:`posmoor.supervision.rate_gyros.RateGyroVoterBlock`)."""
+
+    noise_std: float = Field(
+        1.5e-4,
+        gt=0.0,
+        le=0.1,
+        description="Std of each unit in the vote [rad/s], at least the gyros' white noise "
+        "(sensors.gyro.noise_std): white noise plus room for the slow bias, so that two healthy "
+        "units' bias difference stays well below the CUSUM's reference value",
+    )
+    max_rate: float = Field(
+        0.2, gt=0.0, le=10.0, description="Physical range of p, q, r [rad/s]; beyond it: excluded"
+    )
+    jump_limit: float = Field(
+        0.005,
+        gt=0.0,
+        le=10.0,
+        description="Largest true change of a rate between two samples [rad/s]; a step beyond "
+        "it plus six noise sigmas of a difference is a jump",
+    )
+    freeze_time: float = Field(
+        1.0, gt=0.0, le=3600.0, description="Unchanged rates this long are a freeze [s]"
+    )
+    drift: CusumDesign = Field(
+        default_factory=lambda: CusumDesign(shift=2.0),
+        description="CUSUM on each unit's p, q, r against the median of the others (in the "
+        "pair's sigma); the false-alarm rate is shared among the units and rates",
+    )
+    readmit_time: float = Field(
+        600.0,
+        gt=0.0,
+        le=86400.0,
+        description="An excluded unit live and within 3 sigma of the others this long returns [s]",
+    )
+    recovery: bool = Field(
+        True,
+        description="Consumers read the voted rates (true) or unit 1's, faults and all, with "
+        "the detection still logged (false: the no-recovery baseline of a study)",
+    )
+
+
 class RateAidConfig(_Model):
     """The rate-aided heading: a pseudo-reference for the heading vote, the heading carried
     forward by the rate gyros' Euler rate and pulled to the voted heading with a long time
@@ -912,6 +958,11 @@ class DetectionConfig(_Model):
         None,
         description="Yaw-rate gyro faults against the differentiated heading (needs "
         "sensors.gyro); null: off",
+    )
+    rate_gyro_voting: RateGyroVotingConfig | None = Field(
+        None,
+        description="Vote among redundant rate-gyro units (sensors.gyro.count >= 3) and feed "
+        "the voted p, q, r (y_gyro) to every consumer; null: off",
     )
 
 

@@ -36,6 +36,7 @@ from posmoor.supervision.config import (
 )
 from posmoor.supervision.detectors import ThrusterMonitor
 from posmoor.supervision.events import Event
+from posmoor.supervision.rate_gyros import scenario_blocks as rate_gyro_blocks
 from posmoor.supervision.voting import (
     gyro_monitor,
     heading_voter,
@@ -1031,4 +1032,5 @@ def scenario_blocks(scenario: Any, plant: Any) -> list:
     blocks += _voting(scenario, det)
     blocks += _gyro(scenario, det)
     blocks += _heading(scenario, det)
+    blocks += rate_gyro_blocks(scenario, plant)
     return blocks
