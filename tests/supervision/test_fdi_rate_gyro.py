@@ -198,3 +198,24 @@ def test_bad_configuration_refused_with_the_field(overrides, field):
 def test_out_of_range_refused_at_load(override, field):
     with pytest.raises((ScenarioError, ValueError), match=field):
         load_scenario("fault-rate-gyro", [override])
+
+
+@pytest.mark.parametrize("jump", [3.0e-4, 5.0e-4])
+def test_bias_jump_delay_is_siegmunds(jump):
+    """A bias jump below the jump gate is the CUSUM's: its mean delay over 8 seeds agrees with
+    Siegmund's approximation of the design (shift 2, h of the 10-year target) for the change
+    jump / sigma_pair, an independent prediction of the same test."""
+    from posmoor.supervision.cusum import detection_delay
+
+    faults = f"[{{unit: 2, kind: jump, start: 100.0, end: 1e6, offset: [0, 0, 0, {jump}, 0, 0]}}]"
+    got = []
+    for seed in range(1, 9):
+        r, _ = _case(faults, n=600, seed=seed)
+        excl = _exclusions(r["events"])
+        assert len(excl) == 1 and "reference 2 (rate-gyro-2)" in excl[0][1]
+        got.append(excl[0][0] - 100.0)
+    sc = load_scenario("fault-rate-gyro")
+    rv = sc.detection.rate_gyro_voting
+    h = design_threshold(rv.drift.shift, 3.15e8 * 9, 0.2, two_sided=True)
+    want = detection_delay(h, rv.drift.shift, jump / (math.sqrt(2.0) * rv.noise_std), 0.2)
+    assert np.mean(got) == pytest.approx(want, rel=0.25), (got, want)
