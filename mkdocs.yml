@@ -20,6 +20,7 @@ nav:
       - Reliability study (storm and line break): reliability-study.md
       - Wave-frequency fidelity (fluid memory, QTFs, RAOs, tank): hydro-fidelity.md
       - Supervision, fault detection and changing weather: supervision.md
+      - FDI study (thrusters, references, gyros): fdi-refs-study.md
       - Operability over North Sea weather: operability-study.md
       - Design check of the north-sea spread (DNV-OS-E301): design-check-north-sea.md
   - Design verification: design.md

@@ -1,39 +1,22 @@
-"""Thruster and position-reference faults, detected and recovered (issue 13): runs the built-in
-``fault-thruster`` and ``fault-reference`` scenarios (1 hour each) and draws the figure of
-docs/supervision.md, ``docs/figures/supervision/fdi-refs.png``.
+"""Thruster, position-reference and gyrocompass faults, detected and recovered (issue 13):
+the runs and figures of the FDI study page (``studies/fdi-refs-study.md``, rendered into
+``docs/fdi-refs-study.md``), and the tables it shows, made from the results committed in
+``studies/out/`` (``two_reference.jsonl``, ``gyrocompass.jsonl``, ``rate_gyro.jsonl``).
 
-Run from the repository root: ``python studies/fdi_refs_study.py [--out DIR]``;
-``--false-alarms`` runs the fault-free check instead (4 x 6 hours, about 5 minutes).
-
-Two references (``fault-reference-2ref``: one DGNSS and the HPR):
-``--two-ref`` runs drift-offs of 2-10 cm/s, a drift along the sea, an HPR drift, a jump and a
-freeze (onset 600 s, 12 minutes each) and appends one JSON line per case to
-``studies/out/two_reference.jsonl``; ``--two-ref-false-alarms`` runs 6 fault-free hours into
-the same file; ``--two-ref-plot`` draws ``docs/figures/supervision/two-reference.png``.
-
-Gyrocompasses and the third reference (lane refs3): ``--gyro`` runs ``fault-gyro`` cases
-(drift rates, seeds, two compasses with the rate-aided heading, freeze, jump) into
-``studies/out/gyrocompass.jsonl``; ``--gyro-false-alarms`` runs 4 x 6 fault-free hours with
-three compasses and the rate-aided heading into the same file; ``--three-ref`` runs
-``fault-reference-3ref`` (DGNSS drift along the sea, two DGNSS + HPR) and writes the
-two-reference along-sea bound, into ``studies/out/two_reference.jsonl``; ``--gyro-plot``
-draws ``docs/figures/supervision/fault-gyro.png``.
+The parts (:func:`run_parts`, :data:`PARTS`) rerun the simulations and append one JSON line
+per case to the results; the tables (:func:`two_reference_table` ...) only read them.
 """
 
 from __future__ import annotations
 
-import argparse
 import json
+from collections.abc import Iterable
 from pathlib import Path
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from posmoor.scenario.loader import load_scenario  # noqa: E402
-from posmoor.simulation.engine import Simulation  # noqa: E402
+from posmoor.scenario.loader import load_scenario
+from posmoor.simulation.engine import Simulation
 
 
 def _first(events, prefix: str) -> float:
@@ -75,7 +58,8 @@ def false_alarms(hours: float = 6.0) -> None:
 
 #: Onset of the two-reference faults [s]: after the start-up and the calibration windows.
 T_FAULT = 600.0
-OUT_2REF = Path("studies/out/two_reference.jsonl")
+#: The two- and three-reference results file in the data folder.
+TWO_REF_FILE = "two_reference.jsonl"
 
 
 def _low_frequency(t: np.ndarray, x: np.ndarray) -> np.ndarray:
@@ -175,17 +159,19 @@ def two_reference_case(name: str, duration: float = 1320.0) -> dict:
     return out
 
 
-def two_reference(names=None) -> None:
-    """Every two-reference case (or ``names``) into :data:`OUT_2REF`, one JSON line each."""
-    OUT_2REF.parent.mkdir(parents=True, exist_ok=True)
+def two_reference(data: Path, names=None) -> None:
+    """Every two-reference case (or ``names``) into ``data`` / :data:`TWO_REF_FILE`, one JSON
+    line each."""
+    two_ref_path = Path(data) / TWO_REF_FILE
+    two_ref_path.parent.mkdir(parents=True, exist_ok=True)
     for name in names or TWO_REF_CASES:
         r = two_reference_case(name)
-        with OUT_2REF.open("a") as f:
+        with two_ref_path.open("a") as f:
             f.write(json.dumps(r) + "\n")
         print(json.dumps(r), flush=True)
 
 
-def two_reference_false_alarms(hours: float = 6.0, seed: int = 7) -> None:
+def two_reference_false_alarms(data: Path, hours: float = 6.0, seed: int = 7) -> None:
     """``fault-reference-2ref`` without the drift-off for ``hours``: every alarm and
     exclusion, the largest GLR statistic is in the events only if it alarms."""
     sc = load_scenario(
@@ -200,20 +186,24 @@ def two_reference_false_alarms(hours: float = 6.0, seed: int = 7) -> None:
     ds = Simulation(sc).run().dataset
     ev = json.loads(ds.attrs["events"])
     bad = [(t, m) for t, m in ev if m.split()[0] in ("alarm", "exclude", "readmit")]
+    two_ref_path = Path(data) / TWO_REF_FILE
     r = {
         "case": f"fault-free {hours:g} h, seed {seed}",
         "alarms_exclusions": bad,
         "real_time_factor": float(ds.attrs["real_time_factor"]),
     }
-    OUT_2REF.parent.mkdir(parents=True, exist_ok=True)
-    with OUT_2REF.open("a") as f:
+    two_ref_path.parent.mkdir(parents=True, exist_ok=True)
+    with two_ref_path.open("a") as f:
         f.write(json.dumps(r) + "\n")
     print(json.dumps(r), flush=True)
 
 
-def two_reference_plot(out: Path) -> None:
+def two_reference_plot(data: Path, out: Path) -> None:
     """The 5 cm/s drift-off of ``fault-reference-2ref`` (seed 1) and the drift at exclusion
-    of every rate in :data:`OUT_2REF` against the detection bound ``(3 h sigma^2 v)^(1/3)``."""
+    of every rate in the two-reference results against the detection bound
+    ``(3 h sigma^2 v)^(1/3)``."""
+    import matplotlib.pyplot as plt
+
     from posmoor.supervision.voting import ramp_glr_threshold
 
     sc = load_scenario(
@@ -254,7 +244,7 @@ def two_reference_plot(out: Path) -> None:
         ylim=(0.0, 3.0),
     )
     ax[0].legend(fontsize=7, loc="upper left")
-    rows = [json.loads(x) for x in OUT_2REF.read_text().splitlines()] if OUT_2REF.exists() else []
+    rows = read_rows(data, TWO_REF_FILE)
     h = ramp_glr_threshold(60.0, 1.0, 3.15e8)
     v = np.linspace(0.015, 0.11, 50)
     ax[1].plot(100 * v, (3.0 * h * 0.11 * v) ** (1.0 / 3.0), "k-", lw=1, label="bound")
@@ -286,7 +276,8 @@ def two_reference_plot(out: Path) -> None:
     print(f"wrote {out / 'two-reference.png'}; exclusion at {t_ex - T_FAULT:.1f} s")
 
 
-OUT_GYRO = Path("studies/out/gyrocompass.jsonl")
+#: The gyrocompass results file in the data folder.
+GYRO_FILE = "gyrocompass.jsonl"
 #: The rate-aided heading of the two-compass cases and of the false-alarm runs.
 AIDED = "detection.heading_voting.rate_aided={time_constant: 600.0, noise_std: 0.005}"
 DEG_MIN = np.radians(1.0) / 60.0  # [rad/s] per deg/min
@@ -385,13 +376,14 @@ def _append(path: Path, rec: dict) -> None:
     print(json.dumps(rec), flush=True)
 
 
-def gyro(names=None) -> None:
-    """Every gyrocompass case (or ``names``) into :data:`OUT_GYRO`, one JSON line each."""
+def gyro(data: Path, names=None) -> None:
+    """Every gyrocompass case (or ``names``) into ``data`` / :data:`GYRO_FILE`, one JSON line
+    each."""
     for name in names or GYRO_CASES:
-        _append(OUT_GYRO, gyro_case(name))
+        _append(Path(data) / GYRO_FILE, gyro_case(name))
 
 
-def gyro_false_alarms(hours: float = 6.0) -> None:
+def gyro_false_alarms(data: Path, hours: float = 6.0) -> None:
     """``fault-gyro`` without the drift, three compasses and the rate-aided heading, for
     ``len(FAULT_FREE) x hours`` (the seeds and storm of :data:`FAULT_FREE`): every exclusion
     and readmission, and the largest slow disagreement of a unit with the median of the other
@@ -419,7 +411,7 @@ def gyro_false_alarms(hours: float = 6.0) -> None:
             d = np.convolve(psi[:, i] - others, np.ones(30) / 30.0, mode="valid")
             worst = max(worst, float(np.abs(d).max() / k_sigma))
         _append(
-            OUT_GYRO,
+            Path(data) / GYRO_FILE,
             {
                 "case": f"fault-free {hours:g} h, seed {seed}"
                 + (", storm Hs 9.5 m" if extra else ", thesis sea"),
@@ -444,10 +436,10 @@ THREE_REF_CASES = {
 }
 
 
-def three_reference(duration: float = 1320.0) -> None:
+def three_reference(data: Path, duration: float = 1320.0) -> None:
     """``fault-reference-3ref`` along-sea drift-offs (two DGNSS + HPR, median voting) into
-    :data:`OUT_2REF`, then the two-reference along-sea bound from the motion's kink spread the
-    two-reference runs learnt (their alarm events)."""
+    ``data`` / :data:`TWO_REF_FILE`, then the two-reference along-sea bound from the motion's
+    kink spread the two-reference runs learnt (their alarm events)."""
     for name, ov in THREE_REF_CASES.items():
         rate = float(ov[1].split("rate: [")[1].split(",")[0])
         sc = load_scenario("fault-reference-3ref", [f"duration={duration}", *ov])
@@ -480,11 +472,11 @@ def three_reference(duration: float = 1320.0) -> None:
                 eta_hat_lf_error_max_after_m=float(e_lf[t > t_ex].max()),
                 voted_fix_error_max_m=float(e_fix[ok].max()),
             )
-        _append(OUT_2REF, rec)
-    _append(OUT_2REF, along_sea_bound())
+        _append(Path(data) / TWO_REF_FILE, rec)
+    _append(Path(data) / TWO_REF_FILE, along_sea_bound(data))
 
 
-def along_sea_bound() -> dict:
+def along_sea_bound(data: Path) -> dict:
     """Why a drift along the sea cannot be isolated with two references at the design
     false-alarm rate: the isolation needs the drift's velocity step s to stand out of the
     true motion's own kink (std m, learnt per axis), ``L ~ s^2 / m^2 >= margin`` gives
@@ -493,7 +485,7 @@ def along_sea_bound() -> dict:
     ``m`` comes from the two-reference runs' learnt spreads (their alarm / exclusion events)."""
     from posmoor.supervision.voting import ramp_glr_threshold
 
-    rows = [json.loads(x) for x in OUT_2REF.read_text().splitlines()] if OUT_2REF.exists() else []
+    rows = read_rows(data, TWO_REF_FILE)
     m_n: list[float] = []
     for r in rows:
         for _, msg in r.get("alarms", []) + r.get("exclusions", []):
@@ -518,10 +510,12 @@ def along_sea_bound() -> dict:
     }
 
 
-def gyro_plot(out: Path) -> None:
+def gyro_plot(data: Path, out: Path) -> None:
     """``fault-gyro`` (unit 1 drifts 0.5 deg/min) around the exclusion, the two-compass case
     with the rate-aided heading, and the unit error at exclusion against the drift rate from
-    :data:`OUT_GYRO`."""
+    the gyrocompass results."""
+    import matplotlib.pyplot as plt
+
     fig, ax = plt.subplots(3, 1, figsize=(9, 11))
     for row, ov, title in (
         (0, [], "fault-gyro: three compasses, median vote; unit 1 drifts 0.5 deg/min"),
@@ -565,7 +559,7 @@ def gyro_plot(out: Path) -> None:
             ylim=(-0.15, 0.6),
         )
         ax[row].legend(fontsize=7, ncol=3, loc="upper left")
-    rows = [json.loads(x) for x in OUT_GYRO.read_text().splitlines()] if OUT_GYRO.exists() else []
+    rows = read_rows(data, GYRO_FILE)
     seen = set()
     for r in rows:
         if r.get("rate_deg_min") and r.get("excluded_right_one"):
@@ -593,48 +587,13 @@ def gyro_plot(out: Path) -> None:
     print(f"wrote {out / 'fault-gyro.png'}")
 
 
-def main(argv=None) -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", default="docs/figures/supervision", help="figure folder")
-    ap.add_argument(
-        "--false-alarms", action="store_true", help="run the 24 fault-free hours instead"
-    )
-    ap.add_argument("--two-ref", action="store_true", help="the two-reference cases")
-    ap.add_argument(
-        "--two-ref-false-alarms", action="store_true", help="6 fault-free two-reference hours"
-    )
-    ap.add_argument("--two-ref-plot", action="store_true", help="the two-reference figure")
-    ap.add_argument("--gyro", action="store_true", help="the gyrocompass cases")
-    ap.add_argument(
-        "--gyro-false-alarms", action="store_true", help="4 x 6 fault-free gyrocompass hours"
-    )
-    ap.add_argument("--gyro-plot", action="store_true", help="the gyrocompass figure")
-    ap.add_argument(
-        "--three-ref", action="store_true", help="along-sea drift with three references"
-    )
-    a = ap.parse_args(argv)
-    for flag, run in (
-        (a.gyro, gyro),
-        (a.gyro_false_alarms, gyro_false_alarms),
-        (a.three_ref, three_reference),
-        (a.gyro_plot, lambda: gyro_plot(Path(a.out))),
-    ):
-        if flag:
-            run()
-            return
-    if a.two_ref_plot:
-        two_reference_plot(Path(a.out))
-        return
-    if a.two_ref:
-        two_reference()
-        return
-    if a.two_ref_false_alarms:
-        two_reference_false_alarms()
-        return
-    if a.false_alarms:
-        false_alarms()
-        return
-    out = Path(a.out)
+def thruster_reference_plot(out: Path) -> None:
+    """``fault-thruster`` and ``fault-reference`` (1 hour each): the thruster monitor's statistic
+    around the trip, each reference's error and the voted fix around the drift-off, and the
+    references' weights, into ``out`` / ``fdi-refs.png``."""
+    import matplotlib.pyplot as plt
+
+    out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
 
     sc_t = load_scenario("fault-thruster")
@@ -700,5 +659,231 @@ def main(argv=None) -> None:
     print(f"wrote {out / 'fdi-refs.png'}; thruster alarm, reference exclusion at", t_ex)
 
 
-if __name__ == "__main__":
-    main()
+#: The rate-gyro results file (``studies/rate_gyro_fdi.py``) in the data folder.
+RATE_GYRO_FILE = "rate_gyro.jsonl"
+
+#: Parts of the study (:func:`run_parts`) -> what each reruns (data folder, figure folder).
+PARTS = {
+    "faults": lambda data, fig: thruster_reference_plot(fig),
+    "false-alarms": lambda data, fig: false_alarms(),
+    "two-ref": lambda data, fig: two_reference(data),
+    "two-ref-false-alarms": lambda data, fig: two_reference_false_alarms(data),
+    "two-ref-plot": lambda data, fig: two_reference_plot(data, fig),
+    "gyro": lambda data, fig: gyro(data),
+    "gyro-false-alarms": lambda data, fig: gyro_false_alarms(data),
+    "three-ref": lambda data, fig: three_reference(data),
+    "gyro-plot": lambda data, fig: gyro_plot(data, fig),
+}
+
+
+def run_parts(parts: Iterable[str], data: str | Path, figures: str | Path) -> None:
+    """Rerun the named parts of :data:`PARTS` in order (none: render from the committed
+    results). The result parts append to the files in ``data``; the plots write into
+    ``figures``.
+
+    Raises
+    ------
+    ValueError
+        A part that is not one of :data:`PARTS`, before anything runs.
+    """
+    parts = list(parts)
+    unknown = [p for p in parts if p not in PARTS]
+    if unknown:
+        raise ValueError(f"RUN = {unknown}: unknown part; allowed: {', '.join(PARTS)}")
+    for p in parts:
+        PARTS[p](Path(data), Path(figures))
+
+
+def read_rows(data: str | Path, name: str) -> list[dict]:
+    """The JSON lines of one results file of the data folder (a missing file: none)."""
+    path = Path(data) / name
+    if not path.exists():
+        return []
+    return [json.loads(x) for x in path.read_text().splitlines() if x.strip()]
+
+
+def _f(x, fmt: str = ".2f") -> str:
+    return "-" if x is None else format(x, fmt)
+
+
+def _table(head: list[str], rows: list[list[str]]) -> str:
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    lines += ["| " + " | ".join(r) + " |" for r in rows]
+    return "\n".join(lines)
+
+
+def _fault_free(r: dict) -> bool:
+    return str(r.get("case", "")).startswith("fault-free")
+
+
+def two_reference_table(rows: list[dict]) -> str:
+    """The two-reference fault cases (``fault-reference-2ref``): exclusion or alarm, the
+    drift then, the estimate's error up to the exclusion."""
+    out = []
+    for r in rows:
+        if _fault_free(r) or r["case"].startswith(("fault-reference-3ref", "two-reference")):
+            continue
+        alarm = r["alarms"][0][0] - 600.0 if r["alarms"] else None
+        out.append(
+            [
+                r["case"],
+                _f(r.get("t_exclusion_s"), ".1f"),
+                {True: "yes", False: "NO", None: "-"}[r.get("excluded_right_one")],
+                _f(r.get("drift_at_exclusion_m")),
+                _f(alarm, ".1f"),
+                _f(r.get("eta_hat_lf_error_max_to_exclusion_m")),
+                str(r["false_before_fault"]),
+            ]
+        )
+    head = [
+        "case",
+        "exclusion [s after onset]",
+        "right one",
+        "drift then [m]",
+        "first alarm [s after onset]",
+        "eta_hat LF error to exclusion, max [m]",
+        "events before onset",
+    ]
+    return _table(head, out)
+
+
+def three_reference_table(rows: list[dict]) -> str:
+    """The along-sea drift-offs with three references (``fault-reference-3ref``)."""
+    out = [
+        [
+            r["case"].removeprefix("fault-reference-3ref: "),
+            _f(r.get("t_exclusion_s"), ".1f"),
+            {True: "yes", False: "NO", None: "-"}[r.get("excluded_right_one")],
+            _f(r.get("drift_at_exclusion_m")),
+            _f(r.get("eta_hat_lf_error_max_to_exclusion_m")),
+            _f(r.get("voted_fix_error_max_m")),
+        ]
+        for r in rows
+        if r["case"].startswith("fault-reference-3ref")
+    ]
+    head = [
+        "case",
+        "exclusion [s after onset]",
+        "right one",
+        "drift then [m]",
+        "eta_hat LF error to exclusion, max [m]",
+        "voted fix error, max [m]",
+    ]
+    return _table(head, out)
+
+
+def along_sea_row(rows: list[dict]) -> dict:
+    """The two-reference along-sea bound (:func:`along_sea_bound`) as recorded (the last)."""
+    found = [r for r in rows if r["case"] == "two-reference along-sea bound"]
+    if not found:
+        raise ValueError("no 'two-reference along-sea bound' row in the results")
+    return found[-1]
+
+
+def false_alarm_table(rows: list[dict]) -> str:
+    """The fault-free runs of a results file: alarms/exclusions and the real-time factor."""
+    out = []
+    for r in rows:
+        if not _fault_free(r):
+            continue
+        extra = r.get("slow_disagreement_max_over_k_sigma")
+        out.append(
+            [
+                r["case"],
+                str(len(r["alarms_exclusions"])),
+                _f(extra),
+                _f(r.get("real_time_factor"), ".0f"),
+            ]
+        )
+    head = ["run", "alarms and exclusions", "slow disagreement / k sigma, max", "real time [x]"]
+    return _table(head, out)
+
+
+def gyro_table(rows: list[dict]) -> str:
+    """The gyrocompass fault cases (``fault-gyro``)."""
+    out = [
+        [
+            r["case"],
+            _f(r.get("t_exclusion_s"), ".1f"),
+            {True: "yes", False: "NO", None: "-"}[r.get("excluded_right_one")],
+            _f(r.get("unit_error_at_exclusion_deg")),
+            _f(r.get("voted_heading_error_max_to_exclusion_deg"), ".3f"),
+            _f(r.get("voted_heading_error_max_after_deg"), ".3f"),
+            _f(r.get("observer_heading_error_max_after_deg"), ".3f"),
+        ]
+        for r in rows
+        if not _fault_free(r)
+    ]
+    head = [
+        "case",
+        "exclusion [s after onset]",
+        "right one",
+        "unit's error then [deg]",
+        "voted heading error to it, max [deg]",
+        "voted heading error after, max [deg]",
+        "observer heading error after, max [deg]",
+    ]
+    return _table(head, out)
+
+
+def right_exclusions(rows: list[dict]) -> tuple[int, int]:
+    """(faults whose first exclusion after the onset is the faulty unit, fault cases)."""
+    cases = [r for r in rows if not _fault_free(r) and "excluded_right_one" in r]
+    cases += [r for r in rows if not _fault_free(r) and "isolated" in r]
+    right = sum(bool(r.get("excluded_right_one", r.get("isolated"))) for r in cases)
+    return right, len(cases)
+
+
+def rate_gyro_tables(rows: list[dict]) -> dict[str, str]:
+    """The rate-gyro study's three tables (``studies/rate_gyro_fdi.py``): ``closed-loop``
+    (recovery against none), ``delay`` (replayed faults), ``false-alarms``."""
+    cl = [
+        [
+            r["case"],
+            _f(r["roll_std_deg"], ".4f"),
+            _f(r["pitch_std_deg"], ".3f"),
+            _f(r["roll_max_deg"], ".3f"),
+            _f(r["roll_rate_error_rms"], ".2e"),
+            _f(r["tau_rpd_sway_rms_kN"], ".0f"),
+            _f(r["offset_max_m"]),
+        ]
+        for r in rows
+        if r["study"] == "closed-loop"
+    ]
+    dl = [
+        [
+            r["fault"],
+            str(r["unit"]),
+            str(r["seed"]),
+            "yes" if r["isolated"] else "NO",
+            _f(r["delay_s"], ".1f"),
+        ]
+        for r in rows
+        if r["study"] == "delay"
+    ]
+    fa = [
+        [
+            str(r["seed"]),
+            _f(r["hours"], ".0f"),
+            str(len(r["events"])),
+            _f(r["cusum_max_over_threshold"]),
+        ]
+        for r in rows
+        if r["study"] == "false-alarms"
+    ]
+    return {
+        "closed-loop": _table(
+            [
+                "run",
+                "roll std [deg]",
+                "pitch std [deg]",
+                "max roll [deg]",
+                "roll-rate error read, RMS [rad/s]",
+                "RPD sway force, RMS [kN]",
+                "max offset [m]",
+            ],
+            cl,
+        ),
+        "delay": _table(["fault", "unit", "seed", "right unit excluded", "delay [s]"], dl),
+        "false-alarms": _table(["seed", "hours", "events", "largest CUSUM / threshold"], fa),
+    }
