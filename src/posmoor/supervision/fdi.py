@@ -10,6 +10,9 @@
   ``reference_weights`` (n), ``references_disagree``.
 - ``gyro_monitor`` (``detection.gyro_monitor``): reads ``y_gyro``, ``y_position``; writes
   ``yaw_rate_voted``, ``gyros_valid``.
+- ``rate_gyro_voter`` (``detection.rate_gyro_voting``, with ``sensors.gyro.count`` >= 3;
+  :mod:`posmoor.supervision.rate_gyros`): reads ``y_gyro_units``; writes the ``y_gyro`` every
+  consumer reads, ``rate_gyros_valid``, ``rate_gyro_accepted`` (n), ``rate_gyro_cusum`` (n).
 
 Recovery: the allocation reads ``thrusters_failed_mask`` one sample late and removes a failed
 thruster (it gets no thrust from then on); the observer reads the voted ``y_position``, so a

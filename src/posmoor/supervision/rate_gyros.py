@@ -19,18 +19,20 @@ practice (three MRUs, DNV-ST-0111), the gyrocompasses' design
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
+from numba import njit
 
 from posmoor.signals import Bus, Port, Signal
+from posmoor.supervision import _kernels as K
 from posmoor.supervision.blocks import log_event
 from posmoor.supervision.config import RateGyroVotingConfig
 from posmoor.supervision.events import Event
 from posmoor.supervision.voting import SignalVoter
 
 _UGYRO = "rad/s (p, q, r; u, v, w are NaN)"
-_PQR = slice(3, 6)
 
 
 def rate_gyro_voter(config: RateGyroVotingConfig, n: int, sample_time: float) -> SignalVoter:
@@ -139,26 +141,15 @@ class RateGyroVoterBlock:
         self._accepted, self._last = v.accepted, v.last
         self._changed_at, self._consistent_since = v.changed_at, v.consistent_since
         self._none_left = np.zeros(1)  # 1 while no unit is accepted (the alarm is raised)
-        self._h = float(v.h)
-        self._out = np.full(6, np.nan)
+        self._rows = np.empty((self.n, 3))
+        self._dropped = np.zeros(self.n)
         bus["y_gyro"] = np.full(6, np.nan)
         bus["rate_gyros_valid"] = float(self.n)
         bus["rate_gyro_accepted"] = np.ones(self.n)
         bus["rate_gyro_cusum"] = np.zeros(self.n)
-
-    def _dropouts(self, t: float, rows: np.ndarray) -> None:
-        """Exclude an accepted unit that has no output (a dropout), with its event."""
-        v = self.voter
-        for i in range(self.n):
-            if self._accepted[i] and not np.all(np.isfinite(rows[i])):
-                self._accepted[i] = False
-                self._consistent_since[i] = np.nan
-                self._g_plus[i] = 0.0
-                self._g_minus[i] = 0.0
-                lab = v._label(i)
-                v.events.append(
-                    Event(t, "exclude", v.source, f"{lab} excluded: no output (dropout)", lab, {})
-                )
+        # the bus's arrays never move during a run: the compiled step writes into them
+        self._y, self._valid = bus["y_gyro"], bus["rate_gyros_valid"]
+        self._acc, self._cusum = bus["rate_gyro_accepted"], bus["rate_gyro_cusum"]
 
     def update(self, t: float, bus: Bus) -> None:
         v = self.voter
@@ -166,33 +157,105 @@ class RateGyroVoterBlock:
         v.g_plus, v.g_minus = self._g_plus, self._g_minus
         v.accepted, v.last = self._accepted, self._last
         v.changed_at, v.consistent_since = self._changed_at, self._consistent_since
-        rows = np.ascontiguousarray(bus["y_gyro_units"][:, _PQR])
+        rows, dropped, acc, cusum = self._rows, self._dropped, self._acc, self._cusum
+        # the whole vote in one compiled call (a NumPy version cost 430 us a sample, 40 % of
+        # a closed-loop run: benchmarks/bench_rate_gyro.py); Python only for events
+        n_use = rate_vote(
+            float(t), bus["y_gyro_units"], self.config.recovery, v.sigma, v._inv_var,
+            v.jump_gate, v.freeze_time, v.readmit_time, v.max_abs, v.k, v.h, v.last,
+            v.changed_at, v.accepted, v.consistent_since, v.g_plus, v.g_minus, v._fused,
+            v.weights, v._code, v._stat, v._innov, v._nopred, rows, dropped, self._y, acc,
+            cusum,
+        )  # fmt: skip
+        none_left = n_use == 0
+        if dropped.any() or v._code.any() or none_left != bool(self._none_left[0]):
+            self._events(t, bus, n_use)
+        self._valid[...] = float(acc.sum())
+
+    def _events(self, t: float, bus: Bus, n_use: int) -> None:
+        """The sample's events: dropouts, the vote's exclusions and readmissions, and the
+        loss or return of every unit."""
+        v = self.voter
         n_ev = len(v.events)
-        self._dropouts(t, rows)
-        v.step(t, rows)
-        use = np.flatnonzero(self._accepted & np.all(np.isfinite(rows), axis=1))
-        out = self._out
-        if self.config.recovery:
-            out[_PQR] = np.median(rows[use], axis=0) if use.size else np.nan
-        else:
-            out[_PQR] = rows[0]
-        if (use.size == 0) != bool(self._none_left[0]):
-            self._none_left[0] = 1.0 if use.size == 0 else 0.0
-            if use.size == 0:
+        for i in np.flatnonzero(self._dropped):
+            lab = v._label(int(i))
+            v.events.append(
+                Event(t, "exclude", v.source, f"{lab} excluded: no output (dropout)", lab, {})
+            )
+        if v._code.any():
+            v._events(t)
+        if (n_use == 0) != bool(self._none_left[0]):
+            self._none_left[0] = 1.0 if n_use == 0 else 0.0
+            if n_use == 0:
                 msg = "no rate-gyro unit accepted: y_gyro is NaN (roll-pitch damping off)"
                 if not self.config.recovery:
                     msg = "no rate-gyro unit accepted (recovery off: unit 1 still read)"
-                v.events.append(Event(t, "alarm", v.source, msg, None, {}))
             else:
-                msg = f"rate gyros back: {use.size} unit(s) accepted"
-                v.events.append(Event(t, "alarm", v.source, msg, None, {}))
+                msg = f"rate gyros back: {n_use} unit(s) accepted"
+            v.events.append(Event(t, "alarm", v.source, msg, None, {}))
         for ev in v.events[n_ev:]:
             log_event(bus, ev)
-        bus["y_gyro"] = out
-        bus["rate_gyros_valid"] = float(self._accepted.sum())
-        bus["rate_gyro_accepted"] = self._accepted.astype(float)
-        g = np.maximum(self._g_plus.max(axis=1), self._g_minus.max(axis=1))
-        bus["rate_gyro_cusum"] = g / self._h if self._h > 0.0 else g
+
+
+@njit(cache=True)
+def rate_vote(
+    t, units, recovery, sigma, inv_var, jump_gate, freeze_time, readmit_time, max_abs, k, h,
+    last, changed_at, accepted, consistent_since, g_plus, g_minus, fused, weights, code, stat,
+    innov, nopred, rows, dropped, y, acc, cusum,
+):  # fmt: skip
+    """One sample of :class:`RateGyroVoterBlock`, in place; returns the number of accepted
+    units with an output.
+
+    ``rows`` (n, 3) gets the units' p, q, r from ``units`` (n, 6); an accepted unit without
+    an output is excluded (``dropped[i] = 1``, its CUSUM cleared); then the
+    :class:`~posmoor.supervision.voting.SignalVoter` step
+    (:func:`posmoor.supervision._kernels.vote_step`, median arbiter, no prediction); ``y``
+    (6,) gets, per rate, the median of the accepted units with an output (NaN: none), or unit
+    1's rates without recovery; ``acc`` (n) the accepted flags, ``cusum`` (n) each unit's
+    largest CUSUM over ``h``.
+    """
+    n = rows.shape[0]
+    for i in range(n):
+        good = True
+        for c in range(3):
+            rows[i, c] = units[i, 3 + c]
+            if not math.isfinite(rows[i, c]):
+                good = False
+        dropped[i] = 0.0
+        if accepted[i] and not good:
+            accepted[i] = False
+            consistent_since[i] = np.nan
+            for c in range(3):
+                g_plus[i, c] = 0.0
+                g_minus[i, c] = 0.0
+            dropped[i] = 1.0
+    K.vote_step(
+        t, rows, False, nopred, sigma, inv_var, True, 1.0, jump_gate, freeze_time,
+        readmit_time, max_abs, k, h, last, changed_at, accepted, consistent_since, g_plus,
+        g_minus, fused, weights, code, stat, innov,
+    )  # fmt: skip
+    buf = np.empty(n)
+    n_use = 0
+    for i in range(n):
+        if accepted[i] and math.isfinite(rows[i, 0] + rows[i, 1] + rows[i, 2]):
+            n_use += 1
+    for c in range(3):
+        if not recovery:
+            y[3 + c] = rows[0, c]
+            continue
+        q = 0
+        for i in range(n):
+            if accepted[i] and math.isfinite(rows[i, 0] + rows[i, 1] + rows[i, 2]):
+                buf[q] = rows[i, c]
+                q += 1
+        y[3 + c] = np.median(buf[:q]) if q else np.nan
+    for i in range(n):
+        acc[i] = 1.0 if accepted[i] else 0.0
+        g = 0.0
+        for c in range(3):
+            g = max(g, g_plus[i, c], g_minus[i, c])
+        cusum[i] = g / h if h > 0.0 else g
+    return n_use
 
 
 def scenario_blocks(scenario: Any, plant: Any) -> list:
