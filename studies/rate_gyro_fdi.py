@@ -16,6 +16,8 @@ Run from the repository root, ``python studies/rate_gyro_fdi.py [--out DIR]`` wi
     closed loop reproduces to the bit, a test holds it).
 ``--false-alarms``
     4 x 6 fault-free hours (seeds 11-14) replayed on the same motion, looped.
+``--false-alarms-closed-loop``
+    4 x 6 fault-free hours in closed loop (seeds 11-14, the last in an Hs 9.5 m storm).
 ``--plot``
     ``docs/figures/supervision/rate-gyro.png`` from the ``--closed-loop`` runs' DIR.
 """
@@ -175,6 +177,39 @@ def false_alarms(out: Path, hours: float = 6.0, seeds=(11, 12, 13, 14)) -> None:
             f.write(json.dumps(row) + "\n")
 
 
+#: Closed-loop fault-free runs: (seed, extra overrides), 6 hours each (the last in a storm).
+CLOSED_LOOP_FREE = (
+    (11, []),
+    (12, []),
+    (13, []),
+    (14, ["waves.hs=9.5", "waves.tp=13.5", "wind.speed=25", "current.speed=0.8"]),
+)
+
+
+def false_alarms_closed_loop(hours: float = 6.0) -> None:
+    """``fault-rate-gyro`` without its fault, closed loop, for 4 x ``hours``: every event of
+    the vote and the largest CUSUM over its threshold."""
+    for seed, extra in CLOSED_LOOP_FREE:
+        ov = [f"duration={hours * 3600.0}", f"seed={seed}", NO_FAULT, *extra]
+        sc = load_scenario("fault-rate-gyro", [*ov, "output.interval=2.0"])
+        w0 = time.perf_counter()
+        ds = Simulation(sc).run().dataset
+        ev = [(t, m) for t, m in _events(ds) if "rate-gyro" in m]
+        row = {
+            "study": "false-alarms-closed-loop",
+            "seed": seed,
+            "hours": hours,
+            "sea": "storm Hs 9.5 m" if extra else "thesis Hs 5 m",
+            "events": ev,
+            # sampled every 2 s (the record), so a lower bound of the largest value
+            "cusum_max_over_threshold_sampled": float(np.nanmax(ds.rate_gyro_cusum.values)),
+            "wall_s": time.perf_counter() - w0,
+        }
+        print(json.dumps(row))
+        with OUT.open("a") as f:
+            f.write(json.dumps(row) + "\n")
+
+
 def plot(out: Path, fig_path: Path = Path("docs/figures/supervision/rate-gyro.png")) -> None:
     """Unit rates and the voted rate at the drift's onset, the CUSUMs, and the roll-rate error
     the damping reads and its sway force with and without recovery."""
@@ -213,7 +248,13 @@ def plot(out: Path, fig_path: Path = Path("docs/figures/supervision/rate-gyro.pn
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--out", type=Path, default=Path("posmoor-out-rate-gyro"))
-    for flag in ("--closed-loop", "--delays", "--false-alarms", "--plot"):
+    for flag in (
+        "--closed-loop",
+        "--delays",
+        "--false-alarms",
+        "--false-alarms-closed-loop",
+        "--plot",
+    ):
         ap.add_argument(flag, action="store_true")
     a = ap.parse_args()
     if a.closed_loop:
@@ -222,6 +263,8 @@ def main() -> None:
         delays(a.out)
     if a.false_alarms:
         false_alarms(a.out)
+    if a.false_alarms_closed_loop:
+        false_alarms_closed_loop()
     if a.plot:
         plot(a.out)
 

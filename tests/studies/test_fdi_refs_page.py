@@ -57,6 +57,8 @@ def test_the_page_claims_hold_in_the_data(scope):
     assert all(r["false_before_onset"] == 0 for r in rows if r["study"] == "delay")
     free = [r for r in rows if r["study"] == "false-alarms"]
     assert sum(r["hours"] for r in free) >= 24.0 and all(r["events"] == [] for r in free)
+    free = [r for r in rows if r["study"] == "false-alarms-closed-loop"]
+    assert sum(r["hours"] for r in free) >= 24.0 and all(r["events"] == [] for r in free)
     assert all(not r["alarms_exclusions"] for r in sc["gyro"] if "alarms_exclusions" in r)
     # recovery pays: roll std with recovery within 1 % of the fault-free run, well below
     # the same fault without recovery

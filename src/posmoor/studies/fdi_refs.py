@@ -835,8 +835,9 @@ def right_exclusions(rows: list[dict]) -> tuple[int, int]:
 
 
 def rate_gyro_tables(rows: list[dict]) -> dict[str, str]:
-    """The rate-gyro study's three tables (``studies/rate_gyro_fdi.py``): ``closed-loop``
-    (recovery against none), ``delay`` (replayed faults), ``false-alarms``."""
+    """The rate-gyro study's tables (``studies/rate_gyro_fdi.py``): ``closed-loop``
+    (recovery against none), ``delay`` (replayed faults), ``false-alarms`` (replayed) and
+    ``false-alarms-closed-loop``."""
     cl = [
         [
             r["case"],
@@ -871,7 +872,21 @@ def rate_gyro_tables(rows: list[dict]) -> dict[str, str]:
         for r in rows
         if r["study"] == "false-alarms"
     ]
+    fcl = [
+        [
+            str(r["seed"]),
+            r["sea"],
+            _f(r["hours"], ".0f"),
+            str(len(r["events"])),
+            _f(r["cusum_max_over_threshold_sampled"]),
+        ]
+        for r in rows
+        if r["study"] == "false-alarms-closed-loop"
+    ]
     return {
+        "false-alarms-closed-loop": _table(
+            ["seed", "sea", "hours", "events", "largest CUSUM / threshold (2 s samples)"], fcl
+        ),
         "closed-loop": _table(
             [
                 "run",
