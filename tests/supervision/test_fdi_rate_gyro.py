@@ -219,3 +219,19 @@ def test_bias_jump_delay_is_siegmunds(jump):
     h = design_threshold(rv.drift.shift, 3.15e8 * 9, 0.2, two_sided=True)
     want = detection_delay(h, rv.drift.shift, jump / (math.sqrt(2.0) * rv.noise_std), 0.2)
     assert np.mean(got) == pytest.approx(want, rel=0.25), (got, want)
+
+
+def test_no_unit_left_in_closed_loop_turns_the_damping_off():
+    """All three units drop out: the roll-pitch damping, which reads the gyros, gets no rate
+    and its demand is zero (not a stale or faulty rate), with the alarm."""
+    faults = "[" + ", ".join(
+        f"{{unit: {k}, kind: dropout, start: 20.0, end: 1e6}}" for k in (1, 2, 3)
+    ) + "]"  # fmt: skip
+    sc = load_scenario("fault-rate-gyro", ["duration=40", f"sensors.gyro.faults={faults}"])
+    ds = Simulation(sc).run().dataset
+    alarms = [m for _, m in json.loads(ds.attrs["events"]) if m.startswith("alarm rate-gyro")]
+    assert len(alarms) == 1 and "roll-pitch damping off" in alarms[0]
+    t, rpd = ds.time.values, ds.tau_rpd.values
+    assert np.all(np.isnan(ds.y_gyro.values[t >= 20.0, 3:]))
+    assert np.abs(rpd[t < 20.0]).max() > 0.0
+    assert np.all(rpd[t >= 21.0] == 0.0)  # from the controller's first sample after it
