@@ -1,10 +1,18 @@
 """Microseconds per thrust allocation for the eight CyberRig I azimuths (target: QP <= 200 us).
 
 Prints, asserts nothing. Run: ``.venv/bin/python benchmarks/bench_allocation.py``.
+
+``--replay RESULTS.nc`` replays a closed-loop run's recorded demand ``tau_demand`` (1 s
+samples) through the allocation and the thruster bank of the thesis-study scenario (shaft and
+azimuth dynamics, the measured azimuths fed back as in the loop), once per candidate against
+internal (opposing) forces, and prints each one's peak and mean delivered power, demand
+tracking and cost per call as a ratio to the plain QP in the same process (docs/supervision.md,
+"Positioning under stress"). The recorded run's own power is printed beside the plain replay.
 """
 
 from __future__ import annotations
 
+import argparse
 import time
 
 import numpy as np
@@ -49,6 +57,30 @@ def main() -> None:
         f"QP, 3 DOF, rate-limited (dt = 0.1 s): {med:7.1f} us median, {best:7.1f} us best, "
         f"{np.mean(iters):.1f} active-set iterations on average"
     )
+    plain_med = med
+    # the thrust-sum bound (one more constraint row, filled per call), as the hybrid fuel
+    # study sets it: its cost as a ratio to the plain QP on the same demands
+    qb = QPAllocator(thrusters, thrust_sum_ratio=1.5, thrust_sum_rate=3e5, thrust_sum_max=1.8e6)
+    qb.allocate(demands[0])
+    med, best = per_call_us(lambda d: qb.allocate(d, dt=0.1), demands)
+    print(
+        f"QP, rate-limited, thrust-sum bound:    {med:7.1f} us median, {best:7.1f} us best "
+        f"({med / plain_med:.2f} x the plain QP)"
+    )
+    r = len(thrusters)
+    buf = (np.ones(r), np.zeros(r), np.zeros(r), np.zeros(6))
+    for label, alloc in (("plain", QPAllocator(thrusters)), ("bounded", qb)):
+        alloc.allocate(demands[0])
+        d6 = np.zeros((len(demands), 6))
+        d6[:, [0, 1, 5]] = demands
+        m, _ = per_call_us(lambda d, a=alloc: a.allocate_into(d, 0.1, None, *buf), d6)
+        if label == "plain":
+            into_plain = m
+        else:
+            print(
+                f"allocate_into (the loop's path), bounded: {m:7.1f} us median "
+                f"({m / into_plain:.2f} x the plain QP's {into_plain:.1f} us)"
+            )
     # the same allocation through quadprog's public solve_qp (its per-call copies and
     # wrapping) and with every polygon edge in the problem: what the fast paths save
     for label, setup in (
@@ -90,5 +122,126 @@ def main() -> None:
     print(f"ThrusterBank.step (8 units, dt = 1 s, 50 substeps): {med:.1f} us median")
 
 
+def _replay_one(blocks, make_allocator, demand: np.ndarray, prefilter=None) -> dict:
+    """One replay of ``demand`` (n, 6) [N, N m] at the allocation's sample time."""
+    alloc_block, thr_block = blocks
+    dt = alloc_block.sample_time
+    allocator = make_allocator()
+    bank = thr_block._make_bank()
+    n = demand.shape[0]
+    power = np.empty(n)
+    thrust_sum = np.empty(n)
+    residual = np.empty((n, 3))
+    cost = 0.0
+    state = None
+    # the loop's order at each sample (AllocationBlock, then ThrusterBlock): the allocation
+    # linearises about the azimuths the bank reported at the previous sample, then the bank
+    # advances under the previous commands and takes the new ones
+    out = bank.output()
+    cmd, alpha_cmd = np.zeros(bank.size), out.alpha.copy()
+    for k in range(n):
+        tau = demand[k] if prefilter is None else prefilter(demand[k], state)
+        if prefilter is not None:
+            state = tau
+        t0 = time.perf_counter()
+        res = allocator.allocate(tau, dt=dt, alpha_present=out.alpha.copy())
+        cost += time.perf_counter() - t0
+        if k > 0:
+            out = bank.step(dt, cmd, alpha_cmd)
+        cmd, alpha_cmd = res.thrust.copy(), res.alpha.copy()
+        power[k] = out.motor_power.sum()
+        thrust_sum[k] = np.abs(res.thrust).sum()
+        residual[k] = (demand[k] - res.tau)[[0, 1, 5]]
+    return {
+        "power": power,
+        "thrust_sum": thrust_sum,
+        "residual": residual,
+        "us_per_call": cost / n * 1e6,
+    }
+
+
+def replay(path: str, start: float = 0.0, stop: float | None = None) -> None:
+    """Replay a recorded run's demand through each candidate (module docstring)."""
+    import xarray as xr
+
+    from posmoor.scenario.loader import load_scenario
+    from posmoor.thrusters.allocation import QPAllocator
+    from posmoor.thrusters.blocks import build_blocks
+
+    ds = xr.open_dataset(path)
+    t = ds.time.values
+    keep = (t >= start) & (t <= (t[-1] if stop is None else stop))
+    demand = ds.tau_demand.values[keep]
+    recorded = ds.power.values[keep].sum(axis=1)
+    mode = ds["mode"].values[keep] if "mode" in ds else None
+    sc = load_scenario("thesis-study")
+    blocks = build_blocks(sc.thrusters, sc)
+    thrusters = blocks[0].thrusters
+    installed = float(sum(u.max_power for u in thrusters))
+    f0 = max(u.thrust_capacity for u in thrusters)
+
+    def qp(**kw):
+        return lambda: QPAllocator(thrusters, dofs=blocks[0].dofs, **kw)
+
+    def low_pass(time_constant: float):
+        a = blocks[0].sample_time / (time_constant + blocks[0].sample_time)
+
+        def f(tau, prev):
+            return tau.copy() if prev is None else prev + a * (tau - prev)
+
+        return f
+
+    candidates = [
+        ("plain QP", qp(), None),
+        ("thrust-sum bound, ratio 1.2", qp(thrust_sum_ratio=1.2), None),
+        ("thrust-sum bound, ratio 1.5", qp(thrust_sum_ratio=1.5), None),
+        ("thrust-sum bound, ratio 2.0", qp(thrust_sum_ratio=2.0), None),
+        ("bound 1.5, floor 0.05 F0", qp(thrust_sum_ratio=1.5, thrust_sum_floor=0.05 * f0), None),
+        ("bound 1.5, rate 0.5 MN/s", qp(thrust_sum_ratio=1.5, thrust_sum_rate=5e5), None),
+        ("bound 1.5, rate 0.2 MN/s", qp(thrust_sum_ratio=1.5, thrust_sum_rate=2e5), None),
+        ("bound 1.5, cap 2.0 MN", qp(thrust_sum_ratio=1.5, thrust_sum_max=2.0e6), None),
+        ("bound 1.5, cap 1.8 MN", qp(thrust_sum_ratio=1.5, thrust_sum_max=1.8e6), None),
+        (
+            "bound 1.5, cap 1.8 MN, rate 0.3 MN/s",
+            qp(thrust_sum_ratio=1.5, thrust_sum_max=1.8e6, thrust_sum_rate=3e5),
+            None,
+        ),
+        ("cap 1.8 MN alone (ratio 100)", qp(thrust_sum_ratio=100.0, thrust_sum_max=1.8e6), None),
+        ("slack takes it: slack_linear 1", qp(slack_linear=1.0), None),
+        ("demand low-pass, 10 s", qp(), low_pass(10.0)),
+        ("demand low-pass, 30 s", qp(), low_pass(30.0)),
+    ]
+    print(f"{path}: {demand.shape[0]} samples, installed {installed / 1e6:.1f} MW")
+    print(
+        f"recorded run: peak {recorded.max() / installed:.3f}, mean {recorded.mean() / 1e6:.2f} MW"
+    )
+    pos = None if mode is None else mode == 2  # flag value of positioning (CF flag order)
+    _replay_one(blocks, qp(thrust_sum_ratio=1.5), demand[:50])  # compile before timing
+    base_us = None
+    for label, make, pre in candidates:
+        r = _replay_one(blocks, make, demand, pre)
+        base_us = r["us_per_call"] if base_us is None else base_us
+        p = r["power"] / installed
+        res_f = np.hypot(r["residual"][:, 0], r["residual"][:, 1])
+        line = (
+            f"{label:44s} peak {p.max():.3f}  mean {r['power'].mean() / 1e6:5.2f} MW  "
+            f"max sum|T| {r['thrust_sum'].max() / 1e6:5.2f} MN  "
+            f"rms force residual {np.sqrt(np.mean(res_f**2)) / 1e3:6.1f} kN  "
+            f"rms yaw residual {np.sqrt(np.mean(r['residual'][:, 2] ** 2)) / 1e6:5.2f} MN m  "
+            f"cost x{r['us_per_call'] / base_us:.2f}"
+        )
+        if pos is not None and pos.any():
+            line += f"  peak in positioning {p[pos].max():.3f}  >0.4: {(p[pos] > 0.4).sum()}"
+        print(line)
+
+
 if __name__ == "__main__":
-    main()
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--replay", help="results NetCDF of a closed-loop run to replay")
+    ap.add_argument("--start", type=float, default=0.0, help="replay from this time [s]")
+    ap.add_argument("--stop", type=float, default=None, help="replay to this time [s]")
+    args = ap.parse_args()
+    if args.replay:
+        replay(args.replay, args.start, args.stop)
+    else:
+        main()

@@ -163,14 +163,14 @@ def qp_variants() -> dict[str, float]:
             alloc._scales, a, none, f.frozen, layout, alloc._rot, alloc._rot_slot,
             alloc._rate_rot, 0.5, False, alloc._sector_rot, alloc._nsec_rot, poly_nx, poly_ny,
             alloc._poly_b, alloc._f0, alloc._frz, alloc._frz_slot, f.frozen_angle,
-            alloc.positions, alloc._power_coeff, alloc._sat_level,
+            alloc.positions, alloc._power_coeff, alloc._sat_level, alloc._bound,
         )  # fmt: skip
 
     def structref():
         return qp_packed.solve(d, demand, alloc.alpha.copy(), none, 0.5, False)
 
     return {
-        "positional (31 arguments)": per_call_us(positional, n=2000),
+        "positional (32 arguments)": per_call_us(positional, n=2000),
         "structref (6 arguments)": per_call_us(structref, n=2000),
     }
 

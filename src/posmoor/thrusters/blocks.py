@@ -158,7 +158,18 @@ class AllocationBlock:
     def _make_allocator(self) -> QPAllocator | PseudoInverseAllocator:
         w = self.config.weights
         if self.config.method == "qp":
-            return QPAllocator(self.thrusters, dofs=self.dofs, weights=w)
+            bound = self.config.thrust_sum_bound
+            if bound is None:
+                return QPAllocator(self.thrusters, dofs=self.dofs, weights=w)
+            return QPAllocator(
+                self.thrusters,
+                dofs=self.dofs,
+                weights=w,
+                thrust_sum_ratio=bound.ratio,
+                thrust_sum_floor=bound.floor,
+                thrust_sum_rate=bound.rate,
+                thrust_sum_max=bound.max,
+            )
         return PseudoInverseAllocator.from_thrusters(self.thrusters, weights=w, dofs=self.dofs)
 
     def open_loop_demand(self, t: float) -> Array:

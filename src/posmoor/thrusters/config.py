@@ -121,6 +121,39 @@ class PowerPlant(_Model):
     )
 
 
+class ThrustSumBound(_Model):
+    """Bound on the QP allocation's total thrust against the demand (opt-in): while the
+    azimuths slew, no internal (opposing) forces beyond it
+    (:class:`~posmoor.thrusters.allocation.QPAllocator`, ``thrust_sum_ratio``)::
+
+        sum_i |F_i| cos h <= min(ratio max(|(X, Y)|, |N| / L_h) + floor, S_prev + rate dt, max)
+    """
+
+    ratio: float = Field(
+        ...,
+        ge=1.0,
+        le=100.0,
+        description="kappa: total thrust allowed per unit of the least the demand needs [-], "
+        "in [1, 100]",
+    )
+    floor: float = Field(
+        0.0, ge=0.0, le=1e9, description="Thrust allowed for a zero demand [N], >= 0"
+    )
+    rate: float | None = Field(
+        None,
+        gt=0.0,
+        le=1e9,
+        description="Largest rise of the total thrust per second [N/s], > 0; null: no rate term",
+    )
+    max: float | None = Field(
+        None,
+        gt=0.0,
+        le=1e12,
+        description="Cap on the total thrust [N], > 0 (a power cap: steady power <= "
+        "max_i(P_i / T_i) max / cos h); null: no cap",
+    )
+
+
 class ThrustersConfig(_Model):
     """Thruster assistance: allocation and thruster dynamics in the loop (thesis 2.3.3, 3.7).
 
@@ -181,6 +214,20 @@ class ThrustersConfig(_Model):
     power_plant: PowerPlant = Field(
         default_factory=PowerPlant, description="Power plant for the fuel estimate (full scale)"
     )
+    thrust_sum_bound: ThrustSumBound | None = Field(
+        None,
+        description="Allocation (qp only): bound the total thrust against the demand, so "
+        "that slewing azimuths get no opposing thrusts; null: no bound",
+    )
+
+    @model_validator(mode="after")
+    def _check_bound(self) -> ThrustersConfig:
+        if self.thrust_sum_bound is not None and self.method != "qp":
+            raise ValueError(
+                f"thrust_sum_bound is set with method = {self.method!r}: the bound is a "
+                "constraint of the QP allocation; allowed: method qp, or thrust_sum_bound null"
+            )
+        return self
 
 
 # -- the vessel's thruster data -------------------------------------------------------------
@@ -357,7 +404,9 @@ def scale_thrusters_config(
 
     Times (sample times, failure times and delays, demand start and ramp) x lam^0.5; the
     open-loop demand as a load 6-vector, forces x rr lam^3 and moments x rr lam^4 (thesis
-    eq. 2.39). Angles, weights, fractions and the (full-scale) power plant are unchanged.
+    eq. 2.39), the thrust-sum bound's floor and cap x rr lam^3, its rate x rr lam^2.5.
+    Angles, weights, fractions, the bound's ratio and the (full-scale) power plant are
+    unchanged.
 
     Parameters
     ----------
@@ -380,4 +429,10 @@ def scale_thrusters_config(
         f["detection_delay"] *= rt
     if d["demand"] is not None:
         d["demand"] = scale_vector(d["demand"], lam, rho_ratio, 3.0).tolist()
+    if d["thrust_sum_bound"] is not None:  # a force: x rr lam^3
+        d["thrust_sum_bound"]["floor"] *= rho_ratio * lam**3
+        if d["thrust_sum_bound"]["rate"] is not None:  # force per time: x rr lam^2.5
+            d["thrust_sum_bound"]["rate"] *= rho_ratio * lam**2.5
+        if d["thrust_sum_bound"]["max"] is not None:
+            d["thrust_sum_bound"]["max"] *= rho_ratio * lam**3
     return ThrustersConfig.model_validate(d)

@@ -161,13 +161,15 @@ def _qp_setup(
     poly_nx: Array,
     poly_ny: Array,
     poly_b: Array,
+    bound: Array,
 ) -> None:
     """Linearisation angles, the constraint right-hand side ``b`` (demand, wedges,
-    polygons) and the rows of ``ct`` that move with the angles, in place.
+    polygons, thrust-sum bound) and the rows of ``ct`` that move with the angles, in place.
 
     ``alpha`` takes the ``measured`` angles (when there are as many) except where a
     thruster is frozen, wrapped to [-pi, pi); ``layout`` = (wedge row, polygon row, rows
-    per reduced polygon or 0).
+    per reduced polygon or 0, thrust-sum row or -1); ``bound`` = (ratio, floor / F0,
+    1 / (L_h F0), 1 / F0) of the thrust-sum bound (see :func:`_fill_thrust_sum`).
     """
     r = alpha.shape[0]
     take = measured.shape[0] == r
@@ -197,6 +199,62 @@ def _qp_setup(
         poly_ny,
         poly_b,
     )
+    if layout[3] >= 0:
+        _fill_thrust_sum(ct, b, layout[3], layout[0], rot_slot, demand, bound, dt, free)
+
+
+@njit(cache=True)
+def _fill_thrust_sum(
+    ct: Array,
+    b: Array,
+    col: int,
+    wedge_col: int,
+    slots: NDArray[np.int64],
+    demand: Array,
+    bound: Array,
+    dt: float,
+    free: bool,
+) -> None:
+    """The thrust-sum bound's row, in place: sum_q u(mid_q) . F_q <= B (nondimensional).
+
+    B = min(ratio T_min + floor, S_prev + R dt, S_max) (the second term only with a rate
+    R >= 0: ``bound[4]``, S_prev = ``bound[5]`` the last call's sum |F_i|; the third only
+    with a cap S_max = ``bound[6]`` >= 0), T_min = max(|(X, Y)|, |N| / L_h) the least total
+    thrust any allocation needs for the demand's horizontal force and yaw moment (a thrust
+    F_i at lever r_i gives |F_i| of force and at most |F_i| L_h of moment, L_h the largest
+    horizontal lever). Inside its wedge of half-width h a thrust is within h of u(mid), so
+    u(mid) . F >= |F| cos h and the row bounds sum |F_i| <= B / cos h: a linear bound on
+    the extended thrust's 1-norm, the internal (opposing) forces included. The wedge's third
+    row holds u(mid); frozen thrusters are left out of the sum. With ``free`` (no rate
+    limit: no wedge to bound |F| by) the row is left inactive (0 >= -1).
+    """
+    if free:
+        for q in range(slots.shape[0]):
+            ct[col, 2 * slots[q]] = 0.0
+            ct[col, 2 * slots[q] + 1] = 0.0
+        b[col] = -1.0
+        return
+    t_min = max(math.hypot(demand[0], demand[1]), abs(demand[5]) * bound[2] / bound[3])
+    for q in range(slots.shape[0]):
+        rx, ry = 2 * slots[q], 2 * slots[q] + 1
+        ct[col, rx] = -ct[wedge_col + 3 * q + 2, rx]
+        ct[col, ry] = -ct[wedge_col + 3 * q + 2, ry]
+    budget = bound[0] * t_min * bound[3] + bound[1]
+    if bound[4] >= 0.0:
+        budget = min(budget, bound[5] + bound[4] * dt)
+    if bound[6] >= 0.0:
+        budget = min(budget, bound[6])
+    b[col] = -budget
+
+
+@njit(cache=True)
+def _note_thrust_sum(bound: Array, out: Array, rot: NDArray[np.int64], f0: float) -> None:
+    """Keep this call's sum |F_i| over the rotatable thrusters (nondimensional) in
+    ``bound[5]``, the S_prev of the next call's rate term (``out`` of ``_qp_finish``)."""
+    acc = 0.0
+    for q in range(rot.shape[0]):
+        acc += abs(out[rot[q]])
+    bound[5] = acc / f0
 
 
 @njit(cache=True)
@@ -289,6 +347,7 @@ if _QPGEN2 is not None:
         positions: Array,
         power_coeff: Array,
         sat_level: Array,
+        bound: Array,
     ) -> tuple[int, int, Array]:
         """One allocation in compiled code: set up, ``qpgen2_`` (quadprog's Goldfarb-Idnani
         routine, on copies of G, a, C and b as ``solve_qp`` makes), unpack, loads.
@@ -328,6 +387,7 @@ if _QPGEN2 is not None:
             poly_nx,
             poly_ny,
             poly_b,
+            bound,
         )
         g_w[:] = g_inv.ravel()
         a_w[:] = a_lin
@@ -369,6 +429,8 @@ if _QPGEN2 is not None:
             demand,
             dof_idx,
         )
+        if layout[3] >= 0 and ierr != 1:
+            _note_thrust_sum(bound, out, rot, f0)
         return ierr, int(iw[q + 1]), out
 
 else:  # QPAllocator then goes through quadprog.solve_qp

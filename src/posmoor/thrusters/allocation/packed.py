@@ -26,7 +26,7 @@ FIELDS = (
     "ct", "b_tmpl", "g_inv", "a_lin", "n_eq", "fw", "iw", "dof_idx", "scales", "frozen",
     "layout", "rot", "rot_slot", "rate_rot", "sector_rot", "nsec_rot", "poly_nx", "poly_ny",
     "poly_b", "f0", "frz", "frz_slot", "frozen_angle", "positions", "power_coeff",
-    "sat_level",
+    "sat_level", "bound",
 )  # fmt: skip
 
 
@@ -41,8 +41,8 @@ class QPDataType(types.StructRef):
 class QPData(structref.StructRefProxy):
     """Constraint matrix and right-hand side, solver work arrays, scales, the rotatable and
     frozen thrusters' indices, rates [rad/s] and sectors, polygon rows, positions [m], power
-    coefficients and saturation levels [N] of one QP layout, in the order of :data:`FIELDS`
-    (see ``kernels._qp_direct`` and ``QPAllocator._layout``)."""
+    coefficients, saturation levels [N] and thrust-sum bound of one QP layout, in the order
+    of :data:`FIELDS` (see ``kernels._qp_direct`` and ``QPAllocator._layout``)."""
 
 
 structref.define_proxy(QPData, QPDataType, list(FIELDS))
@@ -57,7 +57,7 @@ if _qp_direct is not None:
             d.ct, d.b_tmpl, d.g_inv, d.a_lin, d.n_eq, d.fw, d.iw, demand, d.dof_idx, d.scales,
             alpha, measured, d.frozen, d.layout, d.rot, d.rot_slot, d.rate_rot, dt, free,
             d.sector_rot, d.nsec_rot, d.poly_nx, d.poly_ny, d.poly_b, d.f0, d.frz, d.frz_slot,
-            d.frozen_angle, d.positions, d.power_coeff, d.sat_level,
+            d.frozen_angle, d.positions, d.power_coeff, d.sat_level, d.bound,
         )  # fmt: skip
 
     @njit(cache=True)
@@ -112,7 +112,7 @@ if _qp_direct is not None:
             d.ct, d.b_tmpl, d.g_inv, d.a_lin, d.n_eq, d.fw, d.iw, demand, dof_idx, d.scales,
             lin, measured, d.frozen, d.layout, d.rot, d.rot_slot, d.rate_rot, dt, free,
             d.sector_rot, d.nsec_rot, d.poly_nx, d.poly_ny, d.poly_b, d.f0, d.frz, d.frz_slot,
-            d.frozen_angle, d.positions, d.power_coeff, d.sat_level,
+            d.frozen_angle, d.positions, d.power_coeff, d.sat_level, d.bound,
         )  # fmt: skip
         if ierr == 1:
             alpha[:] = lin

@@ -24,6 +24,7 @@ from posmoor.thrusters.allocation.kernels import (
     _NO_ANGLES,
     _QPGEN2,
     _loads,
+    _note_thrust_sum,
     _qp_finish,
     _qp_setup,
 )
@@ -91,9 +92,45 @@ class QPAllocator:
         N, sides of the inscribed polygon; capacity loss at most 1 - cos(pi/N) (1.9 % at 16).
     slack_linear, slack_quadratic : float
         l and q of the nondimensional problem.
+    thrust_sum_ratio : float or None
+        kappa >= 1 of the thrust-sum bound (opt-in; None: no bound), see below. [-]
+    thrust_sum_floor : float
+        B_0 of the thrust-sum bound. [N]
+    thrust_sum_rate : float or None
+        R, the largest rise of the total thrust per second (with the bound; None: no rate
+        term). [N/s]
+    thrust_sum_max : float or None
+        S_max, a cap on the total thrust (with the bound; None: no cap). [N]
+
+    Notes
+    -----
+    **Thrust-sum bound** (``thrust_sum_ratio``). While the azimuths slew inside their
+    rate-limit wedges, the equality ``T_e f + s = tau`` can often be met only by thrusts
+    that largely cancel (internal forces): e.g. 2.8 MN of thrust for a 1 MN demand, whose
+    power the |T|^(3/2) law and the shafts' lag turn into a peak. The bound adds one linear
+    row (Johansen & Fossen 2013, sec. 2.2: limits on the extended thrust as linear
+    constraints)::
+
+        sum_i u(mid_i) . F_i <= kappa T_min(tau) + B_0,
+        T_min = max(|(X, Y)|, |N| / L_h)
+
+    T_min is a lower bound of the total thrust any allocation needs for the demand
+    (L_h the largest horizontal lever), so with kappa >= 1 an aligned bank still meets the
+    demand; inside its wedge of half-width h, u(mid_i) . F_i >= |F_i| cos h, so the row
+    bounds sum |F_i| <= (kappa T_min + B_0) / cos h. With ``thrust_sum_rate`` the budget
+    is also at most S_prev + R dt, S_prev the last call's sum |F_i| (the total thrust rises by
+    at most R per second: the shafts' acceleration power, the rest of a peak, is bounded
+    too; it falls freely). With ``thrust_sum_max`` the budget is also at most S_max: a
+    power cap, since a unit's bollard power c |F|^(3/2) <= (P_u / T_u) |F| below its capacity
+    T_u (P_u its power there), so the thrusters' steady power is at most
+    max_i(P_u / T_u) S_max / cos h however the azimuths stand. When the bound and the demand cannot
+    both hold, the slack takes the part of the demand the budget cannot give (the exact L1
+    penalty keeps s = 0 whenever it can), and the azimuths, left idle or partly used, turn
+    towards the demand over the next calls. It binds only with a rate limit (``dt`` given:
+    free azimuths have no wedge to bound |F| by); frozen thrusters are left out of the sum.
     """
 
-    STATE = ("alpha", "_fail")  # mutable state, for checkpoints
+    STATE = ("alpha", "_fail", "_bound")  # mutable state, for checkpoints
     STATE_REBUILD = "_build"  # derived data rebuilt from STATE
 
     def __init__(
@@ -105,6 +142,10 @@ class QPAllocator:
         n_polygon: int = 16,
         slack_linear: float = 1e4,
         slack_quadratic: float = 1e4,
+        thrust_sum_ratio: float | None = None,
+        thrust_sum_floor: float = 0.0,
+        thrust_sum_rate: float | None = None,
+        thrust_sum_max: float | None = None,
     ) -> None:
         check_layout(thrusters)
         self.thrusters = list(thrusters)
@@ -140,6 +181,50 @@ class QPAllocator:
             for q, (a0, a1) in enumerate(t.forbidden_sectors):
                 self._sector_arr[i, q] = (a0, (a1 - a0) % (2.0 * math.pi))
             self._nsec[i] = len(t.forbidden_sectors)
+        if thrust_sum_ratio is not None and not (
+            math.isfinite(thrust_sum_ratio) and thrust_sum_ratio >= 1.0
+        ):
+            raise ValueError(f"thrust_sum_ratio = {thrust_sum_ratio!r}: must be None or >= 1")
+        if not (math.isfinite(thrust_sum_floor) and thrust_sum_floor >= 0.0):
+            raise ValueError(f"thrust_sum_floor = {thrust_sum_floor!r} N: must be >= 0 N")
+        if thrust_sum_rate is not None and not (
+            thrust_sum_ratio is not None
+            and math.isfinite(thrust_sum_rate)
+            and thrust_sum_rate > 0.0
+        ):
+            raise ValueError(
+                f"thrust_sum_rate = {thrust_sum_rate!r} N/s: must be None or > 0 N/s, and "
+                "needs thrust_sum_ratio"
+            )
+        if thrust_sum_max is not None and not (
+            thrust_sum_ratio is not None and math.isfinite(thrust_sum_max) and thrust_sum_max > 0.0
+        ):
+            raise ValueError(
+                f"thrust_sum_max = {thrust_sum_max!r} N: must be None or > 0 N, and needs "
+                "thrust_sum_ratio"
+            )
+        self.thrust_sum_max = thrust_sum_max
+        self.thrust_sum_rate = thrust_sum_rate
+        self.thrust_sum_ratio = thrust_sum_ratio
+        self.thrust_sum_floor = float(thrust_sum_floor)
+        lever_h = max(float(np.max(np.hypot(self.positions[:, 0], self.positions[:, 1]))), 1.0)
+        # (ratio, floor / F0, 1 / (L_h F0), 1 / F0, R / F0 or -1, S_prev / F0, S_max / F0
+        # or -1): see kernels._fill_thrust_sum; S_prev changes with every call (state)
+        self._bound = (
+            np.zeros(7)
+            if thrust_sum_ratio is None
+            else np.array(
+                [
+                    float(thrust_sum_ratio),
+                    self.thrust_sum_floor / self._f0,
+                    1.0 / (lever_h * self._f0),
+                    1.0 / self._f0,
+                    -1.0 if thrust_sum_rate is None else thrust_sum_rate / self._f0,
+                    0.0,
+                    -1.0 if thrust_sum_max is None else thrust_sum_max / self._f0,
+                ]
+            )
+        )
         self._fail = _FailureBook(r)
         self._direct = _QPGEN2 is not None  # False: through quadprog.solve_qp
         self._build()
@@ -188,7 +273,7 @@ class QPAllocator:
         side and the work arrays, for ``n_pk`` rows per polygon (0: the full static N-gon).
 
         Rows: demand equalities | frozen-line equalities | polygons | frozen bounds |
-        wedges (3 per rotatable) | slack >= 0.
+        wedges (3 per rotatable) | slack >= 0 | thrust-sum bound (when asked for).
         """
         if n_pk in self._layouts:
             return self._layouts[n_pk]
@@ -200,7 +285,8 @@ class QPAllocator:
         n_poly = self.n_polygon
         rows_poly = n_poly if n_pk == 0 else n_pk
         n_eq = m + len(frz)
-        n_col = n_eq + rows_poly * len(rot) + 2 * len(frz) + 3 * len(rot) + 2 * m
+        n_bound = 0 if self.thrust_sum_ratio is None else 1
+        n_col = n_eq + rows_poly * len(rot) + 2 * len(frz) + 3 * len(rot) + 2 * m + n_bound
         c = np.zeros((nv, n_col))
         b = np.zeros(n_col)
         slot = {int(i): j for j, i in enumerate(work)}
@@ -238,6 +324,9 @@ class QPAllocator:
         wedge_col = col
         col += 3 * len(rot)
         c[2 * k :, col : col + 2 * m] = np.eye(2 * m)
+        bound_col = col + 2 * m if n_bound else -1  # filled per call (_fill_thrust_sum)
+        if n_bound:
+            b[bound_col] = -1.0
         r_min = min(nv, n_col)
         # G, a, C, b copies, x, lagr, obj, qpgen2's work (2n + 2q + r(r+5)/2)
         n_fw = nv * nv + nv + n_col * nv + n_col + nv + n_col + 1
@@ -246,7 +335,7 @@ class QPAllocator:
             np.ascontiguousarray(c.T),
             b,
             n_eq,
-            np.array([wedge_col, poly_col, n_pk], dtype=np.int64),
+            np.array([wedge_col, poly_col, n_pk, bound_col], dtype=np.int64),
             np.zeros(n_fw),
             np.zeros(n_col + 3, dtype=np.int32),
             -normals[0].copy(),
@@ -389,6 +478,7 @@ class QPAllocator:
                 poly_nx,
                 poly_ny,
                 self._poly_b,
+                self._bound,
             )
             self.alpha = alpha
             x, _, _, it, lagr, _ = quadprog.solve_qp(
@@ -414,6 +504,8 @@ class QPAllocator:
                 demand,
                 self._dof_idx,
             )
+            if layout[3] >= 0:
+                _note_thrust_sum(self._bound, out, self._rot, self._f0)
         return self._result(out, demand, dt, iters)
 
     def _packed_data(self) -> QPData:
@@ -427,7 +519,7 @@ class QPAllocator:
                 f.frozen, layout, self._rot, self._rot_slot, self._rate_rot,
                 self._sector_rot, self._nsec_rot, poly_nx, poly_ny, self._poly_b, self._f0,
                 self._frz, self._frz_slot, f.frozen_angle, self.positions,
-                self._power_coeff, self._sat_level,
+                self._power_coeff, self._sat_level, self._bound,
             )  # fmt: skip
         return d
 
