@@ -160,8 +160,11 @@ def _replay_one(blocks, make_allocator, demand: np.ndarray, prefilter=None) -> d
     }
 
 
-def replay(path: str, start: float = 0.0, stop: float | None = None) -> None:
-    """Replay a recorded run's demand through each candidate (module docstring)."""
+def replay(
+    path: str, start: float = 0.0, stop: float | None = None, figure: str | None = None
+) -> None:
+    """Replay a recorded run's demand through each candidate (module docstring); ``figure``:
+    a PNG of the plain QP's and the chosen bound's power and total thrust over the run."""
     import xarray as xr
 
     from posmoor.scenario.loader import load_scenario
@@ -218,8 +221,11 @@ def replay(path: str, start: float = 0.0, stop: float | None = None) -> None:
     pos = None if mode is None else mode == 2  # flag value of positioning (CF flag order)
     _replay_one(blocks, qp(thrust_sum_ratio=1.5), demand[:50])  # compile before timing
     base_us = None
+    drawn = {}
     for label, make, pre in candidates:
         r = _replay_one(blocks, make, demand, pre)
+        if label in ("plain QP", CHOSEN):
+            drawn[label] = r
         base_us = r["us_per_call"] if base_us is None else base_us
         p = r["power"] / installed
         res_f = np.hypot(r["residual"][:, 0], r["residual"][:, 1])
@@ -233,6 +239,40 @@ def replay(path: str, start: float = 0.0, stop: float | None = None) -> None:
         if pos is not None and pos.any():
             line += f"  peak in positioning {p[pos].max():.3f}  >0.4: {(p[pos] > 0.4).sum()}"
         print(line)
+    if figure:
+        _replay_figure(t[keep], demand, drawn, installed, mode, figure)
+
+
+#: the candidate the hybrid fuel study uses (studies/hybrid-fuel.yaml)
+CHOSEN = "bound 1.5, cap 1.8 MN, rate 0.3 MN/s"
+
+
+def _replay_figure(t, demand, drawn, installed, mode, path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    t_min = np.maximum(np.hypot(demand[:, 0], demand[:, 1]), 0.0)
+    fig, ax = plt.subplots(3 if mode is not None else 2, 1, figsize=(8, 7), sharex=True)
+    h = t / 3600.0
+    for label, r in drawn.items():
+        ax[0].plot(h, 100.0 * r["power"] / installed, lw=0.5, label=label)
+        ax[1].plot(h, r["thrust_sum"] / 1e6, lw=0.5, label=f"sum |T|, {label}")
+    ax[0].axhline(50.0, c="r", lw=1, label="criterion 50 %")
+    ax[0].set_ylabel("thruster power [% inst.]")
+    ax[0].legend(fontsize=7, loc="upper right")
+    ax[1].plot(h, t_min / 1e6, c="k", lw=0.4, label="|(X, Y)| demanded")
+    ax[1].set_ylabel("thrust [MN]")
+    ax[1].legend(fontsize=7, loc="upper right")
+    if mode is not None:
+        ax[2].step(h, mode, where="post")
+        ax[2].set_yticks(range(3), ["passive", "damping", "positioning"])
+    ax[-1].set_xlabel("time [h]")
+    fig.suptitle("replay of the forced-positioning demand (seed 3, rule at 12 m)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
 
 
 if __name__ == "__main__":
@@ -240,8 +280,9 @@ if __name__ == "__main__":
     ap.add_argument("--replay", help="results NetCDF of a closed-loop run to replay")
     ap.add_argument("--start", type=float, default=0.0, help="replay from this time [s]")
     ap.add_argument("--stop", type=float, default=None, help="replay to this time [s]")
+    ap.add_argument("--figure", default=None, help="replay: PNG of plain QP against the bound")
     args = ap.parse_args()
     if args.replay:
-        replay(args.replay, args.start, args.stop)
+        replay(args.replay, args.start, args.stop, args.figure)
     else:
         main()

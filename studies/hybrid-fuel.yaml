@@ -5,7 +5,7 @@
 # operability study's criterion); thruster power peaks below 50 % of the 32 MW installed.
 # Conventions: NED earth frame; SI units, keys ending _deg in degrees.
 name: hybrid-fuel
-version: 1
+version: 2
 base: thesis-study
 set:
   - duration=10800.0       # [s] 3 hours per case
@@ -21,6 +21,11 @@ product:
       sensors.tension.relative_noise_std: 0.02
       detection: {sample_time: 0.4, line_break_tension: {collapse_ratio: 0.3, confirm_time: 0.4},
                   tension_margins: true, mean_load_time_constant: 600.0, offset: true}
+      # Allocation that bounds internal (opposing) forces while the azimuths slew
+      # (docs/supervision.md, Positioning under stress): total thrust at most 1.5 times the
+      # least the demand needs, rising at most 0.3 MN/s, capped at 1.8 MN (steady power
+      # <= 7.86 W/N x 1.8 MN / cos(0.21 rad) = 45 % of installed, whatever the azimuths).
+      thrusters.thrust_sum_bound: {ratio: 1.5, rate: 3.0e5, max: 1.8e6}
       # The rules for this sea: the mooring carries the mean load (damping once the mean load
       # is felt), thrust for the mean load only near the limit (positioning beyond 15 m, 5 m
       # below the 20 m watch circle) or when a line is lost or overloaded (dp-assist: the

@@ -295,3 +295,52 @@ def test_scenario_field_checked_scaled_and_passed_on() -> None:
     assert (qp.thrust_sum_ratio, qp.thrust_sum_floor) == (1.5, 1e4)
     assert (qp.thrust_sum_rate, qp.thrust_sum_max) == (3e5, 1.8e6)
     assert AllocationBlock(ThrustersConfig(), TH, open_loop=True)._make_allocator()._bound[0] == 0
+
+
+# -- in the loop ------------------------------------------------------------------------------
+BOUND_OV = [
+    "duration=60",
+    "output.interval=1.0",
+    "thrusters.thrust_sum_bound={ratio: 1.5, rate: 1.0e5, max: 1.0e6}",
+]
+
+
+@pytest.fixture(scope="module")
+def bounded_runs():
+    """thesis-study for 60 s with a bound that binds (PID positioning from the start), run
+    with the fused control samples, one block at a time, and without the bound."""
+    import posmoor
+    from posmoor.simulation.engine import Simulation
+
+    out = {}
+    for key, extra in (("fused", BOUND_OV), ("blocks", BOUND_OV), ("plain", BOUND_OV[:2])):
+        sim = Simulation(posmoor.load_scenario("thesis-study", extra))
+        sim.fuse = key != "blocks"
+        out[key] = sim.run().dataset
+    return out
+
+
+def test_in_the_loop_bound_holds_and_fused_path_is_bit_identical(bounded_runs) -> None:
+    """The chain's fused samples (simulation/chain.py) give the same numbers as the blocks
+    one by one with the bound on; the commanded total thrust keeps to the cap and the rate
+    (within cos h), which the plain allocation exceeds in the same run."""
+    from tests.equality import assert_same_results
+
+    fused, blocks, plain = bounded_runs["fused"], bounded_runs["blocks"], bounded_runs["plain"]
+    assert_same_results(fused, blocks)
+    cos_h = math.cos(TH[0].azimuth_rate * 1.0)
+    total = np.abs(fused.thrust_cmd.values).sum(axis=1)
+    assert total.max() <= 1.0e6 / cos_h * (1 + 1e-9)
+    assert np.all(np.diff(total) <= (total[:-1] + 1.0e5) / cos_h - total[:-1] + 1e-6)
+    assert np.abs(plain.thrust_cmd.values).sum(axis=1).max() > 1.2e6
+
+
+def test_resumed_bounded_run_is_the_whole_run(bounded_runs, tmp_path) -> None:
+    """Checkpoint and resume mid-run (the bound's S_prev is allocator state): the resumed
+    record equals the run without a stop."""
+    import posmoor
+    from tests.equality import assert_same_results
+    from tests.stopping import stop_and_resume
+
+    _, res = stop_and_resume(posmoor.load_scenario("thesis-study", BOUND_OV), tmp_path, 25.0)
+    assert_same_results(res.dataset, bounded_runs["fused"])

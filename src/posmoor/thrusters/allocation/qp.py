@@ -108,8 +108,8 @@ class QPAllocator:
     rate-limit wedges, the equality ``T_e f + s = tau`` can often be met only by thrusts
     that largely cancel (internal forces): e.g. 2.8 MN of thrust for a 1 MN demand, whose
     power the |T|^(3/2) law and the shafts' lag turn into a peak. The bound adds one linear
-    row (Johansen & Fossen 2013, sec. 2.2: limits on the extended thrust as linear
-    constraints)::
+    row (in the frame of Johansen & Fossen 2013, "Control allocation - a survey": limits on
+    the extended thrust as linear constraints; docs/references.md)::
 
         sum_i u(mid_i) . F_i <= kappa T_min(tau) + B_0,
         T_min = max(|(X, Y)|, |N| / L_h)
