@@ -160,6 +160,34 @@ def _replay_one(blocks, make_allocator, demand: np.ndarray, prefilter=None) -> d
     }
 
 
+class _ThrustChangePenaltyQP:
+    """A candidate measured here only: the plain QP with a thrust-change term
+    rho sum_i |F_i - F_i,prev|^2 / F0^2 added to its cost (through quadprog's solve_qp:
+    G + 2 rho on the thrust variables, a + 2 rho F_prev / F0), F_prev the last allocation."""
+
+    def __init__(self, thrusters, dofs, rho: float) -> None:
+        from posmoor.thrusters.allocation import QPAllocator
+
+        self.qp = QPAllocator(thrusters, dofs=dofs)
+        self.qp._direct = False
+        self.rho = rho
+        k = len(self.qp._work)
+        g = 1.0 / np.diag(self.qp._g_inv) ** 2
+        g[: 2 * k] += 2.0 * rho
+        self.qp._g_inv = np.diag(1.0 / np.sqrt(g))
+        self.a0 = self.qp._a.copy()
+        self.prev = np.zeros(2 * k)
+
+    def allocate(self, tau, dt=None, alpha_present=None):
+        qp = self.qp
+        qp._a = self.a0.copy()
+        qp._a[: self.prev.size] += 2.0 * self.rho * self.prev
+        res = qp.allocate(tau, dt=dt, alpha_present=alpha_present)
+        f = np.stack([res.thrust * np.cos(res.alpha), res.thrust * np.sin(res.alpha)], axis=1)
+        self.prev = f[qp._work].ravel() / qp._f0
+        return res
+
+
 def replay(
     path: str, start: float = 0.0, stop: float | None = None, figure: str | None = None
 ) -> None:
@@ -211,6 +239,16 @@ def replay(
         ),
         ("cap 1.8 MN alone (ratio 100)", qp(thrust_sum_ratio=100.0, thrust_sum_max=1.8e6), None),
         ("slack takes it: slack_linear 1", qp(slack_linear=1.0), None),
+        (
+            "thrust-change penalty, rho 1",
+            lambda: _ThrustChangePenaltyQP(thrusters, blocks[0].dofs, 1.0),
+            None,
+        ),
+        (
+            "thrust-change penalty, rho 10",
+            lambda: _ThrustChangePenaltyQP(thrusters, blocks[0].dofs, 10.0),
+            None,
+        ),
         ("demand low-pass, 10 s", qp(), low_pass(10.0)),
         ("demand low-pass, 30 s", qp(), low_pass(30.0)),
     ]
