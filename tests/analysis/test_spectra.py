@@ -71,3 +71,23 @@ def test_non_uniform_time_raises():
     t = np.sort(np.random.default_rng(1).uniform(0.0, 100.0, 1000))
     with pytest.raises(ValueError, match="uniformly"):
         response_spectrum(t, np.sin(t))
+
+
+def test_segment_longer_than_the_record_is_the_record_quietly():
+    """nperseg > n (a short study case) is clipped to n without scipy's UserWarning: the
+    spectrum equals the one-segment periodogram, which still integrates to the variance."""
+    import warnings
+
+    amp, w1, n = 0.7, 2.3, 1000
+    t = _t(n)
+    x = amp * np.sin(w1 * t)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # any warning fails the test
+        w_long, s_long = response_spectrum(t, x, nperseg=4 * n)
+    w_n, s_n = response_spectrum(t, x, nperseg=n)
+    np.testing.assert_array_equal(w_long, w_n)
+    np.testing.assert_array_equal(s_long, s_n)
+    # a Hann window over one 100-s segment: the variance within its leakage, a few percent
+    assert spectral_moment(w_n, s_n) == pytest.approx(np.var(x), rel=0.05)
+    with pytest.raises(ValueError, match="nperseg=1"):
+        response_spectrum(t, x, nperseg=1)

@@ -1,6 +1,8 @@
 """The malformed-scenario corpus: every input refused before any work, naming its field, and
 ``scenario check`` refusing exactly what ``run`` refuses (issue 12: one validation path)."""
 
+import contextlib
+
 import pytest
 import yaml
 from typer.testing import CliRunner
@@ -20,6 +22,25 @@ def _ids(case):
     return case[0]
 
 
+#: cases that warn on their way to the refusal, with what the warning must say
+WARNS = {"waves-band-outside-db": "lie outside the database band"}
+
+
+def _expected_warning(case, times: int = 1):
+    """pytest.warns for a case that warns before it is refused (and checks how many times),
+    else nothing: the warning is part of what the case asserts, not noise."""
+    if case[0] not in WARNS:
+        return contextlib.nullcontext()
+
+    @contextlib.contextmanager
+    def ctx():
+        with pytest.warns(UserWarning, match=WARNS[case[0]]) as rec:
+            yield
+        assert sum(WARNS[case[0]] in str(w.message) for w in rec) == times
+
+    return ctx()
+
+
 def test_corpus_is_large_and_the_base_is_valid(tmp_path):
     assert len(ALL) >= 130
     assert len({c[0] for c in ALL}) == len(ALL)
@@ -33,7 +54,7 @@ def test_corpus_is_large_and_the_base_is_valid(tmp_path):
 def test_refused_naming_the_field(tmp_path, case):
     _, _, cls, needle = case
     f = write_case(tmp_path, case)
-    with pytest.raises(PosmoorError) as info:
+    with _expected_warning(case), pytest.raises(PosmoorError) as info:
         prepare(load_scenario(f))
     err = info.value
     assert type(err) is cls, (type(err), str(err))
@@ -54,8 +75,9 @@ def _boom(self, *a, **k):
 def test_check_and_run_agree(tmp_path, monkeypatch, case):
     monkeypatch.setattr(Simulation, "run", _boom)
     f = write_case(tmp_path, case)
-    rc = runner.invoke(app, ["scenario", "check", f])
-    rr = runner.invoke(app, ["run", f, "-o", str(tmp_path / "out")])
+    with _expected_warning(case, times=2):  # once by each path
+        rc = runner.invoke(app, ["scenario", "check", f])
+        rr = runner.invoke(app, ["run", f, "-o", str(tmp_path / "out")])
     assert rc.exit_code == rr.exit_code == 2, (rc.output, rr.output)
     assert rc.output == rr.output
     assert rc.output.startswith("error:") and "Traceback" not in rc.output

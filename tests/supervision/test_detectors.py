@@ -156,6 +156,30 @@ def test_residual_detector_detects_every_line_within_60_s_and_isolates_it(spread
     assert np.median(detect) < np.median(det.expected_delay) + 2.0 * 20.0
 
 
+def test_residual_detector_isolates_a_second_break_with_the_first_line_out_of_its_model(spread):
+    """After line 1 is isolated, the model's load of it is zero (its signature d_1 = 0, so
+    q_1 = 0): the GLR ranking leaves it out without dividing by zero (no RuntimeWarning), and
+    a later break of line 5 is detected and isolated on the remaining lines."""
+    import warnings
+
+    cfg = ResidualLineBreakConfig(noise_std=[3.0e5, 3.0e5, 3.0e7])
+    rng = np.random.default_rng(5)
+    ts, n, t1, t2 = cfg.sample_time, 1500, 600.0, 1800.0
+    b = _bias_record(rng, spread, 0, n, ts, t1, cfg.noise_std)
+    t = np.arange(n) * ts
+    b -= np.clip(1.0 - np.exp(-(t - t2) / 20.0), 0.0, None)[:, None] * spread[4]
+    det = ResidualLineBreakDetector(cfg, spread)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # a 0/0 in the ranking would raise here
+        for k in range(n):
+            forces = np.where(det.broken[:, None], 0.0, spread)  # the model without line 1
+            det.step(t[k], b[k], forces)
+    assert [e.kind for e in det.events] == ["detection", "alarm", "detection", "alarm"]
+    assert det.events[1].component == "line 1" and t1 < det.events[0].time < t1 + 60.0
+    assert det.events[3].component != "line 1" and t2 < det.events[2].time < t2 + 60.0
+    assert det.broken[0] and det.broken.sum() == 2
+
+
 # -- thrusters -------------------------------------------------------------------------------
 
 

@@ -33,7 +33,8 @@ def response_spectrum(
         Samples per Welch segment (Hann window, 50 % overlap). The default, ``n // 8`` but at
         least 256 samples and at most n, averages about 15 segments; the frequency
         resolution is ``2 pi / (nperseg dt)`` [rad/s], so slow-drift responses need long
-        segments and hence long records.
+        segments and hence long records. A value above n is taken as n (one segment: the
+        record).
 
     Returns
     -------
@@ -56,7 +57,11 @@ def response_spectrum(
     if not np.allclose(np.diff(t), dt, rtol=1e-6, atol=0.0):
         raise ValueError("response_spectrum needs uniformly sampled t; resample first")
     if nperseg is None:
-        nperseg = min(x.size, max(256, x.size // 8))
+        nperseg = max(256, x.size // 8)
+    elif int(nperseg) < 2:
+        raise ValueError(f"response_spectrum: nperseg={nperseg!r}; it must be an integer >= 2")
+    # a segment longer than the record is the record (what scipy does, with a warning)
+    nperseg = min(int(nperseg), x.size)
     f, s_f = welch(
         x, fs=1.0 / dt, window="hann", nperseg=nperseg, detrend="constant", scaling="density"
     )

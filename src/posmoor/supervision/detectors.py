@@ -276,7 +276,11 @@ class ResidualLineBreakDetector:
             self._m += 1
             q = np.einsum("ij,jk,ik->i", d, self.w, d)
             proj = d @ (self.w @ self._sum)
-            lam = np.where(self.broken | (proj <= 0.0), 0.0, proj**2 / (2.0 * self._m * q))
+            # only the candidates' ratios: a line marked broken has no load in the model
+            # (d_i = 0, q_i = 0), and np.where would divide by it all the same
+            cand = ~self.broken & (proj > 0.0) & (q > 0.0)
+            lam = np.zeros(self.n)
+            lam[cand] = proj[cand] ** 2 / (2.0 * self._m * q[cand])
             order = np.argsort(lam)[::-1]
             i = int(order[0])
             j = int(order[1]) if self.n > 1 else i
