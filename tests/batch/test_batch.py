@@ -272,5 +272,37 @@ def test_cli_operability_runs_the_plan_and_writes_its_report(tmp_path):
     op = rep["modes"]["passive"]["operability"]
     assert 0.0 <= op <= 1.0
     assert (store / "operability" / "operability_polar.png").exists()
+    # a passive rig has no power plant in the model: no fuel, and no hotel part of it
+    assert rep["modes"]["passive"]["fuel_tonnes_per_year"] == 0.0
+    assert rep["modes"]["passive"]["hotel_fuel_tonnes_per_year"] == 0.0
+    assert (store / "operability" / "annual_fuel.png").exists()
     r = CliRunner().invoke(app, ["operability", "quick", "--store", str(tmp_path / "q")])
     assert r.exit_code == 2 and "no operability section" in r.output
+
+
+def test_layout_diagnostics_are_issued_once_per_layout_not_per_case(tmp_path):
+    """The thesis layout's diagnostics (taut lines, anchor uplift) come once for the batch,
+    not once per case: 3 cases on that layout, each message issued once."""
+    import warnings
+
+    from posmoor.mooring.layouts import load_layout
+    from posmoor.mooring.system import MooringWarning
+
+    with warnings.catch_warnings(record=True) as ref:
+        warnings.simplefilter("always")
+        load_layout("thesis", fairlead_z=0.0)
+    expected = sorted(str(w.message) for w in ref if issubclass(w.category, MooringWarning))
+    assert expected  # the layout has findings to report
+    plan = {
+        "name": "thesis-layout",
+        "version": 1,
+        "base": "default",
+        "set": ["duration=2", "mooring.layout=thesis", "mooring.fairlead_z=0.0"],
+        "product": {"seed": [1, 2, 3]},
+    }
+    with warnings.catch_warnings(record=True) as got:
+        warnings.simplefilter("always")  # a repeat would show, whatever the registry holds
+        rep = batch.run(plan, tmp_path / "s", serial=True, progress=False)
+    assert len(rep.computed) == 3 and not rep.failed
+    msgs = sorted(str(w.message) for w in got if issubclass(w.category, MooringWarning))
+    assert msgs == expected

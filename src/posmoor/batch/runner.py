@@ -10,6 +10,7 @@ from __future__ import annotations
 import os
 import time
 import traceback
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -19,25 +20,36 @@ from posmoor.batch.plan import BatchError, ExpandedPlan, expand, load_plan
 from posmoor.batch.store import Store
 
 
-def run_case(scenario: Any, timeseries: bool = False, transient: float = 0.0) -> dict[str, Any]:
+def run_case(
+    scenario: Any,
+    timeseries: bool = False,
+    transient: float = 0.0,
+    layout_warnings: bool = True,
+) -> dict[str, Any]:
     """Simulate one case (on a worker) and return its record, or its error as text.
 
     ``scenario`` is the case's validated scenario (pickled to the worker as it is: the plan
     was validated once, up front, by :func:`posmoor.batch.plan.expand`) or its JSON text
     (validated here). Never raises for a failing case: the error (type, message, last frames)
-    comes back as data so that one bad case does not stop the batch.
+    comes back as data so that one bad case does not stop the batch. ``layout_warnings=False``
+    silences the mooring layout's diagnostics (:class:`posmoor.mooring.system.MooringWarning`)
+    in the case: :func:`run` issues them once per layout before the cases start.
     """
     import json
 
     t0 = time.perf_counter()
     try:
+        from posmoor.mooring.system import MooringWarning
         from posmoor.simulation.engine import simulate
 
         if isinstance(scenario, str):
             from posmoor.scenario.loader import scenario_from_dict
 
             scenario = scenario_from_dict(json.loads(scenario), "case")
-        res = simulate(scenario)
+        with warnings.catch_warnings():
+            if not layout_warnings:
+                warnings.simplefilter("ignore", MooringWarning)
+            res = simulate(scenario)
         rec = case_record(res, transient)
         out: dict[str, Any] = {"record": rec, "wall": time.perf_counter() - t0}
         if timeseries:
@@ -239,6 +251,8 @@ def run(
     ts = bool(ex.plan.store_timeseries)
     tr = float(ex.plan.transient)
 
+    _layout_diagnostics([c.scenario for c in todo.values()])
+
     def _finish(h: str, out: dict) -> None:
         rep.case_wall_s += float(out.get("wall", 0.0))
         rep.case_walls.append(float(out.get("wall", 0.0)))
@@ -255,7 +269,7 @@ def run(
             for h, c in todo.items():
                 bar.submitted += 1
                 bar.update()
-                out = run_case(c.scenario, ts, tr)
+                out = run_case(c.scenario, ts, tr, False)
                 _finish(h, out)
                 bar.done, bar.failed = len(rep.computed), len(rep.failed)
                 bar.update()
@@ -271,7 +285,7 @@ def run(
             bar = _Progress(progress, len(todo), nw, ex.plan.name)
             futs = {}
             for h, c in todo.items():
-                f = client.submit(run_case, c.scenario, ts, tr, key=f"case-{h}", pure=False)
+                f = client.submit(run_case, c.scenario, ts, tr, False, key=f"case-{h}", pure=False)
                 futs[f] = h
             bar.submitted = len(futs)
             bar.update()
@@ -295,6 +309,33 @@ def run(
     rep.skipped += dup
     rep.wall_s = time.perf_counter() - t0
     return rep
+
+
+def _layout_diagnostics(scenarios: list[Any]) -> None:
+    """Issue each distinct mooring layout's diagnostics once, here, before the cases run.
+
+    A case would issue them again in every case (every case builds its plant, and the
+    libraries' own ``warnings.catch_warnings`` blocks reset Python's once-per-location
+    registry), so the cases run with them silenced (:func:`run_case`). A layout that fails to
+    load is left to its cases, which record the error.
+    """
+    from posmoor.mooring.layouts import load_layout
+
+    seen: set[tuple] = set()
+    for sc in scenarios:
+        moor = getattr(sc, "mooring", None)
+        layout = getattr(moor, "layout", None)
+        if layout is None or getattr(sc, "scale", 1.0) != 1.0:
+            continue
+        key = (str(layout), moor.fairlead_z)
+        if key in seen:
+            continue
+        seen.add(key)
+        over = {} if moor.fairlead_z is None else {"fairlead_z": moor.fairlead_z}
+        try:
+            load_layout(layout, **over)
+        except Exception:  # noqa: BLE001, S110 - the cases report a layout that fails
+            pass
 
 
 def _loaded(plan: Any) -> tuple:
