@@ -67,7 +67,9 @@ if args.no_run:
 else:
     rep = batch.run("operability-north-sea", args.store, workers=args.workers, progress=True)
 ds = batch.open(args.store, plan.name)
-res = evaluate(ds, plan.operability, case_duration=1200.0)
+# the fuel's hotel-load part per mode (no power plant in the passive cases: no fuel at all)
+hotel = batch.hotel_fuel_per_day(plan)
+res = evaluate(ds, plan.operability, case_duration=1200.0, hotel_fuel_tonnes_per_day=hotel)
 files = plot(res, out)
 summ = res.summary()
 summ["site_numbers"] = site_numbers

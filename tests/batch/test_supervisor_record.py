@@ -125,3 +125,60 @@ def test_only_supervisor_cases_get_new_hashes_and_open_and_operability_give_the_
     assert np.isnan(d.supervisor_hours_per_year.sel(mode="pm")).all()
     summ = op.summary()["modes"]["supervisor"]
     assert set(summ["supervisor_modes"]) == set(rec.supervisor_mode.values)
+
+
+def test_the_hotel_load_is_its_own_part_of_the_annual_fuel_and_of_each_mode(sup_case, tmp_path):
+    """The hotel load's part of the fuel (issue 14's figure): in the supervisor's passive mode
+    the thrusters are idle, so its recorded fuel rate there is the hotel load alone, which
+    :func:`posmoor.batch.hotel_fuel_per_day` computes from the power plant; a mode with no
+    thrusters counts none. The hotel parts add up, and the plots split the bars by them."""
+    from posmoor.analysis.operability import plot
+    from posmoor.batch.store import Store
+
+    ex, res, rec = sup_case
+    rates = batch.hotel_fuel_per_day(ex)
+    assert set(rates) == {"pm", "supervisor"} and rates["pm"] == rates["supervisor"] > 0.0
+    frac = dict(zip(rec.supervisor_mode.values, rec.mode_time_fraction.values, strict=True))
+    by = dict(zip(rec.supervisor_mode.values, rec.fuel_tonnes_per_day_by_mode.values, strict=True))
+    assert frac["passive"] > 0.0  # the premise: some of the record in passive mode
+    assert by["passive"] / frac["passive"] == pytest.approx(rates["supervisor"], rel=1e-9)
+    assert batch.hotel_fuel_per_day(dict(_plan(), product={**_plan()["product"], "mode": [
+        {"label": "passive", "control": None, "thrusters": None, "sensors": None,
+         "observer": None}]}))["passive"] == 0.0  # fmt: skip
+    st = Store(tmp_path / "s")
+    st.register(ex)
+    pm, sup = ex.cases
+    st.write_case(sup.hash, rec)
+    st.write_case(
+        pm.hash,
+        rec.drop_vars(
+            ["mode_time_fraction", "mode_time", "mode_switches", "fuel_tonnes_per_day_by_mode"]
+        ).drop_dims("supervisor_mode"),
+    )
+    ds = batch.open(tmp_path / "s")
+    with pytest.raises(ValueError, match=r"no rate for the plan's modes \['supervisor'\]"):
+        evaluate(ds, ex.plan.operability, DURATION - TRANSIENT, {"pm": rates["pm"]})
+    op = evaluate(ds, ex.plan.operability, DURATION - TRANSIENT, rates)
+    d = op.dataset
+    for m in ("pm", "supervisor"):  # the plant carries the hotel load all year
+        assert float(d.hotel_fuel_tonnes_per_year.sel(mode=m)) == pytest.approx(
+            365.25 * rates[m], rel=1e-9
+        )
+    hot = d.supervisor_hotel_fuel_tonnes_per_year.sel(mode="supervisor")
+    hours = d.supervisor_hours_per_year.sel(mode="supervisor")
+    np.testing.assert_allclose(hot.values, rates["supervisor"] * hours.values / 24.0, rtol=1e-12)
+    assert float(hot.sum()) == pytest.approx(
+        float(d.hotel_fuel_tonnes_per_year.sel(mode="supervisor"))
+    )
+    # in every mode the thrusters burn on top of the hotel load, never less than it
+    fuel = d.supervisor_fuel_tonnes_per_year.sel(mode="supervisor")
+    assert (fuel.values >= hot.values * (1 - 1e-9)).all()
+    summ = op.summary()["modes"]["supervisor"]
+    assert summ["supervisor_modes"]["passive"]["hotel_fuel_tonnes_per_year"] == pytest.approx(
+        summ["supervisor_modes"]["passive"]["fuel_tonnes_per_year"], rel=1e-9
+    )
+    files = plot(op, tmp_path / "p")
+    names = {f.name for f in files}
+    assert {"annual_fuel.png", "supervisor_fuel_by_mode.png"} <= names
+    for f in files:
+        assert f.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

@@ -136,6 +136,11 @@ class Operability:
                     )
                 },
                 "fuel_tonnes_per_year": float(d["fuel_tonnes_per_year"]),
+                **(
+                    {"hotel_fuel_tonnes_per_year": float(d["hotel_fuel_tonnes_per_year"])}
+                    if "hotel_fuel_tonnes_per_year" in d
+                    else {}
+                ),
                 "cells": int(d["passed"].size),
                 "judged_cells": int(d["judged"].sum()) if "judged" in d else int(d["passed"].size),
                 "screened_cells": int(d["screened"].sum()) if "screened" in d else 0,
@@ -155,6 +160,17 @@ class Operability:
                         ),
                         "fuel_tonnes_per_year": float(
                             d["supervisor_fuel_tonnes_per_year"].sel(supervisor_mode=q)
+                        ),
+                        **(
+                            {
+                                "hotel_fuel_tonnes_per_year": float(
+                                    d["supervisor_hotel_fuel_tonnes_per_year"].sel(
+                                        supervisor_mode=q
+                                    )
+                                )
+                            }
+                            if "supervisor_hotel_fuel_tonnes_per_year" in d
+                            else {}
                         ),
                     }
                     for q in ds["supervisor_mode"].values
@@ -209,7 +225,12 @@ def _screened_estimates(
 _MOM_KEYS = ("mean", "var", "m2")
 
 
-def evaluate(ds: xr.Dataset, config: OperabilityConfig | dict, case_duration: float) -> Operability:
+def evaluate(
+    ds: xr.Dataset,
+    config: OperabilityConfig | dict,
+    case_duration: float,
+    hotel_fuel_tonnes_per_day: dict[str, float] | None = None,
+) -> Operability:
     """Pass/fail per sea state, heading and mode; limiting Hs; operability; windows; fuel.
 
     Parameters
@@ -219,6 +240,13 @@ def evaluate(ds: xr.Dataset, config: OperabilityConfig | dict, case_duration: fl
     config : OperabilityConfig or dict
     case_duration : float
         Simulated duration of each case [s] (after any transient the record includes).
+    hotel_fuel_tonnes_per_day : dict, optional
+        Per plan mode, the fuel rate of its power plant with the hotel load alone (no thrust)
+        [t/day], 0 for a mode with no power plant in the loop
+        (:func:`posmoor.batch.hotel_fuel_per_day`). With it the result splits each mode's
+        annual fuel into the hotel load's part (``hotel_fuel_tonnes_per_year``, and per
+        supervisor mode) and the thrusters' extra fuel above it: the records' fuel counts
+        the hotel load wherever a power plant is modelled, and none where there is none.
     """
     from posmoor.metocean import get_site, site_from_parameters, synthetic_series
     from posmoor.metocean.series import read_hindcast_csv, window_probability
@@ -344,6 +372,18 @@ def evaluate(ds: xr.Dataset, config: OperabilityConfig | dict, case_duration: fl
         return yr
 
     fuel_year = 365.25 * annual(fuel)
+    hotel_rate = None
+    if hotel_fuel_tonnes_per_day is not None:
+        missing = [m for m in modes if m not in hotel_fuel_tonnes_per_day]
+        if missing:
+            raise ValueError(
+                f"hotel_fuel_tonnes_per_day: no rate for the plan's modes {missing}; give one "
+                "per mode (0 for a mode with no power plant)"
+            )
+        hotel_rate = np.array([float(hotel_fuel_tonnes_per_day[m]) for m in modes])
+        # the hotel load alone over the year, on the same weights as the fuel (cells run)
+        ran = np.where(np.isfinite(fuel), 1.0, np.nan)
+        hotel_year = 365.25 * annual(hotel_rate[None, None, :, None] * ran)
     # the supervisor's modes (posmoor.batch.extract._mode_record): a mode of the plan whose
     # cases recorded them gets its year's hours and fuel per supervisor mode
     sup_vars = {}
@@ -367,7 +407,14 @@ def evaluate(ds: xr.Dataset, config: OperabilityConfig | dict, case_duration: fl
             rec_h = float(case_duration) / 3600.0
             sw_h = np.array([np.nanmean(sw[:, :, k]) / rec_h for k in range(nm)])
         sw_h[~has_mode] = np.nan
-        sup_vars = {
+        sup_vars = {}
+        if hotel_rate is not None:  # the plant's hotel fuel for the hours in each mode
+            sup_vars["supervisor_hotel_fuel_tonnes_per_year"] = (
+                ("mode", "supervisor_mode"),
+                hotel_rate[:, None] * hours / 24.0,
+                {"units": "t", "long_name": "hotel load's fuel a year in each supervisor mode"},
+            )
+        sup_vars |= {
             "supervisor_hours_per_year": (
                 ("mode", "supervisor_mode"),
                 hours,
@@ -442,6 +489,17 @@ def evaluate(ds: xr.Dataset, config: OperabilityConfig | dict, case_duration: fl
             "series_operability": (("mode",), ser_op, {"units": "1"}),
             "window_probability": (("mode", "window"), winp, {"units": "1"}),
             "fuel_tonnes_per_year": (("mode",), fuel_year, {"units": "t"}),
+            **(
+                {
+                    "hotel_fuel_tonnes_per_year": (
+                        ("mode",),
+                        hotel_year,
+                        {"units": "t", "long_name": "fuel a year of the hotel load alone"},
+                    )
+                }
+                if hotel_rate is not None
+                else {}
+            ),
             **sup_vars,
         },
         coords={
@@ -564,38 +622,153 @@ def plot(result: Operability, outdir: str | Path) -> list[Path]:
     files.append(outdir / "limiting_hs.png")
     fig.savefig(files[-1], dpi=110, bbox_inches="tight")
     plt.close(fig)
-    # annual fuel per mode
-    fig, a = plt.subplots(figsize=(5.5, 3.8))
-    total = ds["fuel_tonnes_per_year"].values
-    split = np.zeros(len(modes), dtype=bool)  # modes whose bar is stacked by supervisor mode
-    if "supervisor_fuel_tonnes_per_year" in ds:
-        fb = ds["supervisor_fuel_tonnes_per_year"]
-        split = np.array([np.isfinite(fb.sel(mode=m).values).all() for m in modes])
-    x = np.arange(len(modes))
-    a.bar(x[~split], total[~split], width=0.6, color="tab:orange", label="fuel")
-    if split.any():  # the supervisor's fuel split by its modes, stacked to its total
-        colours = plt.get_cmap("viridis")(np.linspace(0.1, 0.9, fb.sizes["supervisor_mode"]))
-        for k, m in enumerate(modes):
-            if not split[k]:
-                continue
-            row = fb.sel(mode=m).values
-            bottom = 0.0
-            for q, v in enumerate(row):
-                if v <= 0.0:
-                    continue
-                name = str(fb.supervisor_mode.values[q])
-                a.bar(k, v, bottom=bottom, width=0.6, color=colours[q], label=f"in {name}")
-                bottom += v
-        h, lab = a.get_legend_handles_labels()
-        keep = dict(zip(lab, h, strict=True))  # one legend entry per label
-        a.legend(keep.values(), keep.keys(), fontsize=7)
-    a.set_xticks(x, modes)
-    a.set_xlim(-0.75, len(modes) - 0.25)
-    a.set_ylabel("fuel [t/year] (thrusters + hotel when on)")
-    files.append(outdir / "annual_fuel.png")
-    fig.savefig(files[-1], dpi=110, bbox_inches="tight")
-    plt.close(fig)
+    # annual fuel per mode, and the supervisor's by its modes
+    summ = result.summary()
+    files.append(plot_fuel(summ, outdir / "annual_fuel.png"))
+    sup = [m for m, d in summ["modes"].items() if "supervisor_modes" in d]
+    if len(sup) == 1:
+        files.append(plot_supervisor_fuel(summ, outdir / "supervisor_fuel_by_mode.png"))
     return files
+
+
+#: colour and hatch of the hotel load's part of a fuel bar
+_HOTEL_STYLE = {"color": "0.85", "hatch": "//", "edgecolor": "0.45", "linewidth": 0.5}
+
+
+def _fuel_parts(entry: dict) -> tuple[float, float | None]:
+    """(fuel a year, its hotel load's part or None if not split) of a summary entry [t]."""
+    total = float(entry["fuel_tonnes_per_year"])
+    hotel = entry.get("hotel_fuel_tonnes_per_year")
+    return total, None if hotel is None else float(hotel)
+
+
+def plot_fuel(summary: dict, path: str | Path) -> Path:
+    """Annual fuel per mode of :meth:`Operability.summary`, hotel load and thrusters apart.
+
+    Each bar is the fuel a year [t] the mode's records count. With the hotel load's part in
+    the summary (``evaluate(..., hotel_fuel_tonnes_per_day=...)``) the bar is split into the
+    hotel load alone (hatched: what the generators burn with no thrust) and the thrusters'
+    extra fuel above it, the supervisor's by the supervisor mode it was burnt in; a mode
+    with no power plant in its loop (passive mooring) counts no fuel at all, and says so.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    path = Path(path)
+    modes = list(summary["modes"])
+    fig, a = plt.subplots(figsize=(6.0, 4.0))
+    split = all("hotel_fuel_tonnes_per_year" in d for d in summary["modes"].values())
+    sup_names: list[str] = []
+    for d in summary["modes"].values():
+        for q in d.get("supervisor_modes", {}):
+            if q not in sup_names:
+                sup_names.append(q)
+    colours = dict(
+        zip(
+            sup_names, plt.get_cmap("viridis")(np.linspace(0.15, 0.85, len(sup_names))), strict=True
+        )
+    )
+    top = 0.0
+    for k, m in enumerate(modes):
+        d = summary["modes"][m]
+        total, hotel = _fuel_parts(d)
+        top = max(top, total)
+        bottom = 0.0
+        if split and hotel is not None and hotel > 0.0:
+            a.bar(k, hotel, width=0.6, label="hotel load alone (no thrust)", **_HOTEL_STYLE)
+            bottom = hotel
+        sm = d.get("supervisor_modes")
+        if sm and split and all("hotel_fuel_tonnes_per_year" in v for v in sm.values()):
+            for q, v in sm.items():  # the thrusters' extra fuel in each supervisor mode
+                extra = float(v["fuel_tonnes_per_year"]) - float(v["hotel_fuel_tonnes_per_year"])
+                if extra <= 1e-3 * total:  # none to see: no thrust in that mode (passive)
+                    continue
+                a.bar(
+                    k, extra, bottom=bottom, width=0.6, color=colours[q], label=f"thrusters, in {q}"
+                )
+                bottom += extra
+        elif sm and not split:
+            for q, v in sm.items():
+                f = float(v["fuel_tonnes_per_year"])
+                if f <= 0.0:
+                    continue
+                a.bar(k, f, bottom=bottom, width=0.6, color=colours[q], label=f"in {q}")
+                bottom += f
+        elif total - bottom > 0.0:
+            lab = "thrusters" if split else "fuel"
+            a.bar(k, total - bottom, bottom=bottom, width=0.6, color="tab:orange", label=lab)
+        note = f"{total:,.0f} t".replace(",", "\u2009")
+        if total <= 0.0:
+            note = "0 t: no power plant\nin the model (hotel\nload not counted)"
+        a.annotate(note, (k, total), xytext=(0, 3), textcoords="offset points",
+                   ha="center", va="bottom", fontsize=7)  # fmt: skip
+    h, lab = a.get_legend_handles_labels()
+    keep = dict(zip(lab, h, strict=True))  # one legend entry per label
+    if keep:
+        a.legend(keep.values(), keep.keys(), fontsize=7, loc="upper left")
+    a.set_xticks(np.arange(len(modes)), modes)
+    a.set_xlim(-0.75, len(modes) - 0.25)
+    a.set_ylim(0.0, 1.3 * top if top > 0 else 1.0)
+    a.set_ylabel("fuel burnt a year [t]")
+    title = (
+        "Annual fuel: hotel load (hatched) and the thrusters' extra"
+        if split
+        else ("Annual fuel of the records (thrusters and hotel load where a plant is modelled)")
+    )
+    a.set_title(title, fontsize=9)
+    fig.savefig(path, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    return path
+
+
+def plot_supervisor_fuel(summary: dict, path: str | Path) -> Path:
+    """The supervisor's year by its modes: hours in each and the fuel burnt there [t].
+
+    One bar per supervisor mode the year spends time in, split (when the summary has it)
+    into the hotel load alone (hatched) and the thrusters' extra fuel; each labelled with
+    its hours a year.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    path = Path(path)
+    ((name, d),) = [(m, v) for m, v in summary["modes"].items() if "supervisor_modes" in v]
+    sm = {q: v for q, v in d["supervisor_modes"].items() if v["hours_per_year"] > 0.5}
+    fig, a = plt.subplots(figsize=(6.0, 4.0))
+    x = np.arange(len(sm))
+    split = all("hotel_fuel_tonnes_per_year" in v for v in sm.values())
+    top = 0.0
+    for k, v in enumerate(sm.values()):
+        total = float(v["fuel_tonnes_per_year"])
+        top = max(top, total)
+        if split:
+            hotel = float(v["hotel_fuel_tonnes_per_year"])
+            a.bar(k, hotel, width=0.6, label="hotel load alone (no thrust)", **_HOTEL_STYLE)
+            a.bar(k, total - hotel, bottom=hotel, width=0.6, color="tab:orange",
+                  label="thrusters' extra fuel")  # fmt: skip
+        else:
+            a.bar(k, total, width=0.6, color="tab:orange", label="fuel")
+        a.annotate(f"{total:,.0f} t\n{v['hours_per_year']:,.0f} h/year".replace(",", "\u2009"),
+                   (k, total), xytext=(0, 3), textcoords="offset points", ha="center",
+                   va="bottom", fontsize=7)  # fmt: skip
+    h, lab = a.get_legend_handles_labels()
+    keep = dict(zip(lab, h, strict=True))
+    a.legend(keep.values(), keep.keys(), fontsize=7, loc="upper right")
+    a.set_xticks(x, [f"in {q}" for q in sm])
+    a.set_xlim(-0.75, len(sm) - 0.25)
+    a.set_ylim(0.0, 1.3 * top if top > 0 else 1.0)
+    a.set_ylabel("fuel burnt a year [t]")
+    sw = d.get("supervisor_switches_per_hour")
+    tail = f", {sw:.2f} switches/h" if sw is not None and np.isfinite(sw) else ""
+    fuel = f"{float(d['fuel_tonnes_per_year']):,.0f}".replace(",", "\u2009")
+    a.set_title(f"{name}: {fuel} t a year by its mode{tail}", fontsize=9)
+    fig.savefig(path, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    return path
 
 
 def site_plan(

@@ -17,7 +17,7 @@ from posmoor.batch.plan import (
     expand,
     load_plan,
 )
-from posmoor.batch.results import open_store
+from posmoor.batch.results import hotel_fuel_per_day, open_store
 from posmoor.batch.runner import BatchReport, run
 from posmoor.batch.screen import screen_plan, screen_scenario
 
@@ -30,6 +30,7 @@ __all__ = [
     "builtin_names",
     "builtin_text",
     "expand",
+    "hotel_fuel_per_day",
     "load_plan",
     "open",
     "open_store",

@@ -162,3 +162,49 @@ def open_store(store: str | os.PathLike, plan: str | None = None) -> xr.Dataset:
         }
     )
     return ds
+
+
+def hotel_fuel_per_day(plan: Any, axis: str = "mode") -> dict[str, float]:
+    """Fuel rate of the hotel load alone (no thrust) in each value of a plan's mode axis.
+
+    The batch records' fuel (:func:`posmoor.batch.extract.case_record`) counts the power
+    plant's hotel load wherever the case has thrusters in its loop, and no fuel at all where
+    it has none; this gives the part of it that is the hotel load:
+    :func:`posmoor.thrusters.power.fuel_rate` of the case's ``thrusters.power_plant`` with
+    the hotel load only, as :func:`posmoor.thrusters.blocks.fuel_summary` computes it at
+    zero thrust. For :func:`posmoor.analysis.operability.evaluate`.
+
+    Parameters
+    ----------
+    plan : str, Path, dict, Plan or ExpandedPlan
+        The plan (as :func:`posmoor.batch.run` takes it).
+    axis : str
+        The plan's axis of the control modes.
+
+    Returns
+    -------
+    dict
+        Mode label (the coordinate of :func:`open_store`) -> [t/day], 0 for a mode with no
+        thrusters in the loop.
+    """
+    from posmoor.batch.plan import ExpandedPlan, expand, load_plan
+    from posmoor.thrusters.power import fuel_rate
+
+    ex = plan if isinstance(plan, ExpandedPlan) else expand(*load_plan(plan))
+    if axis not in ex.axes:
+        raise BatchError([f"axis '{axis}' is not an axis of plan '{ex.plan.name}'"])
+    k = list(ex.axes).index(axis)
+    labels = [str(x) for x in _axis_coords(axis, ex.axes[axis])[axis][1]]
+    out: dict[str, float] = {}
+    for c in ex.cases:
+        lab = labels[c.index[k]]
+        if lab in out:
+            continue
+        th = getattr(c.scenario, "thrusters", None)
+        if th is None or not th.enabled:
+            out[lab] = 0.0
+            continue
+        pp = th.power_plant
+        fr = fuel_rate(pp.hotel_load * pp.efficiency, pp.generators, pp.rating, pp.efficiency)
+        out[lab] = float(np.asarray(fr.tonnes_per_day))
+    return out

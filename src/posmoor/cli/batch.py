@@ -254,7 +254,7 @@ def operability(
     operability.json and the plots.
     """
     from posmoor.analysis.operability import evaluate, plot
-    from posmoor.batch import BatchError, load_plan, open_store
+    from posmoor.batch import BatchError, hotel_fuel_per_day, load_plan, open_store
 
     try:
         p = load_plan(plan)[0]
@@ -279,7 +279,7 @@ def operability(
     ds = open_store(store, p.name)
     duration = float(load_plan_duration(plan))
     try:
-        res = evaluate(ds, p.operability, duration)
+        res = evaluate(ds, p.operability, duration, hotel_fuel_per_day(plan))
     except ValueError as e:
         _fail(str(e))
     outdir = output or Path(store) / "operability"
