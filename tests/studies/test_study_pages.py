@@ -104,6 +104,7 @@ def closed_loop_short(tmp_path_factory):
     return out, run_code(_page("closed-loop-study.md"), params, folder=out)
 
 
+@pytest.mark.filterwarnings("error::UserWarning")  # e.g. Welch's segment longer than the case
 def test_closed_loop_study_runs_end_to_end_on_a_short_case(closed_loop_short):
     out, scope = closed_loop_short
     full = json.loads((out / "full.json").read_text())
@@ -129,6 +130,7 @@ def test_closed_loop_study_runs_end_to_end_on_a_short_case(closed_loop_short):
     assert (out / "tables.md").read_text() == scope["text"]
 
 
+@pytest.mark.filterwarnings("error::UserWarning")  # e.g. a legend with nothing to label
 def test_reliability_study_runs_end_to_end_on_a_short_case(tmp_path):
     only = [("storm", "fixed + PID"), ("lyapunov", "backstepping + observer, calm, f = 1")]
     params = {
@@ -162,3 +164,22 @@ def test_reliability_study_refuses_a_run_it_does_not_have():
 
     with pytest.raises(ValueError, match=r"\('storm', 'pid'\).* not in the study"):
         select_runs([("storm", "pid")])
+
+
+def test_v_after_peak_finds_the_peak_and_the_increases_after_it():
+    """On V = t exp(-t / 10) (peak at t = 10 s, V = 10/e) with one bump of 1e-3 J added at
+    t = 30 s: the peak's time, and the one increase after it, of the bump's size."""
+    import numpy as np
+
+    from posmoor.studies.reliability import v_after_peak
+
+    t = np.arange(0.0, 60.0, 0.5)
+    v = t * np.exp(-t / 10.0)
+    bump = 1e-3 + (v[60] - v[61])  # V(30.5) = V(30) + 1e-3
+    v[61:] += bump
+    r = v_after_peak(t, v)
+    assert r["V_peak_time"] == 10.0
+    assert r["V_steps_after_peak"] == t.size - 1 - 20
+    assert r["V_increases_after_peak"] == 1
+    assert r["V_largest_increase_after_peak"] == pytest.approx(1e-3, rel=1e-9)
+    assert r["V_largest_increase_after_peak_rel"] == pytest.approx(1e-3 / (10 / math.e), rel=1e-9)

@@ -223,6 +223,7 @@ def run_case(job: tuple[str, str, list[str]], extra: Iterable[str] = ()) -> dict
         row["V_steps"] = int(dv.size)
         row["V_largest_increase"] = float(np.max(dv)) if dv.size else 0.0
         row["V_largest_increase_rel"] = row["V_largest_increase"] / row["V_first"]
+        row.update(v_after_peak(keep["V_t"], keep["V"]))
         row["ramp_mean"] = float(np.nanmean(ds.backstepping_ramp.values))
     row["mean_x"] = float(np.mean(keep["x"]))
     if "setpoint" in ds:
@@ -235,6 +236,42 @@ def run_case(job: tuple[str, str, list[str]], extra: Iterable[str] = ()) -> dict
         row["observer_max_error"] = float(np.nanmax(np.hypot(e[:, 0], e[:, 1])))
     row["series"] = keep
     return row
+
+
+def v_after_peak(t: Any, v: Any) -> dict:
+    """V's peak and how it behaves after it, from a recorded ``lyapunov`` series.
+
+    The law's V is of the error to the reference model's path (``z1 = eta - eta_d``), and
+    the reference starts at the rig: V starts near zero, grows while the rig lags the
+    reference's first acceleration (the law's transient), then decays. After the peak V may
+    only grow by the sampling and observer-error terms (the block's notes).
+
+    Parameters
+    ----------
+    t, v : (n,) array_like
+        Sample times [s] and V [J].
+
+    Returns
+    -------
+    dict
+        ``V_peak_time`` [s]; ``V_increases_after_peak`` and ``V_steps_after_peak`` [-];
+        ``V_largest_increase_after_peak`` [J] and ``..._rel`` (of the peak V) [-].
+    """
+    t, v = np.asarray(t, dtype=float), np.asarray(v, dtype=float)
+    ok = np.isfinite(v)
+    t, v = t[ok], v[ok]
+    if v.size < 2:
+        return {}
+    k = int(np.argmax(v))
+    dv = np.diff(v[k:])
+    big = float(np.max(dv)) if dv.size else 0.0
+    return {
+        "V_peak_time": float(t[k]),
+        "V_increases_after_peak": int(np.sum(dv > 0.0)),
+        "V_steps_after_peak": int(dv.size),
+        "V_largest_increase_after_peak": big,
+        "V_largest_increase_after_peak_rel": big / float(v[k]) if v[k] > 0 else float("nan"),
+    }
 
 
 #: Keys of a row that hold arrays for the figures (not kept in the results file).

@@ -146,8 +146,9 @@ def plot_index_time(by_case: dict, path: Path) -> None:
         if case == "line-break":
             for a in ax[:, j]:
                 a.axvline(0.5, color="r", lw=0.8, ls=":")
-        ax[0, j].legend(fontsize=7)
-        ax[1, j].legend(fontsize=6, ncol=2)
+        for a, kw in ((ax[0, j], {"fontsize": 7}), (ax[1, j], {"fontsize": 6, "ncol": 2})):
+            if a.get_legend_handles_labels()[0]:  # a short check may have no series to draw
+                a.legend(**kw)
     fig.savefig(path, dpi=110)
 
 
