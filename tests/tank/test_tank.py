@@ -316,6 +316,11 @@ def test_synthetic_tank_test_finds_hidden_damping_change(rig, tmp_path):
     # the wave-frequency RAO, pitch's does not
     fs = 20.0  # 12 samples in the shortest (0.6 s) wave period
     t = np.arange(0, 1200, 1 / fs)
+    # both runs (the "tank" and the model's) step at the record's 0.05 s, not the scenario's
+    # 0.02 s (a third of the steps): omega dt <= 0.35 up to the probe band's 7 rad/s, where
+    # RK4's amplitude and phase errors are below 1e-4 a cycle; measured, the heave damping
+    # found moves from 4.41348e-3 to 4.41341e-3 (true 4.56e-3) and the spectra's m0 by 1e-4
+    sc = sc.model_copy(update={"dt": 1 / fs})
     n = 1500  # dense enough that the narrow heave resonance (zeta 1.5 %) sees many
     w = np.sort(rng.uniform(1.0, 6.0, n))
     a = np.full(n, 0.03 / np.sqrt(n))

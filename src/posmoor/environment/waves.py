@@ -56,8 +56,19 @@ class WaveComponents:
         """Wave elevation zeta(t) at the fixed NED point (x, y). [m] (positive up)"""
         t = np.atleast_1d(np.asarray(t, dtype=float))
         k = self.wavenumber * (x * np.cos(self.direction) + y * np.sin(self.direction))
-        arg = np.outer(t, self.omega) - k + self.phase
-        return np.cos(arg) @ self.amplitude
+        # in blocks of time samples, in place: the (time x component) phase array of a long
+        # record with many components (a tank record: 24 000 x 1 500) need not sit in memory
+        # three times (the same operations: equal to rounding, the matrix-vector product
+        # may sum a block's rows in another grouping)
+        out = np.empty(t.shape)
+        block = max(1, 2**20 // max(1, self.omega.size))
+        for i in range(0, t.size, block):
+            arg = np.outer(t[i : i + block], self.omega)
+            arg -= k
+            arg += self.phase
+            np.cos(arg, out=arg)
+            out[i : i + block] = arg @ self.amplitude
+        return out
 
 
 def wavenumber(omega: ArrayLike, depth: float = np.inf, g: float = GRAVITY) -> Array:
