@@ -37,13 +37,11 @@ def _realise(history, waves, seed, dt=0.5, update=1.0, n=512, step=0.0):
     t = np.arange(0.0, history.time[-1], dt)
     t_upd = np.floor(t / update) * update
     zeta = np.empty(t.size)
-    a = None
-    last = None
-    for i in range(t.size):
-        if t_upd[i] != last:
-            a = table.at(float(t_upd[i]))
-            last = t_upd[i]
-        zeta[i] = a @ np.cos(comps.omega * t[i] + comps.phase)
+    # the samples between two updates at once (one amplitude vector each)
+    starts = np.flatnonzero(np.r_[True, t_upd[1:] != t_upd[:-1]])
+    for i, j in zip(starts, [*starts[1:], t.size], strict=True):
+        a = table.at(float(t_upd[i]))
+        zeta[i:j] = np.cos(np.outer(t[i:j], comps.omega) + comps.phase) @ a
     return t, zeta, comps
 
 
@@ -55,7 +53,10 @@ def test_storm_history_reproduces_hs_in_windows(step):
     window = 1800.0
     ratios = []
     for seed in range(3):
-        t, z, _ = _realise(h, waves, seed, dt=0.5, update=10.0, step=step)
+        # 1-s samples: a sample's variance is the process's at any rate (the band's top,
+        # 3.8 rad/s, folds above the 3.1 rad/s Nyquist, which a variance does not see);
+        # measured, the ratios move by < 1e-3 from 0.5-s samples, at half the cost
+        t, z, _ = _realise(h, waves, seed, dt=1.0, update=10.0, step=step)
         for w0 in np.arange(0.0, t[-1] - window + 1, window):
             sel = (t >= w0) & (t < w0 + window)
             # the intended Hs of a window: the energy mean sqrt(<Hs(t)^2>)

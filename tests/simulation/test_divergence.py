@@ -4,8 +4,6 @@ state or the block that failed named."""
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -97,16 +95,18 @@ def test_a_block_that_fails_or_feeds_nan_is_named_not_a_plant_state(block, t_fai
 
 
 def test_cli_writes_the_results_up_to_the_divergence(tmp_path):
+    # in this process (the command's code path, without a second interpreter loading posmoor
+    # and its compiled kernels: the exit codes of a real process are the SIGTERM tests')
+    from typer.testing import CliRunner
+
+    from posmoor.cli import app
+
     out = tmp_path / "run"
     sets = [a for s in [*UNSTABLE, "duration=3000"] for a in ("--set", s)]
-    r = subprocess.run(
-        [sys.executable, "-m", "posmoor", "run", "default", "-o", str(out), *sets],
-        capture_output=True,
-        text=True,
-        timeout=600,
-    )
-    assert r.returncode == 3, r.stderr
-    assert "diverged" in r.stderr and "Traceback" not in r.stderr
+    r = CliRunner().invoke(app, ["run", "default", "-o", str(out), *sets])
+    assert r.exit_code == 3, r.output
+    assert isinstance(r.exception, SystemExit)  # a clean exit, no exception escaped
+    assert "diverged" in r.stderr and "Traceback" not in r.output
     res = open_results(out / "results.nc")
     assert not res.completed
     assert "unstable in a mode dominated by surge" in res.dataset.attrs["divergence"]
