@@ -296,6 +296,7 @@ def operability(
         "hours/year",
         "limiting Hs per heading [m]",
         "fuel [t/y]",
+        "of it hotel load",
         "screened cells",
     )
     for m, d in summ["modes"].items():
@@ -306,6 +307,9 @@ def operability(
             f"{d['hours_per_year']:.0f}",
             lim,
             f"{d['fuel_tonnes_per_year']:.0f}",
+            "-"
+            if d.get("hotel_fuel_tonnes_per_year") is None
+            else f"{d['hotel_fuel_tonnes_per_year']:.0f}",
             f"{d['screened_cells']} of {d['cells']}",
         )
     if any(d.get("judged_cells", d["cells"]) < d["cells"] for d in summ["modes"].values()):
@@ -329,10 +333,17 @@ def operability(
         )
     sup = {m: d for m, d in summ["modes"].items() if "supervisor_modes" in d}
     if sup:
-        ts = Table("mode", "supervisor mode", "hours/year", "fuel [t/y]")
+        ts = Table("mode", "supervisor mode", "hours/year", "fuel [t/y]", "of it hotel load")
         for m, d in sup.items():
             for q, v in d["supervisor_modes"].items():
-                ts.add_row(m, q, f"{v['hours_per_year']:.0f}", f"{v['fuel_tonnes_per_year']:.0f}")
+                hotel = v.get("hotel_fuel_tonnes_per_year")
+                ts.add_row(
+                    m,
+                    q,
+                    f"{v['hours_per_year']:.0f}",
+                    f"{v['fuel_tonnes_per_year']:.0f}",
+                    "-" if hotel is None else f"{hotel:.0f}",
+                )
         out.print(ts)
     if any(d["screened_cells"] for d in summ["modes"].values()):
         out.print(
