@@ -50,25 +50,18 @@ os._exit(0)  # skip the interpreter's teardown of the embedded FMU (pythonfmu is
 """
 
 
-def _start(fmu: Path, out: Path, **kw) -> tuple[subprocess.Popen, Path]:
-    """Start fmpy on ``fmu`` in a fresh process, its results to ``out`` (.npy);
-    :func:`_result` waits for them."""
+def _simulate(fmu: Path, tmp: Path, **kw):
+    out = tmp / f"res_{len(list(tmp.glob('res_*')))}.npy"
     args = {"filename": str(fmu), "out": str(out), **kw}
     env = dict(os.environ)
     src = Path(__file__).resolve().parents[2] / "src"
     env["PYTHONPATH"] = os.pathsep.join([str(src), env.get("PYTHONPATH", "")])
-    proc = subprocess.Popen(
-        [sys.executable, "-c", _CHILD, json.dumps(args)], env=env, stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE, text=True,
+    run = subprocess.run(
+        [sys.executable, "-c", _CHILD, json.dumps(args)], env=env, capture_output=True,
+        text=True, timeout=600,
     )  # fmt: skip
-    return proc, out
-
-
-def _result(started: tuple[subprocess.Popen, Path]):
-    proc, out = started
-    stdout, stderr = proc.communicate(timeout=600)
-    if proc.returncode != 0:
-        raise RuntimeError(stdout[-2000:] + stderr[-2000:])
+    if run.returncode != 0:
+        raise RuntimeError(run.stdout[-2000:] + run.stderr[-2000:])
     return np.load(out)
 
 
@@ -129,32 +122,25 @@ def test_fmu_passes_fmpy_validation_and_declares_the_interface(rig_fmu):
     assert "y_gyro.surge" not in by  # a gyro measures p, q, r only
 
 
-TAU = [2.0e6, 0.0, 0.0, 0.0, 0.0, 0.0]  # [N] 2 MN of surge thrust
-
-
-@pytest.fixture(scope="module")
-def fmu_runs(rig_fmu, tmp_path_factory):
-    """The FMU's free decay and constant-thrust runs, each in its own fresh process (as a
-    tool runs it), the two started together: they load posmoor side by side on two cores."""
-    tmp = tmp_path_factory.mktemp("fmu-runs")
-    common = {"stop_time": STOP, "step_size": STEP, "output_interval": STEP, "output": OUT}
-    decay = _start(rig_fmu, tmp / "decay.npy", **common, start_values={"initial.position[1]": 10.0})
-    thrust = _start(rig_fmu, tmp / "thrust.npy", **common, input=[[0.0, *TAU], [STOP, *TAU]])
-    return {"decay": _result(decay), "thrust": _result(thrust)}
-
-
-@pytest.mark.slow  # fresh Python processes load posmoor through the FMU
-def test_free_decay_matches_posmoor_simulate(fmu_runs):
-    res = fmu_runs["decay"]
+@pytest.mark.slow  # two fresh Python processes load posmoor through the FMU
+def test_free_decay_matches_posmoor_simulate(rig_fmu, tmp_path):
+    res = _simulate(
+        rig_fmu, tmp_path, stop_time=STOP, step_size=STEP, output_interval=STEP, output=OUT,
+        start_values={"initial.position[1]": 10.0},
+    )  # fmt: skip
     ds = _reference(np.zeros(6), 10.0)
     _compare(res, ds)
     assert res["eta.surge"][0] == 10.0 and res["eta.surge"][-1] < 9.0  # it decays
 
 
-@pytest.mark.slow  # fresh Python processes load posmoor through the FMU
-def test_constant_thrust_offset_matches_posmoor_simulate(fmu_runs):
-    res = fmu_runs["thrust"]
-    ds = _reference(TAU, 0.0)
+@pytest.mark.slow  # two fresh Python processes load posmoor through the FMU
+def test_constant_thrust_offset_matches_posmoor_simulate(rig_fmu, tmp_path):
+    tau = [2.0e6, 0.0, 0.0, 0.0, 0.0, 0.0]  # [N] 2 MN of surge thrust
+    res = _simulate(
+        rig_fmu, tmp_path, stop_time=STOP, step_size=STEP, output_interval=STEP, output=OUT,
+        input=[[0.0, *tau], [STOP, *tau]],
+    )  # fmt: skip
+    ds = _reference(tau, 0.0)
     _compare(res, ds)
     assert res["eta.surge"][-1] > 1.0  # pushed forward by the thrust
 
