@@ -254,7 +254,7 @@ def operability(
     operability.json and the plots.
     """
     from posmoor.analysis.operability import evaluate, plot
-    from posmoor.batch import BatchError, load_plan, open_store
+    from posmoor.batch import BatchError, hotel_fuel_per_day, load_plan, open_store
 
     try:
         p = load_plan(plan)[0]
@@ -279,7 +279,7 @@ def operability(
     ds = open_store(store, p.name)
     duration = float(load_plan_duration(plan))
     try:
-        res = evaluate(ds, p.operability, duration)
+        res = evaluate(ds, p.operability, duration, hotel_fuel_per_day(plan))
     except ValueError as e:
         _fail(str(e))
     outdir = output or Path(store) / "operability"
@@ -296,6 +296,7 @@ def operability(
         "hours/year",
         "limiting Hs per heading [m]",
         "fuel [t/y]",
+        "of it hotel load",
         "screened cells",
     )
     for m, d in summ["modes"].items():
@@ -306,6 +307,9 @@ def operability(
             f"{d['hours_per_year']:.0f}",
             lim,
             f"{d['fuel_tonnes_per_year']:.0f}",
+            "-"
+            if d.get("hotel_fuel_tonnes_per_year") is None
+            else f"{d['hotel_fuel_tonnes_per_year']:.0f}",
             f"{d['screened_cells']} of {d['cells']}",
         )
     if any(d.get("judged_cells", d["cells"]) < d["cells"] for d in summ["modes"].values()):
@@ -329,10 +333,17 @@ def operability(
         )
     sup = {m: d for m, d in summ["modes"].items() if "supervisor_modes" in d}
     if sup:
-        ts = Table("mode", "supervisor mode", "hours/year", "fuel [t/y]")
+        ts = Table("mode", "supervisor mode", "hours/year", "fuel [t/y]", "of it hotel load")
         for m, d in sup.items():
             for q, v in d["supervisor_modes"].items():
-                ts.add_row(m, q, f"{v['hours_per_year']:.0f}", f"{v['fuel_tonnes_per_year']:.0f}")
+                hotel = v.get("hotel_fuel_tonnes_per_year")
+                ts.add_row(
+                    m,
+                    q,
+                    f"{v['hours_per_year']:.0f}",
+                    f"{v['fuel_tonnes_per_year']:.0f}",
+                    "-" if hotel is None else f"{hotel:.0f}",
+                )
         out.print(ts)
     if any(d["screened_cells"] for d in summ["modes"].values()):
         out.print(
