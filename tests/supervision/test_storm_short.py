@@ -50,3 +50,44 @@ def test_supervisor_uses_less_fuel_than_the_fixed_pid(runs):
     assert sup["fuel"] < pid["fuel"]
     # and keeps the rig inside the 20 m watch circle (10 % of the depth)
     assert sup["max_offset"] < 20.0
+
+
+def test_positioning_forgets_the_modes_before_it(runs):
+    """After the supervisor's last switch into positioning the two runs are one closed loop
+    driven by the same waves and noise, so the difference of their states must decay: a
+    state that kept a memory of the supervisor's passive and damping stretches (integrator
+    hand-over, reference, azimuth branch, bias estimate) would keep the trajectories apart.
+    The 12-hour storm study relies on it: on seed 5 the position difference falls from 9 m
+    at the switch to 1e-6 m, and the worst index window (15 600 s later) is the same window
+    in both runs (docs/supervision.md, the storm study).
+
+    Here the switch comes in Hs 9 m, where the allocation reports a residual in about 80 %
+    of the samples; conditional integration (``control.pid.anti_windup``) then stops the
+    integrator's growth, so its difference decays with a time constant of about 1300 s
+    instead of the design's 160 s (1 / (0.1 w_n); measured 729 -> 334 m s in surge over
+    1000 s); the position's difference falls by more than ten within the run."""
+    res, _ = runs
+    sup, pid = res["supervisor"].dataset, res["pid"].dataset
+    mode = sup["mode"].values
+    pos = 2  # MODES.index("positioning")
+    t = sup.time.values
+    entered = np.flatnonzero((mode[1:] == pos) & (mode[:-1] != pos)) + 1
+    assert entered.size, "positioning never entered"
+    t_sw = t[entered[-1]]
+    assert np.all(mode[t >= t_sw] == pos)  # positioning to the end of the run
+    assert t[-1] - t_sw > 600.0, t_sw
+
+    def gap(name: str, col: int, lo: float, hi: float) -> float:
+        s = (t >= lo) & (t < hi)
+        return float(np.max(np.abs(sup[name].values[s, col] - pid[name].values[s, col])))
+
+    for name, col, ratio in (
+        ("eta", 0, 0.1),
+        ("eta", 1, 0.1),
+        ("pid_integral", 0, 0.6),
+        ("pid_integral", 1, 0.6),
+    ):
+        early = gap(name, col, t_sw, t_sw + 100.0)
+        late = gap(name, col, t[-1] - 100.0, t[-1] + 1.0)
+        assert early > 0.0, (name, col)  # the runs did start apart
+        assert late < ratio * early, (name, col, early, late)
