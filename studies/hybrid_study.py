@@ -5,6 +5,7 @@
     python studies/hybrid_study.py report --store runs/hybrid --out docs \
         [--reuse OLD_STORE --fresh "seed=1 mode=supervisor" ...] [--rows-from OLD.json]
     nice python studies/hybrid_study.py storm --store runs/hybrid --only mode=supervisor
+    python studies/hybrid_study.py converge --store runs/hybrid --out docs [--seed 5]
 
 ``fuel`` runs the plan ``studies/hybrid-fuel.yaml`` (thesis-study, 3 h, hybrid against DP on
 5 seeds) and ``storm`` the plan ``studies/hybrid-storm.yaml`` (hybrid-storm, 12 h, supervisor,
@@ -20,7 +21,11 @@ recorded fairlead tensions, :func:`posmoor.analysis.reliability_post.reliability
 largest fairlead tension [N]; largest total thruster power as a share of installed [-]; time in
 each mode [h]; number of switches and the shortest time between two [s]. The fuel report also
 draws one hybrid seed over the 3 hours (``hybrid-fuel-seed3.png``: mode, offset, thruster
-power against the 50 % criterion and the power limit, demand).
+power against the 50 % criterion and the power limit, demand). ``converge`` compares one storm
+seed's supervisor and fixed PID+RPD records after the supervisor's last switch into
+positioning (``hybrid-storm-convergence.json`` / ``.png``: the largest difference of position,
+fairlead tension and PID integrator per 200 s, and the smallest reliability index of both
+runs at every shift of the index's 60-s update grid around the worst window).
 """
 
 from __future__ import annotations
@@ -495,9 +500,131 @@ def _fuel_figure(ex, store: Path, reuse: Path | None, installed: float, out: Pat
     plt.close(fig)
 
 
+#: the convergence figure's bin [s] and the index grid shifts around the worst window [s]
+CONVERGE_BIN = 200.0
+CONVERGE_SPAN = 1400.0
+
+
+def converge(store: Path, out: Path, seed: int = 5) -> dict:
+    """The supervisor's and fixed PID+RPD's storm records of one seed compared state by state
+    after the supervisor's last switch into positioning (module docstring).
+
+    A damped closed loop driven by the same waves forgets its initial state, so once both
+    runs are in positioning their difference must decay; the index's minimum is then compared
+    at every position of its update grid (2-s shifts of the record over one 60-s update
+    interval), which shows how far the minimum of one 20-minute window moves with the grid.
+    Writes ``OUT/figures/supervision/hybrid-storm-convergence.json`` and ``.png``.
+    """
+    from posmoor.analysis.reliability_post import reliability_index
+    from posmoor.analysis.summary import startup_mask
+    from posmoor.batch.plan import expand
+    from posmoor.batch.runner import _loaded
+
+    ex = expand(*_loaded(str(PLANS["storm"])))
+    ds = {}
+    for mode in ("supervisor", "pid+rpd"):
+        case = next(c for c in ex.cases if c.label == f"seed={seed} mode={mode}")
+        with xr.open_dataset(store / "cases" / f"{case.hash}.ts.nc", engine="h5netcdf") as d:
+            ds[mode] = d.load()
+    sup, pid = ds["supervisor"], ds["pid+rpd"]
+    t = np.asarray(sup.time.values, dtype=float)
+    mode = np.asarray(sup["mode"].values, dtype=int)
+    pos = MODE_NAMES.index("positioning")
+    entered = np.flatnonzero((mode[1:] == pos) & (mode[:-1] != pos)) + 1
+    t_sw = float(t[entered[-1]])
+    left = np.flatnonzero(mode[entered[-1] :] != pos)  # positioning left again (storm's end)
+    stop = float(t[-1] if left.size == 0 else t[entered[-1] + left[0]])
+    de = sup.eta.values[:, :2] - pid.eta.values[:, :2]
+    diff = {
+        "position_m": np.hypot(de[:, 0], de[:, 1]),
+        "tension_N": np.abs(
+            sup.line_tension_fairlead.values - pid.line_tension_fairlead.values
+        ).max(axis=1),
+        "integrator_surge_m_s": np.abs(
+            sup.pid_integral.values[:, 0] - pid.pid_integral.values[:, 0]
+        ),
+    }
+    edges = np.arange(t_sw, stop, CONVERGE_BIN)
+    bins = {
+        k: [float(v[(t >= lo) & (t < lo + CONVERGE_BIN)].max()) for lo in edges[:-1]]
+        for k, v in diff.items()
+    }
+    mbl = np.asarray(sup.line_mbl.values, dtype=float)
+    step = float(t[1] - t[0])
+    index = {}
+    for m, d in ds.items():
+        d = d.isel(time=np.flatnonzero(~startup_mask(d)))
+        index[m] = reliability_index(d, mbl, sample_time=step)
+    ri = index["pid+rpd"].values
+    i, line = np.unravel_index(np.nanargmin(ri), ri.shape)
+    t_worst = float(index["pid+rpd"].time.values[i])
+    shifts: dict[str, list[float]] = {m: [] for m in ds}
+    lo = t_worst - CONVERGE_SPAN - 1200.0
+    for m, d in ds.items():
+        d = d.sel(time=slice(lo, t_worst + CONVERGE_SPAN))
+        for k in range(int(round(60.0 / step))):
+            r = reliability_index(d.isel(time=slice(k, None)), mbl, sample_time=step)
+            shifts[m].append(float(np.nanmin(r.values)))
+    res = {
+        "seed": seed,
+        "switch_into_positioning_s": t_sw,
+        "bin_s": CONVERGE_BIN,
+        "bin_start_s": [float(x) for x in edges[:-1]],
+        "max_difference": bins,
+        "worst_window_end_s": t_worst,
+        "worst_line": int(line) + 1,
+        "index_min": {m: float(np.nanmin(v.values)) for m, v in index.items()},
+        "index_min_over_grid_shifts": shifts,
+        "index_shift_difference_max": float(
+            np.max(np.abs(np.subtract(shifts["supervisor"], shifts["pid+rpd"])))
+        ),
+    }
+    path = out / "figures" / "supervision" / "hybrid-storm-convergence.json"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(res, indent=1))
+    _converge_figure(res, path.with_suffix(".png"))
+    print(json.dumps({k: v for k, v in res.items() if k not in ("bin_start_s",)}, indent=1))
+    return res
+
+
+def _converge_figure(res: dict, path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    t = (np.array(res["bin_start_s"]) + res["bin_s"] - res["switch_into_positioning_s"]) / 3600
+    labels = {
+        "position_m": "position [m]",
+        "tension_N": "fairlead tension [N]",
+        "integrator_surge_m_s": "PID integrator, surge [m s]",
+    }
+    fig, ax = plt.subplots(1, 2, figsize=(10, 3.8))
+    for k, label in labels.items():
+        ax[0].semilogy(t, np.maximum(res["max_difference"][k], 1e-12), label=label)
+    tw = (res["worst_window_end_s"] - res["switch_into_positioning_s"]) / 3600
+    ax[0].axvline(tw, c="k", ls=":", lw=1, label="worst index window ends")
+    ax[0].set_xlabel("time after the switch into positioning [h]")
+    ax[0].set_ylabel("largest difference per 200 s")
+    ax[0].legend(fontsize=7)
+    ax[0].set_title("supervisor against fixed PID+RPD", fontsize=10)
+    sh = res["index_min_over_grid_shifts"]
+    x = 2.0 * np.arange(len(sh["pid+rpd"]))
+    ax[1].plot(x, sh["pid+rpd"], "o", ms=6, mfc="none", label="fixed PID+RPD")
+    ax[1].plot(x, sh["supervisor"], "x", ms=5, label="supervisor")
+    ax[1].set_xlabel("shift of the index's update grid [s]")
+    ax[1].set_ylabel("min reliability index [-]")
+    ax[1].legend(fontsize=7)
+    ax[1].set_title("around the worst window", fontsize=10)
+    fig.suptitle(f"hybrid-storm, seed {res['seed']}: the two runs converge")
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("action", choices=["fuel", "storm", "report"])
+    ap.add_argument("action", choices=["fuel", "storm", "report", "converge"])
     ap.add_argument("--part", choices=["fuel", "storm"], default=None, help="for report")
     ap.add_argument("--store", type=Path, default=Path("runs/hybrid"))
     ap.add_argument("--out", type=Path, default=Path("docs"))
@@ -523,8 +650,11 @@ def main() -> None:
         default=[],
         help="fuel/storm: run only the cases whose label holds this (repeatable)",
     )
+    ap.add_argument("--seed", type=int, default=5, help="converge: the storm seed")
     a = ap.parse_args()
-    if a.action == "report":
+    if a.action == "converge":
+        converge(a.store, a.out, a.seed)
+    elif a.action == "report":
         for part in [a.part] if a.part else ["fuel", "storm"]:
             report(part, a.store, a.out, a.reuse, tuple(a.fresh), a.rows_from)
     else:
