@@ -37,7 +37,7 @@ import numpy as np
 
 from posmoor.scenario.loader import load_scenario
 from posmoor.simulation.engine import Simulation
-from posmoor.supervision.line_residual import LAG_MATCHED
+from posmoor.supervision.line_residual import DIAGONAL, LAG_MATCHED, RADAR_DRIFT
 
 HARSH = ["waves.hs=9.5", "waves.tp=13.5", "wind.speed=25.0", "current.speed=0.8"]
 #: A second harsh sea for the out-of-sample fault-free check (leeward: seas not used in the
@@ -183,6 +183,8 @@ WHITENED = {
     "sample_time": 10.0,
     "noise_std": [1.9e6, 4.0e5, 3.2e6],
     "noise_correlation": [0.0, 0.0, 0.7],
+    "model_lag": None,
+    "wave_drift": None,
 }
 #: The same whitening calibrated on seed 41's 3.7 h alone (std x 1.39): the sharper design,
 #: which false-alarmed twice in seed 43
@@ -190,6 +192,8 @@ WHITENED_SEED41 = {
     "sample_time": 10.0,
     "noise_std": [2.0e6, 2.8e5, 2.0e6],
     "noise_correlation": [0.0, 0.0, 0.7],
+    "model_lag": None,
+    "wave_drift": None,
 }
 #: The lag-matched whitened detector (leeward): the mooring model's load through the
 #: observer's bias lag (``model_lag``, 3 stages of 7 s: the bias's measured step response,
@@ -199,11 +203,25 @@ WHITENED_SEED41 = {
 #: transients gone, no extra yaw margin: ``noise_std`` is the largest 160 s horizon std of
 #: ff41-ff45 with this lag ([1.35, 0.30, 1.62] MN / MN m) x 1.1; YN correlation 0.78-0.83
 LAGGED = LAG_MATCHED
+#: The radar's slow drift (windward lane; the scenario's setting, ``RADAR_DRIFT``): a 3-point
+#: wave radar on the bow (the default equilateral array of 15 m sides, mirrored ahead of the
+#: hull: up-wave in a head sea), its mean direction from ``detection.sea_state_radar`` (a
+#: 600 s window, so the direction is known when the residual starts). The scenario has them;
+#: a record's radar inputs are made again from its run's own waves (``radar_inputs``)
+RADAR_SENSORS = [
+    "sensors.wave_radar.enabled=true",
+    "sensors.wave_radar.points=[[80.0, 0.0], [95.0, 0.0], [87.5, 13.0]]",
+    "detection.sea_state_radar={window: 600.0, segment: 200.0, update_interval: 300.0}",
+]
+RADAR = RADAR_DRIFT
 SETTINGS = {
-    "diagonal (scenario)": {},
+    # the keys name the records of replay.jsonl: "diagonal (scenario)" was the scenario's
+    # setting until the windward lane switched fault-line-break to the lag-matched one
+    "diagonal (scenario)": DIAGONAL,
     "whitened": WHITENED,
     "whitened, seed 41 calibration": WHITENED_SEED41,
     "lag-matched whitened": LAGGED,
+    "radar slow drift": RADAR,
 }
 
 
@@ -212,6 +230,71 @@ def _plant():
 
     sc = load_scenario("fault-line-break", [])
     return sc, build_plant(sc, 10)
+
+
+def radar_inputs(sc, plant, ds) -> tuple[np.ndarray, np.ndarray]:
+    """The wave radar's elevations and the radar sea state's mean direction a run of ``sc``
+    (with ``RADAR_SENSORS``) would have had, at the record's 1 s times: the radar block
+    itself (its own noise stream) at the recorded true ``eta``, then the sea-state block fed
+    with the recorded ``eta_hat`` heading in place of the position reference's (0.02 deg
+    noise). ``plant`` must be built from ``sc`` (the run's own wave components)."""
+    from posmoor.sensors.wave_radar import wave_radar_block
+    from posmoor.signals import open_bus
+    from posmoor.supervision.seastate_radar import sea_state_radar_block
+
+    radar = wave_radar_block(sc.sensors.wave_radar, sc, plant)
+    sea = sea_state_radar_block(sc.detection.sea_state_radar, sc, standalone=True)
+    bus = open_bus([radar, sea], eta=np.zeros(6), y_position=np.zeros(6))
+    radar.reset(0.0, bus)
+    sea.reset(0.0, bus)
+    t = ds.time.values
+    eta, eh = ds.eta.values, ds.eta_hat.values
+    z = np.full((t.size, radar.n), np.nan)
+    beta = np.full(t.size, np.nan)
+    for k, tk in enumerate(t):
+        bus["eta"], bus["y_position"] = eta[k], eh[k]
+        radar.update(float(tk), bus)
+        z[k] = bus["y_wave_radar"]
+        sea.update(float(tk), bus)
+        beta[k] = float(bus["wave_direction"])
+    return z, beta
+
+
+def record_scenario(seed: int, overrides: list[str], duration: float):
+    """The scenario and plant a record was made with, plus the radar (its waves, wind and
+    noise streams are the record's)."""
+    from posmoor.simulation.plant import build_plant
+
+    sc = load_scenario(
+        "fault-line-break", [f"duration={duration}", f"seed={seed}", *overrides, *RADAR_SENSORS]
+    )
+    return sc, build_plant(sc, int(round(duration / sc.dt)))
+
+
+def _record_case(stem: str) -> tuple[int, list[str]]:
+    """Seed and overrides of a record by its name (``ff<seed>``, ``ff8-<seed>``,
+    ``break-<seed>-<line>``)."""
+    if stem.startswith("ff8-"):
+        return int(stem[4:]), ["mooring.failures=[]", *HARSH8]
+    if stem.startswith("ff"):
+        return int(stem[2:]), ["mooring.failures=[]", *HARSH]
+    seed, line = (int(x) for x in stem.split("-")[1:])
+    ov = next(v[1] for v in SEAS.values() if v[0] == seed)
+    return seed, [f"mooring.failures=[{{line: {line}, time: {BREAK_AT}}}]", *ov]
+
+
+def _radar_for(path: Path, ds) -> tuple[np.ndarray, np.ndarray]:
+    """The radar inputs of a record (:func:`radar_inputs`), cached in ``radar/`` beside it."""
+    cache = path.parent / "radar" / f"{path.stem}.npz"
+    if cache.exists():
+        d = np.load(cache)
+        return d["z"], d["beta"]
+    seed, ov = _record_case(path.stem)
+    sc, plant = record_scenario(seed, ov, float(ds.time.values[-1]))
+    z, beta = radar_inputs(sc, plant, ds)
+    cache.parent.mkdir(exist_ok=True)
+    np.savez(cache, t=ds.time.values, z=z, beta=beta)
+    return z, beta
 
 
 def _replay(sc, plant, path: Path, update: dict):
@@ -225,8 +308,14 @@ def _replay(sc, plant, path: Path, update: dict):
     sel = np.abs(t / ui - np.round(t / ui)) < 1e-6
     cfg = sc.detection.line_break_residual.model_copy(update={**update, "update_interval": ui})
     G = np.asarray(plant.mooring.G_mo)
+    radar = {}
+    if cfg.wave_drift is not None:
+        if ui != 1.0:
+            raise ValueError(f"{path.stem}: the radar setting needs a 1 s record")
+        z, beta = _radar_for(path, ds)
+        radar = {"hydro": plant.hydro, "wave_radar": z[sel], "wave_direction": beta[sel]}
     ev, st = replay(cfg, plant.mooring_system, G, t[sel], ds.eta_hat.values[sel],
-                    ds.bias_hat.values[sel])  # fmt: skip
+                    ds.bias_hat.values[sel], **radar)  # fmt: skip
     return ds, cfg, ev, st, t[sel]
 
 
@@ -244,8 +333,8 @@ def replays(out: Path, rec: Path) -> None:
 
     for path in sorted(rec.glob("ff*.nc")):
         for name, upd in SETTINGS.items():
-            if (path.stem, name) in done:
-                continue
+            if (path.stem, name) in done or (path.stem == "ff41" and "wave_drift" in upd):
+                continue  # ff41 is a 0.4 s record: no 1 s radar window
             ds, cfg, ev, st, t = _replay(sc, plant, path, upd)
             watched = float(t[-1] - cfg.start_time - cfg.warmup)
             rows.append({"record": path.stem, "setting": name, "watched_s": watched,

@@ -106,8 +106,9 @@ def test_line_break_without_load_cells_detected_within_60_s_and_isolated(broken_
 
 
 def test_replay_of_the_recorded_estimates_gives_the_in_run_detection(broken_run):
-    """replay() drives the block over the recorded eta_hat and bias_hat: the same window means
-    and the same detection, to the last bit, up to the detection (after it the run's recovery
+    """replay() drives the block over the recorded eta_hat and bias_hat (and the radar's
+    elevations and mean direction, for the scenario's wave_drift): the same window means and
+    the same detection, to the last bit, up to the detection (after it the run's recovery
     changes the model, which a replay does not know)."""
     ds = broken_run
     sc = load_scenario("fault-line-break", [])
@@ -115,7 +116,8 @@ def test_replay_of_the_recorded_estimates_gives_the_in_run_detection(broken_run)
     t = ds.time.values
     ev, stat = replay(
         sc.detection.line_break_residual, plant.mooring_system, np.asarray(plant.mooring.G_mo),
-        t, ds.eta_hat.values, ds.bias_hat.values,
+        t, ds.eta_hat.values, ds.bias_hat.values, hydro=plant.hydro,
+        wave_radar=ds.y_wave_radar.values, wave_direction=ds.wave_direction.values,
     )  # fmt: skip
     in_run = [t_ for t_, m in _events(ds) if m.startswith("detection")][0]
     assert ev[0].kind == "detection" and ev[0].component == "line 1"

@@ -17,6 +17,7 @@ from posmoor.signals import open_bus
 from posmoor.simulation.plant import build_plant
 from posmoor.supervision.config import ModelResidualLineBreakConfig
 from posmoor.supervision.line_residual import (
+    DIAGONAL,
     LAG_MATCHED,
     LineLoadModel,
     ResidualLineBreakBlock,
@@ -56,7 +57,7 @@ def surge():
 
 def _residuals(sc, plant, t, eta, bias, lag):
     cfg = sc.detection.line_break_residual.model_copy(
-        update={"model_lag": lag, "model_lag_order": ORDER}
+        update={"model_lag": lag, "model_lag_order": ORDER, "wave_drift": None}
     )
     blk = ResidualLineBreakBlock(cfg, plant.mooring_system, np.asarray(plant.mooring.G_mo))
     bus = open_bus([blk], eta_hat=np.zeros(6), bias_hat=np.zeros(6))
@@ -134,7 +135,7 @@ def _replayed(sc, plant, ds, update):
 
 
 def test_leeward_break_detected_within_60_s_with_the_lag_matched_whitened_cusum(leeward_run):
-    """The break the scenario's diagonal design does not see within 60 s (it loses 0.5 MN
+    """The break the earlier diagonal design does not see within 60 s (it loses 0.5 MN
     against a 1.2 MN X std) is found in under 60 s, and nothing is found before it."""
     sc, plant, ds = leeward_run
     t = ds.time.values
@@ -142,5 +143,7 @@ def test_leeward_break_detected_within_60_s_with_the_lag_matched_whitened_cusum(
     assert det and 0.0 < det[0].time - BREAK_AT < 60.0
     assert det[0].component in ("line 4", "line 5")  # the leeward pair: isolation names which
     assert stat[t < BREAK_AT].max() < 0.5
-    diag, _ = _replayed(sc, plant, ds, {})
-    assert not diag  # same record, the scenario's diagonal setting: not within 200 s
+    diag, _ = _replayed(sc, plant, ds, DIAGONAL)
+    # same record, the earlier diagonal setting: not within 150 s (in this run it reached its
+    # threshold at the record's last sample, 200 s after the break)
+    assert not diag or diag[0].time - BREAK_AT >= 150.0

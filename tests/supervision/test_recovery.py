@@ -12,7 +12,7 @@ from posmoor.errors import ScenarioError
 from posmoor.scenario.loader import load_scenario
 from posmoor.simulation.engine import Simulation
 from posmoor.simulation.plant import build_plant
-from posmoor.supervision.line_residual import LAG_MATCHED
+from posmoor.supervision.line_residual import DIAGONAL
 from tests.stopping import stop_and_resume
 
 BREAK_AT = 1400.0
@@ -80,12 +80,13 @@ def _after_alarm(ds):
 
 @pytest.mark.slow
 def test_recovery_pays_worst_remaining_line_and_offset_lower():
-    """Windward line 1 breaks (thesis-study sea, no load cells; the rig is passive before):
-    reconfigured (the supervisor escalates on lines_broken, the models switch) against the
-    same run in which nothing acts on the same alarm. After the first excursion, both the
-    largest offset and the largest tension of the remaining lines are lower: without
-    reconfiguration the supervisor falls back to passive when its offset rule releases."""
-    ov = ["duration=3000", f"mooring.failures=[{{line: 1, time: {BREAK_AT}}}]"]
+    """Windward line 1 breaks in harsh weather (issue 13's claim; no load cells): reconfigured
+    (the supervisor escalates on lines_broken, the models switch) against the same run in
+    which nothing acts on the same alarm. After the first excursion, both the largest offset
+    and the largest tension of the remaining lines are lower: without reconfiguration the
+    supervisor falls back to passive or damping when its offset rule releases."""
+    harsh = ["waves.hs=9.5", "waves.tp=13.5", "wind.speed=25.0", "current.speed=0.8"]
+    ov = ["duration=3000", f"mooring.failures=[{{line: 1, time: {BREAK_AT}}}]", *harsh]
     with_ = Simulation(load_scenario("fault-line-break", ov)).run().dataset
     sc = load_scenario("fault-line-break", [*ov, "detection.recovery=false"])
     sc.supervisor.rules = [r for r in sc.supervisor.rules if r.signal != "lines_broken"]
@@ -96,13 +97,18 @@ def test_recovery_pays_worst_remaining_line_and_offset_lower():
     assert t_w < 0.95 * t_n
 
 
-#: the lag-matched whitened setting (posmoor.supervision.line_residual.LAG_MATCHED): its
-#: model_lag stages are state too
-LAGGED = [f"detection.line_break_residual.{k}={v}" for k, v in LAG_MATCHED.items()]
+#: the earlier diagonal setting (posmoor.supervision.line_residual.DIAGONAL: no model lag,
+#: 20 s windows) beside the scenario's (lag-matched, the radar's slow drift), whose model_lag
+#: stages and radar window are state too; its radar direction from a shorter window, so that
+#: the residual starts at 200 s
+DIAGONAL_OV = [
+    f"detection.line_break_residual.{k}={'null' if v is None else v}" for k, v in DIAGONAL.items()
+]
+RADAR_OV = ["detection.sea_state_radar={window: 200.0, segment: 100.0, update_interval: 100.0}"]
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("setting", [[], LAGGED], ids=["diagonal", "lag-matched"])
+@pytest.mark.parametrize("setting", [DIAGONAL_OV, RADAR_OV], ids=["diagonal", "radar"])
 def test_detection_isolation_and_recovery_resume(tmp_path, setting):
     """Stopped just after the detection and resumed: the window sums, CUSUM, change-time sums,
     the catenary warm start, the model lag's stages and the recovery's removed lines cross

@@ -448,6 +448,21 @@ class ModelResidualLineBreakConfig(ResidualLineBreakConfig):
     model_lag_order: int = Field(
         2, ge=1, le=6, description="Number of first-order stages of model_lag [-], 1 to 6"
     )
+    wave_drift: Literal["radar"] | None = Field(
+        None,
+        description="radar: the slow-drift wave load estimated from the wave radar "
+        "(sensors.wave_radar; the drift coefficients times the spectrum of its last "
+        "wave_drift_window, at the radar's mean direction, detection.sea_state_radar) is "
+        "added to the mooring model before the lag and taken out of the residual (windward "
+        "lines, docs/supervision.md); null: not modelled",
+    )
+    wave_drift_window: float = Field(
+        40.0,
+        ge=10.0,
+        le=600.0,
+        description="Window of the radar elevations whose spectrum gives the slow-drift "
+        "load [s], in [10, 600]",
+    )
 
     @model_validator(mode="after")
     def _check_interval(self) -> ModelResidualLineBreakConfig:

@@ -35,6 +35,18 @@ north: the lateral environmental load acts at a lever arm about CO). A leeward l
 signature has Y and N of opposite signs against that correlation, so a diagonal design
 overrates the noise along it; the LLR with ``Sigma^-1`` full uses it. Its gain at the design
 false-alarm rate is limited by the yaw residual's heavy tails (docs/supervision.md).
+Why the radar's slow drift (``wave_drift: radar``, opt-in). Along the windward corner lines
+(mostly X) the residual's noise is the environment itself, and most of it is the slow-drift
+wave load: over the fault-free harsh records the true Newman slow drift is 40 % of the X
+residual's 160 s-horizon std. A wave radar sees the waves that make it. The block estimates it
+from the spectrum of the last ``wave_drift_window`` of radar elevations, ``F_d = sum_k
+2 P_k D(omega_k, beta - psi)`` (``P_k`` the mean square in bin k, ``D`` the database's mean
+drift coefficients, thesis eq. 2.10c with Newman's approximation: the mean load of a sea
+``sum a_k^2 D_k`` taken over a short window is its slow drift), and adds it to the mooring
+model before the lag. The window's energy is centred ``wave_drift_window / 2`` in the past, so
+the estimate lags the drift about as the observer's bias does. Taking it out cut the X std of
+the 10 s means by 55 % on the design records (docs/supervision.md).
+
 :func:`replay` drives the block over recorded estimates, so a study can compare settings on
 one set of runs.
 """
@@ -60,13 +72,37 @@ _H = (0, 1, 5)  # horizontal DOFs: X, Y, N
 #: model's load passes through the observer's bias lag (3 stages of 7 s, its measured step
 #: response), 10 s windows, the full noise covariance (the largest 160 s-horizon std of the
 #: design records x 1.1; sway-yaw correlation 0.8); one false alarm in 1000 h for the eight
-#: lines. Opt-in: the built-in fault-line-break keeps the diagonal design.
+#: lines. No false alarm in 71 h of fault-free harsh weather, 24/24 breaks found; the
+#: config's defaults stay the diagonal.
 LAG_MATCHED: dict = {
     "sample_time": 10.0,
     "noise_std": [1.5e6, 3.3e5, 1.8e6],
     "noise_correlation": [0.0, 0.0, 0.8],
     "model_lag": [7.0, 7.0, 7.0],
     "model_lag_order": 3,
+    "wave_drift": None,
+}
+#: The built-in fault-line-break's setting (windward lane): the lag-matched design with the
+#: slow-drift wave load of a bow wave radar taken out (``wave_drift: radar``, 40 s window).
+#: It cut the X std by 55-58 %; X std 0.63 MN (the largest 160 s-horizon std of the design
+#: records ff42-ff45 x 1.1), the correlations measured there. No false alarm in 42.7 h of
+#: design and 24.7 h of fresh fault-free harsh weather (docs/supervision.md)
+RADAR_DRIFT: dict = {
+    **LAG_MATCHED,
+    "noise_std": [6.3e5, 3.3e5, 1.8e6],
+    "noise_correlation": [0.15, 0.25, 0.8],
+    "wave_drift": "radar",
+    "wave_drift_window": 40.0,
+}
+#: The previous diagonal design of fault-line-break (issue 13, fdi-line): 20 s windows, the
+#: long-run std of harsh weather with yaw x 2, no correlation, no model lag (a study's
+#: comparison setting)
+DIAGONAL: dict = {
+    "sample_time": 20.0,
+    "noise_std": [1.2e6, 2.0e5, 2.5e6],
+    "noise_correlation": None,
+    "model_lag": None,
+    "wave_drift": None,
 }
 
 
@@ -145,6 +181,70 @@ def environmental_residual(
     return np.array([b[i] - G[i] @ e for i in _H]) - f
 
 
+class RadarWaveDrift:
+    """The slow-drift wave load on the rig from a wave radar's recent elevations (Newman's
+    approximation over a short window), NED horizontal [X, Y, N].
+
+    ``F_d = sum_k 2 P_k D(omega_k, beta - psi)``: ``P_k`` is the mean square of bin k of
+    the (periodic) Hann-windowed periodogram of the last ``n`` radar samples of each point
+    (averaged over the points with a full window), so ``sum_k P_k`` is the elevation
+    variance and ``2 P_k`` is ``a_k^2`` of the component that bin holds. ``D`` is the mean
+    drift coefficient (mean load ``a^2 D`` in a regular wave, thesis eq. 2.10c) at the
+    radar's mean going-to direction ``beta`` relative to the heading. The body-axes load is
+    rotated to NED with the heading. The window's resolution ``2 pi / (n sample_time)``
+    smooths ``D`` over three bins. The mean this biases is removed with the detector's
+    baseline; the gain it leaves on the fluctuation is the one that took most out of the
+    fault-free residual (docs/supervision.md).
+
+    Parameters
+    ----------
+    hydro : posmoor.hydro.database.HydroDatabase
+        With mean drift coefficients.
+    n : int
+        Samples in the window. [-]
+    sample_time : float
+        Interval of the samples. [s]
+    """
+
+    #: re-interpolate the drift coefficients when the relative direction moved this much [rad]
+    DIRECTION_STEP = math.radians(1.0)
+
+    def __init__(self, hydro, n: int, sample_time: float):
+        self.hydro = hydro
+        self.n = int(n)
+        self.omega = 2.0 * math.pi * np.fft.rfftfreq(self.n, sample_time)
+        # periodic Hann: a component on bin k leaves 2/3 of its energy there and 1/6 in each
+        # neighbour, so the estimate is the drift coefficients smoothed over three bins
+        w = 0.5 - 0.5 * np.cos(2.0 * math.pi * np.arange(self.n) / self.n)
+        self.window = w
+        # periodogram bin k -> mean square: 2 |A_k|^2 / (n sum w^2), half at 0 and Nyquist
+        c = np.full(self.omega.size, 2.0 / (self.n * float(np.sum(w * w))))
+        c[0] *= 0.5
+        if self.n % 2 == 0:
+            c[-1] *= 0.5
+        self.scale = c
+        self._rel = math.nan
+        self._D = np.zeros((self.omega.size, 6))
+
+    def load(self, z: Array, direction: float, psi: float) -> Array:
+        """Slow-drift load [X, Y, N] (NED) from the (n, n_points) window ``z`` of elevations
+        [m] (points with a missing sample are left out; none left: NaN), the mean going-to
+        wave direction [rad] and the heading [rad]. [N, N, N m]"""
+        ok = np.all(np.isfinite(z), axis=0)
+        if not ok.any():
+            return np.full(3, np.nan)
+        seg = z[:, ok] - np.mean(z[:, ok], axis=0)
+        a = np.fft.rfft(seg * self.window[:, None], axis=0)
+        p = self.scale * np.mean(np.abs(a) ** 2, axis=1)
+        rel = (direction - psi + math.pi) % (2.0 * math.pi) - math.pi
+        if not abs(rel - self._rel) < self.DIRECTION_STEP:
+            self._rel = rel
+            self._D = np.asarray(self.hydro.drift_at(self.omega, np.full(self.omega.size, rel)))
+        f = 2.0 * (p @ self._D)
+        c, s = math.cos(psi), math.sin(psi)
+        return np.array([c * f[0] - s * f[1], s * f[0] + c * f[1], f[5]])
+
+
 class ResidualLineBreakBlock:
     """Broken line from the observer's bias against the mooring model (no load cells).
 
@@ -184,15 +284,31 @@ class ResidualLineBreakBlock:
         "_last",
         "_hv",
         "_lag",
+        "_zbuf",
+        "_zcount",
     )
 
-    def __init__(self, config: ModelResidualLineBreakConfig, system, G_mo: Array):
+    def __init__(
+        self,
+        config: ModelResidualLineBreakConfig,
+        system,
+        G_mo: Array,
+        hydro=None,
+        n_radar: int = 0,
+    ):
         self.config = config
         self.model = LineLoadModel(system)
         self.n = self.model.n
         self.G_mo = np.array(G_mo, dtype=float)
         self.sample_time = float(config.update_interval)
         self.inputs = {"eta_hat": Port((6,), U_POS6), "bias_hat": Port((6,), U_LOAD6)}
+        self.drift: RadarWaveDrift | None = None
+        self.n_radar = int(n_radar)
+        if config.wave_drift == "radar":
+            nw = int(round(config.wave_drift_window / config.update_interval))
+            self.drift = RadarWaveDrift(hydro, nw, config.update_interval)
+            self.inputs["y_wave_radar"] = Port((self.n_radar,), "m")
+            self.inputs["wave_direction"] = Port((), "rad")
         self.outputs = {
             "env_load_residual": Signal(
                 (3,),
@@ -244,6 +360,9 @@ class ResidualLineBreakBlock:
             if lag is None
             else np.array([1.0 - math.exp(-self.sample_time / x) if x > 0 else 1.0 for x in lag])
         )
+        nz = 0 if self.drift is None else self.drift.n
+        self._zbuf = np.full((nz, self.n_radar), np.nan)  # radar window, oldest first
+        self._zcount = np.zeros(1)
         self.events = []
         self.det: ResidualLineBreakDetector | None = None
         bus["env_load_residual"] = self._last
@@ -284,11 +403,11 @@ class ResidualLineBreakBlock:
         t_det = np.nan if d._t_detect is None else d._t_detect
         self._scal[:] = (d._t_last, d._k, t_det, d._m, d._run_m)
 
-    def _lagged_model(self, eta: Array, f: Array) -> Array:
-        """``model_lag``: the model's load ``G_mo eta_hat + sum_i F_i(eta_hat)`` through the
-        stages of the observer's bias lag (first-order each, exact for a load held over the
-        update interval). [N, N, N m]"""
-        m = np.array([self.G_mo[i] @ eta for i in _H]) + np.sum(f, axis=0)
+    def _lagged_model(self, eta: Array, f: Array, extra: Array) -> Array:
+        """``model_lag``: the model's load ``G_mo eta_hat + sum_i F_i(eta_hat)`` (+ ``extra``,
+        the radar's slow drift) through the stages of the observer's bias lag (first-order
+        each, exact for a load held over the update interval). [N, N, N m]"""
+        m = np.array([self.G_mo[i] @ eta for i in _H]) + np.sum(f, axis=0) + extra
         y = self._lag
         if np.isnan(y[0, 0]):
             y[:] = m
@@ -309,13 +428,26 @@ class ResidualLineBreakBlock:
         if t < c.start_time - 1e-9:
             return
         eta, b = bus["eta_hat"], bus["bias_hat"]
+        drift = np.zeros(3)
+        if self.drift is not None:
+            # the radar window slides every update; no residual until it is full and the
+            # radar's mean direction is known (the baseline is learned with the drift in)
+            self._zbuf[:-1] = self._zbuf[1:]
+            self._zbuf[-1] = bus["y_wave_radar"]
+            self._zcount[0] += 1.0
+            beta = float(bus["wave_direction"])
+            if self._zcount[0] < self.drift.n or not math.isfinite(beta):
+                return
+            drift = self.drift.load(self._zbuf, beta, float(eta[5]))
+            if not np.all(np.isfinite(drift)):
+                return
         if not (np.all(np.isfinite(eta)) and np.all(np.isfinite(b))):
             return
         f = self.model.loads(eta, self._active > 0.5)
         if self._lag_a is None:
-            self._acc += environmental_residual(b, eta, self.G_mo, f)
+            self._acc += environmental_residual(b, eta, self.G_mo, f) - drift
         else:
-            self._acc += b[list(_H)] - self._lagged_model(eta, f)
+            self._acc += b[list(_H)] - self._lagged_model(eta, f, drift)
         self._acc_f += f
         self._count[0] += 1.0
         # one detector sample per sample_time window (counted from start_time)
@@ -393,7 +525,42 @@ def residual_block(det, scenario, plant, has_observer: bool) -> ResidualLineBrea
             f"detection.line_break_residual.sample_time = {cfg.sample_time} s is not a whole "
             f"multiple of update_interval = {cfg.update_interval} s"
         )
-    return ResidualLineBreakBlock(cfg, system, np.asarray(plant.mooring.G_mo))
+    if cfg.wave_drift is None:
+        return ResidualLineBreakBlock(cfg, system, np.asarray(plant.mooring.G_mo))
+    sens = scenario.sensors
+    radar = None if sens is None else sens.wave_radar
+    if radar is None or not radar.enabled:
+        raise ValueError(
+            "detection.line_break_residual.wave_drift = 'radar' needs the wave radar "
+            "(sensors.wave_radar.enabled: true); allowed without it: wave_drift: null"
+        )
+    if getattr(det, "sea_state_radar", None) is None:
+        raise ValueError(
+            "detection.line_break_residual.wave_drift = 'radar' needs the radar's mean wave "
+            "direction (detection.sea_state_radar); allowed without it: wave_drift: null"
+        )
+    h = dt if radar.sample_time is None else radar.sample_time
+    if abs(cfg.update_interval - h) > 1e-9:
+        raise ValueError(
+            f"detection.line_break_residual.update_interval = {cfg.update_interval} s with "
+            f"wave_drift = 'radar': it must equal sensors.wave_radar.sample_time = {h} s "
+            "(each update takes one radar sample into the window)"
+        )
+    nw = cfg.wave_drift_window / cfg.update_interval
+    if nw < 8 or abs(nw - round(nw)) > 1e-6:
+        raise ValueError(
+            f"detection.line_break_residual.wave_drift_window = {cfg.wave_drift_window} s: "
+            f"it must be a whole multiple of update_interval = {cfg.update_interval} s, at "
+            "least 8 of them"
+        )
+    if plant.hydro is None or getattr(plant.hydro, "drift", None) is None:
+        raise ValueError(
+            "detection.line_break_residual.wave_drift = 'radar' needs the vessel's mean drift "
+            "coefficients (its hydrodynamic database has none); allowed: wave_drift: null"
+        )
+    return ResidualLineBreakBlock(
+        cfg, system, np.asarray(plant.mooring.G_mo), plant.hydro, len(radar.points)
+    )
 
 
 def replay(
@@ -403,6 +570,9 @@ def replay(
     time: Array,
     eta_hat: Array,
     bias_hat: Array,
+    hydro=None,
+    wave_radar: Array | None = None,
+    wave_direction: Array | None = None,
 ) -> tuple[list, Array]:
     """Run the :class:`ResidualLineBreakBlock` over a recorded ``eta_hat`` and ``bias_hat``
     (a study's tool: one recorded run tells how any detector setting would have done).
@@ -420,6 +590,12 @@ def replay(
         Record times, every ``config.update_interval``. [s]
     eta_hat, bias_hat : (N, 6) arrays
         [m, rad], [N, N m]
+    hydro : HydroDatabase, optional
+        With ``config.wave_drift``: the drift coefficients.
+    wave_radar : (N, n_points) array, optional
+        With ``config.wave_drift``: the radar's elevations at the record times. [m]
+    wave_direction : (N,) array, optional
+        With ``config.wave_drift``: the radar's mean going-to wave direction. [rad]
 
     Returns
     -------
@@ -429,12 +605,21 @@ def replay(
     """
     from posmoor.signals import open_bus
 
-    blk = ResidualLineBreakBlock(config, system, G_mo)
-    bus = open_bus([blk], eta_hat=np.zeros(6), bias_hat=np.zeros(6))
+    radar = config.wave_drift is not None
+    if radar and (hydro is None or wave_radar is None or wave_direction is None):
+        raise ValueError(
+            "replay with wave_drift = 'radar' needs hydro, wave_radar and wave_direction"
+        )
+    n_radar = np.shape(wave_radar)[1] if radar else 0
+    blk = ResidualLineBreakBlock(config, system, G_mo, hydro, n_radar)
+    extra = {"y_wave_radar": np.zeros(n_radar), "wave_direction": 0.0} if radar else {}
+    bus = open_bus([blk], eta_hat=np.zeros(6), bias_hat=np.zeros(6), **extra)
     blk.reset(float(time[0]), bus)
     stat = np.zeros(len(time))
     for k, t in enumerate(time):
         bus["eta_hat"], bus["bias_hat"] = eta_hat[k], bias_hat[k]
+        if radar:
+            bus["y_wave_radar"], bus["wave_direction"] = wave_radar[k], wave_direction[k]
         blk.update(float(t), bus)
         stat[k] = float(bus["line_break_statistic"])
     return blk.events, stat

@@ -107,6 +107,7 @@ class RecoveryBlock:
         done = []
         for obs in getattr(self, "observers", []):
             obs.set_mooring_stiffness(G_new)
+            shift_bias(obs, self._G, G_new)
             done.append(f"observer {obs.name} mooring model")
         for ctl in getattr(self, "controllers", []):
             kp = ctl.retune_mooring(self._G, G_new)
@@ -127,6 +128,22 @@ class RecoveryBlock:
         )
         bus.events.append((float(t), text))
         self.events.append((float(t), text))
+
+
+def shift_bias(obs, G_old, G_new) -> None:
+    """Bumpless switch of an observer's mooring model: its bias moves by ``(G_new - G_old)
+    eta_hat``, so the load it models, ``b - G_mo eta`` (earth-fixed, thesis eq. 2.36b), is
+    the same just before and after. That bias is where the old model's would have converged
+    under the new one; without the shift the observer starts the new model with a load step
+    of the lost stiffness times the offset (MN at a 15-20 m excursion), which a saturating
+    dp-assist loop can turn into a lasting surge cycle (docs/supervision.md)."""
+    from posmoor.navigation.model import S_B, S_ETA
+
+    x = getattr(obs, "x", None)
+    if x is None:
+        return
+    eta = np.array(x[S_ETA], dtype=float)
+    x[S_B] += (np.asarray(G_new, dtype=float) - np.asarray(G_old, dtype=float)) @ eta
 
 
 def recovery_block(det, plant, sample_time: float) -> RecoveryBlock:

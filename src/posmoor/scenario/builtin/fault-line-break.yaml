@@ -1,6 +1,7 @@
 # posmoor fault scenario (issue 13): windward line 1 breaks at t = 1800 s in the thesis-study
 # sea, on a rig WITHOUT fairlead load cells: the model-based detector (observer bias against
-# the mooring model at the estimated position, CUSUM) finds and isolates it, and the supervisor
+# the mooring model at the estimated position and the bow wave radar's slow-drift load, CUSUM)
+# finds and isolates it, and the supervisor
 # escalates to reliability. The load-cell version is `fault-line-break-loadcells`.
 # Conventions: NED earth frame; body x forward, y starboard, z down; SI units, keys ending
 # _deg in degrees; waves, wind and current travel TOWARDS direction_deg, clockwise from North.
@@ -48,6 +49,12 @@ sensors:
     latency_samples: 0     # [samples] no delay
   tension:                 # no fairlead load cells on this rig
     enabled: false
+  wave_radar:              # bow wave radar: the incident sea up-wave of the rig (slow-drift load)
+    enabled: true
+    sample_time: 1.0       # [s]
+    frame: body
+    points: [[80.0, 0.0], [95.0, 0.0], [87.5, 13.0]]  # [m] 15 m triangle 20-36 m ahead of the hull
+    noise_std: 0.05        # [m] white noise
   gyro:
     enabled: true          # rate gyros for the gyro rate option
     sample_time: null      # [s] null: dt
@@ -78,12 +85,23 @@ detection:
     start_time: 600.0      # [s] ignore the observer's start-up transient
     warmup: 600.0          # [s] then learn the fault-free baseline
     update_interval: 1.0   # [s] residual evaluated every second ...
-    sample_time: 20.0      # [s] ... and averaged over 20 s windows (the CUSUM samples)
-    noise_std: [1.2e6, 2.0e5, 2.5e6]   # [N, N, N m] long-run std (harsh weather), yaw x 2: heavy tails
+    sample_time: 10.0      # [s] ... and averaged over 10 s windows (the CUSUM samples)
+    # the radar's slow drift on the lag-matched whitened design
+    # (posmoor.supervision.line_residual.RADAR_DRIFT, docs/supervision.md)
+    noise_std: [6.3e5, 3.3e5, 1.8e6]   # [N, N, N m] largest 160 s-horizon std of the design records x 1.1
+    noise_correlation: [0.15, 0.25, 0.8] # [-] XY, XN, YN of the residual (sway and yaw move together)
+    model_lag: [7.0, 7.0, 7.0]         # [s] the model's load lagged as the observer's bias lags it ...
+    model_lag_order: 3                 # [-] ... in 3 first-order stages
+    wave_drift: radar      # slow-drift wave load from the radar's last 40 s, taken out with the model
+    wave_drift_window: 40.0            # [s]
     baseline_time_constant: 600.0      # [s] slow environment followed by the baseline
     mean_time_between_false_alarms: 3.6e6  # [s] 1000 h design, all lines together
     isolation_margin: 4.6  # [-] GLR lead (odds 100:1) before naming the line
     isolation_time: 20.0   # [s] longest wait for that lead (one more sample)
+  sea_state_radar:         # the radar's mean wave direction (for the drift coefficients)
+    window: 600.0          # [s] known when the residual starts
+    segment: 200.0         # [s] Welch segments
+    update_interval: 300.0 # [s]
   tension_margins: false   # no load cells
   mean_load_time_constant: 600.0  # [s] mean environmental load from the observer bias
   offset: true             # offset of the estimated position from the setpoint
