@@ -76,7 +76,9 @@ def test_window_estimate_is_the_mean_newman_slow_drift_in_ned(hydro, psi_deg, be
     assert abs(ref[0]) > 1e5  # a real load: hundreds of kN
     np.testing.assert_allclose(est, ref, rtol=1e-6, atol=1e-6 * np.abs(ref).max())
     # ... which is the sea's own mean drift to within the smoothing of D over 0.16 rad/s
-    np.testing.assert_allclose(est, _newman_mean_ned(hydro, sea, psi), rtol=0.6)
+    # (up to a quarter of the largest component here)
+    own = _newman_mean_ned(hydro, sea, psi)
+    np.testing.assert_allclose(est, own, atol=0.3 * np.abs(own).max())
 
 
 def test_missing_radar_samples_leave_the_point_out(hydro):

@@ -133,10 +133,13 @@ def test_detection_isolation_and_recovery_resume(tmp_path, setting):
     t_det = next(t for t, m in ev if m.startswith("detection"))
     t_rec = next(t for t, m in ev if m.startswith("recovery"))
     # between the detection and the recovery; when the isolation named the line at the
-    # detection's own sample (the lag-matched setting), within that last window before it
+    # detection's own sample (the lag-matched settings), the checkpoint after it (600 s in
+    # this run): the radar window, the lag stages, the baseline being learned afresh and the
+    # installed recovery cross it
     split = t_rec - t_det > 2.0
-    man, res = stop_and_resume(sc, tmp_path, t_det + 1.0 if split else t_det - 5.0)
-    assert (t_det < man["time_s"] <= t_rec) if split else (t_det - 10.0 < man["time_s"] < t_det)
+    man, res = stop_and_resume(sc, tmp_path, t_det + 1.0)
+    t_man = man["time_s"]
+    assert (t_det < t_man <= t_rec) if split else (t_rec <= t_man < 700.0), t_man
     a, b = ref.dataset, res.dataset
     for v in a.data_vars:
         assert np.array_equal(a[v].values, b[v].values, equal_nan=True), v

@@ -698,6 +698,9 @@ class Simulation:
         self.bus.events[:] = [(float(te), str(txt)) for te, txt in eng["events"]]
         for b, spec in zip(self.blocks, specs, strict=True):
             restore_state(b, spec, arrays, f"block {b.name}")
+        for b in self.blocks:  # state that rebuilds other blocks' models (recovery)
+            if callable(getattr(b, "restored", None)):
+                b.restored()
         timed = [(int(a), int(b)) for a, b in eng["timed"]]
         self._restored_catenary = [int(i) for i in eng.get("catenary_reported", [])]
         self._restored_xr = eng.get("xr")

@@ -206,9 +206,6 @@ class RadarWaveDrift:
         Interval of the samples. [s]
     """
 
-    #: re-interpolate the drift coefficients when the relative direction moved this much [rad]
-    DIRECTION_STEP = math.radians(1.0)
-
     def __init__(self, hydro, n: int, sample_time: float):
         self.hydro = hydro
         self.n = int(n)
@@ -223,8 +220,6 @@ class RadarWaveDrift:
         if self.n % 2 == 0:
             c[-1] *= 0.5
         self.scale = c
-        self._rel = math.nan
-        self._D = np.zeros((self.omega.size, 6))
 
     def load(self, z: Array, direction: float, psi: float) -> Array:
         """Slow-drift load [X, Y, N] (NED) from the (n, n_points) window ``z`` of elevations
@@ -237,10 +232,9 @@ class RadarWaveDrift:
         a = np.fft.rfft(seg * self.window[:, None], axis=0)
         p = self.scale * np.mean(np.abs(a) ** 2, axis=1)
         rel = (direction - psi + math.pi) % (2.0 * math.pi) - math.pi
-        if not abs(rel - self._rel) < self.DIRECTION_STEP:
-            self._rel = rel
-            self._D = np.asarray(self.hydro.drift_at(self.omega, np.full(self.omega.size, rel)))
-        f = 2.0 * (p @ self._D)
+        # interpolated afresh each time (no cache: a resumed run must see the same numbers)
+        D = np.asarray(self.hydro.drift_at(self.omega, np.full(self.omega.size, rel)))
+        f = 2.0 * (p @ D)
         c, s = math.cos(psi), math.sin(psi)
         return np.array([c * f[0] - s * f[1], s * f[0] + c * f[1], f[5]])
 

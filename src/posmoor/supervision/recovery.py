@@ -38,7 +38,8 @@ class RecoveryBlock:
     Reads ``lines_broken_mask`` (n,). Writes ``line_active_detected`` (n,) [-] (1 intact,
     0 removed after its detection) for setpoint chasing and the backstepping law, and changes
     the model matrices of the blocks it was attached to (:meth:`attach`). ``STATE`` holds the
-    lines already removed; a resumed run re-installs them at its first update.
+    lines already removed; a resumed run re-installs them as soon as its state is restored
+    (:meth:`restored`, called by the engine).
 
     Parameters
     ----------
@@ -93,21 +94,15 @@ class RecoveryBlock:
             return self.G0.copy()
         return np.asarray(self.system.with_broken(*idx).linearised().G_mo, dtype=float)
 
-    def update(self, t: float, bus: Bus) -> None:
-        m = bus["lines_broken_mask"]
-        if m.sum() == 0.0 and not self._installed.any() and not self.applied.any():
-            return  # the usual case: nothing broken, nothing to install
-        mask = m > 0.5
-        self.applied[mask] = 1.0
-        want = self.applied > 0.5
-        if np.array_equal(want, self._installed):
-            return
-        bus["line_active_detected"] = np.where(want, 0.0, 1.0)
+    def _install(self, want, fresh: bool) -> list[str]:
+        """Give the attached blocks the spread without the lines in ``want``; the observer's
+        bias moves with its model (:func:`shift_bias`) only for lines found now."""
         G_new = self.reduced_stiffness(want)
         done = []
         for obs in getattr(self, "observers", []):
             obs.set_mooring_stiffness(G_new)
-            shift_bias(obs, self._G, G_new)
+            if fresh:
+                shift_bias(obs, self._G, G_new)
             done.append(f"observer {obs.name} mooring model")
         for ctl in getattr(self, "controllers", []):
             kp = ctl.retune_mooring(self._G, G_new)
@@ -118,6 +113,30 @@ class RecoveryBlock:
             det.set_model_lines(~want, G_new)
             done.append(f"{det.name} model")
         self._G = G_new
+        return done
+
+    def restored(self) -> None:
+        """After ``run --resume`` restored ``applied``: install the reduced models at once,
+        before any block steps (the models are not block state). No bias shift (the
+        observer's restored state holds it) and no event (the checkpoint's events do)."""
+        want = self.applied > 0.5
+        if want.any():
+            self._install(want, fresh=False)
+            self._installed = want.copy()
+
+    def update(self, t: float, bus: Bus) -> None:
+        m = bus["lines_broken_mask"]
+        if m.sum() == 0.0 and not self._installed.any() and not self.applied.any():
+            return  # the usual case: nothing broken, nothing to install
+        mask = m > 0.5
+        # lines found broken at this update (a resumed run installed its own in restored())
+        fresh = bool(np.any(mask & (self.applied < 0.5)))
+        self.applied[mask] = 1.0
+        want = self.applied > 0.5
+        if np.array_equal(want, self._installed):
+            return
+        bus["line_active_detected"] = np.where(want, 0.0, 1.0)
+        done = self._install(want, fresh)
         new = np.flatnonzero(want & ~self._installed)
         self._installed = want.copy()
         lines = ", ".join(f"line {i + 1}" for i in new)
