@@ -206,6 +206,9 @@ class RadarWaveDrift:
         Interval of the samples. [s]
     """
 
+    #: grid of the relative wave direction the drift coefficients are taken at [rad]
+    DIRECTION_STEP = math.radians(0.25)
+
     def __init__(self, hydro, n: int, sample_time: float):
         self.hydro = hydro
         self.n = int(n)
@@ -220,6 +223,7 @@ class RadarWaveDrift:
         if self.n % 2 == 0:
             c[-1] *= 0.5
         self.scale = c
+        self._D: dict[int, Array] = {}
 
     def load(self, z: Array, direction: float, psi: float) -> Array:
         """Slow-drift load [X, Y, N] (NED) from the (n, n_points) window ``z`` of elevations
@@ -232,8 +236,16 @@ class RadarWaveDrift:
         a = np.fft.rfft(seg * self.window[:, None], axis=0)
         p = self.scale * np.mean(np.abs(a) ** 2, axis=1)
         rel = (direction - psi + math.pi) % (2.0 * math.pi) - math.pi
-        # interpolated afresh each time (no cache: a resumed run must see the same numbers)
-        D = np.asarray(self.hydro.drift_at(self.omega, np.full(self.omega.size, rel)))
+        # D at the relative direction rounded to DIRECTION_STEP: a function of the direction
+        # alone (a resumed run sees the same numbers), interpolated once per grid value (the
+        # interpolation is 3/4 of the estimate's cost)
+        key = round(rel / self.DIRECTION_STEP)
+        D = self._D.get(key)
+        if D is None:
+            D = np.asarray(
+                self.hydro.drift_at(self.omega, np.full(self.omega.size, key * self.DIRECTION_STEP))
+            )
+            self._D[key] = D
         f = 2.0 * (p @ D)
         c, s = math.cos(psi), math.sin(psi)
         return np.array([c * f[0] - s * f[1], s * f[0] + c * f[1], f[5]])
