@@ -19,12 +19,13 @@ detector (``fault-line-break``) and once with load cells (``fault-line-break-loa
 ``plot`` writes ``docs/figures/line-break-delays.png``. ``record`` keeps eta_hat and bias_hat
 of the break runs (no load cells) and of 2 x 11 h of fault-free harsh weather with the in-run
 detector inert (NetCDF, not committed; ``faultfree-hs8`` the second harsh sea, Hs 8 m);
-``replay`` runs every detector setting of ``SETTINGS`` (the diagonal, the two whitened and
-the lag-matched whitened) over them (appended to ``replay.jsonl``), ``bound`` gives each
-line's signal-to-noise and Lorden's delay bound (``bound.json``). The leeward session's
-records: the design set ff41-ff45 and the 24 breaks (fdi-line2), then, after the
-lag-matched setting was fixed, the fresh ff46 (harsh, 11 h), ff47 (harsh, 3.7 h:
-``--duration=13200``) and ff8-48 (Hs 8 m, 11 h).
+``replay`` runs every detector setting of ``SETTINGS`` (the diagonal, the two whitened, the
+lag-matched whitened and the radar's slow drift, whose radar inputs are made again from each
+record's own waves and cached in ``REC_DIR/radar/``) over them (appended to
+``replay.jsonl``), ``bound`` gives each line's signal-to-noise and Lorden's delay bound
+(``bound.json``). The leeward session's records: the design set ff41-ff45 and the 24
+breaks (fdi-line2), then, after the lag-matched setting was fixed, the fresh ff46 (harsh,
+11 h), ff47 (harsh, 3.7 h: ``--duration=13200``) and ff8-48 (Hs 8 m, 11 h).
 """
 
 from __future__ import annotations

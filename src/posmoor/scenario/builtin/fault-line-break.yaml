@@ -111,6 +111,10 @@ supervisor:
   default_mode: passive
   dwell_time: 600.0        # [s] >= 10 slow-drift periods' worth of settling
   transfer_rate: [2.0e5, 2.0e5, 2.0e7]   # [N/s, N/s, N m/s] bumpless transfer
+  dp_assist:               # softer than the default (70 s, 0.3): entered at once on a detection
+    periods: [100.0, 100.0, 90.0]   # [s] 40 s after a break, the default saturated 4 MN of
+    damping_ratio: 0.8              # [-] thrust into a 1500 s surge cycle at 30 m (thesis sea,
+    integral_factor: 0.1            # [-] seed 2; docs/supervision.md)
   rules:
     - {signal: mean_env_load, comparison: ">", threshold: 1.5e6, hysteresis: 2.0e5, mode: damping}
     - {signal: mean_env_load, comparison: ">", threshold: 3.0e6, hysteresis: 3.0e5, mode: positioning}
