@@ -1,11 +1,16 @@
-"""The hybrid position-mooring studies of issue 13 (docs/supervision.md): fuel and the storm.
+"""The hybrid position-mooring studies of issue 13 (docs/hybrid-study.md): fuel and the storm.
 
-    nice python studies/hybrid_study.py fuel  --store runs/hybrid [--workers 1]
-    nice python studies/hybrid_study.py storm --store runs/hybrid [--workers 1]
-    python studies/hybrid_study.py report --store runs/hybrid --out docs \
+The study itself is the notebook ``studies/hybrid-study.md`` (rendered into
+``docs/hybrid-study.md`` from the committed results, ``RUN`` reruns parts); the actions are
+also a command line, run from the repository root:
+
+    nice python -m posmoor.studies.hybrid fuel  --store runs/hybrid [--workers 1]
+    nice python -m posmoor.studies.hybrid storm --store runs/hybrid [--workers 1]
+    python -m posmoor.studies.hybrid report --store runs/hybrid --out docs \
         [--reuse OLD_STORE --fresh "seed=1 mode=supervisor" ...] [--rows-from OLD.json]
-    nice python studies/hybrid_study.py storm --store runs/hybrid --only mode=supervisor
-    python studies/hybrid_study.py converge --store runs/hybrid --out docs [--seed 5]
+    nice python -m posmoor.studies.hybrid storm --store runs/hybrid --only mode=supervisor
+    python -m posmoor.studies.hybrid converge --store runs/hybrid --out docs [--seed 5]
+    nice python -m posmoor.studies.hybrid stress --out docs
 
 ``fuel`` runs the plan ``studies/hybrid-fuel.yaml`` (thesis-study, 3 h, hybrid against DP on
 5 seeds) and ``storm`` the plan ``studies/hybrid-storm.yaml`` (hybrid-storm, 12 h, supervisor,
@@ -25,7 +30,9 @@ power against the 50 % criterion and the power limit, demand). ``converge`` comp
 seed's supervisor and fixed PID+RPD records after the supervisor's last switch into
 positioning (``hybrid-storm-convergence.json`` / ``.png``: the largest difference of position,
 fairlead tension and PID integrator per 200 s, and the smallest reliability index of both
-runs at every shift of the index's 60-s update grid around the worst window).
+runs at every shift of the index's 60-s update grid around the worst window). ``stress``
+reruns the fuel plan's hybrid seed 3 with positioning forced (rule at 12 m, release 8 m),
+with and without the allocation's thrust-sum bound (``hybrid-fuel-stress.json`` / ``.png``).
 """
 
 from __future__ import annotations
@@ -33,13 +40,16 @@ from __future__ import annotations
 import argparse
 import json
 import math
+from collections.abc import Iterable
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import xarray as xr
 
-HERE = Path(__file__).resolve().parent
-PLANS = {"fuel": HERE / "hybrid-fuel.yaml", "storm": HERE / "hybrid-storm.yaml"}
+#: the repository's studies/ folder, where the two plans live (the study runs from a checkout)
+STUDIES = Path(__file__).resolve().parents[3] / "studies"
+PLANS = {"fuel": STUDIES / "hybrid-fuel.yaml", "storm": STUDIES / "hybrid-storm.yaml"}
 MODE_NAMES = ("passive", "damping", "positioning", "reliability", "dp-assist")
 #: fixed-mode variants without a supervisor: the mode their whole run counts as
 FIXED = {"pid+rpd": "positioning", "passive": "passive", "dp": "dp", "damping": "damping"}
@@ -63,14 +73,16 @@ def run(part: str, store: Path, workers: int, only: tuple[str, ...] = ()) -> Non
     print(rep)
 
 
-def installed_power(plant) -> float:
+def installed_power(plant: Any) -> float:
     """Sum of the rig's thrusters' rated motor power [W] (CyberRig I: 8 x 4 MW)."""
     from posmoor.thrusters.rig import vessel_thrusters
 
     return float(sum(t.max_power for t in vessel_thrusters(plant.vessel)))
 
 
-def case_metrics(ds: xr.Dataset, sc, mbl: np.ndarray | None, label: str, installed: float) -> dict:
+def case_metrics(
+    ds: xr.Dataset, sc: Any, mbl: np.ndarray | None, label: str, installed: float
+) -> dict:
     """The study's metrics of one run (module docstring)."""
     from posmoor.analysis.reliability_post import reliability_index
     from posmoor.analysis.summary import startup_mask
@@ -85,11 +97,11 @@ def case_metrics(ds: xr.Dataset, sc, mbl: np.ndarray | None, label: str, install
     row["offset_max_m"] = float(np.nanmax(np.hypot(eta[:, 0], eta[:, 1])))
     if "mode" in ds:
         mode = np.asarray(ds["mode"].values, dtype=int)
-        names = [MODE_NAMES[m] for m in mode]
+        listed = [MODE_NAMES[m] for m in mode]
     else:
         fixed = FIXED[label.split("mode=")[-1]]
-        names = [fixed] * t.size
-    names = np.asarray(names)
+        listed = [fixed] * t.size
+    names = np.asarray(listed)
     row["hours_in_mode"] = {
         m: float(dt[names == m].sum() / 3600.0) for m in dict.fromkeys(names.tolist())
     }
@@ -228,7 +240,7 @@ def report(
 
     ex = expand(*_loaded(str(PLANS[part])))
     rows = []
-    mbl = None
+    mbl: np.ndarray | None = None
     installed = installed_power(Simulation(ex.cases[0].scenario, control_system=False).plant)
     for c in ex.cases:
         ts = store / "cases" / f"{c.hash}.ts.nc"
@@ -247,7 +259,7 @@ def report(
             rows.append(known[c.label])
             continue
         if mbl is None and c.scenario.mooring is not None and c.scenario.mooring.layout:
-            plant = Simulation(c.scenario, control_system=False).plant
+            plant: Any = Simulation(c.scenario, control_system=False).plant
             mbl = np.asarray(plant.mooring_system.mbl, dtype=float)
         with xr.open_dataset(ts, engine="h5netcdf") as ds:
             ds = ds.load()
@@ -256,7 +268,7 @@ def report(
         rows[-1]["record"] = source
         if part == "storm" and "mode=supervisor" in c.label and "seed=1 " in c.label + " ":
             _storm_figure(ds, out / "figures" / "supervision" / "storm-supervisor-seed1.png")
-    res = {"plan": ex.plan.name, "cases": rows, "summary": _summary(rows)}
+    res: dict[str, Any] = {"plan": ex.plan.name, "cases": rows, "summary": _summary(rows)}
     if part == "storm":
         res["claim"] = storm_claim(rows)
     if part == "fuel":
@@ -295,7 +307,7 @@ def storm_claim(rows: list[dict]) -> dict:
         res = {}
         for k, worse_up in SAFETY:
             vals = {m: fixed[m][k] for m in FIXED_MOORED if m in fixed}
-            best = (min if worse_up else max)(vals, key=vals.get)
+            best = (min if worse_up else max)(vals, key=lambda m: vals[m])
             d = sup[k] - vals[best]
             ok = d <= tol[k] if worse_up else d >= -tol[k]
             res[k] = {"supervisor": sup[k], "best_fixed": best, "best": vals[best], "ok": ok}
@@ -451,7 +463,7 @@ def _storm_figure(ds: xr.Dataset, path: Path) -> None:
 FUEL_FIGURE_SEED = 3
 
 
-def _fuel_figure(ex, store: Path, reuse: Path | None, installed: float, out: Path) -> None:
+def _fuel_figure(ex: Any, store: Path, reuse: Path | None, installed: float, out: Path) -> None:
     """Mode, offset, thruster power and demand of one hybrid seed of the fuel plan over 3 h,
     with the watch circle, the positioning rule, the 50 % power criterion and the power limit
     (``hybrid-fuel-seed<N>.png``)."""
@@ -522,10 +534,10 @@ def converge(store: Path, out: Path, seed: int = 5) -> dict:
 
     ex = expand(*_loaded(str(PLANS["storm"])))
     ds = {}
-    for mode in ("supervisor", "pid+rpd"):
-        case = next(c for c in ex.cases if c.label == f"seed={seed} mode={mode}")
+    for name in ("supervisor", "pid+rpd"):
+        case = next(c for c in ex.cases if c.label == f"seed={seed} mode={name}")
         with xr.open_dataset(store / "cases" / f"{case.hash}.ts.nc", engine="h5netcdf") as d:
-            ds[mode] = d.load()
+            ds[name] = d.load()
     sup, pid = ds["supervisor"], ds["pid+rpd"]
     t = np.asarray(sup.time.values, dtype=float)
     mode = np.asarray(sup["mode"].values, dtype=int)
@@ -622,9 +634,178 @@ def _converge_figure(res: dict, path: Path) -> None:
     plt.close(fig)
 
 
+#: the stress case (docs/supervision.md, "Positioning under stress"): the fuel plan's hybrid
+#: seed 3 with its positioning rule at 12 m (release 8 m), with and without the allocation bound
+STRESS_SEED = 3
+STRESS_RULE = {"threshold": 12.0, "hysteresis": 4.0}
+#: the power share that counts a positioning sample as a peak [-]
+STRESS_PEAK_SHARE = 0.4
+
+
+def stress_scenario(bound: bool = True) -> Any:
+    """The stress case's scenario: the fuel plan's ``seed=3 mode=hybrid`` case, its offset rule
+    (positioning) at :data:`STRESS_RULE`; ``bound=False`` drops ``thrusters.thrust_sum_bound``."""
+    from posmoor.batch.plan import expand
+    from posmoor.batch.runner import _loaded
+    from posmoor.scenario.loader import scenario_from_dict
+
+    ex = expand(*_loaded(str(PLANS["fuel"])))
+    case = next(c for c in ex.cases if c.label == f"seed={STRESS_SEED} mode=hybrid")
+    d = case.scenario.model_dump(mode="json")
+    rules = [r for r in d["supervisor"]["rules"] if r["mode"] == "positioning"]
+    if len(rules) != 1 or rules[0]["signal"] != "offset":
+        raise ValueError(f"{PLANS['fuel'].name}: expected one offset rule into positioning")
+    rules[0].update(STRESS_RULE)
+    if not bound:
+        d["thrusters"]["thrust_sum_bound"] = None
+    return scenario_from_dict(d, f"hybrid-fuel stress (bound {'on' if bound else 'off'})")
+
+
+def stress_metrics(ds: xr.Dataset, sc: Any, installed: float) -> dict:
+    """Positioning figures of one stress run (after the start-up): the peak of the delivered
+    thruster power [-] of installed, positioning samples above :data:`STRESS_PEAK_SHARE`,
+    time in positioning [h] and its entries, the largest offset in positioning and overall
+    [m], the mean thruster power [MW]."""
+    from posmoor.analysis.summary import startup_mask
+
+    ds = ds.isel(time=np.flatnonzero(~startup_mask(ds)))
+    t = np.asarray(ds.time.values, dtype=float)
+    dt = np.gradient(t)
+    mode = np.asarray(ds["mode"].values, dtype=int)
+    pos = mode == MODE_NAMES.index("positioning")
+    p = np.clip(np.nan_to_num(ds["power"].values), 0.0, None).sum(axis=1)
+    eta = ds.eta.values
+    off = np.hypot(eta[:, 0], eta[:, 1])
+    return {
+        "power_max_share": float(p.max() / installed),
+        "positioning_samples_above_peak_share": int(
+            np.sum(pos & (p > STRESS_PEAK_SHARE * installed))
+        ),
+        "positioning_samples": int(pos.sum()),
+        "positioning_hours": float(dt[pos].sum() / 3600.0),
+        "positioning_entries": int(np.sum(pos[1:] & ~pos[:-1]) + pos[0]),
+        "offset_max_in_positioning_m": float(off[pos].max()) if pos.any() else math.nan,
+        "offset_max_m": float(off.max()),
+        "power_mean_MW": float(p.mean() / 1e6),
+    }
+
+
+def stress(out: Path) -> dict:
+    """Run the stress case with and without the allocation bound (two 3-h runs, 1-2 min each)
+    and write ``OUT/figures/supervision/hybrid-fuel-stress.json`` and ``.png`` (delivered
+    thruster power of both runs over the 3 h, mode of the bounded run)."""
+    from posmoor.simulation.engine import Simulation, simulate
+
+    res: dict = {"seed": STRESS_SEED, "rule": STRESS_RULE, "peak_share": STRESS_PEAK_SHARE}
+    series = {}
+    for name, bound in (("bound", True), ("plain", False)):
+        sc = stress_scenario(bound)
+        installed = installed_power(Simulation(sc, control_system=False).plant)
+        ds = simulate(sc).dataset
+        res[name] = stress_metrics(ds, sc, installed)
+        p = np.clip(np.nan_to_num(ds["power"].values), 0.0, None).sum(axis=1)
+        series[name] = (ds.time.values / 3600.0, 100.0 * p / installed, ds["mode"].values)
+        print(name, json.dumps(res[name]))
+    path = out / "figures" / "supervision" / "hybrid-fuel-stress.json"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(res, indent=1))
+    _stress_figure(series, path.with_suffix(".png"))
+    return res
+
+
+def _stress_figure(series: dict, path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(2, 1, figsize=(8, 5.5), sharex=True)
+    t, _, mode = series["bound"]
+    ax[0].step(t, mode, where="post")
+    ax[0].set_yticks(range(3), MODE_NAMES[:3])
+    ax[0].set_title("mode (with the bound)", fontsize=10)
+    for name, label in (("plain", "plain QP"), ("bound", "thrust-sum bound")):
+        ax[1].plot(series[name][0], series[name][1], lw=0.5, label=label)
+    ax[1].axhline(100.0 * STRESS_PEAK_SHARE, c="k", ls=":", lw=1, label="40 %")
+    ax[1].axhline(50.0, c="r", lw=1, label="criterion 50 %")
+    ax[1].set_ylabel("thruster power [% inst.]")
+    ax[1].set_xlabel("time [h]")
+    ax[1].legend(fontsize=7, loc="upper right")
+    fig.suptitle(f"hybrid-fuel, seed {STRESS_SEED}, positioning forced at 12 m (release 8 m)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
+#: the study's parts, in the order they run (``run_parts``): the two plans, their report,
+#: the storm seed's convergence, the stress case
+PARTS = ("fuel", "storm", "report", "converge", "stress")
+#: the committed results a page is rendered from, under ``OUT/figures/supervision/``
+RESULTS = {
+    "fuel": "hybrid-fuel.json",
+    "storm": "hybrid-storm-study.json",
+    "converge": "hybrid-storm-convergence.json",
+    "stress": "hybrid-fuel-stress.json",
+}
+
+
+def run_parts(parts: Iterable[str], store: str | Path, out: str | Path, workers: int = 1) -> None:
+    """Run the study's ``parts`` (any of :data:`PARTS`, in that order) with the plans' store
+    ``store`` and results under ``out`` (``OUT/figures/supervision/``); none: nothing runs.
+
+    Raises
+    ------
+    ValueError
+        A part not in :data:`PARTS`, before anything runs.
+    """
+    parts = tuple(parts)
+    unknown = [x for x in parts if x not in PARTS]
+    if unknown:
+        raise ValueError(f"RUN = {unknown}: unknown part; allowed: {', '.join(PARTS)}")
+    store, out = Path(store), Path(out)
+    for part in (x for x in PARTS if x in parts):
+        if part in ("fuel", "storm"):
+            run(part, store, workers)
+        elif part == "report":
+            for plan in ("fuel", "storm"):
+                report(plan, store, out)
+        elif part == "converge":
+            converge(store, out)
+        else:
+            stress(out)
+
+
+def load_results(out: str | Path) -> dict[str, dict]:
+    """The study's results (:data:`RESULTS`) read from ``OUT/figures/supervision/``."""
+    folder = Path(out) / "figures" / "supervision"
+    return {k: json.loads((folder / name).read_text()) for k, name in RESULTS.items()}
+
+
+def stress_table(res: dict) -> str:
+    """The stress case, plain QP against the bound, as a markdown table."""
+    rows = (
+        ("peak thruster power / installed [%]", "power_max_share", 100.0, 1),
+        (
+            f"positioning samples above {STRESS_PEAK_SHARE:.0%}",
+            "positioning_samples_above_peak_share",
+            1.0,
+            0,
+        ),
+        ("time in positioning [h]", "positioning_hours", 1.0, 2),
+        ("entries into positioning", "positioning_entries", 1.0, 0),
+        ("max offset in positioning [m]", "offset_max_in_positioning_m", 1.0, 1),
+        ("max offset [m]", "offset_max_m", 1.0, 1),
+        ("mean thruster power [MW]", "power_mean_MW", 1.0, 2),
+    )
+    out = ["| | plain QP | thrust-sum bound |", "|---|---|---|"]
+    for label, k, f, nd in rows:
+        out.append(f"| {label} | {res['plain'][k] * f:.{nd}f} | {res['bound'][k] * f:.{nd}f} |")
+    return "\n".join(out) + "\n"
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("action", choices=["fuel", "storm", "report", "converge"])
+    ap.add_argument("action", choices=["fuel", "storm", "report", "converge", "stress"])
     ap.add_argument("--part", choices=["fuel", "storm"], default=None, help="for report")
     ap.add_argument("--store", type=Path, default=Path("runs/hybrid"))
     ap.add_argument("--out", type=Path, default=Path("docs"))
@@ -652,7 +833,9 @@ def main() -> None:
     )
     ap.add_argument("--seed", type=int, default=5, help="converge: the storm seed")
     a = ap.parse_args()
-    if a.action == "converge":
+    if a.action == "stress":
+        stress(a.out)
+    elif a.action == "converge":
         converge(a.store, a.out, a.seed)
     elif a.action == "report":
         for part in [a.part] if a.part else ["fuel", "storm"]:
