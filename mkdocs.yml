@@ -21,6 +21,7 @@ nav:
       - Wave-frequency fidelity (fluid memory, QTFs, RAOs, tank): hydro-fidelity.md
       - Supervision, fault detection and changing weather: supervision.md
       - FDI study (thrusters, references, gyros): fdi-refs-study.md
+      - Hybrid study (fuel, forced positioning, the storm): hybrid-study.md
       - Operability over North Sea weather: operability-study.md
       - Design check of the north-sea spread (DNV-OS-E301): design-check-north-sea.md
   - Design verification: design.md
