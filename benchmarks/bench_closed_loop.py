@@ -16,7 +16,9 @@ the engine's own share (target < 5 %). Prints tables, asserts nothing. Run:
 Pin it to one core with ``taskset -c 0`` (numba and BLAS are single-threaded here). A third
 run, with every block making its own update (``Simulation.fuse = False``: no fused control
 samples, :mod:`posmoor.simulation.chain`), is the baseline of the fused one in the same
-process (``--no-baseline`` skips it).
+process (``--no-baseline`` skips it); it also runs the in-chunk samples (gyro, position
+reference, observer) block by block instead of as one compiled call per chunk
+(:mod:`posmoor.simulation.samples`).
 """
 
 from __future__ import annotations
@@ -35,6 +37,7 @@ from posmoor.scenario.loader import load_scenario  # noqa: E402
 from posmoor.simulation import chain as C  # noqa: E402
 from posmoor.simulation import engine as E  # noqa: E402
 from posmoor.simulation import kernel as K  # noqa: E402
+from posmoor.simulation import samples as S  # noqa: E402
 from posmoor.simulation.engine import Simulation  # noqa: E402
 
 TARGET = 1500.0  # [-] real-time factor asked for, blocks on (issue 10)
@@ -105,6 +108,26 @@ def run(
         return fused(self, t, bus)
 
     C.ControlChain.update = chain_update
+    # the fused in-chunk samples (gyro, position reference, observer: simulation/samples.py)
+    in_chunk = _Clock(S.InChunkSamples.replay)
+    sampled: set[str] = set()
+
+    def samples_replay(self, *a):
+        sampled.update(b.name for b in self.blocks)
+        return in_chunk(self, *a)
+
+    S.InChunkSamples.replay = samples_replay
+    # ... and at the chunk ends, as a unit of the schedule: the blocks' own updates it falls
+    # back on are booked to them, not to it
+    at_ends = _Clock(S.InChunkSamples.update)
+
+    def samples_update(self, t, bus):
+        sampled.update(b.name for b in self.blocks)
+        inner = sum(clocks[b.name][0].seconds for b in self.blocks)
+        at_ends(self, t, bus)
+        at_ends.seconds -= sum(clocks[b.name][0].seconds for b in self.blocks) - inner
+
+    S.InChunkSamples.update = samples_update
     for b in sim.blocks:
         c = _Clock(b.update)
         b.update = c  # instance attribute shadows the method; the engine calls b.update
@@ -126,6 +149,8 @@ def run(
         K.integrate = kernel.fn
         E.spread_force_kernel = lines.fn
         C.ControlChain.update = fused.fn
+        S.InChunkSamples.replay = in_chunk.fn
+        S.InChunkSamples.update = at_ends.fn
     ds = res.dataset
     # the engine calls the kernel once before its loop starts (compilation / cache load)
     kernel_in_run = kernel.seconds - sim.compile_time
@@ -138,6 +163,19 @@ def run(
             fused.seconds - inner,
             fused.calls,
             sc.control.sample_time,
+        )
+    if in_chunk.calls or at_ends.calls:
+        # the samples it leaves (refills, faults) run the blocks' own updates, booked to them
+        group = ", ".join(sorted(sampled))
+        parts[f"fused in-chunk samples ({group}), in chunks"] = (
+            in_chunk.seconds,
+            in_chunk.calls,
+            float("nan"),
+        )
+        parts[f"fused in-chunk samples ({group}), at chunk ends"] = (
+            at_ends.seconds,
+            at_ends.calls,
+            float("nan"),
         )
     parts["plant kernel (RK4, waves, wind, lines)"] = (kernel_in_run, kernel.calls - 1, sc.dt)
     if lines.calls:

@@ -39,6 +39,7 @@ from posmoor.simulation.plant import (  # noqa: F401  (re-exported)
 )
 from posmoor.simulation.recorder import Recorder
 from posmoor.simulation.results import Results, make_dataset
+from posmoor.simulation.samples import InChunkSamples
 
 Array = NDArray[np.float64]
 
@@ -263,8 +264,10 @@ class Simulation:
         self.blocks = self.wiring.order
         self.bus = self.wiring.bus
         #: run consecutive compiled blocks of one sample time as one call
-        #: (:func:`posmoor.simulation.chain.fuse_blocks`; the same numbers, False: each
-        #: block's own update, e.g. to time them one by one)
+        #: (:func:`posmoor.simulation.chain.fuse_blocks`) and a chunk's in-chunk samples of
+        #: the gyro, position reference and observer as one call
+        #: (:class:`posmoor.simulation.samples.InChunkSamples`); the same numbers, False:
+        #: each block's own update, e.g. to time them one by one
         self.fuse = True
         self._line_breaks: list[tuple[int, str]] = []
 
@@ -463,6 +466,24 @@ class Simulation:
             units, unit_steps, unit_flags = fuse_blocks(blocks, block_steps, in_chunk)
         else:
             units, unit_steps, unit_flags = blocks, block_steps, in_chunk
+        # the in-chunk samples as one compiled call per chunk when every in-chunk block is one
+        # it runs (simulation/samples.py); else block by block. At the chunk ends, too, when
+        # those blocks are consecutive in the wiring order: one unit of the schedule, due
+        # every m_s steps, in their place
+        s_blocks = [b for b, f in zip(blocks, in_chunk, strict=True) if f]
+        s_steps = [m for m, f in zip(block_steps, in_chunk, strict=True) if f]
+        fused_samples = (
+            InChunkSamples(s_blocks, s_steps, bus, rec, dt)
+            if self.fuse and InChunkSamples.plan(s_blocks)
+            else None
+        )
+        if fused_samples is not None:
+            at = [i for i, u in enumerate(units) if any(u is b for b in s_blocks)]
+            if at == list(range(at[0], at[0] + len(s_blocks))):
+                i0, i1 = at[0], at[0] + len(s_blocks)
+                units = [*units[:i0], fused_samples, *units[i1:]]
+                unit_steps = [*unit_steps[:i0], m_s, *unit_steps[i1:]]
+                unit_flags = [*unit_flags[:i0], True, *unit_flags[i1:]]
         schedule = Schedule(units, unit_steps, in_chunk=unit_flags)
         period, due_tab, gap_tab = schedule.period, schedule.due, schedule.gap
         # Compile the kernel (or load it from numba's cache) before the clock starts, so the
@@ -525,45 +546,58 @@ class Simulation:
         b_x = bus.buffer[e0:n1] if e1 == n0 and e1 - e0 == 6 and n1 - n0 == 6 else None
         s_x = samples[:, K.C_X : K.C_X + 12]
         stride = self.stride
+        rec_table, rec_region = rec.table, rec.region
 
-        def run_samples(rows: int, end: int) -> None:
-            # the in-chunk blocks on the kernel's samples, in step order, as if each sample
-            # had been a chunk end: the plant's signals on the bus, the catenary report, the
-            # due updates, the recorder rows up to the next sample (zero-order hold; the
+        def sample_one(i: int, j: int, nxt: int) -> None:
+            # one in-chunk sample (row i, step j; the next one at step nxt) as if it had been
+            # a chunk end: the plant's signals on the bus, the catenary report, the due
+            # updates, the recorder rows up to the next sample (zero-order hold; the
             # recorder's hold written out here, it runs once per sample)
-            steps = samples[:rows, K.C_STEP].astype(np.int64).tolist()
-            steps.append(end)
-            nfail = s_nfail[:rows].tolist() if has_lines else None
-            table, region = rec.table, rec.region
-            update, t_j, j = None, 0.0, 0
+            t_j = j * dt
+            b_t[...] = t_j
+            if b_x is not None:
+                b_x[:] = s_x[i]
+            else:
+                b_eta[:] = s_eta[i]
+                b_nu[:] = s_nu[i]
+            if has_lines:
+                b_tens[:] = s_tens[i]  # the kernel's solve at this sample (load cells)
+                nf = int(s_nfail[i])
+                if nf > 0:
+                    report_catenary(nf, None, j, s_failed[i])
+            due_j = s_due[j % s_period] if s_period else tuple(u for u, m in sampled if j % m == 0)
+            update = None
             try:
-                for i in range(rows):
-                    j = steps[i]
-                    t_j = j * dt
-                    b_t[...] = t_j
-                    if b_x is not None:
-                        b_x[:] = s_x[i]
-                    else:
-                        b_eta[:] = s_eta[i]
-                        b_nu[:] = s_nu[i]
-                    if nfail is not None:
-                        b_tens[:] = s_tens[i]  # the kernel's solve at this sample (load cells)
-                        if nfail[i] > 0.0:
-                            report_catenary(int(nfail[i]), None, j, s_failed[i])
-                    due_j = (
-                        s_due[j % s_period]
-                        if s_period
-                        else tuple(u for u, m in sampled if j % m == 0)
-                    )
-                    for update in due_j:
-                        update(t_j, bus)
-                    r0, r1 = -(-j // stride), -(-steps[i + 1] // stride)
-                    if r1 > r0:
-                        table[r0:r1] = region
+                for update in due_j:
+                    update(t_j, bus)
             except block_errors as e:
                 if isinstance(e, PosmoorError):
                     raise
                 raise block_failed(update, t_j, j, e) from e
+            r0, r1 = -(-j // stride), -(-nxt // stride)
+            if r1 > r0:
+                rec.table[r0:r1] = rec.region
+
+        def run_samples(rows: int, end: int) -> None:
+            # the in-chunk blocks on the kernel's samples, in step order: the fused call
+            # (simulation/samples.py) as far as it goes, each sample it leaves (a draw
+            # refill, a fault window, an event) by the blocks' own updates; or all of them so
+            # without a fused plan
+            if fused_samples is None:
+                steps = samples[:rows, K.C_STEP].astype(np.int64).tolist()
+                steps.append(end)
+                for i in range(rows):
+                    sample_one(i, steps[i], steps[i + 1])
+                return
+            i = 0
+            while True:
+                i = fused_samples.replay(samples, i, rows, end, dt)
+                if i >= rows:
+                    return
+                nxt = int(samples[i + 1, K.C_STEP]) if i + 1 < rows else end
+                sample_one(i, int(samples[i, K.C_STEP]), nxt)
+                i += 1
+                fused_samples.rebuild()  # the blocks may have rebound their arrays
 
         try:
             while k < n:
@@ -573,8 +607,21 @@ class Simulation:
                 else:
                     due, gap = schedule.at(k)
                 if due:
-                    plant_to_bus(k)
+                    # plant_to_bus(k) written out (it runs once per chunk): the state in one
+                    # copy when eta and nu lie side by side on the bus
                     t_k = k * dt
+                    b_t[...] = t_k
+                    if b_x is not None:
+                        b_x[:] = x
+                    else:
+                        b_eta[:] = x_eta
+                        b_nu[:] = x_nu
+                    if has_lines:  # true line tensions at this state, for sensors
+                        nf = spread_force_kernel(x_eta, *ml_args, tau_lines, ml_t, ml_ta)
+                        if nf > 0:
+                            report_catenary(int(nf), p.ml[7], k)
+                        b_tens[:] = ml_t
+                        b_act[:] = ml_active
                     update = None
                     try:
                         for update in due:
@@ -612,7 +659,9 @@ class Simulation:
                 if timed and timed[0][0] < nxt:
                     nxt = timed[0][0]
                 # bus signals are constant over the chunk (zero-order hold)
-                rec.hold(k, nxt)
+                r0, r1 = -(-k // stride), -(-nxt // stride)  # rec.hold(k, nxt) written out
+                if r1 > r0:
+                    rec_table[r0:r1] = rec_region
                 if m_s:
                     samp[1] = 0
                 status = K.integrate(x, k * dt, k, nxt - k, dt, self.stride, data)
