@@ -37,6 +37,7 @@ from posmoor.scenario.loader import load_scenario  # noqa: E402
 from posmoor.simulation import chain as C  # noqa: E402
 from posmoor.simulation import engine as E  # noqa: E402
 from posmoor.simulation import kernel as K  # noqa: E402
+from posmoor.simulation import plant_bus as PB  # noqa: E402
 from posmoor.simulation import samples as S  # noqa: E402
 from posmoor.simulation.engine import Simulation  # noqa: E402
 
@@ -102,9 +103,14 @@ def run(
     # the fused control samples (built inside run): one clock for all of their calls
     fused = _Clock(C.ControlChain.update)
     members: set[str] = set()
+    # what a wrapper below does outside its clock is booked to the engine: the blocks' names
+    # are taken once per fused unit, not at every call
+    seen: dict = {}
 
     def chain_update(self, t, bus):
-        members.update(b.name for b in self.blocks)
+        if self not in seen:
+            seen[self] = ()
+            members.update(b.name for b in self.blocks)
         return fused(self, t, bus)
 
     C.ControlChain.update = chain_update
@@ -112,8 +118,16 @@ def run(
     in_chunk = _Clock(S.InChunkSamples.replay)
     sampled: set[str] = set()
 
+    def group(self) -> tuple:
+        # the clocks of the group's blocks (their own updates, where it falls back on them)
+        own = seen.get(self)
+        if own is None:
+            sampled.update(b.name for b in self.blocks)
+            own = seen[self] = tuple(clocks[b.name][0] for b in self.blocks)
+        return own
+
     def samples_replay(self, *a):
-        sampled.update(b.name for b in self.blocks)
+        group(self)
         return in_chunk(self, *a)
 
     S.InChunkSamples.replay = samples_replay
@@ -122,10 +136,15 @@ def run(
     at_ends = _Clock(S.InChunkSamples.update)
 
     def samples_update(self, t, bus):
-        sampled.update(b.name for b in self.blocks)
-        inner = sum(clocks[b.name][0].seconds for b in self.blocks)
+        own = group(self)
+        inner = 0.0
+        for c in own:
+            inner -= c.seconds
         at_ends(self, t, bus)
-        at_ends.seconds -= sum(clocks[b.name][0].seconds for b in self.blocks) - inner
+        for c in own:
+            inner += c.seconds
+        if inner:
+            at_ends.seconds -= inner
 
     S.InChunkSamples.update = samples_update
     for b in sim.blocks:
@@ -135,8 +154,12 @@ def run(
     kernel = _Clock(K.integrate)
     K.integrate = kernel
     # the true line tensions the plant puts on the bus before each update (a catenary solve)
+    # (in one compiled call with the state's writes before every update: simulation/plant_bus.py;
+    # the engine's catenary checks at checkpoints call the solve itself)
     lines = _Clock(E.spread_force_kernel)
     E.spread_force_kernel = lines
+    to_bus = _Clock(PB.to_bus)
+    PB.to_bus = to_bus
     # building the results at the end (dataset, line annotations, provenance: results.py)
     # is not the scheduler's work
     dataset = _Clock(sim._results)
@@ -148,6 +171,7 @@ def run(
     finally:
         K.integrate = kernel.fn
         E.spread_force_kernel = lines.fn
+        PB.to_bus = to_bus.fn
         C.ControlChain.update = fused.fn
         S.InChunkSamples.replay = in_chunk.fn
         S.InChunkSamples.update = at_ends.fn
@@ -178,8 +202,13 @@ def run(
             float("nan"),
         )
     parts["plant kernel (RK4, waves, wind, lines)"] = (kernel_in_run, kernel.calls - 1, sc.dt)
+    parts["plant: state and line tensions onto the bus"] = (
+        to_bus.seconds,
+        to_bus.calls,
+        float("nan"),
+    )
     if lines.calls:
-        parts["plant: line tensions for the bus"] = (lines.seconds, lines.calls, float("nan"))
+        parts["plant: catenary checks"] = (lines.seconds, lines.calls, float("nan"))
     parts["results (dataset, annotations; once)"] = (dataset.seconds, dataset.calls, float("nan"))
     n_wrapped = sum(p[1] for p in parts.values()) + 1  # + the kernel's warm-up call
     leak = _clock_leak() * n_wrapped

@@ -28,6 +28,7 @@ from posmoor.scenario.models import Scenario
 from posmoor.seeding import rng_for  # noqa: F401  (re-exported)
 from posmoor.signals import PLANT, Block, Signal  # noqa: F401  (re-exported)
 from posmoor.simulation import kernel as K
+from posmoor.simulation import plant_bus as PB
 from posmoor.simulation.assembly import assemble, scenario_blocks  # noqa: F401  (re-exported)
 from posmoor.simulation.chain import fuse_blocks
 from posmoor.simulation.initial import initial_state, set_ramp, start_blocks
@@ -413,6 +414,8 @@ class Simulation:
 
         bus.events.clear()
         plant_to_bus(0)
+        to_bus = PB.to_bus  # bound once (a benchmark may wrap it before the run)
+        plant_on_bus = PB.plant_bus(bus, tuple(p.ml[:10]), has_lines)
         for b in self.blocks:
             b.reset(0.0, bus)
         if self.equilibrium is not None:  # observer and integrators start converged
@@ -607,21 +610,12 @@ class Simulation:
                 else:
                     due, gap = schedule.at(k)
                 if due:
-                    # plant_to_bus(k) written out (it runs once per chunk): the state in one
-                    # copy when eta and nu lie side by side on the bus
+                    # plant_to_bus(k) in one compiled call (simulation/plant_bus.py): the
+                    # same writes and catenary solve on the same arrays
                     t_k = k * dt
-                    b_t[...] = t_k
-                    if b_x is not None:
-                        b_x[:] = x
-                    else:
-                        b_eta[:] = x_eta
-                        b_nu[:] = x_nu
-                    if has_lines:  # true line tensions at this state, for sensors
-                        nf = spread_force_kernel(x_eta, *ml_args, tau_lines, ml_t, ml_ta)
-                        if nf > 0:
-                            report_catenary(int(nf), p.ml[7], k)
-                        b_tens[:] = ml_t
-                        b_act[:] = ml_active
+                    nf = to_bus(plant_on_bus, x, t_k)
+                    if nf > 0:
+                        report_catenary(int(nf), p.ml[7], k)
                     update = None
                     try:
                         for update in due:
