@@ -476,7 +476,7 @@ class Simulation:
         s_blocks = [b for b, f in zip(blocks, in_chunk, strict=True) if f]
         s_steps = [m for m, f in zip(block_steps, in_chunk, strict=True) if f]
         fused_samples = (
-            InChunkSamples(s_blocks, s_steps, bus, rec, dt)
+            InChunkSamples(s_blocks, s_steps, bus, rec, dt, has_lines)
             if self.fuse and InChunkSamples.plan(s_blocks)
             else None
         )

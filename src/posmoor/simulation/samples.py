@@ -234,15 +234,20 @@ class InChunkSamples:
     recorder : Recorder
     dt : float
         Plant step. [s]
+    lines : bool
+        The plant produces ``line_tension`` (quasi-static lines a block reads): the kernel's
+        samples hold it.
     """
 
-    def __init__(self, blocks: list, steps: list[int], bus, recorder, dt: float):
+    def __init__(self, blocks: list, steps: list[int], bus, recorder, dt: float, lines: bool):
         self.blocks = list(blocks)
         self.name = "+".join(b.name for b in self.blocks)
         self._steps = [int(m) for m in steps]
         self._bus = bus
         self._rec = recorder
-        self._lines = "line_tension" in bus
+        # the samples hold the quasi-static lines' true tensions (the plant's line_tension;
+        # dynamic lines' is their block's, and not in the samples)
+        self._lines = bool(lines)
         self._gyro = next((b for b in self.blocks if type(b) is Gyro), None)
         self._position = next((b for b in self.blocks if type(b) is PositionReference), None)
         self._faulted = any(
