@@ -16,7 +16,9 @@ the engine's own share (target < 5 %). Prints tables, asserts nothing. Run:
 Pin it to one core with ``taskset -c 0`` (numba and BLAS are single-threaded here). A third
 run, with every block making its own update (``Simulation.fuse = False``: no fused control
 samples, :mod:`posmoor.simulation.chain`), is the baseline of the fused one in the same
-process (``--no-baseline`` skips it).
+process (``--no-baseline`` skips it); it also runs the in-chunk samples (gyro, position
+reference, observer) block by block instead of as one compiled call per chunk
+(:mod:`posmoor.simulation.samples`).
 """
 
 from __future__ import annotations
@@ -35,6 +37,8 @@ from posmoor.scenario.loader import load_scenario  # noqa: E402
 from posmoor.simulation import chain as C  # noqa: E402
 from posmoor.simulation import engine as E  # noqa: E402
 from posmoor.simulation import kernel as K  # noqa: E402
+from posmoor.simulation import plant_bus as PB  # noqa: E402
+from posmoor.simulation import samples as S  # noqa: E402
 from posmoor.simulation.engine import Simulation  # noqa: E402
 
 TARGET = 1500.0  # [-] real-time factor asked for, blocks on (issue 10)
@@ -99,12 +103,50 @@ def run(
     # the fused control samples (built inside run): one clock for all of their calls
     fused = _Clock(C.ControlChain.update)
     members: set[str] = set()
+    # what a wrapper below does outside its clock is booked to the engine: the blocks' names
+    # are taken once per fused unit, not at every call
+    seen: dict = {}
 
     def chain_update(self, t, bus):
-        members.update(b.name for b in self.blocks)
+        if self not in seen:
+            seen[self] = ()
+            members.update(b.name for b in self.blocks)
         return fused(self, t, bus)
 
     C.ControlChain.update = chain_update
+    # the fused in-chunk samples (gyro, position reference, observer: simulation/samples.py)
+    in_chunk = _Clock(S.InChunkSamples.replay)
+    sampled: set[str] = set()
+
+    def group(self) -> tuple:
+        # the clocks of the group's blocks (their own updates, where it falls back on them)
+        own = seen.get(self)
+        if own is None:
+            sampled.update(b.name for b in self.blocks)
+            own = seen[self] = tuple(clocks[b.name][0] for b in self.blocks)
+        return own
+
+    def samples_replay(self, *a):
+        group(self)
+        return in_chunk(self, *a)
+
+    S.InChunkSamples.replay = samples_replay
+    # ... and at the chunk ends, as a unit of the schedule: the blocks' own updates it falls
+    # back on are booked to them, not to it
+    at_ends = _Clock(S.InChunkSamples.update)
+
+    def samples_update(self, t, bus):
+        own = group(self)
+        inner = 0.0
+        for c in own:
+            inner -= c.seconds
+        at_ends(self, t, bus)
+        for c in own:
+            inner += c.seconds
+        if inner:
+            at_ends.seconds -= inner
+
+    S.InChunkSamples.update = samples_update
     for b in sim.blocks:
         c = _Clock(b.update)
         b.update = c  # instance attribute shadows the method; the engine calls b.update
@@ -112,8 +154,12 @@ def run(
     kernel = _Clock(K.integrate)
     K.integrate = kernel
     # the true line tensions the plant puts on the bus before each update (a catenary solve)
+    # (in one compiled call with the state's writes before every update: simulation/plant_bus.py;
+    # the engine's catenary checks at checkpoints call the solve itself)
     lines = _Clock(E.spread_force_kernel)
     E.spread_force_kernel = lines
+    to_bus = _Clock(PB.to_bus)
+    PB.to_bus = to_bus
     # building the results at the end (dataset, line annotations, provenance: results.py)
     # is not the scheduler's work
     dataset = _Clock(sim._results)
@@ -125,7 +171,10 @@ def run(
     finally:
         K.integrate = kernel.fn
         E.spread_force_kernel = lines.fn
+        PB.to_bus = to_bus.fn
         C.ControlChain.update = fused.fn
+        S.InChunkSamples.replay = in_chunk.fn
+        S.InChunkSamples.update = at_ends.fn
     ds = res.dataset
     # the engine calls the kernel once before its loop starts (compilation / cache load)
     kernel_in_run = kernel.seconds - sim.compile_time
@@ -139,9 +188,27 @@ def run(
             fused.calls,
             sc.control.sample_time,
         )
+    if in_chunk.calls or at_ends.calls:
+        # the samples it leaves (refills, faults) run the blocks' own updates, booked to them
+        group = ", ".join(sorted(sampled))
+        parts[f"fused in-chunk samples ({group}), in chunks"] = (
+            in_chunk.seconds,
+            in_chunk.calls,
+            float("nan"),
+        )
+        parts[f"fused in-chunk samples ({group}), at chunk ends"] = (
+            at_ends.seconds,
+            at_ends.calls,
+            float("nan"),
+        )
     parts["plant kernel (RK4, waves, wind, lines)"] = (kernel_in_run, kernel.calls - 1, sc.dt)
+    parts["plant: state and line tensions onto the bus"] = (
+        to_bus.seconds,
+        to_bus.calls,
+        float("nan"),
+    )
     if lines.calls:
-        parts["plant: line tensions for the bus"] = (lines.seconds, lines.calls, float("nan"))
+        parts["plant: catenary checks"] = (lines.seconds, lines.calls, float("nan"))
     parts["results (dataset, annotations; once)"] = (dataset.seconds, dataset.calls, float("nan"))
     n_wrapped = sum(p[1] for p in parts.values()) + 1  # + the kernel's warm-up call
     leak = _clock_leak() * n_wrapped

@@ -28,6 +28,7 @@ from posmoor.scenario.models import Scenario
 from posmoor.seeding import rng_for  # noqa: F401  (re-exported)
 from posmoor.signals import PLANT, Block, Signal  # noqa: F401  (re-exported)
 from posmoor.simulation import kernel as K
+from posmoor.simulation import plant_bus as PB
 from posmoor.simulation.assembly import assemble, scenario_blocks  # noqa: F401  (re-exported)
 from posmoor.simulation.chain import fuse_blocks
 from posmoor.simulation.initial import initial_state, set_ramp, start_blocks
@@ -39,6 +40,7 @@ from posmoor.simulation.plant import (  # noqa: F401  (re-exported)
 )
 from posmoor.simulation.recorder import Recorder
 from posmoor.simulation.results import Results, make_dataset
+from posmoor.simulation.samples import InChunkSamples
 
 Array = NDArray[np.float64]
 
@@ -263,8 +265,10 @@ class Simulation:
         self.blocks = self.wiring.order
         self.bus = self.wiring.bus
         #: run consecutive compiled blocks of one sample time as one call
-        #: (:func:`posmoor.simulation.chain.fuse_blocks`; the same numbers, False: each
-        #: block's own update, e.g. to time them one by one)
+        #: (:func:`posmoor.simulation.chain.fuse_blocks`) and a chunk's in-chunk samples of
+        #: the gyro, position reference and observer as one call
+        #: (:class:`posmoor.simulation.samples.InChunkSamples`); the same numbers, False:
+        #: each block's own update, e.g. to time them one by one
         self.fuse = True
         self._line_breaks: list[tuple[int, str]] = []
 
@@ -410,6 +414,8 @@ class Simulation:
 
         bus.events.clear()
         plant_to_bus(0)
+        to_bus = PB.to_bus  # bound once (a benchmark may wrap it before the run)
+        plant_on_bus = PB.plant_bus(bus, tuple(p.ml[:10]), has_lines)
         for b in self.blocks:
             b.reset(0.0, bus)
         if self.equilibrium is not None:  # observer and integrators start converged
@@ -463,6 +469,24 @@ class Simulation:
             units, unit_steps, unit_flags = fuse_blocks(blocks, block_steps, in_chunk)
         else:
             units, unit_steps, unit_flags = blocks, block_steps, in_chunk
+        # the in-chunk samples as one compiled call per chunk when every in-chunk block is one
+        # it runs (simulation/samples.py); else block by block. At the chunk ends, too, when
+        # those blocks are consecutive in the wiring order: one unit of the schedule, due
+        # every m_s steps, in their place
+        s_blocks = [b for b, f in zip(blocks, in_chunk, strict=True) if f]
+        s_steps = [m for m, f in zip(block_steps, in_chunk, strict=True) if f]
+        fused_samples = (
+            InChunkSamples(s_blocks, s_steps, bus, rec, dt, has_lines)
+            if self.fuse and InChunkSamples.plan(s_blocks)
+            else None
+        )
+        if fused_samples is not None:
+            at = [i for i, u in enumerate(units) if any(u is b for b in s_blocks)]
+            if at == list(range(at[0], at[0] + len(s_blocks))):
+                i0, i1 = at[0], at[0] + len(s_blocks)
+                units = [*units[:i0], fused_samples, *units[i1:]]
+                unit_steps = [*unit_steps[:i0], m_s, *unit_steps[i1:]]
+                unit_flags = [*unit_flags[:i0], True, *unit_flags[i1:]]
         schedule = Schedule(units, unit_steps, in_chunk=unit_flags)
         period, due_tab, gap_tab = schedule.period, schedule.due, schedule.gap
         # Compile the kernel (or load it from numba's cache) before the clock starts, so the
@@ -525,45 +549,58 @@ class Simulation:
         b_x = bus.buffer[e0:n1] if e1 == n0 and e1 - e0 == 6 and n1 - n0 == 6 else None
         s_x = samples[:, K.C_X : K.C_X + 12]
         stride = self.stride
+        rec_table, rec_region = rec.table, rec.region
 
-        def run_samples(rows: int, end: int) -> None:
-            # the in-chunk blocks on the kernel's samples, in step order, as if each sample
-            # had been a chunk end: the plant's signals on the bus, the catenary report, the
-            # due updates, the recorder rows up to the next sample (zero-order hold; the
+        def sample_one(i: int, j: int, nxt: int) -> None:
+            # one in-chunk sample (row i, step j; the next one at step nxt) as if it had been
+            # a chunk end: the plant's signals on the bus, the catenary report, the due
+            # updates, the recorder rows up to the next sample (zero-order hold; the
             # recorder's hold written out here, it runs once per sample)
-            steps = samples[:rows, K.C_STEP].astype(np.int64).tolist()
-            steps.append(end)
-            nfail = s_nfail[:rows].tolist() if has_lines else None
-            table, region = rec.table, rec.region
-            update, t_j, j = None, 0.0, 0
+            t_j = j * dt
+            b_t[...] = t_j
+            if b_x is not None:
+                b_x[:] = s_x[i]
+            else:
+                b_eta[:] = s_eta[i]
+                b_nu[:] = s_nu[i]
+            if has_lines:
+                b_tens[:] = s_tens[i]  # the kernel's solve at this sample (load cells)
+                nf = int(s_nfail[i])
+                if nf > 0:
+                    report_catenary(nf, None, j, s_failed[i])
+            due_j = s_due[j % s_period] if s_period else tuple(u for u, m in sampled if j % m == 0)
+            update = None
             try:
-                for i in range(rows):
-                    j = steps[i]
-                    t_j = j * dt
-                    b_t[...] = t_j
-                    if b_x is not None:
-                        b_x[:] = s_x[i]
-                    else:
-                        b_eta[:] = s_eta[i]
-                        b_nu[:] = s_nu[i]
-                    if nfail is not None:
-                        b_tens[:] = s_tens[i]  # the kernel's solve at this sample (load cells)
-                        if nfail[i] > 0.0:
-                            report_catenary(int(nfail[i]), None, j, s_failed[i])
-                    due_j = (
-                        s_due[j % s_period]
-                        if s_period
-                        else tuple(u for u, m in sampled if j % m == 0)
-                    )
-                    for update in due_j:
-                        update(t_j, bus)
-                    r0, r1 = -(-j // stride), -(-steps[i + 1] // stride)
-                    if r1 > r0:
-                        table[r0:r1] = region
+                for update in due_j:
+                    update(t_j, bus)
             except block_errors as e:
                 if isinstance(e, PosmoorError):
                     raise
                 raise block_failed(update, t_j, j, e) from e
+            r0, r1 = -(-j // stride), -(-nxt // stride)
+            if r1 > r0:
+                rec.table[r0:r1] = rec.region
+
+        def run_samples(rows: int, end: int) -> None:
+            # the in-chunk blocks on the kernel's samples, in step order: the fused call
+            # (simulation/samples.py) as far as it goes, each sample it leaves (a draw
+            # refill, a fault window, an event) by the blocks' own updates; or all of them so
+            # without a fused plan
+            if fused_samples is None:
+                steps = samples[:rows, K.C_STEP].astype(np.int64).tolist()
+                steps.append(end)
+                for i in range(rows):
+                    sample_one(i, steps[i], steps[i + 1])
+                return
+            i = 0
+            while True:
+                i = fused_samples.replay(samples, i, rows, end, dt)
+                if i >= rows:
+                    return
+                nxt = int(samples[i + 1, K.C_STEP]) if i + 1 < rows else end
+                sample_one(i, int(samples[i, K.C_STEP]), nxt)
+                i += 1
+                fused_samples.rebuild()  # the blocks may have rebound their arrays
 
         try:
             while k < n:
@@ -573,8 +610,12 @@ class Simulation:
                 else:
                     due, gap = schedule.at(k)
                 if due:
-                    plant_to_bus(k)
+                    # plant_to_bus(k) in one compiled call (simulation/plant_bus.py): the
+                    # same writes and catenary solve on the same arrays
                     t_k = k * dt
+                    nf = to_bus(plant_on_bus, x, t_k)
+                    if nf > 0:
+                        report_catenary(int(nf), p.ml[7], k)
                     update = None
                     try:
                         for update in due:
@@ -612,7 +653,9 @@ class Simulation:
                 if timed and timed[0][0] < nxt:
                     nxt = timed[0][0]
                 # bus signals are constant over the chunk (zero-order hold)
-                rec.hold(k, nxt)
+                r0, r1 = -(-k // stride), -(-nxt // stride)  # rec.hold(k, nxt) written out
+                if r1 > r0:
+                    rec_table[r0:r1] = rec_region
                 if m_s:
                     samp[1] = 0
                 status = K.integrate(x, k * dt, k, nxt - k, dt, self.stride, data)
