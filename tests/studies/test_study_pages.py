@@ -183,3 +183,21 @@ def test_v_after_peak_finds_the_peak_and_the_increases_after_it():
     assert r["V_increases_after_peak"] == 1
     assert r["V_largest_increase_after_peak"] == pytest.approx(1e-3, rel=1e-9)
     assert r["V_largest_increase_after_peak_rel"] == pytest.approx(1e-3 / (10 / math.e), rel=1e-9)
+
+
+def test_reliability_observer_variants_feed_the_observer_estimate_back():
+    """The study's scenarios say ``control.feedback: true-state`` (they have no observer); a
+    variant with an observer must switch the law to ``eta_hat``/``nu_hat``, or the observer
+    only runs alongside the true-state law (how the storm's gust + observer row lost its
+    observer between 4868d5d and the wiring of bd525c0)."""
+    from posmoor.control.backstepping import _FEEDBACK
+    from posmoor.scenario.loader import load_scenario
+    from posmoor.studies.reliability import CASES, RUNS
+
+    with_observer = [job for job in RUNS if any(o.startswith("observer=") for o in job[2])]
+    assert len(with_observer) == 4
+    for case, name, ov in RUNS:
+        sc = load_scenario(CASES.get(case, "storm-reliability"), ov)
+        want = "observer" if (case, name, ov) in with_observer else "true-state"
+        assert sc.control.feedback == want, (case, name)
+    assert _FEEDBACK["observer"] == ("eta_hat", "nu_hat")  # what the law then reads

@@ -59,7 +59,10 @@ CASES = {
 CHASE = "setpoint_chasing={}"
 BACKSTEP = "control.mode=backstepping"
 GUST = "setpoint_chasing.route=gust"
+# The scenarios say control.feedback: true-state (no sensors/observer in them); an observer
+# variant must switch the law to the observer's estimate, or the observer only runs alongside.
 OBS, SENS = "observer={kind: passive}", "sensors={}"
+FB = "control.feedback=observer"
 QP = "thrusters={method: qp}"
 PD = [f"control.pid.{a}.integral_factor=0" for a in ("surge", "sway", "yaw")]
 #: (case, variant, overrides); "fixed PID" is the scenario as written.
@@ -70,17 +73,17 @@ RUNS = [
     (
         "storm",
         "backstepping + observer",
-        [BACKSTEP, CHASE, "observer={kind: passive}", "sensors={}"],
+        [BACKSTEP, CHASE, OBS, SENS, FB],
     ),
     ("storm", "backstepping, gust allowance", [BACKSTEP, CHASE, GUST]),
-    ("storm", "backstepping + observer, gust allowance", [BACKSTEP, CHASE, GUST, OBS, SENS]),
+    ("storm", "backstepping + observer, gust allowance", [BACKSTEP, CHASE, GUST, OBS, SENS, FB]),
     ("storm", "backstepping, no chasing", [BACKSTEP]),
     ("storm", "backstepping, bias_gain 0.1", [BACKSTEP, CHASE, "backstepping.bias_gain=0.1"]),
     ("storm", "fixed + PID, QP thrusters", [QP]),
     ("storm", "chasing + PID, QP thrusters", [CHASE, QP]),
     ("line-break", "backstepping, gust allowance", [BACKSTEP, CHASE, GUST]),
     ("storm", "backstepping, QP thrusters", [BACKSTEP, CHASE, QP]),
-    ("storm", "backstepping + observer, QP thrusters", [BACKSTEP, CHASE, OBS, SENS, QP]),
+    ("storm", "backstepping + observer, QP thrusters", [BACKSTEP, CHASE, OBS, SENS, FB, QP]),
     ("line-break", "fixed + PID, QP thrusters", [QP]),
     ("line-break", "chasing + PID, QP thrusters", [CHASE, QP]),
     ("line-break", "backstepping, QP thrusters", [BACKSTEP, CHASE, QP]),
@@ -118,8 +121,9 @@ RUNS = [
             BACKSTEP,
             "backstepping.ramp_full=20",
             "backstepping.ramp_off=25",
-            "observer={kind: passive}",
-            "sensors={}",
+            OBS,
+            SENS,
+            FB,
             "duration=900",
         ],
     ),
