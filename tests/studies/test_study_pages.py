@@ -151,9 +151,11 @@ def test_reliability_study_runs_end_to_end_on_a_short_case(tmp_path):
     assert calm["V_last"] < 1e-2 * calm["V_max"]
     assert calm["max_offset"] == pytest.approx(30.0) and -30.0 < calm["mean_x"] < -5.0
     # the results file holds the numbers (no series) and reads back the same
-    from posmoor.studies.reliability import load_results
+    from posmoor.studies.reliability import code_version, load_results, results_commit
 
     rows, _ = load_results(tmp_path / "results.json")
+    # the results name the code that made them (the page states it), as git describes it
+    assert results_commit(tmp_path / "results.json") == code_version() == scope["made_with"]
     assert rows[0]["max_offset"] == pid["max_offset"] and "series" not in rows[0]
     assert (tmp_path / "reliability-study.csv").read_text().count("\n") == 3
     assert (tmp_path / "figures" / "reliability-comparison.png").is_file()

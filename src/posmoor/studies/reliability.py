@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import json
 import math
+import subprocess
 import time
 from collections.abc import Iterable
 from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -32,7 +33,9 @@ __all__ = [
     "RUNS",
     "Runs",
     "bollard_capacity",
+    "code_version",
     "load_results",
+    "results_commit",
     "run_case",
     "run_study",
     "save_results",
@@ -341,9 +344,30 @@ def run_study(
     return rows, time.perf_counter() - t0
 
 
-def save_results(rows: list[dict], wall: float, path: str | Path, notes: str = "") -> Path:
-    """Write the rows' scalars (no series) as JSON: ``{"wall_s", "notes", "runs"}``; NaN as
-    null. Returns the path."""
+def code_version() -> str | None:
+    """The commit of the posmoor source that runs, ``git describe --always --dirty`` of its
+    folder (e.g. ``a896dcd``, ``a896dcd-dirty`` with uncommitted changes); None outside a git
+    checkout (an installed package)."""
+    try:
+        out = subprocess.run(
+            ["git", "describe", "--always", "--dirty", "--abbrev=7"],
+            cwd=Path(__file__).resolve().parent,
+            capture_output=True,
+            text=True,
+            timeout=10,
+            check=True,
+        )
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return out.stdout.strip() or None
+
+
+def save_results(
+    rows: list[dict], wall: float, path: str | Path, notes: str = "", commit: str | None = None
+) -> Path:
+    """Write the rows' scalars (no series) as JSON: ``{"wall_s", "commit", "notes", "runs"}``
+    (``commit``: the code version that made them, :func:`code_version`); NaN as null. Returns
+    the path."""
 
     def scalar(v: Any) -> Any:
         if isinstance(v, float | np.floating) and not np.isfinite(v):
@@ -353,7 +377,8 @@ def save_results(rows: list[dict], wall: float, path: str | Path, notes: str = "
     runs = [{k: scalar(v) for k, v in r.items() if k not in SERIES_KEYS} for r in rows]
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    text = json.dumps({"wall_s": wall, "notes": notes, "runs": runs}, indent=1)
+    data = {"wall_s": wall, "commit": commit, "notes": notes, "runs": runs}
+    text = json.dumps(data, indent=1)
     path.write_text(text + "\n", encoding="utf-8")
     return path
 
@@ -368,6 +393,12 @@ def load_results(path: str | Path) -> tuple[list[dict], float]:
     ]
     wall = data.get("wall_s")
     return rows, math.nan if wall is None else float(wall)
+
+
+def results_commit(path: str | Path) -> str | None:
+    """The code version :func:`save_results` recorded in ``path`` (None: not recorded)."""
+    commit = json.loads(Path(path).read_text(encoding="utf-8")).get("commit")
+    return None if commit is None else str(commit)
 
 
 class Runs:
