@@ -151,9 +151,11 @@ def test_reliability_study_runs_end_to_end_on_a_short_case(tmp_path):
     assert calm["V_last"] < 1e-2 * calm["V_max"]
     assert calm["max_offset"] == pytest.approx(30.0) and -30.0 < calm["mean_x"] < -5.0
     # the results file holds the numbers (no series) and reads back the same
-    from posmoor.studies.reliability import load_results
+    from posmoor.studies.reliability import code_version, load_results, results_commit
 
     rows, _ = load_results(tmp_path / "results.json")
+    # the results name the code that made them (the page states it), as git describes it
+    assert results_commit(tmp_path / "results.json") == code_version() == scope["made_with"]
     assert rows[0]["max_offset"] == pid["max_offset"] and "series" not in rows[0]
     assert (tmp_path / "reliability-study.csv").read_text().count("\n") == 3
     assert (tmp_path / "figures" / "reliability-comparison.png").is_file()
@@ -183,3 +185,21 @@ def test_v_after_peak_finds_the_peak_and_the_increases_after_it():
     assert r["V_increases_after_peak"] == 1
     assert r["V_largest_increase_after_peak"] == pytest.approx(1e-3, rel=1e-9)
     assert r["V_largest_increase_after_peak_rel"] == pytest.approx(1e-3 / (10 / math.e), rel=1e-9)
+
+
+def test_reliability_observer_variants_feed_the_observer_estimate_back():
+    """The study's scenarios say ``control.feedback: true-state`` (they have no observer); a
+    variant with an observer must switch the law to ``eta_hat``/``nu_hat``, or the observer
+    only runs alongside the true-state law (how the storm's gust + observer row lost its
+    observer between 4868d5d and the wiring of bd525c0)."""
+    from posmoor.control.backstepping import _FEEDBACK
+    from posmoor.scenario.loader import load_scenario
+    from posmoor.studies.reliability import CASES, RUNS
+
+    with_observer = [job for job in RUNS if any(o.startswith("observer=") for o in job[2])]
+    assert len(with_observer) == 4
+    for case, name, ov in RUNS:
+        sc = load_scenario(CASES.get(case, "storm-reliability"), ov)
+        want = "observer" if (case, name, ov) in with_observer else "true-state"
+        assert sc.control.feedback == want, (case, name)
+    assert _FEEDBACK["observer"] == ("eta_hat", "nu_hat")  # what the law then reads
