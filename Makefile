@@ -42,7 +42,7 @@ bench: $(VENV)/.test
 # The studies are Jupytext notebooks (studies/*-study.md) rendered into their pages in docs/.
 # `make studies` reruns their simulations (hours on 2 cores) and renders the pages;
 # `make study-pages` renders the pages from the committed results (no simulation, seconds).
-STUDY_PAGES := closed-loop-study reliability-study fdi-refs-study hybrid-study
+STUDY_PAGES := closed-loop-study reliability-study fdi-refs-study hybrid-study line-break-study
 RENDER = $(BIN)/python -m posmoor.studies render
 
 studies: $(VENV)/.test

@@ -22,6 +22,7 @@ nav:
       - Supervision, fault detection and changing weather: supervision.md
       - FDI study (thrusters, references, gyros): fdi-refs-study.md
       - Hybrid study (fuel, forced positioning, the storm): hybrid-study.md
+      - Line-break study (detection without load cells, recovery): line-break-study.md
       - Operability over North Sea weather: operability-study.md
       - Design check of the north-sea spread (DNV-OS-E301): design-check-north-sea.md
   - Design verification: design.md

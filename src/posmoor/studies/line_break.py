@@ -1,16 +1,22 @@
-"""Line-break detection study (issue 13): false alarms over fault-free harsh weather, and the
-detection delay over many breaks with and without load cells.
+"""Line-break detection and recovery studies (issue 13; docs/line-break-study.md).
 
-Usage (one background run each, results appended as JSON lines, so a rerun skips what is done)::
+The page is the notebook ``studies/line-break-study.md``, rendered from the committed records
+in ``studies/out/`` (no simulation). Line-break detection: false alarms over fault-free harsh
+weather, and the detection delay over many breaks with and without load cells. Recovery pays:
+the same windward break with and without the reconfiguration (``recovery``).
 
-    PYTHONPATH=src nice python3 studies/line_break_detection.py faultfree OUT_DIR [SEEDS...]
-    PYTHONPATH=src nice python3 studies/line_break_detection.py breaks OUT_DIR
-    PYTHONPATH=src python3 studies/line_break_detection.py plot OUT_DIR
-    PYTHONPATH=src nice python3 studies/line_break_detection.py record REC_DIR breaks|faultfree
-    PYTHONPATH=src nice python3 studies/line_break_detection.py record REC_DIR faultfree-hs8 \
+Usage, from the repository root (one background run each, results appended as JSON lines, so a
+rerun skips what is done)::
+
+    PYTHONPATH=src nice python3 -m posmoor.studies.line_break faultfree OUT_DIR [SEEDS...]
+    PYTHONPATH=src nice python3 -m posmoor.studies.line_break breaks OUT_DIR
+    PYTHONPATH=src python3 -m posmoor.studies.line_break plot OUT_DIR
+    PYTHONPATH=src nice python3 -m posmoor.studies.line_break record REC_DIR breaks|faultfree
+    PYTHONPATH=src nice python3 -m posmoor.studies.line_break record REC_DIR faultfree-hs8 \
         SEEDS... [--duration=S]
-    PYTHONPATH=src python3 studies/line_break_detection.py replay OUT_DIR REC_DIR
-    PYTHONPATH=src python3 studies/line_break_detection.py bound OUT_DIR REC_DIR
+    PYTHONPATH=src python3 -m posmoor.studies.line_break replay OUT_DIR REC_DIR
+    PYTHONPATH=src python3 -m posmoor.studies.line_break bound OUT_DIR REC_DIR
+    PYTHONPATH=src nice python3 -m posmoor.studies.line_break recovery OUT_DIR [SEEDS...]
 
 ``faultfree``: 8 h of Hs 9.5 m, Tp 13.5 s, wind 25 m/s, current 0.8 m/s per seed, no load
 cells; counts detections and alarms and keeps the largest statistic. ``breaks``: each of the
@@ -26,6 +32,16 @@ record's own waves and cached in ``REC_DIR/radar/``) over them (appended to
 (``bound.json``). The leeward session's records: the design set ff41-ff45 and the 24
 breaks (fdi-line2), then, after the lag-matched setting was fixed, the fresh ff46 (harsh,
 11 h), ff47 (harsh, 3.7 h: ``--duration=13200``) and ff8-48 (Hs 8 m, 11 h).
+
+``recovery`` (formerly ``studies/recovery_pays.py``): line 1 (windward) breaks at 1400 s, no
+load cells, in three cases. *Reconfigured*: the built-in ``fault-line-break``: the detector's
+``lines_broken`` moves the supervisor to dp-assist (the thrusters take the mean load off the
+remaining lines) and ``detection.recovery`` switches the observer, the PID gains and the
+detector to the reduced mooring. *Not reconfigured*: the same detector raises the same alarm,
+but nothing acts on it (``detection.recovery: false`` and no supervisor rule on
+``lines_broken``). *Models only*: recovery off, the supervisor rule kept (what the model
+switch alone adds). Writes ``OUT_DIR/recovery_pays.json`` (per sea and seed: worst remaining
+line's max tension and the max offset after the break) and ``docs/figures/recovery-pays.png``.
 """
 
 from __future__ import annotations
@@ -434,22 +450,199 @@ def plot(out: Path) -> None:
     fig.savefig("docs/figures/line-break-delays.png", dpi=110)
 
 
-def main() -> None:
-    what, out = sys.argv[1], Path(sys.argv[2])
+#: Recovery pays (``recovery``): the run's length [s], the two seas and the three cases
+RECOVERY_DURATION = 3600.0
+RECOVERY_SEAS = {"thesis Hs 5 m": [], "harsh Hs 9.5 m": HARSH}
+RECOVERY_CASES = ("reconfigured", "not reconfigured", "models only")
+SETTLE = 120.0  # [s] after the alarm: the first excursion is over
+RECOVERY_FILE = "recovery_pays.json"
+
+
+def recovery_run(seed: int, case: str, sea: list[str]):
+    """One run of the recovery study: line 1 breaks at ``BREAK_AT``, ``case`` one of
+    ``RECOVERY_CASES``, ``sea`` the overrides of the sea state."""
+    if case not in RECOVERY_CASES:
+        raise ValueError(f"case {case!r}: unknown; allowed: {', '.join(RECOVERY_CASES)}")
+    recovery = case == "reconfigured"
+    sc = load_scenario(
+        "fault-line-break",
+        [
+            f"duration={RECOVERY_DURATION}",
+            f"seed={seed}",
+            f"mooring.failures=[{{line: 1, time: {BREAK_AT}}}]",
+            f"detection.recovery={'true' if recovery else 'false'}",
+            "output.interval=1.0",
+            *sea,
+        ],
+    )
+    if case == "not reconfigured":  # nothing acts on the alarm
+        sc.supervisor.rules = [r for r in sc.supervisor.rules if r.signal != "lines_broken"]
+    return Simulation(sc).run().dataset
+
+
+def alarm_time(ds) -> float:
+    """Time of the isolation alarm [s] (the reconfiguration acts from there)."""
+    ev = json.loads(ds.attrs["events"])
+    return min(t for t, m in ev if m.startswith("alarm line-break"))
+
+
+def recovery_figures(ds, t_from: float) -> dict:
+    """Worst remaining line's (2-8) max fairlead tension [N] and line, max and mean offset
+    [m] from ``t_from`` [s] on."""
+    t = ds.time.values
+    after = t >= t_from
+    T = ds.line_tension_fairlead.values[after][:, 1:]  # remaining lines 2..8
+    eta = ds.eta.values[after]
+    off = np.hypot(eta[:, 0], eta[:, 1])
+    return {
+        "max_tension_remaining": float(T.max()),
+        "worst_line": int(np.argmax(T.max(axis=0)) + 2),
+        "max_offset": float(off.max()),
+        "mean_offset": float(off.mean()),
+    }
+
+
+def recovery_pays(out: Path, seeds: list[int]) -> None:
+    """Run the recovery study (module docstring) into ``out/recovery_pays.json`` and
+    ``docs/figures/recovery-pays.png``."""
+    rows, series = [], {}
+    for sea, ov in RECOVERY_SEAS.items():
+        for seed in seeds:
+            runs = {case: recovery_run(seed, case, ov) for case in RECOVERY_CASES}
+            row: dict = {"sea": sea, "seed": seed, "alarm_time": alarm_time(runs["reconfigured"])}
+            for case, ds in runs.items():
+                row[case] = recovery_figures(ds, BREAK_AT)  # the whole stretch after the break
+                # after the first excursion (its peak comes some 50 s after the break, before
+                # any detection): what the reconfiguration can change
+                row[case + ", from alarm + 120 s"] = recovery_figures(
+                    ds, row["alarm_time"] + SETTLE
+                )
+            if seed == seeds[0]:
+                series[sea] = {c: runs[c] for c in RECOVERY_CASES[:2]}
+            rows.append(row)
+            print(json.dumps(row), flush=True)
+    (out / RECOVERY_FILE).write_text(json.dumps(rows, indent=1))
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(2, len(series), figsize=(11, 6), sharex=True, squeeze=False)
+    for j, (sea, runs) in enumerate(series.items()):
+        for case, ds in runs.items():
+            t = ds.time.values
+            eta = ds.eta.values
+            T = ds.line_tension_fairlead.values[:, 1:].max(axis=1) / 1e6
+            ax[0, j].plot(t, np.hypot(eta[:, 0], eta[:, 1]), label=case, lw=0.8)
+            ax[1, j].plot(t, T, label=case, lw=0.8)
+        for a in ax[:, j]:
+            a.axvline(BREAK_AT, color="k", ls=":", lw=0.8)
+            a.legend(loc="upper left", fontsize=8)
+        ax[0, j].set_title(f"{sea}, seed {seeds[0]}: line 1 breaks at {BREAK_AT:g} s")
+        ax[1, j].set_xlabel("time [s]")
+    ax[0, 0].set_ylabel("offset [m]")
+    ax[1, 0].set_ylabel("largest tension, lines 2-8 [MN]")
+    fig.tight_layout()
+    Path("docs/figures").mkdir(parents=True, exist_ok=True)
+    fig.savefig("docs/figures/recovery-pays.png", dpi=110)
+
+
+# --- the page's tables, from the committed records (no simulation) ---
+
+
+def read_jsonl(path: Path | str) -> list[dict]:
+    """The rows of a JSON-lines results file (``replay.jsonl``, ``breaks.jsonl``, ...)."""
+    return _done(Path(path))
+
+
+def read_recovery(folder: Path | str) -> list[dict]:
+    """The rows of ``recovery_pays.json`` in ``folder``."""
+    return json.loads((Path(folder) / RECOVERY_FILE).read_text())
+
+
+def _delay(x: float | None) -> str:
+    return "-" if x is None else f"{x:g}"
+
+
+def delay_table(replay_rows: list[dict], setting: str = "radar slow drift") -> str:
+    """Markdown table of the break replays of one ``setting``: per line (rows) and sea
+    (columns) the detection / isolation delay [s], "(ambiguous)" where the isolation had not
+    reached its lead, "wrong: line k" where it named another line."""
+    rows = [r for r in replay_rows if r["setting"] == setting and "line" in r]
+    if not rows:
+        raise ValueError(f"setting {setting!r}: no break replay; allowed: {sorted(SETTINGS)}")
+    seas = list(SEAS)
+    cell = {(r["line"], r["sea"]): r for r in rows}
+    out = ["| line | " + " | ".join(seas) + " |", "|---" * (len(seas) + 1) + "|"]
+    for line in range(1, 9):
+        cells = []
+        for sea in seas:
+            r = cell[(line, sea)]
+            c = f"{_delay(r['delay_detect_s'])} / {_delay(r['delay_isolate_s'])}"
+            if r["isolated"] not in (None, f"line {line}"):
+                c += f" (wrong: {r['isolated']})"
+            elif r["ambiguous"]:
+                c += " (ambiguous)"
+            cells.append(c)
+        out.append(f"| {line} | " + " | ".join(cells) + " |")
+    return "\n".join(out) + "\n"
+
+
+def _mn_m(fig: dict) -> str:
+    return f"{fig['max_tension_remaining'] / 1e6:.2f} / {fig['max_offset']:.1f}"
+
+
+def recovery_tables(rows: list[dict]) -> dict[str, str]:
+    """The recovery study's two Markdown tables: ``from break`` (with the alarm's delay after
+    the break [s]) and ``from alarm + 120 s``; each cell the worst remaining line's max
+    tension [MN] / the max offset [m]."""
+    cases = RECOVERY_CASES
+    head = "| sea | seed | alarm [s] | " + " | ".join(cases) + " |"
+    a = [head, "|---" * (len(cases) + 3) + "|"]
+    b = ["| sea | seed | " + " | ".join(cases) + " |", "|---" * (len(cases) + 2) + "|"]
+    for r in rows:
+        alarm = f"{r['alarm_time'] - BREAK_AT:.0f}"
+        a.append(
+            f"| {r['sea']} | {r['seed']} | {alarm} | "
+            + " | ".join(_mn_m(r[c]) for c in cases)
+            + " |"
+        )
+        b.append(
+            f"| {r['sea']} | {r['seed']} | "
+            + " | ".join(_mn_m(r[f"{c}, from alarm + {SETTLE:.0f} s"]) for c in cases)
+            + " |"
+        )
+    return {"from break": "\n".join(a) + "\n", "from alarm + 120 s": "\n".join(b) + "\n"}
+
+
+ACTIONS = ("faultfree", "breaks", "plot", "record", "replay", "bound", "recovery")
+
+
+def main(argv: list[str] | None = None) -> None:
+    """The command line (module docstring)."""
+    args = sys.argv[1:] if argv is None else argv
+    if len(args) < 2 or args[0] not in ACTIONS:
+        raise SystemExit(
+            f"usage: python -m posmoor.studies.line_break ACTION OUT_DIR ...; "
+            f"ACTION {args[0] if args else None!r}: allowed: {', '.join(ACTIONS)}"
+        )
+    what, out = args[0], Path(args[1])
     out.mkdir(parents=True, exist_ok=True)
     if what == "faultfree":
-        faultfree(out, [int(s) for s in sys.argv[3:]] or [21, 22, 23])
+        faultfree(out, [int(s) for s in args[2:]] or [21, 22, 23])
     elif what == "breaks":
         breaks(out)
     elif what == "record":
-        opt = [x for x in sys.argv[4:] if x.startswith("--duration=")]
-        seeds = tuple(int(x) for x in sys.argv[4:] if not x.startswith("--"))
+        opt = [x for x in args[3:] if x.startswith("--duration=")]
+        seeds = tuple(int(x) for x in args[3:] if not x.startswith("--"))
         dur = float(opt[0].split("=")[1]) if opt else 39600.0
-        record(out, sys.argv[3], seeds or (42, 43), dur)
+        record(out, args[2], seeds or (42, 43), dur)
     elif what == "replay":
-        replays(out, Path(sys.argv[3]))
+        replays(out, Path(args[2]))
     elif what == "bound":
-        bound(out, Path(sys.argv[3]))
+        bound(out, Path(args[2]))
+    elif what == "recovery":
+        recovery_pays(out, [int(s) for s in args[2:]] or [1, 2, 3])
     else:
         plot(out)
 
