@@ -659,7 +659,7 @@ def thruster_reference_plot(out: Path) -> None:
     print(f"wrote {out / 'fdi-refs.png'}; thruster alarm, reference exclusion at", t_ex)
 
 
-#: The rate-gyro results file (``studies/rate_gyro_fdi.py``) in the data folder.
+#: The rate-gyro results file (``posmoor.studies.rate_gyro``) in the data folder.
 RATE_GYRO_FILE = "rate_gyro.jsonl"
 
 #: Parts of the study (:func:`run_parts`) -> what each reruns (data folder, figure folder).
@@ -835,7 +835,7 @@ def right_exclusions(rows: list[dict]) -> tuple[int, int]:
 
 
 def rate_gyro_tables(rows: list[dict]) -> dict[str, str]:
-    """The rate-gyro study's tables (``studies/rate_gyro_fdi.py``): ``closed-loop``
+    """The rate-gyro study's tables (``posmoor.studies.rate_gyro``): ``closed-loop``
     (recovery against none), ``delay`` (replayed faults), ``false-alarms`` (replayed) and
     ``false-alarms-closed-loop``."""
     cl = [

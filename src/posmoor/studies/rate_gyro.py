@@ -1,7 +1,9 @@
 """Rate-gyro (p, q, r) faults detected, isolated and recovered (issue 13): the built-in
 ``fault-rate-gyro`` (three units voted before the roll-pitch damping, which reads the gyros).
 
-Run from the repository root, ``python studies/rate_gyro_fdi.py [--out DIR]`` with one of:
+Results in ``studies/out/rate_gyro.jsonl``, shown on the FDI study page (notebook
+``studies/fdi-refs-study.md``, :func:`posmoor.studies.fdi_refs.rate_gyro_tables`). Run from
+the repository root, ``python -m posmoor.studies.rate_gyro [--out DIR]`` with one or more of:
 
 ``--closed-loop``
     ``fault-rate-gyro`` (30 min, seed 1) fault-free, and with unit 1's roll-rate drift and a
@@ -29,15 +31,11 @@ import json
 import time
 from pathlib import Path
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from posmoor.scenario.loader import load_scenario  # noqa: E402
-from posmoor.simulation.engine import Simulation  # noqa: E402
-from posmoor.supervision.rate_gyros import replay  # noqa: E402
+from posmoor.scenario.loader import load_scenario
+from posmoor.simulation.engine import Simulation
+from posmoor.supervision.rate_gyros import replay
 
 OUT = Path("studies/out/rate_gyro.jsonl")
 T0 = 600.0  # fault onset [s] (the scenario's)
@@ -213,6 +211,10 @@ def false_alarms_closed_loop(hours: float = 6.0) -> None:
 def plot(out: Path, fig_path: Path = Path("docs/figures/supervision/rate-gyro.png")) -> None:
     """Unit rates and the voted rate at the drift's onset, the CUSUMs, and the roll-rate error
     the damping reads and its sway force with and without recovery."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
     import xarray as xr
 
     rec = xr.open_dataset(out / "roll-rate_drift_recovery.nc")
@@ -245,18 +247,21 @@ def plot(out: Path, fig_path: Path = Path("docs/figures/supervision/rate-gyro.pn
     print(fig_path)
 
 
-def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+#: The command line's actions, run in this order when several are given.
+ACTIONS = ("--closed-loop", "--delays", "--false-alarms", "--false-alarms-closed-loop", "--plot")
+
+
+def main(argv: list[str] | None = None) -> None:
+    """The command line (module docstring)."""
+    ap = argparse.ArgumentParser(
+        prog="python -m posmoor.studies.rate_gyro", description=(__doc__ or "").split("\n")[0]
+    )
     ap.add_argument("--out", type=Path, default=Path("posmoor-out-rate-gyro"))
-    for flag in (
-        "--closed-loop",
-        "--delays",
-        "--false-alarms",
-        "--false-alarms-closed-loop",
-        "--plot",
-    ):
+    for flag in ACTIONS:
         ap.add_argument(flag, action="store_true")
-    a = ap.parse_args()
+    a = ap.parse_args(argv)
+    if not any(getattr(a, f[2:].replace("-", "_")) for f in ACTIONS):
+        ap.error(f"no action given; allowed: {', '.join(ACTIONS)}")
     if a.closed_loop:
         closed_loop(a.out)
     if a.delays:
