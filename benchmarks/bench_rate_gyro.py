@@ -15,12 +15,12 @@ from __future__ import annotations
 
 import argparse
 import os
-import time
 
 os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
+from block_clocks import run_with_block_clocks  # noqa: E402 (this folder, on sys.path)
 from posmoor.scenario.loader import load_scenario  # noqa: E402
 from posmoor.simulation.engine import Simulation  # noqa: E402
 
@@ -33,21 +33,7 @@ def timed_run(overrides: list[str], duration: float) -> tuple[dict, float]:
     """Wall time and number of updates of each block in one run, and the run's wall time.
     ([s], [-]), [s]"""
     sim = Simulation(load_scenario("fault-rate-gyro", [f"duration={duration}", *overrides]))
-    spent: dict[str, list] = {}
-    for b in sim.blocks:
-        spent[b.name] = [0.0, 0]
-
-        def timed(t, bus, _f=b.update, _n=b.name):
-            t0 = time.perf_counter()
-            _f(t, bus)
-            s = spent[_n]
-            s[0] += time.perf_counter() - t0
-            s[1] += 1
-
-        b.update = timed
-    t0 = time.perf_counter()
-    sim.run()
-    return {k: (v[0], v[1]) for k, v in spent.items()}, time.perf_counter() - t0
+    return run_with_block_clocks(sim)
 
 
 def main(argv=None) -> None:

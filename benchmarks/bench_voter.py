@@ -21,6 +21,7 @@ os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
+from block_clocks import run_with_block_clocks  # noqa: E402 (this folder, on sys.path)
 from posmoor.scenario.loader import builtin_names, load_scenario  # noqa: E402
 from posmoor.simulation.engine import Simulation  # noqa: E402
 
@@ -31,22 +32,7 @@ def timed_run(name: str, duration: float) -> tuple[dict[str, tuple[float, int]],
     ov = [f"duration={duration}", "sensors.position.faults=[]"]
     Simulation(load_scenario(name, [*ov[1:], "duration=20"])).run()  # compile / load caches
     sim = Simulation(load_scenario(name, ov))
-    spent: dict[str, list] = {}
-    for b in sim.blocks:
-        spent[b.name] = [0.0, 0]
-
-        def timed(t, bus, _f=b.update, _n=b.name):
-            t0 = time.perf_counter()
-            _f(t, bus)
-            s = spent[_n]
-            s[0] += time.perf_counter() - t0
-            s[1] += 1
-
-        b.update = timed
-    t0 = time.perf_counter()
-    sim.run()
-    wall = time.perf_counter() - t0
-    return {k: (v[0], v[1]) for k, v in spent.items()}, wall
+    return run_with_block_clocks(sim)
 
 
 def per_update(name: str) -> dict[str, float]:
