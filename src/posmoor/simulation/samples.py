@@ -201,6 +201,28 @@ def _writeable(a: np.ndarray) -> np.ndarray:
     return a if a.flags.writeable else a.copy()
 
 
+def _noisy_sensor_part(b, m, source: np.ndarray, out: np.ndarray) -> tuple:
+    """The fused call's view of a noisy sensor (the gyro or a position reference: both
+    ``posmoor.sensors.base.noisy_sample`` on white draws and a Gauss-Markov bias): its step
+    count, the true signal it reads, its draw buffers, noise and bias state, mask, the bus
+    array it writes, a scratch row and whether it has faults scheduled."""
+    gm = b._bias
+    return (
+        m,
+        source,
+        b._noise.buf,
+        gm.draws.buf,
+        b._noise_std,
+        gm.a,
+        gm._gain,
+        gm.value,
+        b._mask,
+        out,
+        np.empty(6),
+        int(bool(b._faults.faults)),
+    )
+
+
 def _fusable(b) -> bool:
     if type(b) is Gyro:
         return not b._delay.n
@@ -282,38 +304,10 @@ class InChunkSamples:
         for b, m in zip(self.blocks, self._steps, strict=True):
             if type(b) is Gyro:
                 order.append(GYRO)
-                gm, fs = b._bias, b._faults
-                g_part = (
-                    m,
-                    b._nu,
-                    b._noise.buf,
-                    gm.draws.buf,
-                    b._noise_std,
-                    gm.a,
-                    gm._gain,
-                    gm.value,
-                    b._mask,
-                    bus["y_gyro"],
-                    np.empty(6),
-                    int(bool(fs.faults)),
-                )
+                g_part = _noisy_sensor_part(b, m, b._nu, bus["y_gyro"])
             elif type(b) is PositionReference:
                 order.append(POSITION)
-                gm, fs = b._bias, b._faults
-                p_part = (
-                    m,
-                    b._eta,
-                    b._noise.buf,
-                    gm.draws.buf,
-                    b._noise_std,
-                    gm.a,
-                    gm._gain,
-                    gm.value,
-                    b._mask,
-                    bus[b.output],
-                    np.empty(6),
-                    int(bool(fs.faults)),
-                )
+                p_part = _noisy_sensor_part(b, m, b._eta, bus[b.output])
             else:
                 order.append(OBSERVER)
                 o_part = (
