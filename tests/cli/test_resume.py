@@ -1,8 +1,9 @@
 """A run killed with SIGKILL at a random time and resumed gives the uninterrupted run's
 results, losing at most one wall-clock checkpoint interval of work (issue 12).
 
-The reference is the same scenario run straight through in this process; the killed run
-and its resume go through the command line (``posmoor run``, ``posmoor run --resume``).
+The killed run, its resume and the reference (the same scenario run straight through) each go
+through the command line in a fresh process (``posmoor run``, ``posmoor run --resume``), as a
+user runs them.
 That the default wall-clock interval bounds the lost work whatever the simulated interval is
 shown with a fake clock in tests/simulation/test_checkpoint.py.
 """
@@ -21,8 +22,6 @@ import pytest
 from typer.testing import CliRunner
 
 from posmoor.cli.app import app
-from posmoor.scenario.loader import load_scenario
-from posmoor.simulation.engine import Simulation
 from posmoor.simulation.results import open_results
 
 
@@ -75,14 +74,29 @@ def _kill_and_resume(tmp_path, name: str, sets: list[str], refusals: bool = Fals
         r = _cli("run", "--resume", str(tmp_path))
         assert r.exit_code == 2 and "no checkpoint to resume" in r.output
         assert "Traceback" not in r.output
-    r = _cli("run", "--resume", str(out), "--no-plots")
-    assert r.exit_code == 0, r.output
+    # the resume, like the killed run, in a fresh process, as a user runs it: the results
+    # must not depend on what earlier tests left in this process
+    r = subprocess.run(
+        [sys.executable, "-m", "posmoor", "run", "--resume", str(out), "--no-plots"],
+        capture_output=True,
+        text=True,
+    )
+    assert r.returncode == 0, r.stdout + r.stderr
     assert not (out / "checkpoint").exists()  # spent once the results are written
     return open_results(out / "results.nc"), seed
 
 
-def _assert_equal_to_uninterrupted(res, name, sets, seed):
-    ref = Simulation(load_scenario(name, sets)).run().dataset
+def _assert_equal_to_uninterrupted(res, name, sets, seed, tmp_path):
+    # the uninterrupted run in a fresh process too (see the resume above)
+    out = tmp_path / "straight"
+    set_args = [a for s in sets for a in ("--set", s)]
+    r = subprocess.run(
+        [sys.executable, "-m", "posmoor", "run", name, "-o", str(out), "--no-plots", *set_args],
+        capture_output=True,
+        text=True,
+    )
+    assert r.returncode == 0, r.stdout + r.stderr
+    ref = open_results(out / "results.nc").dataset
     ds = res.dataset
     assert res.completed
     missing = [v for v in ref.data_vars if v not in ds]
@@ -101,7 +115,7 @@ def test_passive_run_killed_and_resumed_equals_the_uninterrupted_run(tmp_path):
         "waves.n_components=64",
     ]
     res, seed = _kill_and_resume(tmp_path, "default", sets, refusals=True)
-    _assert_equal_to_uninterrupted(res, "default", sets, seed)
+    _assert_equal_to_uninterrupted(res, "default", sets, seed, tmp_path)
 
 
 @pytest.mark.slow
@@ -115,4 +129,4 @@ def test_closed_loop_run_killed_and_resumed_equals_the_uninterrupted_run(tmp_pat
         "thrusters.failures=[{thruster: 2, time: 900, mode: frozen}]",
     ]
     res, seed = _kill_and_resume(tmp_path, "thesis-study", sets)
-    _assert_equal_to_uninterrupted(res, "thesis-study", sets, seed)
+    _assert_equal_to_uninterrupted(res, "thesis-study", sets, seed, tmp_path)
